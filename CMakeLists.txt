@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because CMake's FindHDF5 runs a C test compile.
+project(vodoe VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VODOE_WITH_MPI "Build the MPI campaign runner (vodoe run across ranks)" OFF)
+option(VODOE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VODOE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VODOE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(VODOE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- Dependencies (all Debian 12 packages; scripts/install-deps.sh installs them) ---
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+# Double-precision Bullet, see DESIGN.md "Platform notes": the config's BULLET_LIBRARIES names a
+# BulletInverseDynamics-float64 that Debian does not ship, so the libraries are linked by name.
+find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
+add_library(vodoe_bullet INTERFACE)
+target_include_directories(vodoe_bullet SYSTEM INTERFACE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+target_compile_definitions(vodoe_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+target_link_directories(vodoe_bullet INTERFACE "${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS}")
+target_link_libraries(vodoe_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+# Random123 is header-only (librandom123-dev).
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+add_library(vodoe_random123 INTERFACE)
+target_include_directories(vodoe_random123 SYSTEM INTERFACE "${RANDOM123_INCLUDE_DIR}")
+if(VODOE_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+# vodoe_add_module(NAME DIR DEPS...): one static library per top folder, from every .cc below it.
+# Headers are included from the project root ("estimation/allan/allan_variance.h"); the allowed
+# include directions of DESIGN.md are checked by tests/check_layering.sh.
+function(vodoe_add_module name dir)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc")
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}/generated")
+  target_link_libraries(${name} ${ARGN})
+endfunction()
+
+vodoe_add_module(vodoe_estimation estimation PUBLIC Eigen3::Eigen Boost::headers PRIVATE OpenMP::OpenMP_CXX)
+vodoe_add_module(vodoe_sim sim PUBLIC Eigen3::Eigen vodoe_random123 vodoe_bullet Boost::headers PRIVATE OpenMP::OpenMP_CXX)
+vodoe_add_module(vodoe_doe doe PUBLIC vodoe_sim vodoe_estimation PRIVATE yaml-cpp OpenMP::OpenMP_CXX)
+add_subdirectory(scenarios)
+target_link_libraries(vodoe_doe PUBLIC vodoe_scenarios)
+if(VODOE_WITH_MPI)
+  target_link_libraries(vodoe_doe PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(vodoe_doe PUBLIC VODOE_WITH_MPI=1)
+endif()
+vodoe_add_module(vodoe_results results PUBLIC vodoe_doe PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
+
+add_subdirectory(cli)
+
+if(VODOE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VODOE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

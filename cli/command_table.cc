@@ -1,0 +1,56 @@
+#include <exception>
+#include <string>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+
+namespace vodoe::cli {
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"design", "print the run sheet of a scenario's design (levels, order, blocks, aliases)",
+       &RunDesignCommand},
+  };
+  return commands;
+}
+
+namespace {
+
+void PrintHelp(std::ostream& out) {
+  out << "vodoe — Monte Carlo simulation and design of experiments for visual-odometry errors\n\n"
+         "usage: vodoe COMMAND [options]   (vodoe COMMAND --help for its options)\n\ncommands:\n";
+  for (const auto& c : Commands()) {
+    out << "  " << c.name << std::string(10 - std::min<std::size_t>(9, std::string(c.name).size()), ' ')
+        << c.summary << "\n";
+  }
+}
+
+}  // namespace
+
+int RunVodoe(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    PrintHelp(args.empty() ? err : out);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    out << "vodoe 0.1.0\n";
+    return 0;
+  }
+  for (const auto& c : Commands()) {
+    if (args[0] != c.name) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    try {
+      return c.run(rest, out);
+    } catch (const UsageError& e) {
+      err << "vodoe " << c.name << ": " << e.what() << " (see 'vodoe " << c.name << " --help')\n";
+      return 2;
+    } catch (const std::exception& e) {
+      err << "vodoe " << c.name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  err << "vodoe: unknown command '" << args[0] << "'; run 'vodoe --help' for the list\n";
+  return 2;
+}
+
+}  // namespace vodoe::cli

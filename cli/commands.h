@@ -1,0 +1,12 @@
+// The entry points of the `vodoe` subcommands, one per cli/<name>_command.cc.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace vodoe::cli {
+
+int RunDesignCommand(const std::vector<std::string>& args, std::ostream& out);
+
+}  // namespace vodoe::cli

@@ -1,0 +1,39 @@
+// A scenario: everything a campaign needs — factors, design, seeds, and the sections the
+// simulator, the analysis and the studies read — loaded from a YAML file with strict checks.
+//
+//   Scenario s = LoadScenarioFile("my_campaign.yaml");   // or LoadEmbeddedScenario("thesis")
+//   Design d = BuildDesign(s.factors, s.design, s.seed);
+//
+// Every error is a ScenarioError whose message starts "file:line:column: key:" and says what
+// was expected; unknown keys are errors, never ignored.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "doe/design_spec.h"
+#include "doe/factor.h"
+#include "doe/scenario_sections.h"
+
+namespace vodoe::doe {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;         // file name, or "<embedded thesis>"
+  std::string text;           // the YAML text as read, stored with results for provenance
+  std::uint64_t seed = 1;     // master seed of every random stream
+  std::vector<Factor> factors;
+  DesignSpec design;
+  SimulationSections simulation;  // flight, error_model (doe/scenario_sections.h)
+};
+
+Scenario LoadScenarioFile(const std::string& path);
+Scenario LoadScenarioText(const std::string& text, const std::string& source);
+// A scenario of scenarios/ embedded in the binary, by stem ("thesis").
+Scenario LoadEmbeddedScenario(const std::string& name = "thesis");
+// A path to a file, or "embedded:NAME"; empty means the embedded thesis scenario.
+Scenario LoadScenario(const std::string& path_or_name);
+
+}  // namespace vodoe::doe
