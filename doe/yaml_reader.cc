@@ -50,10 +50,17 @@ std::string YamlReader::Where(const std::string& key) const {
     }
   }
   std::string location = source_;
-  if (mark.line >= 0) location += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  if (mark.line >= 0) {
+    location.append(":").append(std::to_string(mark.line + 1));
+    location.append(":").append(std::to_string(mark.column + 1));
+  }
   std::string full_key = path_;
-  if (!key.empty()) full_key += (full_key.empty() ? "" : ".") + key;
-  return location + (full_key.empty() ? "" : ": " + full_key);
+  if (!key.empty()) {
+    if (!full_key.empty()) full_key.append(".");
+    full_key.append(key);
+  }
+  if (!full_key.empty()) location.append(": ").append(full_key);
+  return location;
 }
 
 void YamlReader::Fail(const std::string& key, const std::string& message) const {

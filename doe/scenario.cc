@@ -1,0 +1,187 @@
+#include "doe/scenario.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "doe/design.h"
+#include "doe/yaml_reader.h"
+#include "embedded_scenarios.h"
+
+namespace vodoe::doe {
+namespace {
+
+// A level written as a YAML number is quantitative; a quoted or non-numeric one is a name.
+bool IsNumericScalar(const YAML::Node& node) {
+  if (!node.IsScalar() || node.Tag() == "!") return false;  // "!" marks a quoted scalar
+  try {
+    const double v = node.as<double>();
+    return std::isfinite(v);
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
+  r.AllowKeys({"name", "unit", "levels", "kind", "description"});
+  Factor f;
+  f.name = r.Require<std::string>("name");
+  if (f.name.empty()) r.Fail("name", "a factor needs a non-empty name");
+  for (char c : f.name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) {
+      r.Fail("name", "the factor name '" + f.name +
+                         "' may contain only letters, digits and '_' (it is used in model terms such as height*tav)");
+    }
+  }
+  if (!seen.insert(f.name).second) r.Fail("name", "the factor '" + f.name + "' is defined twice");
+  f.unit = r.Get<std::string>("unit", "");
+  if (!r.Has("levels")) r.Fail("", "the factor '" + f.name + "' has no 'levels' list");
+  const YAML::Node levels = r.Node()["levels"];
+  if (!levels.IsSequence()) r.Fail("levels", "expected a list of two or more levels");
+  if (levels.size() < 2) {
+    r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) +
+                         " level; a factor needs two or more");
+  }
+  bool all_numeric = true;
+  for (const auto& level : levels) {
+    if (!level.IsScalar()) r.Fail("levels", "every level must be a number or a name, not a list or mapping");
+    all_numeric = all_numeric && IsNumericScalar(level);
+  }
+  const std::string kind = r.Get<std::string>("kind", all_numeric ? "quantitative" : "qualitative");
+  if (kind == "quantitative") {
+    if (!all_numeric) r.Fail("levels", "a quantitative factor needs numeric levels (or set kind: qualitative)");
+    f.kind = FactorKind::kQuantitative;
+  } else if (kind == "qualitative") {
+    f.kind = FactorKind::kQualitative;
+    if (!f.unit.empty()) r.Fail("unit", "a qualitative factor has no unit");
+  } else {
+    r.Fail("kind", "expected 'quantitative' or 'qualitative', found '" + kind + "'");
+  }
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const std::string label = levels[i].Scalar();
+    if (!labels.insert(label).second) {
+      r.Fail("levels", "the level '" + label + "' of factor '" + f.name + "' is listed twice");
+    }
+    f.labels.push_back(label);
+    f.values.push_back(f.IsQuantitative() ? levels[i].as<double>() : std::nan(""));
+  }
+  return f;
+}
+
+DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
+  r.AllowKeys({"type", "fraction", "generators", "replicates", "center_points", "blocks",
+               "block_generators", "randomize", "order_seed"});
+  DesignSpec d;
+  const std::string type = r.Get<std::string>("type", "full");
+  if (type == "full") {
+    d.type = DesignType::kFull;
+  } else if (type == "fractional") {
+    d.type = DesignType::kFractional;
+  } else {
+    r.Fail("type", "expected 'full' or 'fractional', found '" + type + "'");
+  }
+  d.fraction = r.Get<int>("fraction", 0);
+  d.generators = r.List<std::string>("generators");
+  d.replicates = r.Get<int>("replicates", 1);
+  d.center_points = r.Get<int>("center_points", 0);
+  d.blocks = r.Get<int>("blocks", 1);
+  d.block_generators = r.List<std::string>("block_generators");
+  d.randomize = r.Get<bool>("randomize", true);
+  if (r.Has("order_seed")) d.order_seed = r.Require<std::uint64_t>("order_seed");
+
+  if (d.replicates < 1) r.Fail("replicates", "must be 1 or more, found " + std::to_string(d.replicates));
+  if (d.center_points < 0) r.Fail("center_points", "must be 0 or more, found " + std::to_string(d.center_points));
+  if (d.blocks < 1) r.Fail("blocks", "must be 1 or more, found " + std::to_string(d.blocks));
+  if (d.fraction < 0) r.Fail("fraction", "must be 0 or more, found " + std::to_string(d.fraction));
+  if (d.type == DesignType::kFull) {
+    if (d.fraction != 0) r.Fail("fraction", "a full design has fraction 0; set type: fractional for a 2^(k-p) design");
+    if (!d.generators.empty()) r.Fail("generators", "a full design has no generators; set type: fractional");
+  } else {
+    if (d.fraction == 0) r.Fail("fraction", "a fractional design needs fraction p >= 1 (a 2^(k-p) design)");
+    if (!d.generators.empty() && d.generators.size() != static_cast<std::size_t>(d.fraction)) {
+      r.Fail("generators", "a 2^(k-" + std::to_string(d.fraction) + ") design needs " +
+                               std::to_string(d.fraction) + " generators, found " +
+                               std::to_string(d.generators.size()));
+    }
+    if (static_cast<std::size_t>(d.fraction) >= factor_count) {
+      r.Fail("fraction", "p = " + std::to_string(d.fraction) + " must be smaller than the number of factors (" +
+                             std::to_string(factor_count) + ")");
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+Scenario LoadScenarioText(const std::string& text, const std::string& source) {
+  const YAML::Node root_node = ParseYaml(text, source);
+  if (!root_node.IsMap()) {
+    throw ScenarioError(source + ": a scenario file must be a YAML mapping (seed:, factors:, design:, …)");
+  }
+  const YamlReader root(root_node, "", source);
+  root.AllowKeys({"name", "description", "seed", "factors", "design", "flight", "error_model",
+                  "analysis", "studies"});
+  Scenario s;
+  s.source = source;
+  s.text = text;
+  s.name = root.Get<std::string>("name", "");
+  s.description = root.Get<std::string>("description", "");
+  s.seed = root.Get<std::uint64_t>("seed", 1);
+
+  const std::vector<YamlReader> factors = root.Sequence("factors");
+  if (factors.empty()) root.Fail("factors", "a scenario needs a list of one or more factors");
+  std::set<std::string> seen;
+  for (const auto& f : factors) s.factors.push_back(ParseFactor(f, seen));
+  if (s.factors.size() > 52) root.Fail("factors", "at most 52 factors are supported");
+
+  if (root.Has("design")) {
+    const YamlReader design = root.Child("design");
+    s.design = ParseDesign(design, s.factors.size());
+    // Build the design once now, so that a generator on an unknown factor or a fraction that
+    // does not exist is reported against the file and line of the design section.
+    try {
+      BuildDesign(s.factors, s.design, s.seed);
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what();
+      const std::string prefix = "design.";
+      std::string key = message.rfind(prefix, 0) == 0 ? message.substr(prefix.size(), message.find(':') - prefix.size()) : "";
+      std::string detail = message.rfind(prefix, 0) == 0 ? message.substr(message.find(':') + 2) : message;
+      design.Fail(key, detail);
+    }
+  }
+  ParseSimulationSections(root, s.simulation);
+  for (const char* key : {"analysis", "studies"}) {
+    if (root.Has(key)) root.Fail(key, "this build of vodoe does not read this section yet");
+  }
+  return s;
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("cannot open scenario file '" + path + "' for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return LoadScenarioText(text.str(), path);
+}
+
+Scenario LoadEmbeddedScenario(const std::string& name) {
+  const auto& files = scenarios::Embedded();
+  const auto it = files.find(name);
+  if (it == files.end()) {
+    std::string known;
+    for (const auto& [n, _] : files) known += (known.empty() ? "" : ", ") + n;
+    throw ScenarioError("there is no embedded scenario '" + name + "' (embedded: " + known + ")");
+  }
+  return LoadScenarioText(std::string(it->second), "<embedded " + name + ">");
+}
+
+Scenario LoadScenario(const std::string& path_or_name) {
+  if (path_or_name.empty()) return LoadEmbeddedScenario("thesis");
+  const std::string prefix = "embedded:";
+  if (path_or_name.rfind(prefix, 0) == 0) return LoadEmbeddedScenario(path_or_name.substr(prefix.size()));
+  return LoadScenarioFile(path_or_name);
+}
+
+}  // namespace vodoe::doe
