@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 preset=release
 [ "${1:-}" = "--sanitize" ] && preset=debug
 bash scripts/install-deps.sh
+# ccache (when installed) may reuse objects across clones in other folders.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)"
 ctest --preset "$preset"
