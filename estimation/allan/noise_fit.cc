@@ -1,0 +1,295 @@
+#include "estimation/allan/noise_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <boost/math/tools/minima.hpp>
+
+namespace vodoe::estimation {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Brent refinement of log T_B: bits of precision asked of boost::math::tools::brent_find_minima.
+constexpr int kBrentBits = 40;
+// T_B within this relative distance of τ_min or τ_max counts as "at the edge of the τ range".
+constexpr double kEdgeRelative = 1e-3;
+// Relative step of the central difference ∂σ²/∂T_B (the closed form is smooth; error ~ step²).
+constexpr double kTbStep = 1e-4;
+
+// The linear terms, in column order N², K², Q_B, R².
+enum Column { kColN = 0, kColK = 1, kColQ = 2, kColR = 3, kColumns = 4 };
+
+struct Problem {
+  Eigen::VectorXd tau, avar, edf;
+  bool use[kColumns] = {true, true, false, false};
+};
+
+Eigen::MatrixXd Basis(const Problem& p, double t_b) {
+  const Eigen::Index n = p.tau.size();
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, kColumns);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double tau = p.tau[i];
+    g(i, kColN) = WhiteNoiseAvar(1.0, tau);                                 // eq. 2.7
+    g(i, kColK) = RandomWalkAvar(1.0, tau);                                 // eq. 2.10
+    g(i, kColQ) = p.use[kColQ] ? GaussMarkovAvar(t_b, 1.0, tau) : 0.0;      // eq. 2.17
+    g(i, kColR) = RateRampAvar(1.0, tau);
+  }
+  return g;
+}
+
+struct LinearSolution {
+  Eigen::Vector4d theta = Eigen::Vector4d::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+// Non-negative weighted LS over the used columns by enumerating active sets (≤ 16).
+LinearSolution SolveNonNegative(const Problem& p, const Eigen::MatrixXd& g, const Eigen::VectorXd& sqrt_w) {
+  const Eigen::VectorXd b = sqrt_w.cwiseProduct(p.avar);
+  Eigen::MatrixXd a = sqrt_w.asDiagonal() * g;
+  Eigen::Vector4d scale = Eigen::Vector4d::Ones();
+  for (int j = 0; j < kColumns; ++j) {
+    const double norm = a.col(j).norm();
+    if (norm > 0.0) {
+      scale[j] = norm;
+      a.col(j) /= norm;
+    }
+  }
+  LinearSolution best;
+  best.cost = b.squaredNorm();  // the empty set
+  std::vector<int> used;
+  for (int j = 0; j < kColumns; ++j) {
+    if (p.use[j]) used.push_back(j);
+  }
+  const int subsets = 1 << used.size();
+  for (int mask = 1; mask < subsets; ++mask) {
+    std::vector<int> cols;
+    for (std::size_t j = 0; j < used.size(); ++j) {
+      if (mask & (1 << j)) cols.push_back(used[j]);
+    }
+    Eigen::MatrixXd sub(a.rows(), static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t j = 0; j < cols.size(); ++j) sub.col(static_cast<Eigen::Index>(j)) = a.col(cols[j]);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(sub);
+    if (qr.rank() < sub.cols()) continue;
+    const Eigen::VectorXd x = qr.solve(b);
+    if ((x.array() < 0.0).any()) continue;
+    const double cost = (sub * x - b).squaredNorm();
+    if (cost < best.cost) {
+      best.cost = cost;
+      best.theta.setZero();
+      for (std::size_t j = 0; j < cols.size(); ++j) best.theta[cols[j]] = x[static_cast<Eigen::Index>(j)] / scale[cols[j]];
+    }
+  }
+  return best;
+}
+
+struct ProfilePoint {
+  double t_b = 0.0;
+  LinearSolution solution;
+};
+
+ProfilePoint SolveAt(const Problem& p, const Eigen::VectorXd& sqrt_w, double t_b) {
+  return {t_b, SolveNonNegative(p, Basis(p, t_b), sqrt_w)};
+}
+
+ProfilePoint Profile(const Problem& p, const Eigen::VectorXd& sqrt_w, int grid_points) {
+  if (!p.use[kColQ]) return SolveAt(p, sqrt_w, 1.0);
+  const double lo = std::log(p.tau.minCoeff());
+  const double hi = std::log(p.tau.maxCoeff());
+  const int points = std::max(3, grid_points);
+  std::vector<ProfilePoint> grid;
+  int best = 0;
+  for (int i = 0; i < points; ++i) {
+    grid.push_back(SolveAt(p, sqrt_w, std::exp(lo + (hi - lo) * i / (points - 1))));
+    if (grid.back().solution.cost < grid[static_cast<std::size_t>(best)].solution.cost) best = i;
+  }
+  const double a = lo + (hi - lo) * std::max(0, best - 1) / (points - 1);
+  const double b = lo + (hi - lo) * std::min(points - 1, best + 1) / (points - 1);
+  const auto result = boost::math::tools::brent_find_minima(
+      [&](double log_t) { return SolveAt(p, sqrt_w, std::exp(log_t)).solution.cost; }, a, b, kBrentBits);
+  ProfilePoint refined = SolveAt(p, sqrt_w, std::exp(result.first));
+  return refined.solution.cost <= grid[static_cast<std::size_t>(best)].solution.cost ? refined
+                                                                                      : grid[static_cast<std::size_t>(best)];
+}
+
+int ParameterCount(NoiseModelKind m) {
+  switch (m) {
+    case NoiseModelKind::kNK: return 2;
+    case NoiseModelKind::kNKGM: return 4;
+    case NoiseModelKind::kNKGMR: return 5;
+  }
+  return 0;
+}
+
+}  // namespace
+
+NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>& avar,
+                       const std::vector<double>& edf, const NoiseFitOptions& options) {
+  if (tau.size() != avar.size() || tau.size() != edf.size()) {
+    std::ostringstream msg;
+    msg << "The noise fit got " << tau.size() << " averaging times, " << avar.size() << " variances and "
+        << edf.size() << " EDFs; the three lists must have the same length.";
+    throw std::invalid_argument(msg.str());
+  }
+  const int parameters = ParameterCount(options.model);
+  if (static_cast<int>(tau.size()) < parameters) {
+    std::ostringstream msg;
+    msg << "The " << NoiseModelName(options.model) << " noise model has " << parameters
+        << " parameters but only " << tau.size() << " averaging times were given; use a longer series or a finer tau grid.";
+    throw std::invalid_argument(msg.str());
+  }
+  Problem p;
+  const Eigen::Index n = static_cast<Eigen::Index>(tau.size());
+  p.tau.resize(n);
+  p.avar.resize(n);
+  p.edf.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::size_t u = static_cast<std::size_t>(i);
+    if (!(tau[u] > 0.0) || !(avar[u] > 0.0) || !(edf[u] > 0.0) || !std::isfinite(tau[u]) ||
+        !std::isfinite(avar[u]) || !std::isfinite(edf[u])) {
+      std::ostringstream msg;
+      msg << "Point " << i << " of the noise fit (tau = " << tau[u] << " s, avar = " << avar[u] << ", edf = " << edf[u]
+          << ") is not usable; every tau, Allan variance and EDF must be a positive finite number.";
+      throw std::invalid_argument(msg.str());
+    }
+    p.tau[i] = tau[u];
+    p.avar[i] = avar[u];
+    p.edf[i] = edf[u];
+  }
+  p.use[kColQ] = options.model != NoiseModelKind::kNK;
+  p.use[kColR] = options.model == NoiseModelKind::kNKGMR;
+
+  // Iteratively reweighted: w = edf / (2 v²), v the measured values first, then the model's.
+  Eigen::VectorXd v = p.avar;
+  ProfilePoint fit;
+  Eigen::VectorXd sqrt_w(n);
+  for (int pass = 0; pass < std::max(1, options.reweight_passes); ++pass) {
+    sqrt_w = (p.edf.array() / 2.0).sqrt() / v.array();
+    fit = Profile(p, sqrt_w, options.t_b_grid_points);
+    const Eigen::VectorXd model = Basis(p, fit.t_b) * fit.solution.theta;
+    v = model.cwiseMax(1e-3 * p.avar);  // guard: never a zero weight denominator
+  }
+
+  NoiseFit out;
+  out.model = options.model;
+  const Eigen::Vector4d& th = fit.solution.theta;
+  out.terms.n = std::sqrt(th[kColN]);
+  out.terms.k = std::sqrt(th[kColK]);
+  out.terms.q_b = p.use[kColQ] ? th[kColQ] : 0.0;
+  out.terms.t_b = p.use[kColQ] ? fit.t_b : 0.0;
+  out.terms.r = p.use[kColR] ? std::sqrt(th[kColR]) : 0.0;
+  out.model_avar.resize(tau.size());
+  const Eigen::VectorXd model = Basis(p, fit.t_b) * th;
+  for (Eigen::Index i = 0; i < n; ++i) out.model_avar[static_cast<std::size_t>(i)] = model[i];
+
+  // Free parameters and the Jacobian of the weighted model with respect to (N, K, T_B, Q_B, R).
+  std::vector<std::string> names;
+  std::vector<Eigen::VectorXd> derivative;
+  auto add = [&](const std::string& name, bool free, const Eigen::VectorXd& d) {
+    if (free) {
+      names.push_back(name);
+      derivative.push_back(d);
+    } else {
+      out.at_bound.push_back(name);
+    }
+  };
+  add("N", th[kColN] > 0.0, 2.0 * out.terms.n * p.tau.cwiseInverse());
+  add("K", th[kColK] > 0.0, 2.0 * out.terms.k * p.tau / 3.0);
+  if (p.use[kColQ]) {
+    const double lo = p.tau.minCoeff(), hi = p.tau.maxCoeff();
+    const bool q_free = th[kColQ] > 0.0;
+    const bool t_free = q_free && fit.t_b > lo * (1.0 + kEdgeRelative) && fit.t_b < hi * (1.0 - kEdgeRelative);
+    Eigen::VectorXd d_t(n), d_q(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double h = kTbStep * fit.t_b;
+      d_t[i] = th[kColQ] * (GaussMarkovAvar(fit.t_b + h, 1.0, p.tau[i]) - GaussMarkovAvar(fit.t_b - h, 1.0, p.tau[i])) / (2.0 * h);
+      d_q[i] = GaussMarkovAvar(fit.t_b, 1.0, p.tau[i]);
+    }
+    add("T_B", t_free, d_t);
+    add("Q_B", q_free, d_q);
+  }
+  if (p.use[kColR]) add("R", th[kColR] > 0.0, out.terms.r * p.tau.array().square().matrix());
+
+  out.se = {kNaN, kNaN, kNaN, kNaN, kNaN};
+  if (!names.empty()) {
+    Eigen::MatrixXd j(n, static_cast<Eigen::Index>(names.size()));
+    for (std::size_t c = 0; c < names.size(); ++c) j.col(static_cast<Eigen::Index>(c)) = sqrt_w.cwiseProduct(derivative[c]);
+    // (JᵀJ)⁻¹ through the QR of J (better conditioned than forming JᵀJ).
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(j);
+    if (qr.rank() == j.cols()) {
+      const Eigen::MatrixXd r = qr.matrixR().topLeftCorner(j.cols(), j.cols()).triangularView<Eigen::Upper>();
+      const Eigen::MatrixXd r_inv = r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(j.cols(), j.cols()));
+      const Eigen::MatrixXd cov_permuted = r_inv * r_inv.transpose();
+      const Eigen::MatrixXd cov = qr.colsPermutation() * cov_permuted * qr.colsPermutation().transpose();
+      for (std::size_t c = 0; c < names.size(); ++c) {
+        const double se = std::sqrt(cov(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)));
+        if (names[c] == "N") out.se.n = se;
+        if (names[c] == "K") out.se.k = se;
+        if (names[c] == "T_B") out.se.t_b = se;
+        if (names[c] == "Q_B") out.se.q_b = se;
+        if (names[c] == "R") out.se.r = se;
+      }
+    }
+  }
+  out.chi2 = (sqrt_w.cwiseProduct(p.avar - model)).squaredNorm();
+  out.dof = static_cast<int>(n) - static_cast<int>(names.size());
+  out.reduced_chi2 = out.dof > 0 ? out.chi2 / out.dof : kNaN;
+  return out;
+}
+
+NoiseFit FitNoiseModel(const AllanResult& result, const AllanIntervals& intervals, const NoiseFitOptions& options) {
+  return FitNoiseModel(result.tau, result.avar, intervals.edf, options);
+}
+
+SlopeReadouts ReadSlopes(const AllanResult& result, double slope_tolerance) {
+  SlopeReadouts out;
+  const std::size_t count = result.tau.size();
+  double best_n = slope_tolerance, best_k = slope_tolerance;
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    if (!(result.adev[i] > 0.0) || !(result.adev[i + 1] > 0.0)) continue;
+    const double lt0 = std::log(result.tau[i]), lt1 = std::log(result.tau[i + 1]);
+    const double ls0 = std::log(result.adev[i]), ls1 = std::log(result.adev[i + 1]);
+    const double slope = (ls1 - ls0) / (lt1 - lt0);
+    const double tau_mid = std::exp(0.5 * (lt0 + lt1));
+    const double sigma_mid = std::exp(0.5 * (ls0 + ls1));
+    if (std::abs(slope + 0.5) <= best_n) {
+      best_n = std::abs(slope + 0.5);
+      out.n = {sigma_mid * std::sqrt(tau_mid), tau_mid, true};  // σ(1 s) on the −1/2 line, eq. 2.7
+    }
+    if (std::abs(slope - 0.5) <= best_k) {
+      best_k = std::abs(slope - 0.5);
+      out.k = {sigma_mid * std::sqrt(3.0 / tau_mid), tau_mid, true};  // σ(3 s) on the +1/2 line, eq. 2.10
+    }
+  }
+  if (count >= 3) {
+    const auto it = std::min_element(result.adev.begin(), result.adev.end());
+    const std::size_t i = static_cast<std::size_t>(it - result.adev.begin());
+    if (i > 0 && i + 1 < count) {
+      out.b = {*it / std::sqrt(2.0 * std::log(2.0) / M_PI), result.tau[i], true};  // floor of eq. 2.13
+    }
+  }
+  return out;
+}
+
+std::string NoiseModelName(NoiseModelKind model) {
+  switch (model) {
+    case NoiseModelKind::kNK: return "nk";
+    case NoiseModelKind::kNKGM: return "nkgm";
+    case NoiseModelKind::kNKGMR: return "nkgmr";
+  }
+  return "?";
+}
+
+NoiseModelKind ParseNoiseModel(const std::string& name) {
+  if (name == "nk") return NoiseModelKind::kNK;
+  if (name == "nkgm") return NoiseModelKind::kNKGM;
+  if (name == "nkgmr") return NoiseModelKind::kNKGMR;
+  throw std::invalid_argument("The noise model '" + name + "' is not one of nk, nkgm, nkgmr.");
+}
+
+}  // namespace vodoe::estimation

@@ -1,0 +1,160 @@
+// Checks the EDF and chi-squared intervals against Stable32 1.60's Min/Max Sigma (PHASE.DAT,
+// pink_frequency), the lag-1 noise identification on series of known type, and the coverage of
+// the intervals over many simulated series.
+#include "estimation/allan/allan_confidence.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimation/allan_simulated_noise.h"
+
+namespace vodoe::estimation {
+namespace {
+
+// Stable32 prints 5 significant digits but not the EDF it used. The EDF implied by its Min/Max
+// Sigma agrees with Greenhall–Riley to 0.25 % for m >= 16 and is 1.2–1.5 % larger for m <= 4
+// (e.g. 791.7 against 782.0 at m = 1 on PHASE.DAT). The half-widths 1 − Min/Sigma and
+// Max/Sigma − 1 are therefore compared at 2 % relative, plus the 5-digit rounding of the table
+// (7e-5 in the ratio).
+constexpr double kHalfWidthRelative = 0.02;
+constexpr double kTableRounding = 7e-5;
+// Coverage tolerance: 4 binomial standard errors of the Monte Carlo plus 2 % for the
+// chi-squared shape approximation (the EDF matches the variance of σ̂², not its whole law).
+constexpr double kCoverageModelSlack = 0.02;
+
+struct StableRow {
+  std::int64_t af = 0;
+  std::int64_t n = 0;
+  int alpha = 0;
+  double min_sigma = 0, sigma = 0, max_sigma = 0;
+};
+
+std::vector<StableRow> ReadStable32(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line;
+  std::vector<StableRow> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    StableRow r;
+    double tau = 0.0;
+    f >> r.af >> tau >> r.n >> r.alpha >> r.min_sigma >> r.sigma >> r.max_sigma;
+    if (f) rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string Shared(const std::string& p) { return std::string(VODOE_SHARED_DIR) + "/reference-data/stable32/" + p; }
+
+// Stable32's interval ends, recomputed from its own printed sigma with our EDF for its alpha.
+void ExpectStable32Intervals(const std::string& file, AllanEstimator estimator, std::int64_t length) {
+  const auto rows = ReadStable32(Shared(file));
+  ASSERT_FALSE(rows.empty()) << file;
+  for (const StableRow& row : rows) {
+    const double edf = AllanEdf(estimator, row.alpha, row.af, length);
+    const VarianceInterval v = ChiSquaredInterval(row.sigma * row.sigma, edf, 0.683);
+    const double ours_low = 1.0 - std::sqrt(v.low) / row.sigma;
+    const double ours_high = std::sqrt(v.high) / row.sigma - 1.0;
+    const double theirs_low = 1.0 - row.min_sigma / row.sigma;
+    const double theirs_high = row.max_sigma / row.sigma - 1.0;
+    EXPECT_NEAR(ours_low, theirs_low, kHalfWidthRelative * theirs_low + kTableRounding)
+        << file << " AF " << row.af << " alpha " << row.alpha << " edf " << edf;
+    EXPECT_NEAR(ours_high, theirs_high, kHalfWidthRelative * theirs_high + kTableRounding)
+        << file << " AF " << row.af << " alpha " << row.alpha << " edf " << edf;
+  }
+}
+
+TEST(AllanConfidenceTest, GreenhallEdfReproducesStable32MinMaxSigmaOnPhaseDat) {
+  ExpectStable32Intervals("phasedat/phase_dat_adev_octave.txt", AllanEstimator::kNonOverlapping, 1000);
+  ExpectStable32Intervals("phasedat/phase_dat_oadev_octave.txt", AllanEstimator::kOverlapping, 1000);
+  ExpectStable32Intervals("phasedat/phase_dat_mdev_octave.txt", AllanEstimator::kModified, 1000);
+}
+
+TEST(AllanConfidenceTest, GreenhallEdfReproducesStable32OnPinkNoiseForEveryAlpha) {
+  // Stable32's own noise identification chose alpha = -1, -2 and 0 along this table.
+  ExpectStable32Intervals("pink_frequency/s32_oadev_octave.txt", AllanEstimator::kOverlapping, 10000);
+}
+
+TEST(AllanConfidenceTest, ChiSquaredIntervalBracketsTheEstimateAndNarrowsWithEdf) {
+  const VarianceInterval narrow = ChiSquaredInterval(1.0, 1000.0, 0.95);
+  const VarianceInterval wide = ChiSquaredInterval(1.0, 5.0, 0.95);
+  EXPECT_LT(narrow.low, 1.0);
+  EXPECT_GT(narrow.high, 1.0);
+  EXPECT_LT(wide.low, narrow.low);
+  EXPECT_GT(wide.high, narrow.high);
+  EXPECT_THROW(ChiSquaredInterval(1.0, 5.0, 1.0), std::invalid_argument);
+}
+
+TEST(AllanConfidenceTest, LagOneIdentificationFindsWhiteAndRandomWalk) {
+  testing::SimulatedTerms white;
+  white.n = 1.0;
+  testing::SimulatedTerms walk;
+  walk.k = 1.0;
+  const Eigen::VectorXd yw = testing::SimulateRateSeries(white, 10.0, 20000, 1);
+  const Eigen::VectorXd yk = testing::SimulateRateSeries(walk, 10.0, 20000, 2);
+  for (const std::int64_t m : {1, 4, 16, 64}) {
+    int alpha = 99;
+    ASSERT_TRUE(IdentifyNoiseExponent(yw, m, alpha));
+    EXPECT_EQ(alpha, 0) << "white, m=" << m;
+    ASSERT_TRUE(IdentifyNoiseExponent(yk, m, alpha));
+    EXPECT_EQ(alpha, -2) << "random walk, m=" << m;
+  }
+  int alpha = 7;
+  EXPECT_FALSE(IdentifyNoiseExponent(yw, 1000, alpha));  // 20 averaged points: too few
+  EXPECT_EQ(alpha, 7);
+}
+
+// Over many seeds the interval at each τ covers the exact expected Allan variance at the nominal
+// rate: white noise (α = 0), random walk (α = −2) and the sum of white, random walk,
+// Gauss–Markov and ramp terms, all three estimators, the exponent taken from the lag-1
+// identification as for real data.
+TEST(AllanConfidenceTest, IntervalsCoverTheTruthAtTheNominalRate) {
+  const int seeds = testing::QuickMode() ? 150 : 600;
+  const Eigen::Index length = 2048;
+  const double rate = 10.0;
+  const double confidence = 0.6827;
+  const double tolerance = 4.0 * std::sqrt(confidence * (1.0 - confidence) / seeds) + kCoverageModelSlack;
+  testing::SimulatedTerms white;
+  white.n = 0.3;
+  testing::SimulatedTerms walk;
+  walk.k = 0.2;
+  testing::SimulatedTerms mixed;  // every term of eq. 2.19, each dominating somewhere
+  mixed.n = 0.3;
+  mixed.k = 0.02;
+  mixed.t_b = 2.0;
+  mixed.q_b = 0.05;
+  mixed.r = 1e-4;
+  for (const auto& terms : {white, walk, mixed}) {
+    for (const AllanEstimator e :
+         {AllanEstimator::kOverlapping, AllanEstimator::kNonOverlapping, AllanEstimator::kModified}) {
+      const std::vector<std::int64_t> m = {1, 4, 16, 64};
+      std::vector<double> truth;
+      for (const auto mi : m) truth.push_back(testing::ExpectedAvar(terms, rate, e, mi));
+      std::vector<int> covered(m.size(), 0);
+      for (int seed = 0; seed < seeds; ++seed) {
+        const Eigen::VectorXd y = testing::SimulateRateSeries(terms, rate, length, 1000 + seed);
+        const AllanResult r = ComputeAllanVarianceAt(y, rate, e, m);
+        AllanConfidenceOptions o;
+        o.confidence = confidence;
+        const AllanIntervals ci = ComputeConfidenceIntervals(y, r, o);
+        for (std::size_t i = 0; i < m.size(); ++i) {
+          covered[i] += (ci.avar_low[i] <= truth[i] && truth[i] <= ci.avar_high[i]) ? 1 : 0;
+        }
+      }
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const double rate_covered = static_cast<double>(covered[i]) / seeds;
+        EXPECT_NEAR(rate_covered, confidence, tolerance)
+            << AllanEstimatorName(e) << " m=" << m[i] << (terms.q_b > 0 ? " mixed" : terms.k > 0 ? " random walk" : " white");
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vodoe::estimation
