@@ -1,13 +1,73 @@
-// The simulation sections of a scenario (`flight:`, `error_model:`), parsed into the option
-// structs of sim/. Owned by the simulator work (issue 6); the scenario loader calls
-// ParseSimulationSections on the root mapping.
+// The simulation sections of a scenario — `flight:` (vehicle, arena, trajectory, controller,
+// sensors, disturbances, and which factors feed the height, TAV and yaw following) and
+// `error_model:` (which VO error parts are summed, the noise-coefficient models and their
+// non-positive policy, the state-space model, the physical model) — parsed into the option
+// structs of sim/ with strict checks: unknown keys and wrong types are errors naming
+// file:line:column and the key.
+//
+//   flight:
+//     factors: {height: height, tav: tav, yaw_following: yf, yaw_following_on: "yes"}
+//     trajectory: {circle_radius: 1.0, laps: 2, hover_time: 3}
+//     vo: {rate: 15, jitter: 0}
+//   error_model:
+//     components: [noise]                 # any of noise, state_space, physical: their sum
+//     noise: {source: thesis, non_positive_policy: thesis}
+//
+// Every key and its default is listed in scenarios/thesis.yaml. Without a `noise:` policy a
+// model that evaluates to a non-positive value is an error naming the cell.
 #pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/flight_simulator.h"
+#include "sim/vo_error/coefficient_model.h"
+#include "sim/vo_error/physical_error.h"
+#include "sim/vo_error/state_space_error.h"
 
 namespace vodoe::doe {
 
 class YamlReader;
 
-struct SimulationSections {};
+// Which scenario factor drives which simulator input; an empty name (or a factor that the
+// scenario does not have) means the fixed value is used for every run.
+struct FlightFactorNames {
+  std::string height = "height";
+  std::string tav = "tav";
+  std::string yaw_following = "yf";
+  std::string yaw_following_on = "yes";  // the level label that means "on" (qualitative factor)
+  double fixed_height = 1.0;             // m, when no factor sets it
+  double fixed_tav = 0.2;                // rad/s
+  bool fixed_yaw_following = false;
+};
+
+// Noise coefficients given directly for one design point (error_model.noise.source: cells).
+struct CellNoiseCoefficients {
+  int design_point = 0;
+  sim::AxisNoiseCoefficients coefficients{};
+};
+
+struct ErrorModelSection {
+  bool use_noise = true;
+  bool use_state_space = false;
+  bool use_physical = false;
+  enum class NoiseSource { kThesis, kModels, kCells };
+  NoiseSource noise_source = NoiseSource::kThesis;
+  sim::NoiseModelSet noise_models;  // thesis models unless `models:` is given
+  std::vector<CellNoiseCoefficients> cells;
+  sim::NonPositivePolicy policy = sim::NonPositivePolicy::kError;
+  sim::StateSpaceErrorModel state_space;  // thesis eq. 4.71–4.74 unless `matrices` given
+  bool state_space_input_is_truth = false;
+  sim::PhysicalErrorOptions physical;
+};
+
+struct SimulationSections {
+  SimulationSections();
+  sim::FlightOptions flight;
+  FlightFactorNames factors;
+  ErrorModelSection error_model;
+};
 
 // Reads the `flight` and `error_model` keys of the scenario root (if present) into `sections`.
 void ParseSimulationSections(const YamlReader& root, SimulationSections& sections);

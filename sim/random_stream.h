@@ -25,6 +25,8 @@ enum class StreamId : std::uint32_t {
   kMocapNoise = 3,      // motion-capture measurement noise
   kDisturbance = 4,     // wind, gusts and actuator noise
   kTimestampJitter = 5, // VO timestamp jitter
+  kPhysicalError = 6,   // the physically-motivated VO error model (sim/vo_error/physical_error.h)
+  kGyroNoise = 7,       // rate-gyro noise seen by the flight controller
   kUser = 100,          // first id free for extensions
 };
 

@@ -1,0 +1,113 @@
+// `vodoe simulate [SCENARIO] --run K [--replicate R] [--replicates N] [--out FILE.csv|FILE.h5]
+// [--threads T] [--format table|json]`: simulates one run of a scenario's design (or N
+// replicates of it) and prints one summary line per flight — duration, samples, tracking RMS,
+// status — plus every coefficient the scenario's non-positive policy changed for that cell.
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "doe/design.h"
+#include "doe/flight_setup.h"
+#include "doe/scenario.h"
+#include "results/flight_file.h"
+#include "sim/flight_simulator.h"
+
+namespace po = boost::program_options;
+
+namespace vodoe::cli {
+namespace {
+
+std::string Summary(const sim::FlightRecord& r) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << r.spec.cell << " replicate " << r.spec.key.replicate + 1 << ": "
+    << r.duration << " s, " << r.vo_t.size() << " VO samples, " << r.mocap_t.size() << " MOCAP samples, tracking RMS "
+    << std::setprecision(4) << r.tracking_rms << " m (peak " << r.tracking_peak << " m), status "
+    << sim::FlightStatusName(r.status);
+  if (r.status != sim::FlightStatus::kCompleted) s << ": " << r.status_message;
+  return s.str();
+}
+
+nlohmann::json SummaryJson(const sim::FlightRecord& r) {
+  nlohmann::json adjustments = nlohmann::json::array();
+  for (const auto& a : r.spec.error.adjustments) {
+    adjustments.push_back({{"cell", a.cell}, {"coefficient", a.coefficient}, {"axis", sim::kAxisNames[a.axis]},
+                           {"value", a.value}, {"action", a.action}});
+  }
+  return {{"cell", r.spec.cell},
+          {"replicate", r.spec.key.replicate + 1},
+          {"duration", r.duration},
+          {"vo_samples", r.vo_t.size()},
+          {"mocap_samples", r.mocap_t.size()},
+          {"tracking_rms", r.tracking_rms},
+          {"tracking_peak", r.tracking_peak},
+          {"yaw_following_peak_error", r.yaw_following_peak_error},
+          {"status", sim::FlightStatusName(r.status)},
+          {"status_message", r.status_message},
+          {"policy_adjustments", adjustments}};
+}
+
+}  // namespace
+
+int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) {
+  po::options_description desc("vodoe simulate [SCENARIO] --run K [options]\n"
+                               "Simulates run K of the scenario's design (without SCENARIO, the embedded thesis "
+                               "campaign)");
+  desc.add_options()("scenario", po::value<std::string>()->default_value(""), "scenario YAML file, or embedded:NAME")(
+      "run", po::value<int>()->required(), "1-based run of the design (standard order, as 'vodoe design' lists)")(
+      "replicate", po::value<int>()->default_value(1), "1-based replicate of the first flight")(
+      "replicates", po::value<int>()->default_value(1), "number of replicate flights to simulate")(
+      "out", po::value<std::string>(), "write the flights to FILE.csv or FILE.h5")(
+      "threads", po::value<int>()->default_value(0), "OpenMP threads over replicates (0: all cores)");
+  const std::vector<std::string> formats = {"table", "json"};
+  AddFormatOption(desc, formats);
+  po::variables_map vm;
+  if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
+  const OutputFormat format = ParseFormat(vm, formats);
+  const int run = vm["run"].as<int>(), replicate = vm["replicate"].as<int>(), replicates = vm["replicates"].as<int>();
+  if (replicate < 1) throw UsageError("--replicate must be at least 1, not " + std::to_string(replicate));
+  if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
+
+  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  doe::Design design;
+  try {
+    design = doe::BuildDesign(scenario.factors, scenario.design, scenario.seed);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(scenario.source + ": " + e.what());
+  }
+  if (run < 1 || run > static_cast<int>(design.runs.size())) {
+    throw UsageError("--run must lie in 1.." + std::to_string(design.runs.size()) + " for the design of " +
+                     scenario.source + ", not " + std::to_string(run));
+  }
+  const doe::DesignRun& design_run = design.runs[static_cast<std::size_t>(run - 1)];
+  const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
+  const std::vector<sim::FlightRecord> flights =
+      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, vm["threads"].as<int>(), replicate - 1);
+  if (vm.count("out")) {
+    results::WriteFlightFile(vm["out"].as<std::string>(), flights,
+                             {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});
+  }
+  if (format == OutputFormat::kJson) {
+    nlohmann::json j;
+    j["scenario"] = scenario.name.empty() ? scenario.source : scenario.name;
+    j["run"] = run;
+    j["flights"] = nlohmann::json::array();
+    for (const auto& f : flights) j["flights"].push_back(SummaryJson(f));
+    if (vm.count("out")) j["out"] = vm["out"].as<std::string>();
+    out << j.dump(2) << "\n";
+  } else {
+    for (const auto& a : spec.error.adjustments) {
+      out << "note: " << a.cell << ": " << a.coefficient << "_" << sim::kAxisNames[a.axis] << " = " << a.value << ", "
+          << a.action << " (non-positive policy)\n";
+    }
+    for (const auto& f : flights) out << Summary(f) << "\n";
+  }
+  int failed = 0;
+  for (const auto& f : flights) failed += f.status != sim::FlightStatus::kCompleted;
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace vodoe::cli

@@ -1,0 +1,40 @@
+// The mapping from a design run of a scenario to the simulator's input: the flight's height,
+// TAV and yaw following from the factors the scenario names (flight.factors), the stream key
+// (seed, design point, replicate), and the VO error generator's true parameters — the noise
+// coefficients evaluated at the run's levels under the scenario's non-positive policy, the
+// state-space matrices at the run's TAV.
+//
+//   Scenario s = LoadScenario("");                    // the embedded thesis scenario
+//   Design d = BuildDesign(s.factors, s.design, s.seed);
+//   sim::FlightSpec spec = MakeFlightSpec(s, d, d.runs[3]);
+//   sim::FlightRecord r = sim::SimulateFlight(spec, s.simulation.flight);
+//
+// Cells are labelled "run K (height=1, tav=0.2, yf=no, light=100)" in messages and logs.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "doe/design.h"
+#include "doe/scenario.h"
+#include "sim/flight_simulator.h"
+
+namespace vodoe::doe {
+
+// "run K (name=label, …)".
+std::string CellLabel(const Design& design, const DesignRun& run);
+
+// Factor values by name for the coefficient models: the numeric value of a quantitative
+// factor, the level index (0, 1, …) of a qualitative one.
+std::map<std::string, double> FactorValues(const Design& design, const DesignRun& run);
+
+// Throws std::invalid_argument (naming the cell, coefficient and value) when a coefficient is
+// non-positive without a policy, or when a named factor does not exist.
+sim::FlightSpec MakeFlightSpec(const Scenario& scenario, const Design& design, const DesignRun& run);
+
+// Every value the non-positive policy changes over the distinct design points of a design,
+// for the run log and the results (one entry per coefficient, axis and cell).
+std::vector<sim::CoefficientAdjustment> ListPolicyAdjustments(const Scenario& scenario, const Design& design);
+
+}  // namespace vodoe::doe

@@ -1,0 +1,268 @@
+#include "results/flight_file.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+namespace vodoe::results {
+
+namespace {
+
+// Owns one HDF5 identifier and closes it with the matching function.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw std::runtime_error("HDF5 could not " + what + ".");
+  }
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  Handle& operator=(Handle&&) = delete;
+  hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void Check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5 could not " + what + ".");
+}
+
+Handle Group(hid_t parent, const std::string& name) {
+  return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                "create the group '" + name + "'");
+}
+
+void WriteMatrix(hid_t parent, const std::string& name, const double* row_major, hsize_t rows, hsize_t cols) {
+  const hsize_t dims[2] = {rows, cols};
+  const int rank = cols == 0 ? 1 : 2;
+  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create a dataspace for '" + name + "'");
+  Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "create the dataset '" + name + "'");
+  if (rows > 0) Check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major), "write '" + name + "'");
+}
+
+template <typename Derived>
+void WriteEigen(hid_t parent, const std::string& name, const Eigen::MatrixBase<Derived>& m, bool vector) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = m;
+  WriteMatrix(parent, name, rm.data(), rm.rows(), vector ? 0 : rm.cols());
+}
+
+void AttrDouble(hid_t obj, const char* name, double v) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
+  Handle a(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           std::string("create the attribute '") + name + "'");
+  Check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &v), std::string("write the attribute '") + name + "'");
+}
+
+void AttrInt(hid_t obj, const char* name, long long v) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
+  Handle a(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           std::string("create the attribute '") + name + "'");
+  Check(H5Awrite(a.get(), H5T_NATIVE_LLONG, &v), std::string("write the attribute '") + name + "'");
+}
+
+void AttrUInt64(hid_t obj, const char* name, unsigned long long v) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
+  Handle a(H5Acreate2(obj, name, H5T_STD_U64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           std::string("create the attribute '") + name + "'");
+  Check(H5Awrite(a.get(), H5T_NATIVE_ULLONG, &v), std::string("write the attribute '") + name + "'");
+}
+
+Handle StringType() {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "create a string type");
+  Check(H5Tset_size(t.get(), H5T_VARIABLE), "make a variable-length string type");
+  Check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "set UTF-8 on a string type");
+  return t;
+}
+
+void AttrString(hid_t obj, const char* name, const std::string& v) {
+  Handle type = StringType();
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
+  Handle a(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           std::string("create the attribute '") + name + "'");
+  const char* p = v.c_str();
+  Check(H5Awrite(a.get(), type.get(), &p), std::string("write the attribute '") + name + "'");
+}
+
+void WriteStrings(hid_t parent, const std::string& name, const std::vector<std::string>& lines) {
+  Handle type = StringType();
+  const hsize_t n = lines.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace for '" + name + "'");
+  Handle set(H5Dcreate2(parent, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "create the dataset '" + name + "'");
+  std::vector<const char*> ptrs;
+  for (const auto& l : lines) ptrs.push_back(l.c_str());
+  if (n > 0) Check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "write '" + name + "'");
+}
+
+std::string Components(const sim::VoErrorParameters& e) {
+  std::string s;
+  if (e.use_noise) s += "noise";
+  if (e.use_state_space) s += std::string(s.empty() ? "" : ",") + "state_space";
+  if (e.use_physical) s += std::string(s.empty() ? "" : ",") + "physical";
+  return s;
+}
+
+void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& name) {
+  Handle g = Group(file, name);
+  AttrString(g.get(), "cell", r.spec.cell);
+  AttrInt(g.get(), "design_point", r.spec.key.design_point + 1);
+  AttrInt(g.get(), "replicate", r.spec.key.replicate + 1);  // 1-based, as vodoe design lists
+  AttrString(g.get(), "status", sim::FlightStatusName(r.status));
+  AttrString(g.get(), "status_message", r.status_message);
+  AttrDouble(g.get(), "duration", r.duration);
+  AttrDouble(g.get(), "planned_duration", r.planned_duration);
+  AttrDouble(g.get(), "tracking_rms", r.tracking_rms);
+  AttrDouble(g.get(), "tracking_peak", r.tracking_peak);
+  AttrDouble(g.get(), "yaw_following_peak_error", r.yaw_following_peak_error);
+  AttrDouble(g.get(), "height", r.spec.height);
+  AttrDouble(g.get(), "tav", r.spec.tav);
+  AttrInt(g.get(), "yaw_following", r.spec.yaw_following ? 1 : 0);
+
+  Handle vo = Group(g.get(), "vo");
+  WriteEigen(vo.get(), "t", r.vo_t, true);
+  WriteEigen(vo.get(), "reference", r.vo_reference, false);
+  WriteEigen(vo.get(), "truth", r.vo_truth, false);
+  WriteEigen(vo.get(), "yaw", r.vo_yaw, true);
+  WriteEigen(vo.get(), "position", r.vo_position, false);
+  WriteEigen(vo.get(), "error", r.vo_error, false);
+  WriteEigen(vo.get(), "error_noise", r.vo_error_parts.noise, false);
+  WriteEigen(vo.get(), "error_state_space", r.vo_error_parts.state_space, false);
+  WriteEigen(vo.get(), "error_physical", r.vo_error_parts.physical, false);
+
+  Handle mocap = Group(g.get(), "mocap");
+  WriteEigen(mocap.get(), "t", r.mocap_t, true);
+  WriteEigen(mocap.get(), "position", r.mocap_position, false);
+  WriteEigen(mocap.get(), "attitude", r.mocap_attitude, false);
+
+  const sim::VoErrorParameters& e = r.spec.error;
+  Handle gen = Group(g.get(), "generator");
+  AttrDouble(gen.get(), "rate", e.rate);
+  AttrString(gen.get(), "components", Components(e));
+  AttrUInt64(gen.get(), "seed", r.spec.key.seed);
+  Eigen::Matrix<double, 3, 5, Eigen::RowMajor> c;
+  for (int a = 0; a < 3; ++a) c.row(a) << e.noise[a].N, e.noise[a].K, e.noise[a].T_B, e.noise[a].Q_B, e.noise[a].R;
+  WriteMatrix(gen.get(), "noise_coefficients", c.data(), 3, 5);
+  std::vector<std::string> adjustments;
+  for (const auto& a : e.adjustments) {
+    std::ostringstream s;
+    s << std::setprecision(17) << a.cell << "; " << a.coefficient << "_" << sim::kAxisNames[a.axis] << " = " << a.value
+      << "; " << a.action;
+    adjustments.push_back(s.str());
+  }
+  WriteStrings(gen.get(), "policy_adjustments", adjustments);
+  Handle ss = Group(gen.get(), "state_space");
+  AttrDouble(ss.get(), "tav", e.state_space.variable_value);
+  AttrInt(ss.get(), "used", e.use_state_space ? 1 : 0);
+  AttrString(ss.get(), "input", e.state_space_input_is_truth ? "true_position" : "vo_position");
+  if (e.use_state_space) {
+    WriteEigen(ss.get(), "A", e.state_space.A, false);
+    WriteEigen(ss.get(), "B", e.state_space.B, false);
+    WriteEigen(ss.get(), "C", e.state_space.C, false);
+    WriteEigen(ss.get(), "K", e.state_space.K, false);
+    WriteEigen(ss.get(), "innovation_covariance", e.state_space.innovation_covariance, false);
+  }
+  Handle phys = Group(gen.get(), "physical");
+  AttrInt(phys.get(), "used", e.use_physical ? 1 : 0);
+  AttrDouble(phys.get(), "distance_drift", e.physical.distance_drift);
+  AttrDouble(phys.get(), "yaw_drift", e.physical.yaw_drift);
+  AttrDouble(phys.get(), "depth_coefficient", e.physical.depth_coefficient);
+}
+
+}  // namespace
+
+void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord>& flights) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("Cannot open '" + path + "' for writing.");
+  out << "replicate,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z\n";
+  out << std::setprecision(17);
+  for (const auto& r : flights) {
+    for (Eigen::Index j = 0; j < r.vo_t.size(); ++j) {
+      out << r.spec.key.replicate + 1 << ',' << r.vo_t[j];
+      for (int a = 0; a < 3; ++a) out << ',' << r.vo_reference(j, a);
+      for (int a = 0; a < 3; ++a) out << ',' << r.vo_truth(j, a);
+      out << ',' << r.vo_yaw[j];
+      for (int a = 0; a < 3; ++a) out << ',' << r.vo_position(j, a);
+      for (int a = 0; a < 3; ++a) out << ',' << r.vo_error(j, a);
+      out << '\n';
+    }
+  }
+  if (!out) throw std::runtime_error("Writing '" + path + "' failed.");
+}
+
+void WriteFlightHdf5(const std::string& path, const std::vector<sim::FlightRecord>& flights,
+                     const FlightFileInfo& info) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+              "create the file '" + path + "'");
+  AttrString(file.get(), "format", "vodoe-flight");
+  AttrInt(file.get(), "version", 1);
+  AttrString(file.get(), "scenario", info.scenario_name);
+  AttrString(file.get(), "scenario_text", info.scenario_text);
+  AttrInt(file.get(), "run", info.run);
+  AttrUInt64(file.get(), "seed", flights.empty() ? 0 : flights.front().spec.key.seed);
+  AttrInt(file.get(), "replicates", static_cast<long long>(flights.size()));
+  for (const auto& r : flights) {
+    char name[32];
+    std::snprintf(name, sizeof name, "replicate_%04u", r.spec.key.replicate + 1);
+    WriteReplicate(file.get(), r, name);
+  }
+}
+
+void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecord>& flights,
+                     const FlightFileInfo& info) {
+  auto ends = [&](const std::string& suffix) {
+    return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends(".csv")) {
+    WriteFlightCsv(path, flights);
+  } else if (ends(".h5") || ends(".hdf5")) {
+    WriteFlightHdf5(path, flights, info);
+  } else {
+    throw std::invalid_argument("The output file '" + path + "' must end in .csv, .h5 or .hdf5.");
+  }
+}
+
+Hdf5Dataset ReadHdf5Dataset(const std::string& path, const std::string& dataset) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open the file '" + path + "'");
+  Handle set(H5Dopen2(file.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose,
+             "open the dataset '" + dataset + "' in '" + path + "'");
+  Handle space(H5Dget_space(set.get()), H5Sclose, "read the shape of '" + dataset + "'");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(std::max(rank, 0));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  Hdf5Dataset out;
+  std::size_t n = 1;
+  for (hsize_t d : dims) {
+    out.dims.push_back(d);
+    n *= d;
+  }
+  out.values.resize(n);
+  if (n > 0) Check(H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()), "read '" + dataset + "'");
+  return out;
+}
+
+std::string ReadHdf5StringAttribute(const std::string& path, const std::string& object, const std::string& name) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open the file '" + path + "'");
+  Handle attr(H5Aopen_by_name(file.get(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "open the attribute '" + name + "' of '" + object + "'");
+  Handle type = StringType();
+  char* value = nullptr;
+  Check(H5Aread(attr.get(), type.get(), &value), "read the attribute '" + name + "'");
+  std::string s = value ? value : "";
+  H5free_memory(value);
+  return s;
+}
+
+}  // namespace vodoe::results

@@ -1,0 +1,120 @@
+// One simulated flight, end to end: the reference trajectory (thesis or waypoints) → the
+// geometric controller flying on motion-capture estimates → rotors with lag, saturation and
+// noise → the Bullet rigid body in the arena → motion-capture samples and VO samples whose
+// position is the truth plus the generated VO error. The result, a FlightRecord, holds the
+// VO-rate table, the motion-capture series at its own rate, tracking statistics, the status and
+// the true generator parameters.
+//
+//   FlightOptions options;                        // all defaults: ROG-1, thesis trajectory
+//   FlightSpec spec;                              // one run: factors, stream key, error model
+//   spec.height = 1; spec.tav = 0.6; spec.yaw_following = true;
+//   spec.key = {.seed = 1, .design_point = 6, .replicate = 0};
+//   FlightRecord r = SimulateFlight(spec, options);
+//   r.status == FlightStatus::kCompleted; r.tracking_rms; r.vo_error.row(j);
+//
+// Bad input (trajectory leaving the arena, unreachable TAV, invalid parameters) throws
+// std::invalid_argument before flying; a crash during the flight is a status, never a NaN.
+// The same key gives bit-identical records whatever thread runs the flight.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/control/geometric_controller.h"
+#include "sim/control/state_estimator.h"
+#include "sim/random_stream.h"
+#include "sim/sensors/mocap.h"
+#include "sim/sensors/vo_clock.h"
+#include "sim/trajectory/thesis_trajectory.h"
+#include "sim/trajectory/waypoint_trajectory.h"
+#include "sim/vehicle/arena.h"
+#include "sim/vehicle/disturbance.h"
+#include "sim/vehicle/quadrotor_params.h"
+#include "sim/vo_error/vo_error_model.h"
+
+namespace vodoe::sim {
+
+struct FlightOptions {
+  QuadrotorParams vehicle;
+  ArenaOptions arena;
+  // Smallest distance of the reference from the walls and the ceiling, m (half the vehicle's
+  // diagonal plus a safety distance).
+  double arena_margin = 0.5;
+  ThesisTrajectoryOptions trajectory;
+  // Fly `waypoints` instead of the thesis trajectory.
+  bool use_waypoints = false;
+  WaypointTrajectoryOptions waypoints;
+  GeometricControllerOptions controller;
+  MocapStateEstimatorOptions estimator;
+  MocapOptions mocap;
+  VoSensorOptions vo;
+  DisturbanceOptions disturbance;
+  // Physics and controller rate, Hz (≥ 250).
+  double physics_rate = 500.0;
+  // Share of the maximum total thrust a reference may demand (the rest is left for control).
+  double thrust_margin = 0.8;
+  // Keep the motion-capture series in the record (it is 16× the VO table at the defaults).
+  bool record_mocap = true;
+
+  void Validate() const;
+};
+
+struct FlightSpec {
+  double height = 1.0;         // m (thesis factor Height)
+  double tav = 0.2;            // rad/s (thesis factor TAV)
+  bool yaw_following = false;  // thesis factor YF
+  std::string cell = "flight"; // label of the design cell, for messages
+  StreamKey key;               // seed, design point, replicate (stream ids are set inside)
+  VoErrorParameters error;     // the generator's true parameters for this flight
+};
+
+enum class FlightStatus { kCompleted, kWallCollision, kFloorCollision, kLostControl, kNumericalFailure };
+const char* FlightStatusName(FlightStatus s);  // "completed", "wall collision", …
+
+struct FlightRecord {
+  FlightSpec spec;
+  FlightStatus status = FlightStatus::kCompleted;
+  std::string status_message;   // a sentence: what ended the flight, or where it ended
+  double duration = 0.0;        // simulated seconds flown
+  double planned_duration = 0.0;
+
+  // One row per VO sample (times may jitter): reference and true CG positions at the VO time,
+  // the true yaw (rad, unwrapped), the VO position and its error (vo = truth + error).
+  Eigen::VectorXd vo_t;
+  Eigen::MatrixX3d vo_reference, vo_truth, vo_position, vo_error;
+  Eigen::VectorXd vo_yaw;
+  VoErrorSeries vo_error_parts;
+
+  // Motion capture at its own rate: measured position and attitude quaternion (w, x, y, z).
+  Eigen::VectorXd mocap_t;
+  Eigen::MatrixX3d mocap_position;
+  Eigen::Matrix<double, Eigen::Dynamic, 4> mocap_attitude;
+
+  // Tracking of the reference by the true CG, over every physics step.
+  double tracking_rms = 0.0;    // m, 3-D
+  double tracking_peak = 0.0;   // m, 3-D
+  // Largest |yaw − heading of the horizontal velocity| while its speed exceeds kYawCheckSpeed,
+  // rad (yaw following only; 0 otherwise). The velocity is that of the VO-rate truth over two
+  // VO periods (central difference, 133 ms at 15 Hz), the motion a camera-rate log shows; the
+  // instantaneous velocity also carries the millimetre-per-second jitter of actuator noise and
+  // motion-capture feedback, which has no heading at walking speeds.
+  double yaw_following_peak_error = 0.0;
+  double yaw_following_peak_time = 0.0;  // s, when it occurred
+  static constexpr double kYawCheckSpeed = 0.1;  // m/s
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();  // m, at the end of the flight
+};
+
+FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& options);
+
+// The reference trajectory a spec flies with these options, after the arena and feasibility
+// checks (throws std::invalid_argument naming the problem).
+Trajectory BuildFlightTrajectory(const FlightSpec& spec, const FlightOptions& options);
+
+// `replicates` flights of one spec, replicate r keyed spec.key.replicate = first + r, over
+// `threads` OpenMP threads (0: the OpenMP default); identical results for any thread count.
+std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options,
+                                             int replicates, int threads, int first_replicate = 0);
+
+}  // namespace vodoe::sim

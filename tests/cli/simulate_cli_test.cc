@@ -1,0 +1,143 @@
+// End-to-end tests of `vodoe simulate`: the summary line, the CSV columns of issue 6 with
+// err = vo − true, the HDF5 file's VO table, MOCAP series and true generator parameters (read
+// back with the HDF5 library), identical files on 1 and 2 threads, and clear errors for bad
+// runs, trajectories leaving the arena and coefficients without a policy.
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_test_support.h"
+#include "doe/design.h"
+#include "doe/flight_setup.h"
+#include "doe/scenario.h"
+#include "results/csv_table.h"
+#include "results/flight_file.h"
+
+namespace vodoe {
+namespace {
+
+using testing::ReadWholeFile;
+using testing::RunVodoe;
+using testing::ScratchDir;
+using testing::WriteFile;
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST(SimulateCli, PrintsOneSummaryLinePerFlight) {
+  const auto r = RunVodoe("simulate --run 3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("run 3 (height=1, tav=0.6, yf=no, light=100) replicate 1: 53.9 s, 810 VO samples"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("tracking RMS"), std::string::npos);
+  EXPECT_NE(r.out.find("status completed"), std::string::npos);
+}
+
+TEST(SimulateCli, CsvHasTheIssueColumnsAndErrIsVoMinusTrue) {
+  const std::string dir = ScratchDir("simulate_csv");
+  const auto r = RunVodoe("simulate --run 7 --out '" + dir + "/f.csv'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::stringstream in(ReadWholeFile(dir + "/f.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "replicate,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const auto c = Split(line);
+    ASSERT_EQ(c.size(), 15u);
+    for (int a = 0; a < 3; ++a) {
+      const double vo = std::stod(c[9 + a]), truth = std::stod(c[5 + a]), err = std::stod(c[12 + a]);
+      EXPECT_NEAR(vo - truth, err, 1e-12);
+    }
+    ++rows;
+  }
+  EXPECT_NE(r.out.find(std::to_string(rows) + " VO samples"), std::string::npos) << r.out;
+}
+
+TEST(SimulateCli, Hdf5HoldsVoMocapAndTheTrueGeneratorParameters) {
+  const std::string dir = ScratchDir("simulate_h5");
+  const std::string path = dir + "/f.h5";
+  const auto r = RunVodoe("simulate --run 5 --replicates 2 --out '" + path + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* rep : {"/replicate_0001", "/replicate_0002"}) {
+    const std::string g = rep;
+    const auto t = results::ReadHdf5Dataset(path, g + "/vo/t");
+    const auto err = results::ReadHdf5Dataset(path, g + "/vo/error");
+    ASSERT_EQ(err.dims.size(), 2u);
+    EXPECT_EQ(err.dims[0], t.dims[0]);
+    EXPECT_EQ(err.dims[1], 3u);
+    const auto mt = results::ReadHdf5Dataset(path, g + "/mocap/t");
+    EXPECT_NEAR(static_cast<double>(mt.dims[0]) / t.dims[0], 240.0 / 15.0, 0.1);
+    EXPECT_EQ(results::ReadHdf5StringAttribute(path, g, "status"), "completed");
+  }
+  // The stored coefficients are those of the thesis models at run 5 after the policy.
+  const doe::Scenario s = doe::LoadEmbeddedScenario("thesis");
+  const doe::Design d = doe::BuildDesign(s.factors, s.design, s.seed);
+  const sim::FlightSpec spec = doe::MakeFlightSpec(s, d, d.runs[4]);
+  const auto c = results::ReadHdf5Dataset(path, "/replicate_0001/generator/noise_coefficients");
+  ASSERT_EQ(c.values.size(), 15u);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(c.values[a * 5 + 0], spec.error.noise[a].N);
+    EXPECT_EQ(c.values[a * 5 + 1], spec.error.noise[a].K);
+    EXPECT_EQ(c.values[a * 5 + 2], spec.error.noise[a].T_B);
+    EXPECT_EQ(c.values[a * 5 + 3], spec.error.noise[a].Q_B);
+  }
+  // Replicates differ.
+  EXPECT_NE(results::ReadHdf5Dataset(path, "/replicate_0001/vo/error").values,
+            results::ReadHdf5Dataset(path, "/replicate_0002/vo/error").values);
+}
+
+TEST(SimulateCli, OneAndTwoThreadsWriteIdenticalFiles) {
+  const std::string dir = ScratchDir("simulate_threads");
+  ASSERT_EQ(RunVodoe("simulate --run 4 --replicates 3 --threads 1 --out '" + dir + "/a.csv'").status, 0);
+  ASSERT_EQ(RunVodoe("simulate --run 4 --replicates 3 --threads 2 --out '" + dir + "/b.csv'").status, 0);
+  const std::string a = ReadWholeFile(dir + "/a.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, ReadWholeFile(dir + "/b.csv"));
+}
+
+TEST(SimulateCli, BadInputGivesOneClearLine) {
+  const std::string dir = ScratchDir("simulate_bad");
+  auto r = RunVodoe("simulate --run 99");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--run must lie in 1..16"), std::string::npos) << r.err;
+
+  const std::string base =
+      "factors:\n"
+      "  - {name: height, unit: m, levels: [1, 2]}\n"
+      "  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}\n"
+      "  - {name: yf, levels: [\"no\", \"yes\"]}\n"
+      "  - {name: light, unit: lx, levels: [100, 250]}\n"
+      "design: {type: full}\n";
+  WriteFile(dir + "/wide.yaml", base + "flight: {trajectory: {circle_radius: 3}}\n"
+                                       "error_model: {noise: {non_positive_policy: thesis}}\n");
+  r = RunVodoe("simulate '" + dir + "/wide.yaml' --run 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("leaves the arena"), std::string::npos) << r.err;
+
+  WriteFile(dir + "/nopolicy.yaml", base);
+  r = RunVodoe("simulate '" + dir + "/nopolicy.yaml' --run 2");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("At run 2 (height=2, tav=0.2, yf=no, light=100) the VO error coefficient N on axis x"),
+            std::string::npos)
+      << r.err;
+
+  // TAV fixed at 3 rad/s instead of the factor: 9 m/s² on the 1 m circle.
+  WriteFile(dir + "/fast.yaml", base + "flight: {factors: {tav: '', fixed_tav: 3}}\n"
+                                       "error_model: {noise: {non_positive_policy: thesis}}\n");
+  r = RunVodoe("simulate '" + dir + "/fast.yaml' --run 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("unreachable: a TAV of 3 rad/s on a circle of radius 1 m"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vodoe
