@@ -1,6 +1,7 @@
 #include "results/flight_file.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -223,12 +224,24 @@ void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecor
   auto ends = [&](const std::string& suffix) {
     return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
-  if (ends(".csv")) {
-    WriteFlightCsv(path, flights);
-  } else if (ends(".h5") || ends(".hdf5")) {
-    WriteFlightHdf5(path, flights, info);
-  } else {
+  const bool csv = ends(".csv");
+  if (!csv && !ends(".h5") && !ends(".hdf5")) {
     throw std::invalid_argument("The output file '" + path + "' must end in .csv, .h5 or .hdf5.");
+  }
+  // Written beside the target and renamed into place, so that a failure or a kill half-way
+  // never leaves a truncated file where a good one stood.
+  const std::string partial = path + ".partial";
+  try {
+    if (csv) {
+      WriteFlightCsv(partial, flights);
+    } else {
+      WriteFlightHdf5(partial, flights, info);
+    }
+    std::filesystem::rename(partial, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
   }
 }
 
