@@ -7,3 +7,13 @@ foreach(source IN LISTS bench_sources)
   add_executable(${name} "${source}")
   target_link_libraries(${name} PRIVATE vodoe_cli benchmark::benchmark OpenMP::OpenMP_CXX)
 endforeach()
+
+# subspace_bench times SLICOT's MOESP (IB01AD + IB01BD) in the same program when libslicot is
+# installed (Debian libslicot-dev; Fortran, so LAPACK and BLAS are linked too).
+find_library(SLICOT slicot)
+find_library(SLICOT_LAPACK lapack)
+find_library(SLICOT_BLAS blas)
+if(SLICOT AND SLICOT_LAPACK AND SLICOT_BLAS AND TARGET subspace_bench)
+  target_compile_definitions(subspace_bench PRIVATE VODOE_HAVE_SLICOT=1)
+  target_link_libraries(subspace_bench PRIVATE ${SLICOT} ${SLICOT_LAPACK} ${SLICOT_BLAS})
+endif()

@@ -1,0 +1,143 @@
+#include "estimation/subspace/subspace_identification.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "estimation/subspace/innovation_model.h"
+#include "estimation/subspace/moesp.h"
+#include "estimation/subspace/order_selection.h"
+
+namespace vodoe::estimation {
+
+namespace {
+
+void CheckFinite(const Eigen::MatrixXd& data, const char* what) {
+  for (Eigen::Index c = 0; c < data.cols(); ++c) {
+    for (Eigen::Index t = 0; t < data.rows(); ++t) {
+      if (!std::isfinite(data(t, c))) {
+        std::ostringstream msg;
+        msg << "subspace identification: sample " << t << " of " << what << " " << c + 1 << " is " << data(t, c)
+            << "; every sample must be finite";
+        throw std::invalid_argument(msg.str());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::string ToString(SubspaceMethod method) { return method == SubspaceMethod::kMoesp ? "moesp" : "po-moesp"; }
+
+SubspaceMethod ParseSubspaceMethod(const std::string& text) {
+  if (text == "moesp") return SubspaceMethod::kMoesp;
+  if (text == "po-moesp") return SubspaceMethod::kPoMoesp;
+  throw std::invalid_argument("subspace method '" + text + "' is not known; use moesp or po-moesp");
+}
+
+Eigen::MatrixXd ExtendedObservability(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, Eigen::Index block_rows) {
+  const Eigen::Index l = C.rows();
+  Eigen::MatrixXd gamma(block_rows * l, A.rows());
+  Eigen::MatrixXd ca = C;
+  for (Eigen::Index k = 0; k < block_rows; ++k) {
+    gamma.middleRows(k * l, l) = ca;
+    ca = ca * A;
+  }
+  return gamma;
+}
+
+SubspaceResult IdentifySubspace(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const SubspaceOptions& options) {
+  if (u.rows() != y.rows()) {
+    std::ostringstream msg;
+    msg << "subspace identification: the inputs have " << u.rows() << " samples and the outputs " << y.rows()
+        << "; they must have the same number";
+    throw std::invalid_argument(msg.str());
+  }
+  if (u.cols() < 1 || y.cols() < 1) {
+    throw std::invalid_argument("subspace identification: at least one input and one output are needed");
+  }
+  CheckFinite(u, "input");
+  CheckFinite(y, "output");
+  const Eigen::Index s = options.block_rows;
+  const Eigen::Index m = u.cols();
+  const Eigen::Index l = y.cols();
+  if (s < 2) {
+    std::ostringstream msg;
+    msg << "subspace identification: " << s << " block rows are too few; at least 2 are needed";
+    throw std::invalid_argument(msg.str());
+  }
+  if (options.order < 0 || options.order >= s) {
+    std::ostringstream msg;
+    msg << "subspace identification: order " << options.order << " is not below the " << s
+        << " block rows; the order must satisfy 1 <= n < s (eq. 3.2 needs i > n), so raise the block rows";
+    throw std::invalid_argument(msg.str());
+  }
+  // The noise model always uses the past-data instruments, so it needs PO-MOESP's sample count.
+  const Eigen::Index needed = options.method == SubspaceMethod::kMoesp && !options.noise_model
+                                  ? MoespMinimumSamples(s, m, l)
+                                  : PoMoespMinimumSamples(s, m, l);
+  if (u.rows() < needed) {
+    std::ostringstream msg;
+    msg << "subspace identification: " << u.rows() << " samples are too few for " << s << " block rows with " << m
+        << " inputs and " << l << " outputs (" << ToString(options.method) << "); at least " << needed
+        << " are needed, so lower the block rows or supply more data";
+    throw std::invalid_argument(msg.str());
+  }
+
+  const bool need_po = options.method == SubspaceMethod::kPoMoesp || options.noise_model;
+  ColumnSpaceEstimate po;
+  if (need_po) po = PoMoespColumnSpace(u, y, s, options.weighting, options.rq);
+  const ColumnSpaceEstimate cs =
+      options.method == SubspaceMethod::kMoesp ? MoespColumnSpace(u, y, s, options.rq) : po;
+
+  // Persistent excitation: the input block rows lead the stacked data, so their relative
+  // pivots say whether they are linearly independent (eq. 3.11, 3.13).
+  const Eigen::Index input_rows = options.method == SubspaceMethod::kMoesp ? s * m : 2 * s * m;
+  const DataRq& rq_for_pe = options.method == SubspaceMethod::kMoesp ? cs.rq : po.rq;
+  Eigen::Index worst = 0;
+  const double worst_pivot = rq_for_pe.relative_pivot.head(input_rows).minCoeff(&worst);
+  if (!(worst_pivot >= options.excitation_tolerance)) {
+    // Row `worst` of the stacked input rows: PO-MOESP stacks U_f (lags s..2s-1) then U_p (lags
+    // 0..s-1), MOESP only U (lags 0..s-1); m rows per lag.
+    const Eigen::Index block = worst / m;
+    const Eigen::Index lag = options.method == SubspaceMethod::kMoesp ? block : (block < s ? s + block : block - s);
+    std::ostringstream msg;
+    msg << "subspace identification: the input is not persistently exciting of order " << input_rows / m
+        << ": input " << worst % m + 1 << " at lag " << lag
+        << " of the input block-Hankel matrix depends linearly on the other input rows (relative pivot " << worst_pivot
+        << " < " << options.excitation_tolerance
+        << "); the inputs must be linearly independent and rich enough to excite the system (eq. 3.11)";
+    throw std::invalid_argument(msg.str());
+  }
+
+  SubspaceResult result;
+  result.singular_values = cs.singular_values;
+  result.rq_route = cs.rq.route_used;
+  if (options.order == 0) {
+    result.order = SelectOrderLargestGap(cs.singular_values, std::min<Eigen::Index>(s - 1, cs.singular_values.size() - 1));
+    result.order_automatic = true;
+  } else {
+    result.order = options.order;
+  }
+  const Eigen::Index n = result.order;
+  const AcEstimate ac = EstimateAc(cs.Observability(n), l, options.shift_solver);
+  const BdEstimate bd = EstimateBdx0(ac.A, ac.C, u, y, {.feedthrough = options.feedthrough,
+                                                         .initial_state = options.initial_state});
+  result.model = {.A = ac.A, .B = bd.B, .C = ac.C, .D = bd.D};
+  result.x0 = bd.x0;
+  result.K = Eigen::MatrixXd::Zero(n, l);
+  result.innovation_cov = Eigen::MatrixXd::Zero(l, l);
+  if (options.noise_model) {
+    const Eigen::MatrixXd gamma = ExtendedObservability(ac.A, ac.C, s);
+    const Eigen::MatrixXd states = PoMoespStateSequence(u, y, po, gamma);
+    // The states are x(s) .. x(s+j-1): align the data with them.
+    const InnovationModel im = EstimateInnovationModel(result.model, states, u.middleRows(s, po.columns),
+                                                       y.middleRows(s, po.columns));
+    result.K = im.K;
+    result.innovation_cov = im.innovation_cov;
+    result.deterministic = im.deterministic;
+  }
+  return result;
+}
+
+}  // namespace vodoe::estimation
