@@ -10,6 +10,11 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"design", "print the run sheet of a scenario's design (levels, order, blocks, aliases)",
        &RunDesignCommand},
+      {"simulate", "simulate one run of a scenario (or N replicates): truth, MOCAP, VO and its error", &RunSimulateCommand},
+      {"anova", "n-way ANOVA table (Type I/II/III) of a response of a factorial CSV", &RunAnovaCommand},
+      {"regress", "least-squares model of a response in natural units, by group, with ANOVA term selection", &RunRegressCommand},
+      {"allan", "Allan deviation of a rate-type CSV column with confidence intervals and noise-term fit", &RunAllanCommand},
+      {"ident", "subspace identification (MOESP / PO-MOESP) of an innovation-form model from CSV columns", &RunIdentCommand},
   };
   return commands;
 }

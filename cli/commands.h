@@ -8,5 +8,10 @@
 namespace vodoe::cli {
 
 int RunDesignCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunAnovaCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunIdentCommand(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace vodoe::cli

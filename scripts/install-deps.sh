@@ -10,7 +10,7 @@ build_pkgs=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libboost-program-options-dev libboost-math-dev
   libhdf5-dev libbullet-dev libyaml-cpp-dev librandom123-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox ccache
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox ccache python3
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran

@@ -1,16 +1,14 @@
 #!/usr/bin/env bash
-# The main job: installs the dependencies, builds vodoe, and runs it on the embedded thesis
-# scenario. Until the campaign runner (`vodoe run`) lands, the most complete job is the run
-# sheet of the thesis campaign, written to out/thesis/.
+# The main job: installs the dependencies, builds vodoe, and takes the embedded thesis scenario
+# through the whole thesis procedure on 16 simulated flights (scripts/thesis_pipeline.py):
+# run sheet, flights, Allan-variance noise terms, PO-MOESP models and their characteristics,
+# 2-way ANOVA of each, and an Allan-deviation figure. Results go to out/thesis/ (or $1).
+# It becomes `vodoe run` when the campaign runner lands.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" --target vodoe
-mkdir -p out/thesis
-vodoe=build/release/cli/vodoe
-"$vodoe" design --format json > out/thesis/design.json
-"$vodoe" design --format csv > out/thesis/design.csv
-"$vodoe" design | tee out/thesis/design.txt
-echo "wrote out/thesis/design.{json,csv,txt}"
+out=${1:-out/thesis}
+python3 scripts/thesis_pipeline.py build/release/cli/vodoe "$out"
