@@ -1,18 +1,33 @@
 #include "estimation/allan/allan_variance.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace vodoe::estimation {
 
 namespace {
 
-// Tile of the cumulative sum shared by all τ of one sweep: 4096 doubles = 32 KiB per stream,
-// a few dozen streams stay in L2.
+// The overlapping estimator works on tiles of kTile terms k (32 KiB of the cumulative sum per
+// stream). Term k at averaging factor m reads S_k, S_{k+m}, S_{k+2m}; for m = kTile·2^i the
+// three lie in tiles b, b + 2^i, b + 2^{i+1} exactly. A band of kBandLevels such levels
+// i0 … i0+kBandLevels−1 is computed by walking the tiles of one residue class b ≡ r (mod 2^i0)
+// in increasing b: the tiles a step needs are the current one and the 2^kBandLevels after it in
+// the class, so a window of 2^kBandLevels + 1 tiles (≈ 1 MiB, L2/L3) serves every level of the
+// band and each tile comes from DRAM once per band instead of once per level. All m with
+// 2m ≤ 2^kBandLevels·kTile (the small ones of any grid) go with the first band, a plain pass
+// over the tiles. For N = 10^8 on the octave grid that is 3 passes over the sum instead of ~14.
 constexpr std::int64_t kTile = 4096;
+constexpr int kBandLevels = 5;
 // The sliding window sum of the modified estimator is recomputed from scratch this often (or
 // every m steps when m is larger), so that its rounding error does not accumulate over n.
 constexpr std::int64_t kModifiedRefresh = 1024;
@@ -25,7 +40,8 @@ void CheckRate(double rate_hz) {
   }
 }
 
-void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& y, double rate_hz) {
+// Throws naming the first non-finite sample, if any.
+void CheckFiniteSlow(const Eigen::Ref<const Eigen::VectorXd>& y, double rate_hz) {
   for (Eigen::Index i = 0; i < y.size(); ++i) {
     if (!std::isfinite(y[i])) {
       std::ostringstream msg;
@@ -36,51 +52,166 @@ void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& y, double rate_hz) {
   }
 }
 
-// S_0 = 0, S_{k+1} = S_k + (y_k − ȳ): the cumulative sum of the mean-removed series (eq. 2.2 is
-// invariant to the offset, see the header).
-void CumulativeSum(const Eigen::Ref<const Eigen::VectorXd>& y, std::vector<double>& s) {
-  const std::int64_t n = y.size();
-  s.resize(static_cast<std::size_t>(n + 1));
+// The mean of the samples, and the check that every one is finite, in one pass: a sum with a
+// NaN or an infinity in it is not finite, so the slow scan only runs to name a bad sample (or
+// when a finite series overflows the sum, which then takes the mean of the scaled samples).
+double CheckedMean(const Eigen::Ref<const Eigen::VectorXd>& y, double rate_hz) {
+  if (y.size() == 0) return 0.0;
   const double mean = y.mean();
-  double acc = 0.0;
-  s[0] = 0.0;
-  for (std::int64_t i = 0; i < n; ++i) {
-    acc += y[i] - mean;
-    s[static_cast<std::size_t>(i + 1)] = acc;
+  if (std::isfinite(mean)) return mean;
+  CheckFiniteSlow(y, rate_hz);
+  return (y / static_cast<double>(y.size())).sum();
+}
+
+// Storage for the cumulative sum: not value-initialised (it is written once, in order), and on
+// Linux in transparent huge pages, which the strided walk of the later bands benefits from.
+struct FreeDeleter {
+  void operator()(double* p) const { std::free(p); }
+};
+using SumBuffer = std::unique_ptr<double[], FreeDeleter>;
+
+SumBuffer AllocateSum(std::int64_t count) {
+  const std::size_t bytes = static_cast<std::size_t>(count) * sizeof(double);
+  void* p = nullptr;
+#if defined(__linux__)
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (bytes >= kHuge) {
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    p = std::aligned_alloc(kHuge, rounded);
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);
   }
+#endif
+  if (p == nullptr) p = std::malloc(std::max<std::size_t>(bytes, sizeof(double)));
+  if (p == nullptr) throw std::bad_alloc();
+  return SumBuffer(static_cast<double*>(p));
+}
+
+// S_0 = 0, S_{k+1} = S_k + (y_k − ȳ): the cumulative sum of the mean-removed series (eq. 2.2 is
+// invariant to the offset, see the header), in one pass.
+SumBuffer CumulativeSum(const Eigen::Ref<const Eigen::VectorXd>& y, double mean) {
+  const std::int64_t n = y.size();
+  SumBuffer s = AllocateSum(n + 1);
+  const double* p = y.data();
+  double* q = s.get();
+  double acc = 0.0;
+  q[0] = 0.0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    acc += p[i] - mean;
+    q[i + 1] = acc;
+  }
+  return s;
 }
 
 // Σ_{k=begin}^{end-1} ((S_{k+2m} − S_{k+m}) − (S_{k+m} − S_k))²; the differences are formed
-// before the second difference so that large sums cancel exactly.
-double SecondDifferenceSquares(const double* s, std::int64_t m, std::int64_t begin, std::int64_t end) {
-  double acc = 0.0;
-  const double* s0 = s;
-  const double* s1 = s + m;
-  const double* s2 = s + 2 * m;
-#pragma omp simd reduction(+ : acc)
-  for (std::int64_t k = begin; k < end; ++k) {
-    const double d = (s2[k] - s1[k]) - (s1[k] - s0[k]);
-    acc += d * d;
-  }
-  return acc;
-}
-
-// Overlapping estimator at several m in one sweep over the sum, tile by tile.
-void OverlappingSums(const std::vector<double>& s, std::int64_t length,
-                     const std::vector<std::int64_t>& m, std::vector<double>& sums) {
-  sums.assign(m.size(), 0.0);
-  std::int64_t n_max = 0;
-  for (const std::int64_t mi : m) n_max = std::max(n_max, length - 2 * mi + 1);
-  for (std::int64_t k0 = 0; k0 < n_max; k0 += kTile) {
-    for (std::size_t l = 0; l < m.size(); ++l) {
-      const std::int64_t n = length - 2 * m[l] + 1;
-      if (n <= k0) continue;
-      sums[l] += SecondDifferenceSquares(s.data(), m[l], k0, std::min(k0 + kTile, n));
+// before the second difference so that large sums cancel exactly. Eight independent partial
+// sums keep the loop throughput-bound rather than bound by the latency of one accumulator.
+#if defined(__GNUC__)
+#define VODOE_ALLAN_INLINE inline __attribute__((always_inline))
+#else
+#define VODOE_ALLAN_INLINE inline
+#endif
+VODOE_ALLAN_INLINE double SecondDifferenceSquaresBody(const double* s, std::int64_t m, std::int64_t begin,
+                                                      std::int64_t end) {
+  const double* s0 = s + begin;
+  const double* s1 = s0 + m;
+  const double* s2 = s0 + 2 * m;
+  const std::int64_t len = end - begin;
+  double a[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::int64_t k = 0;
+  for (; k + 8 <= len; k += 8) {
+    for (int j = 0; j < 8; ++j) {
+      const double d = (s2[k + j] - s1[k + j]) - (s1[k + j] - s0[k + j]);
+      a[j] += d * d;
     }
   }
+  double tail = 0.0;
+  for (; k < len; ++k) {
+    const double d = (s2[k] - s1[k]) - (s1[k] - s0[k]);
+    tail += d * d;
+  }
+  return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])) + tail;
 }
 
-double NonOverlappingSum(const std::vector<double>& s, std::int64_t m, std::int64_t n) {
+double SecondDifferenceSquaresGeneric(const double* s, std::int64_t m, std::int64_t begin, std::int64_t end) {
+  return SecondDifferenceSquaresBody(s, m, begin, end);
+}
+
+// The same loop in 256-bit registers where the CPU has AVX2 (chosen at run time; the build
+// itself targets baseline x86-64). ISO C++ mode keeps -ffp-contract=off, so the arithmetic, and
+// the eight partial sums, are the same as the generic version's: the results are identical.
+#if defined(__GNUC__) && defined(__x86_64__)
+#define VODOE_ALLAN_AVX2 1
+__attribute__((target("avx2"))) double SecondDifferenceSquaresAvx2(const double* s, std::int64_t m,
+                                                                    std::int64_t begin, std::int64_t end) {
+  return SecondDifferenceSquaresBody(s, m, begin, end);
+}
+#endif
+
+using SecondDifferenceKernel = double (*)(const double*, std::int64_t, std::int64_t, std::int64_t);
+
+SecondDifferenceKernel ChooseKernel() {
+#if defined(VODOE_ALLAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &SecondDifferenceSquaresAvx2;
+#endif
+  return &SecondDifferenceSquaresGeneric;
+}
+
+double SecondDifferenceSquares(const double* s, std::int64_t m, std::int64_t begin, std::int64_t end) {
+  static const SecondDifferenceKernel kernel = ChooseKernel();
+  return kernel(s, m, begin, end);
+}
+
+// Overlapping estimator at several m (see kTile / kBandLevels for the order of the work).
+void OverlappingSums(const double* s, std::int64_t length, const std::vector<std::int64_t>& m,
+                     std::vector<double>& sums) {
+  sums.assign(m.size(), 0.0);
+  const std::int64_t n_max = length - 1;  // terms at m = 1, the most of any m
+  if (n_max <= 0) return;
+  const std::int64_t tiles = (n_max + kTile - 1) / kTile;
+  auto tile = [&](std::size_t l, std::int64_t b) {
+    const std::int64_t n = length - 2 * m[l] + 1;
+    const std::int64_t lo = b * kTile;
+    if (lo < n) sums[l] += SecondDifferenceSquares(s, m[l], lo, std::min(lo + kTile, n));
+  };
+  constexpr std::int64_t kWindow = std::int64_t{1} << kBandLevels;
+  std::vector<std::size_t> first;            // 2m ≤ kWindow·kTile
+  std::vector<std::vector<std::size_t>> band;  // band[j]: m = kTile·2^i, i in [j, j+1)·kBandLevels
+  std::vector<std::size_t> rest;             // other large m (decade / explicit grids)
+  for (std::size_t l = 0; l < m.size(); ++l) {
+    const std::int64_t mi = m[l];
+    if (2 * mi <= kWindow * kTile) {
+      first.push_back(l);
+      continue;
+    }
+    const std::int64_t q = mi / kTile;
+    if (mi % kTile == 0 && (q & (q - 1)) == 0) {
+      int i = 0;
+      while ((std::int64_t{1} << i) < q) ++i;
+      const std::size_t j = static_cast<std::size_t>(i / kBandLevels);
+      if (band.size() <= j) band.resize(j + 1);
+      band[j].push_back(l);
+    } else {
+      rest.push_back(l);
+    }
+  }
+  for (std::int64_t b = 0; b < tiles; ++b) {
+    for (const std::size_t l : first) tile(l, b);
+  }
+  for (std::size_t j = 1; j < band.size(); ++j) {
+    if (band[j].empty()) continue;
+    const std::int64_t stride = std::int64_t{1} << (j * kBandLevels);
+    for (std::int64_t r = 0; r < stride && r < tiles; ++r) {
+      for (std::int64_t b = r; b < tiles; b += stride) {
+        for (const std::size_t l : band[j]) tile(l, b);
+      }
+    }
+  }
+  for (std::int64_t b = 0; b < tiles; ++b) {
+    for (const std::size_t l : rest) tile(l, b);
+  }
+}
+
+double NonOverlappingSum(const double* s, std::int64_t m, std::int64_t n) {
   double acc = 0.0;
   for (std::int64_t j = 0; j < n; ++j) {
     const std::size_t k = static_cast<std::size_t>(j * m);
@@ -94,8 +225,8 @@ double NonOverlappingSum(const std::vector<double>& s, std::int64_t m, std::int6
 // sum, recomputed exactly every max(kModifiedRefresh, m) steps so that its rounding error does
 // not accumulate over n. (Storing the D_i and advancing four blocks side by side was measured
 // 1.6× slower on the benchmark machine.)
-double ModifiedSum(const std::vector<double>& s, std::int64_t m, std::int64_t n) {
-  const double* p = s.data();
+double ModifiedSum(const double* s, std::int64_t m, std::int64_t n) {
+  const double* p = s;
   auto d = [p, m](std::int64_t i) { return (p[i + 2 * m] - p[i + m]) - (p[i + m] - p[i]); };
   const std::int64_t refresh = std::max(kModifiedRefresh, m);
   double acc = 0.0;
@@ -184,10 +315,12 @@ std::vector<std::int64_t> AveragingFactors(std::int64_t length, double rate_hz,
   return m;
 }
 
-AllanResult ComputeAllanVarianceAt(const Eigen::Ref<const Eigen::VectorXd>& samples, double rate_hz,
-                                   AllanEstimator estimator, const std::vector<std::int64_t>& m) {
-  CheckRate(rate_hz);
-  CheckFinite(samples, rate_hz);
+namespace {
+
+// ComputeAllanVarianceAt after the rate and the samples have been checked (mean: of the samples).
+AllanResult AllanVarianceOfChecked(const Eigen::Ref<const Eigen::VectorXd>& samples, double mean,
+                                   double rate_hz, AllanEstimator estimator,
+                                   const std::vector<std::int64_t>& m) {
   const std::int64_t length = samples.size();
   const std::int64_t m_max = MaxAveragingFactor(estimator, length);
   for (const std::int64_t mi : m) {
@@ -207,8 +340,8 @@ AllanResult ComputeAllanVarianceAt(const Eigen::Ref<const Eigen::VectorXd>& samp
   r.avar.resize(m.size());
   r.adev.resize(m.size());
   r.n.resize(m.size());
-  std::vector<double> s;
-  CumulativeSum(samples, s);
+  const SumBuffer sum = CumulativeSum(samples, mean);
+  const double* s = sum.get();
   std::vector<double> sums;
   if (estimator == AllanEstimator::kOverlapping) OverlappingSums(s, length, m, sums);
   for (std::size_t l = 0; l < m.size(); ++l) {
@@ -233,11 +366,20 @@ AllanResult ComputeAllanVarianceAt(const Eigen::Ref<const Eigen::VectorXd>& samp
   return r;
 }
 
+}  // namespace
+
+AllanResult ComputeAllanVarianceAt(const Eigen::Ref<const Eigen::VectorXd>& samples, double rate_hz,
+                                   AllanEstimator estimator, const std::vector<std::int64_t>& m) {
+  CheckRate(rate_hz);
+  const double mean = CheckedMean(samples, rate_hz);
+  return AllanVarianceOfChecked(samples, mean, rate_hz, estimator, m);
+}
+
 AllanResult ComputeAllanVariance(const Eigen::Ref<const Eigen::VectorXd>& samples, double rate_hz,
                                  const AllanOptions& options) {
   CheckRate(rate_hz);
-  CheckFinite(samples, rate_hz);
-  return ComputeAllanVarianceAt(samples, rate_hz, options.estimator,
+  const double mean = CheckedMean(samples, rate_hz);
+  return AllanVarianceOfChecked(samples, mean, rate_hz, options.estimator,
                                 AveragingFactors(samples.size(), rate_hz, options));
 }
 

@@ -17,8 +17,10 @@
 //
 // One cumulative sum of the mean-removed series is formed (the variance does not depend on
 // a constant offset, and removing it keeps the sums small); each τ is then one vectorisable pass
-// over it, and the passes of the octave grid are interleaved tile by tile so that a tile of the
-// sum is used by every τ while it is in cache. Nothing is allocated per τ.
+// over it. For the overlapping estimator the passes are interleaved tile by tile: all small m in
+// one sequential sweep, the large octave m in bands of levels that share a cache-sized window of
+// tiles (allan_variance.cc, kTile), so that 10^8 samples cost about three passes over the sum.
+// Nothing is allocated per τ.
 #pragma once
 
 #include <cstdint>

@@ -209,6 +209,39 @@ TEST(AllanVarianceTest, ModifiedAgreesWithDirectDefinitionOnLongSeries) {
   }
 }
 
+// Long enough (2^21 samples, octave m up to 2^20) to run the banded sweep of the large
+// averaging factors, checked against the plain second difference of the phase, one τ at a time.
+TEST(AllanVarianceTest, BandedSweepOfLargeFactorsAgreesWithAPlainSecondDifferenceLoop) {
+  constexpr double kRelativeTolerance = 1e-12;
+  const std::int64_t length = std::int64_t{1} << 21;
+  std::mt19937_64 rng(20261213);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd y(length);
+  double walk = 0.0;
+  for (std::int64_t i = 0; i < length; ++i) {
+    walk += 1e-3 * normal(rng);
+    y[i] = 0.5 + normal(rng) + walk;  // offset, white and rate random walk
+  }
+  const AllanResult r = ComputeAllanVariance(y, 1.0, AllanOptions{});
+  ASSERT_GE(r.m.back(), std::int64_t{1} << 19);
+  // x_k = sum of the first k samples (τ0 = 1 s); the constant offset cancels in the difference.
+  std::vector<long double> x(static_cast<std::size_t>(length) + 1, 0.0L);
+  for (std::int64_t i = 0; i < length; ++i) x[static_cast<std::size_t>(i) + 1] = x[static_cast<std::size_t>(i)] + y[i];
+  for (std::size_t j = 0; j < r.m.size(); ++j) {
+    const std::int64_t m = r.m[j];
+    const std::int64_t terms = length - 2 * m + 1;
+    long double sum = 0.0L;
+    for (std::int64_t k = 0; k < terms; ++k) {
+      const long double d = x[static_cast<std::size_t>(k + 2 * m)] - 2.0L * x[static_cast<std::size_t>(k + m)] +
+                            x[static_cast<std::size_t>(k)];
+      sum += d * d;
+    }
+    const double expected = static_cast<double>(sum / (2.0L * m * m * terms));
+    EXPECT_NEAR(r.avar[j], expected, kRelativeTolerance * expected) << "m = " << m;
+    EXPECT_EQ(r.n[j], terms) << "m = " << m;
+  }
+}
+
 TEST(AllanVarianceTest, TauIsMOverRateAndVarianceScalesWithRate) {
   const Eigen::VectorXd y = Nbs14();
   const AllanResult a = ComputeAllanVariance(y, 1.0);
