@@ -164,12 +164,7 @@ int RunDesignCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
   const OutputFormat format = ParseFormat(vm, formats);
   const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
-  doe::Design design;
-  try {
-    design = doe::BuildDesign(scenario.factors, scenario.design, scenario.seed);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(scenario.source + ": " + e.what());
-  }
+  const doe::Design design = doe::BuildScenarioDesign(scenario);
   switch (format) {
     case OutputFormat::kJson: out << DesignJson(scenario, design).dump(2) << "\n"; break;
     case OutputFormat::kCsv: PrintCsv(design, out); break;

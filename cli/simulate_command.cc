@@ -72,12 +72,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
 
   const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
-  doe::Design design;
-  try {
-    design = doe::BuildDesign(scenario.factors, scenario.design, scenario.seed);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(scenario.source + ": " + e.what());
-  }
+  const doe::Design design = doe::BuildScenarioDesign(scenario);
   if (run < 1 || run > static_cast<int>(design.runs.size())) {
     throw UsageError("--run must lie in 1.." + std::to_string(design.runs.size()) + " for the design of " +
                      scenario.source + ", not " + std::to_string(run));

@@ -177,6 +177,14 @@ Scenario LoadEmbeddedScenario(const std::string& name) {
   return LoadScenarioText(std::string(it->second), "<embedded " + name + ">");
 }
 
+Design BuildScenarioDesign(const Scenario& scenario) {
+  try {
+    return BuildDesign(scenario.factors, scenario.design, scenario.seed);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(scenario.source + ": " + e.what());
+  }
+}
+
 Scenario LoadScenario(const std::string& path_or_name) {
   if (path_or_name.empty()) return LoadEmbeddedScenario("thesis");
   const std::string prefix = "embedded:";

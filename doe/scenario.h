@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "doe/design.h"
 #include "doe/design_spec.h"
 #include "doe/factor.h"
 #include "doe/scenario_sections.h"
@@ -35,5 +36,9 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source);
 Scenario LoadEmbeddedScenario(const std::string& name = "thesis");
 // A path to a file, or "embedded:NAME"; empty means the embedded thesis scenario.
 Scenario LoadScenario(const std::string& path_or_name);
+
+// The run sheet of the scenario's design (BuildDesign on its factors, design and seed); a
+// design that cannot be built is a ScenarioError naming the scenario's source.
+Design BuildScenarioDesign(const Scenario& scenario);
 
 }  // namespace vodoe::doe
