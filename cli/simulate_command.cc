@@ -10,6 +10,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/progress_line.h"
 #include "doe/design.h"
 #include "doe/flight_setup.h"
 #include "doe/scenario.h"
@@ -79,8 +80,11 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   }
   const doe::DesignRun& design_run = design.runs[static_cast<std::size_t>(run - 1)];
   const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
+  ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =
-      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, vm["threads"].as<int>(), replicate - 1);
+      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, vm["threads"].as<int>(), replicate - 1,
+                              [&progress] { progress.Advance(); });
+  progress.Finish();
   if (vm.count("out")) {
     results::WriteFlightFile(vm["out"].as<std::string>(), flights,
                              {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});

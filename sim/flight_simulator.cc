@@ -283,7 +283,8 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
 }
 
 std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options, int replicates,
-                                             int threads, int first_replicate) {
+                                             int threads, int first_replicate,
+                                             const std::function<void()>& on_flight_done) {
   if (replicates < 1) throw std::invalid_argument("The number of replicates must be at least 1.");
   BuildFlightTrajectory(spec, options);  // throws on bad input before any thread starts
   std::vector<FlightRecord> records(replicates);
@@ -295,6 +296,7 @@ std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const Fligh
       FlightSpec s = spec;
       s.key.replicate = static_cast<std::uint32_t>(first_replicate + r);
       records[r] = SimulateFlight(s, options);
+      if (on_flight_done) on_flight_done();
     } catch (const std::exception& e) {
       errors[r] = e.what();
     }

@@ -17,6 +17,8 @@
 // The same key gives bit-identical records whatever thread runs the flight.
 #pragma once
 
+#include <functional>
+
 #include <string>
 #include <vector>
 
@@ -114,7 +116,10 @@ Trajectory BuildFlightTrajectory(const FlightSpec& spec, const FlightOptions& op
 
 // `replicates` flights of one spec, replicate r keyed spec.key.replicate = first + r, over
 // `threads` OpenMP threads (0: the OpenMP default); identical results for any thread count.
+// `on_flight_done`, when given, is called once per finished flight from the worker thread that
+// flew it (for a progress display; it must be thread-safe).
 std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options,
-                                             int replicates, int threads, int first_replicate = 0);
+                                             int replicates, int threads, int first_replicate = 0,
+                                             const std::function<void()>& on_flight_done = {});
 
 }  // namespace vodoe::sim
