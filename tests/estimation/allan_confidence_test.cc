@@ -2,6 +2,7 @@
 // pink_frequency), the lag-1 noise identification on series of known type, and the coverage of
 // the intervals over many simulated series.
 #include "estimation/allan/allan_confidence.h"
+#include "estimation/stable32_table.h"
 
 #include <cmath>
 #include <fstream>
@@ -26,29 +27,6 @@ constexpr double kTableRounding = 7e-5;
 // Coverage tolerance: 4 binomial standard errors of the Monte Carlo plus 2 % for the
 // chi-squared shape approximation (the EDF matches the variance of σ̂², not its whole law).
 constexpr double kCoverageModelSlack = 0.02;
-
-struct StableRow {
-  std::int64_t af = 0;
-  std::int64_t n = 0;
-  int alpha = 0;
-  double min_sigma = 0, sigma = 0, max_sigma = 0;
-};
-
-std::vector<StableRow> ReadStable32(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::string line;
-  std::vector<StableRow> rows;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream f(line);
-    StableRow r;
-    double tau = 0.0;
-    f >> r.af >> tau >> r.n >> r.alpha >> r.min_sigma >> r.sigma >> r.max_sigma;
-    if (f) rows.push_back(r);
-  }
-  return rows;
-}
 
 std::string Shared(const std::string& p) { return std::string(VODOE_SHARED_DIR) + "/reference-data/stable32/" + p; }
 

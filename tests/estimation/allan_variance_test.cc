@@ -2,6 +2,7 @@
 // NIST SP 1065 p. 108; Stable32 1.60 tables on PHASE.DAT) and against a direct O(N·M)
 // cluster-mean implementation written here independently of the cumulative-sum engine.
 #include "estimation/allan/allan_variance.h"
+#include "estimation/stable32_table.h"
 
 #include <cmath>
 #include <fstream>
@@ -49,29 +50,6 @@ Eigen::VectorXd Nbs14() { return ReadColumn(SharedPath("reference-data/nbs14/nbs
 Eigen::VectorXd PhaseDatFrequency() {
   const Eigen::VectorXd x = ReadColumn(SharedPath("reference-data/stable32/phasedat/PHASE.DAT"), false);
   return x.tail(x.size() - 1) - x.head(x.size() - 1);
-}
-
-struct StableRow {
-  std::int64_t af;
-  std::int64_t n;
-  double min_sigma, sigma, max_sigma;
-};
-
-std::vector<StableRow> ReadStable32(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::string line;
-  std::vector<StableRow> rows;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream f(line);
-    StableRow r{};
-    double tau = 0.0;
-    int alpha = 0;
-    f >> r.af >> tau >> r.n >> alpha >> r.min_sigma >> r.sigma >> r.max_sigma;
-    if (f) rows.push_back(r);
-  }
-  return rows;
 }
 
 // Direct definitions: cluster means of the raw samples, no cumulative sums.
