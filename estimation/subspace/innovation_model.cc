@@ -10,6 +10,26 @@
 
 namespace vodoe::estimation {
 
+namespace {
+
+// The steady-state Kalman predictor of the noise model (Q, S, R already in `im`), or K = 0 when
+// R is negligible against the output power.
+void SolveInnovationForm(const StateSpaceModel& model, double mean_output_power, const InnovationModelOptions& options,
+                         InnovationModel& im) {
+  const double r_max = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(im.R, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  if (!(r_max > options.deterministic_threshold * mean_output_power)) {
+    im.deterministic = true;
+    im.K = Eigen::MatrixXd::Zero(model.Order(), model.Outputs());
+    im.innovation_cov = im.R;
+    return;
+  }
+  const KalmanSteadyState ss = SolveKalmanDare(model.A, model.C, im.Q, im.R, im.S);
+  im.K = ss.K;
+  im.innovation_cov = ss.innovation_cov;
+}
+
+}  // namespace
+
 InnovationModel EstimateInnovationModel(const StateSpaceModel& model, const Eigen::MatrixXd& states,
                                         const Eigen::Ref<const Eigen::MatrixXd>& u,
                                         const Eigen::Ref<const Eigen::MatrixXd>& y,
@@ -49,17 +69,29 @@ InnovationModel EstimateInnovationModel(const StateSpaceModel& model, const Eige
   im.Q *= scale;
   im.S *= scale;
   im.R *= scale;
-  const double output_power = y.squaredNorm() / static_cast<double>(T * l);
-  const double r_max = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(im.R, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  if (!(r_max > options.deterministic_threshold * output_power)) {
-    im.deterministic = true;
-    im.K = Eigen::MatrixXd::Zero(n, l);
-    im.innovation_cov = im.R;
-    return im;
+  SolveInnovationForm(model, y.squaredNorm() / static_cast<double>(T * l), options, im);
+  return im;
+}
+
+InnovationModel InnovationModelFromResidualFactor(const StateSpaceModel& model, const Eigen::MatrixXd& residual_factor,
+                                                  Eigen::Index samples, double mean_output_power,
+                                                  const InnovationModelOptions& options) {
+  const Eigen::Index n = model.Order();
+  const Eigen::Index l = model.Outputs();
+  if (residual_factor.rows() != n + l || samples < 1) {
+    std::ostringstream msg;
+    msg << "innovation model: a residual factor of " << residual_factor.rows() << " rows over " << samples
+        << " samples does not fit a model of order " << n << " with " << l << " outputs (n + l rows are needed)";
+    throw std::invalid_argument(msg.str());
   }
-  const KalmanSteadyState ss = SolveKalmanDare(model.A, model.C, im.Q, im.R, im.S);
-  im.K = ss.K;
-  im.innovation_cov = ss.innovation_cov;
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n + l, n + l);
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(residual_factor, 1.0 / static_cast<double>(samples));
+  cov = cov.selfadjointView<Eigen::Lower>();
+  InnovationModel im;
+  im.Q = cov.topLeftCorner(n, n);
+  im.S = cov.topRightCorner(n, l);
+  im.R = cov.bottomRightCorner(l, l);
+  SolveInnovationForm(model, mean_output_power, options, im);
   return im;
 }
 

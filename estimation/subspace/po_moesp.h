@@ -14,6 +14,7 @@
 
 #include "estimation/subspace/column_space.h"
 #include "estimation/subspace/data_rq.h"
+#include "estimation/subspace/state_space.h"
 
 namespace vodoe::estimation {
 
@@ -30,12 +31,30 @@ ColumnSpaceEstimate PoMoespColumnSpace(const Eigen::MatrixXd& u, const Eigen::Ma
 // The fewest samples PO-MOESP accepts.
 Eigen::Index PoMoespMinimumSamples(Eigen::Index block_rows, Eigen::Index m, Eigen::Index l);
 
-// The state sequence x(s), ..., x(s+j-1) (n x j) in the basis of `gamma` (s*l x n, the extended
-// observability matrix [C; CA; ...; CA^{s-1}] of the identified model): Gamma^+ times the oblique
-// projection of Y_f onto Z along U_f, R32 R22^+ Z (the non-steady Kalman state of a filter with
-// s samples of memory, van Overschee & De Moor 1996, Theorem 2). `cs` must come from
-// PoMoespColumnSpace on the same data. Used for the stochastic part (innovation_model.h).
+// The state estimate in the basis of `gamma` (s*l x n, the extended observability matrix
+// [C; CA; ...; CA^{s-1}] of the identified model) as a linear map of the past data:
+// x(s+c) = T z(c), z(c) = [u(c); ...; u(c+s-1); y(c); ...; y(c+s-1)], T = Gamma^+ R32 R22^+ (n x s(m+l)):
+// Gamma^+ times the oblique projection of Y_f onto Z along U_f, R32 R22^+ Z (the non-steady Kalman
+// state of a filter with s samples of memory, van Overschee & De Moor 1996, Theorem 2). R22 is
+// lower triangular: a triangular solve when its pivots are sound, the pseudo-inverse when it is
+// (nearly) singular, as on noise-free data. `cs` must come from PoMoespColumnSpace.
+Eigen::MatrixXd PoMoespStateMap(const ColumnSpaceEstimate& cs, Eigen::Index inputs, const Eigen::MatrixXd& gamma);
+
+// The state sequence x(s), ..., x(s+j-1) (n x j) of PoMoespStateMap, evaluated on the data.
 Eigen::MatrixXd PoMoespStateSequence(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
                                      const ColumnSpaceEstimate& cs, const Eigen::MatrixXd& gamma);
+
+// The residuals of `model` on the PO-MOESP data, w(t) = x(t+1) - A x(t) - B u(t) and
+// v(t) = y(t) - C x(t) - D u(t) for t = s .. s+j-1 with x = PoMoespStateMap's estimate, without a
+// pass over the data: every term is a fixed combination F of rows of the stacked matrix
+// H = [U_f; U_p; Y_p; Y_f] = L Q (eq. 3.28; x(t+1) uses z shifted by one sample, which H holds), so
+// [w; v] = (F L) Q with Q Q^T = I and their sample covariance is (F L)(F L)^T / j — the route of
+// SLICOT IB01PD (JOBCK = 'K'), O(p^2 (n + l)) instead of O(N). Returns G = F L, (n + l) x p,
+// rows w then v. `cs` must come from PoMoespColumnSpace, `model` of order gamma.cols().
+Eigen::MatrixXd PoMoespResidualFactor(const StateSpaceModel& model, const ColumnSpaceEstimate& cs,
+                                      const Eigen::MatrixXd& state_map);
+
+// Sum over t = s .. s+j-1 of |y(t)|^2, from the RQ factor (the norms of the rows Y_f's first block).
+double PoMoespOutputEnergy(const ColumnSpaceEstimate& cs, Eigen::Index inputs, Eigen::Index outputs);
 
 }  // namespace vodoe::estimation

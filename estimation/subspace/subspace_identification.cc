@@ -7,6 +7,7 @@
 #include "estimation/subspace/innovation_model.h"
 #include "estimation/subspace/moesp.h"
 #include "estimation/subspace/order_selection.h"
+#include "estimation/subspace/po_moesp.h"
 
 namespace vodoe::estimation {
 
@@ -128,11 +129,13 @@ SubspaceResult IdentifySubspace(const Eigen::MatrixXd& u, const Eigen::MatrixXd&
   result.K = Eigen::MatrixXd::Zero(n, l);
   result.innovation_cov = Eigen::MatrixXd::Zero(l, l);
   if (options.noise_model) {
+    // The residual covariances from the RQ factor (PoMoespResidualFactor): no pass over the data.
     const Eigen::MatrixXd gamma = ExtendedObservability(ac.A, ac.C, s);
-    const Eigen::MatrixXd states = PoMoespStateSequence(u, y, po, gamma);
-    // The states are x(s) .. x(s+j-1): align the data with them.
-    const InnovationModel im = EstimateInnovationModel(result.model, states, u.middleRows(s, po.columns),
-                                                       y.middleRows(s, po.columns));
+    const Eigen::MatrixXd state_map = PoMoespStateMap(po, m, gamma);
+    const double mean_output_power =
+        PoMoespOutputEnergy(po, m, l) / static_cast<double>(po.columns * l);
+    const InnovationModel im = InnovationModelFromResidualFactor(
+        result.model, PoMoespResidualFactor(result.model, po, state_map), po.columns, mean_output_power);
     result.K = im.K;
     result.innovation_cov = im.innovation_cov;
     result.deterministic = im.deterministic;

@@ -1,7 +1,9 @@
 // Subspace identification of a MIMO discrete-time model in innovation form from input-output
 // data (thesis section 3.1): MOESP or PO-MOESP for the column space of the observability
 // matrix, the order from its singular values, A and C by shift invariance, B, D and x(0) by
-// regression, then K and the innovation covariance (innovation_model.h).
+// regression, then K and the innovation covariance (innovation_model.h) from the residual
+// covariances of the PO-MOESP state estimate, read off the RQ factor (PoMoespResidualFactor) so
+// that the noise model costs no further pass over the data.
 //
 //   x(t+1) = A x(t) + B u(t) + K e(t),   y(t) = C x(t) + D u(t) + e(t)
 //
