@@ -18,6 +18,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Eigen must not thread its own matrix products: with OpenMP on, its cache blocking (and so the
+# summation order and the last bits of every result) would depend on the thread count, while
+# vodoe promises identical numbers on any thread or rank count. vodoe threads over flights.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE VODOE_VERSION="${PROJECT_VERSION}")
 if(VODOE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

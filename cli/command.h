@@ -16,6 +16,10 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The version `vodoe --version` prints and the results files record: project(VERSION) of the
+// root CMakeLists.txt, passed in by cli/CMakeLists.txt.
+inline constexpr const char* kVodoeVersion = VODOE_VERSION;
+
 using CommandFunction = int (*)(const std::vector<std::string>& args, std::ostream& out);
 
 struct Command {

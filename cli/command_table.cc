@@ -8,6 +8,7 @@ namespace vodoe::cli {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
+      {"run", "simulate and analyse N Monte Carlo replicates of a campaign: noise fits, models, ANOVAs, report", &RunRunCommand},
       {"design", "print the run sheet of a scenario's design (levels, order, blocks, aliases)",
        &RunDesignCommand},
       {"simulate", "simulate one run of a scenario (or N replicates): truth, MOCAP, VO and its error", &RunSimulateCommand},
@@ -15,6 +16,10 @@ const std::vector<Command>& Commands() {
       {"regress", "least-squares model of a response in natural units, by group, with ANOVA term selection", &RunRegressCommand},
       {"allan", "Allan deviation of a rate-type CSV column with confidence intervals and noise-term fit", &RunAllanCommand},
       {"ident", "subspace identification (MOESP / PO-MOESP) of an innovation-form model from CSV columns", &RunIdentCommand},
+      {"merge", "merge the results files of the shards of one campaign run and recompute the ANOVAs", &RunMergeCommand},
+      {"report", "write the HTML report (tables, gnuplot figures) of a campaign results file", &RunReportCommand},
+      {"analyze", "analyse real flight logs (VO + MOCAP, TUM or CSV) listed in a manifest as vodoe run does", &RunAnalyzeCommand},
+      {"power", "power of every ANOVA source against the replicates per cell: Monte Carlo and noncentral F, replicates needed", &RunPowerCommand},
   };
   return commands;
 }
@@ -38,7 +43,7 @@ int RunVodoe(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return args.empty() ? 2 : 0;
   }
   if (args[0] == "--version") {
-    out << "vodoe 0.1.0\n";
+    out << "vodoe " << kVodoeVersion << "\n";
     return 0;
   }
   for (const auto& c : Commands()) {

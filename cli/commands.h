@@ -13,5 +13,10 @@ int RunAnovaCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunIdentCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunMergeCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunRunCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunReportCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace vodoe::cli

@@ -126,6 +126,14 @@ std::vector<const DesignRun*> Design::InExecutionOrder() const {
 
 Design BuildDesign(const std::vector<Factor>& factors, const DesignSpec& spec, std::uint64_t seed) {
   if (factors.empty()) throw std::invalid_argument("design: a design needs at least one factor");
+  for (const Factor& f : factors) {
+    // Every level needs a value (NaN for a qualitative level, as the scenario loader writes).
+    if (f.values.size() != f.labels.size()) {
+      throw std::invalid_argument("design: factor " + f.name + " has " + std::to_string(f.labels.size()) +
+                                  " level labels but " + std::to_string(f.values.size()) +
+                                  " level values; give one value per level (NaN for a qualitative level)");
+    }
+  }
   Design d;
   d.factors = factors;
   const int k = static_cast<int>(factors.size());

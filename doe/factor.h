@@ -14,7 +14,7 @@ struct Factor {
   std::string name;                 // as in the scenario, e.g. "tav"
   std::string unit;                 // SI unit of a quantitative factor, "" otherwise
   FactorKind kind = FactorKind::kQuantitative;
-  std::vector<double> values;       // quantitative: the numeric levels, in scenario order
+  std::vector<double> values;       // one per level, in scenario order: the number (quantitative) or NaN
   std::vector<std::string> labels;  // every kind: the level names ("1", "0.2", "no", "yes")
 
   int LevelCount() const { return static_cast<int>(labels.size()); }

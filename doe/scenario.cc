@@ -1,6 +1,7 @@
 #include "doe/scenario.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -152,9 +153,8 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
     }
   }
   ParseSimulationSections(root, s.simulation);
-  for (const char* key : {"analysis", "studies"}) {
-    if (root.Has(key)) root.Fail(key, "this build of vodoe does not read this section yet");
-  }
+  if (root.Has("analysis")) s.analysis = ParseAnalysisSpec(root.Child("analysis"));
+  if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));
   return s;
 }
 
@@ -175,6 +175,12 @@ Scenario LoadEmbeddedScenario(const std::string& name) {
     throw ScenarioError("there is no embedded scenario '" + name + "' (embedded: " + known + ")");
   }
   return LoadScenarioText(std::string(it->second), "<embedded " + name + ">");
+}
+
+std::string DisplayName(const Scenario& scenario) {
+  if (!scenario.name.empty()) return scenario.name;
+  const std::string stem = std::filesystem::path(scenario.source).stem().string();
+  return stem.empty() ? "scenario" : stem;
 }
 
 Design BuildScenarioDesign(const Scenario& scenario) {

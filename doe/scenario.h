@@ -12,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "doe/analysis_spec.h"
 #include "doe/design.h"
 #include "doe/design_spec.h"
 #include "doe/factor.h"
 #include "doe/scenario_sections.h"
+#include "doe/study_spec.h"
 
 namespace vodoe::doe {
 
@@ -28,6 +30,8 @@ struct Scenario {
   std::vector<Factor> factors;
   DesignSpec design;
   SimulationSections simulation;  // flight, error_model (doe/scenario_sections.h)
+  AnalysisSpec analysis;          // analysis (doe/analysis_spec.h); the defaults when absent
+  StudySpec studies;              // studies (doe/study_spec.h); none when absent
 };
 
 Scenario LoadScenarioFile(const std::string& path);
@@ -36,6 +40,10 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source);
 Scenario LoadEmbeddedScenario(const std::string& name = "thesis");
 // A path to a file, or "embedded:NAME"; empty means the embedded thesis scenario.
 Scenario LoadScenario(const std::string& path_or_name);
+
+// The name results and output directories use: the scenario's `name`, else its file's stem,
+// else "scenario".
+std::string DisplayName(const Scenario& scenario);
 
 // The run sheet of the scenario's design (BuildDesign on its factors, design and seed); a
 // design that cannot be built is a ScenarioError naming the scenario's source.

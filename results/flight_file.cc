@@ -9,29 +9,17 @@
 
 #include <hdf5.h>
 
+#include "results/hdf5_handle.h"
+
 namespace vodoe::results {
 
 namespace {
 
-// Owns one HDF5 identifier and closes it with the matching function.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id_ < 0) throw std::runtime_error("HDF5 could not " + what + ".");
-  }
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
-  Handle& operator=(Handle&&) = delete;
-  hid_t get() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
+// What the flight-file writer throws when an HDF5 call fails: "HDF5 could not <what>."
+struct FlightHdf5Error : std::runtime_error {
+  explicit FlightHdf5Error(const std::string& what) : std::runtime_error("HDF5 could not " + what + ".") {}
 };
+using Handle = Hdf5Handle<FlightHdf5Error>;
 
 void Check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5 could not " + what + ".");

@@ -71,3 +71,18 @@ error_model:
     input: vo_position         # u = the VO position, as identified | true_position
     innovation_std: [0.002, 0.002, 0.002]   # m; the thesis gives no innovation covariance
   physical: {distance_drift: 0.01, yaw_drift: 0.005, depth_coefficient: 0.002}
+# The analysis of every flight and of every campaign (`vodoe run`). Every key is optional; the
+# values here are the defaults, the thesis' choices.
+analysis:
+  noise_model: nkgm            # nk | nkgm | nkgmr: the thesis' model without the rate ramp R (section 2.1.2, 2.3)
+  taus: octave                 # octave | decade | all: averaging times m = 1, 2, 4, ... samples
+  estimator: overlapping       # overlapping | non_overlapping (the thesis' eq. 2.2)
+  ident:                       # section 3.1-3.2: u = VO position, y = VO error (eq. 3.31)
+    method: po-moesp           # po-moesp (MOESP-PO, Verhaegen 1994, eq. 3.25-3.30) | moesp
+    order: 3                   # 3 x 3 models (section 3.2); 0 or auto: largest singular-value gap
+    block_rows: 10             # the thesis gives no block-row count (only i > n, eq. 3.2): vodoe's choice
+    feedthrough: false         # D = 0, as the thesis assumed (section 3.2)
+  anova:                       # sections 2.3, 3.3
+    model: auto                # auto (2way when it leaves error d.f., else main) | main | 2way | full
+    sstype: 3                  # Type III sums of squares, as the thesis' tables
+    alpha: 0.05                # significance level of the summaries

@@ -26,6 +26,10 @@ foreach(source IN LISTS test_sources)
   if(library STREQUAL "vodoe_cli")
     add_dependencies(${name} vodoe)
   endif()
+  if(library STREQUAL "vodoe_results")
+    # The store tests damage files with the HDF5 API itself (a deleted dataset).
+    target_link_libraries(${name} PRIVATE HDF5::HDF5)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

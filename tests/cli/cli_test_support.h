@@ -25,9 +25,11 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
-// A fresh scratch directory for one test, under the build tree.
+// A fresh scratch directory for one test, under the build tree. The process id keeps it apart
+// from other processes: ctest runs every test case of a suite as its own process, in parallel
+// under -j, and a suite-wide name would let one case delete the other's files.
 inline std::string ScratchDir(const std::string& name) {
-  const std::string dir = std::string(VODOE_BUILD_DIR) + "/test-scratch/" + name;
+  const std::string dir = std::string(VODOE_BUILD_DIR) + "/test-scratch/" + name + "-" + std::to_string(::getpid());
   const std::string cmd = "rm -rf '" + dir + "' && mkdir -p '" + dir + "'";
   if (std::system(cmd.c_str()) != 0) return "/tmp";
   return dir;

@@ -169,6 +169,20 @@ TEST(FullDesign, MixedLevelsRunInStandardOrderFirstFactorFastest) {
   }
 }
 
+TEST(FullDesign, AFactorWithoutAValuePerLevelIsRefusedNamingIt) {
+  // A hand-built qualitative factor without its NaN values once crashed the run-sheet builder.
+  const std::vector<Factor> f = {
+      {.name = "a", .unit = "", .kind = FactorKind::kQuantitative, .values = {1, 2}, .labels = {"1", "2"}},
+      {.name = "yf", .unit = "", .kind = FactorKind::kQualitative, .values = {}, .labels = {"no", "yes"}}};
+  try {
+    BuildDesign(f, DesignSpec{}, 1);
+    FAIL() << "a factor without values was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("factor yf has 2 level labels but 0 level values"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FullDesign, ReplicatesRepeatEveryCellAndCentrePointsSitAtMidRange) {
   const Scenario thesis = LoadEmbeddedScenario("thesis");
   DesignSpec spec = thesis.design;

@@ -47,6 +47,15 @@ TEST(Scenario, ValidFileLoadsWithItsValues) {
   EXPECT_EQ(s.factors[1].kind, FactorKind::kQualitative);
 }
 
+TEST(Scenario, StudiesSectionIsReadAndAbsentMeansNoStudy) {
+  EXPECT_FALSE(LoadScenarioText(kGood, "good.yaml").studies.power.has_value());
+  const Scenario s = LoadScenarioText(std::string(kGood) + "studies:\n  power: {campaigns: 7, replicates: [2, 3]}\n",
+                                      "studies.yaml");
+  ASSERT_TRUE(s.studies.power.has_value());
+  EXPECT_EQ(s.studies.power->campaigns, 7);
+  EXPECT_EQ(s.studies.power->replicates, (std::vector<int>{2, 3}));
+}
+
 TEST(Scenario, QuotedNumbersAreQualitativeLevels) {
   const Scenario s = LoadScenarioText("factors:\n  - {name: cam, levels: [\"1\", \"2\"]}\n", "q.yaml");
   EXPECT_EQ(s.factors[0].kind, FactorKind::kQualitative);

@@ -1,0 +1,278 @@
+// `vodoe analyze MANIFEST [--out DIR] [--format table|json] [--no-report] [--write-errors]`: the
+// analysis of a campaign of real flights (doe/logged_campaign.h) — every flight's VO and MOCAP
+// logs associated, aligned and turned into the VO error VO − MOCAP, then analysed as `vodoe run`
+// analyses a simulated flight (Allan variance and noise-term fit per axis, PO-MOESP model, its
+// characteristics and Kalman predictor), and the ANOVA of every response over the flights —
+// written to DIR/results.h5 (results/campaign_store.h) with DIR/report.html (results/report.h)
+// beside it. DIR defaults to vodoe-out/<manifest name>. The analysis is a pure function of the
+// manifest and the logs, so an existing results file in DIR is replaced (fix a log, run again).
+//
+// --write-errors writes DIR/errors/<flight>.csv with one row per associated VO sample —
+// t (s, MOCAP clock), vo_x, vo_y, vo_z (the VO position after the alignment, m), mocap_x …
+// (the MOCAP position at that time), err_x … (VO − MOCAP) — so that the ingest can be checked
+// (plotted against the raw logs) before its numbers are trusted. They are the samples before any
+// resampling onto a uniform grid.
+//
+// Output: per flight the samples read and analysed, the analysis rate, what the association
+// dropped, the alignment and its RMS, and the fitted N per axis; then the ANOVA sources
+// significant at analysis.anova.alpha. JSON:
+// {"manifest","flights":[{"name","run","design_point","replicate","levels":{factor: label},
+//  "vo_path","mocap_path","vo_rows","mocap_rows","time_offset","associated","dropped":{"outside",
+//  "in_gap","unmatched"},"largest_mocap_interval","timing":{"median_rate_hz","mean_rate_hz",
+//  "max_relative_deviation"},"resampled","rate_hz","samples","alignment":{"kind","rotation"
+//  (3 rows),"translation","scale","rms"},"N":[x,y,z],"N_se":[…],"ident_ok","ident_error"}],
+//  "anova":{"model","sstype","alpha","responses":[{"response","ok","error","significant":[…]}]},
+//  "paths":{"out","results","report","errors"}}; numbers that do not exist are null.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "doe/logged_campaign.h"
+#include "doe/manifest.h"
+#include "results/campaign_store.h"
+#include "results/report.h"
+
+namespace po = boost::program_options;
+
+namespace vodoe::cli {
+namespace {
+
+// The version `vodoe --version` prints (cli/command_table.cc), stored with the results.
+
+nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+
+void WriteErrorsCsv(const std::string& path, const doe::IngestedFlight& f) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    if (!out) throw std::runtime_error("Cannot write the error file '" + partial + "'; check the --out directory.");
+    out << "t,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z\n";
+    for (Eigen::Index i = 0; i < f.t.size(); ++i) {
+      out << std::setprecision(17) << f.t[i] << std::setprecision(12);
+      for (const Eigen::MatrixX3d* m : {&f.vo, &f.mocap, &f.error}) {
+        for (int a = 0; a < 3; ++a) out << ',' << (*m)(i, a);
+      }
+      out << '\n';
+    }
+    if (!out.flush()) throw std::runtime_error("Writing the error file '" + partial + "' failed (disk full?).");
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
+}
+
+std::string Levels(const doe::Design& design, const doe::DesignRun& run) {
+  std::string s;
+  for (std::size_t i = 0; i < design.factors.size(); ++i) {
+    s += (s.empty() ? "" : " ") + design.factors[i].name + "=" + run.levels[i].label;
+  }
+  return s;
+}
+
+std::string Fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string Scientific(double v) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s << std::scientific << std::setprecision(2) << v;
+  return s.str();
+}
+
+}  // namespace
+
+int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
+  po::options_description desc(
+      "vodoe analyze MANIFEST [options]\n"
+      "Analyses a campaign of real flights — VO and motion-capture logs listed in a manifest — as vodoe run "
+      "analyses simulated ones: VO error = VO − MOCAP, noise-term fits, models, ANOVA, report");
+  desc.add_options()("manifest", po::value<std::string>()->required(), "campaign manifest (YAML)")(
+      "out", po::value<std::string>(), "output directory (default: vodoe-out/<manifest name>)")(
+      "no-report", po::bool_switch(), "do not write report.html")(
+      "write-errors", po::bool_switch(), "also write DIR/errors/<flight>.csv: t, VO, MOCAP and VO − MOCAP per sample");
+  const std::vector<std::string> formats = {"table", "json"};
+  AddFormatOption(desc, formats);
+  po::variables_map vm;
+  if (!ParseCommandLine(args, desc, {"manifest"}, vm, out)) return 0;
+  const OutputFormat format = ParseFormat(vm, formats);
+
+  const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
+  doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
+  doe::CampaignResults& results = campaign.results;
+  results.vodoe_version = kVodoeVersion;
+
+  namespace fs = std::filesystem;
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / manifest.name;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
+  const std::string results_path = (dir / "results.h5").string();
+  results::WriteCampaignHdf5(results_path, results);
+  std::string report_path;
+  if (!vm["no-report"].as<bool>()) {
+    results::ReportOptions report;
+    report.alpha = manifest.analysis.anova.alpha;
+    report.title = "vodoe logged campaign: " + manifest.name;
+    report_path = results::WriteReport(results, dir.string(), report);
+  }
+  std::string errors_dir;
+  if (vm["write-errors"].as<bool>()) {
+    errors_dir = (dir / "errors").string();
+    fs::create_directories(errors_dir, ec);
+    if (ec) throw std::runtime_error("Cannot create the directory '" + errors_dir + "' (" + ec.message() + ").");
+    for (const doe::IngestedFlight& f : campaign.flights) WriteErrorsCsv((fs::path(errors_dir) / (f.name + ".csv")).string(), f);
+  }
+
+  const double alpha = manifest.analysis.anova.alpha;
+  const doe::Design& design = results.design;
+  if (format == OutputFormat::kJson) {
+    nlohmann::ordered_json j;
+    j["manifest"] = manifest.name;
+    nlohmann::ordered_json flights = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
+      const doe::IngestedFlight& f = campaign.flights[k];
+      const doe::FlightResult& r = results.flights[k];
+      const doe::DesignRun& run = design.runs[k];
+      nlohmann::ordered_json levels = nlohmann::ordered_json::object();
+      for (std::size_t i = 0; i < design.factors.size(); ++i) levels[design.factors[i].name] = run.levels[i].label;
+      nlohmann::ordered_json rotation = nlohmann::ordered_json::array();
+      for (int i = 0; i < 3; ++i) {
+        rotation.push_back({f.alignment.rotation(i, 0), f.alignment.rotation(i, 1), f.alignment.rotation(i, 2)});
+      }
+      nlohmann::ordered_json n = nlohmann::ordered_json::array(), n_se = nlohmann::ordered_json::array();
+      for (int a = 0; a < doe::kAxes; ++a) {
+        n.push_back(Finite(r.noise[a].fit.n));
+        n_se.push_back(Finite(r.noise[a].se.n));
+      }
+      flights.push_back({{"name", f.name},
+                         {"run", r.run},
+                         {"design_point", r.design_point},
+                         {"replicate", r.replicate},
+                         {"levels", levels},
+                         {"vo_path", f.vo_path},
+                         {"mocap_path", f.mocap_path},
+                         {"vo_rows", f.vo_rows},
+                         {"mocap_rows", f.mocap_rows},
+                         {"time_offset", f.time_offset},
+                         {"associated", f.associated},
+                         {"dropped", {{"outside", f.dropped_outside}, {"in_gap", f.dropped_in_gap}, {"unmatched", f.dropped_unmatched}}},
+                         {"largest_mocap_interval", f.largest_mocap_interval},
+                         {"timing",
+                          {{"median_rate_hz", f.timing.median_rate_hz},
+                           {"mean_rate_hz", f.timing.mean_rate_hz},
+                           {"max_relative_deviation", f.timing.max_relative_deviation}}},
+                         {"resampled", f.resampled},
+                         {"rate_hz", f.rate_hz},
+                         {"samples", r.vo_samples},
+                         {"alignment",
+                          {{"kind", estimation::AlignmentKindName(f.alignment.kind)},
+                           {"rotation", rotation},
+                           {"translation", {f.alignment.translation.x(), f.alignment.translation.y(), f.alignment.translation.z()}},
+                           {"scale", f.alignment.scale},
+                           {"rms", f.alignment.rms}}},
+                         {"N", n},
+                         {"N_se", n_se},
+                         {"ident_ok", r.ident.ok},
+                         {"ident_error", r.ident.error}});
+    }
+    j["flights"] = flights;
+    nlohmann::ordered_json responses = nlohmann::ordered_json::array();
+    if (!results.anova.empty()) {
+      for (const doe::ResponseAnova& a : results.anova[0].responses) {
+        nlohmann::ordered_json significant = nlohmann::ordered_json::array();
+        for (const auto& row : a.sources) {
+          if (row.p < alpha) significant.push_back(row.name);
+        }
+        responses.push_back({{"response", a.response}, {"ok", a.ok}, {"error", a.error}, {"significant", significant}});
+      }
+    }
+    j["anova"] = {{"model", results.anova_model},
+                  {"sstype", manifest.analysis.anova.sstype},
+                  {"alpha", alpha},
+                  {"responses", responses}};
+    j["paths"] = {{"out", dir.string()},
+                  {"results", results_path},
+                  {"report", report_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(report_path)},
+                  {"errors", errors_dir.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(errors_dir)}};
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+
+  out << "vodoe analyze: " << manifest.name << ", " << campaign.flights.size() << " logged flight"
+      << (campaign.flights.size() == 1 ? "" : "s") << ", alignment "
+      << estimation::AlignmentKindName(manifest.ingest.alignment) << ", association "
+      << estimation::AssociationMethodName(manifest.ingest.association.method) << "\n\n";
+  std::size_t name_width = 6, level_width = 6;
+  for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
+    name_width = std::max(name_width, campaign.flights[k].name.size());
+    level_width = std::max(level_width, Levels(design, design.runs[k]).size());
+  }
+  out << std::left << std::setw(static_cast<int>(name_width)) << "flight" << "  " << std::setw(static_cast<int>(level_width))
+      << "levels" << std::right << "  " << std::setw(7) << "samples" << "  " << std::setw(7) << "rate Hz" << "  "
+      << std::setw(7) << "dropped" << "  " << std::setw(9) << "resampled" << "  " << std::setw(10) << "align RMS"
+      << "  " << std::setw(9) << "N_x" << "  " << std::setw(9) << "N_y" << "  " << std::setw(9) << "N_z" << "\n";
+  for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
+    const doe::IngestedFlight& f = campaign.flights[k];
+    const doe::FlightResult& r = results.flights[k];
+    out << std::left << std::setw(static_cast<int>(name_width)) << f.name << "  "
+        << std::setw(static_cast<int>(level_width)) << Levels(design, design.runs[k]) << std::right << "  "
+        << std::setw(7) << r.vo_samples << "  " << std::setw(7) << Fixed(f.rate_hz, 2) << "  " << std::setw(7)
+        << (f.dropped_outside + f.dropped_in_gap + f.dropped_unmatched) << "  " << std::setw(9)
+        << (f.resampled ? "yes" : "no") << "  " << std::setw(8) << Fixed(f.alignment.rms * 1e3, 2) << "mm";
+    for (int a = 0; a < doe::kAxes; ++a) out << "  " << std::setw(9) << Scientific(r.noise[a].fit.n);
+    out << "\n";
+  }
+  out << "\nN in m/sqrt(Hz); align RMS = RMS of VO − MOCAP after the alignment; dropped = VO samples outside the "
+         "MOCAP span, in MOCAP gaps or unmatched\n";
+  for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
+    const doe::IngestedFlight& f = campaign.flights[k];
+    if (f.alignment.kind != estimation::AlignmentKind::kNone) {
+      const Eigen::AngleAxisd rotation(f.alignment.rotation);
+      out << "note: " << f.name << ": VO → MOCAP " << estimation::AlignmentKindName(f.alignment.kind) << ": rotation "
+          << Fixed(rotation.angle() * 180.0 / std::numbers::pi, 3) << " deg, translation [" << Fixed(f.alignment.translation.x(), 4)
+          << ", " << Fixed(f.alignment.translation.y(), 4) << ", " << Fixed(f.alignment.translation.z(), 4) << "] m";
+      if (f.alignment.kind == estimation::AlignmentKind::kSimilarity) out << ", scale " << Fixed(f.alignment.scale, 5);
+      out << "\n";
+    }
+    if (f.resampled) {
+      out << "note: " << f.name << ": the VO intervals deviate from their median by up to "
+          << Fixed(100.0 * f.timing.max_relative_deviation, 0) << " % (largest " << Fixed(f.timing.largest_interval, 3)
+          << " s): the error was resampled at " << Fixed(f.rate_hz, 3) << " Hz\n";
+    }
+    if (!results.flights[k].ident.ok) out << "note: " << f.name << ": identification failed: " << results.flights[k].ident.error << "\n";
+  }
+  static const char* const kTypes[] = {"", "I", "II", "III"};
+  out << "\nANOVA over the flights: " << results.anova_model << " model, Type " << kTypes[manifest.analysis.anova.sstype]
+      << " sums of squares, significance level " << alpha << "\n";
+  if (!results.anova.empty()) {
+    for (const doe::ResponseAnova& a : results.anova[0].responses) {
+      std::string significant;
+      for (const auto& row : a.sources) {
+        if (row.p < alpha) significant += (significant.empty() ? "" : ", ") + row.name;
+      }
+      out << "  " << std::left << std::setw(14) << a.response << std::right << "  "
+          << (a.ok ? (significant.empty() ? "-" : significant) : "not analysed: " + a.error) << "\n";
+    }
+  }
+  out << "\nwrote " << results_path;
+  if (!report_path.empty()) out << " and " << report_path;
+  if (!errors_dir.empty()) out << "; error series in " << errors_dir;
+  out << "\n";
+  return 0;
+}
+
+}  // namespace vodoe::cli

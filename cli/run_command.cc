@@ -1,0 +1,301 @@
+// `vodoe run [SCENARIO] [--out DIR] [--replicates N] [--threads T] [--seed S] [--resume]
+// [--shard I/N] [--format table|json] [--no-report]`: the campaign run — N Monte Carlo
+// replicates of the scenario's whole run sheet, every flight simulated and analysed (Allan
+// variance and noise-term fit per axis, PO-MOESP model, characteristics, Kalman predictor), the
+// ANOVA of every response over the runs of each campaign, written to DIR/results.h5 with the
+// HTML report DIR/report.html beside it (doe/campaign_runner.h, results/campaign_store.h,
+// results/report.h).
+//
+// Every finished flight is appended to the journal DIR/results.journal as it ends; a run that
+// is killed is continued with --resume (same scenario, seed, replicates, shard and analysis, or
+// the journal refuses), which flies only the missing flights. Without --resume an existing
+// journal or results file in DIR is an error, so that nothing is overwritten by accident.
+//
+// --shard I/N (1-based: 1 <= I <= N) flies only the flights i (0-based, in (campaign, run) order)
+// with i % N == I − 1, into DIR/results.shard-I-of-N.journal and .h5, without ANOVA or report
+// (a shard holds no complete campaign); `vodoe merge` joins the shards.
+//
+// Output: per response, the ANOVA sources significant at the scenario's analysis.anova.alpha in
+// campaign 1, and each source's rejection rate (share of campaigns with p < alpha). JSON:
+// {"scenario","seed","campaigns","runs","flights","flown","from_journal","not_completed",
+//  "ident_failed","shard":{"index","count"},"anova":{"model","sstype","alpha","responses":[
+//  {"response","campaign_1":{"ok","error","significant":[…]},"analysed_campaigns",
+//   "rejection_rate":{source: rate,…}}]} (null for a shard),"paths":{"out","journal","results",
+//  "report"}}.
+#include <cstdint>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "cli/progress_line.h"
+#include "doe/analysis_spec.h"
+#include "doe/campaign_runner.h"
+#include "doe/scenario.h"
+#include "results/campaign_store.h"
+#include "results/flight_journal.h"
+#include "results/report.h"
+
+namespace po = boost::program_options;
+
+namespace vodoe::cli {
+namespace {
+
+struct Shard {
+  int index = 1;  // 1-based, as typed
+  int count = 1;
+};
+
+// "I/N" with 1 <= I <= N.
+Shard ParseShard(const std::string& text) {
+  const auto fail = [&text]() {
+    return UsageError("--shard '" + text + "' is not I/N with 1 <= I <= N (shards are numbered from 1), e.g. --shard 1/4");
+  };
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw fail();
+  Shard s;
+  const auto number = [&](const std::string& part, int& value) {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) throw fail();
+    value = std::stoi(part);
+  };
+  number(text.substr(0, slash), s.index);
+  number(text.substr(slash + 1), s.count);
+  if (s.count < 1 || s.index < 1 || s.index > s.count) throw fail();
+  return s;
+}
+
+// Per response: campaign 1's significant sources and each source's rejection rate.
+struct ResponseSummary {
+  std::string response;
+  bool first_ok = false;
+  std::string first_error;
+  std::vector<std::string> first_significant;
+  int analysed = 0;
+  std::vector<std::pair<std::string, double>> rejection;  // in model order, every source
+};
+
+std::vector<ResponseSummary> Summarise(const std::vector<doe::CampaignAnova>& anova, double alpha) {
+  std::vector<ResponseSummary> out;
+  if (anova.empty()) return out;
+  for (std::size_t j = 0; j < anova[0].responses.size(); ++j) {
+    ResponseSummary s;
+    const doe::ResponseAnova& first = anova[0].responses[j];
+    s.response = first.response;
+    s.first_ok = first.ok;
+    s.first_error = first.error;
+    for (const auto& row : first.sources) {
+      if (row.p < alpha) s.first_significant.push_back(row.name);
+    }
+    std::vector<std::string> names;
+    std::map<std::string, int> rejected;
+    for (const doe::CampaignAnova& c : anova) {
+      const doe::ResponseAnova& r = c.responses[j];
+      if (!r.ok) continue;
+      ++s.analysed;
+      for (const auto& row : r.sources) {
+        if (!rejected.count(row.name)) names.push_back(row.name);
+        rejected[row.name] += row.p < alpha ? 1 : 0;
+      }
+    }
+    for (const std::string& n : names) s.rejection.emplace_back(n, static_cast<double>(rejected[n]) / s.analysed);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
+  return s.empty() ? "-" : s;
+}
+
+}  // namespace
+
+int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
+  po::options_description desc(
+      "vodoe run [SCENARIO] [options]\n"
+      "Simulates and analyses every flight of N Monte Carlo replicates of the scenario's campaign (without "
+      "SCENARIO, the embedded thesis campaign), with the ANOVA of every response per campaign");
+  desc.add_options()("scenario", po::value<std::string>()->default_value(""), "scenario YAML file, or embedded:NAME")(
+      "out", po::value<std::string>(), "output directory (default: vodoe-out/<scenario name>)")(
+      "replicates", po::value<int>()->default_value(1), "Monte Carlo replicates of the whole campaign")(
+      "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it")(
+      "seed", po::value<std::uint64_t>(), "master seed of every random stream, instead of the scenario's")(
+      "resume", po::bool_switch(), "continue the run in --out from its journal, flying only the missing flights")(
+      "shard", po::value<std::string>(), "fly only shard I of N (1-based, e.g. 2/4); merge the shards with vodoe merge")(
+      "no-report", po::bool_switch(), "do not write report.html");
+  const std::vector<std::string> formats = {"table", "json"};
+  AddFormatOption(desc, formats);
+  po::variables_map vm;
+  if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
+  const OutputFormat format = ParseFormat(vm, formats);
+  const int campaigns = vm["replicates"].as<int>();
+  if (campaigns < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(campaigns));
+  const int threads = vm["threads"].as<int>();
+  if (threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(threads));
+  const Shard shard = vm.count("shard") ? ParseShard(vm["shard"].as<std::string>()) : Shard{};
+  const bool resume = vm["resume"].as<bool>();
+
+  doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  if (vm.count("seed")) scenario.seed = vm["seed"].as<std::uint64_t>();
+  const doe::Design design = doe::BuildScenarioDesign(scenario);
+  const std::string name = doe::DisplayName(scenario);
+
+  namespace fs = std::filesystem;
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / name;
+  const std::string stem = shard.count == 1 ? "results" : "results.shard-" + std::to_string(shard.index) + "-of-" +
+                                                               std::to_string(shard.count);
+  const std::string journal_path = (dir / (stem + ".journal")).string();
+  const std::string results_path = (dir / (stem + ".h5")).string();
+  if (!resume) {
+    for (const std::string& p : {journal_path, results_path}) {
+      std::error_code ec;
+      if (fs::exists(p, ec)) {
+        throw std::runtime_error("'" + p + "' exists from an earlier run; pass --resume to continue that run, or " +
+                                 "choose another --out directory.");
+      }
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
+
+  doe::CampaignRunOptions options;
+  options.campaigns = campaigns;
+  options.threads = threads;
+  options.shard_index = shard.index - 1;
+  options.shard_count = shard.count;
+  const std::size_t units = doe::CampaignUnits(design, options).size();
+
+  results::JournalHeader header;
+  header.scenario_name = name;
+  header.scenario_hash = results::HashText(scenario.text);
+  header.seed = scenario.seed;
+  header.campaigns = campaigns;
+  header.shard_index = options.shard_index;
+  header.shard_count = options.shard_count;
+  header.analysis = doe::DescribeAnalysis(scenario.analysis);
+  results::FlightJournal journal = results::FlightJournal::Open(journal_path, header, resume);
+  const std::size_t from_journal = journal.Finished().size();
+
+  ProgressLine progress("flying", units > from_journal ? units - from_journal : 0, "flights");
+  doe::CampaignResults results;
+  results.flights = doe::RunFlights(scenario, design, options, journal.Finished(), [&](const doe::FlightResult& f) {
+    journal.Append(f);
+    progress.Advance();
+  });
+  progress.Finish();
+
+  results.scenario_name = name;
+  results.scenario_text = scenario.text;
+  results.seed = scenario.seed;
+  results.design = design;
+  results.campaigns = campaigns;
+  results.noise_model = scenario.analysis.noise_model;
+  results.anova_model = doe::ResolveAnovaModel(scenario, design);
+  results.shard_index = options.shard_index;
+  results.shard_count = options.shard_count;
+  results.vodoe_version = kVodoeVersion;
+  if (shard.count == 1) results.anova = doe::AnalyzeCampaigns(scenario, design, results.flights);
+  results::WriteCampaignHdf5(results_path, results);
+  std::string report_path;
+  if (!vm["no-report"].as<bool>() && shard.count == 1) {
+    results::ReportOptions report;
+    report.alpha = scenario.analysis.anova.alpha;
+    report_path = results::WriteReport(results, dir.string(), report);
+  }
+
+  int not_completed = 0, ident_failed = 0;
+  for (const doe::FlightResult& f : results.flights) {
+    not_completed += f.status != "completed";
+    ident_failed += !f.ident.ok;
+  }
+  const double alpha = scenario.analysis.anova.alpha;
+  const std::vector<ResponseSummary> summary = Summarise(results.anova, alpha);
+  const std::size_t flown = results.flights.size() - from_journal;
+
+  if (format == OutputFormat::kJson) {
+    nlohmann::ordered_json j;
+    j["scenario"] = name;
+    j["seed"] = scenario.seed;
+    j["campaigns"] = campaigns;
+    j["runs"] = design.runs.size();
+    j["flights"] = results.flights.size();
+    j["flown"] = flown;
+    j["from_journal"] = from_journal;
+    j["not_completed"] = not_completed;
+    j["ident_failed"] = ident_failed;
+    j["shard"] = {{"index", shard.index}, {"count", shard.count}};
+    if (shard.count == 1) {
+      nlohmann::ordered_json responses = nlohmann::ordered_json::array();
+      for (const ResponseSummary& s : summary) {
+        nlohmann::ordered_json rates = nlohmann::ordered_json::object();
+        for (const auto& [source, rate] : s.rejection) rates[source] = rate;
+        responses.push_back({{"response", s.response},
+                             {"campaign_1", {{"ok", s.first_ok}, {"error", s.first_error}, {"significant", s.first_significant}}},
+                             {"analysed_campaigns", s.analysed},
+                             {"rejection_rate", rates}});
+      }
+      j["anova"] = {{"model", results.anova_model},
+                    {"sstype", scenario.analysis.anova.sstype},
+                    {"alpha", alpha},
+                    {"responses", responses}};
+    } else {
+      j["anova"] = nullptr;
+    }
+    j["paths"] = {{"out", dir.string()},
+                  {"journal", journal_path},
+                  {"results", results_path},
+                  {"report", report_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(report_path)}};
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+
+  out << "vodoe run: " << name << ", seed " << scenario.seed << ", " << campaigns << " campaign"
+      << (campaigns == 1 ? "" : "s") << " x " << design.runs.size() << " runs";
+  if (shard.count > 1) out << ", shard " << shard.index << "/" << shard.count;
+  out << ": " << results.flights.size() << " flights (" << flown << " flown now, " << from_journal
+      << " from the journal), " << not_completed << " not completed, " << ident_failed << " identifications failed\n";
+  if (shard.count > 1) {
+    out << "no ANOVA in a shard: merge the shards with 'vodoe merge' to analyse the campaigns\n";
+  } else {
+    static const char* const kTypes[] = {"", "I", "II", "III"};
+    out << "ANOVA of each campaign: " << results.anova_model << " model, Type " << kTypes[scenario.analysis.anova.sstype]
+        << " sums of squares, significance level " << alpha << "\n\n";
+    std::size_t width = 8;
+    for (const ResponseSummary& s : summary) width = std::max(width, s.response.size());
+    std::ostringstream rate_header;
+    rate_header << "rejection rate over " << campaigns << " campaign" << (campaigns == 1 ? "" : "s");
+    out << std::left << std::setw(static_cast<int>(width)) << "response" << "  " << std::setw(34)
+        << "significant in campaign 1" << "  " << rate_header.str() << "\n";
+    for (const ResponseSummary& s : summary) {
+      std::ostringstream rates;
+      rates << std::fixed << std::setprecision(2);
+      bool any = false;
+      for (const auto& [source, rate] : s.rejection) {
+        if (rate == 0.0) continue;
+        rates << (any ? ", " : "") << source << " " << rate;
+        any = true;
+      }
+      std::string rate_text = s.analysed == 0 ? "not analysed" : any ? rates.str() : "-";
+      if (s.analysed > 0 && s.analysed < campaigns) rate_text += " (of " + std::to_string(s.analysed) + " analysed)";
+      out << std::setw(static_cast<int>(width)) << s.response << "  " << std::setw(34)
+          << (s.first_ok ? Join(s.first_significant) : std::string("not analysed")) << "  " << rate_text << "\n";
+    }
+    for (const ResponseSummary& s : summary) {
+      if (!s.first_ok) out << "note: " << s.response << " in campaign 1: " << s.first_error << "\n";
+    }
+    out << "\n";
+  }
+  out << "wrote " << results_path;
+  if (!report_path.empty()) out << " and " << report_path;
+  out << " (journal " << journal_path << ")\n";
+  return 0;
+}
+
+}  // namespace vodoe::cli

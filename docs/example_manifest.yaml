@@ -1,0 +1,38 @@
+# An example manifest for `vodoe analyze` (doe/manifest.h): four real flights of a 2^2 campaign
+# in height and trajectory angular velocity, each with a VO log and a motion-capture log in the
+# TUM trajectory format ("timestamp tx ty tz qx qy qz qw", '#' comments). Paths are relative to
+# this file's directory. tests/cli/analyze_cli_test.cc runs `vodoe analyze` on this file with
+# synthetic logs written at these paths, so the example stays valid.
+#
+#   vodoe analyze docs/example_manifest.yaml --out out/example --write-errors
+name: example-campaign
+description: >-
+  2^2 factorial on the VO error of a quadrotor: height and TAV, one flight per cell; the ZED
+  VO logged on the onboard clock in its own odometry frame, OptiTrack at 240 Hz.
+factors:                         # the syntax of a scenario's factors
+  - {name: height, unit: m, levels: [1, 2]}
+  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}
+ingest:                          # every key is optional; the defaults are in doe/manifest.h
+  format: tum                    # tum | csv (csv: a header row; name the columns below)
+  columns: {t: t, x: x, y: y, z: z}
+  time_offset: 0.05              # s added to every VO time to put it on the MOCAP clock
+  alignment: rigid               # none (same frame, as the thesis) | translation | rigid | similarity
+  association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py)
+  max_difference: 0.02           # s, nearest only
+  max_gap: 0.1                   # s, VO times in a longer MOCAP gap are dropped
+  resample: auto                 # auto (only when frames are missing) | always | never
+  resample_tolerance: 0.5
+analysis:                        # as a scenario's analysis section; these are the defaults
+  noise_model: nkgm
+  taus: octave
+  ident: {method: po-moesp, order: 3, block_rows: 10, feedthrough: false}
+  anova: {model: auto, sstype: 3, alpha: 0.05}
+flights:
+  - {name: run01, vo: logs/run01_vo.txt, mocap: logs/run01_mocap.txt, levels: {height: 1, tav: 0.2}}
+  - {name: run02, vo: logs/run02_vo.txt, mocap: logs/run02_mocap.txt, levels: {height: 2, tav: 0.2}}
+  - {name: run03, vo: logs/run03_vo.txt, mocap: logs/run03_mocap.txt, levels: {height: 1, tav: 0.6}}
+  - name: run04
+    vo: logs/run04_vo.txt
+    mocap: logs/run04_mocap.txt
+    levels: {height: 2, tav: 0.6}
+    time_offset: 0.08            # this flight's clocks differed by more

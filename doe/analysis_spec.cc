@@ -1,0 +1,195 @@
+#include "doe/analysis_spec.h"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "doe/yaml_reader.h"
+
+namespace vodoe::doe {
+namespace {
+
+// The first rule `spec` breaks, as (dotted key, message), or nothing. One list of rules serves
+// Validate() and the parser (which reports it at the key's file position).
+std::optional<std::pair<std::string, std::string>> FirstViolation(const AnalysisSpec& s) {
+  if (s.estimator == estimation::AllanEstimator::kModified) {
+    return std::pair<std::string, std::string>(
+        "estimator", "the modified Allan variance cannot be fitted with the noise terms' closed forms of the plain "
+                     "Allan variance; use overlapping or non_overlapping");
+  }
+  if (s.taus == estimation::TauGrid::kExplicit) {
+    return std::pair<std::string, std::string>("taus", "expected octave, decade or all");
+  }
+  if (s.ident.block_rows < 2) {
+    return std::pair<std::string, std::string>(
+        "ident.block_rows", "must be 2 or more, found " + std::to_string(s.ident.block_rows));
+  }
+  if (s.ident.order < 0) {
+    return std::pair<std::string, std::string>(
+        "ident.order", "must be 1 or more, or auto (0), found " + std::to_string(s.ident.order));
+  }
+  if (s.ident.order >= s.ident.block_rows) {
+    return std::pair<std::string, std::string>(
+        "ident.order", "the order " + std::to_string(s.ident.order) + " must be smaller than the block rows (" +
+                           std::to_string(s.ident.block_rows) + "); raise ident.block_rows or lower the order");
+  }
+  if (s.anova.sstype < 1 || s.anova.sstype > 3) {
+    return std::pair<std::string, std::string>(
+        "anova.sstype", "expected 1, 2 or 3 (sequential, hierarchical or marginal sums of squares), found " +
+                            std::to_string(s.anova.sstype));
+  }
+  if (!(s.anova.alpha > 0.0 && s.anova.alpha < 1.0)) {
+    return std::pair<std::string, std::string>(
+        "anova.alpha", "the significance level must lie strictly between 0 and 1, found " + std::to_string(s.anova.alpha));
+  }
+  return std::nullopt;
+}
+
+std::string TauGridName(estimation::TauGrid grid) {
+  switch (grid) {
+    case estimation::TauGrid::kOctave: return "octave";
+    case estimation::TauGrid::kDecade: return "decade";
+    case estimation::TauGrid::kAll: return "all";
+    case estimation::TauGrid::kExplicit: break;
+  }
+  return "explicit";
+}
+
+std::string EstimatorName(estimation::AllanEstimator e) {
+  switch (e) {
+    case estimation::AllanEstimator::kOverlapping: return "overlapping";
+    case estimation::AllanEstimator::kNonOverlapping: return "non_overlapping";
+    case estimation::AllanEstimator::kModified: break;
+  }
+  return "modified";
+}
+
+// The shortest text that reads back as the same double.
+std::string ShortestNumber(double v) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
+
+void AnalysisSpec::Validate() const {
+  if (const auto v = FirstViolation(*this)) throw std::invalid_argument("analysis." + v->first + ": " + v->second + ".");
+}
+
+std::string AnovaModelChoiceName(AnovaModelChoice model) {
+  switch (model) {
+    case AnovaModelChoice::kAuto: return "auto";
+    case AnovaModelChoice::kMain: return "main";
+    case AnovaModelChoice::kTwoWay: return "2way";
+    case AnovaModelChoice::kFull: return "full";
+  }
+  return "auto";
+}
+
+AnovaModelChoice ParseAnovaModelChoice(const std::string& name) {
+  if (name == "auto") return AnovaModelChoice::kAuto;
+  if (name == "main") return AnovaModelChoice::kMain;
+  if (name == "2way") return AnovaModelChoice::kTwoWay;
+  if (name == "full") return AnovaModelChoice::kFull;
+  throw std::invalid_argument("The ANOVA model '" + name + "' is not one of auto, main, 2way, full.");
+}
+
+AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
+  r.AllowKeys({"noise_model", "taus", "estimator", "ident", "anova"});
+  AnalysisSpec s;
+  if (r.Has("noise_model")) {
+    const std::string name = r.Require<std::string>("noise_model");
+    try {
+      s.noise_model = estimation::ParseNoiseModel(name);
+    } catch (const std::invalid_argument&) {
+      r.Fail("noise_model", "expected nk, nkgm or nkgmr, found '" + name + "'");
+    }
+  }
+  const std::string taus = r.Get<std::string>("taus", "octave");
+  if (taus == "octave") {
+    s.taus = estimation::TauGrid::kOctave;
+  } else if (taus == "decade") {
+    s.taus = estimation::TauGrid::kDecade;
+  } else if (taus == "all") {
+    s.taus = estimation::TauGrid::kAll;
+  } else {
+    r.Fail("taus", "expected octave, decade or all, found '" + taus + "'");
+  }
+  const std::string estimator = r.Get<std::string>("estimator", "overlapping");
+  if (estimator == "overlapping") {
+    s.estimator = estimation::AllanEstimator::kOverlapping;
+  } else if (estimator == "non_overlapping") {
+    s.estimator = estimation::AllanEstimator::kNonOverlapping;
+  } else if (estimator == "modified") {
+    s.estimator = estimation::AllanEstimator::kModified;  // refused below, with the reason
+  } else {
+    r.Fail("estimator", "expected overlapping or non_overlapping, found '" + estimator + "'");
+  }
+  std::optional<YamlReader> ident, anova;
+  if (r.Has("ident")) {
+    ident = r.Child("ident");
+    ident->AllowKeys({"method", "order", "block_rows", "feedthrough"});
+    if (ident->Has("method")) {
+      const std::string method = ident->Require<std::string>("method");
+      try {
+        s.ident.method = estimation::ParseSubspaceMethod(method);
+      } catch (const std::invalid_argument&) {
+        ident->Fail("method", "expected moesp or po-moesp, found '" + method + "'");
+      }
+    }
+    if (ident->Has("order")) {
+      const YAML::Node order = ident->Node()["order"];
+      if (order.IsScalar() && order.Scalar() == "auto") {
+        s.ident.order = 0;
+      } else {
+        try {
+          s.ident.order = ident->As<int>(order, "order");
+        } catch (const ScenarioError&) {
+          ident->Fail("order", "expected a whole number (1 or more, or 0 for automatic) or auto, found '" +
+                                   (order.IsScalar() ? order.Scalar() : std::string("a list or mapping")) + "'");
+        }
+      }
+    }
+    s.ident.block_rows = ident->Get<int>("block_rows", s.ident.block_rows);
+    s.ident.feedthrough = ident->Get<bool>("feedthrough", s.ident.feedthrough);
+  }
+  if (r.Has("anova")) {
+    anova = r.Child("anova");
+    anova->AllowKeys({"model", "sstype", "alpha"});
+    if (anova->Has("model")) {
+      const std::string model = anova->Require<std::string>("model");
+      try {
+        s.anova.model = ParseAnovaModelChoice(model);
+      } catch (const std::invalid_argument&) {
+        anova->Fail("model", "expected auto, main, 2way or full, found '" + model + "'");
+      }
+    }
+    s.anova.sstype = anova->Get<int>("sstype", s.anova.sstype);
+    s.anova.alpha = anova->Get<double>("alpha", s.anova.alpha);
+  }
+  if (const auto v = FirstViolation(s)) {
+    const std::string& key = v->first;
+    const auto dot = key.find('.');
+    if (dot == std::string::npos) r.Fail(key, v->second);
+    const std::optional<YamlReader>& section = key.compare(0, dot, "ident") == 0 ? ident : anova;
+    // A rule on a sub-key the file did not give (a default broke it together with another key)
+    // is reported at the section, or at `analysis` itself.
+    if (!section) r.Fail(key, v->second);
+    section->Fail(key.substr(dot + 1), v->second);
+  }
+  return s;
+}
+
+std::string DescribeAnalysis(const AnalysisSpec& s) {
+  return "noise_model=" + estimation::NoiseModelName(s.noise_model) + " taus=" + TauGridName(s.taus) +
+         " estimator=" + EstimatorName(s.estimator) + " ident.method=" + estimation::ToString(s.ident.method) +
+         " ident.order=" + std::to_string(s.ident.order) + " ident.block_rows=" + std::to_string(s.ident.block_rows) +
+         " ident.feedthrough=" + (s.ident.feedthrough ? "true" : "false") +
+         " anova.model=" + AnovaModelChoiceName(s.anova.model) + " anova.sstype=" + std::to_string(s.anova.sstype) +
+         " anova.alpha=" + ShortestNumber(s.anova.alpha);
+}
+
+}  // namespace vodoe::doe

@@ -1,0 +1,92 @@
+// The analysis a campaign run applies to every simulated flight and to every campaign — the
+// `analysis:` section of a scenario: the Allan-variance estimator, τ grid and noise model of the
+// per-axis noise-term fit (thesis section 2.1), the subspace identification of the 3 × 3
+// innovation model (section 3.1), and the ANOVA of the responses over the runs of a campaign
+// (sections 2.2, 2.3, 3.3).
+//
+//   analysis:
+//     noise_model: nkgm          # nk | nkgm | nkgmr
+//     taus: octave               # octave | decade | all
+//     estimator: overlapping     # overlapping | non_overlapping
+//     ident: {method: po-moesp, order: 3, block_rows: 10, feedthrough: false}
+//     anova: {model: auto, sstype: 3, alpha: 0.05}
+//
+//   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
+//   DescribeAnalysis(a);   // "noise_model=nkgm taus=octave … anova.alpha=0.05"
+//
+// Every key is optional (the defaults are the thesis' choices); unknown keys and bad values are
+// ScenarioErrors naming file:line:column and the key.
+#pragma once
+
+#include <string>
+
+#include "estimation/allan/allan_variance.h"
+#include "estimation/allan/noise_fit.h"
+#include "estimation/linear_model/anova.h"
+#include "estimation/subspace/subspace_identification.h"
+
+namespace vodoe::doe {
+
+class YamlReader;
+
+// The terms of the campaign ANOVA (estimation/linear_model/model_terms.h).
+enum class AnovaModelChoice {
+  kAuto,    // "auto": 2way when it leaves error degrees of freedom in the design, else main
+  kMain,    // "main": main effects only (the thesis' 1-way ANOVA)
+  kTwoWay,  // "2way": main effects and every two-factor interaction (the thesis' 2-way ANOVA)
+  kFull,    // "full": every interaction (needs replicates for error degrees of freedom)
+};
+
+struct AnalysisSpec {
+  // The noise terms fitted to each axis' Allan variance; nkgm (N, K, T_B, Q_B) is the thesis'
+  // model without the rate ramp. nkgmr adds R, which the thesis fitted too but which is
+  // poorly determined by flights of a minute; nk is the cheapest and most robust.
+  estimation::NoiseModelKind noise_model = estimation::NoiseModelKind::kNKGM;
+  // The averaging times of the Allan variance: octave (m = 1, 2, 4, …: about log2(N) points,
+  // nearly independent) is what the fit's weights assume best; all costs O(N²) per axis.
+  estimation::TauGrid taus = estimation::TauGrid::kOctave;
+  // overlapping (every start index, best confidence) or non_overlapping (the thesis' eq. 2.2).
+  // The modified Allan variance is not offered: the fit uses the closed forms of the plain one.
+  estimation::AllanEstimator estimator = estimation::AllanEstimator::kOverlapping;
+
+  struct Ident {
+    // po-moesp (the thesis' MOESP-PO, eq. 3.25–3.30) or moesp (biased under coloured noise).
+    estimation::SubspaceMethod method = estimation::SubspaceMethod::kPoMoesp;
+    // Model order n; 0 (written "auto" or 0) = the largest logarithmic singular-value gap.
+    // The thesis' models have n = 3 (section 3.2: input, state and output are 3-vectors).
+    int order = 3;
+    // Block rows s of the Hankel matrices (> order). Cost grows as s² per sample.
+    int block_rows = 10;
+    // false: D = 0, the thesis' choice (section 3.2).
+    bool feedthrough = false;
+  } ident;
+
+  struct Anova {
+    AnovaModelChoice model = AnovaModelChoice::kAuto;
+    // Type of the sums of squares: 1 (sequential), 2 (hierarchical), 3 (marginal, the thesis').
+    int sstype = 3;
+    // Significance level of the summaries (significant sources, rejection rates); it changes
+    // no stored number.
+    double alpha = 0.05;
+  } anova;
+
+  // Throws std::invalid_argument naming the key, the value and the rule it broke.
+  void Validate() const;
+};
+
+// Reads an `analysis:` mapping (every key optional) and validates it.
+AnalysisSpec ParseAnalysisSpec(const YamlReader& section);
+
+// The canonical one-line description of every key, in file order, e.g.
+// "noise_model=nkgm taus=octave estimator=overlapping ident.method=po-moesp ident.order=3
+//  ident.block_rows=10 ident.feedthrough=false anova.model=auto anova.sstype=3 anova.alpha=0.05"
+// (numbers in their shortest round-trip form): equal text ⇔ equal analysis. A campaign journal
+// stores it, so that resuming with a different analysis is refused.
+std::string DescribeAnalysis(const AnalysisSpec& spec);
+
+// "auto" / "main" / "2way" / "full" and back; the parser throws std::invalid_argument naming
+// the word and the choices.
+std::string AnovaModelChoiceName(AnovaModelChoice model);
+AnovaModelChoice ParseAnovaModelChoice(const std::string& name);
+
+}  // namespace vodoe::doe

@@ -1,0 +1,115 @@
+// The plain results of a campaign run (`vodoe run`): what the per-flight analysis found on each
+// simulated flight, next to the truth the generator used, and the campaign-level ANOVA of every
+// response, for every Monte Carlo replicate of the whole campaign. Value types only: the runner
+// (doe/campaign_runner.h) fills them, the store (results/campaign_store.h) writes and reads them,
+// the report (results/report.h) draws them.
+//
+// Indices: a campaign run has `campaigns` Monte Carlo replicates of the scenario's design (each a
+// whole campaign, every run of the run sheet once); a flight is one (campaign, run) unit. Its
+// random streams are keyed (seed, design_point, campaign * design replicates + run replicate),
+// so every flight is a pure function of the scenario, the seed and its indices: the results are
+// identical on any number of threads, shards or ranks.
+//
+//   std::vector<FlightResult> flights = RunFlights(scenario, design, {.campaigns = 100}, {}, {});
+//   flights[i].noise[0].fit.n - flights[i].noise[0].truth.n;        // error of N on axis x
+//   std::vector<CampaignAnova> anova = AnalyzeCampaigns(scenario, design, flights);
+//   anova[c].responses[j].sources[k].p;                              // campaign c, response j
+#pragma once
+
+#include <array>
+#include <complex>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "doe/design.h"
+#include "estimation/allan/noise_fit.h"
+#include "estimation/allan/noise_terms.h"
+#include "estimation/linear_model/anova.h"
+
+namespace vodoe::doe {
+
+inline constexpr int kAxes = 3;                      // x, y, z
+inline constexpr std::array<const char*, kAxes> kAxisNames = {"x", "y", "z"};
+
+// The Allan analysis of one axis of one flight's VO error (thesis section 2.1).
+struct AxisNoiseResult {
+  estimation::NoiseTerms truth;    // the generator's coefficients (after the non-positive policy)
+  bool truth_known = false;        // the noise component is the only error component
+  estimation::NoiseTerms fit;      // the fitted terms (model of the scenario's analysis)
+  estimation::NoiseTermErrors se;  // their standard errors (NaN at a bound)
+  double reduced_chi2 = 0.0;
+  // The overlapping Allan deviation the fit used, with its 68 % interval.
+  std::vector<double> tau, adev, ci_low, ci_high;
+};
+
+// The identified 3x3 innovation model of one flight (thesis section 3.1-3.3).
+struct IdentResult {
+  bool ok = false;                 // false: identification failed; `error` says why
+  std::string error;
+  int order = 0;
+  Eigen::MatrixXd A, B, C, K, innovation_cov;
+  Eigen::VectorXd singular_values;
+  std::vector<std::complex<double>> eig_A;
+  double dsigma_B = 0.0;                        // σ_max(B) − σ_min(B)
+  std::array<double, kAxes> sigma_G_max{};      // peak of each singular value of G(e^{jω})
+  double e_max = 0.0;                           // max_t ‖y(t)‖
+  // eq. 3.70 on the flight itself: mean and standard deviation of |y − ŷ| of the steady-state
+  // complete predictor, per output.
+  std::array<double, kAxes> predictor_abs_mean{}, predictor_abs_std{};
+};
+
+// One simulated flight and its analysis.
+struct FlightResult {
+  int campaign = 0;          // 0-based Monte Carlo replicate of the campaign
+  int run = 0;               // 1-based run of the run sheet
+  int design_point = 0;      // 0-based cell
+  int replicate = 0;         // 0-based replicate of the cell inside the design
+  std::string status;        // sim::FlightStatusName
+  double duration = 0.0;     // s flown
+  double tracking_rms = 0.0; // m
+  int vo_samples = 0;
+  std::array<AxisNoiseResult, kAxes> noise;
+  IdentResult ident;
+};
+
+// The names of the per-flight responses the campaign ANOVA analyses, in this order:
+// N_x, N_y, N_z, K_x, …, Q_B_z (noise terms of the fitted model), then dsigma_B, sigma_G1_max,
+// sigma_G2_max, sigma_G3_max, e_max (model characteristics).
+std::vector<std::string> ResponseNames(estimation::NoiseModelKind model);
+// The value of response `index` (of ResponseNames) for a flight; NaN when it is missing
+// (identification failed).
+double ResponseValue(const FlightResult& flight, estimation::NoiseModelKind model, std::size_t index);
+
+// The ANOVA of one response over the runs of one campaign.
+struct ResponseAnova {
+  std::string response;
+  bool ok = false;           // false: not analysable (a missing value, no error df); `error` says why
+  std::string error;
+  std::vector<estimation::AnovaRow> sources;
+  estimation::AnovaRow residual;
+};
+
+struct CampaignAnova {
+  int campaign = 0;
+  std::vector<ResponseAnova> responses;  // in ResponseNames order
+};
+
+// Everything `vodoe run` produced.
+struct CampaignResults {
+  std::string scenario_name;
+  std::string scenario_text;     // the YAML, for provenance
+  std::uint64_t seed = 1;
+  Design design;
+  int campaigns = 1;             // Monte Carlo replicates of the whole campaign
+  estimation::NoiseModelKind noise_model = estimation::NoiseModelKind::kNKGM;
+  std::string anova_model;       // "main", "2way" or "full": the terms of every ANOVA
+  int shard_index = 0, shard_count = 1;  // which flights this file holds (flight i: i % count == index)
+  std::string vodoe_version;
+  std::vector<FlightResult> flights;   // sorted by (campaign, run)
+  std::vector<CampaignAnova> anova;    // one per complete campaign, sorted; empty in a partial shard
+};
+
+}  // namespace vodoe::doe

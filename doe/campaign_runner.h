@@ -1,0 +1,102 @@
+// The campaign runner: simulates every flight of a campaign run — `campaigns` Monte Carlo
+// replicates of the scenario's run sheet — and analyses each one as the thesis did (Allan
+// variance and noise-term fit per axis, PO-MOESP innovation model, its characteristics and
+// Kalman predictor), then the ANOVA of every response over the runs of each campaign.
+// A composition of parts that each stand alone: CampaignFlightSpec (MakeFlightSpec with the
+// campaign's stream key) → sim::SimulateFlight → AnalyzeFlight (doe/flight_analysis.h) →
+// AnalyzeCampaigns. Persistence is the caller's: it receives every finished flight through
+// `on_flight_done` (the CLI appends it to the journal) and passes the flights it already has
+// through `done`, which are not flown again.
+//
+//   CampaignRunOptions run{.campaigns = 100, .threads = 2};
+//   std::vector<FlightResult> flights = RunFlights(scenario, design, run, {}, nullptr);
+//   std::vector<CampaignAnova> anova = AnalyzeCampaigns(scenario, design, flights);
+//
+// Stream keys: the flight of campaign c and run sheet entry r (design point p, replicate q of
+// the cell) is keyed (seed, p, c · stride + q), stride = CampaignReplicateStride(design) — the
+// design's replicates per cell — so that campaign 0 is exactly `vodoe simulate --run r` and the
+// campaigns never share a stream.
+//
+// Reproducibility: a flight is a pure function of (scenario, seed, campaign, run), flights are
+// returned sorted by (campaign, run), and the ANOVA is computed in that order afterwards, so the
+// results are bit-identical for any thread count, shard split or rank count.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "doe/campaign_result.h"
+#include "doe/design.h"
+#include "doe/scenario.h"
+#include "estimation/linear_model/anova.h"
+#include "sim/flight_simulator.h"
+
+namespace vodoe::doe {
+
+struct CampaignRunOptions {
+  // Monte Carlo replicates of the whole campaign (each flies every run of the run sheet).
+  int campaigns = 1;
+  // OpenMP threads over flights; 0 = the OpenMP default. Does not change any result.
+  int threads = 0;
+  // Fly only the flights i (in (campaign, run) order) with i % shard_count == shard_index
+  // (0-based here; the CLI's --shard I/N is 1-based).
+  int shard_index = 0;
+  int shard_count = 1;
+};
+
+// One unit of work: campaign c (0-based), run sheet index (0-based into design.runs).
+struct FlightUnit {
+  int campaign = 0;
+  int run_index = 0;
+};
+
+// The units of this shard, in canonical (campaign, run) order. Throws std::invalid_argument
+// for campaigns < 1 or a shard outside 0 <= index < count.
+std::vector<FlightUnit> CampaignUnits(const Design& design, const CampaignRunOptions& options);
+
+// The replicates per cell of the design: 1 + the largest DesignRun::replicate (the design's
+// `replicates`, or more for a centre cell with several centre points).
+int CampaignReplicateStride(const Design& design);
+
+// The simulator's input of a unit: MakeFlightSpec with key.replicate = campaign · stride +
+// run.replicate. Throws std::invalid_argument as MakeFlightSpec does.
+sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& design, const FlightUnit& unit);
+
+// Simulates and analyses one unit. A flight that crashes or an identification that fails is
+// recorded in the result (status, ident.ok / ident.error), never thrown: one bad replicate
+// must not end a campaign of thousands. Bad input (a spec that cannot be built, a trajectory
+// that leaves the arena) throws std::invalid_argument, as it would for every campaign.
+FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit);
+
+// Every unit of the shard that is not in `done`; returns `done` plus the new flights, sorted.
+// `on_flight_done` (may be empty) is called once per new flight, serialised (never two at once),
+// from the worker thread that flew it. Every run's spec and trajectory is checked before any
+// flight starts. Throws std::invalid_argument for bad options, for a flight held twice in
+// `done`, and for bad input; an exception from `on_flight_done` (e.g. a full disk) stops the
+// flights not yet started and is rethrown (std::runtime_error) after the running ones end.
+std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& design, const CampaignRunOptions& options,
+                                     const std::vector<FlightResult>& done,
+                                     const std::function<void(const FlightResult&)>& on_flight_done);
+
+// The terms every campaign ANOVA of this scenario and design uses: "main", "2way" or "full"
+// (analysis.anova.model, with auto resolved: 2way when that model can be fitted with error
+// degrees of freedom left, else main).
+std::string ResolveAnovaModel(const Scenario& scenario, const Design& design);
+
+// The model every campaign ANOVA of this design uses: the run sheet as categorical factors with
+// its level labels (as `vodoe design` prints them), the terms `terms` ("main", "2way" or "full",
+// e.g. from ResolveAnovaModel) and the scenario's sums-of-squares type. Throws
+// std::invalid_argument (from estimation::AnovaModel) when the model cannot be fitted.
+estimation::AnovaModel CampaignAnovaModel(const Scenario& scenario, const Design& design, const std::string& terms);
+
+// The ANOVA of every response (ResponseNames) over the runs of each campaign whose flights are
+// all present, with the terms of ResolveAnovaModel and the scenario's sums-of-squares type; one
+// AnovaModel serves every campaign. The factors enter as categorical factors with the run
+// sheet's level labels. A response with a missing value (a failed identification or Allan
+// analysis), a constant response, or a model that cannot be fitted to the design gives
+// ok = false with the reason. Campaigns in increasing order; incomplete ones are skipped.
+std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Design& design,
+                                            const std::vector<FlightResult>& flights);
+
+}  // namespace vodoe::doe

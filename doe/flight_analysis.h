@@ -1,0 +1,55 @@
+// The analysis of one simulated flight as the thesis analysed each of its flights: per axis the
+// Allan variance of the VO error and the fit of the noise terms (section 2.1), next to the
+// generator's true coefficients; then the PO-MOESP innovation model from the VO position to the
+// VO error (section 3.1, eq. 3.31), its characteristics (section 3.3) and its steady-state
+// complete Kalman predictor run over the same flight (section 3.2, eq. 3.59–3.63 and 3.70).
+//
+//   sim::FlightRecord record = sim::SimulateFlight(spec, scenario.simulation.flight);
+//   FlightResult r = AnalyzeFlight(record, scenario.analysis);
+//   r.noise[2].fit.n - r.noise[2].truth.n;           // error of N on axis z
+//   if (r.ident.ok) r.ident.sigma_G_max[0];
+//
+// Details:
+//  - The VO error samples are the series, treated as rate data (DESIGN.md conventions, the
+//    thesis): σ²(τ) at τ = m / rate with rate = the VO rate the
+//    generator used (record.spec.error.rate), 68.27 % chi-squared intervals with the
+//    Greenhall–Riley EDF, then FitNoiseModel with the spec's noise model.
+//  - truth = the coefficients the generator used for that axis (after the non-positive policy);
+//    truth_known only when the noise component is the only error component, since the
+//    state-space and physical parts add Allan variance that eq. 2.19 does not describe.
+//  - Identification: u = VO position, y = VO error (both T × 3), the spec's method, order,
+//    block rows and feedthrough, noise model (K, innovation covariance) estimated. Predictor
+//    from the estimated x(0); |y_k − ŷ_k| statistics per output (eq. 3.70 taken per axis).
+//
+// Nothing is thrown for a flight that cannot be analysed: an identification that fails (too
+// few samples, an input that is not persistently exciting, an unstable predictor A − K C) gives
+// ident.ok = false and ident.error; an axis whose Allan analysis cannot run (too few samples for
+// the fit) keeps empty τ/ADEV and a zero fit, and the status then reads
+// "<flight status>: not analysed: <why>". Otherwise status is sim::FlightStatusName: a flight
+// that ended early (collision) is analysed on the samples it has.
+//
+// campaign and run are the caller's to set (AnalyzeFlight knows only the record); design_point
+// and replicate are the record's stream key's (SimulateAndAnalyze sets replicate to the cell's
+// replicate in the design instead of the campaign's stream replicate).
+#pragma once
+
+#include "doe/analysis_spec.h"
+#include "doe/campaign_result.h"
+#include "sim/flight_simulator.h"
+
+namespace vodoe::doe {
+
+// The result does not depend on the caller's thread settings (Eigen is built with
+// EIGEN_DONT_PARALLELIZE, see CMakeLists.txt).
+FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec);
+
+// The noise-term fit of one axis alone (the first half of AnalyzeFlight), for tests and tools.
+// Throws std::invalid_argument when the series is too short for the grid or the fit.
+AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error, double rate_hz,
+                                 const AnalysisSpec& spec);
+
+// The identification part alone; never throws (failures are in ok / error).
+IdentResult IdentifyFlightModel(const Eigen::MatrixXd& vo_position, const Eigen::MatrixXd& vo_error,
+                                const AnalysisSpec& spec);
+
+}  // namespace vodoe::doe

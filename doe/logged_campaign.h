@@ -1,0 +1,113 @@
+// The analysis of a campaign of real flights (`vodoe analyze MANIFEST`): every flight of a
+// manifest (doe/manifest.h) is ingested — its VO and MOCAP logs read, the MOCAP position
+// associated with each VO time, the VO track aligned to the MOCAP frame over the whole flight,
+// the VO error formed as VO − MOCAP (the thesis' definition: VO position minus the MOCAP
+// "ground truth", sections 1.3.4–1.3.5), its timing checked and, when the frames are not uniform,
+// resampled — and then analysed exactly as `vodoe run` analyses a simulated flight: the Allan
+// variance and noise-term fit per axis (doe::AnalyzeAxisNoise), the PO-MOESP model from the VO
+// position to the VO error (doe::IdentifyFlightModel), and the ANOVA of every response over
+// the flights (doe::AnalyzeCampaigns), so that the results file and report are those of a
+// simulated campaign with one Monte Carlo replicate.
+//
+//   Manifest m = LoadManifestFile("campaign.yaml");
+//   LoggedCampaign c = AnalyzeLoggedCampaignDetailed(m);
+//   results::WriteCampaignHdf5("out/results.h5", c.results);
+//   c.flights[0].alignment.rms;  c.results.flights[0].noise[2].fit.n;
+//
+// The per-flight steps, in order:
+//  1. read both logs (doe/flight_log.h);
+//  2. associate (estimation/ingest/time_association.h) with the flight's time offset: VO times
+//     the MOCAP cannot cover are dropped and counted;
+//  3. align the associated VO positions onto the MOCAP positions with the manifest's alignment
+//     (estimation/ingest/trajectory_alignment.h) — one transform for the whole flight;
+//  4. error = aligned VO − MOCAP at each kept VO time;
+//  5. timing of the kept VO times (estimation/ingest/sample_timing.h): when resampling applies,
+//     the error and the aligned VO position are interpolated onto the grid at the median rate,
+//     and that is the analysis rate; otherwise the samples are taken as they are at the mean
+//     rate F_s = (n_s − 1)/T (thesis eq. 1.3);
+//  6. AnalyzeAxisNoise per axis at that rate and IdentifyFlightModel(u = aligned VO position,
+//     y = error), as doe/flight_analysis.h does for a simulated flight.
+//
+// The runs: run k is the manifest's k-th flight (1-based), design_point the index of its level
+// combination in the full factorial of the manifest's factors (standard order, first factor
+// fastest, as BuildDesign numbers a full design; design_points is the full factorial's size),
+// replicate the number of earlier flights at the same combination. One campaign (campaign 0).
+// FlightResult: status "logged", truth_known = false and zero truth (there is no generator),
+// duration = the span of the analysed VO times, tracking_rms = NaN (no reference trajectory).
+// The flight names are in the manifest text stored with the results (scenario_text): run k ↔
+// flights[k − 1].
+//
+// Why a bad flight is an error here and not a recorded status as in `vodoe run`: a simulated
+// campaign of thousands of flights must not end because one replicate crashed, and the crash is
+// itself a result; a logged flight that cannot be read, associated, aligned or Allan-analysed is
+// a defect of the user's data or manifest that only the user can fix, and an analysis that
+// silently left it out would change the design the ANOVA assumes. So a LoggedFlightError names
+// the flight, the file and what was wrong. An identification that fails is still recorded
+// (ident.ok = false), as for simulated flights: that is a finding about the data, not a defect.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "doe/campaign_result.h"
+#include "doe/design.h"
+#include "doe/manifest.h"
+#include "doe/scenario.h"
+#include "estimation/ingest/sample_timing.h"
+#include "estimation/ingest/trajectory_alignment.h"
+
+namespace vodoe::doe {
+
+class LoggedFlightError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What the ingest of one flight did, and the series it produced.
+struct IngestedFlight {
+  std::string name;
+  std::string vo_path, mocap_path;
+  Eigen::Index vo_rows = 0, mocap_rows = 0;  // samples read from each log
+  double time_offset = 0.0;                  // s, added to the VO times
+  // Association: VO samples kept, and dropped by reason (estimation::Association).
+  Eigen::Index associated = 0;
+  Eigen::Index dropped_outside = 0, dropped_in_gap = 0, dropped_unmatched = 0;
+  double largest_mocap_interval = 0.0;       // s
+  estimation::Alignment alignment;           // VO frame → MOCAP frame; rms = RMS of the error after it
+  estimation::SampleTiming timing;           // of the associated VO times
+  bool resampled = false;
+  double rate_hz = 0.0;                      // the rate of the analysed series
+
+  // One row per associated VO sample, on the MOCAP clock: the row of the VO log it came from,
+  // the aligned VO position, the MOCAP position at that time, and the error VO − MOCAP (what
+  // --write-errors writes).
+  std::vector<Eigen::Index> vo_index;
+  Eigen::VectorXd t;
+  Eigen::MatrixX3d vo, mocap, error;
+  // The series analysed: the rows above, or their resampling onto the uniform grid.
+  Eigen::VectorXd analysed_t;
+  Eigen::MatrixX3d analysed_vo, analysed_error;
+};
+
+// Steps 1–5 for one flight of the manifest. Throws LoggedFlightError naming the flight and file.
+IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flight);
+
+// The run sheet of the manifest's flights (see above) and a Scenario carrying the manifest's
+// name, text, factors and analysis — what AnalyzeCampaigns and ResolveAnovaModel read.
+Design LoggedDesign(const Manifest& manifest);
+Scenario LoggedScenario(const Manifest& manifest);
+
+struct LoggedCampaign {
+  CampaignResults results;              // as `vodoe run` fills it; campaigns = 1
+  std::vector<IngestedFlight> flights;  // in manifest order (results.flights[k] is flights[k])
+};
+
+// Every flight ingested and analysed, then the campaign ANOVA. Throws LoggedFlightError for the
+// first flight that cannot be analysed.
+LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest);
+CampaignResults AnalyzeLoggedCampaign(const Manifest& manifest);
+
+}  // namespace vodoe::doe

@@ -1,0 +1,93 @@
+// A campaign manifest: the real flights of a campaign — for each, its VO log, its motion-capture
+// log and the factor levels it was flown at — with the factors, how to ingest the logs and the
+// analysis, read from a YAML file with the strict checks of a scenario file (doe/scenario.h).
+// `vodoe analyze MANIFEST` (doe/logged_campaign.h) analyses it as `vodoe run` analyses a
+// simulated campaign.
+//
+//   name: my-campaign                     # default: the file's stem
+//   factors:                              # the syntax of a scenario's factors
+//     - {name: height, unit: m, levels: [1, 2]}
+//     - {name: yf, levels: ["no", "yes"]}
+//   ingest:                               # every key optional; these are the defaults
+//     format: tum                         # tum | csv (both logs)
+//     columns: {t: t, x: x, y: y, z: z}   # csv: the header names of time and position
+//     time_offset: 0.0                    # s, added to the VO times (VO clock → MOCAP clock)
+//     alignment: none                     # none | translation | rigid | similarity
+//     association: interpolate            # interpolate | nearest (TUM associate.py)
+//     max_difference: 0.02                # s, nearest: largest time difference of a pair
+//     max_gap: 0.1                        # s, interpolate: longest MOCAP interval bridged
+//     resample: auto                      # auto | always | never (estimation/ingest/sample_timing.h)
+//     resample_tolerance: 0.5             # auto: largest relative interval deviation kept as is
+//   analysis: {...}                       # as a scenario's (doe/analysis_spec.h)
+//   flights:
+//     - {name: run01, vo: logs/run01_vo.txt, mocap: logs/run01_mocap.txt,
+//        levels: {height: 1, yf: "no"}, time_offset: 0.013}   # time_offset: this flight's own
+//
+//   Manifest m = LoadManifestFile("campaign.yaml");
+//   m.flights[0].vo_path;                 // resolved against the manifest's directory
+//
+// Why alignment defaults to none: the thesis logged VO and MOCAP in one East-North-Up frame
+// (section 1.3.5), and any alignment fitted over the flight also absorbs the part of the VO
+// error that looks like a rigid motion (its mean, a slow rotation of the drift), which changes
+// the error being analysed; choose rigid (or similarity for monocular VO) only when the frames
+// really differ. The printed alignment RMS shows when they do.
+//
+// Errors are ScenarioErrors "file:line:column: key: message"; unknown keys are errors. Every
+// flight names every factor with one of its levels; flight names are unique and usable as file
+// names (letters, digits, '_', '-', '.').
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "doe/analysis_spec.h"
+#include "doe/factor.h"
+#include "doe/flight_log.h"
+#include "estimation/ingest/sample_timing.h"
+#include "estimation/ingest/time_association.h"
+#include "estimation/ingest/trajectory_alignment.h"
+
+namespace vodoe::doe {
+
+// The `ingest:` section: how the logs of every flight are read and turned into a VO error.
+struct IngestSpec {
+  LogFormat format = LogFormat::kTum;  // of both logs of every flight
+  LogColumns columns;                  // csv: the header names of t, x, y, z
+  // interpolate (default) or nearest; time_offset 0 s (the default of every flight; a flight's
+  // own time_offset replaces it); max_gap 0.1 s; max_difference 0.02 s
+  // (estimation/ingest/time_association.h).
+  estimation::AssociationOptions association;
+  // none: the thesis' single frame (see above). rigid costs nothing more but changes the error.
+  estimation::AlignmentKind alignment = estimation::AlignmentKind::kNone;
+  // auto: resample onto a uniform grid at the median rate only when an interval deviates from
+  // the median by more than resample_tolerance (dropped frames, MOCAP gaps); jitter below it is
+  // left alone, since interpolation would smooth white noise (estimation/ingest/sample_timing.h).
+  estimation::ResamplePolicy resample = estimation::ResamplePolicy::kAuto;
+  double resample_tolerance = 0.5;
+};
+
+struct ManifestFlight {
+  std::string name;
+  std::string vo_path, mocap_path;  // as resolved against the manifest's directory
+  std::vector<int> level_index;     // per factor of the manifest: index into Factor::labels
+  double time_offset = 0.0;         // s: the flight's time_offset, or ingest.time_offset
+  std::string where;                // "file:line:column" of the flight's entry, for messages
+};
+
+struct Manifest {
+  std::string name;
+  std::string description;
+  std::string source;      // the file name, for messages
+  std::string text;        // the YAML as read, stored with the results for provenance
+  std::string directory;   // the relative log paths are resolved against it
+  std::vector<Factor> factors;
+  IngestSpec ingest;
+  AnalysisSpec analysis;
+  std::vector<ManifestFlight> flights;
+};
+
+Manifest LoadManifestFile(const std::string& path);
+// `directory` resolves the relative log paths ("" = the working directory).
+Manifest LoadManifestText(const std::string& text, const std::string& source, const std::string& directory);
+
+}  // namespace vodoe::doe

@@ -1,0 +1,505 @@
+#include "doe/power_study.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/non_central_f.hpp>
+
+#include "doe/campaign_runner.h"
+#include "estimation/linear_model/anova.h"
+#include "estimation/linear_model/factorial_data.h"
+#include "estimation/linear_model/model_terms.h"
+
+namespace vodoe::doe {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A source is null in the truth when its share of the true cell values' corrected total sum of
+// squares is below this (see the header: round-off leaves ~1e-30 relative).
+constexpr double kTrueEffectShare = 1e-10;
+
+// The ANOVA model of one replicate count, with the projections of each cell's indicator (the
+// bias of SS computed from estimated cell means, see the header).
+struct ModelAt {
+  int replicates = 0;
+  std::string terms;                           // "main" / "2way" / "full"
+  std::optional<estimation::AnovaModel> model;
+  std::string error;                           // why there is no model
+  std::vector<std::size_t> cell_of_run;        // index into the pilot's cell list
+  Eigen::MatrixXd indicator_ss;                // terms × cells: SS_t(1_c)
+  Eigen::RowVectorXd indicator_error_ss;       // cells: SS_E(1_c)
+};
+
+ModelAt BuildModelAt(const Scenario& scenario, const Design& design, int replicates,
+                     const std::map<int, std::size_t>& cell_index) {
+  ModelAt m;
+  m.replicates = replicates;
+  m.terms = ResolveAnovaModel(scenario, design);
+  for (const DesignRun& run : design.runs) {
+    const auto it = cell_index.find(run.design_point);
+    if (it == cell_index.end()) {
+      throw std::invalid_argument("Design point " + std::to_string(run.design_point) + " of the design with " +
+                                  std::to_string(replicates) + " replicates per cell has no flight in the pilot.");
+    }
+    m.cell_of_run.push_back(it->second);
+  }
+  try {
+    m.model.emplace(CampaignAnovaModel(scenario, design, m.terms));
+  } catch (const std::invalid_argument& e) {
+    m.error = "the " + m.terms + " ANOVA model cannot be fitted with " + std::to_string(replicates) +
+              " replicate" + (replicates == 1 ? "" : "s") + " per cell: " + e.what();
+    return m;
+  }
+  Eigen::MatrixXd indicators = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(design.runs.size()),
+                                                     static_cast<Eigen::Index>(cell_index.size()));
+  for (std::size_t i = 0; i < m.cell_of_run.size(); ++i) {
+    indicators(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(m.cell_of_run[i])) = 1.0;
+  }
+  estimation::AnovaBatch batch;
+  m.model->AnalyzeMany(indicators, batch, /*p_values=*/false);
+  m.indicator_ss = batch.ss;
+  m.indicator_error_ss = batch.error_ss;
+  return m;
+}
+
+Eigen::VectorXd PerRun(const ModelAt& m, const std::vector<double>& per_cell) {
+  Eigen::VectorXd y(static_cast<Eigen::Index>(m.cell_of_run.size()));
+  for (std::size_t i = 0; i < m.cell_of_run.size(); ++i) y[static_cast<Eigen::Index>(i)] = per_cell[m.cell_of_run[i]];
+  return y;
+}
+
+// The analytic numbers of every term of one model for one response.
+struct AnalyticTerms {
+  std::vector<double> lambda, power, lambda_true, power_true, true_ss;
+  double true_total_ss = kNaN;
+  double lambda_error = kNaN;
+};
+
+AnalyticTerms AnalyticAt(const ModelAt& m, const ResponsePower& r, const std::vector<double>& inverse_n, double alpha) {
+  AnalyticTerms a;
+  const std::size_t terms = m.model->TermNames().size();
+  a.lambda.assign(terms, kNaN);
+  a.power.assign(terms, kNaN);
+  a.lambda_true.assign(terms, kNaN);
+  a.power_true.assign(terms, kNaN);
+  a.true_ss.assign(terms, kNaN);
+  if (!r.error.empty()) return a;
+  const double df2 = m.model->ErrorDf();
+  const estimation::AnovaTable table = m.model->Analyze(PerRun(m, r.cell_means));
+  for (std::size_t t = 0; t < terms; ++t) {
+    double bias = 0.0;
+    for (std::size_t c = 0; c < inverse_n.size(); ++c) {
+      bias += m.indicator_ss(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) * inverse_n[c];
+    }
+    const double df1 = m.model->TermDf()[static_cast<Eigen::Index>(t)];
+    a.lambda[t] = std::max(0.0, table.sources[t].ss / r.sigma2 - bias);
+    a.power[t] = NoncentralFPower(df1, df2, a.lambda[t], alpha);
+  }
+  double error_bias = 0.0;
+  for (std::size_t c = 0; c < inverse_n.size(); ++c) {
+    error_bias += m.indicator_error_ss[static_cast<Eigen::Index>(c)] * inverse_n[c];
+  }
+  a.lambda_error = std::max(0.0, table.error.ss / r.sigma2 - error_bias);
+  if (!r.true_values.empty()) {
+    const estimation::AnovaTable truth = m.model->Analyze(PerRun(m, r.true_values));
+    a.true_total_ss = truth.total.ss;
+    for (std::size_t t = 0; t < terms; ++t) {
+      const double df1 = m.model->TermDf()[static_cast<Eigen::Index>(t)];
+      a.true_ss[t] = truth.sources[t].ss;
+      a.lambda_true[t] = truth.sources[t].ss / r.sigma2;
+      a.power_true[t] = NoncentralFPower(df1, df2, a.lambda_true[t], alpha);
+    }
+  }
+  return a;
+}
+
+// The true value of noise-term response `index` in one flight (the generator's coefficient).
+double TrueResponseValue(const FlightResult& f, std::size_t index) {
+  const estimation::NoiseTerms& t = f.noise[index % kAxes].truth;
+  switch (index / kAxes) {
+    case 0: return t.n;
+    case 1: return t.k;
+    case 2: return t.t_b;
+    case 3: return t.q_b;
+    default: return t.r;
+  }
+}
+
+std::string Plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
+
+// The pilot of one response: cell means, pooled variance, truth.
+ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::map<int, std::size_t>& cell_index,
+                            estimation::NoiseModelKind noise_model, std::size_t index, const std::string& name,
+                            std::size_t noise_responses, std::vector<double>& inverse_n) {
+  ResponsePower r;
+  r.response = name;
+  r.index = index;
+  const std::size_t cells = cell_index.size();
+  std::vector<std::vector<double>> values(cells);
+  r.truth_known = index < noise_responses && !pilot.empty();
+  std::vector<double> truth(cells, kNaN);
+  for (const FlightResult& f : pilot) {
+    const std::size_t c = cell_index.at(f.design_point);
+    const double v = ResponseValue(f, noise_model, index);
+    if (std::isfinite(v)) {
+      values[c].push_back(v);
+    } else {
+      ++r.pilot_missing;
+    }
+    if (r.truth_known) {
+      if (!f.noise[index % kAxes].truth_known) {
+        r.truth_known = false;
+      } else if (std::isnan(truth[c])) {
+        truth[c] = TrueResponseValue(f, index);
+      }
+    }
+  }
+  r.cell_means.assign(cells, kNaN);
+  inverse_n.assign(cells, kNaN);
+  double pooled = 0.0, df = 0.0, smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::vector<double>& v = values[c];
+    r.pilot_values += static_cast<int>(v.size());
+    if (v.empty()) {
+      r.error = "the pilot has no value of " + name + " in design point " + std::to_string(c) +
+                " (every flight of that cell failed this analysis)";
+      continue;
+    }
+    double mean = 0.0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double ss = 0.0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    r.cell_means[c] = mean;
+    inverse_n[c] = 1.0 / static_cast<double>(v.size());
+    pooled += ss;
+    df += static_cast<double>(v.size()) - 1.0;
+    if (v.size() >= 2) {
+      const double var = ss / (static_cast<double>(v.size()) - 1.0);
+      smallest = std::min(smallest, var);
+      largest = std::max(largest, var);
+    }
+  }
+  r.sigma2_df = df;
+  r.sigma2 = df > 0.0 ? pooled / df : kNaN;
+  r.cell_variance_ratio = largest > 0.0 && smallest > 0.0 ? largest / smallest : kNaN;
+  if (r.error.empty() && df <= 0.0) {
+    r.error = "the pilot has one value of " + name + " per cell, so no within-cell variance; fly more campaigns";
+  }
+  if (r.error.empty() && !(r.sigma2 > 0.0)) {
+    r.error = "the pilot's values of " + name + " do not vary within any cell, so the noncentrality is undefined";
+  }
+  if (r.truth_known) r.true_values = truth;
+  return r;
+}
+
+// The indices (into ResponseNames) of the responses to study.
+std::vector<std::size_t> SelectedResponses(const Scenario& scenario, const PowerStudyOptions& options) {
+  const std::vector<std::string> names = ResponseNames(scenario.analysis.noise_model);
+  std::vector<std::size_t> selected;
+  if (options.responses.empty()) {
+    for (std::size_t j = 0; j < names.size(); ++j) selected.push_back(j);
+    return selected;
+  }
+  for (const std::string& want : options.responses) {
+    const auto it = std::find(names.begin(), names.end(), want);
+    if (it == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("The response '" + want + "' is not one of the campaign analysis' responses (" +
+                                  list + ").");
+    }
+    selected.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  return selected;
+}
+
+}  // namespace
+
+const char* TrueEffectName(TrueEffect t) {
+  switch (t) {
+    case TrueEffect::kNo: return "no";
+    case TrueEffect::kYes: return "yes";
+    case TrueEffect::kUnknown: break;
+  }
+  return "unknown";
+}
+
+Interval WilsonInterval(int k, int n, double z) {
+  if (n <= 0) return {kNaN, kNaN};
+  // Wilson (1927): centre (p + z²/2n)/(1 + z²/n), half width z√(p(1−p)/n + z²/4n²)/(1 + z²/n).
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double denominator = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denominator;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denominator;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double NoncentralFPower(double df1, double df2, double lambda, double alpha) {
+  if (!(df1 > 0.0) || !(df2 > 0.0) || !std::isfinite(lambda)) return kNaN;
+  const boost::math::fisher_f_distribution<double> central(df1, df2);
+  const double critical = boost::math::quantile(boost::math::complement(central, alpha));
+  // Boost 1.74's non_central_f complement is wrong at λ = 0 (it returns α − 1); the central F is exact.
+  if (lambda <= 0.0) return alpha;
+  const boost::math::non_central_f_distribution<double> shifted(df1, df2, lambda);
+  return boost::math::cdf(boost::math::complement(shifted, critical));
+}
+
+int SmallestReplicates(const std::vector<int>& replicates, const std::vector<double>& power, double target) {
+  int best = 0;
+  for (std::size_t i = 0; i < replicates.size() && i < power.size(); ++i) {
+    if (power[i] >= target && (best == 0 || replicates[i] < best)) best = replicates[i];
+  }
+  return best;
+}
+
+Design ReplicatedDesign(const Scenario& scenario, int replicates) {
+  DesignSpec spec = scenario.design;
+  const bool blocked_by_replicate = spec.replicates > 1 && spec.blocks == spec.replicates;
+  spec.replicates = replicates;
+  if (blocked_by_replicate) spec.blocks = replicates;
+  try {
+    return BuildDesign(scenario.factors, spec, scenario.seed);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("The scenario's design cannot be built with " + Plural(replicates, "replicate") +
+                                " per cell: " + e.what());
+  }
+}
+
+std::vector<FlightResult> RegroupFlights(const Design& from, const std::vector<FlightResult>& flights, const Design& to,
+                                         int campaigns) {
+  const std::int64_t from_stride = CampaignReplicateStride(from), to_stride = CampaignReplicateStride(to);
+  std::map<std::pair<int, std::int64_t>, const FlightResult*> by_key;
+  for (const FlightResult& f : flights) {
+    by_key[{f.design_point, static_cast<std::int64_t>(f.campaign) * from_stride + f.replicate}] = &f;
+  }
+  std::vector<FlightResult> out;
+  for (int c = 0; c < campaigns; ++c) {
+    for (const DesignRun& run : to.runs) {
+      const auto it = by_key.find({run.design_point, static_cast<std::int64_t>(c) * to_stride + run.replicate});
+      if (it == by_key.end()) continue;
+      FlightResult f = *it->second;
+      f.campaign = c;
+      f.run = run.run;
+      f.replicate = run.replicate;
+      out.push_back(std::move(f));
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const FlightResult& a, const FlightResult& b) {
+    return a.campaign != b.campaign ? a.campaign < b.campaign : a.run < b.run;
+  });
+  return out;
+}
+
+std::size_t PowerStudyFlightCount(const Scenario& scenario, const PowerStudyOptions& options) {
+  options.Validate();
+  std::set<std::pair<int, std::int64_t>> keys;
+  for (int r : std::set<int>(options.replicates.begin(), options.replicates.end())) {
+    const Design d = ReplicatedDesign(scenario, r);
+    const std::int64_t stride = CampaignReplicateStride(d);
+    for (int c = 0; c < options.campaigns; ++c) {
+      for (const DesignRun& run : d.runs) keys.insert({run.design_point, c * stride + run.replicate});
+    }
+  }
+  return keys.size();
+}
+
+PowerStudy RunPowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
+                         const std::function<void(const FlightResult&)>& on_flight_done) {
+  options.Validate();
+  SelectedResponses(scenario, options);  // an unknown name fails now, not after the flights
+  PowerStudyOptions sorted = options;
+  const std::set<int> unique(options.replicates.begin(), options.replicates.end());
+  sorted.replicates.assign(unique.begin(), unique.end());
+  std::vector<Design> designs;
+  for (int r : sorted.replicates) designs.push_back(ReplicatedDesign(scenario, r));
+
+  CampaignRunOptions run;
+  run.campaigns = sorted.campaigns;
+  run.threads = sorted.threads;
+  std::vector<std::vector<FlightResult>> flights(designs.size());
+  // The largest design holds (without centre points) every flight of the smaller ones.
+  flights.back() = RunFlights(scenario, designs.back(), run, {}, on_flight_done);
+  std::size_t flown = flights.back().size();
+  for (std::size_t i = 0; i + 1 < designs.size(); ++i) {
+    const std::vector<FlightResult> done = RegroupFlights(designs.back(), flights.back(), designs[i], run.campaigns);
+    flights[i] = RunFlights(scenario, designs[i], run, done, on_flight_done);
+    flown += flights[i].size() - done.size();
+  }
+  PowerStudy study = AnalyzePowerStudy(scenario, sorted, designs, flights);
+  study.flights = flown;
+  return study;
+}
+
+PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
+                             const std::vector<Design>& designs, const std::vector<std::vector<FlightResult>>& flights) {
+  options.Validate();
+  std::vector<int> reps = options.replicates;
+  std::sort(reps.begin(), reps.end());
+  if (std::adjacent_find(reps.begin(), reps.end()) != reps.end() || reps != options.replicates) {
+    throw std::invalid_argument("AnalyzePowerStudy needs the replicate counts ascending and distinct, as the designs.");
+  }
+  if (designs.size() != reps.size() || flights.size() != reps.size()) {
+    throw std::invalid_argument("AnalyzePowerStudy was given " + std::to_string(designs.size()) + " designs and " +
+                                std::to_string(flights.size()) + " flight sets for " + std::to_string(reps.size()) +
+                                " replicate counts; it needs one of each per count.");
+  }
+  const estimation::NoiseModelKind noise_model = scenario.analysis.noise_model;
+  const std::vector<std::string> names = ResponseNames(noise_model);
+  const std::size_t noise_responses = names.size() - 5;  // the last five are model characteristics
+  const std::vector<std::size_t> selected = SelectedResponses(scenario, options);
+
+  PowerStudy study;
+  study.scenario = scenario.name;
+  study.alpha = scenario.analysis.anova.alpha;
+  study.target = options.target;
+  study.campaigns = options.campaigns;
+  study.replicates = reps;
+  study.pilot_replicates = reps.back();
+  for (const auto& f : flights) study.flights += f.size();
+
+  // The pilot: every flight of the largest design; cells in design-point order.
+  const std::vector<FlightResult>& pilot = flights.back();
+  std::map<int, std::size_t> cell_index;
+  for (const DesignRun& run : designs.back().runs) cell_index.emplace(run.design_point, 0);
+  std::size_t next = 0;
+  for (auto& [point, index] : cell_index) index = next++;
+  std::vector<std::vector<double>> inverse_n(selected.size());
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    study.responses.push_back(EstimatePilot(pilot, cell_index, noise_model, selected[s], names[selected[s]],
+                                            noise_responses, inverse_n[s]));
+  }
+
+  // The models of the listed replicate counts, and the Monte Carlo ANOVAs.
+  std::vector<ModelAt> models;
+  std::vector<std::vector<CampaignAnova>> anova;
+  for (std::size_t i = 0; i < reps.size(); ++i) {
+    models.push_back(BuildModelAt(scenario, designs[i], reps[i], cell_index));
+    study.models.push_back(models.back().terms);
+    study.error_df.push_back(models.back().model ? models.back().model->ErrorDf() : 0.0);
+    anova.push_back(AnalyzeCampaigns(scenario, designs[i], flights[i]));
+  }
+
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    ResponsePower& r = study.responses[s];
+    const std::size_t j = selected[s];
+    // The sources: every term of every r's model, in order of first appearance.
+    std::vector<std::string> sources;
+    for (const ModelAt& m : models) {
+      if (!m.model) continue;
+      for (const std::string& t : m.model->TermNames()) {
+        if (std::find(sources.begin(), sources.end(), t) == sources.end()) sources.push_back(t);
+      }
+    }
+    for (const std::string& name : sources) {
+      SourcePower sp;
+      sp.source = name;
+      sp.true_ss_share = kNaN;
+      r.sources.push_back(std::move(sp));
+    }
+    for (std::size_t i = 0; i < reps.size(); ++i) {
+      const ModelAt& m = models[i];
+      const AnalyticTerms a = m.model ? AnalyticAt(m, r, inverse_n[s], study.alpha) : AnalyticTerms{};
+      if (m.model && i + 1 == reps.size()) r.lambda_error = a.lambda_error;
+      for (SourcePower& sp : r.sources) {
+        PowerPoint p;
+        p.replicates = reps[i];
+        p.mc_power = p.mc_low = p.mc_high = kNaN;
+        p.lambda = p.power = p.lambda_true = p.power_true = kNaN;
+        std::size_t term = 0;
+        if (!m.model) {
+          p.note = m.error;
+        } else {
+          const auto& terms = m.model->TermNames();
+          term = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), sp.source) - terms.begin());
+          p.in_model = term < terms.size();
+          if (!p.in_model) p.note = "not a term of the " + m.terms + " model at r = " + std::to_string(reps[i]);
+        }
+        if (p.in_model) {
+          p.df1 = m.model->TermDf()[static_cast<Eigen::Index>(term)];
+          p.df2 = m.model->ErrorDf();
+          p.lambda = a.lambda[term];
+          p.power = a.power[term];
+          p.lambda_true = a.lambda_true[term];
+          p.power_true = a.power_true[term];
+          if (!r.true_values.empty()) {
+            // The largest model that has the source decides (the models only grow with r).
+            sp.true_ss_share = a.true_total_ss > 0.0 ? a.true_ss[term] / a.true_total_ss : 0.0;
+            sp.truth = sp.true_ss_share > kTrueEffectShare ? TrueEffect::kYes : TrueEffect::kNo;
+          }
+          // Monte Carlo: campaigns in increasing order, the source found by name.
+          std::string first_error;
+          for (const CampaignAnova& ca : anova[i]) {
+            const ResponseAnova& ra = ca.responses[j];
+            if (!ra.ok) {
+              if (first_error.empty()) first_error = ra.error;
+              continue;
+            }
+            for (const estimation::AnovaRow& row : ra.sources) {
+              if (row.name != sp.source) continue;
+              ++p.analysed;
+              p.rejected += row.p < study.alpha ? 1 : 0;
+            }
+          }
+          if (p.analysed > 0) {
+            p.mc_power = static_cast<double>(p.rejected) / p.analysed;
+            const Interval w = WilsonInterval(p.rejected, p.analysed);
+            p.mc_low = w.low;
+            p.mc_high = w.high;
+          } else {
+            p.note = first_error.empty() ? "no campaign was analysed" : first_error;
+          }
+        }
+        sp.points.push_back(std::move(p));
+      }
+    }
+    for (SourcePower& sp : r.sources) {
+      std::vector<double> mc;
+      for (const PowerPoint& p : sp.points) mc.push_back(p.mc_power);
+      sp.mc_needed = SmallestReplicates(reps, mc, options.target);
+    }
+  }
+
+  // The analytic needed replicates: r = 1, 2, … up to the search limit, stopping once every
+  // source of every response has reached the target (both variants) or the limit is reached.
+  std::map<int, std::size_t> listed;
+  for (std::size_t i = 0; i < reps.size(); ++i) listed[reps[i]] = i;
+  const auto all_found = [&study]() {
+    for (const ResponsePower& r : study.responses) {
+      for (const SourcePower& sp : r.sources) {
+        if (sp.analytic_needed == 0 || (!r.true_values.empty() && sp.analytic_true_needed == 0)) return false;
+      }
+    }
+    return true;
+  };
+  for (int rr = 1; rr <= options.analytic_max_replicates && !all_found(); ++rr) {
+    const auto it = listed.find(rr);
+    std::optional<ModelAt> built;
+    if (it == listed.end()) built = BuildModelAt(scenario, ReplicatedDesign(scenario, rr), rr, cell_index);
+    const ModelAt& m = it != listed.end() ? models[it->second] : *built;
+    if (!m.model) continue;
+    const auto& terms = m.model->TermNames();
+    for (std::size_t s = 0; s < study.responses.size(); ++s) {
+      ResponsePower& r = study.responses[s];
+      if (!r.error.empty()) continue;
+      const AnalyticTerms a = AnalyticAt(m, r, inverse_n[s], study.alpha);
+      for (SourcePower& sp : r.sources) {
+        const auto t = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), sp.source) - terms.begin());
+        if (t >= terms.size()) continue;
+        if (sp.analytic_needed == 0 && a.power[t] >= options.target) sp.analytic_needed = rr;
+        if (sp.analytic_true_needed == 0 && a.power_true[t] >= options.target) sp.analytic_true_needed = rr;
+      }
+    }
+  }
+  return study;
+}
+
+}  // namespace vodoe::doe

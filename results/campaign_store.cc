@@ -1,0 +1,1125 @@
+#include "results/campaign_store.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include <hdf5.h>
+
+#include "doe/fractional_factorial.h"
+#include "results/hdf5_handle.h"
+
+namespace vodoe::results {
+
+namespace {
+
+constexpr const char* kFormat = "vodoe-campaign";
+constexpr int kVersion = 1;
+constexpr int kTerms = 5;  // N, K, T_B, Q_B, R
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+using Dims = std::vector<hsize_t>;
+
+// Turns HDF5's automatic error printing off for the duration of one call and restores what the
+// caller had: failures become CampaignFileErrors, not a stack dump on stderr.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+using Handle = Hdf5Handle<CampaignFileError>;
+
+Handle StringType(const std::string& path) {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "HDF5 could not create a string type for '" + path + "'.");
+  if (H5Tset_size(t.get(), H5T_VARIABLE) < 0 || H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0) {
+    throw CampaignFileError("HDF5 could not make a UTF-8 variable-length string type for '" + path + "'.");
+  }
+  return t;
+}
+
+std::string DimsText(const Dims& dims) {
+  if (dims.empty()) return "a scalar";
+  std::string s;
+  for (std::size_t i = 0; i < dims.size(); ++i) s += (i ? " x " : "") + std::to_string(dims[i]);
+  return s;
+}
+
+std::size_t Count(const Dims& dims) {
+  std::size_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  return n;
+}
+
+// ---- writing ---------------------------------------------------------------------------------
+
+class Writer {
+ public:
+  explicit Writer(std::string path) : path_(std::move(path)) {}
+
+  void Fail(const std::string& what) const {
+    throw CampaignFileError("Cannot write the campaign file '" + path_ + "': HDF5 could not " + what + ".");
+  }
+
+  Handle Group(hid_t parent, const std::string& name) const {
+    return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                  "Cannot write the campaign file '" + path_ + "': HDF5 could not create the group '" + name + "'.");
+  }
+
+  void Data(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, const Dims& dims,
+            const void* values) const {
+    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+                 "Cannot write the campaign file '" + path_ + "': HDF5 could not create the shape of '" + name + "'.");
+    Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose, "Cannot write the campaign file '" + path_ + "': HDF5 could not create '" + name + "'.");
+    if (Count(dims) > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
+      Fail("write '" + name + "' (is the disk full?)");
+    }
+  }
+
+  void Doubles(hid_t parent, const std::string& name, const Dims& dims, const std::vector<double>& v) const {
+    Data(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, v.data());
+  }
+  void Ints(hid_t parent, const std::string& name, const Dims& dims, const std::vector<int>& v) const {
+    Data(parent, name, H5T_STD_I32LE, H5T_NATIVE_INT, dims, v.data());
+  }
+  void Flags(hid_t parent, const std::string& name, const Dims& dims, const std::vector<signed char>& v) const {
+    Data(parent, name, H5T_STD_I8LE, H5T_NATIVE_SCHAR, dims, v.data());
+  }
+  void Strings(hid_t parent, const std::string& name, const Dims& dims, const std::vector<std::string>& v) const {
+    Handle type = StringType(path_);
+    std::vector<const char*> ptrs;
+    ptrs.reserve(v.size());
+    for (const std::string& s : v) ptrs.push_back(s.c_str());
+    Data(parent, name, type.get(), type.get(), dims, ptrs.data());
+  }
+
+  void Attr(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, const void* value) const {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose, "Cannot write the campaign file '" + path_ + "'.");
+    Handle a(H5Acreate2(obj, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+             "Cannot write the campaign file '" + path_ + "': HDF5 could not create the attribute '" + name + "'.");
+    if (H5Awrite(a.get(), mem_type, value) < 0) Fail(std::string("write the attribute '") + name + "'");
+  }
+  void AttrInt(hid_t obj, const char* name, long long v) const { Attr(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &v); }
+  void AttrUInt64(hid_t obj, const char* name, unsigned long long v) const {
+    Attr(obj, name, H5T_STD_U64LE, H5T_NATIVE_ULLONG, &v);
+  }
+  void AttrString(hid_t obj, const char* name, const std::string& v) const {
+    Handle type = StringType(path_);
+    const char* p = v.c_str();
+    Attr(obj, name, type.get(), type.get(), &p);
+  }
+
+ private:
+  std::string path_;
+};
+
+const char* KindName(doe::FactorKind kind) {
+  return kind == doe::FactorKind::kQuantitative ? "quantitative" : "qualitative";
+}
+
+std::array<double, kTerms> TermValues(const estimation::NoiseTerms& t) { return {t.n, t.k, t.t_b, t.q_b, t.r}; }
+std::array<double, kTerms> TermValues(const estimation::NoiseTermErrors& e) { return {e.n, e.k, e.t_b, e.q_b, e.r}; }
+
+void WriteDesign(const Writer& w, hid_t file, const doe::Design& d) {
+  Handle g = w.Group(file, "design");
+  w.AttrInt(g.get(), "design_points", d.design_points);
+  const hsize_t nf = d.factors.size(), nr = d.runs.size();
+  std::vector<std::string> names, units, kinds;
+  for (const doe::Factor& f : d.factors) {
+    if (f.name.empty() || f.name.find('/') != std::string::npos || f.name == ".") {
+      throw CampaignFileError("The factor name '" + f.name +
+                              "' cannot name an HDF5 group; rename the factor in the scenario (no '/').");
+    }
+    names.push_back(f.name);
+    units.push_back(f.unit);
+    kinds.push_back(KindName(f.kind));
+  }
+  w.Strings(g.get(), "factor_names", {nf}, names);
+  w.Strings(g.get(), "factor_units", {nf}, units);
+  w.Strings(g.get(), "factor_kinds", {nf}, kinds);
+  w.Strings(g.get(), "block_words", {d.block_words.size()}, d.block_words);
+  {
+    Handle factors = w.Group(g.get(), "factors");
+    for (std::size_t i = 0; i < d.factors.size(); ++i) {
+      const doe::Factor& f = d.factors[i];
+      Handle fg = w.Group(factors.get(), f.name);
+      w.AttrInt(fg.get(), "index", static_cast<long long>(i));
+      w.Strings(fg.get(), "labels", {f.labels.size()}, f.labels);
+      w.Doubles(fg.get(), "values", {f.values.size()}, f.values);
+    }
+  }
+  std::vector<int> run, std_order, order, block, point, replicate, level_index;
+  std::vector<signed char> center;
+  std::vector<double> level_value;
+  std::vector<std::string> level_label;
+  for (const doe::DesignRun& r : d.runs) {
+    run.push_back(r.run);
+    std_order.push_back(r.std_order);
+    order.push_back(r.order);
+    block.push_back(r.block);
+    point.push_back(r.design_point);
+    replicate.push_back(r.replicate);
+    center.push_back(r.center ? 1 : 0);
+    if (r.levels.size() != nf) {
+      throw CampaignFileError("Run " + std::to_string(r.run) + " of the design has " + std::to_string(r.levels.size()) +
+                              " factor settings for " + std::to_string(nf) + " factors; the design is inconsistent.");
+    }
+    for (const doe::FactorSetting& s : r.levels) {
+      level_index.push_back(s.level_index);
+      level_value.push_back(s.value);
+      level_label.push_back(s.label);
+    }
+  }
+  w.Ints(g.get(), "run", {nr}, run);
+  w.Ints(g.get(), "std_order", {nr}, std_order);
+  w.Ints(g.get(), "order", {nr}, order);
+  w.Ints(g.get(), "block", {nr}, block);
+  w.Ints(g.get(), "design_point", {nr}, point);
+  w.Ints(g.get(), "replicate", {nr}, replicate);
+  w.Flags(g.get(), "center", {nr}, center);
+  w.Ints(g.get(), "level_index", {nr, nf}, level_index);
+  w.Doubles(g.get(), "level_value", {nr, nf}, level_value);
+  w.Strings(g.get(), "level_label", {nr, nf}, level_label);
+  if (d.fraction) {
+    const doe::FractionStructure& s = *d.fraction;
+    Handle fr = w.Group(g.get(), "fraction");
+    w.AttrInt(fr.get(), "k", s.k);
+    w.AttrInt(fr.get(), "p", s.p);
+    w.AttrInt(fr.get(), "resolution", s.resolution);
+    std::vector<int> factor, base, sign;
+    for (const doe::Generator& gen : s.generators) {
+      factor.push_back(gen.factor);
+      base.push_back(static_cast<int>(gen.base));
+      sign.push_back(gen.sign);
+    }
+    const hsize_t p = s.generators.size();
+    w.Ints(fr.get(), "generator_factor", {p}, factor);
+    w.Ints(fr.get(), "generator_base", {p}, base);
+    w.Ints(fr.get(), "generator_sign", {p}, sign);
+    w.Strings(fr.get(), "generator_text", {s.generator_text.size()}, s.generator_text);
+    w.Strings(fr.get(), "defining_relation", {s.defining_relation.size()}, s.defining_relation);
+  }
+}
+
+// Flat values plus (start, count) per item: the ragged layout of /flights/allan.
+struct Ragged {
+  std::vector<double> values;
+  std::vector<long long> start, count;
+  void Add(const std::vector<double>& v) {
+    start.push_back(static_cast<long long>(values.size()));
+    count.push_back(static_cast<long long>(v.size()));
+    values.insert(values.end(), v.begin(), v.end());
+  }
+};
+
+void WriteRaggedIndex(const Writer& w, hid_t g, const Dims& dims, const Ragged& r) {
+  w.Data(g, "start", H5T_STD_I64LE, H5T_NATIVE_LLONG, dims, r.start.data());
+  w.Data(g, "count", H5T_STD_I64LE, H5T_NATIVE_LLONG, dims, r.count.data());
+}
+
+std::vector<double> RowMajor(const Eigen::MatrixXd& m) {
+  std::vector<double> v;
+  v.reserve(m.size());
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) v.push_back(m(r, c));
+  return v;
+}
+
+std::vector<double> EigPairs(const std::vector<std::complex<double>>& eig) {
+  std::vector<double> v;
+  for (const auto& z : eig) {
+    v.push_back(z.real());
+    v.push_back(z.imag());
+  }
+  return v;
+}
+
+bool HasModel(const doe::IdentResult& id) { return id.A.size() > 0; }
+
+using Shape = std::pair<Eigen::Index, Eigen::Index>;
+Shape ShapeOf(const Eigen::MatrixXd& m) { return {m.rows(), m.cols()}; }
+
+// The shapes of A, B, C, K, innovation_cov and the eigenvalue count when every flight that has
+// a model has these same shapes and every flight without one has none at all; empty otherwise.
+std::optional<std::array<Shape, 6>> StackedShapes(const std::vector<doe::FlightResult>& flights) {
+  std::optional<std::array<Shape, 6>> shapes;
+  for (const doe::FlightResult& f : flights) {
+    const doe::IdentResult& id = f.ident;
+    const std::array<Shape, 6> s = {ShapeOf(id.A), ShapeOf(id.B), ShapeOf(id.C), ShapeOf(id.K),
+                                    ShapeOf(id.innovation_cov),
+                                    Shape(static_cast<Eigen::Index>(id.eig_A.size()), 2)};
+    if (!HasModel(id)) {
+      if (id.B.size() || id.C.size() || id.K.size() || id.innovation_cov.size() || !id.eig_A.empty()) return std::nullopt;
+      // A 0 × 0 A; B or C with a zero dimension but not 0 × 0 would not come back.
+      for (int i = 0; i < 5; ++i)
+        if (s[i] != Shape(0, 0)) return std::nullopt;
+      continue;
+    }
+    if (!shapes) {
+      shapes = s;
+    } else if (*shapes != s) {
+      return std::nullopt;
+    }
+  }
+  if (!shapes) {  // no flight has a model: stacked, 0-sized
+    shapes = std::array<Shape, 6>{};
+    (*shapes)[5] = Shape(0, 2);
+  }
+  return shapes;
+}
+
+void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResult>& flights) {
+  Handle g = w.Group(file, "flights");
+  const hsize_t n = flights.size();
+  std::vector<int> campaign, run, point, replicate, samples;
+  std::vector<std::string> status;
+  std::vector<double> duration, rms;
+  for (const doe::FlightResult& f : flights) {
+    campaign.push_back(f.campaign);
+    run.push_back(f.run);
+    point.push_back(f.design_point);
+    replicate.push_back(f.replicate);
+    samples.push_back(f.vo_samples);
+    status.push_back(f.status);
+    duration.push_back(f.duration);
+    rms.push_back(f.tracking_rms);
+  }
+  w.Ints(g.get(), "campaign", {n}, campaign);
+  w.Ints(g.get(), "run", {n}, run);
+  w.Ints(g.get(), "design_point", {n}, point);
+  w.Ints(g.get(), "replicate", {n}, replicate);
+  w.Ints(g.get(), "vo_samples", {n}, samples);
+  w.Strings(g.get(), "status", {n}, status);
+  w.Doubles(g.get(), "duration", {n}, duration);
+  w.Doubles(g.get(), "tracking_rms", {n}, rms);
+
+  {
+    Handle noise = w.Group(g.get(), "noise");
+    w.AttrString(noise.get(), "axes", "x,y,z");
+    w.AttrString(noise.get(), "terms", "N,K,T_B,Q_B,R");
+    std::vector<double> fit, truth, se, chi2;
+    std::vector<signed char> known;
+    for (const doe::FlightResult& f : flights) {
+      for (const doe::AxisNoiseResult& a : f.noise) {
+        for (double v : TermValues(a.fit)) fit.push_back(v);
+        for (double v : TermValues(a.truth)) truth.push_back(v);
+        for (double v : TermValues(a.se)) se.push_back(v);
+        known.push_back(a.truth_known ? 1 : 0);
+        chi2.push_back(a.reduced_chi2);
+      }
+    }
+    w.Doubles(noise.get(), "fit", {n, doe::kAxes, kTerms}, fit);
+    w.Doubles(noise.get(), "truth", {n, doe::kAxes, kTerms}, truth);
+    w.Doubles(noise.get(), "se", {n, doe::kAxes, kTerms}, se);
+    w.Flags(noise.get(), "truth_known", {n, doe::kAxes}, known);
+    w.Doubles(noise.get(), "reduced_chi2", {n, doe::kAxes}, chi2);
+  }
+  {
+    Handle allan = w.Group(g.get(), "allan");
+    Ragged tau, adev, low, high;
+    for (const doe::FlightResult& f : flights) {
+      for (const doe::AxisNoiseResult& a : f.noise) {
+        if (a.adev.size() != a.tau.size() || a.ci_low.size() != a.tau.size() || a.ci_high.size() != a.tau.size()) {
+          throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign) + ", run " +
+                                  std::to_string(f.run) + ") has tau, adev, ci_low, ci_high of different lengths.");
+        }
+        tau.Add(a.tau);
+        adev.Add(a.adev);
+        low.Add(a.ci_low);
+        high.Add(a.ci_high);
+      }
+    }
+    w.Doubles(allan.get(), "tau", {tau.values.size()}, tau.values);
+    w.Doubles(allan.get(), "adev", {adev.values.size()}, adev.values);
+    w.Doubles(allan.get(), "ci_low", {low.values.size()}, low.values);
+    w.Doubles(allan.get(), "ci_high", {high.values.size()}, high.values);
+    WriteRaggedIndex(w, allan.get(), {n, doe::kAxes}, tau);
+  }
+  {
+    Handle ident = w.Group(g.get(), "ident");
+    std::vector<signed char> ok;
+    std::vector<std::string> error;
+    std::vector<int> order;
+    std::vector<double> dsigma, emax, sigma_g, pmean, pstd;
+    Ragged sv;
+    for (const doe::FlightResult& f : flights) {
+      const doe::IdentResult& id = f.ident;
+      ok.push_back(id.ok ? 1 : 0);
+      error.push_back(id.error);
+      order.push_back(id.order);
+      dsigma.push_back(id.dsigma_B);
+      emax.push_back(id.e_max);
+      for (int a = 0; a < doe::kAxes; ++a) {
+        sigma_g.push_back(id.sigma_G_max[a]);
+        pmean.push_back(id.predictor_abs_mean[a]);
+        pstd.push_back(id.predictor_abs_std[a]);
+      }
+      sv.Add(std::vector<double>(id.singular_values.data(), id.singular_values.data() + id.singular_values.size()));
+    }
+    w.Flags(ident.get(), "ok", {n}, ok);
+    w.Strings(ident.get(), "error", {n}, error);
+    w.Ints(ident.get(), "order", {n}, order);
+    w.Doubles(ident.get(), "dsigma_B", {n}, dsigma);
+    w.Doubles(ident.get(), "e_max", {n}, emax);
+    w.Doubles(ident.get(), "sigma_G_max", {n, doe::kAxes}, sigma_g);
+    w.Doubles(ident.get(), "predictor_abs_mean", {n, doe::kAxes}, pmean);
+    w.Doubles(ident.get(), "predictor_abs_std", {n, doe::kAxes}, pstd);
+    {
+      Handle s = w.Group(ident.get(), "singular_values");
+      w.Doubles(s.get(), "values", {sv.values.size()}, sv.values);
+      WriteRaggedIndex(w, s.get(), {n}, sv);
+    }
+    static const char* const kMatrices[] = {"A", "B", "C", "K", "innovation_cov"};
+    auto matrix = [](const doe::IdentResult& id, int i) -> const Eigen::MatrixXd& {
+      switch (i) {
+        case 0: return id.A;
+        case 1: return id.B;
+        case 2: return id.C;
+        case 3: return id.K;
+        default: return id.innovation_cov;
+      }
+    };
+    if (const auto shapes = StackedShapes(flights)) {
+      w.AttrString(ident.get(), "layout", "stacked");
+      std::vector<signed char> has;
+      for (const doe::FlightResult& f : flights) has.push_back(HasModel(f.ident) ? 1 : 0);
+      w.Flags(ident.get(), "has_model", {n}, has);
+      for (int i = 0; i < 6; ++i) {
+        const auto [rows, cols] = (*shapes)[i];
+        std::vector<double> all;
+        all.reserve(n * rows * cols);
+        for (const doe::FlightResult& f : flights) {
+          if (!HasModel(f.ident)) {
+            all.insert(all.end(), static_cast<std::size_t>(rows * cols), kNaN);
+          } else {
+            const std::vector<double> v = i < 5 ? RowMajor(matrix(f.ident, i)) : EigPairs(f.ident.eig_A);
+            all.insert(all.end(), v.begin(), v.end());
+          }
+        }
+        w.Doubles(ident.get(), i < 5 ? kMatrices[i] : "eig_A", {n, hsize_t(rows), hsize_t(cols)}, all);
+      }
+    } else {
+      w.AttrString(ident.get(), "layout", "per_flight");
+      Handle models = w.Group(ident.get(), "models");
+      for (std::size_t k = 0; k < flights.size(); ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06zu", k);
+        Handle m = w.Group(models.get(), name);
+        const doe::IdentResult& id = flights[k].ident;
+        for (int i = 0; i < 5; ++i) {
+          const Eigen::MatrixXd& x = matrix(id, i);
+          w.Doubles(m.get(), kMatrices[i], {hsize_t(x.rows()), hsize_t(x.cols())}, RowMajor(x));
+        }
+        w.Doubles(m.get(), "eig_A", {id.eig_A.size(), 2}, EigPairs(id.eig_A));
+      }
+    }
+  }
+}
+
+void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnova>& anova) {
+  Handle g = w.Group(file, "anova");
+  const hsize_t nc = anova.size();
+  std::vector<std::string> responses, sources;
+  if (!anova.empty()) {
+    for (const doe::ResponseAnova& r : anova.front().responses) responses.push_back(r.response);
+  }
+  // The source names: the longest list of any response; every other must be a prefix of it
+  // (a response that could not be analysed has none).
+  for (const doe::CampaignAnova& c : anova) {
+    for (const doe::ResponseAnova& r : c.responses) {
+      if (r.sources.size() > sources.size()) {
+        sources.clear();
+        for (const estimation::AnovaRow& row : r.sources) sources.push_back(row.name);
+      }
+    }
+  }
+  const hsize_t nj = responses.size(), ns = sources.size();
+  std::vector<int> campaign, source_count;
+  std::vector<signed char> ok;
+  std::vector<std::string> error, residual_name;
+  std::vector<double> ss(nc * nj * ns, kNaN), df = ss, ms = ss, f = ss, p = ss;
+  std::vector<double> rss, rdf, rms, rf, rp;
+  for (std::size_t c = 0; c < anova.size(); ++c) {
+    campaign.push_back(anova[c].campaign);
+    if (anova[c].responses.size() != nj) {
+      throw CampaignFileError("The ANOVA of campaign " + std::to_string(anova[c].campaign) + " has " +
+                              std::to_string(anova[c].responses.size()) + " responses, the first campaign " +
+                              std::to_string(nj) + "; every campaign must analyse the same responses.");
+    }
+    for (std::size_t j = 0; j < nj; ++j) {
+      const doe::ResponseAnova& r = anova[c].responses[j];
+      if (r.response != responses[j]) {
+        throw CampaignFileError("Response " + std::to_string(j + 1) + " of the ANOVA of campaign " +
+                                std::to_string(anova[c].campaign) + " is '" + r.response + "', of the first campaign '" +
+                                responses[j] + "'; every campaign must analyse the same responses in the same order.");
+      }
+      ok.push_back(r.ok ? 1 : 0);
+      error.push_back(r.error);
+      source_count.push_back(static_cast<int>(r.sources.size()));
+      for (std::size_t k = 0; k < r.sources.size(); ++k) {
+        const estimation::AnovaRow& row = r.sources[k];
+        if (row.name != sources[k]) {
+          throw CampaignFileError("Source " + std::to_string(k + 1) + " of the ANOVA of '" + r.response +
+                                  "' in campaign " + std::to_string(anova[c].campaign) + " is '" + row.name +
+                                  "', elsewhere '" + sources[k] + "'; every ANOVA must have the same model terms.");
+        }
+        const std::size_t at = (c * nj + j) * ns + k;
+        ss[at] = row.ss;
+        df[at] = row.df;
+        ms[at] = row.ms;
+        f[at] = row.f;
+        p[at] = row.p;
+      }
+      residual_name.push_back(r.residual.name);
+      rss.push_back(r.residual.ss);
+      rdf.push_back(r.residual.df);
+      rms.push_back(r.residual.ms);
+      rf.push_back(r.residual.f);
+      rp.push_back(r.residual.p);
+    }
+  }
+  w.Ints(g.get(), "campaign", {nc}, campaign);
+  w.Strings(g.get(), "response_names", {nj}, responses);
+  w.Strings(g.get(), "source_names", {ns}, sources);
+  w.Flags(g.get(), "ok", {nc, nj}, ok);
+  w.Strings(g.get(), "error", {nc, nj}, error);
+  w.Ints(g.get(), "source_count", {nc, nj}, source_count);
+  w.Doubles(g.get(), "ss", {nc, nj, ns}, ss);
+  w.Doubles(g.get(), "df", {nc, nj, ns}, df);
+  w.Doubles(g.get(), "ms", {nc, nj, ns}, ms);
+  w.Doubles(g.get(), "f", {nc, nj, ns}, f);
+  w.Doubles(g.get(), "p", {nc, nj, ns}, p);
+  w.Strings(g.get(), "residual_name", {nc, nj}, residual_name);
+  w.Doubles(g.get(), "residual_ss", {nc, nj}, rss);
+  w.Doubles(g.get(), "residual_df", {nc, nj}, rdf);
+  w.Doubles(g.get(), "residual_ms", {nc, nj}, rms);
+  w.Doubles(g.get(), "residual_f", {nc, nj}, rf);
+  w.Doubles(g.get(), "residual_p", {nc, nj}, rp);
+}
+
+void WriteFile(const std::string& path, const std::string& target, const doe::CampaignResults& r) {
+  const Writer w(target);
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+              "Cannot create the campaign file '" + path + "'; check that its directory exists and is writable.");
+  const hid_t root = file.get();
+  w.AttrString(root, "format", kFormat);
+  w.AttrInt(root, "version", kVersion);
+  w.AttrString(root, "scenario_name", r.scenario_name);
+  w.AttrString(root, "scenario_text", r.scenario_text);
+  w.AttrUInt64(root, "seed", r.seed);
+  w.AttrInt(root, "campaigns", r.campaigns);
+  w.AttrString(root, "noise_model", estimation::NoiseModelName(r.noise_model));
+  w.AttrString(root, "anova_model", r.anova_model);
+  w.AttrInt(root, "shard_index", r.shard_index);
+  w.AttrInt(root, "shard_count", r.shard_count);
+  w.AttrString(root, "vodoe_version", r.vodoe_version);
+  w.AttrInt(root, "flights", static_cast<long long>(r.flights.size()));
+  WriteDesign(w, root, r.design);
+  WriteFlights(w, root, r.flights);
+  WriteAnova(w, root, r.anova);
+  if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) w.Fail("flush the file (is the disk full?)");
+}
+
+// ---- reading ---------------------------------------------------------------------------------
+
+class Reader {
+ public:
+  Reader(std::string path, hid_t file) : path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw CampaignFileError("The campaign file '" + path_ + "' " + what);
+  }
+
+  bool Exists(const std::string& name) const {
+    // H5Lexists checks one link at a time: walk the path so a missing parent is not an error.
+    std::string prefix;
+    std::stringstream parts(name);
+    for (std::string part; std::getline(parts, part, '/');) {
+      if (part.empty()) continue;
+      prefix += "/" + part;
+      if (H5Lexists(file_, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    }
+    return true;
+  }
+
+  Handle Open(const std::string& name) const {
+    if (!Exists(name)) {
+      Fail("has no dataset '" + name + "'; it was not written by `vodoe run` of this version, or is damaged.");
+    }
+    return Handle(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose,
+                  "The campaign file '" + path_ + "' has an unreadable dataset '" + name + "' (truncated or damaged?).");
+  }
+
+  Dims Shape(hid_t set, const std::string& name) const {
+    Handle space(H5Dget_space(set), H5Sclose, "The campaign file '" + path_ + "' has a damaged dataset '" + name + "'.");
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) Fail("has a damaged dataset '" + name + "'.");
+    Dims dims(rank);
+    H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    return dims;
+  }
+
+  // Reads `name`, which must have the shape `want` (empty = any shape, returned in `got`).
+  void Read(const std::string& name, hid_t mem_type, const Dims& want, void* out, std::size_t out_count,
+            Dims* got = nullptr) const {
+    Handle set = Open(name);
+    const Dims dims = Shape(set.get(), name);
+    if (got) {
+      *got = dims;
+    } else if (dims != want) {
+      Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected " + DimsText(want) + "; the file is inconsistent.");
+    }
+    if (Count(dims) != out_count) Fail("has '" + name + "' of shape " + DimsText(dims) + ", which does not fit.");
+    if (out_count > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+      Fail("cannot be read at '" + name + "' (truncated or damaged?).");
+    }
+  }
+
+  Dims ShapeOf(const std::string& name) const {
+    Handle set = Open(name);
+    return Shape(set.get(), name);
+  }
+
+  // Checks the shape before anything is allocated for it: a damaged count must not become a
+  // huge allocation.
+  void Expect(const std::string& name, const Dims& want) const {
+    const Dims dims = ShapeOf(name);
+    if (dims != want) {
+      Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected " + DimsText(want) + "; the file is inconsistent.");
+    }
+  }
+
+  std::vector<double> Doubles(const std::string& name, const Dims& want) const {
+    Expect(name, want);
+    std::vector<double> v(Count(want));
+    Read(name, H5T_NATIVE_DOUBLE, want, v.data(), v.size());
+    return v;
+  }
+  // Any 1-D length: for the flat values of ragged data.
+  std::vector<double> Flat(const std::string& name) const {
+    const Dims dims = ShapeOf(name);
+    if (dims.size() != 1) Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected one dimension.");
+    return Doubles(name, dims);
+  }
+  std::vector<int> Ints(const std::string& name, const Dims& want) const {
+    Expect(name, want);
+    std::vector<int> v(Count(want));
+    Read(name, H5T_NATIVE_INT, want, v.data(), v.size());
+    return v;
+  }
+  std::vector<long long> Longs(const std::string& name, const Dims& want) const {
+    Expect(name, want);
+    std::vector<long long> v(Count(want));
+    Read(name, H5T_NATIVE_LLONG, want, v.data(), v.size());
+    return v;
+  }
+  std::vector<signed char> Flags(const std::string& name, const Dims& want) const {
+    Expect(name, want);
+    std::vector<signed char> v(Count(want));
+    Read(name, H5T_NATIVE_SCHAR, want, v.data(), v.size());
+    return v;
+  }
+  std::vector<std::string> Strings(const std::string& name, const Dims& want) const {
+    Expect(name, want);
+    Handle type = StringType(path_);
+    std::vector<char*> ptrs(Count(want), nullptr);
+    Read(name, type.get(), want, ptrs.data(), ptrs.size());
+    std::vector<std::string> v;
+    v.reserve(ptrs.size());
+    for (char* p : ptrs) {
+      v.emplace_back(p ? p : "");
+      H5free_memory(p);
+    }
+    return v;
+  }
+  // A 1-D list of strings of any length.
+  std::vector<std::string> StringList(const std::string& name) const {
+    const Dims dims = ShapeOf(name);
+    if (dims.size() != 1) Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected one dimension.");
+    return Strings(name, dims);
+  }
+
+  Handle OpenAttr(const std::string& object, const char* name) const {
+    if (!Exists(object) || H5Aexists_by_name(file_, object.c_str(), name, H5P_DEFAULT) <= 0) {
+      Fail("has no attribute '" + std::string(name) + "' on '" + object + "'; it was not written by `vodoe run`.");
+    }
+    return Handle(H5Aopen_by_name(file_, object.c_str(), name, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                  "The campaign file '" + path_ + "' has an unreadable attribute '" + name + "' on '" + object + "'.");
+  }
+  long long AttrInt(const std::string& object, const char* name) const {
+    Handle a = OpenAttr(object, name);
+    long long v = 0;
+    if (H5Aread(a.get(), H5T_NATIVE_LLONG, &v) < 0) Fail("has an unreadable attribute '" + std::string(name) + "'.");
+    return v;
+  }
+  unsigned long long AttrUInt64(const std::string& object, const char* name) const {
+    Handle a = OpenAttr(object, name);
+    unsigned long long v = 0;
+    if (H5Aread(a.get(), H5T_NATIVE_ULLONG, &v) < 0) Fail("has an unreadable attribute '" + std::string(name) + "'.");
+    return v;
+  }
+  std::string AttrString(const std::string& object, const char* name) const {
+    Handle a = OpenAttr(object, name);
+    Handle file_type(H5Aget_type(a.get()), H5Tclose, "The campaign file '" + path_ + "' has a damaged attribute.");
+    if (H5Tget_class(file_type.get()) != H5T_STRING) {
+      Fail("has the attribute '" + std::string(name) + "' on '" + object + "' that is not a string.");
+    }
+    Handle type = StringType(path_);
+    char* value = nullptr;
+    if (H5Aread(a.get(), type.get(), &value) < 0) Fail("has an unreadable attribute '" + std::string(name) + "'.");
+    std::string s = value ? value : "";
+    H5free_memory(value);
+    return s;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  hid_t file_;
+};
+
+int ToInt(long long v, const Reader& r, const std::string& what) {
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    r.Fail("has " + what + " = " + std::to_string(v) + ", out of range.");
+  }
+  return static_cast<int>(v);
+}
+
+doe::Design ReadDesign(const Reader& r) {
+  doe::Design d;
+  d.design_points = ToInt(r.AttrInt("/design", "design_points"), r, "/design design_points");
+  const std::vector<std::string> names = r.StringList("/design/factor_names");
+  const hsize_t nf = names.size();
+  const std::vector<std::string> units = r.Strings("/design/factor_units", {nf});
+  const std::vector<std::string> kinds = r.Strings("/design/factor_kinds", {nf});
+  for (std::size_t i = 0; i < nf; ++i) {
+    doe::Factor f;
+    f.name = names[i];
+    f.unit = units[i];
+    if (kinds[i] == "quantitative") {
+      f.kind = doe::FactorKind::kQuantitative;
+    } else if (kinds[i] == "qualitative") {
+      f.kind = doe::FactorKind::kQualitative;
+    } else {
+      r.Fail("has the factor kind '" + kinds[i] + "' in /design/factor_kinds, not 'quantitative' or 'qualitative'.");
+    }
+    const std::string group = "/design/factors/" + f.name;
+    f.labels = r.StringList(group + "/labels");
+    f.values = r.Flat(group + "/values");
+    d.factors.push_back(std::move(f));
+  }
+  d.block_words = r.StringList("/design/block_words");
+  const Dims runs = r.ShapeOf("/design/run");
+  if (runs.size() != 1) r.Fail("has '/design/run' of shape " + DimsText(runs) + ", expected one dimension.");
+  const hsize_t nr = runs[0];
+  const std::vector<int> run = r.Ints("/design/run", {nr}), std_order = r.Ints("/design/std_order", {nr}),
+                         order = r.Ints("/design/order", {nr}), block = r.Ints("/design/block", {nr}),
+                         point = r.Ints("/design/design_point", {nr}), replicate = r.Ints("/design/replicate", {nr}),
+                         level_index = r.Ints("/design/level_index", {nr, nf});
+  const std::vector<signed char> center = r.Flags("/design/center", {nr});
+  const std::vector<double> level_value = r.Doubles("/design/level_value", {nr, nf});
+  const std::vector<std::string> level_label = r.Strings("/design/level_label", {nr, nf});
+  for (std::size_t i = 0; i < nr; ++i) {
+    doe::DesignRun dr;
+    dr.run = run[i];
+    dr.std_order = std_order[i];
+    dr.order = order[i];
+    dr.block = block[i];
+    dr.design_point = point[i];
+    dr.replicate = replicate[i];
+    dr.center = center[i] != 0;
+    for (std::size_t j = 0; j < nf; ++j) {
+      const std::size_t at = i * nf + j;
+      dr.levels.push_back({.level_index = level_index[at], .value = level_value[at], .label = level_label[at]});
+    }
+    d.runs.push_back(std::move(dr));
+  }
+  if (r.Exists("/design/fraction")) {
+    const int k = ToInt(r.AttrInt("/design/fraction", "k"), r, "/design/fraction k");
+    const Dims p = r.ShapeOf("/design/fraction/generator_factor");
+    if (p.size() != 1) r.Fail("has '/design/fraction/generator_factor' that is not one-dimensional.");
+    const std::vector<int> factor = r.Ints("/design/fraction/generator_factor", p),
+                           base = r.Ints("/design/fraction/generator_base", p),
+                           sign = r.Ints("/design/fraction/generator_sign", p);
+    std::vector<doe::Generator> generators;
+    for (std::size_t i = 0; i < p[0]; ++i) {
+      generators.push_back({.factor = factor[i], .base = static_cast<doe::Word>(base[i]), .sign = sign[i]});
+    }
+    try {
+      d.fraction = doe::AnalyzeFraction(k, generators);
+    } catch (const std::invalid_argument& e) {
+      r.Fail(std::string("has generators in /design/fraction that do not define a fraction: ") + e.what());
+    }
+  }
+  return d;
+}
+
+// Splits flat values by (start, count), checking that every slice lies inside.
+std::vector<std::vector<double>> Unflatten(const Reader& r, const std::string& name, const std::vector<double>& values,
+                                           const std::vector<long long>& start, const std::vector<long long>& count) {
+  std::vector<std::vector<double>> out;
+  out.reserve(start.size());
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const auto size = static_cast<long long>(values.size());
+    if (start[i] < 0 || count[i] < 0 || start[i] > size || count[i] > size - start[i]) {
+      r.Fail("has a slice [" + std::to_string(start[i]) + ", +" + std::to_string(count[i]) + ") of '" + name +
+             "' outside its " + std::to_string(values.size()) + " values; the file is inconsistent.");
+    }
+    out.emplace_back(values.begin() + start[i], values.begin() + start[i] + count[i]);
+  }
+  return out;
+}
+
+Eigen::MatrixXd MatrixFrom(const double* row_major, hsize_t rows, hsize_t cols) {
+  Eigen::MatrixXd m(rows, cols);
+  for (hsize_t i = 0; i < rows; ++i)
+    for (hsize_t j = 0; j < cols; ++j) m(i, j) = row_major[i * cols + j];
+  return m;
+}
+
+std::vector<std::complex<double>> EigFrom(const double* pairs, hsize_t n) {
+  std::vector<std::complex<double>> v;
+  for (hsize_t i = 0; i < n; ++i) v.emplace_back(pairs[2 * i], pairs[2 * i + 1]);
+  return v;
+}
+
+std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
+  const Dims axes = {n, doe::kAxes}, terms = {n, doe::kAxes, kTerms};
+  const std::vector<int> campaign = r.Ints("/flights/campaign", {n}), run = r.Ints("/flights/run", {n}),
+                         point = r.Ints("/flights/design_point", {n}), replicate = r.Ints("/flights/replicate", {n}),
+                         samples = r.Ints("/flights/vo_samples", {n});
+  const std::vector<std::string> status = r.Strings("/flights/status", {n});
+  const std::vector<double> duration = r.Doubles("/flights/duration", {n}), rms = r.Doubles("/flights/tracking_rms", {n});
+  const std::vector<double> fit = r.Doubles("/flights/noise/fit", terms), truth = r.Doubles("/flights/noise/truth", terms),
+                            se = r.Doubles("/flights/noise/se", terms), chi2 = r.Doubles("/flights/noise/reduced_chi2", axes);
+  const std::vector<signed char> known = r.Flags("/flights/noise/truth_known", axes);
+  const std::vector<long long> start = r.Longs("/flights/allan/start", axes), count = r.Longs("/flights/allan/count", axes);
+  const auto tau = Unflatten(r, "/flights/allan/tau", r.Flat("/flights/allan/tau"), start, count);
+  const auto adev = Unflatten(r, "/flights/allan/adev", r.Flat("/flights/allan/adev"), start, count);
+  const auto low = Unflatten(r, "/flights/allan/ci_low", r.Flat("/flights/allan/ci_low"), start, count);
+  const auto high = Unflatten(r, "/flights/allan/ci_high", r.Flat("/flights/allan/ci_high"), start, count);
+
+  const std::string id = "/flights/ident/";
+  const std::vector<signed char> ok = r.Flags(id + "ok", {n});
+  const std::vector<std::string> error = r.Strings(id + "error", {n});
+  const std::vector<int> order = r.Ints(id + "order", {n});
+  const std::vector<double> dsigma = r.Doubles(id + "dsigma_B", {n}), emax = r.Doubles(id + "e_max", {n}),
+                            sigma_g = r.Doubles(id + "sigma_G_max", axes), pmean = r.Doubles(id + "predictor_abs_mean", axes),
+                            pstd = r.Doubles(id + "predictor_abs_std", axes);
+  const auto sv = Unflatten(r, id + "singular_values/values", r.Flat(id + "singular_values/values"),
+                            r.Longs(id + "singular_values/start", {n}), r.Longs(id + "singular_values/count", {n}));
+
+  std::vector<doe::FlightResult> flights(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    doe::FlightResult& f = flights[i];
+    f.campaign = campaign[i];
+    f.run = run[i];
+    f.design_point = point[i];
+    f.replicate = replicate[i];
+    f.vo_samples = samples[i];
+    f.status = status[i];
+    f.duration = duration[i];
+    f.tracking_rms = rms[i];
+    for (int a = 0; a < doe::kAxes; ++a) {
+      const std::size_t ax = i * doe::kAxes + a, t = ax * kTerms;
+      doe::AxisNoiseResult& x = f.noise[a];
+      x.fit = {.n = fit[t], .k = fit[t + 1], .t_b = fit[t + 2], .q_b = fit[t + 3], .r = fit[t + 4]};
+      x.truth = {.n = truth[t], .k = truth[t + 1], .t_b = truth[t + 2], .q_b = truth[t + 3], .r = truth[t + 4]};
+      x.se.n = se[t];
+      x.se.k = se[t + 1];
+      x.se.t_b = se[t + 2];
+      x.se.q_b = se[t + 3];
+      x.se.r = se[t + 4];
+      x.truth_known = known[ax] != 0;
+      x.reduced_chi2 = chi2[ax];
+      x.tau = tau[ax];
+      x.adev = adev[ax];
+      x.ci_low = low[ax];
+      x.ci_high = high[ax];
+    }
+    doe::IdentResult& m = f.ident;
+    m.ok = ok[i] != 0;
+    m.error = error[i];
+    m.order = order[i];
+    m.dsigma_B = dsigma[i];
+    m.e_max = emax[i];
+    for (int a = 0; a < doe::kAxes; ++a) {
+      m.sigma_G_max[a] = sigma_g[i * doe::kAxes + a];
+      m.predictor_abs_mean[a] = pmean[i * doe::kAxes + a];
+      m.predictor_abs_std[a] = pstd[i * doe::kAxes + a];
+    }
+    m.singular_values = Eigen::Map<const Eigen::VectorXd>(sv[i].data(), static_cast<Eigen::Index>(sv[i].size()));
+  }
+
+  static const char* const kMatrices[] = {"A", "B", "C", "K", "innovation_cov", "eig_A"};
+  auto assign = [](doe::IdentResult& m, int which, const double* v, hsize_t rows, hsize_t cols) {
+    switch (which) {
+      case 0: m.A = MatrixFrom(v, rows, cols); break;
+      case 1: m.B = MatrixFrom(v, rows, cols); break;
+      case 2: m.C = MatrixFrom(v, rows, cols); break;
+      case 3: m.K = MatrixFrom(v, rows, cols); break;
+      case 4: m.innovation_cov = MatrixFrom(v, rows, cols); break;
+      default: m.eig_A = EigFrom(v, rows); break;
+    }
+  };
+  const std::string layout = r.AttrString("/flights/ident", "layout");
+  if (layout == "stacked") {
+    const std::vector<signed char> has = r.Flags(id + "has_model", {n});
+    for (int which = 0; which < 6; ++which) {
+      const std::string name = id + kMatrices[which];
+      const Dims dims = r.ShapeOf(name);
+      if (dims.size() != 3 || dims[0] != n || (which == 5 && dims[2] != 2)) {
+        r.Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected " + std::to_string(n) +
+               (which == 5 ? " x n x 2." : " x rows x cols."));
+      }
+      const std::vector<double> v = r.Doubles(name, dims);
+      const std::size_t each = dims[1] * dims[2];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (has[i]) assign(flights[i].ident, which, v.data() + i * each, dims[1], dims[2]);
+      }
+    }
+  } else if (layout == "per_flight") {
+    for (std::size_t i = 0; i < n; ++i) {
+      char group[64];
+      std::snprintf(group, sizeof group, "/flights/ident/models/%06zu/", i);
+      for (int which = 0; which < 6; ++which) {
+        const std::string name = group + std::string(kMatrices[which]);
+        const Dims dims = r.ShapeOf(name);
+        if (dims.size() != 2 || (which == 5 && dims[1] != 2)) {
+          r.Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected " + (which == 5 ? "n x 2." : "rows x cols."));
+        }
+        const std::vector<double> v = r.Doubles(name, dims);
+        assign(flights[i].ident, which, v.data(), dims[0], dims[1]);
+      }
+    }
+  } else {
+    r.Fail("has the layout '" + layout + "' on /flights/ident, not 'stacked' or 'per_flight'.");
+  }
+  return flights;
+}
+
+std::vector<doe::CampaignAnova> ReadAnova(const Reader& r) {
+  const Dims c_dims = r.ShapeOf("/anova/campaign");
+  if (c_dims.size() != 1) r.Fail("has '/anova/campaign' that is not one-dimensional.");
+  const hsize_t nc = c_dims[0];
+  const std::vector<int> campaign = r.Ints("/anova/campaign", {nc});
+  const std::vector<std::string> responses = r.StringList("/anova/response_names"),
+                                 sources = r.StringList("/anova/source_names");
+  const hsize_t nj = responses.size(), ns = sources.size();
+  const Dims cj = {nc, nj}, cjs = {nc, nj, ns};
+  const std::vector<signed char> ok = r.Flags("/anova/ok", cj);
+  const std::vector<std::string> error = r.Strings("/anova/error", cj), rname = r.Strings("/anova/residual_name", cj);
+  const std::vector<int> count = r.Ints("/anova/source_count", cj);
+  const std::vector<double> ss = r.Doubles("/anova/ss", cjs), df = r.Doubles("/anova/df", cjs),
+                            ms = r.Doubles("/anova/ms", cjs), f = r.Doubles("/anova/f", cjs), p = r.Doubles("/anova/p", cjs),
+                            rss = r.Doubles("/anova/residual_ss", cj), rdf = r.Doubles("/anova/residual_df", cj),
+                            rms = r.Doubles("/anova/residual_ms", cj), rf = r.Doubles("/anova/residual_f", cj),
+                            rp = r.Doubles("/anova/residual_p", cj);
+  std::vector<doe::CampaignAnova> out(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    out[c].campaign = campaign[c];
+    for (std::size_t j = 0; j < nj; ++j) {
+      const std::size_t at = c * nj + j;
+      doe::ResponseAnova a;
+      a.response = responses[j];
+      a.ok = ok[at] != 0;
+      a.error = error[at];
+      if (count[at] < 0 || static_cast<hsize_t>(count[at]) > ns) {
+        r.Fail("has /anova/source_count " + std::to_string(count[at]) + " outside 0 … " + std::to_string(ns) + ".");
+      }
+      for (int k = 0; k < count[at]; ++k) {
+        const std::size_t s = at * ns + k;
+        a.sources.push_back({.name = sources[k], .ss = ss[s], .df = df[s], .ms = ms[s], .f = f[s], .p = p[s]});
+      }
+      a.residual = {.name = rname[at], .ss = rss[at], .df = rdf[at], .ms = rms[at], .f = rf[at], .p = rp[at]};
+      out[c].responses.push_back(std::move(a));
+    }
+  }
+  return out;
+}
+
+std::string FlightName(int campaign, int run) {
+  return "(campaign " + std::to_string(campaign) + ", run " + std::to_string(run) + ")";
+}
+
+}  // namespace
+
+void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& results) {
+  const QuietHdf5 quiet;
+  // Written beside the target and renamed into place, so that a failure or a kill half-way
+  // never leaves a truncated file where a good one stood.
+  const std::string partial = path + ".partial";
+  try {
+    WriteFile(partial, path, results);  // closes the file before the rename
+    std::error_code ec;
+    std::filesystem::rename(partial, path, ec);
+    if (ec) throw CampaignFileError("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
+}
+
+doe::CampaignResults ReadCampaignHdf5(const std::string& path) {
+  const QuietHdf5 quiet;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw CampaignFileError("The campaign file '" + path + "' does not exist (or is not a file).");
+  }
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    throw CampaignFileError("The file '" + path + "' is not an HDF5 file; give a results file written by `vodoe run`.");
+  }
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+              "The campaign file '" + path + "' cannot be opened: it is truncated or damaged (was its writer killed, "
+              "or the copy cut short?).");
+  const Reader r(path, file.get());
+  if (H5Aexists(file.get(), "format") <= 0) {
+    r.Fail("has no 'format' attribute: it is an HDF5 file but not a vodoe campaign file.");
+  }
+  const std::string format = r.AttrString("/", "format");
+  if (format != kFormat) {
+    r.Fail("has the format '" + format + "', not '" + kFormat + "'" +
+           (format == "vodoe-flight" ? " (it is a `vodoe simulate` flight file)" : "") + ".");
+  }
+  const long long version = r.AttrInt("/", "version");
+  if (version != kVersion) {
+    r.Fail("has version " + std::to_string(version) + "; this vodoe reads version " + std::to_string(kVersion) + ".");
+  }
+  doe::CampaignResults out;
+  out.scenario_name = r.AttrString("/", "scenario_name");
+  out.scenario_text = r.AttrString("/", "scenario_text");
+  out.seed = r.AttrUInt64("/", "seed");
+  out.campaigns = ToInt(r.AttrInt("/", "campaigns"), r, "campaigns");
+  const std::string model = r.AttrString("/", "noise_model");
+  try {
+    out.noise_model = estimation::ParseNoiseModel(model);
+  } catch (const std::exception&) {
+    r.Fail("has the noise_model '" + model + "', not nk, nkgm or nkgmr.");
+  }
+  out.anova_model = r.AttrString("/", "anova_model");
+  out.shard_index = ToInt(r.AttrInt("/", "shard_index"), r, "shard_index");
+  out.shard_count = ToInt(r.AttrInt("/", "shard_count"), r, "shard_count");
+  out.vodoe_version = r.AttrString("/", "vodoe_version");
+  const long long n = r.AttrInt("/", "flights");
+  if (n < 0) r.Fail("has a negative flight count.");
+  out.design = ReadDesign(r);
+  out.flights = ReadFlights(r, static_cast<hsize_t>(n));
+  out.anova = ReadAnova(r);
+  return out;
+}
+
+doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>& shards,
+                                         const std::vector<std::string>& names) {
+  if (shards.empty()) throw CampaignFileError("No shard files to merge; give the .h5 files of every shard.");
+  auto name = [&](std::size_t i) {
+    return i < names.size() ? "'" + names[i] + "'" : "shard " + std::to_string(i + 1);
+  };
+  const doe::CampaignResults& first = shards.front();
+  for (std::size_t i = 1; i < shards.size(); ++i) {
+    const doe::CampaignResults& s = shards[i];
+    auto differ = [&](const std::string& field, const std::string& a, const std::string& b) {
+      throw CampaignFileError(name(i) + " has " + field + " " + b + " but " + name(0) + " has " + a +
+                              "; only shards of one `vodoe run` (same scenario, seed, --campaigns, options and "
+                              "--shard count) can be merged.");
+    };
+    if (s.scenario_name != first.scenario_name) differ("scenario_name", "'" + first.scenario_name + "'", "'" + s.scenario_name + "'");
+    if (s.scenario_text != first.scenario_text) {
+      throw CampaignFileError(name(i) + " was run from another scenario text than " + name(0) +
+                              " (same name '" + s.scenario_name + "'); only shards of one `vodoe run` can be merged.");
+    }
+    if (s.seed != first.seed) differ("seed", std::to_string(first.seed), std::to_string(s.seed));
+    if (s.campaigns != first.campaigns) differ("campaigns", std::to_string(first.campaigns), std::to_string(s.campaigns));
+    if (s.noise_model != first.noise_model) {
+      differ("noise_model", estimation::NoiseModelName(first.noise_model), estimation::NoiseModelName(s.noise_model));
+    }
+    if (s.anova_model != first.anova_model) differ("anova_model", first.anova_model, s.anova_model);
+    if (s.shard_count != first.shard_count) {
+      differ("shard count", std::to_string(first.shard_count), std::to_string(s.shard_count));
+    }
+    if (s.vodoe_version != first.vodoe_version) {
+      differ("vodoe_version", "'" + first.vodoe_version + "'", "'" + s.vodoe_version + "'");
+    }
+    if (s.design.runs.size() != first.design.runs.size()) {
+      differ("a run sheet of", std::to_string(first.design.runs.size()) + " runs", std::to_string(s.design.runs.size()) + " runs");
+    }
+  }
+  doe::CampaignResults merged = first;
+  merged.shard_index = 0;
+  merged.shard_count = 1;
+  merged.anova.clear();
+  merged.flights.clear();
+  // (campaign, run) -> the shard holding it.
+  std::map<std::pair<int, int>, std::size_t> holder;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    for (const doe::FlightResult& f : shards[i].flights) {
+      const auto [it, inserted] = holder.emplace(std::make_pair(f.campaign, f.run), i);
+      if (!inserted) {
+        throw CampaignFileError("The flight " + FlightName(f.campaign, f.run) + " is in " +
+                                (it->second == i ? name(i) + " twice" : "both " + name(it->second) + " and " + name(i)) +
+                                "; merge each shard once (--shard I/N with distinct I).");
+      }
+      merged.flights.push_back(f);
+    }
+  }
+  // Every flight of every campaign must be there; the index of a missing one says which shard
+  // (flight i, in (campaign, run) order, belongs to shard i % count) was not given or not finished.
+  std::vector<std::string> missing;
+  std::size_t missing_count = 0;
+  std::set<std::pair<int, int>> expected;
+  const std::size_t runs = first.design.runs.size();
+  for (int c = 0; c < first.campaigns; ++c) {
+    for (std::size_t k = 0; k < runs; ++k) {
+      const int run = first.design.runs[k].run;
+      expected.emplace(c, run);
+      if (holder.count({c, run})) continue;
+      if (++missing_count <= 10) {
+        const std::size_t index = c * runs + k;
+        missing.push_back(FlightName(c, run) + " of shard " + std::to_string(index % first.shard_count) + "/" +
+                          std::to_string(first.shard_count));
+      }
+    }
+  }
+  for (const auto& [key, shard] : holder) {
+    if (!expected.count(key)) {
+      throw CampaignFileError("The flight " + FlightName(key.first, key.second) + " in " + name(shard) +
+                              " is not in the campaign run (" + std::to_string(first.campaigns) + " campaigns of " +
+                              std::to_string(runs) + " runs); the shard is inconsistent.");
+    }
+  }
+  if (missing_count > 0) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size(); ++i) list += (i ? ", " : "") + missing[i];
+    if (missing_count > missing.size()) list += ", …";
+    throw CampaignFileError(std::to_string(missing_count) + " of " + std::to_string(expected.size()) +
+                            " flights are missing: " + list +
+                            "; give every shard's file, and finish unfinished shards with `vodoe run --resume`.");
+  }
+  std::sort(merged.flights.begin(), merged.flights.end(), [](const doe::FlightResult& a, const doe::FlightResult& b) {
+    return std::make_pair(a.campaign, a.run) < std::make_pair(b.campaign, b.run);
+  });
+  return merged;
+}
+
+}  // namespace vodoe::results

@@ -1,0 +1,85 @@
+// The results file of a campaign run: every flight's analysis, the truth next to it, and the
+// campaign ANOVAs, in one HDF5 file that h5py and MATLAB's h5read read directly (row-major
+// datasets, UTF-8 variable-length strings), written beside the target and renamed into place
+// so that a killed writer never leaves a half-written results file.
+//
+//   WriteCampaignHdf5("out/results.h5", results);
+//   doe::CampaignResults back = ReadCampaignHdf5("out/results.h5");   // what `vodoe report` reads
+//   doe::CampaignResults all = MergeCampaignShards({a, b, c});       // `vodoe merge`
+//
+// A file that is not a vodoe campaign file, is truncated or lacks a dataset is a
+// CampaignFileError naming the path and the object that is wrong.
+//
+// HDF5 layout (F factors, R runs of the run sheet, N flights, C analysed campaigns, J responses,
+// S ANOVA sources; flags are int8 0/1, integers int32, reals float64 with NaN kept):
+//   /            attrs format="vodoe-campaign", version=1, scenario_name, scenario_text, seed (uint64),
+//                campaigns, noise_model ("nk"|"nkgm"|"nkgmr"), anova_model, shard_index, shard_count,
+//                vodoe_version, flights (= N)
+//   /design      attrs design_points; factor_names, factor_units, factor_kinds
+//                ("quantitative"|"qualitative") (F); block_words (strings);
+//                run, std_order, order, block, design_point, replicate, center (R);
+//                level_index, level_value, level_label (R × F: the setting of each factor in each run)
+//   /design/factors/NAME   attr index (0-based factor order); labels (strings), values (float64)
+//   /design/fraction       (2^(k−p) designs only) attrs k, p, resolution; generator_factor,
+//                generator_base (bit mask of base factors), generator_sign (p); generator_text,
+//                defining_relation (strings, for reading). On read the whole FractionStructure
+//                (aliases, word-length pattern) is rebuilt from the generators by AnalyzeFraction.
+//   /flights     one row per flight, sorted by (campaign, run): campaign, run, design_point,
+//                replicate, vo_samples (N); status (N strings); duration, tracking_rms (N)
+//   /flights/noise    attrs axes="x,y,z", terms="N,K,T_B,Q_B,R"; fit, truth, se (N × 3 × 5);
+//                truth_known (N × 3); reduced_chi2 (N × 3)
+//   /flights/allan    the overlapping Allan deviation each fit used, ragged (each flight and axis
+//                its own τ grid): tau, adev, ci_low, ci_high concatenated (flat), and start,
+//                count (N × 3) — in h5py: s, n = g['start'][i, a], g['count'][i, a];
+//                g['tau'][s:s+n] is flight i, axis a.
+//   /flights/ident    ok (N), error (N strings), order (N); dsigma_B, e_max (N);
+//                sigma_G_max, predictor_abs_mean, predictor_abs_std (N × 3);
+//                singular_values/ values (flat), start, count (N): ragged like allan.
+//                attr layout="stacked" when every flight that has a model has the same shapes:
+//                has_model (N); A (N × n × n), B (N × n × m), C (N × p × n), K (N × n × p),
+//                innovation_cov (N × p × p), eig_A (N × n × 2: re, im), NaN where has_model is 0.
+//                attr layout="per_flight" otherwise: models/FLIGHT (0-based row, zero-padded
+//                "000012") with A, B, C, K, innovation_cov (their own shapes) and eig_A (n × 2).
+//   /anova       one entry per analysed campaign: campaign (C); response_names (J),
+//                source_names (S); ok (C × J), error (C × J strings); source_count (C × J: how
+//                many of source_names the response has, 0 when not analysed); ss, df, ms, f, p
+//                (C × J × S, NaN past source_count); residual_name (C × J strings),
+//                residual_ss, residual_df, residual_ms, residual_f, residual_p (C × J).
+// has_model is 1 where the identification produced matrices (A is not empty). h5py returns
+// the variable-length strings as bytes: f['flights/status'].asstr()[:] gives str.
+// Not stored: the bias-instability terms b, f0 of NoiseTerms (neither the generator nor the fit
+// has them; read back as 0).
+// Size (thesis scenario: ~10 τ per axis, order 3, 30 singular values): about 2.9 kB per flight
+// plus ~50 kB of structure; 1600 flights (100 campaigns) make a 4.7 MB file. Contiguous,
+// uncompressed datasets: at these sizes chunking and gzip would cost more time than they save.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+class CampaignFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes PATH.partial and renames it to PATH. Throws CampaignFileError naming the path (a
+// directory that does not exist, a disk that is full) or the data that cannot be stored (a
+// factor name with '/', ANOVAs whose responses or sources differ between campaigns).
+void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& results);
+doe::CampaignResults ReadCampaignHdf5(const std::string& path);
+
+// The union of the flights of shards of one campaign run (same scenario text, seed, campaigns,
+// models, shard count and vodoe version; each flight in exactly one shard); the result has
+// shard 0 of 1 and no ANOVA (the caller recomputes it, doe::AnalyzeCampaigns). Throws
+// CampaignFileError naming the shard that differs, a flight held twice, or the flights that are
+// missing (and the shard index that should hold them). `names` (optional, one per shard, e.g.
+// the file paths) name the shards in messages; otherwise "shard 1", "shard 2", ….
+doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>& shards,
+                                         const std::vector<std::string>& names = {});
+
+}  // namespace vodoe::results

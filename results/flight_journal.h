@@ -1,0 +1,96 @@
+// The journal of a campaign run in progress: one line per finished flight (its FlightResult as
+// JSON, full precision), appended and flushed as each flight ends, after a header line that
+// names the run (scenario text hash, seed, campaigns, shard, models). A run that is killed
+// loses at most the flights in flight; `vodoe run --resume` reads the journal back, skips what
+// it holds and appends the rest. A torn last line (the process died mid-write) is dropped and
+// truncated away on reopening; any other damage is an error naming the file and the line.
+//
+//   FlightJournal journal = FlightJournal::Open("out/results.journal", header, /*resume=*/true);
+//   for (const doe::FlightResult& f : journal.Finished()) ...;       // already done
+//   journal.Append(result);                                          // thread-safe
+//
+// File format (JSON Lines, UTF-8, one object per '\n'-terminated line):
+//   line 1   {"format":"vodoe-journal","version":1,"scenario_name":…,"scenario_hash":…,"seed":…,
+//             "campaigns":…,"shard_index":…,"shard_count":…,"analysis":…}
+//   line 2…  one FlightResult each (FlightResultToJsonLine), in the order the flights finished.
+// Doubles are written in the shortest form that reads back to the same bits (nlohmann's
+// Grisu2-based dump), so a resumed run is bit-identical to an uninterrupted one; JSON has no
+// NaN or infinity, so those are written as the strings "nan", "inf" and "-inf" (a NaN's sign
+// and payload are not kept). Eigen matrices are arrays of rows (a matrix with no rows reads
+// back as 0×0), complex numbers [re, im], the noise terms objects keyed n, k, t_b, q_b, r, b, f0.
+// A thesis flight takes about 6 kB (twice its share of the HDF5 file: decimal text).
+//
+// Durability: each line is flushed to the operating system as it is appended, which is enough
+// for the case resume exists for — the process killed (Ctrl-C, a batch system's time limit, a
+// crash): the kernel still writes the page cache out. No fsync is done, so a power loss or a
+// kernel crash may lose the last flights or tear a line; resume handles the torn line, and the
+// lost flights are flown again.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+class JournalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What a journal belongs to: resuming with a different scenario, seed, campaign count, shard
+// or analysis would mix results, so it is refused, naming the field that differs.
+struct JournalHeader {
+  std::string scenario_name;
+  std::uint64_t scenario_hash = 0;  // of the scenario text (FNV-1a 64, HashText)
+  std::uint64_t seed = 1;
+  int campaigns = 1;
+  int shard_index = 0, shard_count = 1;
+  std::string analysis;             // a canonical description of the analysis options
+};
+
+std::uint64_t HashText(const std::string& text);  // FNV-1a 64
+
+class FlightJournal {
+ public:
+  // resume = false: creates (truncates) the journal and writes the header line.
+  // resume = true: the journal must exist with an equal header; its flights are read back
+  // (Finished), a torn last line is truncated away, and Append continues the file. A file
+  // holding only the beginning of this run's header line (killed while creating it) is started
+  // again.
+  // Throws JournalError: a journal that cannot be created, is missing on resume, has another
+  // header (naming the field and both values), a damaged line ("FILE:LINE: …") or a flight
+  // listed twice.
+  static FlightJournal Open(const std::string& path, const JournalHeader& header, bool resume);
+
+  // The flights read back on resume, in file order (empty for a new journal).
+  const std::vector<doe::FlightResult>& Finished() const { return finished_; }
+  // Appends one line and flushes it to the OS; safe to call from several threads (the JSON is
+  // built outside the lock, only the write is serialised). Throws JournalError when the write
+  // fails (disk full).
+  void Append(const doe::FlightResult& flight);
+
+  const std::string& path() const { return path_; }
+
+  FlightJournal(FlightJournal&&) = default;
+  FlightJournal& operator=(FlightJournal&&) = default;
+
+ private:
+  FlightJournal() = default;
+  std::string path_;
+  std::vector<doe::FlightResult> finished_;
+  std::ofstream out_;
+  std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
+};
+
+// FlightResult <-> one JSON line, without the trailing newline (also used by tests and tools).
+std::string FlightResultToJsonLine(const doe::FlightResult& flight);
+doe::FlightResult FlightResultFromJsonLine(const std::string& line);  // throws JournalError
+
+}  // namespace vodoe::results

@@ -1,0 +1,57 @@
+// Drawing a figure with gnuplot: a private temporary directory for the data files and scripts
+// (removed with the object), gnuplot run on a script file without a shell, and the PNG written
+// beside its target and renamed into place, so that a failed or killed gnuplot never leaves a
+// half-drawn figure under the final name.
+//
+//   GnuplotWorkspace ws;                                   // /tmp/vodoe-report-XXXXXX
+//   std::string dat = ws.WriteFile("allan_x.dat", rows);
+//   std::string script = "set terminal pngcairo size 900,600\nset output " +
+//                        GnuplotString(PartialPath(png)) + "\nplot " + GnuplotString(dat) + " using 1:2\n";
+//   GnuplotRun run = RunGnuplot("gnuplot", ws, "allan", script, png);
+//   if (!run.ok) std::cerr << run.error;                  // "gnuplot 'gnuplot' was not found …"
+//
+// The script must write its output to PartialPath(png) and end with `unset output` (RunGnuplot
+// appends it) so that gnuplot has closed the file before it is renamed.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace vodoe::results {
+
+// A fresh directory under the system temporary directory, removed (with its contents) by the
+// destructor. Throws std::runtime_error naming the directory when it cannot be created.
+class GnuplotWorkspace {
+ public:
+  GnuplotWorkspace();
+  ~GnuplotWorkspace();
+  GnuplotWorkspace(const GnuplotWorkspace&) = delete;
+  GnuplotWorkspace& operator=(const GnuplotWorkspace&) = delete;
+
+  // Writes `text` to DIR/name and returns its path. Throws std::runtime_error naming the file.
+  std::string WriteFile(const std::string& name, const std::string& text) const;
+  const std::filesystem::path& Dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+struct GnuplotRun {
+  bool ok = false;
+  std::string error;  // one sentence: not found, exit status with gnuplot's first error line, no output
+};
+
+// Runs `gnuplot` (a name looked up on PATH, or a path) on `script` (saved as DIR/name.gp, its
+// messages in DIR/name.log), then renames PartialPath(png) to `png`. Never throws for a gnuplot
+// that is missing or fails: the reason is returned.
+GnuplotRun RunGnuplot(const std::string& gnuplot, const GnuplotWorkspace& workspace, const std::string& name,
+                      const std::string& script, const std::string& png);
+
+// Where the script must write `png`: png + ".partial".
+std::string PartialPath(const std::string& png);
+
+// `text` as a double-quoted gnuplot string: backslash and double quote escaped, a newline as \n
+// (which gnuplot turns back into a line break), so any file name or label is safe in a script.
+std::string GnuplotString(const std::string& text);
+
+}  // namespace vodoe::results

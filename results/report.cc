@@ -1,0 +1,421 @@
+#include "results/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "doe/scenario.h"
+#include "estimation/allan/noise_fit.h"
+#include "results/report_figures.h"
+#include "results/report_statistics.h"
+
+namespace vodoe::results {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Failed flights listed one by one, at most; the rest are counted.
+constexpr std::size_t kMaxFailedRows = 200;
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Num(double v, int digits = 4) {
+  if (std::isnan(v)) return "–";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+// "Type III" etc. from the scenario stored in the results (analysis.anova.sstype); the runner
+// computed the ANOVAs with it. Empty when the stored text cannot be read back.
+std::string SumOfSquaresLabel(const doe::CampaignResults& r) {
+  if (r.scenario_text.empty()) return "";
+  try {
+    const int type = doe::LoadScenarioText(r.scenario_text, "the scenario stored in the results").analysis.anova.sstype;
+    return type == 1 ? "Type I" : (type == 2 ? "Type II" : "Type III");
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+std::string Cell(const std::string& text, const std::string& cls = "") {
+  return cls.empty() ? "<td>" + text + "</td>" : "<td class=\"" + cls + "\">" + text + "</td>";
+}
+
+constexpr const char* kStyle = R"css(
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 1400px;
+       padding: 0 1.5em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.7em; margin-bottom: 0.2em; }
+h2 { border-bottom: 2px solid #1f77b4; padding-bottom: 0.15em; margin-top: 2em; }
+h3 { margin: 1.2em 0 0.4em; font-size: 1.05em; }
+nav a { margin-right: 1em; }
+.meta { color: #666; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.55em; text-align: right; }
+th { background: #eef3f8; }
+td.text, th.text { text-align: left; }
+table.kv td:first-child { text-align: left; font-weight: bold; background: #f7f7f7; }
+table.kv td { text-align: left; }
+tr.sig td { background: #fff3cd; font-weight: bold; }
+td.power { background: #e3f1e3; }
+td.typeI { background: #fbe5e5; }
+.grid { display: flex; flex-wrap: wrap; gap: 0 1.5em; }
+figure { margin: 1.5em 0; }
+figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #444; max-width: 1100px; }
+.missing { background: #fbe5e5; border-left: 4px solid #d62728; padding: 0.5em 1em; }
+.note { color: #555; font-size: 0.9em; }
+pre { background: #f7f7f7; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
+small { color: #555; }
+)css";
+
+int CountDistinctCampaigns(const doe::CampaignResults& r) {
+  std::set<int> c;
+  for (const auto& f : r.flights) c.insert(f.campaign);
+  return static_cast<int>(c.size());
+}
+
+void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
+  int completed = 0, identified = 0;
+  for (const auto& f : r.flights) {
+    completed += FlightCompleted(f) ? 1 : 0;
+    identified += f.ident.ok ? 1 : 0;
+  }
+  h << "<section id=\"scenario\"><h2>Scenario and provenance</h2>\n<table class=\"kv\">\n";
+  auto row = [&h](const std::string& key, const std::string& value) {
+    h << "<tr><td>" << Escape(key) << "</td><td>" << value << "</td></tr>\n";
+  };
+  row("scenario", Escape(r.scenario_name.empty() ? "(unnamed)" : r.scenario_name));
+  row("seed", std::to_string(r.seed));
+  row("Monte Carlo campaigns", std::to_string(r.campaigns) + " asked, " + std::to_string(CountDistinctCampaigns(r)) +
+                                   " with flights in this file, " + std::to_string(r.anova.size()) + " analysed");
+  row("flights", std::to_string(r.flights.size()) + " (" + std::to_string(completed) + " completed, " +
+                     std::to_string(identified) + " with an identified model)");
+  row("noise model fitted", Escape(estimation::NoiseModelName(r.noise_model)) + " (terms " +
+                                [&] {
+                                  std::string t;
+                                  for (const auto& n : NoiseTermNames(r.noise_model)) t += (t.empty() ? "" : ", ") + n;
+                                  return Escape(t);
+                                }() + ")");
+  const std::string sstype = SumOfSquaresLabel(r);
+  row("ANOVA model", Escape(r.anova_model.empty() ? "2way" : r.anova_model) +
+                         (sstype.empty() ? "" : ", " + sstype + " sums of squares"));
+  row("shard", std::to_string(r.shard_index + 1) + " of " + std::to_string(r.shard_count));
+  row("vodoe version", Escape(r.vodoe_version.empty() ? "unknown" : r.vodoe_version));
+  std::string factors;
+  for (const auto& f : r.design.factors) {
+    std::string levels;
+    for (const auto& l : f.labels) levels += (levels.empty() ? "" : ", ") + l;
+    factors += (factors.empty() ? "" : "<br>") + Escape(f.name) + (f.unit.empty() ? "" : " [" + Escape(f.unit) + "]") +
+               ": " + Escape(levels) + (f.IsQuantitative() ? "" : " (qualitative)");
+  }
+  row("factors", factors.empty() ? "none" : factors);
+  std::string design = std::to_string(r.design.runs.size()) + " runs, " + std::to_string(r.design.design_points) +
+                       " design points";
+  if (r.design.fraction) {
+    std::string g;
+    for (const auto& t : r.design.fraction->generator_text) g += (g.empty() ? "" : "; ") + t;
+    design += "; fraction 2^(" + std::to_string(r.design.fraction->k) + "−" + std::to_string(r.design.fraction->p) +
+              "), generators " + Escape(g) + ", resolution " + std::to_string(r.design.fraction->resolution);
+  }
+  if (!r.design.block_words.empty()) {
+    std::string b;
+    for (const auto& w : r.design.block_words) b += (b.empty() ? "" : ", ") + w;
+    design += "; confounded with blocks: " + Escape(b);
+  }
+  row("design", design);
+  h << "</table>\n";
+  if (!r.scenario_text.empty()) {
+    h << "<details><summary>Scenario file</summary><pre>" << Escape(r.scenario_text) << "</pre></details>\n";
+  }
+  h << "<h3>Run sheet</h3>\n<table><tr><th>run</th><th>std order</th><th>run order</th><th>block</th>";
+  for (const auto& f : r.design.factors) {
+    h << "<th class=\"text\">" << Escape(f.name) << (f.unit.empty() ? "" : " [" + Escape(f.unit) + "]") << "</th>";
+  }
+  h << "</tr>\n";
+  for (const auto& run : r.design.runs) {
+    h << "<tr>" << Cell(std::to_string(run.run)) << Cell(std::to_string(run.std_order)) << Cell(std::to_string(run.order))
+      << Cell(std::to_string(run.block));
+    for (const auto& l : run.levels) h << Cell(Escape(l.label), "text");
+    h << "</tr>\n";
+  }
+  h << "</table></section>\n";
+}
+
+void FiguresSection(std::ostringstream& h, const std::vector<ReportFigure>& figures) {
+  h << "<section id=\"figures\"><h2>Figures</h2>\n";
+  bool any_missing = false;
+  for (const auto& f : figures) any_missing = any_missing || !f.drawn;
+  if (any_missing) {
+    h << "<div class=\"missing\"><p>Figures not drawn:</p><ul>\n";
+    for (const auto& f : figures) {
+      if (!f.drawn) h << "<li><b>" << Escape(f.name) << ".png</b> (" << Escape(f.title) << "): " << Escape(f.missing) << "</li>\n";
+    }
+    h << "</ul></div>\n";
+  }
+  int number = 0;
+  for (const auto& f : figures) {
+    if (!f.drawn) continue;
+    ++number;
+    h << "<figure id=\"fig-" << Escape(f.name) << "\"><img src=\"figures/" << Escape(f.name) << ".png\" alt=\""
+      << Escape(f.alt) << "\"><figcaption><b>Figure " << number << ". " << Escape(f.title) << ".</b> "
+      << Escape(f.caption) << "</figcaption></figure>\n";
+  }
+  h << "</section>\n";
+}
+
+void AnovaSection(std::ostringstream& h, const doe::CampaignResults& r, double alpha) {
+  h << "<section id=\"anova\"><h2>ANOVA of campaign 1</h2>\n";
+  if (r.anova.empty()) {
+    h << "<p>No campaign has all its flights in this file, so no ANOVA was computed (a shard of a larger run: "
+         "merge the shards first).</p></section>\n";
+    return;
+  }
+  const doe::CampaignAnova& a = r.anova.front();
+  const std::string sstype = SumOfSquaresLabel(r);
+  h << "<p class=\"note\">Campaign " << a.campaign + 1 << ": " << (sstype.empty() ? "" : sstype + " ")
+    << "ANOVA of each response over the "
+    << r.design.runs.size() << " runs with the " << Escape(r.anova_model.empty() ? "2way" : r.anova_model)
+    << " model. Rows with p &lt; " << Num(alpha) << " are marked (*).</p>\n<div class=\"grid\">\n";
+  for (const auto& resp : a.responses) {
+    h << "<div><h3>" << Escape(resp.response) << "</h3>\n";
+    if (!resp.ok) {
+      h << "<p class=\"note\">not analysed: " << Escape(resp.error) << "</p></div>\n";
+      continue;
+    }
+    h << "<table><tr><th class=\"text\">source</th><th>df</th><th>SS</th><th>MS</th><th>F</th><th>p</th></tr>\n";
+    for (const auto& s : resp.sources) {
+      const bool sig = s.p < alpha;
+      h << (sig ? "<tr class=\"sig\">" : "<tr>") << Cell(Escape(s.name) + (sig ? " *" : ""), "text") << Cell(Num(s.df))
+        << Cell(Num(s.ss)) << Cell(Num(s.ms)) << Cell(Num(s.f, 3)) << Cell(Num(s.p, 3)) << "</tr>\n";
+    }
+    h << "<tr>" << Cell("error", "text") << Cell(Num(resp.residual.df)) << Cell(Num(resp.residual.ss))
+      << Cell(Num(resp.residual.ms)) << Cell("") << Cell("") << "</tr>\n</table></div>\n";
+  }
+  h << "</div></section>\n";
+}
+
+void RejectionSection(std::ostringstream& h, const doe::CampaignResults& r, double alpha) {
+  h << "<section id=\"rejection\"><h2>Rejection rates over the campaigns</h2>\n";
+  if (r.anova.size() < 2) {
+    h << "<p>" << r.anova.size()
+      << " analysed campaign(s): rejection rates need two or more Monte Carlo campaigns (vodoe run --campaigns N).</p>"
+         "</section>\n";
+    return;
+  }
+  const RejectionTable t = RejectionRates(r, alpha);
+  h << "<p class=\"note\">Share of the " << r.anova.size() << " campaigns in which the source was significant (p &lt; "
+    << Num(alpha) << "), with its 95 % Wilson interval. Green: the true coefficients depend on the source, so the "
+       "share is the empirical power, against an effect that makes up η² of the true values' variation; red: they "
+       "do not, so it is the empirical type-I error (expected near α); "
+       "white: the truth is not known for this response.</p>\n<table><tr><th class=\"text\">response</th>";
+  for (const auto& s : t.sources) h << "<th>" << Escape(s) << "</th>";
+  h << "</tr>\n";
+  for (std::size_t i = 0; i < t.responses.size(); ++i) {
+    h << "<tr>" << Cell(Escape(t.responses[i]), "text");
+    for (std::size_t s = 0; s < t.sources.size(); ++s) {
+      const RejectionRate& c = t.At(i, s);
+      const std::string cls =
+          c.truth == TruthEffect::kActive ? "power" : (c.truth == TruthEffect::kNull ? "typeI" : "");
+      std::string text = c.rejected.trials == 0
+                             ? "n/a"
+                             : Num(c.rejected.rate, 3) + "<br><small>[" + Num(c.rejected.low, 2) + ", " +
+                                   Num(c.rejected.high, 2) + "]</small>";
+      if (c.truth == TruthEffect::kActive) text += "<br><small>truth η² " + Num(100.0 * c.truth_share, 2) + " %</small>";
+      if (c.not_analysed > 0) text += "<br><small>" + std::to_string(c.not_analysed) + " not analysed</small>";
+      h << Cell(text, cls);
+    }
+    h << "</tr>\n";
+  }
+  h << "</table></section>\n";
+}
+
+void BiasSection(std::ostringstream& h, const doe::CampaignResults& r) {
+  h << "<section id=\"bias\"><h2>Noise-term fits against the truth</h2>\n";
+  const std::vector<BiasSummary> bias = NoiseTermBias(r);
+  bool any = false;
+  for (const auto& b : bias) any = any || !b.relative_errors.empty();
+  if (!any) {
+    h << "<p>No completed flight has a known, positive true coefficient: the truth is known only when the "
+         "scenario's VO error is the noise model alone.</p></section>\n";
+    return;
+  }
+  h << "<p class=\"note\">Relative error e = fit/truth − 1 of each fitted term over the completed flights whose truth "
+       "is known and positive (excluded: the other flights).</p>\n<table><tr><th class=\"text\">term</th>"
+       "<th class=\"text\">axis</th><th>flights</th><th>excluded</th><th>mean e</th><th>sd e</th><th>median e</th>"
+       "<th>RMSE</th></tr>\n";
+  for (const auto& b : bias) {
+    h << "<tr>" << Cell(Escape(b.term), "text") << Cell(doe::kAxisNames[static_cast<std::size_t>(b.axis)], "text")
+      << Cell(std::to_string(b.relative_errors.size())) << Cell(std::to_string(b.excluded)) << Cell(Num(b.mean))
+      << Cell(Num(b.sd)) << Cell(Num(b.median)) << Cell(Num(b.rmse)) << "</tr>\n";
+  }
+  h << "</table></section>\n";
+}
+
+void CharacteristicsSection(std::ostringstream& h, const doe::CampaignResults& r) {
+  h << "<section id=\"characteristics\"><h2>Identified models</h2>\n";
+  std::vector<double> dsigma, g1, g2, g3, emax, order;
+  for (const auto& f : r.flights) {
+    if (!f.ident.ok) continue;
+    dsigma.push_back(f.ident.dsigma_B);
+    g1.push_back(f.ident.sigma_G_max[0]);
+    g2.push_back(f.ident.sigma_G_max[1]);
+    g3.push_back(f.ident.sigma_G_max[2]);
+    emax.push_back(f.ident.e_max);
+    order.push_back(f.ident.order);
+  }
+  if (dsigma.empty()) {
+    h << "<p>No flight has an identified model.</p></section>\n";
+    return;
+  }
+  h << "<p class=\"note\">Over the " << dsigma.size() << " flights with an identified PO-MOESP innovation model.</p>\n"
+    << "<table><tr><th class=\"text\">characteristic</th><th>mean</th><th>sd</th><th>median</th><th>min</th>"
+       "<th>max</th></tr>\n";
+  auto row = [&h](const std::string& name, const std::vector<double>& v) {
+    const Moments m = SummarizeValues(v);
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    h << "<tr>" << Cell(Escape(name), "text") << Cell(Num(m.mean)) << Cell(Num(m.sd)) << Cell(Num(m.median))
+      << Cell(Num(*lo)) << Cell(Num(*hi)) << "</tr>\n";
+  };
+  row("model order", order);
+  row("dsigma_B", dsigma);
+  row("sigma_G1_max", g1);
+  row("sigma_G2_max", g2);
+  row("sigma_G3_max", g3);
+  row("e_max [m]", emax);
+  h << "</table></section>\n";
+}
+
+void FailuresSection(std::ostringstream& h, const doe::CampaignResults& r) {
+  h << "<section id=\"failures\"><h2>Failed flights</h2>\n";
+  std::vector<const doe::FlightResult*> failed;
+  for (const auto& f : r.flights) {
+    if (!FlightCompleted(f) || !f.ident.ok) failed.push_back(&f);
+  }
+  if (failed.empty()) {
+    h << "<p>All " << r.flights.size() << " flights completed and were identified.</p></section>\n";
+    return;
+  }
+  h << "<p class=\"note\">" << failed.size() << " of " << r.flights.size()
+    << " flights did not complete or their identification failed.</p>\n<table><tr><th>campaign</th><th>run</th>"
+       "<th>design point</th><th class=\"text\">status</th><th>duration [s]</th><th class=\"text\">identification</th>"
+       "</tr>\n";
+  for (std::size_t i = 0; i < failed.size() && i < kMaxFailedRows; ++i) {
+    const doe::FlightResult& f = *failed[i];
+    h << "<tr>" << Cell(std::to_string(f.campaign + 1)) << Cell(std::to_string(f.run))
+      << Cell(std::to_string(f.design_point + 1)) << Cell(Escape(f.status), "text") << Cell(Num(f.duration))
+      << Cell(f.ident.ok ? "ok" : Escape(f.ident.error.empty() ? "failed" : f.ident.error), "text") << "</tr>\n";
+  }
+  h << "</table>\n";
+  if (failed.size() > kMaxFailedRows) {
+    h << "<p class=\"note\">… and " << failed.size() - kMaxFailedRows << " more (the results file lists them all).</p>\n";
+  }
+  h << "</section>\n";
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  const fs::path partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    if (!out) {
+      throw std::runtime_error("Cannot open '" + partial.string() +
+                               "' for writing the report; choose a directory you can write (--out).");
+    }
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(partial, ignored);
+      throw std::runtime_error("Writing the report to '" + partial.string() + "' failed (disk full?).");
+    }
+  }
+  std::error_code ec;
+  fs::rename(partial, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    throw std::runtime_error("Cannot rename '" + partial.string() + "' to '" + path.string() + "': " + ec.message() + ".");
+  }
+}
+
+}  // namespace
+
+ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::string& out_dir,
+                             const ReportOptions& options) {
+  if (!(options.alpha > 0.0 && options.alpha < 1.0)) {
+    throw std::invalid_argument("The report's significance level alpha must lie in (0, 1), not " +
+                                std::to_string(options.alpha) + ".");
+  }
+  const fs::path dir = out_dir.empty() ? fs::path(".") : fs::path(out_dir);
+  const fs::path figures_dir = dir / "figures";
+  std::error_code ec;
+  fs::create_directories(figures_dir, ec);
+  if (ec || !fs::is_directory(figures_dir)) {
+    throw std::runtime_error("Cannot create the report directory '" + figures_dir.string() + "': " +
+                             (ec ? ec.message() : std::string("not a directory")) +
+                             "; choose a directory you can write (--out).");
+  }
+  const std::vector<ReportFigure> figures =
+      DrawReportFigures(results, figures_dir.string(), options.gnuplot, options.alpha);
+
+  const std::string title =
+      options.title.empty() ? "vodoe campaign: " + (results.scenario_name.empty() ? std::string("(unnamed)")
+                                                                                   : results.scenario_name)
+                            : options.title;
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << Escape(title)
+    << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>" << Escape(title) << "</h1>\n"
+    << "<p class=\"meta\">Report of a vodoe campaign run: " << results.flights.size() << " simulated flights, "
+    << results.campaigns << " Monte Carlo campaign(s) of " << results.design.runs.size()
+    << " runs; written by vodoe " << Escape(results.vodoe_version.empty() ? "" : results.vodoe_version) << ".</p>\n"
+    << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a><a href=\"#anova\">ANOVA</a>"
+       "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
+       "<a href=\"#characteristics\">identified models</a><a href=\"#failures\">failed flights</a></nav>\n";
+  ProvenanceSection(h, results);
+  FiguresSection(h, figures);
+  AnovaSection(h, results, options.alpha);
+  RejectionSection(h, results, options.alpha);
+  BiasSection(h, results);
+  CharacteristicsSection(h, results);
+  FailuresSection(h, results);
+  h << "</body>\n</html>\n";
+
+  ReportFiles files;
+  files.html = (dir / "report.html").string();
+  WriteText(dir / "report.html", h.str());
+  for (const auto& f : figures) {
+    if (f.drawn) {
+      files.figures.push_back((figures_dir / (f.name + ".png")).string());
+    } else {
+      files.missing_figures.push_back(f.name + ": " + f.missing);
+    }
+  }
+  return files;
+}
+
+std::string WriteReport(const doe::CampaignResults& results, const std::string& out_dir,
+                        const ReportOptions& options) {
+  return WriteReportFiles(results, out_dir, options).html;
+}
+
+}  // namespace vodoe::results

@@ -1,0 +1,52 @@
+// The report of a campaign run: one HTML page (report.html) with the figures beside it
+// (figures/*.png, drawn by gnuplot), for people who would rather look than read — the Allan
+// deviation of a flight with each fitted term and the truth, main-effects plots, normal
+// probability plots of the effects, how often each ANOVA source was significant over the Monte
+// Carlo campaigns, and the distributions of the fitted noise terms' errors against the truth —
+// plus the tables behind them.
+//
+//   WriteReport(results, "out/thesis");   // out/thesis/report.html, out/thesis/figures/*.png
+//
+// Without gnuplot on PATH (or when it fails) the page is still written with its tables, and says
+// in one line per figure which figures are missing and why. Everything is written beside the
+// targets and renamed into place. The page is self-contained (CSS inline) apart from the PNGs,
+// which it references as figures/NAME.png; results/report_figures.h lists them,
+// results/report_statistics.h computes the numbers.
+//
+// Tables: scenario and provenance with the run sheet; the ANOVA of campaign 1 per response
+// (significant sources marked); rejection rates per response and source over the campaigns with
+// Wilson intervals, labelled power or type-I error where the truth is known; the error of the
+// noise-term fits against the truth; the identified models' characteristics; failed flights.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+struct ReportOptions {
+  std::string title;                // default: "vodoe campaign: <scenario name>"
+  std::string gnuplot = "gnuplot";  // the gnuplot executable (name on PATH or path); empty = no figures
+  double alpha = 0.05;              // significance level of the ANOVA marks, rejection rates and
+                                    // Lenth's margins; in (0, 1)
+};
+
+// Writes DIR/report.html and DIR/figures/; returns the path of the HTML file. Throws
+// std::runtime_error naming the path that cannot be written, std::invalid_argument for an alpha
+// outside (0, 1).
+std::string WriteReport(const doe::CampaignResults& results, const std::string& out_dir,
+                        const ReportOptions& options = {});
+
+// What WriteReportFiles wrote (for `vodoe report --format json`).
+struct ReportFiles {
+  std::string html;                          // DIR/report.html
+  std::vector<std::string> figures;          // the PNGs drawn, DIR/figures/NAME.png
+  std::vector<std::string> missing_figures;  // one line per figure not drawn: "NAME: reason"
+};
+// WriteReport, telling which figures were drawn; the same errors.
+ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::string& out_dir,
+                             const ReportOptions& options = {});
+
+}  // namespace vodoe::results

@@ -1,0 +1,721 @@
+#include "results/report_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "results/gnuplot_figure.h"
+#include "results/report_statistics.h"
+
+namespace vodoe::results {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kAxisColours[doe::kAxes] = {"#1f77b4", "#2ca02c", "#d62728"};
+constexpr const char* kWhiteColour = "#9467bd";
+constexpr const char* kRandomWalkColour = "#ff7f0e";
+constexpr const char* kGaussMarkovColour = "#8c564b";
+constexpr const char* kRampColour = "#e377c2";
+// Points of the fitted curves between the shortest and the longest τ.
+constexpr int kCurvePoints = 200;
+
+// A figure that cannot be drawn for a reason of the data (not of gnuplot).
+class NothingToDraw : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string Num(double v, int digits = 10) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+std::string Short(double v) { return Num(v, 3); }
+
+// What every panel of a multiplot starts from: gnuplot keeps settings from one panel to the next,
+// and an empty panel turns its frame off.
+constexpr const char* kPanelReset =
+    "set border\nset tics\nset xtics autofreq\nset ytics autofreq\nset grid\nset key\nunset label\n"
+    "unset arrow\nunset logscale\nset format x \"% h\"\nset format y \"% h\"\nset autoscale\n"
+    "set tmargin -1\nset bmargin -1\n";
+
+// `text` broken into lines of at most `width` characters at spaces.
+std::string Wrap(const std::string& text, std::size_t width = 60) {
+  std::string out, line;
+  std::istringstream words(text);
+  std::string word;
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  return out + line;
+}
+
+// The gnuplot commands that make an empty panel say `text` (gnuplot needs something to plot, so
+// a line outside the y range is drawn).
+std::string EmptyPanel(const std::string& title, const std::string& text) {
+  return std::string(kPanelReset) + "set title " + GnuplotString(title) +
+         "\nunset border\nunset tics\nunset grid\nunset key\nunset xlabel\nunset ylabel\n"
+         "set xrange [0:1]\nset yrange [0:1]\nset label 99 " + GnuplotString(Wrap(text)) +
+         " at graph 0.5, graph 0.5 center\nplot -1 notitle\n";
+}
+
+std::string Preamble(const std::string& png, int width, int height) {
+  return "set terminal pngcairo noenhanced size " + std::to_string(width) + "," + std::to_string(height) +
+         " font \"DejaVu Sans,11\"\nset output " + GnuplotString(PartialPath(png)) +
+         "\nset encoding utf8\nset grid\nset key noautotitle\n"
+         // Room above and below autoscaled data, so that no point sits on the frame.
+         "set offsets 0, 0, graph 0.08, graph 0.08\n";
+}
+
+struct Context {
+  const doe::CampaignResults& results;
+  const GnuplotWorkspace& workspace;
+  std::string figures_dir;
+  std::string gnuplot;
+  double alpha;
+  int first_campaign;
+};
+
+std::string PngPath(const Context& ctx, const std::string& name) {
+  return (fs::path(ctx.figures_dir) / (name + ".png")).string();
+}
+
+// Runs the script; a failure becomes the figure's reason.
+void Draw(const Context& ctx, ReportFigure& figure, const std::string& script) {
+  const GnuplotRun run = RunGnuplot(ctx.gnuplot, ctx.workspace, figure.name, script, PngPath(ctx, figure.name));
+  figure.drawn = run.ok;
+  figure.missing = run.error;
+}
+
+std::size_t ResponseIndex(const doe::CampaignResults& results, const std::string& name) {
+  const std::vector<std::string> names = doe::ResponseNames(results.noise_model);
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw NothingToDraw("the results have no response called " + name);
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+std::string Layout(std::size_t panels, int& rows, int& cols) {
+  cols = panels <= 3 ? static_cast<int>(panels) : (panels == 4 ? 2 : 3);
+  rows = static_cast<int>((panels + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
+  return "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols);
+}
+
+// ---- (a) Allan deviation of the first flight -----------------------------------------------
+
+// Tics at 1, 2 and 5 of every decade in [low, high]: gnuplot's own log tics are one per decade,
+// which leaves a range of less than a decade (a flat Allan deviation) with one label or none.
+std::string LogTics(const std::string& axis, double low, double high, const char* format = "%.0e") {
+  std::string tics = "set " + axis + "tics (";
+  bool first = true;
+  for (int d = static_cast<int>(std::floor(std::log10(low))); d <= static_cast<int>(std::ceil(std::log10(high))); ++d) {
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, d);
+      if (v < low || v > high) continue;
+      char label[32];
+      std::snprintf(label, sizeof label, format, v);
+      tics += (first ? "" : ", ") + GnuplotString(label) + " " + Num(v);
+      first = false;
+    }
+  }
+  return first ? "set " + axis + "tics autofreq\n" : tics + ")\n";
+}
+
+std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int axis) {
+  const doe::AxisNoiseResult& a = flight.noise[static_cast<std::size_t>(axis)];
+  const std::string axis_name = doe::kAxisNames[static_cast<std::size_t>(axis)];
+  const std::string title = "axis " + axis_name;
+  if (a.tau.size() < 2) return EmptyPanel(title, "no Allan deviation on this axis");
+  std::ostringstream data;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (std::size_t i = 0; i < a.tau.size(); ++i) {
+    if (!(a.tau[i] > 0.0 && a.adev[i] > 0.0)) continue;
+    const double low = i < a.ci_low.size() && a.ci_low[i] > 0.0 ? a.ci_low[i] : a.adev[i];
+    const double high = i < a.ci_high.size() && a.ci_high[i] > 0.0 ? a.ci_high[i] : a.adev[i];
+    data << Num(a.tau[i]) << ' ' << Num(a.adev[i]) << ' ' << Num(low) << ' ' << Num(high) << '\n';
+    lo = std::min(lo, low);
+    hi = std::max(hi, high);
+  }
+  if (hi <= 0.0) return EmptyPanel(title, "no positive Allan deviation on this axis");
+  const std::vector<double> tau = LogSpaced(a.tau.front(), a.tau.back(), kCurvePoints);
+  const AllanComponents fit = AllanFitComponents(a.fit, tau);
+  const AllanComponents truth = AllanFitComponents(a.truth, tau);
+  std::ostringstream curves;
+  for (std::size_t i = 0; i < tau.size(); ++i) {
+    curves << Num(tau[i]) << ' ' << Num(fit.total[i]) << ' ' << Num(fit.white[i]) << ' ' << Num(fit.random_walk[i])
+           << ' ' << Num(fit.gauss_markov[i]) << ' ' << Num(fit.rate_ramp[i]) << ' ' << Num(truth.total[i]) << '\n';
+    if (fit.total[i] > 0.0) lo = std::min(lo, fit.total[i]);
+  }
+  const std::string points = ctx.workspace.WriteFile("allan_" + axis_name + ".dat", data.str());
+  const std::string lines = ctx.workspace.WriteFile("allan_fit_" + axis_name + ".dat", curves.str());
+  const char* colour = kAxisColours[axis];
+  std::vector<std::string> plots;
+  plots.push_back(GnuplotString(points) + " using 1:2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb \"" + colour +
+                  "\" title \"σ(τ), 68 % interval\"");
+  if (fit.total.front() > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:2 with lines lw 2.5 lc rgb \"" + colour +
+                    "\" title \"fitted total\"");
+  }
+  const estimation::NoiseTerms& t = a.fit;
+  if (t.n > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:3 with lines dt 2 lw 2 lc rgb \"" + kWhiteColour +
+                    "\" title " + GnuplotString("N²/τ, N = " + Short(t.n) + " m·s^½"));
+  }
+  if (t.k > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:4 with lines dt 2 lw 2 lc rgb \"" + kRandomWalkColour +
+                    "\" title " + GnuplotString("K²τ/3, K = " + Short(t.k) + " m/s^½"));
+  }
+  if (t.q_b > 0.0 && t.t_b > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:5 with lines dt 2 lw 2 lc rgb \"" + kGaussMarkovColour +
+                    "\" title " +
+                    GnuplotString("Gauss–Markov (eq. 2.17), T_B = " + Short(t.t_b) + " s, Q_B = " + Short(t.q_b) +
+                                  " m²/s"));
+  }
+  if (t.r > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:6 with lines dt 2 lw 2 lc rgb \"" + kRampColour +
+                    "\" title " + GnuplotString("R²τ²/2, R = " + Short(t.r) + " m/s"));
+  }
+  if (a.truth_known && truth.total.front() > 0.0) {
+    plots.push_back(GnuplotString(lines) + " using 1:7 with lines dt 3 lw 2.5 lc rgb \"black\" title \"truth total\"");
+    for (double v : truth.total) lo = std::min(lo, v);
+    for (double v : truth.total) hi = std::max(hi, v);
+  }
+  std::string s = kPanelReset + std::string("set title ") +
+                  GnuplotString(title + (a.truth_known ? "" : " (truth not known)")) +
+                  "\nset logscale xy\nset format x \"%g\"\n" + LogTics("y", lo / 2.0, hi * 2.0) +
+                  "set xlabel \"τ [s]\"\nset ylabel \"Allan deviation σ(τ) [m]\"\n"
+                  "set key below left Left reverse samplen 3 font \",9\"\nset xrange [" + Num(a.tau.front() / 1.3) +
+                  ":" + Num(a.tau.back() * 1.3) + "]\nset yrange [" + Num(lo / 2.0) + ":" + Num(hi * 2.0) + "]\nplot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n     " : "") + plots[i];
+  return s + "\n";
+}
+
+void DrawAllan(const Context& ctx, ReportFigure& figure) {
+  const auto& flights = ctx.results.flights;
+  if (flights.empty()) throw NothingToDraw("the results hold no flights");
+  const doe::FlightResult* first = &flights.front();
+  for (const auto& f : flights) {
+    if (f.campaign == ctx.first_campaign && f.run == 1) {
+      first = &f;
+      break;
+    }
+  }
+  bool any = false;
+  for (const auto& a : first->noise) any = any || a.tau.size() >= 2;
+  if (!any) {
+    throw NothingToDraw("the flight of campaign " + std::to_string(first->campaign + 1) + ", run " +
+                        std::to_string(first->run) + " has no Allan deviation (status " + first->status + ")");
+  }
+  figure.caption = "Campaign " + std::to_string(first->campaign + 1) + ", run " + std::to_string(first->run) +
+                   " (status " + first->status + "): the overlapping Allan deviation of the VO error per axis with "
+                   "its 68 % confidence interval (points and bars), the fitted noise model (solid), each fitted "
+                   "term on its own (dashed: N²/τ, K²τ/3, the Gauss–Markov form of eq. 2.17, R²τ²/2), and the "
+                   "total of the generator's true coefficients (dotted black) where the truth is known.";
+  std::string s = Preamble(PngPath(ctx, figure.name), 1800, 760) + "set multiplot layout 1,3 title " +
+                  GnuplotString("Allan deviation of the VO error, campaign " + std::to_string(first->campaign + 1) +
+                                ", run " + std::to_string(first->run) + ": data, fitted terms and truth") +
+                  "\n";
+  for (int axis = 0; axis < doe::kAxes; ++axis) s += AllanPanel(ctx, *first, axis);
+  Draw(ctx, figure, s + "unset multiplot\n");
+}
+
+// ---- (b) Main effects ----------------------------------------------------------------------
+
+// Campaigns with flights in the results (a shard may hold fewer than the run asked for).
+int CampaignCount(const doe::CampaignResults& r) {
+  std::set<int> campaigns;
+  for (const auto& f : r.flights) campaigns.insert(f.campaign);
+  return static_cast<int>(campaigns.size());
+}
+
+struct MainEffectsSeries {
+  std::string title;
+  std::string colour;
+  std::size_t response;
+};
+
+// x position of level l of factor f: the factors side by side, one gap between them.
+std::vector<double> FactorBase(const doe::Design& design) {
+  std::vector<double> base;
+  double x = 0.0;
+  for (const auto& f : design.factors) {
+    base.push_back(x);
+    x += f.LevelCount() + 1;
+  }
+  return base;
+}
+
+std::string LevelTics(const doe::Design& design) {
+  const std::vector<double> base = FactorBase(design);
+  std::string tics = "set xtics (";
+  bool first = true;
+  for (std::size_t f = 0; f < design.factors.size(); ++f) {
+    const auto& factor = design.factors[f];
+    for (int l = 0; l < factor.LevelCount(); ++l) {
+      const std::string label = factor.name + "\n" + factor.labels[static_cast<std::size_t>(l)] +
+                                (factor.unit.empty() ? "" : " " + factor.unit);
+      tics += (first ? "" : ", ") + GnuplotString(label) + " " + Num(base[f] + l);
+      first = false;
+    }
+  }
+  const double right = base.empty() ? 1.0 : base.back() + design.factors.back().LevelCount();
+  return tics + ")\nset xrange [-0.6:" + Num(right - 0.4) + "]\n";
+}
+
+// One panel; returns false in `drawn_any` when no series had a value.
+std::string MainEffectsPanel(const Context& ctx, const std::string& name, const std::string& title,
+                             const std::string& ylabel, const std::vector<MainEffectsSeries>& series,
+                             bool& drawn_any) {
+  const doe::Design& design = ctx.results.design;
+  const std::vector<double> base = FactorBase(design);
+  std::vector<std::string> plots;
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const MainEffects m = ComputeMainEffects(ctx.results, series[s].response);
+    // Error bars are the spread over the campaigns in the file (a shard may hold fewer than asked).
+    const bool bars = m.campaigns.size() > 1;
+    std::ostringstream data;
+    bool any = false;
+    const double dx = (static_cast<double>(s) - (static_cast<double>(series.size()) - 1.0) / 2.0) * 0.06;
+    for (std::size_t f = 0; f < m.factors.size(); ++f) {
+      for (std::size_t l = 0; l < m.factors[f].mean.size(); ++l) {
+        const double mean = m.factors[f].mean[l], sd = m.factors[f].sd[l];
+        if (!std::isfinite(mean)) continue;
+        data << Num(base[f] + static_cast<double>(l) + dx) << ' ' << Num(mean) << ' ' << Num(std::isfinite(sd) ? sd : 0.0)
+             << '\n';
+        any = true;
+      }
+      data << '\n';  // a blank line: gnuplot does not join the levels of different factors
+    }
+    if (!any) continue;
+    const std::string file = ctx.workspace.WriteFile(name + "_" + std::to_string(s) + ".dat", data.str());
+    plots.push_back(GnuplotString(file) + (bars ? " using 1:2:3 with yerrorlines" : " using 1:2 with linespoints") +
+                    " lw 2 pt 7 ps 0.9 lc rgb \"" + series[s].colour + "\" title " + GnuplotString(series[s].title));
+  }
+  if (plots.empty()) return EmptyPanel(title, "no values of this response");
+  drawn_any = true;
+  std::string s = kPanelReset + std::string("set title ") + GnuplotString(title) + "\n" + LevelTics(design) +
+                  "set autoscale y\nset format y \"%.4g\"\nunset xlabel\nset ylabel " +
+                  GnuplotString(ylabel) +
+                  // In the top margin: below the plot it would sit on the two-line level labels.
+                  "\nset key tmargin center horizontal font \",9\"\nset tmargin 4.5\nset bmargin 4.5\n" +
+                  (plots.size() > 1 ? "" : "unset key\n") +
+                  "plot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n     " : "") + plots[i];
+  return s + "\n";
+}
+
+std::string MeanOverText(const doe::CampaignResults& r) {
+  const int campaigns = CampaignCount(r);
+  return campaigns > 1 ? "the mean over the " + std::to_string(campaigns) +
+                               " campaigns of each campaign's mean response at that level; bars: ±1 standard "
+                               "deviation of those campaign means"
+                         : "the mean response over the runs at that level (one campaign, so no spread)";
+}
+
+void DrawMainEffectsNoise(const Context& ctx, ReportFigure& figure) {
+  const std::vector<std::string> terms = NoiseTermNames(ctx.results.noise_model);
+  int rows = 0, cols = 0;
+  std::string s;
+  bool drawn_any = false;
+  std::string panels;
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    std::vector<MainEffectsSeries> series;
+    for (int axis = 0; axis < doe::kAxes; ++axis) {
+      series.push_back({std::string("axis ") + doe::kAxisNames[static_cast<std::size_t>(axis)], kAxisColours[axis],
+                        t * doe::kAxes + static_cast<std::size_t>(axis)});
+    }
+    panels += MainEffectsPanel(ctx, figure.name + "_" + terms[t], "fitted " + terms[t] + " per axis",
+                               terms[t] + " [" + NoiseTermUnit(terms[t]) + "]", series, drawn_any);
+  }
+  if (!drawn_any) throw NothingToDraw("no flight has a fitted noise term");
+  const std::string layout = Layout(terms.size(), rows, cols);
+  s = Preamble(PngPath(ctx, figure.name), 620 * cols, 500 * rows) + layout + " title " +
+      GnuplotString("Main effects on the fitted noise terms") + "\n" + panels + "unset multiplot\n";
+  figure.caption = "Each point is " + MeanOverText(ctx.results) +
+                   "; one line per axis, the factors side by side. A steep line is a factor that moves the term.";
+  Draw(ctx, figure, s);
+}
+
+void DrawMainEffectsCharacteristics(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  bool drawn_any = false;
+  std::string panels;
+  panels += MainEffectsPanel(ctx, figure.name + "_dsigma", "Δσ_B = σ_max(B) − σ_min(B)", "Δσ_B",
+                             {{"Δσ_B", "#1f77b4", ResponseIndex(r, "dsigma_B")}}, drawn_any);
+  panels += MainEffectsPanel(ctx, figure.name + "_sigma_g", "peak singular values of G(e^jω)", "σ_G,k max",
+                             {{"σ_G1 max", "#1f77b4", ResponseIndex(r, "sigma_G1_max")},
+                              {"σ_G2 max", "#2ca02c", ResponseIndex(r, "sigma_G2_max")},
+                              {"σ_G3 max", "#d62728", ResponseIndex(r, "sigma_G3_max")}},
+                             drawn_any);
+  panels += MainEffectsPanel(ctx, figure.name + "_emax", "largest position error e_max", "e_max [m]",
+                             {{"e_max", "#1f77b4", ResponseIndex(r, "e_max")}}, drawn_any);
+  if (!drawn_any) throw NothingToDraw("no flight has an identified model");
+  figure.caption = "The characteristics of the identified innovation models (thesis section 3.3): each point is " +
+                   MeanOverText(r) + ".";
+  Draw(ctx, figure,
+       Preamble(PngPath(ctx, figure.name), 1860, 500) + "set multiplot layout 1,3 title " +
+           GnuplotString("Main effects on the identified models' characteristics") + "\n" + panels +
+           "unset multiplot\n");
+}
+
+// ---- (c) Normal probability plot of the effects --------------------------------------------
+
+std::string DanielPanel(const Context& ctx, const EffectEstimates& e, const std::string& unit, const char* colour,
+                        bool& drawn_any) {
+  const std::string title = "effects on " + e.response;
+  if (!e.ok) return EmptyPanel(title, "not estimable: " + e.error);
+  const std::vector<DanielPoint> points = DanielPlot(e);
+  const LenthMargins lenth = LenthPse(e.Estimates(), ctx.alpha);
+  // Label the three largest effects and every effect beyond the margin of error.
+  std::vector<double> magnitudes;
+  for (const auto& p : points) magnitudes.push_back(std::abs(p.estimate));
+  std::vector<double> sorted = magnitudes;
+  std::sort(sorted.rbegin(), sorted.rend());
+  const double third = sorted[std::min<std::size_t>(2, sorted.size() - 1)];
+  std::ostringstream data;
+  double extent = lenth.sme;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::string label = points[i].term;
+    std::replace(label.begin(), label.end(), '"', '\'');
+    const bool labelled = magnitudes[i] >= third || (lenth.pse > 0.0 && magnitudes[i] > lenth.me);
+    data << Num(points[i].estimate) << ' ' << Num(points[i].score) << " \"" << (labelled ? label : "") << "\"\n";
+    extent = std::max(extent, magnitudes[i]);
+  }
+  if (!(extent > 0.0)) extent = 1.0;
+  drawn_any = true;
+  const std::string file = ctx.workspace.WriteFile("daniel_" + e.response + ".dat", data.str());
+  std::string s = kPanelReset + std::string("set title ") + GnuplotString(title) + "\nset format x \"%.2g\"\n"
+                  "set format y \"%.1f\"\nset xrange [" + Num(-1.25 * extent) + ":" + Num(1.25 * extent) +
+                  "]\nset yrange [" + Num(points.front().score - 0.4) + ":" + Num(points.back().score + 0.4) +
+                  "]\nset xlabel " + GnuplotString("effect estimate [" + unit + "]") +
+                  "\nset ylabel \"normal score (Blom)\"\nset key top left Left reverse box opaque font \",9\"\n";
+  std::vector<std::string> plots;
+  plots.push_back(GnuplotString(file) + " using 1:2 with points pt 7 ps 1.1 lc rgb \"" + colour + "\" title \"effects\"");
+  plots.push_back(GnuplotString(file) + " using 1:2:3 with labels left offset 0.8,0 font \",9\" notitle");
+  if (lenth.pse > 0.0) {
+    plots.push_back("x / " + Num(lenth.pse) + " with lines dt 4 lw 1.5 lc rgb \"gray30\" title " +
+                    GnuplotString("N(0, PSE²): PSE = " + Short(lenth.pse)));
+    // The margins as vertical lines: parametric pieces would need `set parametric`; arrows do it.
+    s += "set arrow 1 from " + Num(lenth.me) + ", graph 0 to " + Num(lenth.me) +
+         ", graph 1 nohead dt 2 lc rgb \"gray50\"\nset arrow 2 from " + Num(-lenth.me) + ", graph 0 to " +
+         Num(-lenth.me) + ", graph 1 nohead dt 2 lc rgb \"gray50\"\nset arrow 3 from " + Num(lenth.sme) +
+         ", graph 0 to " + Num(lenth.sme) + ", graph 1 nohead dt 3 lc rgb \"gray50\"\nset arrow 4 from " +
+         Num(-lenth.sme) + ", graph 0 to " + Num(-lenth.sme) + ", graph 1 nohead dt 3 lc rgb \"gray50\"\n";
+    s += "set label 98 " + GnuplotString("dashed ±ME = " + Short(lenth.me) + ", dotted ±SME = " + Short(lenth.sme)) +
+         " at graph 0.98, graph 0.05 right font \",9\"\n";
+  }
+  s += "plot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n     " : "") + plots[i];
+  return s + "\nunset arrow\nunset label 98\n";
+}
+
+void DrawDaniel(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  const estimation::ModelTerms terms = AnovaTerms(r);
+  const std::vector<std::pair<std::string, std::string>> responses = {
+      {"N_x", NoiseTermUnit("N")}, {"N_y", NoiseTermUnit("N")}, {"N_z", NoiseTermUnit("N")}, {"e_max", "m"}};
+  std::string panels, reasons;
+  bool drawn_any = false;
+  for (std::size_t i = 0; i < responses.size(); ++i) {
+    const EffectEstimates e = EstimateEffects(r, ctx.first_campaign, ResponseIndex(r, responses[i].first), terms);
+    if (!e.ok && reasons.empty()) reasons = e.response + ": " + e.error;
+    panels += DanielPanel(ctx, e, responses[i].second, kAxisColours[i % doe::kAxes], drawn_any);
+  }
+  if (!drawn_any) throw NothingToDraw("no effects could be estimated (" + reasons + ")");
+  figure.caption = "The effect estimates (contrast/(n/2), first level −1, second +1) of every term of the ANOVA "
+                   "model in campaign " + std::to_string(ctx.first_campaign + 1) +
+                   ", against their Blom normal scores. Inactive effects fall on the dashed line through the origin "
+                   "of slope 1/PSE (Lenth's pseudo standard error); effects beyond the vertical dashed lines (ME, "
+                   "α = " + Short(ctx.alpha) + ") or dotted lines (SME, simultaneous) stand out. The three largest "
+                   "effects and all beyond ME are labelled.";
+  Draw(ctx, figure,
+       Preamble(PngPath(ctx, figure.name), 1300, 1000) + "set multiplot layout 2,2 title " +
+           GnuplotString("Normal probability plots of the effects, campaign " + std::to_string(ctx.first_campaign + 1)) +
+           "\n" + panels + "unset multiplot\n");
+}
+
+// ---- (d) Rejection rates -------------------------------------------------------------------
+
+void DrawRejection(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  if (r.anova.size() < 2) {
+    throw NothingToDraw("the results hold " + std::to_string(r.anova.size()) +
+                        " analysed campaign(s); rejection rates need two or more Monte Carlo campaigns");
+  }
+  const RejectionTable table = RejectionRates(r, ctx.alpha);
+  if (table.sources.empty()) throw NothingToDraw("no campaign ANOVA could be computed");
+  std::ostringstream matrix, labels;
+  for (std::size_t i = 0; i < table.responses.size(); ++i) {
+    for (std::size_t s = 0; s < table.sources.size(); ++s) {
+      const RejectionRate& c = table.At(i, s);
+      const double rate = c.rejected.trials > 0 ? c.rejected.rate : -1.0;
+      matrix << (s ? " " : "") << (rate < 0.0 ? "NaN" : Num(rate));  // an undefined pixel stays blank
+      std::string text = c.rejected.trials > 0 ? Num(rate, 2) : "n/a";
+      if (c.truth == TruthEffect::kNull) text += " (I)";
+      if (c.truth == TruthEffect::kActive) text += " (P)";
+      labels << s << ' ' << i << " \"" << text << "\" " << (rate > 0.6 ? 1 : 0) << '\n';
+    }
+    matrix << '\n';
+  }
+  const std::string mfile = ctx.workspace.WriteFile("rejection_matrix.dat", matrix.str());
+  const std::string lfile = ctx.workspace.WriteFile("rejection_labels.dat", labels.str());
+  std::string xtics = "set xtics rotate by 30 right (", ytics = "set ytics (";
+  for (std::size_t s = 0; s < table.sources.size(); ++s) {
+    xtics += (s ? ", " : "") + GnuplotString(table.sources[s]) + " " + std::to_string(s);
+  }
+  for (std::size_t i = 0; i < table.responses.size(); ++i) {
+    ytics += (i ? ", " : "") + GnuplotString(table.responses[i]) + " " + std::to_string(i);
+  }
+  const int width = 260 + 95 * static_cast<int>(table.sources.size());
+  const int height = 200 + 34 * static_cast<int>(table.responses.size());
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), std::max(width, 700), std::max(height, 400)) + "set grid noxtics noytics\n" +
+      xtics + ")\n" + ytics + ")\nset xrange [-0.5:" + Num(table.sources.size() - 0.5) + "]\nset yrange [" +
+      Num(table.responses.size() - 0.5) + ":-0.5]\nset tics scale 0\n"
+      "set cbrange [0:1]\nset palette defined (0 \"#ffffff\", 0.05 \"#fde0c5\", 0.5 \"#6baed6\", 1 \"#08306b\")\n"
+      "set cblabel \"share of campaigns with p < α\"\nset xlabel \"ANOVA source\"\nset ylabel \"response\"\n"
+      "set title " +
+      GnuplotString("Rejection rate at α = " + Short(ctx.alpha) + " over " + std::to_string(r.anova.size()) +
+                    " campaigns (P: the truth has this effect, power; I: it has none, type-I error)") +
+      "\nplot " + GnuplotString(mfile) + " matrix with image, \\\n     " + GnuplotString(lfile) +
+      " using 1:2:3:($4 > 0 ? 0xffffff : 0x000000) with labels tc rgb variable font \",9\" notitle\n";
+  figure.caption = "Each cell is the share of the " + std::to_string(r.anova.size()) +
+                   " campaigns whose ANOVA of the response found the source significant (p < " +
+                   Short(ctx.alpha) + "). Where the truth is known (noise terms, truth-only flights), (P) marks a "
+                   "source the true coefficients do depend on — the share is the empirical power — and (I) one "
+                   "they do not depend on — the share is the empirical type-I error, which should be near α.";
+  Draw(ctx, figure, s);
+}
+
+// ---- (e) Bias distributions ----------------------------------------------------------------
+
+// The ratios fit/truth are drawn on a log axis: a fit is off by factors (a Gauss–Markov term that
+// the fit folded into K, a white-noise term a thousand times too large), and on a linear axis one
+// such flight squashes every box to a line. Ratios beyond [kRatioFloor, kRatioCeiling] (a term
+// fitted as 0 among them) are drawn at the edge.
+constexpr double kRatioFloor = 1e-3;
+constexpr double kRatioCeiling = 1e3;
+
+void DrawBias(const Context& ctx, ReportFigure& figure) {
+  const std::vector<BiasSummary> bias = NoiseTermBias(ctx.results);
+  const std::vector<std::string> terms = NoiseTermNames(ctx.results.noise_model);
+  bool any = false;
+  for (const auto& b : bias) any = any || !b.relative_errors.empty();
+  if (!any) {
+    throw NothingToDraw("no completed flight has a known, positive true coefficient (the truth is known only when "
+                        "the scenario's VO error is the noise model alone)");
+  }
+  int rows = 0, cols = 0;
+  const std::string layout = Layout(terms.size(), rows, cols);
+  std::string panels;
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    std::vector<std::string> plots;
+    std::ostringstream medians;
+    std::string counts;
+    int clamped = 0;
+    double lo = 1.0, hi = 1.0;
+    for (int axis = 0; axis < doe::kAxes; ++axis) {
+      const BiasSummary& b = bias[t * doe::kAxes + static_cast<std::size_t>(axis)];
+      counts += (axis ? ", " : "") + std::string(doe::kAxisNames[static_cast<std::size_t>(axis)]) + " " +
+                std::to_string(b.relative_errors.size());
+      if (b.relative_errors.empty()) continue;
+      std::ostringstream data;
+      for (double e : b.relative_errors) {
+        const double ratio = std::clamp(1.0 + e, kRatioFloor, kRatioCeiling);
+        clamped += ratio != 1.0 + e ? 1 : 0;
+        lo = std::min(lo, ratio);
+        hi = std::max(hi, ratio);
+        data << Num(ratio) << '\n';
+      }
+      const std::string file =
+          ctx.workspace.WriteFile("bias_" + terms[t] + "_" + std::to_string(axis) + ".dat", data.str());
+      plots.push_back(GnuplotString(file) + " using (" + std::to_string(axis + 1) +
+                      "):1 with boxplot lc rgb \"" + kAxisColours[axis] + "\" notitle");
+      medians << axis + 1 << ' ' << Num(std::clamp(1.0 + b.median, kRatioFloor, kRatioCeiling)) << ' '
+              << Num(b.median * 100.0, 3) << "\n";
+    }
+    if (!plots.empty()) {
+      const std::string file = ctx.workspace.WriteFile("bias_" + terms[t] + "_medians.dat", medians.str());
+      plots.push_back(GnuplotString(file) +
+                      " using ($1 + 0.27):2:(sprintf(\"median %+.3g %%\", $3)) with labels left font \",9\" "
+                      "notitle");
+    }
+    const std::string title = terms[t] + " (flights " + counts + ")" +
+                              (clamped > 0 ? "; " + std::to_string(clamped) + " drawn at the range's edge" : "");
+    if (plots.empty()) {
+      panels += EmptyPanel(title, "no flight with a known, positive truth");
+      continue;
+    }
+    lo /= 1.6;
+    hi *= 1.6;
+    panels += kPanelReset + std::string("set title ") + GnuplotString(title) +
+              "\nset logscale y\nset xtics (\"x\" 1, \"y\" 2, \"z\" 3)\nset xrange [0.4:4.2]\nset yrange [" +
+              Num(lo) + ":" + Num(hi) + "]\n" + LogTics("y", lo, hi, "%g") +
+              "set xlabel \"axis\"\nset ylabel \"fit / truth (log scale; 1 = unbiased)\"\n"
+              "set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb \"gray40\"\nplot ";
+    for (std::size_t i = 0; i < plots.size(); ++i) panels += (i ? ", \\\n     " : "") + plots[i];
+    panels += "\nunset arrow 1\n";
+  }
+  figure.caption = "The ratio fit/truth (= 1 + relative error) of each fitted noise term over all completed flights "
+                   "whose truth is known and positive, on a log axis: boxes span the quartiles with the median "
+                   "inside (its relative error written beside it), whiskers reach 1.5 interquartile ranges, points "
+                   "beyond are single flights. The dashed line is an unbiased fit; ratios beyond 10^±3 (a term "
+                   "fitted as zero among them) are drawn at the edge. The table below gives the mean, sd, median "
+                   "and RMSE of the relative error.";
+  Draw(ctx, figure,
+       Preamble(PngPath(ctx, figure.name), 600 * cols, 460 * rows) +
+           "set style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\nset boxwidth 0.5\n" + layout +
+           " title " + GnuplotString("Error of the fitted noise terms against the truth") + "\n" + panels +
+           "unset multiplot\n");
+}
+
+// ---- (f) Characteristics per run -----------------------------------------------------------
+
+void DrawCharacteristics(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  struct Quantity {
+    std::string title, ylabel;
+    std::vector<std::pair<std::string, std::function<double(const doe::IdentResult&)>>> series;
+  };
+  const std::vector<Quantity> quantities = {
+      {"Δσ_B = σ_max(B) − σ_min(B)", "Δσ_B", {{"Δσ_B", [](const doe::IdentResult& i) { return i.dsigma_B; }}}},
+      {"peak singular values of G(e^jω)",
+       "σ_G,k max",
+       {{"σ_G1 max", [](const doe::IdentResult& i) { return i.sigma_G_max[0]; }},
+        {"σ_G2 max", [](const doe::IdentResult& i) { return i.sigma_G_max[1]; }},
+        {"σ_G3 max", [](const doe::IdentResult& i) { return i.sigma_G_max[2]; }}}},
+      {"largest position error e_max", "e_max [m]", {{"e_max", [](const doe::IdentResult& i) { return i.e_max; }}}},
+  };
+  int identified = 0;
+  for (const auto& f : r.flights) identified += f.ident.ok ? 1 : 0;
+  if (identified == 0) throw NothingToDraw("no flight has an identified model");
+  const int runs = static_cast<int>(r.design.runs.size());
+  std::string panels;
+  for (std::size_t q = 0; q < quantities.size(); ++q) {
+    std::vector<std::string> plots;
+    for (std::size_t s = 0; s < quantities[q].series.size(); ++s) {
+      std::ostringstream points, means;
+      std::map<int, std::vector<double>> by_run;
+      for (const auto& f : r.flights) {
+        if (!f.ident.ok) continue;
+        const double v = quantities[q].series[s].second(f.ident);
+        if (!std::isfinite(v)) continue;
+        points << f.run << ' ' << Num(v) << '\n';
+        by_run[f.run].push_back(v);
+      }
+      for (const auto& [run, values] : by_run) means << run << ' ' << Num(SummarizeValues(values).mean) << '\n';
+      if (by_run.empty()) continue;
+      const std::string stem = "characteristics_" + std::to_string(q) + "_" + std::to_string(s);
+      const std::string pfile = ctx.workspace.WriteFile(stem + "_points.dat", points.str());
+      const std::string mfile = ctx.workspace.WriteFile(stem + "_means.dat", means.str());
+      const std::string colour = kAxisColours[s % doe::kAxes];
+      const std::string& name = quantities[q].series[s].first;
+      if (CampaignCount(r) > 1) {
+        plots.push_back(GnuplotString(pfile) + " using 1:2 with points pt 7 ps 0.7 lc rgb \"" + colour +
+                        "\" title " + GnuplotString(name + ", each flight"));
+        plots.push_back(GnuplotString(mfile) + " using 1:2 with linespoints lw 2 pt 5 ps 0.8 lc rgb \"" + colour +
+                        "\" title " + GnuplotString(name + ", mean over campaigns"));
+      } else {
+        plots.push_back(GnuplotString(mfile) + " using 1:2 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + colour +
+                        "\" title " + GnuplotString(name));
+      }
+    }
+    if (plots.empty()) {
+      panels += EmptyPanel(quantities[q].title, "no values");
+      continue;
+    }
+    panels += kPanelReset + std::string("set title ") + GnuplotString(quantities[q].title) + "\nset xrange [0.5:" +
+              Num(runs + 0.5) + "]\nset xtics 1\nset autoscale y\nset format y \"%.3g\"\n"
+              "set xlabel \"run of the run sheet (standard order)\"\nset ylabel " +
+              GnuplotString(quantities[q].ylabel) + "\nset key below Left reverse maxrows 2 font \",9\"\nset bmargin 7\nplot ";
+    for (std::size_t i = 0; i < plots.size(); ++i) panels += (i ? ", \\\n     " : "") + plots[i];
+    panels += "\n";
+  }
+  figure.caption = "The characteristics of the PO-MOESP innovation model identified on each flight (" +
+                   std::to_string(identified) + " of " + std::to_string(r.flights.size()) +
+                   " flights identified), by run of the run sheet" +
+                   (CampaignCount(r) > 1 ? ": small points are single flights, the line their mean over campaigns."
+                                    : ".");
+  Draw(ctx, figure,
+       Preamble(PngPath(ctx, figure.name), 1860, 560) + "set multiplot layout 1,3 title " +
+           GnuplotString("Characteristics of the identified models per run") + "\n" + panels + "unset multiplot\n");
+}
+
+}  // namespace
+
+std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
+                                            const std::string& gnuplot, double alpha) {
+  struct Spec {
+    ReportFigure figure;
+    void (*draw)(const Context&, ReportFigure&);
+  };
+  std::vector<Spec> specs = {
+      {{"allan_first_flight", "Allan deviation of the first flight",
+        "Allan deviation per axis of the first flight with the fitted noise terms and the truth", "", false, ""},
+       &DrawAllan},
+      {{"main_effects_noise", "Main effects on the noise terms",
+        "Main-effects plots of the fitted noise terms per axis", "", false, ""},
+       &DrawMainEffectsNoise},
+      {{"main_effects_characteristics", "Main effects on the model characteristics",
+        "Main-effects plots of the identified models' characteristics", "", false, ""},
+       &DrawMainEffectsCharacteristics},
+      {{"effects_normal_plot", "Normal probability plot of the effects",
+        "Daniel plots of the effect estimates of campaign 1 with Lenth's margins", "", false, ""},
+       &DrawDaniel},
+      {{"rejection_rates", "Rejection rates over the campaigns",
+        "Heat map of the share of campaigns in which each ANOVA source was significant, per response", "", false, ""},
+       &DrawRejection},
+      {{"bias_distributions", "Error of the noise-term fits against the truth",
+        "Box plots of the relative error of each fitted noise term per axis", "", false, ""},
+       &DrawBias},
+      {{"characteristics_per_run", "Identified models per run",
+        "Model characteristics of every identified flight by run", "", false, ""},
+       &DrawCharacteristics},
+  };
+  std::vector<ReportFigure> out;
+  std::set<int> campaigns;
+  for (const auto& f : results.flights) campaigns.insert(f.campaign);
+  const int first_campaign = campaigns.empty() ? 0 : *campaigns.begin();
+  std::unique_ptr<GnuplotWorkspace> workspace;
+  if (!gnuplot.empty()) workspace = std::make_unique<GnuplotWorkspace>();
+  for (auto& spec : specs) {
+    ReportFigure figure = spec.figure;
+    if (gnuplot.empty()) {
+      figure.missing = "no gnuplot executable was given, so no figure is drawn";
+    } else {
+      const Context ctx{results, *workspace, figures_dir, gnuplot, alpha, first_campaign};
+      try {
+        spec.draw(ctx, figure);
+      } catch (const NothingToDraw& e) {
+        figure.drawn = false;
+        figure.missing = std::string("nothing to draw: ") + e.what();
+      } catch (const std::exception& e) {
+        figure.drawn = false;
+        figure.missing = std::string("the figure's data could not be prepared: ") + e.what();
+      }
+    }
+    if (!figure.drawn) {
+      // A PNG of an earlier report would otherwise sit beside a page that says it is missing.
+      std::error_code ignored;
+      fs::remove(fs::path(figures_dir) / (figure.name + ".png"), ignored);
+    }
+    out.push_back(std::move(figure));
+  }
+  return out;
+}
+
+}  // namespace vodoe::results

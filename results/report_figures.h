@@ -1,0 +1,40 @@
+// The figures of the campaign report (results/report.h), each drawn by gnuplot from the numbers of
+// results/report_statistics.h into DIR/figures/NAME.png:
+//   allan_first_flight          Allan deviation of the first flight per axis, 68 % intervals, the
+//                               fitted total and each fitted term dashed, the truth dotted
+//   main_effects_noise          mean fitted noise term at each factor level, per axis
+//   main_effects_characteristics  the same for Δσ_B, σ_G max and e_max
+//   effects_normal_plot         Daniel plot of the effects of campaign 1 (N_x, N_y, N_z, e_max)
+//                               with Lenth's reference line and margins
+//   rejection_rates             share of campaigns in which each ANOVA source was significant
+//   bias_distributions          box plots of fit/truth per term and axis (log axis, 1 = unbiased)
+//   characteristics_per_run     Δσ_B, σ_G max, e_max of every identified model, per run
+// A figure that cannot be drawn (no gnuplot, gnuplot failed, nothing to draw) is returned with
+// `drawn` false and the reason, and any stale PNG of that name is removed.
+//
+//   std::vector<ReportFigure> f = DrawReportFigures(results, "out/figures", "gnuplot", 0.05);
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+struct ReportFigure {
+  std::string name;     // file stem, "allan_first_flight" -> figures/allan_first_flight.png
+  std::string title;    // heading in the report
+  std::string alt;      // alt text of the image
+  std::string caption;  // what is drawn and how to read it
+  bool drawn = false;
+  std::string missing;  // why it was not drawn (empty when drawn)
+};
+
+// Draws every figure into `figures_dir` (which must exist) with the gnuplot executable `gnuplot`
+// (empty: none is drawn). Never throws for gnuplot's failures; std::runtime_error only when the
+// temporary directory cannot be created.
+std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
+                                            const std::string& gnuplot, double alpha);
+
+}  // namespace vodoe::results

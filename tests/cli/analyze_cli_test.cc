@@ -1,0 +1,151 @@
+// `vodoe analyze` end to end on the example manifest docs/example_manifest.yaml, with synthetic
+// logs written at the paths it names: a circle flown at each cell's height and TAV, MOCAP at
+// 240 Hz (σ 0.2 mm), VO at 15 Hz with white error of known N on a clock and in a frame that
+// differ from the MOCAP's by the manifest's offsets and a known rotation. Checks: the table run
+// writes results.h5 (read back: one logged flight per manifest entry), the report and the error
+// files; the JSON gives the known N back and the inverse of the known rotation; a missing log
+// and a missing manifest are one-line errors with the right exit codes.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.h"
+#include "doe/campaign_result.h"
+#include "results/campaign_store.h"
+
+namespace vodoe {
+namespace {
+
+using testing::ReadWholeFile;
+using testing::RunVodoe;
+
+constexpr double kVoRate = 15.0, kMocapRate = 240.0;
+constexpr double kVoNoise = 2e-3;     // m, white, per axis: N = σ / sqrt(15 Hz)
+constexpr double kMocapNoise = 2e-4;  // m
+constexpr double kDuration = 60.0;    // s of VO
+constexpr double kNTolerance = 0.15;  // relative: a white-noise fit on 900 samples has SE ≈ 5 %
+
+const Eigen::Matrix3d& VoFrame() {
+  static const Eigen::Matrix3d r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return r;
+}
+
+Eigen::Vector3d Path(double t, double height, double tav) {
+  return {std::cos(tav * t), std::sin(tav * t), height + 0.1 * std::sin(0.5 * t)};
+}
+
+// The four flights of the example manifest: (height, tav, time offset).
+struct Cell {
+  const char* name;
+  double height, tav, offset;
+};
+constexpr Cell kCells[] = {{"run01", 1, 0.2, 0.05}, {"run02", 2, 0.2, 0.05}, {"run03", 1, 0.6, 0.05}, {"run04", 2, 0.6, 0.08}};
+
+class AnalyzeCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(testing::ScratchDir("analyze_cli"));
+    std::filesystem::create_directories(*dir_ + "/logs");
+    testing::WriteFile(*dir_ + "/campaign.yaml", ReadWholeFile(std::string(VODOE_SOURCE_DIR) + "/docs/example_manifest.yaml"));
+    std::mt19937_64 rng(42);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (const Cell& c : kCells) {
+      std::ofstream mocap(*dir_ + "/logs/" + c.name + "_mocap.txt");
+      mocap.precision(12);
+      mocap << "# OptiTrack rigid body, MOCAP clock\n";
+      for (int i = 0; i <= static_cast<int>((kDuration + 1.0) * kMocapRate); ++i) {
+        const double t = i / kMocapRate;
+        const Eigen::Vector3d p = Path(t, c.height, c.tav);
+        mocap << t << ' ' << p.x() + kMocapNoise * g(rng) << ' ' << p.y() + kMocapNoise * g(rng) << ' '
+              << p.z() + kMocapNoise * g(rng) << " 0 0 0 1\n";
+      }
+      std::ofstream vo(*dir_ + "/logs/" + c.name + "_vo.txt");
+      vo.precision(12);
+      vo << "# ZED VO, onboard clock, odometry frame\n";
+      for (int j = 0; j <= static_cast<int>(kDuration * kVoRate); ++j) {
+        const double t = j / kVoRate;  // VO clock; MOCAP time = t + offset
+        const Eigen::Vector3d e(kVoNoise * g(rng), kVoNoise * g(rng), kVoNoise * g(rng));
+        const Eigen::Vector3d p = VoFrame() * (Path(t + c.offset, c.height, c.tav) + e) + Eigen::Vector3d(0.5, -2.0, 0.1);
+        vo << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 1\n";
+      }
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string* dir_;
+};
+
+std::string* AnalyzeCli::dir_ = nullptr;
+
+TEST_F(AnalyzeCli, TableRunWritesResultsReportAndErrorFiles) {
+  const std::string out = *dir_ + "/out-table";
+  const testing::CliResult r = RunVodoe("analyze '" + *dir_ + "/campaign.yaml' --out '" + out + "' --write-errors", *dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const Cell& c : kCells) EXPECT_NE(r.out.find(c.name), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vodoe analyze: example-campaign, 4 logged flights, alignment rigid"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote " + out + "/results.h5"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
+  const doe::CampaignResults back = results::ReadCampaignHdf5(out + "/results.h5");
+  ASSERT_EQ(back.flights.size(), 4u);
+  EXPECT_EQ(back.scenario_name, "example-campaign");
+  for (const doe::FlightResult& f : back.flights) EXPECT_EQ(f.status, "logged");
+  // The error file: a header and one row per associated VO sample (all 901 lie in the MOCAP span).
+  const std::string csv = ReadWholeFile(out + "/errors/run02.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z");
+  EXPECT_EQ(testing::CountLines(csv), 1 + 901);
+}
+
+TEST_F(AnalyzeCli, JsonGivesTheKnownNoiseAndFrameBack) {
+  const testing::CliResult r =
+      RunVodoe("analyze '" + *dir_ + "/campaign.yaml' --out '" + *dir_ + "/out-json' --no-report --format json", *dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["flights"].size(), 4u);
+  EXPECT_TRUE(j["paths"]["report"].is_null());
+  // VO error (σ_v) plus MOCAP noise interpolated at the VO times (RMS ≤ σ_m), both white.
+  const double n_expected = std::sqrt(kVoNoise * kVoNoise + kMocapNoise * kMocapNoise) / std::sqrt(kVoRate);
+  const Eigen::Matrix3d r_expected = VoFrame().transpose();
+  for (std::size_t k = 0; k < 4; ++k) {
+    const nlohmann::json& f = j["flights"][k];
+    EXPECT_EQ(f["name"], kCells[k].name);
+    EXPECT_EQ(f["time_offset"].get<double>(), kCells[k].offset);
+    EXPECT_EQ(f["associated"].get<int>(), 901);
+    EXPECT_FALSE(f["resampled"].get<bool>());
+    EXPECT_NEAR(f["rate_hz"].get<double>(), kVoRate, 1e-6);
+    EXPECT_EQ(f["alignment"]["kind"], "rigid");
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(f["N"][a].get<double>(), n_expected, kNTolerance * n_expected) << kCells[k].name << " axis " << a;
+      for (int b = 0; b < 3; ++b) {
+        EXPECT_NEAR(f["alignment"]["rotation"][a][b].get<double>(), r_expected(a, b), 1e-3) << kCells[k].name;
+      }
+    }
+    // The RMS of VO − MOCAP after alignment is the error's: sqrt(3) σ_v (3-D), to a few percent.
+    EXPECT_NEAR(f["alignment"]["rms"].get<double>(), std::sqrt(3.0) * kVoNoise, 0.1 * std::sqrt(3.0) * kVoNoise);
+  }
+  EXPECT_EQ(j["anova"]["model"], "main");
+  EXPECT_EQ(j["anova"]["responses"].size(), doe::ResponseNames(estimation::NoiseModelKind::kNKGM).size());
+}
+
+TEST_F(AnalyzeCli, MissingLogAndManifestAreOneLineErrors) {
+  std::string manifest = ReadWholeFile(*dir_ + "/campaign.yaml");
+  const std::string from = "logs/run03_vo.txt";
+  manifest.replace(manifest.find(from), from.size(), "logs/nowhere.txt");
+  testing::WriteFile(*dir_ + "/broken.yaml", manifest);
+  const testing::CliResult r = RunVodoe("analyze '" + *dir_ + "/broken.yaml' --out '" + *dir_ + "/out-broken'", *dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("vodoe analyze: error: Flight 'run03'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("logs/nowhere.txt: cannot open the log file"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  const testing::CliResult none = RunVodoe("analyze '" + *dir_ + "/absent.yaml'", *dir_);
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.err.find("cannot open manifest file"), std::string::npos) << none.err;
+  EXPECT_EQ(RunVodoe("analyze", *dir_).status, 2);
+}
+
+}  // namespace
+}  // namespace vodoe

@@ -1,0 +1,153 @@
+// The `analysis:` section of a scenario: the defaults are the thesis' choices and valid, every
+// key is read, unknown keys and bad values are errors naming file:line:column and the key, and
+// the canonical description changes with every key.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "doe/analysis_spec.h"
+#include "doe/scenario.h"
+#include "doe/yaml_reader.h"
+
+namespace vodoe::doe {
+namespace {
+
+const std::string kFactors =
+    "factors:\n"
+    "  - {name: height, unit: m, levels: [1, 2]}\n"
+    "  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}\n";
+
+AnalysisSpec Load(const std::string& analysis) {
+  return LoadScenarioText(kFactors + analysis, "user.yaml").analysis;
+}
+
+std::string ErrorOf(const std::string& analysis) {
+  try {
+    Load(analysis);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(AnalysisSpec, DefaultsAreTheThesisChoicesAndValid) {
+  const AnalysisSpec a;
+  EXPECT_NO_THROW(a.Validate());
+  EXPECT_EQ(a.noise_model, estimation::NoiseModelKind::kNKGM);
+  EXPECT_EQ(a.taus, estimation::TauGrid::kOctave);
+  EXPECT_EQ(a.estimator, estimation::AllanEstimator::kOverlapping);
+  EXPECT_EQ(a.ident.method, estimation::SubspaceMethod::kPoMoesp);
+  EXPECT_EQ(a.ident.order, 3);
+  EXPECT_EQ(a.ident.block_rows, 10);
+  EXPECT_FALSE(a.ident.feedthrough);
+  EXPECT_EQ(a.anova.model, AnovaModelChoice::kAuto);
+  EXPECT_EQ(a.anova.sstype, 3);
+  EXPECT_EQ(a.anova.alpha, 0.05);
+  EXPECT_EQ(DescribeAnalysis(a),
+            "noise_model=nkgm taus=octave estimator=overlapping ident.method=po-moesp ident.order=3 "
+            "ident.block_rows=10 ident.feedthrough=false anova.model=auto anova.sstype=3 anova.alpha=0.05");
+}
+
+TEST(AnalysisSpec, AbsentSectionAndTheEmbeddedThesisSectionGiveTheDefaults) {
+  EXPECT_EQ(DescribeAnalysis(Load("")), DescribeAnalysis(AnalysisSpec{}));
+  EXPECT_EQ(DescribeAnalysis(LoadEmbeddedScenario("thesis").analysis), DescribeAnalysis(AnalysisSpec{}));
+}
+
+TEST(AnalysisSpec, EveryKeyIsRead) {
+  const AnalysisSpec a = Load(
+      "analysis:\n"
+      "  noise_model: nkgmr\n"
+      "  taus: decade\n"
+      "  estimator: non_overlapping\n"
+      "  ident: {method: moesp, order: auto, block_rows: 12, feedthrough: true}\n"
+      "  anova: {model: full, sstype: 2, alpha: 0.01}\n");
+  EXPECT_EQ(a.noise_model, estimation::NoiseModelKind::kNKGMR);
+  EXPECT_EQ(a.taus, estimation::TauGrid::kDecade);
+  EXPECT_EQ(a.estimator, estimation::AllanEstimator::kNonOverlapping);
+  EXPECT_EQ(a.ident.method, estimation::SubspaceMethod::kMoesp);
+  EXPECT_EQ(a.ident.order, 0);
+  EXPECT_EQ(a.ident.block_rows, 12);
+  EXPECT_TRUE(a.ident.feedthrough);
+  EXPECT_EQ(a.anova.model, AnovaModelChoice::kFull);
+  EXPECT_EQ(a.anova.sstype, 2);
+  EXPECT_EQ(a.anova.alpha, 0.01);
+  EXPECT_EQ(DescribeAnalysis(a),
+            "noise_model=nkgmr taus=decade estimator=non_overlapping ident.method=moesp ident.order=0 "
+            "ident.block_rows=12 ident.feedthrough=true anova.model=full anova.sstype=2 anova.alpha=0.01");
+  EXPECT_EQ(Load("analysis: {taus: all, noise_model: nk, anova: {model: 2way}, ident: {order: 0}}\n").taus,
+            estimation::TauGrid::kAll);
+  EXPECT_EQ(Load("analysis: {anova: {model: main}}\n").anova.model, AnovaModelChoice::kMain);
+  EXPECT_EQ(Load("analysis: {ident: {order: 0}}\n").ident.order, 0);
+  EXPECT_EQ(Load("analysis: {ident: {order: 5}}\n").ident.order, 5);
+}
+
+TEST(AnalysisSpec, DescriptionDiffersWhenAnyKeyDiffers) {
+  const std::string base = DescribeAnalysis(AnalysisSpec{});
+  for (const char* changed : {"analysis: {noise_model: nk}\n", "analysis: {taus: all}\n",
+                              "analysis: {estimator: non_overlapping}\n", "analysis: {ident: {method: moesp}}\n",
+                              "analysis: {ident: {order: 4}}\n", "analysis: {ident: {block_rows: 11}}\n",
+                              "analysis: {ident: {feedthrough: true}}\n", "analysis: {anova: {model: main}}\n",
+                              "analysis: {anova: {sstype: 1}}\n", "analysis: {anova: {alpha: 0.050000001}}\n"}) {
+    EXPECT_NE(DescribeAnalysis(Load(changed)), base) << changed;
+  }
+}
+
+TEST(AnalysisSpecErrors, UnknownKeysNameFileLineColumnAndKey) {
+  std::string e = ErrorOf("analysis:\n  noise_model: nkgm\n  tau: octave\n");
+  EXPECT_NE(e.find("user.yaml:6:3: analysis: unknown key 'tau'"), std::string::npos) << e;
+  e = ErrorOf("analysis:\n  ident:\n    method: po-moesp\n    rows: 10\n");
+  EXPECT_NE(e.find("user.yaml:7:5: analysis.ident: unknown key 'rows'"), std::string::npos) << e;
+  e = ErrorOf("analysis:\n  anova:\n    type: 3\n");
+  EXPECT_NE(e.find("user.yaml:6:5: analysis.anova: unknown key 'type'"), std::string::npos) << e;
+}
+
+TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
+  struct Case {
+    const char* text;
+    const char* where;
+    const char* what;
+  };
+  const Case cases[] = {
+      {"analysis:\n  noise_model: nkg\n", "user.yaml:5:16: analysis.noise_model", "expected nk, nkgm or nkgmr, found 'nkg'"},
+      {"analysis:\n  taus: weekly\n", "user.yaml:5:9: analysis.taus", "found 'weekly'"},
+      {"analysis:\n  estimator: modified\n", "user.yaml:5:14: analysis.estimator", "modified Allan variance"},
+      {"analysis:\n  estimator: oadev\n", "analysis.estimator", "expected overlapping or non_overlapping"},
+      {"analysis:\n  ident:\n    method: n4sid\n", "user.yaml:6:13: analysis.ident.method", "found 'n4sid'"},
+      {"analysis:\n  ident:\n    order: three\n", "user.yaml:6:12: analysis.ident.order", "or auto, found 'three'"},
+      {"analysis:\n  ident:\n    order: -1\n", "analysis.ident.order", "found -1"},
+      {"analysis:\n  ident:\n    order: 10\n", "user.yaml:6:12: analysis.ident.order", "smaller than the block rows (10)"},
+      {"analysis:\n  ident: {order: 6, block_rows: 5}\n", "analysis.ident.order", "smaller than the block rows (5)"},
+      {"analysis:\n  ident:\n    block_rows: 1\n", "user.yaml:6:17: analysis.ident.block_rows", "must be 2 or more"},
+      {"analysis:\n  ident:\n    feedthrough: maybe\n", "analysis.ident.feedthrough", "true or false"},
+      {"analysis:\n  anova:\n    model: 3way\n", "user.yaml:6:12: analysis.anova.model", "found '3way'"},
+      {"analysis:\n  anova:\n    sstype: 4\n", "user.yaml:6:13: analysis.anova.sstype", "expected 1, 2 or 3"},
+      {"analysis:\n  anova:\n    alpha: 0\n", "user.yaml:6:12: analysis.anova.alpha", "strictly between 0 and 1"},
+      {"analysis:\n  anova:\n    alpha: 1.5\n", "analysis.anova.alpha", "strictly between 0 and 1"},
+      {"analysis:\n  anova:\n    alpha: .nan\n", "analysis.anova.alpha", "strictly between 0 and 1"},
+      {"analysis: [nkgm]\n", "user.yaml:4:11: analysis", "expected a mapping"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = ErrorOf(c.text);
+    EXPECT_NE(e.find(c.where), std::string::npos) << c.text << " -> " << e;
+    EXPECT_NE(e.find(c.what), std::string::npos) << c.text << " -> " << e;
+  }
+}
+
+TEST(AnalysisSpecErrors, ValidateNamesTheKeyAndTheRule) {
+  AnalysisSpec a;
+  a.ident.order = 12;
+  try {
+    a.Validate();
+    FAIL() << "an order above the block rows was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("analysis.ident.order: the order 12 must be smaller than the block rows (10)"),
+              std::string::npos)
+        << e.what();
+  }
+  a = AnalysisSpec{};
+  a.anova.alpha = 1.0;
+  EXPECT_THROW(a.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vodoe::doe
