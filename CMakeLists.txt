@@ -21,6 +21,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # Eigen must not thread its own matrix products: with OpenMP on, its cache blocking (and so the
 # summation order and the last bits of every result) would depend on the thread count, while
 # vodoe promises identical numbers on any thread or rank count. vodoe threads over flights.
+# VODOE_VERSION: the one version, from project(), for `vodoe --version` and the results files.
 add_compile_definitions(EIGEN_DONT_PARALLELIZE VODOE_VERSION="${PROJECT_VERSION}")
 if(VODOE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

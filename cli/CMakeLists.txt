@@ -4,7 +4,5 @@ list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cc$")
 add_library(vodoe_cli STATIC ${cli_sources})
 target_link_libraries(vodoe_cli PUBLIC vodoe_results vodoe_doe Boost::program_options
                       nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
-# The one place the version lives is project(); cli/command.h gives it to the commands.
-target_compile_definitions(vodoe_cli PUBLIC VODOE_VERSION="${PROJECT_VERSION}")
 add_executable(vodoe main.cc)
 target_link_libraries(vodoe PRIVATE vodoe_cli)

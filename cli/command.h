@@ -17,7 +17,7 @@ class UsageError : public std::runtime_error {
 };
 
 // The version `vodoe --version` prints and the results files record: project(VERSION) of the
-// root CMakeLists.txt, passed in by cli/CMakeLists.txt.
+// root CMakeLists.txt, passed in as a compile definition.
 inline constexpr const char* kVodoeVersion = VODOE_VERSION;
 
 using CommandFunction = int (*)(const std::vector<std::string>& args, std::ostream& out);

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 
@@ -19,34 +18,6 @@ bool IsFileNameSafe(const std::string& s) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   }
   return true;
-}
-
-// The factors of the manifest, parsed by the scenario loader itself so that the syntax and
-// every check are the same as in a scenario file. The scenario parser is reached through
-// LoadScenarioText: every line of the manifest outside its top-level `factors:` section is
-// blanked, so the line and column of each message stay those of the manifest.
-std::vector<Factor> ParseFactors(const YamlReader& root, const std::string& text) {
-  if (!root.Has("factors")) root.Fail("", "the required key 'factors' is missing (the factors of the campaign)");
-  int first = -1;
-  for (const auto& item : root.Node()) {
-    if (item.first.Scalar() == "factors") first = item.first.Mark().line;
-  }
-  int end = std::numeric_limits<int>::max();
-  for (const auto& item : root.Node()) {
-    if (item.first.Scalar() == "factors") continue;
-    const int line = item.first.Mark().line;
-    if (line == first) {
-      root.Fail("factors", "write the manifest in block style, with 'factors:' on a line of its own");
-    }
-    if (line > first && line < end) end = line;
-  }
-  std::istringstream in(text);
-  std::string line, kept;
-  for (int number = 0; std::getline(in, line); ++number) {
-    if (number >= first && number < end) kept += line;
-    kept += '\n';
-  }
-  return LoadScenarioText(kept, root.Source()).factors;
 }
 
 IngestSpec ParseIngest(const YamlReader& r) {
@@ -187,7 +158,8 @@ Manifest LoadManifestText(const std::string& text, const std::string& source, co
                           "' may contain only letters, digits, '_', '-' and '.' (it names the output directory)");
   }
   m.description = root.Get<std::string>("description", "");
-  m.factors = ParseFactors(root, text);
+  if (!root.Has("factors")) root.Fail("", "the required key 'factors' is missing (the factors of the campaign)");
+  m.factors = ParseFactorList(root);  // the scenario's syntax and checks
   if (root.Has("ingest")) m.ingest = ParseIngest(root.Child("ingest"));
   if (root.Has("analysis")) m.analysis = ParseAnalysisSpec(root.Child("analysis"));
   const std::vector<YamlReader> flights = root.Sequence("flights");

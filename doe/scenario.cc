@@ -116,6 +116,16 @@ DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
 
 }  // namespace
 
+std::vector<Factor> ParseFactorList(const YamlReader& parent) {
+  const std::vector<YamlReader> items = parent.Sequence("factors");
+  if (items.empty()) parent.Fail("factors", "a list of one or more factors is needed");
+  std::set<std::string> seen;
+  std::vector<Factor> factors;
+  for (const auto& f : items) factors.push_back(ParseFactor(f, seen));
+  if (factors.size() > 52) parent.Fail("factors", "at most 52 factors are supported");
+  return factors;
+}
+
 Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   const YAML::Node root_node = ParseYaml(text, source);
   if (!root_node.IsMap()) {
@@ -131,11 +141,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   s.description = root.Get<std::string>("description", "");
   s.seed = root.Get<std::uint64_t>("seed", 1);
 
-  const std::vector<YamlReader> factors = root.Sequence("factors");
-  if (factors.empty()) root.Fail("factors", "a scenario needs a list of one or more factors");
-  std::set<std::string> seen;
-  for (const auto& f : factors) s.factors.push_back(ParseFactor(f, seen));
-  if (s.factors.size() > 52) root.Fail("factors", "at most 52 factors are supported");
+  s.factors = ParseFactorList(root);
 
   if (root.Has("design")) {
     const YamlReader design = root.Child("design");

@@ -41,6 +41,12 @@ Scenario LoadEmbeddedScenario(const std::string& name = "thesis");
 // A path to a file, or "embedded:NAME"; empty means the embedded thesis scenario.
 Scenario LoadScenario(const std::string& path_or_name);
 
+class YamlReader;
+
+// The `factors:` list of a scenario (or of a manifest, doe/manifest.h), with every check of the
+// scenario loader; errors are ScenarioErrors at the file, line and column of the list.
+std::vector<Factor> ParseFactorList(const YamlReader& parent);
+
 // The name results and output directories use: the scenario's `name`, else its file's stem,
 // else "scenario".
 std::string DisplayName(const Scenario& scenario);
