@@ -340,7 +340,7 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
     for (const doe::FlightResult& f : flights) {
       for (const doe::AxisNoiseResult& a : f.noise) {
         if (a.adev.size() != a.tau.size() || a.ci_low.size() != a.tau.size() || a.ci_high.size() != a.tau.size()) {
-          throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign) + ", run " +
+          throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign + 1) + ", run " +
                                   std::to_string(f.run) + ") has tau, adev, ci_low, ci_high of different lengths.");
         }
         tau.Add(a.tau);
@@ -462,7 +462,7 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
   for (std::size_t c = 0; c < anova.size(); ++c) {
     campaign.push_back(anova[c].campaign);
     if (anova[c].responses.size() != nj) {
-      throw CampaignFileError("The ANOVA of campaign " + std::to_string(anova[c].campaign) + " has " +
+      throw CampaignFileError("The ANOVA of campaign " + std::to_string(anova[c].campaign + 1) + " has " +
                               std::to_string(anova[c].responses.size()) + " responses, the first campaign " +
                               std::to_string(nj) + "; every campaign must analyse the same responses.");
     }
@@ -470,7 +470,7 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
       const doe::ResponseAnova& r = anova[c].responses[j];
       if (r.response != responses[j]) {
         throw CampaignFileError("Response " + std::to_string(j + 1) + " of the ANOVA of campaign " +
-                                std::to_string(anova[c].campaign) + " is '" + r.response + "', of the first campaign '" +
+                                std::to_string(anova[c].campaign + 1) + " is '" + r.response + "', of the first campaign '" +
                                 responses[j] + "'; every campaign must analyse the same responses in the same order.");
       }
       ok.push_back(r.ok ? 1 : 0);
@@ -480,7 +480,7 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
         const estimation::AnovaRow& row = r.sources[k];
         if (row.name != sources[k]) {
           throw CampaignFileError("Source " + std::to_string(k + 1) + " of the ANOVA of '" + r.response +
-                                  "' in campaign " + std::to_string(anova[c].campaign) + " is '" + row.name +
+                                  "' in campaign " + std::to_string(anova[c].campaign + 1) + " is '" + row.name +
                                   "', elsewhere '" + sources[k] + "'; every ANOVA must have the same model terms.");
         }
         const std::size_t at = (c * nj + j) * ns + k;
@@ -959,8 +959,9 @@ std::vector<doe::CampaignAnova> ReadAnova(const Reader& r) {
   return out;
 }
 
+// Campaigns are 1-based in every message, as the report and `vodoe run` number them.
 std::string FlightName(int campaign, int run) {
-  return "(campaign " + std::to_string(campaign) + ", run " + std::to_string(run) + ")";
+  return "(campaign " + std::to_string(campaign + 1) + ", run " + std::to_string(run) + ")";
 }
 
 }  // namespace

@@ -236,7 +236,7 @@ TEST_F(CampaignStoreTest, MergeRefusesAFlightHeldTwice) {
   shards[1].flights.push_back(shards[0].flights[3]);
   const doe::FlightResult& f = shards[0].flights[3];
   const std::string error = MergeError(shards);
-  EXPECT_NE(error.find("(campaign " + std::to_string(f.campaign) + ", run " + std::to_string(f.run) +
+  EXPECT_NE(error.find("(campaign " + std::to_string(f.campaign + 1) + ", run " + std::to_string(f.run) +
                        ") is in both 'a.h5' and 'b.h5'"),
             std::string::npos)
       << error;
@@ -247,10 +247,10 @@ TEST_F(CampaignStoreTest, MergeNamesTheMissingFlightsAndTheirShard) {
   std::vector<doe::CampaignResults> shards = Split(all, 3);
   shards.pop_back();  // shard 2/3 not given
   const std::string error = MergeError(shards);
-  // Flight 2 in (campaign, run) order is campaign 0, run sheet index 2: shard 2 of 3.
+  // Flight 2 in (campaign, run) order is campaign 1, run sheet index 2: shard 2 of 3.
   const std::size_t flights = 2 * design_.runs.size(), missing = flights / 3;  // i % 3 == 2
   EXPECT_NE(error.find(std::to_string(missing) + " of " + std::to_string(flights) +
-                       " flights are missing: (campaign 0, run " + std::to_string(design_.runs[2].run) + ") of shard 2/3"),
+                       " flights are missing: (campaign 1, run " + std::to_string(design_.runs[2].run) + ") of shard 2/3"),
             std::string::npos)
       << error;
 }
