@@ -176,8 +176,6 @@ LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest) {
                                 std::to_string(r.vo_samples) + " samples at " + Number(in.rate_hz) +
                                 " Hz) failed: " + e.what());
       }
-      r.noise[axis].truth = estimation::NoiseTerms{};
-      r.noise[axis].truth_known = false;
     }
     r.ident = IdentifyFlightModel(in.analysed_vo, in.analysed_error, manifest.analysis);
     c.results.flights.push_back(std::move(r));
