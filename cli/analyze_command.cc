@@ -14,8 +14,13 @@
 // resampling onto a uniform grid.
 //
 // Output: per flight the samples read and analysed, the analysis rate, what the association
-// dropped, the alignment and its RMS, and the fitted N per axis; then the ANOVA sources
-// significant at analysis.anova.alpha. JSON:
+// dropped, the alignment and its RMS, the ATE RMSE and the fitted N per axis; then per flight the
+// ATE statistics and the RPE at each sub-trajectory length (estimation/ingest/trajectory_error.h),
+// the notes of the ingest (repeated timestamps, dropped samples, rate warnings), and the ANOVA
+// sources significant at analysis.anova.alpha. JSON (besides the keys below, per flight
+// "vo_format", "mocap_format", "duplicates":{"vo","mocap"}, "aligned_on", "ate":{"rmse","mean",
+// "median","std","min","max","pairs"}, "rpe":[{"length","pairs","trans":{…},"trans_perc":{…},
+// "rot_deg":{…}}], "notes":[…]):
 // {"manifest","flights":[{"name","run","design_point","replicate","levels":{factor: label},
 //  "vo_path","mocap_path","vo_rows","mocap_rows","time_offset","associated","dropped":{"outside",
 //  "in_gap","unmatched"},"largest_mocap_interval","timing":{"median_rate_hz","mean_rate_hz",
@@ -50,6 +55,11 @@ namespace {
 // The version `vodoe --version` prints (cli/command_table.cc), stored with the results.
 
 nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+
+nlohmann::ordered_json Stats(const estimation::ErrorStatistics& s) {
+  return {{"rmse", Finite(s.rmse)}, {"mean", Finite(s.mean)}, {"median", Finite(s.median)},
+          {"std", Finite(s.std)},   {"min", Finite(s.min)},   {"max", Finite(s.max)}};
+}
 
 void WriteErrorsCsv(const std::string& path, const doe::IngestedFlight& f) {
   const std::string partial = path + ".partial";
@@ -153,6 +163,16 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
       for (int i = 0; i < 3; ++i) {
         rotation.push_back({f.alignment.rotation(i, 0), f.alignment.rotation(i, 1), f.alignment.rotation(i, 2)});
       }
+      nlohmann::ordered_json ate = Stats(f.trajectory.ate);
+      ate["pairs"] = f.trajectory.ate.count;
+      nlohmann::ordered_json rpe = nlohmann::ordered_json::array();
+      for (const estimation::RelativeError& e : f.trajectory.rpe) {
+        rpe.push_back({{"length", e.length},
+                       {"pairs", e.translation.count},
+                       {"trans", Stats(e.translation)},
+                       {"trans_perc", Stats(e.translation_percent)},
+                       {"rot_deg", Stats(e.rotation_deg)}});
+      }
       nlohmann::ordered_json n = nlohmann::ordered_json::array(), n_se = nlohmann::ordered_json::array();
       for (int a = 0; a < doe::kAxes; ++a) {
         n.push_back(Finite(r.noise[a].fit.n));
@@ -184,6 +204,13 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                            {"translation", {f.alignment.translation.x(), f.alignment.translation.y(), f.alignment.translation.z()}},
                            {"scale", f.alignment.scale},
                            {"rms", f.alignment.rms}}},
+                         {"vo_format", doe::LogFormatName(f.vo_format)},
+                         {"mocap_format", doe::LogFormatName(f.mocap_format)},
+                         {"duplicates", {{"vo", f.vo_duplicates}, {"mocap", f.mocap_duplicates}}},
+                         {"aligned_on", f.aligned_on},
+                         {"ate", ate},
+                         {"rpe", rpe},
+                         {"notes", f.notes},
                          {"N", n},
                          {"N_se", n_se},
                          {"ident_ok", r.ident.ok},
@@ -224,7 +251,8 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
   out << std::left << std::setw(static_cast<int>(name_width)) << "flight" << "  " << std::setw(static_cast<int>(level_width))
       << "levels" << std::right << "  " << std::setw(7) << "samples" << "  " << std::setw(7) << "rate Hz" << "  "
       << std::setw(7) << "dropped" << "  " << std::setw(9) << "resampled" << "  " << std::setw(10) << "align RMS"
-      << "  " << std::setw(9) << "N_x" << "  " << std::setw(9) << "N_y" << "  " << std::setw(9) << "N_z" << "\n";
+      << "  " << std::setw(9) << "ATE RMSE" << "  " << std::setw(9) << "N_x" << "  " << std::setw(9) << "N_y" << "  "
+      << std::setw(9) << "N_z" << "\n";
   for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
     const doe::IngestedFlight& f = campaign.flights[k];
     const doe::FlightResult& r = results.flights[k];
@@ -232,12 +260,33 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
         << std::setw(static_cast<int>(level_width)) << Levels(design, design.runs[k]) << std::right << "  "
         << std::setw(7) << r.vo_samples << "  " << std::setw(7) << Fixed(f.rate_hz, 2) << "  " << std::setw(7)
         << (f.dropped_outside + f.dropped_in_gap + f.dropped_unmatched) << "  " << std::setw(9)
-        << (f.resampled ? "yes" : "no") << "  " << std::setw(8) << Fixed(f.alignment.rms * 1e3, 2) << "mm";
+        << (f.resampled ? "yes" : "no") << "  " << std::setw(8) << Fixed(f.alignment.rms * 1e3, 2) << "mm"
+        << "  " << std::setw(7) << Fixed(f.trajectory.ate.rmse * 1e3, 2) << "mm";
     for (int a = 0; a < doe::kAxes; ++a) out << "  " << std::setw(9) << Scientific(r.noise[a].fit.n);
     out << "\n";
   }
-  out << "\nN in m/sqrt(Hz); align RMS = RMS of VO − MOCAP after the alignment; dropped = VO samples outside the "
-         "MOCAP span, in MOCAP gaps or unmatched\n";
+  out << "\nN in m/sqrt(Hz); align RMS = RMS of VO − MOCAP over the pairs the alignment was fitted on; ATE RMSE over "
+         "every pair; dropped = VO samples outside the MOCAP span, in MOCAP gaps or unmatched\n";
+  out << "\nTrajectory error (" << estimation::AlignmentKindName(manifest.ingest.alignment) << " alignment"
+      << (manifest.ingest.align_seconds > 0.0 ? " on the first " + Fixed(manifest.ingest.align_seconds, 1) + " s" : std::string())
+      << "): ATE in m as evo's APE statistics; RPE over sub-trajectories of length L as rpg_trajectory_evaluation, "
+         "mean translation error (m and % of L) and mean rotation error (deg)\n";
+  out << std::left << std::setw(static_cast<int>(name_width)) << "flight" << std::right << "  " << std::setw(6) << "pairs"
+      << "  " << std::setw(9) << "ATE rmse" << "  " << std::setw(9) << "mean" << "  " << std::setw(9) << "median" << "  "
+      << std::setw(9) << "std" << "  " << std::setw(9) << "max" << "  RPE (L m: trans m, %, rot deg)\n";
+  for (const doe::IngestedFlight& f : campaign.flights) {
+    const estimation::ErrorStatistics& a = f.trajectory.ate;
+    out << std::left << std::setw(static_cast<int>(name_width)) << f.name << std::right << "  " << std::setw(6) << a.count
+        << "  " << std::setw(9) << Fixed(a.rmse, 5) << "  " << std::setw(9) << Fixed(a.mean, 5) << "  " << std::setw(9)
+        << Fixed(a.median, 5) << "  " << std::setw(9) << Fixed(a.std, 5) << "  " << std::setw(9) << Fixed(a.max, 5) << "  ";
+    if (f.trajectory.rpe.empty()) out << "-";
+    for (std::size_t j = 0; j < f.trajectory.rpe.size(); ++j) {
+      const estimation::RelativeError& e = f.trajectory.rpe[j];
+      out << (j ? "; " : "") << Fixed(e.length, 2) << ": " << Fixed(e.translation.mean, 4) << ", "
+          << Fixed(e.translation_percent.mean, 2) << ", " << Fixed(e.rotation_deg.mean, 3);
+    }
+    out << "\n";
+  }
   for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
     const doe::IngestedFlight& f = campaign.flights[k];
     if (f.alignment.kind != estimation::AlignmentKind::kNone) {
@@ -253,6 +302,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
           << Fixed(100.0 * f.timing.max_relative_deviation, 0) << " % (largest " << Fixed(f.timing.largest_interval, 3)
           << " s): the error was resampled at " << Fixed(f.rate_hz, 3) << " Hz\n";
     }
+    for (const std::string& note : f.notes) out << "note: " << f.name << ": " << note << "\n";
     if (!results.flights[k].ident.ok) out << "note: " << f.name << ": identification failed: " << results.flights[k].ident.error << "\n";
   }
   static const char* const kTypes[] = {"", "I", "II", "III"};

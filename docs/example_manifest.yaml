@@ -1,7 +1,8 @@
 # An example manifest for `vodoe analyze` (doe/manifest.h): four real flights of a 2^2 campaign
 # in height and trajectory angular velocity, each with a VO log and a motion-capture log in the
-# TUM trajectory format ("timestamp tx ty tz qx qy qz qw", '#' comments). Paths are relative to
-# this file's directory. tests/cli/analyze_cli_test.cc runs `vodoe analyze` on this file with
+# TUM trajectory format ("timestamp tx ty tz qx qy qz qw", '#' comments) — except the last
+# flight's MOCAP, a EuRoC-style data.csv (ns timestamps), to show a log with its own format.
+# Paths are relative to this file's directory. tests/cli/analyze_cli_test.cc runs `vodoe analyze` on this file with
 # synthetic logs written at these paths, so the example stays valid.
 #
 #   vodoe analyze docs/example_manifest.yaml --out out/example --write-errors
@@ -13,15 +14,20 @@ factors:                         # the syntax of a scenario's factors
   - {name: height, unit: m, levels: [1, 2]}
   - {name: tav, unit: rad/s, levels: [0.2, 0.6]}
 ingest:                          # every key is optional; the defaults are in doe/manifest.h
-  format: tum                    # tum | csv (csv: a header row; name the columns below)
-  columns: {t: t, x: x, y: y, z: z}
+  format: tum                    # tum | euroc | kitti | csv: of every log without its own format
+  columns: {t: t, x: x, y: y, z: z}   # csv: the header names (add qx, qy, qz, qw for orientations)
+  duplicate_times: keep_first    # repeated timestamps: keep_first | average | error (counted in the notes)
   time_offset: 0.05              # s added to every VO time to put it on the MOCAP clock
-  alignment: rigid               # none (same frame, as the thesis) | translation | rigid | similarity
+  alignment: rigid               # none (same frame, as the thesis) | translation | rigid (se3)
+                                 # | similarity (sim3) | posyaw (4 DoF: translation + yaw, for VIO)
+  align_seconds: 0               # s: fit the alignment on the first N s only; 0 = the whole flight
   association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py)
   max_difference: 0.02           # s, nearest only
   max_gap: 0.1                   # s, VO times in a longer MOCAP gap are dropped
   resample: auto                 # auto (only when frames are missing) | always | never
   resample_tolerance: 0.5
+  rpe_lengths: auto              # m, e.g. [1, 2, 5]; auto = 10 … 50 % of the MOCAP path (rpg's default)
+  rpe_max_length_difference: 0.2 # a sub-trajectory's length may differ from L by 0.2 L
 analysis:                        # as a scenario's analysis section; these are the defaults
   noise_model: nkgm
   taus: octave
@@ -32,7 +38,7 @@ flights:
   - {name: run02, vo: logs/run02_vo.txt, mocap: logs/run02_mocap.txt, levels: {height: 2, tav: 0.2}}
   - {name: run03, vo: logs/run03_vo.txt, mocap: logs/run03_mocap.txt, levels: {height: 1, tav: 0.6}}
   - name: run04
-    vo: logs/run04_vo.txt
-    mocap: logs/run04_mocap.txt
+    vo: logs/run04_vo.txt        # or {path: logs/00.txt, format: kitti, times: logs/times.txt}
+    mocap: {path: logs/run04_mocap.csv, format: euroc}
     levels: {height: 2, tav: 0.6}
     time_offset: 0.08            # this flight's clocks differed by more

@@ -27,6 +27,7 @@
 #include "doe/design.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/allan/noise_terms.h"
+#include "estimation/ingest/trajectory_error.h"
 #include "estimation/linear_model/anova.h"
 
 namespace vodoe::doe {
@@ -61,8 +62,18 @@ struct IdentResult {
   std::array<double, kAxes> predictor_abs_mean{}, predictor_abs_std{};
 };
 
-// One simulated flight and its analysis.
+// The trajectory error of a logged flight's aligned VO against its MOCAP, as the VO community
+// reports it (estimation/ingest/trajectory_error.h): computed by `vodoe analyze`, not for
+// simulated flights (computed = false, whose ATE is NaN).
+struct TrajectoryErrorResult {
+  bool computed = false;
+  estimation::ErrorStatistics ate;                // m: ‖VO − MOCAP‖ after the alignment
+  std::vector<estimation::RelativeError> rpe;     // per sub-trajectory length; empty: no orientations
+};
+
+// One flight (simulated or logged) and its analysis.
 struct FlightResult {
+  std::string name;          // logged: the manifest's flight name; simulated: empty (FlightName labels it)
   int campaign = 0;          // 0-based Monte Carlo replicate of the campaign
   int run = 0;               // 1-based run of the run sheet
   int design_point = 0;      // 0-based cell
@@ -73,7 +84,14 @@ struct FlightResult {
   int vo_samples = 0;
   std::array<AxisNoiseResult, kAxes> noise;
   IdentResult ident;
+  TrajectoryErrorResult trajectory;
+  // What the ingest of a logged flight did that the user should know (repeated timestamps
+  // dropped, samples not associated, rate warnings), one note a line; empty for simulated flights.
+  std::string notes;
 };
+
+// The flight's name, or for a simulated flight "c<campaign>-r<run>" (1-based), e.g. "c1-r3".
+std::string FlightName(const FlightResult& flight);
 
 // The names of the per-flight responses the campaign ANOVA analyses, in this order:
 // N_x, N_y, N_z, K_x, …, Q_B_z (noise terms of the fitted model), then dsigma_B, sigma_G1_max,

@@ -1,5 +1,7 @@
 #include "doe/flight_log.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -7,6 +9,18 @@
 
 namespace vodoe::doe {
 namespace {
+
+struct Sample {
+  double t = 0.0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  int line = 0;
+};
+
+struct Samples {
+  std::vector<Sample> rows;
+  bool has_orientation = false;
+};
 
 std::string Trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r");
@@ -20,6 +34,19 @@ std::string Unquote(const std::string& s) {
   return s;
 }
 
+// The lines of a text, '\r' removed, numbered from 1 (index + 1).
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(Trim(text.substr(start, end - start)));
+    start = end + 1;
+  }
+  return lines;
+}
+
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
@@ -29,7 +56,7 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return fields;
 }
 
-std::vector<std::string> SplitTum(std::string line) {
+std::vector<std::string> SplitWhite(std::string line) {
   for (char& c : line) {
     if (c == ',' || c == '\t') c = ' ';
   }
@@ -61,107 +88,350 @@ double ParseNumber(const std::string& field, const std::string& source, int line
   return v;
 }
 
-int ColumnIndex(const std::vector<std::string>& header, const std::string& name, const char* role,
-                const std::string& source, int line) {
+Eigen::Quaterniond CheckedQuaternion(double w, double x, double y, double z, const std::string& source, int line) {
+  const Eigen::Quaterniond q(w, x, y, z);
+  if (!(q.squaredNorm() > 1e-12)) {
+    Fail(source, line, "the orientation quaternion is zero; a pose needs a unit quaternion (fix or remove the line).");
+  }
+  return q.normalized();
+}
+
+Samples ParseTum(const std::vector<std::string>& lines, const std::string& source) {
+  static const char* const kNames[] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  Samples s;
+  s.has_orientation = true;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int number = static_cast<int>(i) + 1;
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> fields = SplitWhite(line);
+    if (fields.size() != 8) {
+      Fail(source, number,
+           "a TUM pose line has 8 values (timestamp tx ty tz qx qy qz qw), this one has " +
+               std::to_string(fields.size()) + "; check that the file is in TUM format (or set its format: euroc, kitti, csv).");
+    }
+    double v[8];
+    for (int k = 0; k < 8; ++k) v[k] = ParseNumber(fields[static_cast<std::size_t>(k)], source, number, std::string("value ") + kNames[k]);
+    s.rows.push_back({v[0], {v[1], v[2], v[3]}, CheckedQuaternion(v[7], v[4], v[5], v[6], source, number), number});
+  }
+  return s;
+}
+
+// A EuRoC header name without '#', spaces and the unit in brackets: "p_RS_R_x [m]" → "p_RS_R_x".
+std::string EurocName(std::string name) {
+  name = Trim(name);
+  if (!name.empty() && name[0] == '#') name = Trim(name.substr(1));
+  const auto bracket = name.find('[');
+  if (bracket != std::string::npos) name = Trim(name.substr(0, bracket));
+  return name;
+}
+
+int FindName(const std::vector<std::string>& names, const std::vector<std::string>& candidates) {
+  for (const std::string& c : candidates) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == c) return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+Samples ParseEuroc(const std::vector<std::string>& lines, const std::string& source) {
+  // Column indices of t, px, py, pz, qw, qx, qy, qz (−1: absent); the estimate layout by default.
+  std::vector<int> col = {0, 1, 2, 3, 4, 5, 6, 7};
+  bool header_seen = false, by_name = false;
+  Samples s;
+  s.has_orientation = true;
+  std::size_t needed = 8;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int number = static_cast<int>(i) + 1;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (header_seen || !s.rows.empty()) continue;
+      header_seen = true;
+      std::vector<std::string> names;
+      for (const std::string& f : SplitCsv(line)) names.push_back(EurocName(f));
+      const char* const axes[] = {"x", "y", "z"};
+      std::vector<int> named = {0};
+      for (const char* a : axes) named.push_back(FindName(names, {std::string("p_RS_R_") + a, std::string("p_WS_") + a}));
+      for (const char* a : {"w", "x", "y", "z"}) {
+        named.push_back(FindName(names, {std::string("q_RS_") + a, std::string("q_WS_") + a}));
+      }
+      if (named[1] >= 0 && named[2] >= 0 && named[3] >= 0) {
+        by_name = true;
+        col = named;
+        s.has_orientation = named[4] >= 0 && named[5] >= 0 && named[6] >= 0 && named[7] >= 0;
+        if (!s.has_orientation) col.resize(4);
+        needed = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
+      }
+      continue;
+    }
+    const std::vector<std::string> fields = SplitCsv(line);
+    if (fields.size() < needed) {
+      Fail(source, number,
+           "a EuRoC row has " + std::string(by_name ? "the columns its header names" : "at least 8 values (timestamp [ns], px, py, pz, qw, qx, qy, qz)") +
+               ", this one has " + std::to_string(fields.size()) + " (need " + std::to_string(needed) +
+               "); check that the file is a EuRoC data.csv (or set its format: tum, kitti, csv).");
+    }
+    const double ns = ParseNumber(fields[0], source, number, "timestamp");
+    if (std::floor(ns) != ns) {
+      Fail(source, number, "the EuRoC timestamp '" + fields[0] +
+                               "' is not an integer number of nanoseconds; for times in seconds set the log's format to tum or csv.");
+    }
+    Sample r;
+    r.t = ns / 1e9;  // as evo: float(ns) / 1e9
+    r.line = number;
+    static const char* const kNames[] = {"timestamp", "p_x", "p_y", "p_z", "q_w", "q_x", "q_y", "q_z"};
+    double v[8] = {};
+    for (std::size_t k = 1; k < col.size(); ++k) {
+      v[k] = ParseNumber(fields[static_cast<std::size_t>(col[k])], source, number, std::string("value ") + kNames[k]);
+    }
+    r.p = {v[1], v[2], v[3]};
+    if (s.has_orientation) r.q = CheckedQuaternion(v[4], v[5], v[6], v[7], source, number);
+    s.rows.push_back(r);
+  }
+  return s;
+}
+
+Samples ParseKitti(const std::vector<std::string>& lines, const std::string& source,
+                   const std::vector<std::string>& times, const std::string& times_source) {
+  if (times_source.empty()) {
+    throw LogFormatError(source + ": a KITTI pose file has no times; name the times file of the log (times: …, the "
+                                  "sequence's times.txt with one time in seconds a line).");
+  }
+  std::vector<std::pair<double, int>> t;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (times[i].empty() || times[i][0] == '#') continue;
+    const std::vector<std::string> f = SplitWhite(times[i]);
+    if (f.size() != 1) {
+      Fail(times_source, static_cast<int>(i) + 1, "a KITTI times file has one time a line, this line has " +
+                                                       std::to_string(f.size()) + " values.");
+    }
+    t.emplace_back(ParseNumber(f[0], times_source, static_cast<int>(i) + 1, "time"), static_cast<int>(i) + 1);
+  }
+  Samples s;
+  s.has_orientation = true;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int number = static_cast<int>(i) + 1;
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> fields = SplitWhite(line);
+    if (fields.size() != 12) {
+      Fail(source, number, "a KITTI pose line has 12 values (the 3 × 4 matrix [R | t], row-major), this one has " +
+                               std::to_string(fields.size()) + "; check the format of the log.");
+    }
+    Eigen::Matrix<double, 3, 4> m;
+    for (int k = 0; k < 12; ++k) {
+      m(k / 4, k % 4) = ParseNumber(fields[static_cast<std::size_t>(k)], source, number,
+                                    "matrix entry (" + std::to_string(k / 4 + 1) + ", " + std::to_string(k % 4 + 1) + ")");
+    }
+    const std::size_t k = s.rows.size();
+    if (k >= t.size()) {
+      Fail(source, number, "pose " + std::to_string(k + 1) + " has no time: the times file " + times_source +
+                               " has only " + std::to_string(t.size()) + " times; a KITTI log needs one time per pose.");
+    }
+    Eigen::Quaterniond q(Eigen::Matrix3d(m.leftCols<3>()));
+    q.normalize();
+    s.rows.push_back({t[k].first, m.col(3), q, number});
+  }
+  if (s.rows.size() < t.size()) {
+    Fail(times_source, t[s.rows.size()].second,
+         "the times file has " + std::to_string(t.size()) + " times but the pose file " + source + " has " +
+             std::to_string(s.rows.size()) + " poses; a KITTI log needs one time per pose.");
+  }
+  return s;
+}
+
+int ColumnIndex(const std::vector<std::string>& header, const std::string& name, const std::string& role,
+                const std::string& source, int line, bool required) {
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (Unquote(header[i]) == name) return static_cast<int>(i);
   }
+  if (!required) return -1;
   std::string names;
   for (const auto& h : header) names += (names.empty() ? "" : ", ") + Unquote(h);
-  Fail(source, line, std::string("the CSV header has no column '") + name + "' for " + role + " (columns: " + names +
+  Fail(source, line, "the CSV header has no column '" + name + "' for " + role + " (columns: " + names +
                          "); name the column in the manifest's ingest.columns." + role + ", or check the format.");
+}
+
+Samples ParseCsv(const std::vector<std::string>& lines, const std::string& source, const LogColumns& c) {
+  static const char* const kRoles[] = {"t", "x", "y", "z", "qw", "qx", "qy", "qz"};
+  const std::string* names[] = {&c.t, &c.x, &c.y, &c.z, &c.qw, &c.qx, &c.qy, &c.qz};
+  std::vector<int> columns;
+  int header_line = 0;
+  Samples s;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int number = static_cast<int>(i) + 1;
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> fields = SplitCsv(line);
+    if (columns.empty()) {
+      header_line = number;
+      for (int k = 0; k < 8; ++k) {
+        columns.push_back(ColumnIndex(fields, *names[k], kRoles[k], source, number, k < 4 || c.quaternion_required));
+      }
+      s.has_orientation = columns[4] >= 0 && columns[5] >= 0 && columns[6] >= 0 && columns[7] >= 0;
+      continue;
+    }
+    double v[8] = {};
+    for (int k = 0; k < (s.has_orientation ? 8 : 4); ++k) {
+      const auto index = static_cast<std::size_t>(columns[static_cast<std::size_t>(k)]);
+      if (index >= fields.size()) {
+        Fail(source, number,
+             "the row has " + std::to_string(fields.size()) + " columns, too few for column " +
+                 std::to_string(index + 1) + " ('" + kRoles[k] + "') of the header on line " +
+                 std::to_string(header_line) + "; complete or remove the row.");
+      }
+      v[k] = ParseNumber(fields[index], source, number, std::string("value of column '") + kRoles[k] + "'");
+    }
+    Sample r{v[0], {v[1], v[2], v[3]}, Eigen::Quaterniond::Identity(), number};
+    if (s.has_orientation) r.q = CheckedQuaternion(v[4], v[5], v[6], v[7], source, number);
+    s.rows.push_back(r);
+  }
+  if (columns.empty()) s.has_orientation = false;
+  return s;
+}
+
+std::string Time(double t) {
+  std::ostringstream m;
+  m.precision(17);
+  m << t;
+  return m.str();
+}
+
+// Orders check, duplicate policy, and the PoseLog.
+PoseLog Finish(Samples s, const std::string& source, const PoseLogOptions& options, bool header_read) {
+  PoseLog log;
+  log.source = source;
+  std::vector<Sample> kept;
+  kept.reserve(s.rows.size());
+  std::size_t run_start = 0;  // index in `kept` of the first sample of the current run of equal times
+  int run_size = 1;
+  auto close_run = [&]() {
+    if (options.duplicate_times == DuplicateTimes::kAverage && run_size > 1) {
+      Sample& first = kept[run_start];
+      first.p /= static_cast<double>(run_size);
+      first.q.coeffs() /= static_cast<double>(run_size);
+      first.q.normalize();
+    }
+  };
+  for (const Sample& r : s.rows) {
+    if (!kept.empty()) {
+      const Sample& previous = s.rows[static_cast<std::size_t>(&r - s.rows.data()) - 1];
+      if (r.t < previous.t) {
+        Fail(source, r.line,
+             "the time " + Time(r.t) + " s goes backwards from the " + Time(previous.t) + " s of line " +
+                 std::to_string(previous.line) + "; the samples of a log must be in increasing time order "
+                 "(two logs concatenated, or a clock reset?).");
+      }
+      if (r.t == previous.t) {
+        if (options.duplicate_times == DuplicateTimes::kError) {
+          Fail(source, r.line,
+               "the time " + Time(r.t) + " s repeats the time of line " + std::to_string(previous.line) +
+                   "; remove one of the lines, or set ingest.duplicate_times to keep_first or average.");
+        }
+        ++log.duplicates;
+        if (log.duplicate_lines.size() < 10) log.duplicate_lines.push_back(r.line);
+        if (options.duplicate_times == DuplicateTimes::kAverage) {
+          Sample& first = kept[run_start];
+          first.p += r.p;
+          // Sum of quaternions on the first's hemisphere (q and −q are one rotation).
+          first.q.coeffs() += (first.q.coeffs().dot(r.q.coeffs()) < 0.0 ? -1.0 : 1.0) * r.q.coeffs();
+          ++run_size;
+        }
+        continue;
+      }
+      close_run();
+    }
+    run_start = kept.size();
+    run_size = 1;
+    kept.push_back(r);
+  }
+  if (!kept.empty()) close_run();
+  if (kept.empty()) {
+    throw LogFormatError(source + ": the log holds no samples" + (header_read ? " after its header" : "") +
+                         "; check the path and the format (" + LogFormatName(options.format) + ").");
+  }
+  const auto n = static_cast<Eigen::Index>(kept.size());
+  log.t.resize(n);
+  log.position.resize(n, 3);
+  if (s.has_orientation) log.orientation.reserve(kept.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Sample& r = kept[static_cast<std::size_t>(i)];
+    log.t[i] = r.t;
+    log.position.row(i) = r.p.transpose();
+    if (s.has_orientation) log.orientation.push_back(r.q);
+    log.line.push_back(r.line);
+  }
+  return log;
+}
+
+std::string ReadText(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LogFormatError(path + ": cannot open the " + what + " for reading; check the path.");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace
 
-const char* LogFormatName(LogFormat format) { return format == LogFormat::kCsv ? "csv" : "tum"; }
-
-LogFormat ParseLogFormat(const std::string& name) {
-  if (name == "tum") return LogFormat::kTum;
-  if (name == "csv") return LogFormat::kCsv;
-  throw std::invalid_argument("Unknown log format '" + name + "'; expected tum or csv.");
+const char* LogFormatName(LogFormat format) {
+  switch (format) {
+    case LogFormat::kTum: return "tum";
+    case LogFormat::kEuroc: return "euroc";
+    case LogFormat::kKitti: return "kitti";
+    case LogFormat::kCsv: return "csv";
+  }
+  return "tum";
 }
 
-PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options) {
-  PoseLog log;
-  log.source = source;
-  std::vector<double> t;
-  std::vector<Eigen::Vector3d> p;
-  std::vector<int> columns;  // CSV: indices of t, x, y, z
-  int header_line = 0;
-  std::istringstream in(text);
-  std::string raw;
-  int number = 0;
-  static const char* const kRoles[] = {"t", "x", "y", "z"};
-  static const char* const kTumNames[] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
-  while (std::getline(in, raw)) {
-    ++number;
-    const std::string line = Trim(raw);
-    if (line.empty() || line[0] == '#') continue;
-    double values[4];
-    if (options.format == LogFormat::kTum) {
-      const std::vector<std::string> fields = SplitTum(line);
-      if (fields.size() != 8) {
-        Fail(source, number,
-             "a TUM pose line has 8 values (timestamp tx ty tz qx qy qz qw), this one has " +
-                 std::to_string(fields.size()) + "; check that the file is in TUM format (or use format: csv).");
-      }
-      for (int k = 0; k < 8; ++k) {
-        const double v = ParseNumber(fields[static_cast<std::size_t>(k)], source, number,
-                                     std::string("value ") + kTumNames[k]);
-        if (k < 4) values[k] = v;
-      }
-    } else {
-      const std::vector<std::string> fields = SplitCsv(line);
-      if (columns.empty()) {
-        header_line = number;
-        const LogColumns& c = options.columns;
-        for (int k = 0; k < 4; ++k) {
-          const std::string& name = k == 0 ? c.t : k == 1 ? c.x : k == 2 ? c.y : c.z;
-          columns.push_back(ColumnIndex(fields, name, kRoles[k], source, number));
-        }
-        continue;
-      }
-      for (int k = 0; k < 4; ++k) {
-        const auto index = static_cast<std::size_t>(columns[static_cast<std::size_t>(k)]);
-        if (index >= fields.size()) {
-          Fail(source, number,
-               "the row has " + std::to_string(fields.size()) + " columns, too few for column " +
-                   std::to_string(index + 1) + " ('" + kRoles[k] + "') of the header on line " +
-                   std::to_string(header_line) + "; complete or remove the row.");
-        }
-        values[k] = ParseNumber(fields[index], source, number, std::string("value of column '") + kRoles[k] + "'");
-      }
-    }
-    if (!t.empty() && !(values[0] > t.back())) {
-      std::ostringstream m;
-      m.precision(17);
-      m << "the time " << values[0] << " s does not increase on the previous sample's " << t.back()
-        << " s (line " << log.line.back() << "); the samples of a log must be in strictly increasing time order "
-        << "(two logs concatenated, a clock reset, or a repeated line?).";
-      Fail(source, number, m.str());
-    }
-    t.push_back(values[0]);
-    p.emplace_back(values[1], values[2], values[3]);
-    log.line.push_back(number);
+LogFormat ParseLogFormat(const std::string& name) {
+  for (LogFormat f : {LogFormat::kTum, LogFormat::kEuroc, LogFormat::kKitti, LogFormat::kCsv}) {
+    if (name == LogFormatName(f)) return f;
   }
-  if (t.empty()) {
-    throw LogFormatError(source + ": the log holds no samples" +
-                         (options.format == LogFormat::kCsv && !columns.empty() ? " after its header" : "") +
-                         "; check the path and the format (" + LogFormatName(options.format) + ").");
+  throw std::invalid_argument("Unknown log format '" + name + "'; expected tum, euroc, kitti or csv.");
+}
+
+const char* DuplicateTimesName(DuplicateTimes policy) {
+  switch (policy) {
+    case DuplicateTimes::kKeepFirst: return "keep_first";
+    case DuplicateTimes::kAverage: return "average";
+    case DuplicateTimes::kError: return "error";
   }
-  log.t = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
-  log.position.resize(static_cast<Eigen::Index>(p.size()), 3);
-  for (std::size_t i = 0; i < p.size(); ++i) log.position.row(static_cast<Eigen::Index>(i)) = p[i].transpose();
-  return log;
+  return "keep_first";
+}
+
+DuplicateTimes ParseDuplicateTimes(const std::string& name) {
+  for (DuplicateTimes d : {DuplicateTimes::kKeepFirst, DuplicateTimes::kAverage, DuplicateTimes::kError}) {
+    if (name == DuplicateTimesName(d)) return d;
+  }
+  throw std::invalid_argument("Unknown duplicate_times policy '" + name + "'; expected keep_first, average or error.");
+}
+
+PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options,
+                     const std::string& times_text, const std::string& times_source) {
+  const std::vector<std::string> lines = Lines(text);
+  switch (options.format) {
+    case LogFormat::kTum: return Finish(ParseTum(lines, source), source, options, false);
+    case LogFormat::kEuroc: return Finish(ParseEuroc(lines, source), source, options, false);
+    case LogFormat::kKitti:
+      return Finish(ParseKitti(lines, source, Lines(times_text), times_source), source, options, false);
+    case LogFormat::kCsv: {
+      const bool header = std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return !l.empty() && l[0] != '#'; });
+      return Finish(ParseCsv(lines, source, options.columns), source, options, header);
+    }
+  }
+  throw LogFormatError(source + ": unknown log format.");
 }
 
 PoseLog ReadPoseLog(const std::string& path, const PoseLogOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogFormatError(path + ": cannot open the log file for reading; check the path.");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParsePoseLog(text.str(), path, options);
+  const std::string text = ReadText(path, "log file");
+  if (options.format == LogFormat::kKitti) {
+    if (options.times_path.empty()) return ParsePoseLog(text, path, options);  // names the missing times file
+    return ParsePoseLog(text, path, options, ReadText(options.times_path, "KITTI times file"), options.times_path);
+  }
+  return ParsePoseLog(text, path, options);
 }
 
 }  // namespace vodoe::doe

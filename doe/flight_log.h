@@ -1,27 +1,45 @@
-// A logged position series — a VO estimate or a motion-capture track — read from a TUM
-// trajectory file or a CSV file with a header row, with every line checked: the input of
+// A logged pose series — a VO estimate or a motion-capture track — read from a file in one of
+// the formats the VO/SLAM community writes, with every line checked: the input of
 // `vodoe analyze` (doe/logged_campaign.h).
 //
-//   TUM (the TUM RGB-D benchmark format):   # comment
-//                                            1305031102.175304 1.3405 0.6266 1.6575 0.6574 0.6126 -0.2949 -0.3248
-//     one pose per line, "timestamp tx ty tz qx qy qz qw", separated by spaces (tabs and commas
-//     are accepted as the TUM tools accept them); lines starting with '#' and blank lines skipped.
-//   CSV:  t,x,y,z,qw            a header row naming the columns, then one row per sample; the
-//         0.0,1.2,0.3,1.0,1     columns for time and position are chosen by name (LogColumns,
-//                               default t, x, y, z), others are ignored; '#' lines and blank
-//                               lines skipped.
+//   tum    (TUM RGB-D benchmark; also rpg_trajectory_evaluation's stamped_*.txt):
+//            # timestamp tx ty tz qx qy qz qw
+//            1305031102.175304 1.3405 0.6266 1.6575 0.6574 0.6126 -0.2949 -0.3248
+//          one pose per line, time in seconds, separated by spaces (tabs and commas accepted as
+//          the TUM tools accept them); '#' lines and blank lines skipped.
+//   euroc  (EuRoC MAV data.csv: state_groundtruth_estimate0/, vicon0/, leica0/, and estimates
+//          written in that layout):
+//            #timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x …
+//            1403715524907143168,0.515356,1.996773,0.971104,0.161996,0.789985,-0.205376,0.554528,…
+//          comma-separated, time in integer nanoseconds (divided by 1e9, as evo does). With the
+//          '#timestamp' header the position and orientation columns are found by name
+//          (p_RS_R_x … and q_RS_w …, as the ground truth names them; p_WS_… / q_WS_… and the
+//          Leica's position-only p_RS_R_x are also taken); without one, or when the header does not
+//          name them, the estimate layout "timestamp, px, py, pz, qw, qx, qy, qz[, …]" (evo's
+//          read_euroc_csv_trajectory) is read by position.
+//   kitti  (KITTI odometry poses, e.g. poses/00.txt): the first three rows of the 4 × 4 pose,
+//          row-major, 12 numbers a line, with the times in a separate file (times.txt of the
+//          sequence: one time in seconds a line, as many lines as poses; PoseLogOptions::times_path).
+//   csv    a header row naming the columns, then one row per sample; time and position columns
+//          chosen by name (LogColumns, default t, x, y, z), an orientation when the header also
+//          has the quaternion columns (default qx, qy, qz, qw); others ignored; '#' lines skipped.
 //
 //   PoseLog vo = ReadPoseLog("logs/run01_vo.txt", {.format = LogFormat::kTum});
-//   vo.t; vo.position;                     // n and n × 3, times strictly increasing
+//   vo.t; vo.position; vo.orientation;   // n, n × 3, n (or empty: the log has no orientation)
+//   vo.duplicates;                        // repeated timestamps resolved by duplicate_times
+//
+// Repeated timestamps (duplicate_times): a public TUM ground truth may hold two poses with the
+// same time, which evo and the TUM tools accept; keep_first (default) keeps the first line of
+// each run of equal times, average replaces the run by its mean position (and normalised mean
+// orientation), error refuses the file naming both lines. Every line dropped or merged is counted
+// in `duplicates` (and the lines in duplicate_lines), which `vodoe analyze` prints and stores.
+// A time smaller than the one before is always an error naming both lines: a log that goes
+// backwards is two logs concatenated or a clock reset, which sorting (as the TUM tools do) would
+// hide.
 //
 // Errors are LogFormatErrors "file:line: what was wrong; what to do" — a value that is not a
-// number, a NaN or infinity, a line with too few (TUM: a number other than 8) columns,
-// a time that does not increase, a CSV header without a chosen column, a file with no samples.
-// Differences from the TUM tools (associate.py read_file_list): they ignore the column count
-// and sort the lines by time, keeping the last of duplicate timestamps; here a pose line must
-// have exactly 8 values and times must increase strictly, because a log that is out of order
-// or carries a repeated time is two logs concatenated or a clock reset, which sorting would hide.
-// Timestamps are in seconds in both formats.
+// number, a NaN or infinity, a line with the wrong number of values, a time that goes backwards,
+// a header without a chosen column, a KITTI times file of another length, a file with no samples.
 #pragma once
 
 #include <stdexcept>
@@ -29,6 +47,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace vodoe::doe {
 
@@ -37,35 +56,56 @@ class LogFormatError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class LogFormat { kTum, kCsv };
+enum class LogFormat { kTum, kEuroc, kKitti, kCsv };
 
-// "tum" / "csv" and back; the parser throws std::invalid_argument naming the word.
+// "tum" / "euroc" / "kitti" / "csv" and back; the parser throws std::invalid_argument naming the word.
 const char* LogFormatName(LogFormat format);
 LogFormat ParseLogFormat(const std::string& name);
 
-// The CSV header names of the time and position columns.
+enum class DuplicateTimes { kKeepFirst, kAverage, kError };
+
+// "keep_first" / "average" / "error" and back; the parser throws std::invalid_argument.
+const char* DuplicateTimesName(DuplicateTimes policy);
+DuplicateTimes ParseDuplicateTimes(const std::string& name);
+
+// The CSV header names of the time, position and (optional) orientation columns.
 struct LogColumns {
   std::string t = "t";
   std::string x = "x";
   std::string y = "y";
   std::string z = "z";
+  // The quaternion: read when the header has all four (with these defaults), required when the
+  // manifest names them (quaternion_required).
+  std::string qx = "qx", qy = "qy", qz = "qz", qw = "qw";
+  bool quaternion_required = false;
 };
 
 struct PoseLogOptions {
   LogFormat format = LogFormat::kTum;
-  LogColumns columns;  // CSV only
+  LogColumns columns;                // csv only
+  std::string times_path;            // kitti only: the times file
+  DuplicateTimes duplicate_times = DuplicateTimes::kKeepFirst;
 };
 
 struct PoseLog {
-  std::string source;            // the file name, for messages
-  Eigen::VectorXd t;             // s, strictly increasing
-  Eigen::MatrixX3d position;     // m, one row per time
-  std::vector<int> line;         // the 1-based file line of each sample, for messages
+  std::string source;                            // the file name, for messages
+  Eigen::VectorXd t;                             // s, strictly increasing
+  Eigen::MatrixX3d position;                     // m, one row per time
+  std::vector<Eigen::Quaterniond> orientation;   // unit quaternions, one per time; empty: none logged
+  std::vector<int> line;                         // the 1-based file line of each sample, for messages
+  // Lines removed by duplicate_times (dropped or merged into the first of their run), and the
+  // first few of them (at most 10), for the notes.
+  Eigen::Index duplicates = 0;
+  std::vector<int> duplicate_lines;
+
+  bool HasOrientation() const { return !orientation.empty(); }
 };
 
-// Reads a log file. Throws LogFormatError naming the path when it cannot be opened.
+// Reads a log file (and, for kitti, its times file). Throws LogFormatError naming the path when
+// it cannot be opened.
 PoseLog ReadPoseLog(const std::string& path, const PoseLogOptions& options);
-// The same from text; `source` names it in messages.
-PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options);
+// The same from text; `source` names it in messages. kitti takes the times file's text and name.
+PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options,
+                     const std::string& times_text = "", const std::string& times_source = "");
 
 }  // namespace vodoe::doe

@@ -1,5 +1,6 @@
 #include "doe/logged_campaign.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -27,23 +28,88 @@ constexpr Eigen::Index kMinimumSamples = 16;
 
 }  // namespace
 
+namespace {
+
+PoseLog ReadLog(const Manifest& manifest, const ManifestFlight& flight, const LogSpec& log) {
+  PoseLogOptions o;
+  o.format = log.format;
+  o.columns = manifest.ingest.columns;
+  o.times_path = log.times_path;
+  o.duplicate_times = manifest.ingest.duplicate_times;
+  try {
+    return ReadPoseLog(log.path, o);
+  } catch (const LogFormatError& e) {
+    throw LoggedFlightError(FlightLabel(flight) + ": " + e.what());
+  }
+}
+
+double MedianRate(const Eigen::VectorXd& t) {
+  if (t.size() < 2) return 0.0;
+  std::vector<double> dt(static_cast<std::size_t>(t.size() - 1));
+  for (Eigen::Index i = 0; i + 1 < t.size(); ++i) dt[static_cast<std::size_t>(i)] = t[i + 1] - t[i];
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double median = dt[dt.size() / 2];
+  return median > 0.0 ? 1.0 / median : 0.0;
+}
+
+std::string DuplicateNote(const std::string& which, const PoseLog& log, DuplicateTimes policy) {
+  std::string lines;
+  for (int l : log.duplicate_lines) lines += (lines.empty() ? "" : ", ") + std::to_string(l);
+  if (log.duplicates > static_cast<Eigen::Index>(log.duplicate_lines.size())) lines += ", …";
+  return "the " + which + " log " + log.source + " repeats " + std::to_string(log.duplicates) + " timestamp" +
+         (log.duplicates == 1 ? "" : "s") + " (line" + (log.duplicates == 1 ? " " : "s ") + lines + "): " +
+         (policy == DuplicateTimes::kAverage ? "averaged into the first line of each repeat"
+                                             : "kept the first line of each, dropped " + std::to_string(log.duplicates)) +
+         " (ingest.duplicate_times: " + DuplicateTimesName(policy) + ")";
+}
+
+// The MOCAP orientation at each associated VO time, slerped between the samples around it.
+std::vector<Eigen::Quaterniond> AssociatedOrientations(const PoseLog& mocap, const estimation::Association& a) {
+  std::vector<Eigen::Quaterniond> q;
+  q.reserve(a.mocap_row.size());
+  for (std::size_t k = 0; k < a.mocap_row.size(); ++k) {
+    const auto j = static_cast<std::size_t>(a.mocap_row[k]);
+    const double w = a.mocap_weight[k];
+    q.push_back(w == 0.0 ? mocap.orientation[j] : mocap.orientation[j].slerp(w, mocap.orientation[j + 1]));
+  }
+  return q;
+}
+
+}  // namespace
+
 IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flight) {
   const IngestSpec& spec = manifest.ingest;
   IngestedFlight f;
   f.name = flight.name;
-  f.vo_path = flight.vo_path;
-  f.mocap_path = flight.mocap_path;
+  f.vo_path = flight.vo.path;
+  f.mocap_path = flight.mocap.path;
+  f.vo_format = flight.vo.format;
+  f.mocap_format = flight.mocap.format;
   f.time_offset = flight.time_offset;
-  const PoseLogOptions log_options{.format = spec.format, .columns = spec.columns};
-  PoseLog vo, mocap;
-  try {
-    vo = ReadPoseLog(flight.vo_path, log_options);
-    mocap = ReadPoseLog(flight.mocap_path, log_options);
-  } catch (const LogFormatError& e) {
-    throw LoggedFlightError(FlightLabel(flight) + ": " + e.what());
-  }
+  const PoseLog vo = ReadLog(manifest, flight, flight.vo);
+  const PoseLog mocap = ReadLog(manifest, flight, flight.mocap);
   f.vo_rows = vo.t.size();
   f.mocap_rows = mocap.t.size();
+  f.vo_duplicates = vo.duplicates;
+  f.mocap_duplicates = mocap.duplicates;
+  if (vo.duplicates > 0) f.notes.push_back(DuplicateNote("VO", vo, spec.duplicate_times));
+  if (mocap.duplicates > 0) f.notes.push_back(DuplicateNote("MOCAP", mocap, spec.duplicate_times));
+  if (vo.position.rows() == mocap.position.rows() && vo.position == mocap.position) {
+    throw LoggedFlightError(FlightLabel(flight) + ": the VO log " + f.vo_path + " holds the same " +
+                            std::to_string(vo.position.rows()) + " positions as the MOCAP log " + f.mocap_path +
+                            ", so the VO error would be that of a log against itself; the vo: entry names a copy of the "
+                            "MOCAP track, not a VO estimate.");
+  }
+  f.vo_rate_hz = MedianRate(vo.t);
+  f.mocap_rate_hz = MedianRate(mocap.t);
+  if (f.vo_rate_hz > f.mocap_rate_hz * 1.05) {
+    f.notes.push_back("warning: the VO log (" + Number(f.vo_rate_hz) + " Hz) samples faster than the MOCAP log (" +
+                      Number(f.mocap_rate_hz) + " Hz): are vo and mocap swapped? The MOCAP is interpolated to every VO time all the same");
+  } else if (f.vo_rate_hz > 100.0) {
+    f.notes.push_back("warning: the VO log samples at " + Number(f.vo_rate_hz) +
+                      " Hz, a motion-capture or IMU rate (camera VO runs at 10–60 Hz): check that vo: names the VO "
+                      "estimate and not a MOCAP file");
+  }
 
   estimation::AssociationOptions association = spec.association;
   association.time_offset = flight.time_offset;
@@ -51,7 +117,7 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   try {
     a = estimation::AssociateTimes(vo.t, mocap.t, mocap.position, association);
   } catch (const std::invalid_argument& e) {
-    throw LoggedFlightError(FlightLabel(flight) + ": associating " + flight.vo_path + " with " + flight.mocap_path +
+    throw LoggedFlightError(FlightLabel(flight) + ": associating " + f.vo_path + " with " + f.mocap_path +
                             " failed: " + e.what());
   }
   f.associated = a.Kept();
@@ -62,21 +128,44 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   if (a.Kept() < kMinimumSamples) {
     throw LoggedFlightError(
         FlightLabel(flight) + ": only " + std::to_string(a.Kept()) + " of the " + std::to_string(vo.t.size()) +
-        " VO samples of " + flight.vo_path + " could be associated with " + flight.mocap_path + " (VO times " +
+        " VO samples of " + f.vo_path + " could be associated with " + f.mocap_path + " (VO times " +
         Number(vo.t[0] + flight.time_offset) + " … " + Number(vo.t[vo.t.size() - 1] + flight.time_offset) +
         " s with the offset " + Number(flight.time_offset) + " s, MOCAP times " + Number(mocap.t[0]) + " … " +
         Number(mocap.t[mocap.t.size() - 1]) + " s; " + std::to_string(a.dropped_outside) + " outside the MOCAP span, " +
         std::to_string(a.dropped_in_gap) + " in MOCAP gaps, " + std::to_string(a.dropped_unmatched) +
         " without a partner); check the time_offset, the time unit (seconds) and that the logs belong together.");
   }
+  if (a.Dropped() > 0) {
+    f.notes.push_back(std::to_string(a.Dropped()) + " of the " + std::to_string(vo.t.size()) +
+                      " VO samples were not associated (" + std::to_string(a.dropped_outside) + " outside the MOCAP span, " +
+                      std::to_string(a.dropped_in_gap) + " in MOCAP gaps longer than max_gap, " +
+                      std::to_string(a.dropped_unmatched) + " without a partner within max_difference)");
+  }
   Eigen::MatrixX3d vo_kept(a.Kept(), 3);
   for (Eigen::Index k = 0; k < a.Kept(); ++k) vo_kept.row(k) = vo.position.row(a.vo_index[static_cast<std::size_t>(k)]);
+  if ((vo_kept - a.mocap).cwiseAbs().maxCoeff() == 0.0) {
+    throw LoggedFlightError(FlightLabel(flight) + ": the VO log " + f.vo_path + " equals the MOCAP log " + f.mocap_path +
+                            " at every one of the " + std::to_string(a.Kept()) +
+                            " associated samples, so the VO error is zero; the vo: entry names a copy of the MOCAP "
+                            "track, not a VO estimate.");
+  }
 
+  // The pairs the alignment is fitted on: all, or those of the first align_seconds.
+  Eigen::Index fit_rows = a.Kept();
+  if (spec.align_seconds > 0.0) {
+    fit_rows = 0;
+    while (fit_rows < a.Kept() && a.t[fit_rows] - a.t[0] <= spec.align_seconds) ++fit_rows;
+  }
+  f.aligned_on = fit_rows;
   try {
-    f.alignment = estimation::AlignPointSets(vo_kept, a.mocap, spec.alignment);
+    f.alignment = estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), spec.alignment);
   } catch (const std::invalid_argument& e) {
     throw LoggedFlightError(FlightLabel(flight) + ": the " + estimation::AlignmentKindName(spec.alignment) +
-                            " alignment of " + flight.vo_path + " onto " + flight.mocap_path + " failed: " + e.what());
+                            " alignment of " + f.vo_path + " onto " + f.mocap_path +
+                            (fit_rows < a.Kept() ? " on its first " + Number(spec.align_seconds) + " s (" +
+                                                       std::to_string(fit_rows) + " pairs)"
+                                                 : std::string()) +
+                            " failed: " + e.what());
   }
   f.vo_index = a.vo_index;
   f.t = a.t;
@@ -84,10 +173,37 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   f.mocap = a.mocap;
   f.error = f.vo - f.mocap;
 
+  f.trajectory.computed = true;
+  f.trajectory.ate = estimation::ComputeErrorStatistics(f.error.rowwise().norm());
+  if (!vo.HasOrientation() || !mocap.HasOrientation()) {
+    f.notes.push_back(std::string("RPE not computed: the ") + (vo.HasOrientation() ? "MOCAP" : "VO") +
+                      " log has no orientation (csv: add the qx, qy, qz, qw columns)");
+  } else {
+    std::vector<Eigen::Quaterniond> vo_q;
+    vo_q.reserve(a.vo_index.size());
+    for (Eigen::Index i : a.vo_index) vo_q.push_back(vo.orientation[static_cast<std::size_t>(i)]);
+    const std::vector<Eigen::Quaterniond> mocap_q = AssociatedOrientations(mocap, a);
+    const std::vector<double> lengths =
+        spec.rpe_lengths.empty() ? estimation::DefaultSubtrajectoryLengths(mocap.position) : spec.rpe_lengths;
+    estimation::RelativeErrorOptions ro;
+    ro.max_length_difference = spec.rpe_max_length_difference;
+    ro.scale = f.alignment.scale;
+    std::string skipped;
+    for (double length : lengths) {
+      if (!(length > 0.0)) continue;  // a path too short for the default lengths (they truncate to 0)
+      f.trajectory.rpe.push_back(estimation::RelativeTrajectoryError(vo_kept, vo_q, a.mocap, mocap_q, length, ro));
+      if (f.trajectory.rpe.back().translation.count == 0) skipped += (skipped.empty() ? "" : ", ") + Number(length);
+    }
+    if (!skipped.empty()) {
+      f.notes.push_back("RPE: too few sub-trajectories (< 2) of length " + skipped + " m on a MOCAP path of " +
+                        Number(estimation::DistanceFromStart(a.mocap)[a.Kept() - 1]) + " m");
+    }
+  }
+
   try {
     f.timing = estimation::MeasureSampleTiming(f.t);
   } catch (const std::invalid_argument& e) {
-    throw LoggedFlightError(FlightLabel(flight) + ": the VO times of " + flight.vo_path + ": " + e.what());
+    throw LoggedFlightError(FlightLabel(flight) + ": the VO times of " + f.vo_path + ": " + e.what());
   }
   f.resampled = estimation::ShouldResample(f.timing, spec.resample, spec.resample_tolerance);
   if (f.resampled) {
@@ -164,6 +280,9 @@ LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest) {
     r.design_point = design.runs[i].design_point;
     r.replicate = design.runs[i].replicate;
     r.status = "logged";
+    r.name = flight.name;
+    r.trajectory = in.trajectory;
+    for (const std::string& note : in.notes) r.notes += (r.notes.empty() ? "" : "\n") + note;
     r.duration = in.analysed_t[in.analysed_t.size() - 1] - in.analysed_t[0];
     r.tracking_rms = std::nan("");
     r.vo_samples = static_cast<int>(in.analysed_t.size());
@@ -172,7 +291,7 @@ LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest) {
         r.noise[axis] = AnalyzeAxisNoise(in.analysed_error.col(axis), in.rate_hz, manifest.analysis);
       } catch (const std::exception& e) {
         throw LoggedFlightError(FlightLabel(flight) + ": the Allan analysis of axis " + kAxisNames[axis] +
-                                " of the VO error (" + flight.vo_path + " − " + flight.mocap_path + ", " +
+                                " of the VO error (" + flight.vo.path + " − " + flight.mocap.path + ", " +
                                 std::to_string(r.vo_samples) + " samples at " + Number(in.rate_hz) +
                                 " Hz) failed: " + e.what());
       }

@@ -19,8 +19,12 @@
 //  2. associate (estimation/ingest/time_association.h) with the flight's time offset: VO times
 //     the MOCAP cannot cover are dropped and counted;
 //  3. align the associated VO positions onto the MOCAP positions with the manifest's alignment
-//     (estimation/ingest/trajectory_alignment.h) — one transform for the whole flight;
-//  4. error = aligned VO − MOCAP at each kept VO time;
+//     (estimation/ingest/trajectory_alignment.h) — one transform for the whole flight, fitted on
+//     every pair or on those of the first ingest.align_seconds;
+//  4. error = aligned VO − MOCAP at each kept VO time; its norms give the ATE statistics, and the
+//     VO and MOCAP poses (MOCAP orientation slerped as its position is interpolated) the RPE at
+//     the manifest's sub-trajectory lengths (estimation/ingest/trajectory_error.h) when both logs
+//     carry orientations;
 //  5. timing of the kept VO times (estimation/ingest/sample_timing.h): when resampling applies,
 //     the error and the aligned VO position are interpolated onto the grid at the median rate,
 //     and that is the analysis rate; otherwise the samples are taken as they are at the mean
@@ -33,9 +37,18 @@
 // fastest, as BuildDesign numbers a full design; design_points is the full factorial's size),
 // replicate the number of earlier flights at the same combination. One campaign (campaign 0).
 // FlightResult: status "logged", truth_known = false and zero truth (there is no generator),
-// duration = the span of the analysed VO times, tracking_rms = NaN (no reference trajectory).
-// The flight names are in the manifest text stored with the results (scenario_text): run k ↔
-// flights[k − 1].
+// duration = the span of the analysed VO times, tracking_rms = NaN (no reference trajectory),
+// name = the manifest's flight name, trajectory = ATE and RPE, notes = the ingest notes.
+//
+// Notes, and what is refused (issue 14's "a VO log that is a 240 Hz MOCAP file"): a flight
+// whose VO and MOCAP name one file, or whose VO error is exactly zero at every sample (the VO log
+// is a copy of the MOCAP log), is refused — there is no VO error to analyse. A VO log sampled
+// faster than its MOCAP log, or faster than 100 Hz, runs with a warning note printed in the
+// table and stored with the flight: camera VO runs at 10–60 Hz and MOCAP at 100–360 Hz, so the
+// logs are probably swapped or the VO path names a MOCAP file; but VIO estimators can publish at
+// the IMU rate (200–400 Hz), so rate alone is not proof, and the analysis goes on. Also noted:
+// repeated timestamps resolved by duplicate_times, VO samples the MOCAP could not cover, a
+// MOCAP log that spans less than the VO log, and why the RPE was not computed.
 //
 // Why a bad flight is an error here and not a recorded status as in `vodoe run`: a simulated
 // campaign of thousands of flights must not end because one replicate crashed, and the crash is
@@ -70,13 +83,19 @@ class LoggedFlightError : public std::runtime_error {
 struct IngestedFlight {
   std::string name;
   std::string vo_path, mocap_path;
-  Eigen::Index vo_rows = 0, mocap_rows = 0;  // samples read from each log
+  LogFormat vo_format = LogFormat::kTum, mocap_format = LogFormat::kTum;
+  Eigen::Index vo_rows = 0, mocap_rows = 0;  // samples read from each log (after duplicate_times)
+  Eigen::Index vo_duplicates = 0, mocap_duplicates = 0;  // lines dropped or merged by duplicate_times
+  double vo_rate_hz = 0.0, mocap_rate_hz = 0.0;          // median rates of the logs as read
   double time_offset = 0.0;                  // s, added to the VO times
   // Association: VO samples kept, and dropped by reason (estimation::Association).
   Eigen::Index associated = 0;
   Eigen::Index dropped_outside = 0, dropped_in_gap = 0, dropped_unmatched = 0;
   double largest_mocap_interval = 0.0;       // s
-  estimation::Alignment alignment;           // VO frame → MOCAP frame; rms = RMS of the error after it
+  estimation::Alignment alignment;           // VO frame → MOCAP frame; rms = RMS over the pairs it was fitted on
+  Eigen::Index aligned_on = 0;               // pairs the alignment was fitted on (all, or the first align_seconds)
+  TrajectoryErrorResult trajectory;          // ATE over every pair, RPE
+  std::vector<std::string> notes;            // one sentence each (see above)
   estimation::SampleTiming timing;           // of the associated VO times
   bool resampled = false;
   double rate_hz = 0.0;                      // the rate of the analysed series

@@ -21,8 +21,9 @@ bool IsFileNameSafe(const std::string& s) {
 }
 
 IngestSpec ParseIngest(const YamlReader& r) {
-  r.AllowKeys({"format", "columns", "time_offset", "alignment", "association", "max_difference", "max_gap",
-               "resample", "resample_tolerance"});
+  r.AllowKeys({"format", "columns", "duplicate_times", "time_offset", "alignment", "align_seconds", "association",
+               "max_difference", "max_gap", "resample", "resample_tolerance", "rpe_lengths",
+               "rpe_max_length_difference"});
   IngestSpec s;
   try {
     s.format = ParseLogFormat(r.Get<std::string>("format", "tum"));
@@ -31,11 +32,41 @@ IngestSpec ParseIngest(const YamlReader& r) {
   }
   if (r.Has("columns")) {
     const YamlReader c = r.Child("columns");
-    c.AllowKeys({"t", "x", "y", "z"});
+    c.AllowKeys({"t", "x", "y", "z", "qx", "qy", "qz", "qw"});
     s.columns.t = c.Get<std::string>("t", s.columns.t);
     s.columns.x = c.Get<std::string>("x", s.columns.x);
     s.columns.y = c.Get<std::string>("y", s.columns.y);
     s.columns.z = c.Get<std::string>("z", s.columns.z);
+    const int named = c.Has("qx") + c.Has("qy") + c.Has("qz") + c.Has("qw");
+    if (named != 0 && named != 4) c.Fail("", "name all four quaternion columns (qx, qy, qz, qw) or none");
+    s.columns.quaternion_required = named == 4;
+    s.columns.qx = c.Get<std::string>("qx", s.columns.qx);
+    s.columns.qy = c.Get<std::string>("qy", s.columns.qy);
+    s.columns.qz = c.Get<std::string>("qz", s.columns.qz);
+    s.columns.qw = c.Get<std::string>("qw", s.columns.qw);
+  }
+  try {
+    s.duplicate_times = ParseDuplicateTimes(r.Get<std::string>("duplicate_times", "keep_first"));
+  } catch (const std::invalid_argument& e) {
+    r.Fail("duplicate_times", e.what());
+  }
+  s.align_seconds = r.Get<double>("align_seconds", 0.0);
+  if (!(s.align_seconds >= 0.0) || !std::isfinite(s.align_seconds)) {
+    r.Fail("align_seconds", "expected a non-negative number of seconds (0 = align on the whole flight)");
+  }
+  if (r.Has("rpe_lengths")) {
+    const YAML::Node lengths = r.Node()["rpe_lengths"];
+    if (!(lengths.IsScalar() && lengths.Scalar() == "auto")) {
+      s.rpe_lengths = r.List<double>("rpe_lengths");
+      if (s.rpe_lengths.empty()) r.Fail("rpe_lengths", "expected auto or a list of one or more lengths in metres");
+      for (double l : s.rpe_lengths) {
+        if (!(l > 0.0) || !std::isfinite(l)) r.Fail("rpe_lengths", "expected positive lengths in metres");
+      }
+    }
+  }
+  s.rpe_max_length_difference = r.Get<double>("rpe_max_length_difference", s.rpe_max_length_difference);
+  if (!(s.rpe_max_length_difference > 0.0 && s.rpe_max_length_difference < 1.0)) {
+    r.Fail("rpe_max_length_difference", "expected a fraction of the sub-trajectory length in (0, 1), e.g. 0.2");
   }
   s.association.time_offset = r.Get<double>("time_offset", 0.0);
   try {
@@ -100,6 +131,43 @@ std::string Resolve(const std::string& directory, const std::string& path) {
   return (std::filesystem::path(directory) / p).lexically_normal().string();
 }
 
+LogSpec ParseLog(const YamlReader& r, const std::string& key, const IngestSpec& ingest, const std::string& directory) {
+  LogSpec log;
+  log.format = ingest.format;
+  const YAML::Node node = r.Node()[key];
+  std::string path;
+  if (node.IsMap()) {
+    const YamlReader m = r.Child(key);
+    m.AllowKeys({"path", "format", "times"});
+    path = m.Require<std::string>("path");
+    if (m.Has("format")) {
+      try {
+        log.format = ParseLogFormat(m.Require<std::string>("format"));
+      } catch (const std::invalid_argument& e) {
+        m.Fail("format", e.what());
+      }
+    }
+    if (m.Has("times")) {
+      if (log.format != LogFormat::kKitti) m.Fail("times", "a times file belongs to a kitti log only (this log is " + std::string(LogFormatName(log.format)) + ")");
+      const std::string times = m.Require<std::string>("times");
+      if (times.empty()) m.Fail("times", "expected the path of the KITTI times file");
+      log.times_path = Resolve(directory, times);
+    }
+    if (log.format == LogFormat::kKitti && log.times_path.empty()) {
+      m.Fail("", "a kitti log needs its times file: add times: PATH (the sequence's times.txt)");
+    }
+    if (path.empty()) m.Fail("path", "expected the path of the flight's " + std::string(key == "vo" ? "VO" : "MOCAP") + " log");
+  } else {
+    path = r.Require<std::string>(key);
+    if (path.empty()) r.Fail(key, "expected the path of the flight's " + std::string(key == "vo" ? "VO" : "MOCAP") + " log");
+    if (log.format == LogFormat::kKitti) {
+      r.Fail(key, "a kitti log needs its times file: write the log as {path: …, format: kitti, times: PATH}");
+    }
+  }
+  log.path = Resolve(directory, path);
+  return log;
+}
+
 ManifestFlight ParseFlight(const YamlReader& r, const std::vector<Factor>& factors, const IngestSpec& ingest,
                            const std::string& directory, std::set<std::string>& names) {
   r.AllowKeys({"name", "vo", "mocap", "levels", "time_offset", "description"});
@@ -111,12 +179,16 @@ ManifestFlight ParseFlight(const YamlReader& r, const std::vector<Factor>& facto
                        "' may contain only letters, digits, '_', '-' and '.' (it names the flight's error file)");
   }
   if (!names.insert(f.name).second) r.Fail("name", "the flight '" + f.name + "' is listed twice");
-  const std::string vo = r.Require<std::string>("vo");
-  const std::string mocap = r.Require<std::string>("mocap");
-  if (vo.empty()) r.Fail("vo", "expected the path of the flight's VO log");
-  if (mocap.empty()) r.Fail("mocap", "expected the path of the flight's MOCAP log");
-  f.vo_path = Resolve(directory, vo);
-  f.mocap_path = Resolve(directory, mocap);
+  if (!r.Has("vo")) r.Fail("", "the required key 'vo' is missing");
+  if (!r.Has("mocap")) r.Fail("", "the required key 'mocap' is missing");
+  f.vo = ParseLog(r, "vo", ingest, directory);
+  f.mocap = ParseLog(r, "mocap", ingest, directory);
+  if (f.vo.path == f.mocap.path) {
+    r.Fail("vo", "flight '" + f.name + "' names the same file for its VO and its MOCAP log (" + f.vo.path +
+                     "); the VO error would be zero — name the VO estimate and the motion-capture track");
+  }
+  f.vo_path = f.vo.path;
+  f.mocap_path = f.mocap.path;
   f.time_offset = r.Get<double>("time_offset", ingest.association.time_offset);
   if (!std::isfinite(f.time_offset)) r.Fail("time_offset", "expected a finite number of seconds");
   if (!r.Has("levels")) {

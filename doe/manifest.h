@@ -9,19 +9,27 @@
 //     - {name: height, unit: m, levels: [1, 2]}
 //     - {name: yf, levels: ["no", "yes"]}
 //   ingest:                               # every key optional; these are the defaults
-//     format: tum                         # tum | csv (both logs)
-//     columns: {t: t, x: x, y: y, z: z}   # csv: the header names of time and position
+//     format: tum                         # tum | euroc | kitti | csv: of every log without its own
+//     columns: {t: t, x: x, y: y, z: z}   # csv: header names (also qx, qy, qz, qw: the orientation)
+//     duplicate_times: keep_first         # keep_first | average | error (doe/flight_log.h)
 //     time_offset: 0.0                    # s, added to the VO times (VO clock → MOCAP clock)
-//     alignment: none                     # none | translation | rigid | similarity
+//     alignment: none                     # none | translation | rigid (se3) | similarity (sim3) | posyaw
+//     align_seconds: 0                    # s: fit the alignment on the first N s only; 0 = whole flight
 //     association: interpolate            # interpolate | nearest (TUM associate.py)
 //     max_difference: 0.02                # s, nearest: largest time difference of a pair
 //     max_gap: 0.1                        # s, interpolate: longest MOCAP interval bridged
 //     resample: auto                      # auto | always | never (estimation/ingest/sample_timing.h)
 //     resample_tolerance: 0.5             # auto: largest relative interval deviation kept as is
+//     rpe_lengths: auto                   # m: sub-trajectory lengths of the RPE; auto = 10 … 50 % of the path
+//     rpe_max_length_difference: 0.2      # fraction of a length (rpg's max_dist_diff)
 //   analysis: {...}                       # as a scenario's (doe/analysis_spec.h)
 //   flights:
 //     - {name: run01, vo: logs/run01_vo.txt, mocap: logs/run01_mocap.txt,
 //        levels: {height: 1, yf: "no"}, time_offset: 0.013}   # time_offset: this flight's own
+//     - name: run02                       # a log as a mapping: its own format (and KITTI times)
+//       vo: {path: logs/run02/00.txt, format: kitti, times: logs/run02/times.txt}
+//       mocap: {path: logs/run02/data.csv, format: euroc}
+//       levels: {height: 2, yf: "no"}
 //
 //   Manifest m = LoadManifestFile("campaign.yaml");
 //   m.flights[0].vo_path;                 // resolved against the manifest's directory
@@ -51,14 +59,26 @@ namespace vodoe::doe {
 
 // The `ingest:` section: how the logs of every flight are read and turned into a VO error.
 struct IngestSpec {
-  LogFormat format = LogFormat::kTum;  // of both logs of every flight
-  LogColumns columns;                  // csv: the header names of t, x, y, z
+  LogFormat format = LogFormat::kTum;  // of every log that does not name its own
+  LogColumns columns;                  // csv: the header names of t, x, y, z (and qx, qy, qz, qw)
+  // Repeated timestamps in a log: keep_first (evo and the TUM tools accept such files; every
+  // drop is counted in the flight's notes), average, or error (doe/flight_log.h).
+  DuplicateTimes duplicate_times = DuplicateTimes::kKeepFirst;
   // interpolate (default) or nearest; time_offset 0 s (the default of every flight; a flight's
   // own time_offset replaces it); max_gap 0.1 s; max_difference 0.02 s
   // (estimation/ingest/time_association.h).
   estimation::AssociationOptions association;
   // none: the thesis' single frame (see above). rigid costs nothing more but changes the error.
   estimation::AlignmentKind alignment = estimation::AlignmentKind::kNone;
+  // s: fit the alignment on the associated samples of the first align_seconds of the flight only
+  // (rpg's align_num_frames, evo's --n_to_align, in time), and apply it to the whole flight, so
+  // that the drift after it stays in the error; 0 = every sample.
+  double align_seconds = 0.0;
+  // The RPE (estimation/ingest/trajectory_error.h): sub-trajectory lengths in m; empty = rpg's
+  // default, 10, 20, 30, 40, 50 % of the path length of the whole MOCAP log as read (as rpg takes
+  // its raw ground truth), each truncated to cm. Computed only when both logs carry orientations.
+  std::vector<double> rpe_lengths;
+  double rpe_max_length_difference = 0.2;
   // auto: resample onto a uniform grid at the median rate only when an interval deviates from
   // the median by more than resample_tolerance (dropped frames, MOCAP gaps); jitter below it is
   // left alone, since interpolation would smooth white noise (estimation/ingest/sample_timing.h).
@@ -66,9 +86,17 @@ struct IngestSpec {
   double resample_tolerance = 0.5;
 };
 
+// One log of a flight: `vo: PATH` or `vo: {path: PATH, format: F, times: PATH}`.
+struct LogSpec {
+  std::string path;        // as resolved against the manifest's directory
+  LogFormat format = LogFormat::kTum;  // its own format:, or ingest.format
+  std::string times_path;  // kitti: the times file (resolved); required for kitti
+};
+
 struct ManifestFlight {
   std::string name;
-  std::string vo_path, mocap_path;  // as resolved against the manifest's directory
+  LogSpec vo, mocap;
+  std::string vo_path, mocap_path;  // = vo.path, mocap.path
   std::vector<int> level_index;     // per factor of the manifest: index into Factor::labels
   double time_offset = 0.0;         // s: the flight's time_offset, or ingest.time_offset
   std::string where;                // "file:line:column" of the flight's entry, for messages

@@ -288,6 +288,64 @@ std::optional<std::array<Shape, 6>> StackedShapes(const std::vector<doe::FlightR
   return shapes;
 }
 
+std::array<double, 6> StatValues(const estimation::ErrorStatistics& s) {
+  return {s.rmse, s.mean, s.median, s.std, s.min, s.max};
+}
+constexpr std::array<const char*, 6> kStatNames = {"rmse", "mean", "median", "std", "min", "max"};
+
+// name, notes, ate_* (N) and the rpe group (N × L) of /flights.
+void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::FlightResult>& flights) {
+  const hsize_t n = flights.size();
+  std::vector<std::string> names, notes;
+  std::vector<int> ate_pairs;
+  std::array<std::vector<double>, 6> ate;
+  std::size_t lengths = 0;
+  for (const doe::FlightResult& f : flights) {
+    names.push_back(doe::FlightName(f));
+    notes.push_back(f.notes);
+    const bool have = f.trajectory.computed;
+    ate_pairs.push_back(have ? static_cast<int>(f.trajectory.ate.count) : 0);
+    const std::array<double, 6> v = StatValues(f.trajectory.ate);
+    for (std::size_t k = 0; k < 6; ++k) ate[k].push_back(have ? v[k] : kNaN);
+    lengths = std::max(lengths, f.trajectory.rpe.size());
+  }
+  w.Strings(g, "name", {n}, names);
+  w.Strings(g, "notes", {n}, notes);
+  w.Ints(g, "ate_pairs", {n}, ate_pairs);
+  for (std::size_t k = 0; k < 6; ++k) w.Doubles(g, (std::string("ate_") + kStatNames[k]).c_str(), {n}, ate[k]);
+  if (lengths == 0) return;
+  Handle rpe = w.Group(g, "rpe");
+  const hsize_t l = lengths;
+  std::vector<double> length(n * l, kNaN);
+  std::vector<int> pairs(n * l, 0);
+  // trans, trans_perc, rot_deg × the six statistics
+  std::array<std::array<std::vector<double>, 6>, 3> stats;
+  for (auto& kind : stats)
+    for (auto& v : kind) v.assign(n * l, kNaN);
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const auto& rpe_i = flights[i].trajectory.rpe;
+    for (std::size_t j = 0; j < rpe_i.size(); ++j) {
+      const estimation::RelativeError& e = rpe_i[j];
+      const std::size_t at = i * l + j;
+      length[at] = e.length;
+      pairs[at] = static_cast<int>(e.translation.count);
+      const estimation::ErrorStatistics* kinds[] = {&e.translation, &e.translation_percent, &e.rotation_deg};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::array<double, 6> v = StatValues(*kinds[k]);
+        for (std::size_t m = 0; m < 6; ++m) stats[k][m][at] = v[m];
+      }
+    }
+  }
+  w.Doubles(rpe.get(), "length", {n, l}, length);
+  w.Ints(rpe.get(), "pairs", {n, l}, pairs);
+  static const char* const kKinds[] = {"trans_", "trans_perc_", "rot_deg_"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t m = 0; m < 6; ++m) {
+      w.Doubles(rpe.get(), (std::string(kKinds[k]) + kStatNames[m]).c_str(), {n, l}, stats[k][m]);
+    }
+  }
+}
+
 void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResult>& flights) {
   Handle g = w.Group(file, "flights");
   const hsize_t n = flights.size();
@@ -312,6 +370,7 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
   w.Strings(g.get(), "status", {n}, status);
   w.Doubles(g.get(), "duration", {n}, duration);
   w.Doubles(g.get(), "tracking_rms", {n}, rms);
+  WriteTrajectoryErrors(w, g.get(), flights);
 
   {
     Handle noise = w.Group(g.get(), "noise");
@@ -804,6 +863,56 @@ std::vector<std::complex<double>> EigFrom(const double* pairs, hsize_t n) {
   return v;
 }
 
+// The names, notes and trajectory errors of /flights; files written before they existed have
+// none (the flights keep empty names and no trajectory error).
+void ReadTrajectoryErrors(const Reader& r, hsize_t n, std::vector<doe::FlightResult>& flights) {
+  if (!r.Exists("/flights/name")) return;
+  const std::vector<std::string> names = r.Strings("/flights/name", {n}), notes = r.Strings("/flights/notes", {n});
+  const std::vector<int> ate_pairs = r.Ints("/flights/ate_pairs", {n});
+  std::array<std::vector<double>, 6> ate;
+  for (std::size_t k = 0; k < 6; ++k) ate[k] = r.Doubles(std::string("/flights/ate_") + kStatNames[k], {n});
+  auto set = [](estimation::ErrorStatistics& s, const std::array<double, 6>& v, Eigen::Index count) {
+    s.rmse = v[0];
+    s.mean = v[1];
+    s.median = v[2];
+    s.std = v[3];
+    s.min = v[4];
+    s.max = v[5];
+    s.count = count;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    doe::FlightResult& f = flights[i];
+    f.name = names[i];
+    f.notes = notes[i];
+    f.trajectory.computed = ate_pairs[i] > 0;
+    if (f.trajectory.computed) set(f.trajectory.ate, {ate[0][i], ate[1][i], ate[2][i], ate[3][i], ate[4][i], ate[5][i]}, ate_pairs[i]);
+  }
+  if (!r.Exists("/flights/rpe")) return;
+  const Dims dims = r.ShapeOf("/flights/rpe/length");
+  if (dims.size() != 2 || dims[0] != n) r.Fail("has '/flights/rpe/length' of shape " + DimsText(dims) + ", expected (flights, lengths).");
+  const hsize_t l = dims[1];
+  const std::vector<double> length = r.Doubles("/flights/rpe/length", {n, l});
+  const std::vector<int> pairs = r.Ints("/flights/rpe/pairs", {n, l});
+  static const char* const kKinds[] = {"trans_", "trans_perc_", "rot_deg_"};
+  std::array<std::array<std::vector<double>, 6>, 3> stats;
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t m = 0; m < 6; ++m) stats[k][m] = r.Doubles(std::string("/flights/rpe/") + kKinds[k] + kStatNames[m], {n, l});
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < l; ++j) {
+      const std::size_t at = i * l + j;
+      if (std::isnan(length[at])) continue;
+      estimation::RelativeError e;
+      e.length = length[at];
+      estimation::ErrorStatistics* kinds[] = {&e.translation, &e.translation_percent, &e.rotation_deg};
+      for (std::size_t k = 0; k < 3; ++k) {
+        set(*kinds[k], {stats[k][0][at], stats[k][1][at], stats[k][2][at], stats[k][3][at], stats[k][4][at], stats[k][5][at]},
+            pairs[at]);
+      }
+      flights[i].trajectory.rpe.push_back(e);
+    }
+  }
+}
+
 std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
   const Dims axes = {n, doe::kAxes}, terms = {n, doe::kAxes, kTerms};
   const std::vector<int> campaign = r.Ints("/flights/campaign", {n}), run = r.Ints("/flights/run", {n}),
@@ -831,6 +940,7 @@ std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
                             r.Longs(id + "singular_values/start", {n}), r.Longs(id + "singular_values/count", {n}));
 
   std::vector<doe::FlightResult> flights(n);
+  ReadTrajectoryErrors(r, n, flights);
   for (std::size_t i = 0; i < n; ++i) {
     doe::FlightResult& f = flights[i];
     f.campaign = campaign[i];

@@ -26,6 +26,16 @@
 //                (aliases, word-length pattern) is rebuilt from the generators by AnalyzeFraction.
 //   /flights     one row per flight, sorted by (campaign, run): campaign, run, design_point,
 //                replicate, vo_samples (N); status (N strings); duration, tracking_rms (N)
+//   /flights     also: name (N strings: the manifest's flight name, "c<campaign>-r<run>" for a
+//                simulated flight), notes (N strings, one note a line: what the ingest of a logged
+//                flight dropped or warned about); the ATE of a logged flight's aligned VO against its
+//                MOCAP in m (estimation/ingest/trajectory_error.h, evo's APE statistics):
+//                ate_rmse, ate_mean, ate_median, ate_std, ate_min, ate_max (N, NaN for simulated
+//                flights), ate_pairs (N, 0 for simulated flights)
+//   /flights/rpe      (only when some flight has an RPE; L = the most lengths of any flight)
+//                length (N × L, m, NaN past a flight's own lengths), pairs (N × L), and for the
+//                translation error (m), its percentage of the length and the rotation error (deg)
+//                trans_S, trans_perc_S, rot_deg_S for S in rmse, mean, median, std, min, max (N × L)
 //   /flights/noise    attrs axes="x,y,z", terms="N,K,T_B,Q_B,R"; fit, truth, se (N × 3 × 5);
 //                truth_known (N × 3); reduced_chi2 (N × 3)
 //   /flights/allan    the overlapping Allan deviation each fit used, ragged (each flight and axis

@@ -306,6 +306,46 @@ void CharacteristicsSection(std::ostringstream& h, const doe::CampaignResults& r
   h << "</table></section>\n";
 }
 
+// Logged flights (`vodoe analyze`): the ATE statistics and RPE per flight, and the ingest notes.
+void TrajectorySection(std::ostringstream& h, const doe::CampaignResults& r) {
+  std::vector<const doe::FlightResult*> logged;
+  for (const auto& f : r.flights) {
+    if (f.trajectory.computed || !f.notes.empty()) logged.push_back(&f);
+  }
+  if (logged.empty()) return;  // a simulated campaign: no trajectory error
+  h << "<section id=\"trajectory\"><h2>Trajectory error of the logged flights</h2>\n"
+    << "<p class=\"note\">ATE: ‖VO − MOCAP‖ after the manifest's alignment, in m, with evo's APE statistics "
+       "(std with ddof = 0). RPE: over sub-trajectories of length L along the MOCAP path, as "
+       "rpg_trajectory_evaluation computes it: mean translation error (m and % of L) and mean rotation error (deg), "
+       "with the number of sub-trajectories.</p>\n"
+    << "<table><tr><th class=\"text\">flight</th><th>pairs</th><th>ATE rmse</th><th>mean</th><th>median</th><th>std</th>"
+       "<th>max</th><th class=\"text\">RPE L [m]: trans [m], [%], rot [deg] (n)</th></tr>\n";
+  for (const doe::FlightResult* f : logged) {
+    const estimation::ErrorStatistics& a = f->trajectory.ate;
+    std::string rpe;
+    for (const estimation::RelativeError& e : f->trajectory.rpe) {
+      rpe += (rpe.empty() ? "" : "; ") + Num(e.length, 3) + ": " + Num(e.translation.mean) + ", " +
+             Num(e.translation_percent.mean, 3) + ", " + Num(e.rotation_deg.mean, 3) + " (" +
+             std::to_string(e.translation.count) + ")";
+    }
+    h << "<tr>" << Cell(Escape(doe::FlightName(*f)), "text") << Cell(std::to_string(a.count)) << Cell(Num(a.rmse))
+      << Cell(Num(a.mean)) << Cell(Num(a.median)) << Cell(Num(a.std)) << Cell(Num(a.max))
+      << Cell(rpe.empty() ? "—" : Escape(rpe), "text") << "</tr>\n";
+  }
+  h << "</table>\n";
+  bool any = false;
+  for (const doe::FlightResult* f : logged) {
+    if (f->notes.empty()) continue;
+    if (!any) h << "<h3>Ingest notes</h3>\n<ul>\n";
+    any = true;
+    std::istringstream lines(f->notes);
+    std::string line;
+    while (std::getline(lines, line)) h << "<li>" << Escape(doe::FlightName(*f) + ": " + line) << "</li>\n";
+  }
+  if (any) h << "</ul>\n";
+  h << "</section>\n";
+}
+
 void FailuresSection(std::ostringstream& h, const doe::CampaignResults& r) {
   h << "<section id=\"failures\"><h2>Failed flights</h2>\n";
   std::vector<const doe::FlightResult*> failed;
@@ -397,6 +437,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   RejectionSection(h, results, options.alpha);
   BiasSection(h, results);
   CharacteristicsSection(h, results);
+  TrajectorySection(h, results);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";
 

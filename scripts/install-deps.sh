@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages that building, running and testing vodoe need.
 #   scripts/install-deps.sh          build + run + test dependencies
 #   scripts/install-deps.sh --peers  also the peer tools used to regenerate fixtures and
-#                                    run the side-by-side benchmarks (R/car, Octave, SLICOT, numpy)
+#                                    run the side-by-side benchmarks (R/car, Octave, SLICOT, numpy;
+#                                    yaml and colorama for rpg_trajectory_evaluation, tests/peers/trajectory_peers.py)
 # Idempotent: packages already present are skipped, so CI pays for apt only once per machine.
 set -euo pipefail
 
@@ -14,7 +15,7 @@ build_pkgs=(
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran
-           python3-numpy python3-scipy python3-statsmodels)
+           python3-numpy python3-scipy python3-statsmodels python3-yaml python3-colorama)
 
 want=("${build_pkgs[@]}")
 for arg in "$@"; do

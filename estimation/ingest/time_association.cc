@@ -44,6 +44,7 @@ Association Interpolate(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& moca
     }
     while (j + 1 < m && mocap_t[j + 1] <= t) ++j;
     Eigen::Vector3d p;
+    double w = 0.0;
     if (t == mocap_t[j]) {
       p = mocap.row(j).transpose();  // on a sample: no interval to judge
     } else {
@@ -52,10 +53,12 @@ Association Interpolate(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& moca
         ++a.dropped_in_gap;
         continue;
       }
-      const double w = (t - mocap_t[j]) / h;
+      w = (t - mocap_t[j]) / h;
       p = ((1.0 - w) * mocap.row(j) + w * mocap.row(j + 1)).transpose();
     }
     a.vo_index.push_back(i);
+    a.mocap_row.push_back(j);
+    a.mocap_weight.push_back(w);
     times.push_back(t);
     rows.push_back(p);
   }
@@ -98,6 +101,8 @@ Association Nearest(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& mocap_t,
     }
     a.vo_index.push_back(i);
     kept_mocap.push_back(partner[static_cast<std::size_t>(i)]);
+    a.mocap_row.push_back(partner[static_cast<std::size_t>(i)]);
+    a.mocap_weight.push_back(0.0);
   }
   const auto n = static_cast<Eigen::Index>(a.vo_index.size());
   a.t.resize(n);

@@ -60,6 +60,11 @@ struct Association {
   std::vector<Eigen::Index> vo_index;  // the VO rows kept, increasing
   Eigen::VectorXd t;                   // their times on the MOCAP clock (VO time + offset), s
   Eigen::MatrixX3d mocap;              // the MOCAP position at each kept VO sample
+  // Where each kept VO time falls in the MOCAP log: it lies at (1 − w) · row j + w · row j + 1
+  // (w = 0 on a sample, and always for nearest), so that other MOCAP quantities (the orientation,
+  // by slerp) can be interpolated exactly as the position was.
+  std::vector<Eigen::Index> mocap_row;
+  std::vector<double> mocap_weight;
   Eigen::Index dropped_outside = 0;    // interpolate: VO times before the first or after the last MOCAP time
   Eigen::Index dropped_in_gap = 0;     // interpolate: VO times inside a MOCAP interval longer than max_gap
   Eigen::Index dropped_unmatched = 0;  // nearest: VO samples with no partner within max_difference

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -98,6 +99,23 @@ Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d&
       a.translation = mu_y - a.scale * a.rotation * mu_x;                       // eq. 41
       break;
     }
+    case AlignmentKind::kPosYaw: {
+      const Eigen::MatrixX3d x = source.rowwise() - mu_x.transpose();
+      const Eigen::MatrixX3d y = target.rowwise() - mu_y.transpose();
+      const Eigen::Matrix3d h = x.transpose() * y;  // Σ x_i y_iᵀ (rpg's rot_C)
+      const double sin_part = h(0, 1) - h(1, 0);
+      const double cos_part = h(0, 0) + h(1, 1);
+      const double spread = std::sqrt(x.leftCols(2).squaredNorm() * y.leftCols(2).squaredNorm());
+      if (!(std::hypot(sin_part, cos_part) > 1e-12 * spread) || !(spread > 0.0)) {
+        throw std::invalid_argument(
+            "The points of the posyaw alignment have no horizontal spread (x, y constant), so the yaw is not "
+            "determined; align a trajectory that moves horizontally, or use alignment 'translation' or 'none'.");
+      }
+      const double theta = std::atan2(sin_part, cos_part);
+      a.rotation = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.translation = mu_y - a.rotation * mu_x;
+      break;
+    }
   }
   a.rms = std::sqrt((target - a.Apply(source)).squaredNorm() / n);
   return a;
@@ -109,16 +127,20 @@ const char* AlignmentKindName(AlignmentKind kind) {
     case AlignmentKind::kTranslation: return "translation";
     case AlignmentKind::kRigid: return "rigid";
     case AlignmentKind::kSimilarity: return "similarity";
+    case AlignmentKind::kPosYaw: return "posyaw";
   }
   return "none";
 }
 
 AlignmentKind ParseAlignmentKind(const std::string& name) {
   for (AlignmentKind k : {AlignmentKind::kNone, AlignmentKind::kTranslation, AlignmentKind::kRigid,
-                          AlignmentKind::kSimilarity}) {
+                          AlignmentKind::kSimilarity, AlignmentKind::kPosYaw}) {
     if (name == AlignmentKindName(k)) return k;
   }
-  throw std::invalid_argument("Unknown alignment '" + name + "'; expected none, translation, rigid or similarity.");
+  if (name == "se3") return AlignmentKind::kRigid;
+  if (name == "sim3") return AlignmentKind::kSimilarity;
+  throw std::invalid_argument("Unknown alignment '" + name +
+                              "'; expected none, translation, rigid (se3), similarity (sim3) or posyaw.");
 }
 
 }  // namespace vodoe::estimation

@@ -28,6 +28,15 @@
 //   Eigen::MatrixX3d vo_in_mocap_frame = a.Apply(vo);
 //   a.rms;                                     // sqrt(e²) at the solution, m
 //
+// Position + yaw (posyaw, 4 DoF: R = R_z(θ), t; c = 1), the alignment VIO evaluations use since
+// gravity makes roll and pitch observable (Zhang & Scaramuzza, "A Tutorial on Quantitative
+// Trajectory Evaluation for Visual(-Inertial) Odometry", IROS 2018, section IV-A): both frames
+// must have z along gravity. With the centred sums H = Σ (x_i − μ_x)(y_i − μ_y)ᵀ,
+//   maximise Σ (y_i − μ_y)ᵀ R_z(θ) (x_i − μ_x) = tr(R_z(θ) H) = cos θ (H₀₀ + H₁₁) + sin θ (H₀₁ − H₁₀) + H₂₂
+//   θ = atan2(H₀₁ − H₁₀, H₀₀ + H₁₁),   t = μ_y − R_z(θ) μ_x,
+// the closed form of rpg_trajectory_evaluation's align_trajectory.get_best_yaw (which writes θ
+// as π/2 − atan2(B, A), the same angle) used by its align_umeyama(..., yaw_only=True).
+//
 // Relation to the TUM RGB-D benchmark tools: evaluate_ate.py's align() is this computation
 // without scale (model = estimate, data = ground truth; it tests det(U) det(V) for the sign as
 // eq. 43 does), and its "absolute trajectory error" RMSE is `rms` here. The tools have no
@@ -45,6 +54,7 @@ enum class AlignmentKind {
   kTranslation,  // R = I, c = 1, t = μ_y − μ_x: the frames differ by an offset of the origin
   kRigid,        // R, t (SE(3)): VO and MOCAP frames differ by a rigid transform
   kSimilarity,   // c, R, t (Sim(3)): also an unknown scale (monocular VO)
+  kPosYaw,       // R_z(θ), t (4 DoF): VIO, whose roll and pitch are observable through gravity
 };
 
 struct AlignmentOptions {
@@ -73,11 +83,13 @@ struct Alignment {
 // The least-squares alignment of `source` onto `target` (rows associated one to one).
 // Throws std::invalid_argument when the sets differ in size, are empty, hold a non-finite value,
 // or — for rigid and similarity — are degenerate (fewer than 3 points, or collinear /
-// coincident, see AlignmentOptions), naming the problem and the fix.
+// coincident, see AlignmentOptions), or — for posyaw — have no horizontal spread (θ undetermined),
+// naming the problem and the fix.
 Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target, AlignmentKind kind,
                          const AlignmentOptions& options = {});
 
-// "none" / "translation" / "rigid" / "similarity" and back; the parser throws
+// "none" / "translation" / "rigid" / "similarity" / "posyaw" and back; the parser also takes
+// the names of evo and rpg_trajectory_evaluation ("se3" = rigid, "sim3" = similarity) and throws
 // std::invalid_argument naming the word and the choices.
 const char* AlignmentKindName(AlignmentKind kind);
 AlignmentKind ParseAlignmentKind(const std::string& name);

@@ -3,7 +3,8 @@
 // 240 Hz (σ 0.2 mm), VO at 15 Hz with white error of known N on a clock and in a frame that
 // differ from the MOCAP's by the manifest's offsets and a known rotation. Checks: the table run
 // writes results.h5 (read back: one logged flight per manifest entry), the report and the error
-// files; the JSON gives the known N back and the inverse of the known rotation; a missing log
+// files, with the flight names and ATE/RPE; the JSON gives the known N back, the inverse of the
+// known rotation and the ATE of the known error (run04's MOCAP is read as EuRoC); a missing log
 // and a missing manifest are one-line errors with the right exit codes.
 #include <cmath>
 #include <filesystem>
@@ -56,14 +57,21 @@ class AnalyzeCli : public ::testing::Test {
     std::mt19937_64 rng(42);
     std::normal_distribution<double> g(0.0, 1.0);
     for (const Cell& c : kCells) {
-      std::ofstream mocap(*dir_ + "/logs/" + c.name + "_mocap.txt");
+      // run04's MOCAP is a EuRoC data.csv (the manifest gives it its own format).
+      const bool euroc = std::string(c.name) == "run04";
+      std::ofstream mocap(*dir_ + "/logs/" + c.name + (euroc ? "_mocap.csv" : "_mocap.txt"));
       mocap.precision(12);
-      mocap << "# OptiTrack rigid body, MOCAP clock\n";
+      mocap << (euroc ? "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z []\n"
+                      : "# OptiTrack rigid body, MOCAP clock\n");
       for (int i = 0; i <= static_cast<int>((kDuration + 1.0) * kMocapRate); ++i) {
         const double t = i / kMocapRate;
         const Eigen::Vector3d p = Path(t, c.height, c.tav);
-        mocap << t << ' ' << p.x() + kMocapNoise * g(rng) << ' ' << p.y() + kMocapNoise * g(rng) << ' '
-              << p.z() + kMocapNoise * g(rng) << " 0 0 0 1\n";
+        const double x = p.x() + kMocapNoise * g(rng), y = p.y() + kMocapNoise * g(rng), z = p.z() + kMocapNoise * g(rng);
+        if (euroc) {
+          mocap << static_cast<long long>(std::llround(t * 1e9)) << ',' << x << ',' << y << ',' << z << ",1,0,0,0\n";
+        } else {
+          mocap << t << ' ' << x << ' ' << y << ' ' << z << " 0 0 0 1\n";
+        }
       }
       std::ofstream vo(*dir_ + "/logs/" + c.name + "_vo.txt");
       vo.precision(12);
@@ -72,7 +80,8 @@ class AnalyzeCli : public ::testing::Test {
         const double t = j / kVoRate;  // VO clock; MOCAP time = t + offset
         const Eigen::Vector3d e(kVoNoise * g(rng), kVoNoise * g(rng), kVoNoise * g(rng));
         const Eigen::Vector3d p = VoFrame() * (Path(t + c.offset, c.height, c.tav) + e) + Eigen::Vector3d(0.5, -2.0, 0.1);
-        vo << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 1\n";
+        // The body keeps the MOCAP frame's attitude, so in the VO frame its orientation is VoFrame().
+        vo << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 " << std::sin(0.15) << ' ' << std::cos(0.15) << "\n";
       }
     }
   }
@@ -93,7 +102,16 @@ TEST_F(AnalyzeCli, TableRunWritesResultsReportAndErrorFiles) {
   const doe::CampaignResults back = results::ReadCampaignHdf5(out + "/results.h5");
   ASSERT_EQ(back.flights.size(), 4u);
   EXPECT_EQ(back.scenario_name, "example-campaign");
-  for (const doe::FlightResult& f : back.flights) EXPECT_EQ(f.status, "logged");
+  for (std::size_t k = 0; k < back.flights.size(); ++k) {
+    const doe::FlightResult& f = back.flights[k];
+    EXPECT_EQ(f.status, "logged");
+    EXPECT_EQ(f.name, kCells[k].name);
+    EXPECT_TRUE(f.trajectory.computed);
+    EXPECT_EQ(f.trajectory.ate.count, 901);
+    EXPECT_EQ(f.trajectory.rpe.size(), 5u);
+  }
+  EXPECT_NE(r.out.find("Trajectory error (rigid alignment)"), std::string::npos) << r.out;
+  EXPECT_NE(ReadWholeFile(out + "/report.html").find("Trajectory error of the logged flights"), std::string::npos);
   // The error file: a header and one row per associated VO sample (all 901 lie in the MOCAP span).
   const std::string csv = ReadWholeFile(out + "/errors/run02.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z");
@@ -126,6 +144,21 @@ TEST_F(AnalyzeCli, JsonGivesTheKnownNoiseAndFrameBack) {
     }
     // The RMS of VO − MOCAP after alignment is the error's: sqrt(3) σ_v (3-D), to a few percent.
     EXPECT_NEAR(f["alignment"]["rms"].get<double>(), std::sqrt(3.0) * kVoNoise, 0.1 * std::sqrt(3.0) * kVoNoise);
+    // ... and so is the ATE, over the same pairs. The RPE at rpg's five default lengths: the
+    // orientations are exact (VoFrame() in the VO frame, identity in the MOCAP's), so the
+    // rotation error is rounding and the relative translation error is e_j − e_i − (m_j − m_i),
+    // white of s² = 2 (σ_v² + σ_m²) per axis, whose norm has mean 2 sqrt(2/π) s.
+    EXPECT_EQ(f["ate"]["pairs"].get<int>(), 901);
+    EXPECT_NEAR(f["ate"]["rmse"].get<double>(), f["alignment"]["rms"].get<double>(), 1e-12);
+    ASSERT_EQ(f["rpe"].size(), 5u);
+    const double s_rel = std::sqrt(2.0 * (kVoNoise * kVoNoise + kMocapNoise * kMocapNoise));
+    for (const auto& e : f["rpe"]) {
+      EXPECT_GT(e["pairs"].get<int>(), 100);
+      EXPECT_LT(e["rot_deg"]["max"].get<double>(), 1e-5);
+      EXPECT_NEAR(e["trans"]["mean"].get<double>(), 2.0 * std::sqrt(2.0 / M_PI) * s_rel, 0.15 * 2.0 * std::sqrt(2.0 / M_PI) * s_rel)
+          << kCells[k].name << " L = " << e["length"];
+    }
+    EXPECT_EQ(f["mocap_format"], k == 3 ? "euroc" : "tum");
   }
   EXPECT_EQ(j["anova"]["model"], "main");
   EXPECT_EQ(j["anova"]["responses"].size(), doe::ResponseNames(estimation::NoiseModelKind::kNKGM).size());

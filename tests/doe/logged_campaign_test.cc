@@ -13,6 +13,7 @@
 // MOCAP interpolated at a VO time differs from the VO truth by the interpolated noise (RMS ≤ σ_m)
 // plus the chord error a·h²/8 (h = 1/240 s, a ≤ 5 m/s²: 1.1e-5 m). Per sample the difference is
 // within 6 σ_m + that (a 6σ event has probability 2e-9 per value; the test compares ~2e4).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +33,7 @@
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
 #include "doe/scenario.h"
+#include "doe/yaml_reader.h"
 
 namespace vodoe::doe {
 namespace {
@@ -385,6 +387,69 @@ TEST_F(LoggedCampaignTest, BadLogsAreErrorsNamingFlightFileAndLine) {
   EXPECT_NE(e.find("Flight 'run01'"), std::string::npos) << e;
   EXPECT_NE(e.find("could be associated with"), std::string::npos) << e;
   EXPECT_NE(e.find("check the time_offset"), std::string::npos) << e;
+}
+
+TEST_F(LoggedCampaignTest, MocapFileAsVoIsWarnedACopyAndTheSameFileAreRefused) {
+  // Another flight's 240 Hz MOCAP track as run01's VO: it runs, with the warning in the notes.
+  std::string text = ManifestText("none", "");
+  const std::string vo1 = "run01_vo.txt";
+  text.replace(text.find(vo1), vo1.size(), "run02_mocap.txt");
+  const LoggedCampaign c = AnalyzeLoggedCampaignDetailed(LoadManifestText(text, "campaign.yaml", dir_->string()));
+  const auto& notes = c.flights[0].notes;
+  EXPECT_NEAR(c.flights[0].vo_rate_hz, 240.0, 1.0);
+  EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) {
+    return n.find("warning: the VO log samples at 240") != std::string::npos && n.find("not a MOCAP file") != std::string::npos;
+  })) << (notes.empty() ? "no notes" : notes[0]);
+  EXPECT_NE(c.results.flights[0].notes.find("warning: the VO log samples at 240"), std::string::npos);
+  EXPECT_EQ(c.results.flights[0].name, "run01");
+  for (const std::string& n : c.flights[1].notes) EXPECT_EQ(n.find("warning"), std::string::npos) << n;
+
+  // A copy of run01's own MOCAP track (the clock offset shifts it, so the error is not zero).
+  fs::copy_file(*dir_ / "run01_mocap.txt", *dir_ / "copy_of_mocap.txt", fs::copy_options::overwrite_existing);
+  text = ManifestText("none", "");
+  text.replace(text.find(vo1), vo1.size(), "copy_of_mocap.txt");
+  const std::string e = ErrorOf(LoadManifestText(text, "campaign.yaml", dir_->string()));
+  EXPECT_NE(e.find("Flight 'run01'"), std::string::npos) << e;
+  EXPECT_NE(e.find("holds the same"), std::string::npos) << e;
+  EXPECT_NE(e.find("names a copy of the MOCAP track"), std::string::npos) << e;
+
+  // The same file for both.
+  text = ManifestText("none", "");
+  text.replace(text.find(vo1), vo1.size(), "run01_mocap.txt");
+  try {
+    LoadManifestText(text, "campaign.yaml", dir_->string());
+    ADD_FAILURE() << "a flight with one file for VO and MOCAP was accepted";
+  } catch (const ScenarioError& x) {
+    EXPECT_NE(std::string(x.what()).find("campaign.yaml:7:"), std::string::npos) << x.what();
+    EXPECT_NE(std::string(x.what()).find("names the same file for its VO and its MOCAP log"), std::string::npos) << x.what();
+  }
+}
+
+TEST_F(LoggedCampaignTest, RepeatedMocapTimestampsAreKeptFirstAndNoted) {
+  const fs::path doubled = *dir_ / "doubled_mocap.txt";
+  {
+    std::ifstream in(*dir_ / "run01_mocap.txt");
+    std::ofstream out(doubled);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      out << line << '\n';
+      if (n == 7 || n == 300) out << line << '\n';  // lines 8 and 302 repeat the time before them
+    }
+  }
+  std::string text = ManifestText("none", "");
+  const std::string mocap1 = "run01_mocap.txt";
+  text.replace(text.find(mocap1), mocap1.size(), "doubled_mocap.txt");
+  const LoggedCampaign c = AnalyzeLoggedCampaignDetailed(LoadManifestText(text, "campaign.yaml", dir_->string()));
+  EXPECT_EQ(c.flights[0].mocap_duplicates, 2);
+  EXPECT_EQ(c.flights[0].mocap_rows, same_frame_->flights[0].mocap_rows);
+  EXPECT_NE(c.results.flights[0].notes.find("repeats 2 timestamps (lines 8, 302): kept the first line of each, dropped 2"),
+            std::string::npos)
+      << c.results.flights[0].notes;
+  EXPECT_EQ(c.results.flights[0].trajectory.ate.rmse, same_frame_->results.flights[0].trajectory.ate.rmse);
+  text.replace(text.find("alignment: none"), 15, "alignment: none, duplicate_times: error");
+  const std::string e = ErrorOf(LoadManifestText(text, "campaign.yaml", dir_->string()));
+  EXPECT_NE(e.find(doubled.string() + ":8: the time"), std::string::npos) << e;
+  EXPECT_NE(e.find("repeats the time of line 7"), std::string::npos) << e;
 }
 
 }  // namespace

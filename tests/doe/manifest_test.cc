@@ -3,6 +3,7 @@
 // resolved against the manifest's directory, and every unknown key, bad value, missing or unknown
 // level is an error naming file:line:column, the flight and the factor.
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,58 @@ TEST(Manifest, IngestAndAnalysisSectionsAreRead) {
   EXPECT_EQ(m.flights[0].time_offset, 0.5);    // the ingest default
   EXPECT_EQ(m.flights[1].time_offset, -0.25);  // the flight's own
   EXPECT_EQ(m.flights[0].vo_path, "logs/run01_vo.txt");
+}
+
+TEST(Manifest, LogsMayGiveTheirOwnFormatAndTheNewIngestKeysAreRead) {
+  const Manifest m = LoadManifestText(
+      std::string(kFactors) +
+          "ingest: {format: tum, duplicate_times: average, alignment: posyaw, align_seconds: 10,\n"  // 5
+          "         rpe_lengths: [1, 2.5], rpe_max_length_difference: 0.1,\n"                     // 6
+          "         columns: {qx: a, qy: b, qz: c, qw: d}}\n"                                       // 7
+          "flights:\n"                                                                              // 8
+          "  - name: run01\n"                                                                       // 9
+          "    vo: {path: kitti/00.txt, format: kitti, times: kitti/times.txt}\n"                  // 10
+          "    mocap: {path: mav0/data.csv, format: euroc}\n"
+          "    levels: {height: 1, yf: \"no\"}\n"
+          "  - {name: run02, vo: v.txt, mocap: {path: m.txt}, levels: {height: 2, yf: \"no\"}}\n",
+      "campaign.yaml", "/work/c");
+  EXPECT_EQ(m.ingest.duplicate_times, DuplicateTimes::kAverage);
+  EXPECT_EQ(m.ingest.alignment, estimation::AlignmentKind::kPosYaw);
+  EXPECT_EQ(m.ingest.align_seconds, 10.0);
+  EXPECT_EQ(m.ingest.rpe_lengths, (std::vector<double>{1.0, 2.5}));
+  EXPECT_EQ(m.ingest.rpe_max_length_difference, 0.1);
+  EXPECT_TRUE(m.ingest.columns.quaternion_required);
+  EXPECT_EQ(m.ingest.columns.qw, "d");
+  EXPECT_EQ(m.flights[0].vo.format, LogFormat::kKitti);
+  EXPECT_EQ(m.flights[0].vo.path, "/work/c/kitti/00.txt");
+  EXPECT_EQ(m.flights[0].vo.times_path, "/work/c/kitti/times.txt");
+  EXPECT_EQ(m.flights[0].mocap.format, LogFormat::kEuroc);
+  EXPECT_EQ(m.flights[1].vo.format, LogFormat::kTum);
+  EXPECT_EQ(m.flights[1].mocap.format, LogFormat::kTum);
+  EXPECT_EQ(m.flights[1].mocap_path, "/work/c/m.txt");
+  EXPECT_TRUE(LoadManifestText(std::string(kFactors) + kFlights, "c.yaml", "").ingest.rpe_lengths.empty());  // auto
+}
+
+TEST(Manifest, BadLogEntriesAreErrorsNamingTheKey) {
+  const std::string f = std::string(kFactors) + "flights:\n  - {name: a, levels: {height: 1, yf: \"no\"}, mocap: m.txt, vo: ";
+  EXPECT_NE(ErrorOf(f + "{path: v.txt, format: kitti}}\n").find("campaign.yaml:6:") , std::string::npos);
+  EXPECT_NE(ErrorOf(f + "{path: v.txt, format: kitti}}\n").find("a kitti log needs its times file"), std::string::npos);
+  EXPECT_NE(ErrorOf(f + "{path: v.txt, format: rosbag}}\n").find("vo.format: Unknown log format 'rosbag'; expected tum, euroc, kitti or csv"),
+            std::string::npos)
+      << ErrorOf(f + "{path: v.txt, format: rosbag}}\n");
+  EXPECT_NE(ErrorOf(f + "{path: v.txt, times: t.txt}}\n").find("a times file belongs to a kitti log only"), std::string::npos);
+  EXPECT_NE(ErrorOf(f + "{path: v.txt, fmt: tum}}\n").find("unknown key 'fmt'"), std::string::npos);
+  EXPECT_NE(ErrorOf(f + "m.txt}\n").find("names the same file for its VO and its MOCAP log"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights)
+                .find("campaign.yaml:5:27: ingest.duplicate_times: Unknown duplicate_times policy 'keep_last'"),
+            std::string::npos)
+      << ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights);
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {rpe_lengths: [1, -2]}\n" + kFlights).find("ingest.rpe_lengths: expected positive"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {align_seconds: -1}\n" + kFlights).find("ingest.align_seconds"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {columns: {qx: a}}\n" + kFlights).find("all four quaternion columns"),
+            std::string::npos);
 }
 
 TEST(Manifest, UnknownKeysAreErrorsWithLineAndColumn) {

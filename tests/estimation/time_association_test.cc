@@ -53,6 +53,27 @@ TEST(TimeAssociation, InterpolationIsWithinTheChordBoundAndAppliesTheOffset) {
   EXPECT_GT((wrong.mocap.row(10) - truth.row(10)).norm(), 0.5 * r * w * offset);
 }
 
+TEST(TimeAssociation, RowAndWeightReproduceTheInterpolatedPosition) {
+  const Eigen::VectorXd mocap_t = Grid(0.0, 240.0, 481);
+  const Eigen::MatrixX3d mocap = Circle(mocap_t, 1.0, 0.5);
+  const Eigen::VectorXd vo_t = Grid(0.013, 15.0, 25);
+  for (AssociationMethod method : {AssociationMethod::kInterpolate, AssociationMethod::kNearest}) {
+    const Association a = AssociateTimes(vo_t, mocap_t, mocap, {.method = method});
+    ASSERT_EQ(a.mocap_row.size(), a.vo_index.size());
+    ASSERT_EQ(a.mocap_weight.size(), a.vo_index.size());
+    for (std::size_t k = 0; k < a.vo_index.size(); ++k) {
+      const Eigen::Index j = a.mocap_row[k];
+      const double w = a.mocap_weight[k];
+      ASSERT_GE(w, 0.0);
+      ASSERT_LT(w, 1.0);
+      const Eigen::RowVector3d p = w == 0.0 ? Eigen::RowVector3d(mocap.row(j))
+                                            : Eigen::RowVector3d((1.0 - w) * mocap.row(j) + w * mocap.row(j + 1));
+      EXPECT_LT((p - a.mocap.row(static_cast<Eigen::Index>(k))).norm(), 1e-15);
+      if (method == AssociationMethod::kNearest) EXPECT_EQ(w, 0.0);
+    }
+  }
+}
+
 TEST(TimeAssociation, DropsVoTimesOutsideTheSpanAndInGaps) {
   // MOCAP over [1, 3] s with the markers lost over (2.0, 2.5).
   Eigen::VectorXd full = Grid(1.0, kMocapRate, 481);

@@ -149,7 +149,49 @@ TEST(TrajectoryAlignment, CoincidentPointsSizeMismatchAndNonFiniteAreErrors) {
   bad(4, 1) = std::nan("");
   EXPECT_NE(ErrorOf(bad, same, AlignmentKind::kTranslation).find("source point 4"), std::string::npos);
   EXPECT_EQ(ParseAlignmentKind("similarity"), AlignmentKind::kSimilarity);
+  EXPECT_EQ(ParseAlignmentKind("se3"), AlignmentKind::kRigid);
+  EXPECT_EQ(ParseAlignmentKind("sim3"), AlignmentKind::kSimilarity);
+  EXPECT_EQ(ParseAlignmentKind("posyaw"), AlignmentKind::kPosYaw);
   EXPECT_THROW(ParseAlignmentKind("affine"), std::invalid_argument);
+}
+
+TEST(TrajectoryAlignment, PosYawRecoversAKnownYawAndTranslationExactly) {
+  std::mt19937_64 rng(7);
+  const Eigen::MatrixX3d x = RandomPoints(50, rng);
+  for (double yaw : {0.3, 2.9, -2.2}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d t(0.4, -1.2, 2.5);
+    const Alignment a = AlignPointSets(x, Transform(x, 1.0, r, t), AlignmentKind::kPosYaw);
+    EXPECT_LT((a.rotation - r).norm(), kExact) << yaw;
+    EXPECT_LT((a.translation - t).norm(), kExact * 10) << yaw;
+    EXPECT_EQ(a.scale, 1.0);
+    EXPECT_LT(a.rms, 1e-12);
+  }
+}
+
+TEST(TrajectoryAlignment, PosYawIsTheLeastSquaresYawAndKeepsGravity) {
+  // Noisy target under a rotation with roll and pitch: posyaw keeps z (R e_z = e_z) and its yaw
+  // is the minimum of the residual over a fine scan of yaws (the closed form is the optimum).
+  std::mt19937_64 rng(11);
+  const Eigen::MatrixX3d x = RandomPoints(80, rng);
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  Eigen::MatrixX3d y = Transform(x, 1.0, r, Eigen::Vector3d(1, 2, 3));
+  std::normal_distribution<double> g(0.0, 0.02);
+  for (Eigen::Index i = 0; i < y.rows(); ++i) y.row(i) += Eigen::RowVector3d(g(rng), g(rng), g(rng));
+  const Alignment a = AlignPointSets(x, y, AlignmentKind::kPosYaw);
+  EXPECT_LT((a.rotation * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), kExact);
+  const double yaw = std::atan2(a.rotation(1, 0), a.rotation(0, 0));
+  for (double d : {-1e-3, 1e-3}) {
+    Alignment b = a;
+    b.rotation = Eigen::AngleAxisd(yaw + d, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    b.translation = y.colwise().mean().transpose() - b.rotation * x.colwise().mean().transpose();
+    EXPECT_GT((y - b.Apply(x)).norm(), (y - a.Apply(x)).norm()) << d;
+  }
+  // A path that only moves vertically has no yaw.
+  Eigen::MatrixX3d vertical = Eigen::MatrixX3d::Zero(10, 3);
+  for (int i = 0; i < 10; ++i) vertical(i, 2) = i;
+  EXPECT_NE(ErrorOf(vertical, vertical, AlignmentKind::kPosYaw).find("no horizontal spread"), std::string::npos);
 }
 
 }  // namespace

@@ -132,6 +132,67 @@ TEST_F(CampaignStoreTest, RoundTripOfAnEmptyShard) {
   ExpectSameResults(results, ReadCampaignHdf5(path_));
 }
 
+estimation::ErrorStatistics AnyStatistics(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return {.rmse = u(rng), .mean = u(rng), .median = u(rng), .std = u(rng), .min = u(rng), .max = u(rng),
+          .count = static_cast<Eigen::Index>(rng() % 1000 + 2)};
+}
+
+void ExpectSameStatistics(const estimation::ErrorStatistics& a, const estimation::ErrorStatistics& b, const std::string& w) {
+  for (auto [x, y] : {std::pair{a.rmse, b.rmse}, {a.mean, b.mean}, {a.median, b.median}, {a.std, b.std}, {a.min, b.min},
+                      {a.max, b.max}}) {
+    EXPECT_TRUE(testing::SameDouble(x, y)) << w << ": " << x << " vs " << y;
+  }
+  EXPECT_EQ(a.count, b.count) << w;
+}
+
+TEST_F(CampaignStoreTest, RoundTripKeepsNamesNotesAndTrajectoryErrors) {
+  doe::CampaignResults results = RandomResults(rng_, design_, 2, true);
+  // Logged flights with ATE and 0 … 4 RPE lengths, among simulated ones without.
+  for (std::size_t i = 0; i < results.flights.size(); i += 2) {
+    doe::FlightResult& f = results.flights[i];
+    f.name = "flight_" + std::to_string(i);
+    f.notes = "the VO log repeats 1 timestamp\nwarning: the VO log samples at 240 Hz";
+    f.trajectory.computed = true;
+    f.trajectory.ate = AnyStatistics(rng_);
+    for (std::size_t j = 0; j < i % 5; ++j) {
+      f.trajectory.rpe.push_back({.length = 0.5 * static_cast<double>(j + 1), .translation = AnyStatistics(rng_),
+                                  .translation_percent = AnyStatistics(rng_), .rotation_deg = AnyStatistics(rng_)});
+      f.trajectory.rpe.back().translation_percent.count = f.trajectory.rpe.back().rotation_deg.count =
+          f.trajectory.rpe.back().translation.count;
+    }
+  }
+  WriteCampaignHdf5(path_, results);
+  const doe::CampaignResults back = ReadCampaignHdf5(path_);
+  ExpectSameResults(results, back);
+  ASSERT_EQ(back.flights.size(), results.flights.size());
+  for (std::size_t i = 0; i < results.flights.size(); ++i) {
+    const doe::FlightResult &a = results.flights[i], &b = back.flights[i];
+    const std::string w = "flight " + std::to_string(i);
+    EXPECT_EQ(b.name, doe::FlightName(a)) << w;  // simulated flights come back labelled c<campaign>-r<run>
+    EXPECT_EQ(b.notes, a.notes) << w;
+    EXPECT_EQ(b.trajectory.computed, a.trajectory.computed) << w;
+    if (a.trajectory.computed) ExpectSameStatistics(a.trajectory.ate, b.trajectory.ate, w + " ate");
+    ASSERT_EQ(b.trajectory.rpe.size(), a.trajectory.rpe.size()) << w;
+    for (std::size_t j = 0; j < a.trajectory.rpe.size(); ++j) {
+      EXPECT_EQ(b.trajectory.rpe[j].length, a.trajectory.rpe[j].length);
+      ExpectSameStatistics(a.trajectory.rpe[j].translation, b.trajectory.rpe[j].translation, w + " rpe trans");
+      ExpectSameStatistics(a.trajectory.rpe[j].translation_percent, b.trajectory.rpe[j].translation_percent, w + " rpe %");
+      ExpectSameStatistics(a.trajectory.rpe[j].rotation_deg, b.trajectory.rpe[j].rotation_deg, w + " rpe rot");
+    }
+  }
+  EXPECT_EQ(results.flights[1].name, "");
+  EXPECT_EQ(back.flights[1].name, "c1-r" + std::to_string(results.flights[1].run));
+  // The per-flight datasets h5py reads beside /flights/name.
+  const Hdf5Dataset rmse = ReadHdf5Dataset(path_, "/flights/ate_rmse");
+  ASSERT_EQ(rmse.dims, (std::vector<unsigned long long>{results.flights.size()}));
+  EXPECT_TRUE(testing::SameDouble(rmse.values[2], results.flights[2].trajectory.ate.rmse));
+  EXPECT_TRUE(std::isnan(rmse.values[1]));
+  const Hdf5Dataset length = ReadHdf5Dataset(path_, "/flights/rpe/length");
+  ASSERT_EQ(length.dims, (std::vector<unsigned long long>{results.flights.size(), 4}));
+  EXPECT_EQ(length.values[4 * 4 + 3], 2.0);
+}
+
 TEST_F(CampaignStoreTest, StackedLayoutIsWhatH5pyUsersIndex) {
   const doe::CampaignResults results = RandomResults(rng_, design_, 2, true);
   WriteCampaignHdf5(path_, results);

@@ -1,0 +1,165 @@
+// The ingest of `vodoe analyze` (doe::IngestFlight: read, associate, align, ATE and RPE) on the
+// public logs of tests/fixtures/ingest against what evo and rpg_trajectory_evaluation compute on
+// the same files (peer_ate.csv, peer_rpe.csv; tests/fixtures/ingest/README.md has their source
+// and the command that produced them).
+//
+// Tolerances: the ATE statistics to 1e-6 relative (the brief's figure; the closed forms agree to
+// ~1e-12, the rest is the peers' 17-digit CSV). The RPE to 1e-6 relative as well, with the same
+// pair counts and lengths: the pairs are a discrete choice (the end whose path distance is
+// closest to d_i + L), so equal counts show the same pairs were formed, and the errors on them are
+// then the same closed forms; a one-ulp difference in the cumulative distance could in principle
+// flip one pair, which would show as a count mismatch rather than a silent bias.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "doe/logged_campaign.h"
+#include "doe/manifest.h"
+
+namespace vodoe::doe {
+namespace {
+
+constexpr double kRelativeTolerance = 1e-6;
+
+std::string Fixture(const std::string& name) { return std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/ingest/" + name; }
+
+// The rows of a peer CSV as maps column → text.
+std::vector<std::map<std::string, std::string>> ReadPeerCsv(const std::string& name) {
+  std::ifstream in(Fixture(name));
+  EXPECT_TRUE(in.good()) << "missing fixture " << Fixture(name);
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream s(line);
+    std::string f;
+    while (std::getline(s, f, ',')) fields.push_back(f);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < fields.size(); ++i) row[header[i]] = fields[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+struct Case {
+  LogSpec vo, mocap;
+};
+
+Case CaseFiles(const std::string& name) {
+  auto log = [](const std::string& file, LogFormat format, const std::string& times = "") {
+    return LogSpec{.path = Fixture(file), .format = format, .times_path = times.empty() ? "" : Fixture(times)};
+  };
+  if (name == "fr1_xyz") return {log("fr1_xyz_rgbdslam.txt", LogFormat::kTum), log("fr1_xyz_groundtruth.txt", LogFormat::kTum)};
+  if (name == "V102") return {log("V102_estimate.txt", LogFormat::kTum), log("V102_groundtruth.csv", LogFormat::kEuroc)};
+  if (name == "KITTI_00") {
+    return {log("KITTI_00_ORB.txt", LogFormat::kKitti, "KITTI_00_times.txt"),
+            log("KITTI_00_gt.txt", LogFormat::kKitti, "KITTI_00_times.txt")};
+  }
+  if (name == "rpg_V1_02") return {log("rpg_V1_02_estimate.txt", LogFormat::kTum), log("rpg_V1_02_groundtruth.txt", LogFormat::kTum)};
+  ADD_FAILURE() << "unknown peer case " << name;
+  return {};
+}
+
+IngestedFlight Ingest(const std::string& name, const std::string& alignment, double max_difference) {
+  Manifest m;
+  m.name = "peers";
+  m.ingest.alignment = estimation::ParseAlignmentKind(alignment);
+  m.ingest.association.method = estimation::AssociationMethod::kNearest;
+  m.ingest.association.max_difference = max_difference;
+  ManifestFlight f;
+  f.name = name;
+  const Case c = CaseFiles(name);
+  f.vo = c.vo;
+  f.mocap = c.mocap;
+  f.vo_path = f.vo.path;
+  f.mocap_path = f.mocap.path;
+  f.where = "test";
+  return IngestFlight(m, f);
+}
+
+void ExpectRelative(double ours, const std::string& peer, const std::string& what) {
+  const double p = std::stod(peer);
+  EXPECT_NEAR(ours, p, kRelativeTolerance * std::abs(p)) << what;
+}
+
+void ExpectStatistics(const estimation::ErrorStatistics& s, const std::map<std::string, std::string>& row,
+                      const std::string& prefix, const std::string& what) {
+  ExpectRelative(s.rmse, row.at(prefix + "rmse"), what + " rmse");
+  ExpectRelative(s.mean, row.at(prefix + "mean"), what + " mean");
+  ExpectRelative(s.median, row.at(prefix + "median"), what + " median");
+  ExpectRelative(s.std, row.at(prefix + "std"), what + " std");
+  ExpectRelative(s.min, row.at(prefix + "min"), what + " min");
+  ExpectRelative(s.max, row.at(prefix + "max"), what + " max");
+}
+
+TEST(TrajectoryPeers, AteStatisticsEqualEvoAndRpgForRigidSimilarityAndPosYaw) {
+  const auto rows = ReadPeerCsv("peer_ate.csv");
+  ASSERT_EQ(rows.size(), 12u) << "peer_ate.csv should hold 8 evo and 4 rpg cases";
+  int posyaw = 0;
+  for (const auto& row : rows) {
+    const std::string what = row.at("case") + " " + row.at("peer") + " " + row.at("alignment");
+    const IngestedFlight f = Ingest(row.at("case"), row.at("alignment"), std::stod(row.at("max_difference")));
+    ASSERT_TRUE(f.trajectory.computed) << what;
+    EXPECT_EQ(f.trajectory.ate.count, std::stol(row.at("pairs"))) << what << ": the association paired other samples";
+    ExpectStatistics(f.trajectory.ate, row, "", what);
+    posyaw += row.at("alignment") == "posyaw";
+  }
+  EXPECT_EQ(posyaw, 2);
+}
+
+TEST(TrajectoryPeers, RelativeErrorEqualsRpgAtItsDefaultLengths) {
+  const auto rows = ReadPeerCsv("peer_rpe.csv");
+  ASSERT_EQ(rows.size(), 10u) << "peer_rpe.csv should hold 5 lengths of 2 cases";
+  std::map<std::string, IngestedFlight> flights;
+  std::map<std::string, std::size_t> next;
+  for (const auto& row : rows) {
+    const std::string name = row.at("case");
+    if (!flights.count(name)) flights.emplace(name, Ingest(name, "rigid", 0.02));
+    const IngestedFlight& f = flights.at(name);
+    const std::size_t j = next[name]++;
+    ASSERT_LT(j, f.trajectory.rpe.size()) << name;
+    const estimation::RelativeError& e = f.trajectory.rpe[j];
+    const std::string what = name + " L=" + row.at("length");
+    EXPECT_NEAR(e.length, std::stod(row.at("length")), 1e-9) << what;
+    EXPECT_EQ(e.translation.count, std::stol(row.at("pairs"))) << what;
+    ExpectStatistics(e.translation, row, "trans_", what + " translation");
+    ExpectStatistics(e.translation_percent, row, "trans_perc_", what + " translation %");
+    ExpectStatistics(e.rotation_deg, row, "rot_deg_", what + " rotation");
+  }
+  for (const auto& [name, f] : flights) EXPECT_EQ(f.trajectory.rpe.size(), next[name]) << name;
+}
+
+TEST(TrajectoryPeers, AlignmentOnTheFirstSecondsLeavesTheLaterDriftInTheError) {
+  const IngestedFlight all = Ingest("rpg_V1_02", "posyaw", 0.02);
+  Manifest m;
+  m.ingest.alignment = estimation::AlignmentKind::kPosYaw;
+  m.ingest.association.method = estimation::AssociationMethod::kNearest;
+  m.ingest.align_seconds = 3.0;
+  ManifestFlight f;
+  f.name = "rpg_V1_02";
+  const Case c = CaseFiles(f.name);
+  f.vo = c.vo;
+  f.mocap = c.mocap;
+  const IngestedFlight first = IngestFlight(m, f);
+  EXPECT_EQ(first.associated, all.associated);
+  EXPECT_LT(first.aligned_on, all.aligned_on / 3);
+  EXPECT_GT(first.aligned_on, 10);
+  // Fitted on its own pairs the short alignment fits them better, and the whole flight worse.
+  EXPECT_GT(first.trajectory.ate.rmse, all.trajectory.ate.rmse);
+  // The RPE does not depend on the rigid part of the alignment.
+  ASSERT_EQ(first.trajectory.rpe.size(), all.trajectory.rpe.size());
+  EXPECT_NEAR(first.trajectory.rpe[0].translation.mean, all.trajectory.rpe[0].translation.mean, 1e-12);
+}
+
+}  // namespace
+}  // namespace vodoe::doe
