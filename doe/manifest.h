@@ -76,7 +76,9 @@ struct IngestSpec {
   double align_seconds = 0.0;
   // The RPE (estimation/ingest/trajectory_error.h): sub-trajectory lengths in m; empty = rpg's
   // default, 10, 20, 30, 40, 50 % of the path length of the whole MOCAP log as read (as rpg takes
-  // its raw ground truth), each truncated to cm. Computed only when both logs carry orientations.
+  // its raw ground truth), each truncated to cm; the MOCAP noise adds to that path (0.2 mm white
+  // at 240 Hz: ~0.1 m/s), so name lengths for noisy high-rate logs. Computed only when both logs
+  // carry orientations.
   std::vector<double> rpe_lengths;
   double rpe_max_length_difference = 0.2;
   // auto: resample onto a uniform grid at the median rate only when an interval deviates from

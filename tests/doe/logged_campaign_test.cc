@@ -404,6 +404,15 @@ TEST_F(LoggedCampaignTest, MocapFileAsVoIsWarnedACopyAndTheSameFileAreRefused) {
   EXPECT_EQ(c.results.flights[0].name, "run01");
   for (const std::string& n : c.flights[1].notes) EXPECT_EQ(n.find("warning"), std::string::npos) << n;
 
+  // run02's logs swapped: the VO log (240 Hz) samples faster than the MOCAP log (15 Hz).
+  text = ManifestText("none", "");
+  const std::string pair2 = "vo: run02_vo.txt, mocap: run02_mocap.txt";
+  text.replace(text.find(pair2), pair2.size(), "vo: run02_mocap.txt, mocap: run02_vo.txt");
+  const LoggedCampaign swapped = AnalyzeLoggedCampaignDetailed(LoadManifestText(text, "campaign.yaml", dir_->string()));
+  EXPECT_NE(swapped.results.flights[1].notes.find("samples faster than the MOCAP log"), std::string::npos)
+      << swapped.results.flights[1].notes;
+  EXPECT_NE(swapped.results.flights[1].notes.find("are vo and mocap swapped?"), std::string::npos);
+
   // A copy of run01's own MOCAP track (the clock offset shifts it, so the error is not zero).
   fs::copy_file(*dir_ / "run01_mocap.txt", *dir_ / "copy_of_mocap.txt", fs::copy_options::overwrite_existing);
   text = ManifestText("none", "");
