@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimation/allan_simulated_noise.h"
+#include "test_paths.h"
 
 namespace {
 
@@ -25,7 +26,7 @@ struct ProcessResult {
 };
 
 ProcessResult Vodoe(const std::string& arguments, bool merge_stderr = true) {
-  const std::string command = std::string(VODOE_BINARY) + " " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  const std::string command = std::string(vodoe::testing::VodoeBinary()) + " " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
   ProcessResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -56,7 +57,7 @@ int Lines(const std::string& text) {
 }
 
 TEST(AllanCliTest, Nbs14JsonReproducesPublishedDeviations) {
-  const std::string csv = std::string(VODOE_SHARED_DIR) + "/reference-data/nbs14/nbs14_1000.csv";
+  const std::string csv = vodoe::testing::Fixture("nbs14/nbs14_1000.csv");
   const std::pair<const char*, std::vector<double>> cases[] = {
       {"adev", {2.922319e-01, 9.965736e-02, 3.897804e-02}},
       {"oadev", {2.922319e-01, 9.159953e-02, 3.241343e-02}},

@@ -53,7 +53,7 @@ class AnalyzeCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string(testing::ScratchDir("analyze_cli"));
     std::filesystem::create_directories(*dir_ + "/logs");
-    testing::WriteFile(*dir_ + "/campaign.yaml", ReadWholeFile(std::string(VODOE_SOURCE_DIR) + "/docs/example_manifest.yaml"));
+    testing::WriteFile(*dir_ + "/campaign.yaml", ReadWholeFile(std::string(vodoe::testing::SourceDir()) + "/docs/example_manifest.yaml"));
     std::mt19937_64 rng(42);
     std::normal_distribution<double> g(0.0, 1.0);
     for (const Cell& c : kCells) {

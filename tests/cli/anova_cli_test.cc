@@ -13,13 +13,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "test_paths.h"
 
 namespace vodoe::cli {
 namespace {
 
 using ::testing::HasSubstr;
 constexpr double kRelativeTolerance = 1e-9;
-const std::string kFixtures = std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/";
+const std::string kFixtures = vodoe::testing::FixturePath("");
 
 struct Result {
   int status;
@@ -33,7 +34,7 @@ Result Vodoe(const std::vector<std::string>& args) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = std::string(VODOE_BUILD_DIR) + "/anova_cli_" + name;
+  const std::string path = std::string(vodoe::testing::BuildDir()) + "/anova_cli_" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -42,7 +43,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 std::map<std::string, std::vector<double>> CarType3(int id) {
   char name[64];
   std::snprintf(name, sizeof name, "anova/car_%02d.csv", id);
-  std::ifstream in(kFixtures + name);
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture(name));
   std::string line;
   std::getline(in, line);
   std::map<std::string, std::vector<double>> rows;
@@ -152,7 +153,7 @@ TEST(RegressCliTest, JsonFitMatchesRLm) {
                         "x1,x2,x3", "--format", "json"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  std::ifstream in(kFixtures + "regression/lm.csv");
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("regression/lm.csv"));
   std::string line;
   std::getline(in, line);
   for (int k = 0; std::getline(in, line); ++k) {

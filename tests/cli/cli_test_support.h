@@ -10,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "test_paths.h"
+
 namespace vodoe::testing {
 
 struct CliResult {
@@ -29,7 +31,7 @@ inline std::string ReadWholeFile(const std::string& path) {
 // from other processes: ctest runs every test case of a suite as its own process, in parallel
 // under -j, and a suite-wide name would let one case delete the other's files.
 inline std::string ScratchDir(const std::string& name) {
-  const std::string dir = std::string(VODOE_BUILD_DIR) + "/test-scratch/" + name + "-" + std::to_string(::getpid());
+  const std::string dir = std::string(vodoe::testing::BuildDir()) + "/test-scratch/" + name + "-" + std::to_string(::getpid());
   const std::string cmd = "rm -rf '" + dir + "' && mkdir -p '" + dir + "'";
   if (std::system(cmd.c_str()) != 0) return "/tmp";
   return dir;
@@ -39,7 +41,7 @@ inline std::string ScratchDir(const std::string& name) {
 inline CliResult RunVodoe(const std::string& args, const std::string& scratch = "/tmp") {
   static int counter = 0;
   const std::string base = scratch + "/cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const std::string cmd = std::string("'") + VODOE_BINARY + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+  const std::string cmd = std::string("'") + vodoe::testing::VodoeBinary() + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
   const int raw = std::system(cmd.c_str());
   CliResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

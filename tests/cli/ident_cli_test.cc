@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.h"
+#include "test_paths.h"
 
 namespace {
 
@@ -22,7 +23,7 @@ using vodoe::testing::WriteFile;
 
 constexpr double kSlicotAgreement = 1e-9;  // same projection as SLICOT IB01AD (tests/fixtures/subspace)
 
-const std::string kFixture = std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/subspace/noisy_3x3_n3";
+const std::string kFixture = vodoe::testing::FixturePath("subspace/noisy_3x3_n3");
 
 // A CSV of `samples` rows: white inputs u1..u3, outputs of a first-order system plus noise.
 std::string SyntheticCsv(int samples, bool duplicate_input = false, int nan_row = -1) {
@@ -65,7 +66,7 @@ TEST(IdentCliTest, JsonHasTheDocumentedKeysAndAgreesWithSlicot) {
   for (const auto& row : j["D"])
     for (const auto& v : row) EXPECT_EQ(v.get<double>(), 0.0);
   // The SLICOT peer's eigenvalues and singular values (D does not enter A or the projection).
-  std::ifstream peer(kFixture + ".slicot.txt");
+  std::ifstream peer = vodoe::testing::OpenForReading(kFixture + ".slicot.txt");
   std::string line;
   std::vector<std::pair<double, double>> eig;
   std::vector<double> sv;

@@ -9,6 +9,7 @@
 
 #include "doe/design.h"
 #include "doe/scenario.h"
+#include "test_paths.h"
 
 namespace vodoe::doe {
 namespace {
@@ -33,7 +34,7 @@ DesignSpec Fraction(int p, std::vector<std::string> generators = {}) {
 int Coded(const DesignRun& run, int factor) { return run.levels[static_cast<std::size_t>(factor)].level_index == 1 ? 1 : -1; }
 
 TEST(ThesisDesign, ListsTheSixteenRunsOfTable11InStandardOrder) {
-  const YAML::Node truth = YAML::LoadFile(std::string(VODOE_SHARED_DIR) + "/thesis/thesis_models.yaml")["runs"];
+  const YAML::Node truth = YAML::LoadFile(vodoe::testing::Fixture("thesis/thesis_models.yaml"))["runs"];
   const Scenario s = LoadEmbeddedScenario("thesis");
   const Design d = BuildDesign(s.factors, s.design, s.seed);
   ASSERT_EQ(d.runs.size(), truth.size());

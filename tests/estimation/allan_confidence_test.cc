@@ -3,6 +3,7 @@
 // the intervals over many simulated series.
 #include "estimation/allan/allan_confidence.h"
 #include "estimation/stable32_table.h"
+#include "test_paths.h"
 
 #include <cmath>
 #include <fstream>
@@ -28,11 +29,11 @@ constexpr double kTableRounding = 7e-5;
 // chi-squared shape approximation (the EDF matches the variance of σ̂², not its whole law).
 constexpr double kCoverageModelSlack = 0.02;
 
-std::string Shared(const std::string& p) { return std::string(VODOE_SHARED_DIR) + "/reference-data/stable32/" + p; }
+std::string Stable32(const std::string& p) { return vodoe::testing::Fixture("stable32/" + p); }
 
 // Stable32's interval ends, recomputed from its own printed sigma with our EDF for its alpha.
 void ExpectStable32Intervals(const std::string& file, AllanEstimator estimator, std::int64_t length) {
-  const auto rows = ReadStable32(Shared(file));
+  const auto rows = ReadStable32(Stable32(file));
   ASSERT_FALSE(rows.empty()) << file;
   for (const StableRow& row : rows) {
     const double edf = AllanEdf(estimator, row.alpha, row.af, length);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/allan/allan_variance.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -22,8 +23,7 @@ constexpr double kCiRelative = 1e-11;
 constexpr double kCiAbsolute = 1e-14;
 
 TEST(AllanNoiseTermsTest, CosineIntegralMatchesScipyFixture) {
-  std::ifstream in(std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/allan/cosine_integral_scipy.csv");
-  ASSERT_TRUE(in.good());
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("allan/cosine_integral_scipy.csv"));
   std::string line;
   int rows = 0;
   while (std::getline(in, line)) {

@@ -3,6 +3,7 @@
 // cluster-mean implementation written here independently of the cumulative-sum engine.
 #include "estimation/allan/allan_variance.h"
 #include "estimation/stable32_table.h"
+#include "test_paths.h"
 
 #include <cmath>
 #include <fstream>
@@ -23,11 +24,8 @@ constexpr double kFiveDigitRelative = 5e-5;
 // Cumulative-sum engine versus direct cluster means on random series.
 constexpr double kReferenceRelative = 1e-12;
 
-std::string SharedPath(const std::string& relative) { return std::string(VODOE_SHARED_DIR) + "/" + relative; }
-
 Eigen::VectorXd ReadColumn(const std::string& path, bool skip_header) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
+  std::ifstream in = vodoe::testing::OpenForReading(path);
   std::string line;
   std::vector<double> v;
   bool first = true;
@@ -44,11 +42,12 @@ Eigen::VectorXd ReadColumn(const std::string& path, bool skip_header) {
   return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-Eigen::VectorXd Nbs14() { return ReadColumn(SharedPath("reference-data/nbs14/nbs14_1000.csv"), true); }
+Eigen::VectorXd Nbs14() { return ReadColumn(vodoe::testing::Fixture("nbs14/nbs14_1000.csv"), true); }
 
 // Frequency from PHASE.DAT by first differences (τ0 = 1 s).
 Eigen::VectorXd PhaseDatFrequency() {
-  const Eigen::VectorXd x = ReadColumn(SharedPath("reference-data/stable32/phasedat/PHASE.DAT"), false);
+  const Eigen::VectorXd x = ReadColumn(vodoe::testing::Fixture("stable32/phasedat/PHASE.DAT"), false);
+  if (x.size() < 2) throw std::runtime_error("stable32/phasedat/PHASE.DAT: fewer than two phase points.");
   return x.tail(x.size() - 1) - x.head(x.size() - 1);
 }
 
@@ -114,7 +113,7 @@ TEST(AllanVarianceTest, PhaseDatOctaveMatchesStable32SigmaAndTermCount) {
       {"phase_dat_mdev_octave.txt", AllanEstimator::kModified},
   };
   for (const auto& [file, estimator] : tables) {
-    const auto rows = ReadStable32(SharedPath(std::string("reference-data/stable32/phasedat/") + file));
+    const auto rows = ReadStable32(vodoe::testing::Fixture(std::string("stable32/phasedat/") + file));
     ASSERT_EQ(rows.size(), 8u) << file;
     std::vector<std::int64_t> m;
     for (const auto& row : rows) m.push_back(row.af);

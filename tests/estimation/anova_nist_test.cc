@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/linear_model/anova.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -28,9 +29,7 @@ struct NistAnova {
 
 // Reads a StRD ANOVA file: certified values from the header lines, data from line 61 on.
 NistAnova ReadNist(const std::string& name) {
-  const std::string path = std::string(VODOE_SHARED_DIR) + "/reference-data/nist-anova/" + name + ".dat";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("nist-anova/" + name + ".dat"));
   NistAnova out{};
   std::string line;
   int number = 0;

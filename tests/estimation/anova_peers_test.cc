@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/linear_model/anova.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -23,7 +24,7 @@ constexpr double kOctaveSmallestComparableP = 1e-5;
 // Absolute floor for quantities that are zero in exact arithmetic (none expected here).
 constexpr double kAbsoluteFloor = 1e-300;
 
-const std::string kFixtures = std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/anova/";
+const std::string kFixtures = vodoe::testing::FixturePath("anova/");
 
 using Rows = std::vector<std::vector<std::string>>;
 

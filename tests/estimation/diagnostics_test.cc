@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/linear_model/diagnostics.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -17,8 +18,7 @@ namespace {
 constexpr double kRelativeTolerance = 1e-9;
 
 TEST(DiagnosticsTest, ShapiroWilkMatchesRShapiroTest) {
-  std::ifstream in(std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/regression/shapiro.csv");
-  ASSERT_TRUE(in);
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("regression/shapiro.csv"));
   std::string line;
   std::getline(in, line);
   int samples = 0;

@@ -1,6 +1,6 @@
 // NIST StRD linear least-squares data sets (Norris, Pontius, NoInt1, Filip, Longley,
 // Wampler1-5): estimates, their standard deviations, the residual SD and R² against the
-// certified values of reference-data/nist-regression/certified_values.yaml, to the number of
+// certified values of tests/fixtures/nist-regression/certified_values.yaml, to the number of
 // significant digits stated per data set below (log relative error, the StRD "LRE").
 #include <cmath>
 #include <fstream>
@@ -13,11 +13,11 @@
 #include <gtest/gtest.h>
 
 #include "estimation/linear_model/regression.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
 
-const std::string kDir = std::string(VODOE_SHARED_DIR) + "/reference-data/nist-regression/";
 
 struct CertifiedSet {
   std::string file;
@@ -42,8 +42,7 @@ std::vector<std::string> Quoted(const std::string& line) {
 
 // A reader for the few shapes used in certified_values.yaml (two-space indented blocks).
 std::map<std::string, CertifiedSet> ReadCertified() {
-  std::ifstream in(kDir + "certified_values.yaml");
-  if (!in) throw std::runtime_error("cannot open certified_values.yaml");
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("nist-regression/certified_values.yaml"));
   std::map<std::string, CertifiedSet> sets;
   std::string line, current;
   while (std::getline(in, line)) {
@@ -77,8 +76,7 @@ std::map<std::string, CertifiedSet> ReadCertified() {
 // Columns of a data file: the .dat files have 60 header lines then whitespace-separated columns;
 // the .csv files a header line and commas.
 std::vector<std::vector<double>> ReadData(const std::string& file) {
-  std::ifstream in(kDir + file);
-  if (!in) throw std::runtime_error("cannot open " + file);
+  std::ifstream in = vodoe::testing::OpenForReading(vodoe::testing::Fixture("nist-regression/" + file));
   const bool csv = file.size() > 4 && file.substr(file.size() - 4) == ".csv";
   std::vector<std::vector<double>> rows;
   std::string line;

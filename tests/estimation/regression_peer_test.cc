@@ -11,12 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "estimation/linear_model/regression.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
 
 constexpr double kRelativeTolerance = 1e-9;
-const std::string kFixtures = std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/regression/";
+const std::string kFixtures = vodoe::testing::FixturePath("regression/");
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& name) {
   std::ifstream in(kFixtures + name);

@@ -1,4 +1,4 @@
-// Reads a Stable32 result table of ../shared/reference-data/stable32/ (columns
+// Reads a Stable32 result table of tests/fixtures/stable32/ (columns
 // `AF Tau # Alpha MinSigma Sigma MaxSigma`, `#` comment header) for the Allan-variance tests.
 #pragma once
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 
@@ -20,8 +20,7 @@ struct StableRow {
 };
 
 inline std::vector<StableRow> ReadStable32(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
+  std::ifstream in = vodoe::testing::OpenForReading(path);
   std::string line;
   std::vector<StableRow> rows;
   while (std::getline(in, line)) {

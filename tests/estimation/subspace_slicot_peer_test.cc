@@ -9,6 +9,7 @@
 
 #include "estimation/subspace/model_invariants.h"
 #include "estimation/subspace/subspace_identification.h"
+#include "test_paths.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -20,7 +21,7 @@ constexpr double kSameProjectionTolerance = 1e-9;  // noisy data, same projectio
 constexpr double kMarkovNoisyTolerance = 1e-2;
 constexpr int kMarkovCount = 25;
 
-const std::string kDir = std::string(VODOE_SOURCE_DIR) + "/tests/fixtures/subspace/";
+const std::string kDir = vodoe::testing::FixturePath("subspace/");
 
 Eigen::MatrixXd ReadCsv(const std::string& path) {
   std::ifstream in(path);
