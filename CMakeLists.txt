@@ -81,3 +81,5 @@ endif()
 if(VODOE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/install.cmake)

@@ -1,7 +1,7 @@
-// `vodoe report RESULTS.h5 [--out DIR] [--alpha A] [--gnuplot EXE] [--title T] [--format table|json]`:
-// reads the results file of a campaign run (`vodoe run`, `vodoe merge`) and writes its HTML
-// report, DIR/report.html with the figures in DIR/figures/ (results/report.h), by default beside
-// the results file. Prints the path of the page, and one line per figure gnuplot could not draw;
+// `vodoe report RESULTS.h5 [--out DIR] [--alpha A] [--gnuplot EXE] [--title T] [--self-contained]
+// [--format table|json]`: reads the results file of a campaign run (`vodoe run`, `vodoe merge`) and
+// writes its HTML report, DIR/report.html with the figures in DIR/figures/ (results/report.h), by
+// default beside the results file; --self-contained embeds the figures in the page instead. Prints the path of the page, and one line per figure gnuplot could not draw;
 // with --format json {"report": path, "figures": [...], "missing_figures": [...]}.
 #include <filesystem>
 #include <stdexcept>
@@ -45,7 +45,9 @@ int RunReportCommand(const std::vector<std::string>& args, std::ostream& out) {
       "significance level of the marks and rejection rates (default: the scenario's analysis.anova.alpha)")(
       "gnuplot", po::value<std::string>()->default_value("gnuplot"),
       "gnuplot executable, a name on PATH or a path; \"\" draws no figures")(
-      "title", po::value<std::string>()->default_value(""), "page title (default: \"vodoe campaign: SCENARIO\")");
+      "title", po::value<std::string>()->default_value(""), "page title (default: \"vodoe campaign: SCENARIO\")")(
+      "self-contained", po::bool_switch(),
+      "one HTML file with the figures embedded (data: URIs, base64), for mail and wikis; no figures/ directory");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -69,6 +71,7 @@ int RunReportCommand(const std::vector<std::string>& args, std::ostream& out) {
   results::ReportOptions options;
   options.title = vm["title"].as<std::string>();
   options.gnuplot = vm["gnuplot"].as<std::string>();
+  options.self_contained = vm["self-contained"].as<bool>();
   options.alpha = vm.count("alpha") ? vm["alpha"].as<double>() : ScenarioAlpha(results, path);
   const results::ReportFiles files = results::WriteReportFiles(results, dir, options);
 

@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "doe/scenario.h"
 #include "estimation/allan/noise_fit.h"
+#include "results/base64.h"
+#include "results/gnuplot_figure.h"
 #include "results/report_figures.h"
 #include "results/report_statistics.h"
 
@@ -162,7 +165,21 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
   h << "</table></section>\n";
 }
 
-void FiguresSection(std::ostringstream& h, const std::vector<ReportFigure>& figures) {
+// The src of a figure's <img>: its PNG beside the page, or the PNG itself as a data: URI.
+std::string FigureSource(const fs::path& figures_dir, const ReportFigure& f, bool embed) {
+  if (!embed) return "figures/" + Escape(f.name) + ".png";
+  const fs::path png = figures_dir / (f.name + ".png");
+  std::ifstream in(png, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in || bytes.str().empty()) {
+    throw std::runtime_error("Cannot read the figure '" + png.string() + "' gnuplot drew, to embed it in the report.");
+  }
+  return "data:image/png;base64," + Base64Encode(bytes.str());
+}
+
+void FiguresSection(std::ostringstream& h, const std::vector<ReportFigure>& figures, const fs::path& figures_dir,
+                    bool embed) {
   h << "<section id=\"figures\"><h2>Figures</h2>\n";
   bool any_missing = false;
   for (const auto& f : figures) any_missing = any_missing || !f.drawn;
@@ -177,7 +194,7 @@ void FiguresSection(std::ostringstream& h, const std::vector<ReportFigure>& figu
   for (const auto& f : figures) {
     if (!f.drawn) continue;
     ++number;
-    h << "<figure id=\"fig-" << Escape(f.name) << "\"><img src=\"figures/" << Escape(f.name) << ".png\" alt=\""
+    h << "<figure id=\"fig-" << Escape(f.name) << "\"><img src=\"" << FigureSource(figures_dir, f, embed) << "\" alt=\""
       << Escape(f.alt) << "\"><figcaption><b>Figure " << number << ". " << Escape(f.title) << ".</b> "
       << Escape(f.caption) << "</figcaption></figure>\n";
   }
@@ -407,11 +424,14 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
                                 std::to_string(options.alpha) + ".");
   }
   const fs::path dir = out_dir.empty() ? fs::path(".") : fs::path(out_dir);
-  const fs::path figures_dir = dir / "figures";
+  // Self-contained, the figures are drawn in a private temporary directory and embedded.
+  std::unique_ptr<GnuplotWorkspace> scratch;
+  if (options.self_contained) scratch = std::make_unique<GnuplotWorkspace>();
+  const fs::path figures_dir = options.self_contained ? scratch->Dir() : dir / "figures";
   std::error_code ec;
-  fs::create_directories(figures_dir, ec);
-  if (ec || !fs::is_directory(figures_dir)) {
-    throw std::runtime_error("Cannot create the report directory '" + figures_dir.string() + "': " +
+  fs::create_directories(options.self_contained ? dir : figures_dir, ec);
+  if (ec || !fs::is_directory(figures_dir) || !fs::is_directory(dir)) {
+    throw std::runtime_error("Cannot create the report directory '" + (options.self_contained ? dir : figures_dir).string() + "': " +
                              (ec ? ec.message() : std::string("not a directory")) +
                              "; choose a directory you can write (--out).");
   }
@@ -432,7 +452,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
        "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
        "<a href=\"#characteristics\">identified models</a><a href=\"#failures\">failed flights</a></nav>\n";
   ProvenanceSection(h, results);
-  FiguresSection(h, figures);
+  FiguresSection(h, figures, figures_dir, options.self_contained);
   AnovaSection(h, results, options.alpha);
   RejectionSection(h, results, options.alpha);
   BiasSection(h, results);
@@ -446,7 +466,8 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   WriteText(dir / "report.html", h.str());
   for (const auto& f : figures) {
     if (f.drawn) {
-      files.figures.push_back((figures_dir / (f.name + ".png")).string());
+      files.figures.push_back(options.self_contained ? files.html + "#fig-" + f.name
+                                                     : (figures_dir / (f.name + ".png")).string());
     } else {
       files.missing_figures.push_back(f.name + ": " + f.missing);
     }

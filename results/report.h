@@ -10,8 +10,9 @@
 // Without gnuplot on PATH (or when it fails) the page is still written with its tables, and says
 // in one line per figure which figures are missing and why. Everything is written beside the
 // targets and renamed into place. The page is self-contained (CSS inline) apart from the PNGs,
-// which it references as figures/NAME.png; results/report_figures.h lists them,
-// results/report_statistics.h computes the numbers.
+// which it references as figures/NAME.png — or, with ReportOptions::self_contained, embeds as
+// data: URIs (base64), so that report.html alone can be mailed or put on a wiki;
+// results/report_figures.h lists the figures, results/report_statistics.h computes the numbers.
 //
 // Tables: scenario and provenance with the run sheet; the ANOVA of campaign 1 per response
 // (significant sources marked); rejection rates per response and source over the campaigns with
@@ -31,9 +32,12 @@ struct ReportOptions {
   std::string gnuplot = "gnuplot";  // the gnuplot executable (name on PATH or path); empty = no figures
   double alpha = 0.05;              // significance level of the ANOVA marks, rejection rates and
                                     // Lenth's margins; in (0, 1)
+  bool self_contained = false;      // embed the figures in report.html (data: URIs) and write no
+                                    // figures/ directory
 };
 
-// Writes DIR/report.html and DIR/figures/; returns the path of the HTML file. Throws
+// Writes DIR/report.html and DIR/figures/ (only DIR/report.html when self-contained); returns the
+// path of the HTML file. Throws
 // std::runtime_error naming the path that cannot be written, std::invalid_argument for an alpha
 // outside (0, 1).
 std::string WriteReport(const doe::CampaignResults& results, const std::string& out_dir,
@@ -42,7 +46,8 @@ std::string WriteReport(const doe::CampaignResults& results, const std::string& 
 // What WriteReportFiles wrote (for `vodoe report --format json`).
 struct ReportFiles {
   std::string html;                          // DIR/report.html
-  std::vector<std::string> figures;          // the PNGs drawn, DIR/figures/NAME.png
+  std::vector<std::string> figures;          // the PNGs drawn, DIR/figures/NAME.png (self-contained:
+                                             // DIR/report.html#fig-NAME, the figure in the page)
   std::vector<std::string> missing_figures;  // one line per figure not drawn: "NAME: reason"
 };
 // WriteReport, telling which figures were drawn; the same errors.

@@ -135,7 +135,12 @@ std::string LogTics(const std::string& axis, double low, double high, const char
   return first ? "set " + axis + "tics autofreq\n" : tics + ")\n";
 }
 
-std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int axis) {
+// One axis' panel. `entries` is set to the number of key entries; `bottom_lines` (> 0) fixes the
+// bottom margin, in character lines, so that panels with keys of different lengths keep plots of
+// one height.
+std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int axis, int& entries,
+                       double bottom_lines) {
+  entries = 0;
   const doe::AxisNoiseResult& a = flight.noise[static_cast<std::size_t>(axis)];
   const std::string axis_name = doe::kAxisNames[static_cast<std::size_t>(axis)];
   const std::string title = "axis " + axis_name;
@@ -194,8 +199,10 @@ std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int 
     for (double v : truth.total) lo = std::min(lo, v);
     for (double v : truth.total) hi = std::max(hi, v);
   }
+  entries = static_cast<int>(plots.size());
   std::string s = kPanelReset + std::string("set title ") +
                   GnuplotString(title + (a.truth_known ? "" : " (truth not known)")) +
+                  (bottom_lines > 0.0 ? "\nset bmargin " + Num(bottom_lines) : std::string()) +
                   "\nset logscale xy\nset format x \"%g\"\n" + LogTics("y", lo / 2.0, hi * 2.0) +
                   "set xlabel \"τ [s]\"\nset ylabel \"Allan deviation σ(τ) [m]\"\n"
                   "set key below left Left reverse samplen 3 font \",9\"\nset xrange [" + Num(a.tau.front() / 1.3) +
@@ -229,7 +236,19 @@ void DrawAllan(const Context& ctx, ReportFigure& figure) {
                   GnuplotString("Allan deviation of the VO error, campaign " + std::to_string(first->campaign + 1) +
                                 ", run " + std::to_string(first->run) + ": data, fitted terms and truth") +
                   "\n";
-  for (int axis = 0; axis < doe::kAxes; ++axis) s += AllanPanel(ctx, *first, axis);
+  // The key below each panel grows with the terms drawn: the tallest sets every panel's margin
+  // (tic labels, the τ label and one line of the smaller key font per entry).
+  int most_entries = 0;
+  for (int axis = 0; axis < doe::kAxes; ++axis) {
+    int entries = 0;
+    AllanPanel(ctx, *first, axis, entries, 0.0);
+    most_entries = std::max(most_entries, entries);
+  }
+  const double bottom_lines = 4.0 + 0.9 * most_entries;
+  for (int axis = 0; axis < doe::kAxes; ++axis) {
+    int entries = 0;
+    s += AllanPanel(ctx, *first, axis, entries, bottom_lines);
+  }
   Draw(ctx, figure, s + "unset multiplot\n");
 }
 
@@ -259,30 +278,77 @@ std::vector<double> FactorBase(const doe::Design& design) {
   return base;
 }
 
-std::string LevelTics(const doe::Design& design) {
+// Width in pixels of one main-effects panel: room for every level's label (kLevelPixels each) beside
+// the margins, and never narrower than kMainEffectsPanelWidth.
+constexpr int kMainEffectsPanelWidth = 620;
+constexpr int kLevelPixels = 56;
+constexpr int kPanelMarginPixels = 150;
+
+double MainEffectsSlots(const doe::Design& design) {
   const std::vector<double> base = FactorBase(design);
-  std::string tics = "set xtics (";
+  return base.empty() ? 1.0 : base.back() + design.factors.back().LevelCount();
+}
+
+int MainEffectsPanelWidth(const doe::Design& design) {
+  return std::max(kMainEffectsPanelWidth,
+                  kPanelMarginPixels + static_cast<int>(std::ceil(kLevelPixels * MainEffectsSlots(design))));
+}
+
+// The x axis of a main-effects panel: each level labelled on its own tic (value only), the factor's
+// name and unit centred once below its levels, and a dotted line between neighbouring factors, so
+// that the labels of neighbouring factors never run into each other.
+std::string LevelTics(const doe::Design& design, int panel_width) {
+  const std::vector<double> base = FactorBase(design);
+  const double slots = MainEffectsSlots(design);
+  // Characters of the factor's caption that fit in its share of the axis (about 7 px each).
+  const double pixels_per_slot = (panel_width - kPanelMarginPixels) / (slots + 0.2);
+  std::string tics = "set xtics (", labels;
   bool first = true;
   for (std::size_t f = 0; f < design.factors.size(); ++f) {
     const auto& factor = design.factors[f];
     for (int l = 0; l < factor.LevelCount(); ++l) {
-      const std::string label = factor.name + "\n" + factor.labels[static_cast<std::size_t>(l)] +
-                                (factor.unit.empty() ? "" : " " + factor.unit);
-      tics += (first ? "" : ", ") + GnuplotString(label) + " " + Num(base[f] + l);
+      tics += (first ? "" : ", ") + GnuplotString(factor.labels[static_cast<std::size_t>(l)]) + " " +
+              Num(base[f] + l);
       first = false;
     }
+    const double centre = base[f] + (factor.LevelCount() - 1) / 2.0;
+    const auto width = static_cast<std::size_t>(std::max(6.0, pixels_per_slot * (factor.LevelCount() + 0.8) / 7.0));
+    const std::string caption = factor.name + (factor.unit.empty() ? "" : " [" + factor.unit + "]");
+    labels += "set label " + std::to_string(10 + f) + " " + GnuplotString(Wrap(caption, width)) + " at first " +
+              Num(centre) + ", graph 0 center offset 0,-2.4 font \",10\"\n";
+    if (f > 0) {
+      labels += "set arrow " + std::to_string(10 + f) + " from first " + Num(base[f] - 1.0) + ", graph 0 to first " +
+                Num(base[f] - 1.0) + ", graph 1 nohead dt 3 lc rgb \"gray60\"\n";
+    }
   }
-  const double right = base.empty() ? 1.0 : base.back() + design.factors.back().LevelCount();
-  return tics + ")\nset xrange [-0.6:" + Num(right - 0.4) + "]\n";
+  return tics + ")\nset xrange [-0.6:" + Num(slots - 0.4) + "]\n" + labels;
+}
+
+// The y range of values in [low, high] with 8 % room each side; a quantity that cannot be negative
+// (every mean >= 0: noise terms, model characteristics) starts at 0 at the lowest, so that its axis
+// never shows negative values (a ±1 sd bar reaching below 0 is cut there).
+std::string ValueRange(double low, double high, bool non_negative) {
+  if (!(high > low)) {
+    const double pad = low != 0.0 ? std::abs(low) * 0.1 : 1.0;
+    low -= pad;
+    high += pad;
+  }
+  const double room = 0.08 * (high - low);
+  double bottom = low - room;
+  if (non_negative) bottom = std::max(bottom, 0.0);
+  return "set yrange [" + Num(bottom) + ":" + Num(high + room) + "]\n";
 }
 
 // One panel; returns false in `drawn_any` when no series had a value.
 std::string MainEffectsPanel(const Context& ctx, const std::string& name, const std::string& title,
                              const std::string& ylabel, const std::vector<MainEffectsSeries>& series,
                              bool& drawn_any) {
+  const int panel_width = MainEffectsPanelWidth(ctx.results.design);
   const doe::Design& design = ctx.results.design;
   const std::vector<double> base = FactorBase(design);
   std::vector<std::string> plots;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  bool non_negative = true;
   for (std::size_t s = 0; s < series.size(); ++s) {
     const MainEffects m = ComputeMainEffects(ctx.results, series[s].response);
     // Error bars are the spread over the campaigns in the file (a shard may hold fewer than asked).
@@ -294,8 +360,11 @@ std::string MainEffectsPanel(const Context& ctx, const std::string& name, const 
       for (std::size_t l = 0; l < m.factors[f].mean.size(); ++l) {
         const double mean = m.factors[f].mean[l], sd = m.factors[f].sd[l];
         if (!std::isfinite(mean)) continue;
-        data << Num(base[f] + static_cast<double>(l) + dx) << ' ' << Num(mean) << ' ' << Num(std::isfinite(sd) ? sd : 0.0)
-             << '\n';
+        const double bar = bars && std::isfinite(sd) ? sd : 0.0;
+        data << Num(base[f] + static_cast<double>(l) + dx) << ' ' << Num(mean) << ' ' << Num(bar) << '\n';
+        low = std::min(low, mean - bar);
+        high = std::max(high, mean + bar);
+        non_negative = non_negative && mean >= 0.0;
         any = true;
       }
       data << '\n';  // a blank line: gnuplot does not join the levels of different factors
@@ -307,11 +376,11 @@ std::string MainEffectsPanel(const Context& ctx, const std::string& name, const 
   }
   if (plots.empty()) return EmptyPanel(title, "no values of this response");
   drawn_any = true;
-  std::string s = kPanelReset + std::string("set title ") + GnuplotString(title) + "\n" + LevelTics(design) +
-                  "set autoscale y\nset format y \"%.4g\"\nunset xlabel\nset ylabel " +
+  std::string s = kPanelReset + std::string("set title ") + GnuplotString(title) + "\n" + LevelTics(design, panel_width) +
+                  ValueRange(low, high, non_negative) + "set format y \"%.4g\"\nunset xlabel\nset ylabel " +
                   GnuplotString(ylabel) +
                   // In the top margin: below the plot it would sit on the two-line level labels.
-                  "\nset key tmargin center horizontal font \",9\"\nset tmargin 4.5\nset bmargin 4.5\n" +
+                  "\nset key tmargin center horizontal font \",9\"\nset tmargin 4.5\nset bmargin 5\n" +
                   (plots.size() > 1 ? "" : "unset key\n") +
                   "plot ";
   for (std::size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n     " : "") + plots[i];
@@ -343,7 +412,8 @@ void DrawMainEffectsNoise(const Context& ctx, ReportFigure& figure) {
   }
   if (!drawn_any) throw NothingToDraw("no flight has a fitted noise term");
   const std::string layout = Layout(terms.size(), rows, cols);
-  s = Preamble(PngPath(ctx, figure.name), 620 * cols, 500 * rows) + layout + " title " +
+  s = Preamble(PngPath(ctx, figure.name), MainEffectsPanelWidth(ctx.results.design) * cols, 500 * rows) + layout +
+      " title " +
       GnuplotString("Main effects on the fitted noise terms") + "\n" + panels + "unset multiplot\n";
   figure.caption = "Each point is " + MeanOverText(ctx.results) +
                    "; one line per axis, the factors side by side. A steep line is a factor that moves the term.";
@@ -367,8 +437,8 @@ void DrawMainEffectsCharacteristics(const Context& ctx, ReportFigure& figure) {
   figure.caption = "The characteristics of the identified innovation models (thesis section 3.3): each point is " +
                    MeanOverText(r) + ".";
   Draw(ctx, figure,
-       Preamble(PngPath(ctx, figure.name), 1860, 500) + "set multiplot layout 1,3 title " +
-           GnuplotString("Main effects on the identified models' characteristics") + "\n" + panels +
+       Preamble(PngPath(ctx, figure.name), 3 * MainEffectsPanelWidth(r.design), 500) +
+           "set multiplot layout 1,3 title " + GnuplotString("Main effects on the identified models' characteristics") + "\n" + panels +
            "unset multiplot\n");
 }
 
@@ -607,6 +677,7 @@ void DrawCharacteristics(const Context& ctx, ReportFigure& figure) {
   std::string panels;
   for (std::size_t q = 0; q < quantities.size(); ++q) {
     std::vector<std::string> plots;
+    double low = std::numeric_limits<double>::infinity(), high = -low;
     for (std::size_t s = 0; s < quantities[q].series.size(); ++s) {
       std::ostringstream points, means;
       std::map<int, std::vector<double>> by_run;
@@ -616,6 +687,8 @@ void DrawCharacteristics(const Context& ctx, ReportFigure& figure) {
         if (!std::isfinite(v)) continue;
         points << f.run << ' ' << Num(v) << '\n';
         by_run[f.run].push_back(v);
+        low = std::min(low, v);
+        high = std::max(high, v);
       }
       for (const auto& [run, values] : by_run) means << run << ' ' << Num(SummarizeValues(values).mean) << '\n';
       if (by_run.empty()) continue;
@@ -639,7 +712,7 @@ void DrawCharacteristics(const Context& ctx, ReportFigure& figure) {
       continue;
     }
     panels += kPanelReset + std::string("set title ") + GnuplotString(quantities[q].title) + "\nset xrange [0.5:" +
-              Num(runs + 0.5) + "]\nset xtics 1\nset autoscale y\nset format y \"%.3g\"\n"
+              Num(runs + 0.5) + "]\n" + (runs <= 24 ? "set xtics 1\n" : "set xtics autofreq\n") + ValueRange(low, high, low >= 0.0) + "set format y \"%.3g\"\n"
               "set xlabel \"run of the run sheet (standard order)\"\nset ylabel " +
               GnuplotString(quantities[q].ylabel) + "\nset key below Left reverse maxrows 2 font \",9\"\nset bmargin 7\nplot ";
     for (std::size_t i = 0; i < plots.size(); ++i) panels += (i ? ", \\\n     " : "") + plots[i];

@@ -12,6 +12,8 @@ build_pkgs=(
   libeigen3-dev libboost-program-options-dev libboost-math-dev
   libhdf5-dev libbullet-dev libyaml-cpp-dev librandom123-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox ccache python3
+  chromium   # tests/browser: the report rendered in headless Chromium
+  file       # cpack -G DEB finds the ELF files for dpkg-shlibdeps with it
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran

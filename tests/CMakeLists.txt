@@ -52,3 +52,8 @@ endforeach()
 
 add_test(NAME layering COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh" "${PROJECT_SOURCE_DIR}")
 add_test(NAME self_contained COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_self_contained.sh" "${PROJECT_SOURCE_DIR}")
+# The report in headless Chromium; the screenshots stay in build/<preset>/tests/browser/ (.ci/run keeps them).
+add_test(NAME report_in_chromium
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/report_in_chromium.sh" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/browser")
+set_tests_properties(report_in_chromium PROPERTIES TIMEOUT 600)

@@ -164,6 +164,31 @@ TEST_F(ReportTest, FiguresAreValidPngsReferencedByThePage) {
   EXPECT_EQ(html.find("Figures not drawn"), std::string::npos);
 }
 
+TEST_F(ReportTest, SelfContainedPageEmbedsEveryFigureAndWritesNoOtherFile) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not on PATH (scripts/install-deps.sh installs gnuplot-nox)";
+  ReportOptions options;
+  options.self_contained = true;
+  const ReportFiles files = WriteReportFiles(TwoCampaigns(), dir_.string(), options);
+  EXPECT_TRUE(files.missing_figures.empty());
+  ASSERT_EQ(files.figures.size(), kFigures.size());
+  // One file: no figures/ directory, nothing else beside the page.
+  std::vector<std::string> written;
+  for (const auto& entry : fs::directory_iterator(dir_)) written.push_back(entry.path().filename().string());
+  ASSERT_EQ(written, std::vector<std::string>{"report.html"});
+  const std::string html = Read(files.html);
+  EXPECT_EQ(html.find("src=\"figures/"), std::string::npos);
+  for (std::size_t i = 0; i < kFigures.size(); ++i) {
+    const std::string& name = kFigures[i];
+    EXPECT_EQ(files.figures[i], files.html + "#fig-" + name);
+    // A base64 PNG begins with the encoded signature 89 50 4E 47 0D 0A 1A 0A.
+    const std::string img = "<figure id=\"fig-" + name + "\"><img src=\"data:image/png;base64,iVBORw0KGgo";
+    const std::size_t at = html.find(img);
+    ASSERT_NE(at, std::string::npos) << name;
+    const std::size_t end = html.find('"', at + img.size());
+    EXPECT_GT(end - at, kMinPngBytes * 4 / 3) << name << ": the embedded figure is too small to be a drawn PNG";
+  }
+}
+
 TEST_F(ReportTest, WithoutGnuplotThePageListsTheMissingFigures) {
   const doe::CampaignResults r = TwoCampaigns();
   if (GnuplotAvailable()) WriteReport(r, dir_.string());  // leaves figures a later page must not keep
