@@ -5,7 +5,7 @@
 // its chi-squared confidence intervals (Greenhall–Riley EDF, lag-1 noise identification), and
 // optionally the fit of the thesis' noise terms with standard errors plus the IEEE 952 slope
 // read-outs, exported on request as the simulator's noise-model YAML and a Kalibr-style summary.
-// --stream reads the file line by line (memory independent of its length; octave grid, oadev or
+// --stream reads the file in blocks (memory independent of its length; octave grid, oadev or
 // adev only); the noise type of the EDF then cannot be identified from the series and is --alpha
 // (default 0, white) at every tau.
 //
@@ -112,15 +112,22 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
     if (options.grid != estimation::TauGrid::kOctave || options.estimator == estimation::AllanEstimator::kModified) {
       throw UsageError("--stream works on the octave grid with --estimator oadev or adev");
     }
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("Cannot open '" + path + "' for reading.");
     estimation::StreamingAllanOptions stream_options;
     stream_options.estimator = options.estimator;
-    r = estimation::StreamAllanVarianceFromText(in, path, column, rate, stream_options);
+    estimation::StreamingAllanVariance stream(rate, stream_options);
+    results::StreamCsvColumn(path, column, 65536, [&](const double* v, std::size_t n) {
+      stream.Add(v, static_cast<std::int64_t>(n));
+    });
+    if (stream.Length() == 0) throw std::invalid_argument("Column '" + column + "' of " + path + " has no samples.");
+    try {
+      r = stream.Result();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("Column '" + column + "' of " + path + ": " + e.what());
+    }
     ci_options.fixed_alpha = true;  // no series in memory to identify the noise on
     ci = estimation::ComputeConfidenceIntervals(Eigen::VectorXd(), r, ci_options);
   } else {
-    const results::CsvTable table = results::CsvTable::Read(path);
+    const results::CsvTable table = results::CsvTable::Read(path, {.numeric = {column}, .text = {}});
     const Eigen::VectorXd y = table.Numeric(column);  // throws naming file:line on NaN, Inf, text
     if (y.size() == 0) throw std::invalid_argument("Column '" + column + "' of " + path + " has no samples.");
     try {

@@ -76,8 +76,13 @@ int RunAnovaCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
   }
 
-  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>());
   const std::string response = vm["response"].as<std::string>();
+  results::CsvColumns columns{.numeric = {response}, .text = {}};
+  for (const auto& f : factors) {
+    const bool covariate = std::find(covariates.begin(), covariates.end(), f) != covariates.end();
+    (covariate ? columns.numeric : columns.text).push_back(f);
+  }
+  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>(), columns);
   const Eigen::VectorXd y = table.Numeric(response, /*allow_non_finite=*/true);
   for (Eigen::Index i = 0; i < y.size(); ++i) {
     if (!std::isfinite(y[i])) {

@@ -128,10 +128,12 @@ int RunIdentCommand(const std::vector<std::string>& args, std::ostream& out) {
   const int grid = vm["grid"].as<int>();
   if (grid < 2) throw UsageError("--grid must be at least 2");
 
-  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>());
   const std::vector<std::string> input_names = results::SplitList(vm["inputs"].as<std::string>());
   const std::vector<std::string> output_names = results::SplitList(vm["outputs"].as<std::string>());
   if (input_names.empty() || output_names.empty()) throw UsageError("--inputs and --outputs need at least one column each");
+  results::CsvColumns columns{.numeric = input_names, .text = {}};
+  columns.numeric.insert(columns.numeric.end(), output_names.begin(), output_names.end());
+  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>(), columns);
   const Eigen::MatrixXd u = ReadColumns(table, input_names, "input");
   const Eigen::MatrixXd y = ReadColumns(table, output_names, "output");
 

@@ -144,8 +144,13 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
     throw UsageError("--confidence " + std::to_string(options.confidence) + " is not in (0, 1)");
   }
 
-  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>());
   const std::string response = vm["response"].as<std::string>();
+  results::CsvColumns columns{.numeric = {response}, .text = {}};
+  for (const auto& term : terms) {
+    for (const auto& factor : results::SplitList(term, '*')) columns.numeric.push_back(factor);
+  }
+  if (!by.empty()) columns.text.push_back(by);
+  const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>(), columns);
   const Eigen::VectorXd y = table.Numeric(response);
 
   // Groups of rows: all, or one per distinct value of --by (in order of first appearance).

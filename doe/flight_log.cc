@@ -4,8 +4,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
+
+#include "doe/delimited_text.h"
 
 namespace vodoe::doe {
 namespace {
@@ -34,17 +35,24 @@ std::string Unquote(const std::string& s) {
   return s;
 }
 
-// The lines of a text, '\r' removed, numbered from 1 (index + 1).
-std::vector<std::string> Lines(const std::string& text) {
+// Every line of a log, blanks and '\r' trimmed, numbered from 1 (index + 1), through the shared
+// delimited-text reader (doe/delimited_text.h: block reads, a byte-order mark skipped, a NUL byte
+// or an endless line refused naming the line).
+std::vector<std::string> Lines(DelimitedReader&& in) {
   std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    lines.push_back(Trim(text.substr(start, end - start)));
-    start = end + 1;
+  TextLine line;
+  while (in.Next(line)) {
+    lines.resize(line.number);
+    lines.back().assign(line.text);
   }
   return lines;
+}
+
+DelimitedReaderOptions LogReading(const char* what) {
+  DelimitedReaderOptions o;
+  o.what = what;
+  o.keep_every_line = true;
+  return o;
 }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
@@ -366,12 +374,22 @@ PoseLog Finish(Samples s, const std::string& source, const PoseLogOptions& optio
   return log;
 }
 
-std::string ReadText(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogFormatError(path + ": cannot open the " + what + " for reading; check the path.");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The lines of the file `path`; a directory or a file that cannot be opened or is not text is a
+// LogFormatError naming it.
+std::vector<std::string> ReadLines(const std::string& path, const char* what) {
+  try {
+    return Lines(DelimitedReader::Open(path, LogReading(what)));
+  } catch (const TextInputError& e) {
+    throw LogFormatError(e.what());
+  }
+}
+
+std::vector<std::string> TextLines(const std::string& text, const std::string& source, const char* what) {
+  try {
+    return Lines(DelimitedReader::FromText(text, source, LogReading(what)));
+  } catch (const TextInputError& e) {
+    throw LogFormatError(e.what());
+  }
 }
 
 }  // namespace
@@ -409,14 +427,15 @@ DuplicateTimes ParseDuplicateTimes(const std::string& name) {
   throw std::invalid_argument("Unknown duplicate_times policy '" + name + "'; expected keep_first, average or error.");
 }
 
-PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options,
-                     const std::string& times_text, const std::string& times_source) {
-  const std::vector<std::string> lines = Lines(text);
+namespace {
+
+PoseLog ParseLines(const std::vector<std::string>& lines, const std::string& source, const PoseLogOptions& options,
+                   const std::vector<std::string>& times_lines, const std::string& times_source) {
   switch (options.format) {
     case LogFormat::kTum: return Finish(ParseTum(lines, source), source, options, false);
     case LogFormat::kEuroc: return Finish(ParseEuroc(lines, source), source, options, false);
     case LogFormat::kKitti:
-      return Finish(ParseKitti(lines, source, Lines(times_text), times_source), source, options, false);
+      return Finish(ParseKitti(lines, source, times_lines, times_source), source, options, false);
     case LogFormat::kCsv: {
       const bool header = std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return !l.empty() && l[0] != '#'; });
       return Finish(ParseCsv(lines, source, options.columns), source, options, header);
@@ -425,13 +444,20 @@ PoseLog ParsePoseLog(const std::string& text, const std::string& source, const P
   throw LogFormatError(source + ": unknown log format.");
 }
 
+}  // namespace
+
+PoseLog ParsePoseLog(const std::string& text, const std::string& source, const PoseLogOptions& options,
+                     const std::string& times_text, const std::string& times_source) {
+  return ParseLines(TextLines(text, source, "log file"), source, options,
+                    TextLines(times_text, times_source, "KITTI times file"), times_source);
+}
+
 PoseLog ReadPoseLog(const std::string& path, const PoseLogOptions& options) {
-  const std::string text = ReadText(path, "log file");
-  if (options.format == LogFormat::kKitti) {
-    if (options.times_path.empty()) return ParsePoseLog(text, path, options);  // names the missing times file
-    return ParsePoseLog(text, path, options, ReadText(options.times_path, "KITTI times file"), options.times_path);
+  const std::vector<std::string> lines = ReadLines(path, "log file");
+  if (options.format == LogFormat::kKitti && !options.times_path.empty()) {
+    return ParseLines(lines, path, options, ReadLines(options.times_path, "KITTI times file"), options.times_path);
   }
-  return ParsePoseLog(text, path, options);
+  return ParseLines(lines, path, options, {}, "");  // KITTI without times: names the missing times file
 }
 
 }  // namespace vodoe::doe

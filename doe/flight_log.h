@@ -40,6 +40,8 @@
 // Errors are LogFormatErrors "file:line: what was wrong; what to do" — a value that is not a
 // number, a NaN or infinity, a line with the wrong number of values, a time that goes backwards,
 // a header without a chosen column, a KITTI times file of another length, a file with no samples.
+// Files are read with the shared delimited-text reader (doe/delimited_text.h): a UTF-8
+// byte-order mark is skipped; a directory, a NUL byte or a line over 4 MiB is refused naming it.
 #pragma once
 
 #include <stdexcept>

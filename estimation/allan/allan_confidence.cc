@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -180,16 +181,10 @@ double AllanEdf(AllanEstimator estimator, int alpha, std::int64_t m, std::int64_
   return 0.0;
 }
 
-bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std::int64_t m, int& alpha) {
-  const Eigen::Index points = samples.size() / m;
-  if (points < kMinIdentificationPoints) return false;
-  Eigen::VectorXd x(points);
-  for (Eigen::Index i = 0; i < points; ++i) x[i] = samples.segment(i * m, m).mean();
-  // Remove a straight line (frequency drift), least squares with Eigen.
-  Eigen::MatrixXd design(points, 2);
-  design.col(0).setOnes();
-  design.col(1) = Eigen::VectorXd::LinSpaced(points, 0.0, static_cast<double>(points - 1));
-  x -= design * design.colPivHouseholderQr().solve(x);
+namespace {
+
+// Riley–Greenhall's loop on the detrended m-averages x: difference until δ < 0.25 (or d = 2).
+void LagOneExponent(Eigen::VectorXd x, int& alpha, double* delta_out) {
   int d = 0;
   while (true) {
     const double mean = x.mean();
@@ -200,12 +195,68 @@ bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std
     if (delta < kDeltaThreshold || d >= kMaxDifferences) {
       alpha = static_cast<int>(-std::round(2.0 * delta)) - 2 * d;
       alpha = std::clamp(alpha, -2, 2);
-      return true;
+      if (delta_out != nullptr) *delta_out = delta;
+      return;
     }
     const Eigen::VectorXd diff = x.tail(x.size() - 1) - x.head(x.size() - 1);
     x = diff;
     ++d;
   }
+}
+
+}  // namespace
+
+bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std::int64_t m, int& alpha,
+                           double* delta) {
+  const Eigen::Index points = samples.size() / m;
+  if (points < kMinIdentificationPoints) return false;
+  Eigen::VectorXd x(points);
+  for (Eigen::Index i = 0; i < points; ++i) x[i] = samples.segment(i * m, m).mean();
+  // Remove a straight line (frequency drift), least squares with Eigen.
+  Eigen::MatrixXd design(points, 2);
+  design.col(0).setOnes();
+  design.col(1) = Eigen::VectorXd::LinSpaced(points, 0.0, static_cast<double>(points - 1));
+  x -= design * design.colPivHouseholderQr().solve(x);
+  LagOneExponent(std::move(x), alpha, delta);
+  return true;
+}
+
+LagOneNoiseIdentifier::LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::VectorXd>& samples) {
+  const Eigen::Index n = samples.size();
+  sum_.resize(n + 1);
+  sum_[0] = 0.0;
+  if (n == 0) return;
+  // Mean and scale without overflow: the samples divided by their largest magnitude (a power of
+  // two, so that the scaling is exact) lie in [−1, 1].
+  const double largest = samples.cwiseAbs().maxCoeff();
+  const double scale = largest > 0.0 && std::isfinite(largest) ? std::exp2(-std::ilogb(largest)) : 1.0;
+  const double mean = (samples * scale).mean();
+  double acc = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    acc += samples[i] * scale - mean;
+    sum_[i + 1] = acc;
+  }
+}
+
+bool LagOneNoiseIdentifier::Identify(std::int64_t m, int& alpha, double* delta) const {
+  const Eigen::Index points = (sum_.size() - 1) / m;
+  if (points < kMinIdentificationPoints) return false;
+  Eigen::VectorXd x(points);
+  const double inv_m = 1.0 / static_cast<double>(m);
+  for (Eigen::Index i = 0; i < points; ++i) x[i] = (sum_[(i + 1) * m] - sum_[i * m]) * inv_m;
+  // Remove the least-squares line a + b·i in closed form: i about its mean ī = (P − 1)/2, whose
+  // squared deviations sum to P(P² − 1)/12.
+  const double p = static_cast<double>(points);
+  const double i_mean = (p - 1.0) / 2.0;
+  const double x_mean = x.mean();
+  double sxy = 0.0;
+  for (Eigen::Index i = 0; i < points; ++i) sxy += (static_cast<double>(i) - i_mean) * (x[i] - x_mean);
+  const double slope = sxy / (p * (p * p - 1.0) / 12.0);
+  for (Eigen::Index i = 0; i < points; ++i) x[i] -= x_mean + slope * (static_cast<double>(i) - i_mean);
+  const double largest = x.cwiseAbs().maxCoeff();
+  if (largest > 0.0 && std::isfinite(largest)) x /= largest;
+  LagOneExponent(std::move(x), alpha, delta);
+  return true;
 }
 
 VarianceInterval ChiSquaredInterval(double variance, double edf, double confidence) {
@@ -235,6 +286,8 @@ AllanIntervals ComputeConfidenceIntervals(const Eigen::Ref<const Eigen::VectorXd
   ci.adev_low.resize(count);
   ci.adev_high.resize(count);
   int alpha = 0;  // white until a τ with enough points says otherwise
+  std::optional<LagOneNoiseIdentifier> identifier;
+  if (!options.fixed_alpha) identifier.emplace(samples);
   // Identify on the τ in increasing order so that long τ inherit the last identified exponent.
   std::vector<std::size_t> order(count);
   for (std::size_t i = 0; i < count; ++i) order[i] = i;
@@ -243,7 +296,7 @@ AllanIntervals ComputeConfidenceIntervals(const Eigen::Ref<const Eigen::VectorXd
     if (options.fixed_alpha) {
       alpha = options.alpha;
     } else {
-      IdentifyNoiseExponent(samples, result.m[i], alpha);
+      identifier->Identify(result.m[i], alpha);
     }
     // The Allan EDF theory needs α + 2d > 1; α = +2, +1 are valid for d = 2.
     ci.alpha[i] = alpha;

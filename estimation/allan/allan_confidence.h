@@ -42,8 +42,28 @@ double AllanEdf(AllanEstimator estimator, int alpha, std::int64_t m, std::int64_
 
 // The dominant noise exponent of `samples` averaged over clusters of m, by the lag-1
 // autocorrelation (see the header); returns false (alpha untouched) when fewer than 30
-// averaged points remain. A linear trend of the averages is removed first.
-bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std::int64_t m, int& alpha);
+// averaged points remain. A linear trend of the averages is removed first. This is the direct
+// definition (the m-averages formed from the samples, O(N) per m); `delta`, when given, receives
+// the δ = r₁/(1 + r₁) of the last difference taken.
+bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std::int64_t m, int& alpha,
+                           double* delta = nullptr);
+
+// The same identification at many averaging factors from one cumulative sum of the series:
+// the m-average i is (S_{(i+1)m} − S_{im})/m, so one O(N) pass builds S and each m then costs
+// O(N/m) — O(N) in total for the octave grid (Σ N/2^k < 2N) instead of O(N) per τ. S is formed
+// from the mean-removed samples (the identification does not depend on an offset) and the
+// averages are scaled to unit maximum before the lag-1 sums (r₁ does not depend on the scale),
+// so that samples up to ±1.8e308 do not overflow. Agrees with IdentifyNoiseExponent to rounding
+// (tested: equal α, δ to 1e-9).
+class LagOneNoiseIdentifier {
+ public:
+  explicit LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::VectorXd>& samples);
+  // As IdentifyNoiseExponent(samples, m, alpha, delta).
+  bool Identify(std::int64_t m, int& alpha, double* delta = nullptr) const;
+
+ private:
+  Eigen::VectorXd sum_;  // S_0 = 0, S_{k+1} = S_k + (y_k − ȳ)·scale
+};
 
 // The interval on a variance with `edf` degrees of freedom at two-sided `confidence`.
 struct VarianceInterval {

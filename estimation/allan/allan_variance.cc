@@ -366,20 +366,47 @@ AllanResult AllanVarianceOfChecked(const Eigen::Ref<const Eigen::VectorXd>& samp
   return r;
 }
 
+// AllanVarianceOfChecked, with samples whose sums overflow (|y| beyond ~1e150) computed in
+// scaled arithmetic: the samples times 2^−e (exact), the variances times 2^2e. A variance that is
+// itself beyond the range of a double is an error, never a result.
+AllanResult ScaledAllanVariance(const Eigen::Ref<const Eigen::VectorXd>& samples, double mean, double rate_hz,
+                                AllanEstimator estimator, const std::vector<std::int64_t>& m) {
+  AllanResult r = AllanVarianceOfChecked(samples, mean, rate_hz, estimator, m);
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (finite(r.avar)) return r;
+  const double largest = samples.cwiseAbs().maxCoeff();
+  const int e = std::ilogb(largest);
+  const Eigen::VectorXd scaled = samples * std::exp2(-e);
+  const AllanResult rs = AllanVarianceOfChecked(scaled, CheckedMean(scaled, rate_hz), rate_hz, estimator, m);
+  for (std::size_t l = 0; l < rs.avar.size(); ++l) {
+    r.avar[l] = std::ldexp(rs.avar[l], 2 * e);
+    r.adev[l] = std::ldexp(rs.adev[l], e);
+    if (!std::isfinite(r.avar[l])) {
+      std::ostringstream msg;
+      msg << "The Allan variance at tau = " << r.tau[l] << " s is beyond the range of a double (the deviation would be "
+          << r.adev[l] << ", from samples up to " << largest << " in magnitude); rescale the series (e.g. other units).";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 AllanResult ComputeAllanVarianceAt(const Eigen::Ref<const Eigen::VectorXd>& samples, double rate_hz,
                                    AllanEstimator estimator, const std::vector<std::int64_t>& m) {
   CheckRate(rate_hz);
   const double mean = CheckedMean(samples, rate_hz);
-  return AllanVarianceOfChecked(samples, mean, rate_hz, estimator, m);
+  return ScaledAllanVariance(samples, mean, rate_hz, estimator, m);
 }
 
 AllanResult ComputeAllanVariance(const Eigen::Ref<const Eigen::VectorXd>& samples, double rate_hz,
                                  const AllanOptions& options) {
   CheckRate(rate_hz);
   const double mean = CheckedMean(samples, rate_hz);
-  return AllanVarianceOfChecked(samples, mean, rate_hz, options.estimator,
+  return ScaledAllanVariance(samples, mean, rate_hz, options.estimator,
                                 AveragingFactors(samples.size(), rate_hz, options));
 }
 

@@ -118,6 +118,13 @@ AllanResult StreamingAllanVariance::Result() const {
     if (copy.terms_[l] < 1 || TermCount(options_.estimator, length_, m_[l]) < 1) continue;
     const double md = static_cast<double>(m_[l]);
     const double avar = copy.sums_[l] / (2.0 * md * md * static_cast<double>(copy.terms_[l]));
+    if (!std::isfinite(avar)) {
+      std::ostringstream msg;
+      msg << "The Allan variance at tau = " << md / rate_hz_
+          << " s overflows a double in the streamed sums (samples beyond ~1e150 in magnitude); rescale the "
+             "series (e.g. other units), or read it without --stream, which scales the sums.";
+      throw std::invalid_argument(msg.str());
+    }
     r.m.push_back(m_[l]);
     r.tau.push_back(md / rate_hz_);
     r.avar.push_back(avar);
@@ -125,73 +132,6 @@ AllanResult StreamingAllanVariance::Result() const {
     r.n.push_back(copy.terms_[l]);
   }
   return r;
-}
-
-AllanResult StreamAllanVarianceFromText(std::istream& in, const std::string& source_name, const std::string& column,
-                                        double rate_hz, const StreamingAllanOptions& options) {
-  StreamingAllanVariance stream(rate_hz, options);
-  std::string line;
-  std::size_t line_number = 0;
-  std::ptrdiff_t index = -1;
-  std::vector<double> block;
-  block.reserve(static_cast<std::size_t>(kBlock));
-  auto split = [](const std::string& text) {
-    std::vector<std::string> fields;
-    const char sep = text.find(',') != std::string::npos ? ',' : (text.find('\t') != std::string::npos ? '\t' : ' ');
-    std::string field;
-    std::istringstream s(text);
-    if (sep == ' ') {
-      while (s >> field) fields.push_back(field);
-    } else {
-      while (std::getline(s, field, sep)) {
-        const auto a = field.find_first_not_of(" \"");
-        const auto b = field.find_last_not_of(" \"");
-        fields.push_back(a == std::string::npos ? std::string() : field.substr(a, b - a + 1));
-      }
-    }
-    return fields;
-  };
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = split(line);
-    if (index < 0) {
-      const auto it = std::find(fields.begin(), fields.end(), column);
-      if (it == fields.end()) {
-        throw std::invalid_argument(source_name + ":" + std::to_string(line_number) + ": the header has no column named '" +
-                                    column + "'.");
-      }
-      index = it - fields.begin();
-      continue;
-    }
-    if (static_cast<std::ptrdiff_t>(fields.size()) <= index) {
-      throw std::invalid_argument(source_name + ":" + std::to_string(line_number) + ": the row has " +
-                                  std::to_string(fields.size()) + " fields; column '" + column + "' is field " +
-                                  std::to_string(index + 1) + ".");
-    }
-    const std::string& text = fields[static_cast<std::size_t>(index)];
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (text.empty() || used != text.size() || !std::isfinite(value)) {
-      throw std::invalid_argument(source_name + ":" + std::to_string(line_number) + ": column '" + column + "' holds '" +
-                                  text + "'; every sample must be a finite number.");
-    }
-    block.push_back(value);
-    if (static_cast<std::int64_t>(block.size()) == kBlock) {
-      stream.Add(block.data(), static_cast<std::int64_t>(block.size()));
-      block.clear();
-    }
-  }
-  if (index < 0) throw std::invalid_argument(source_name + " has no header line.");
-  stream.Add(block.data(), static_cast<std::int64_t>(block.size()));
-  if (stream.Length() == 0) throw std::invalid_argument("Column '" + column + "' of " + source_name + " has no samples.");
-  return stream.Result();
 }
 
 }  // namespace vodoe::estimation

@@ -14,11 +14,11 @@
 //   while (reader.Next(chunk)) s.Add(chunk);           // any chunk sizes
 //   AllanResult r = s.Result();
 //
-//   AllanResult r = StreamAllanVarianceFromText(file, "ex", 15.0);  // a CSV column, line by line
+//
+// `vodoe allan --stream` feeds it a CSV column block by block (results::StreamCsvColumn).
 #pragma once
 
 #include <cstdint>
-#include <istream>
 #include <string>
 #include <vector>
 
@@ -64,11 +64,5 @@ class StreamingAllanVariance {
   double offset_ = 0.0;             // the first sample
   double s_ = 0.0, c_ = 0.0;        // running sum and its Kahan compensation
 };
-
-// Reads the column `column` of a delimited text stream (header line first; ',' or tab or blanks
-// between fields; '#' comment lines and CRLF accepted) line by line into a StreamingAllanVariance.
-// `source_name` is used in messages, which name the line of a bad or non-finite field.
-AllanResult StreamAllanVarianceFromText(std::istream& in, const std::string& source_name, const std::string& column,
-                                        double rate_hz, const StreamingAllanOptions& options = {});
 
 }  // namespace vodoe::estimation

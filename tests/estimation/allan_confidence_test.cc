@@ -89,6 +89,44 @@ TEST(AllanConfidenceTest, LagOneIdentificationFindsWhiteAndRandomWalk) {
   EXPECT_EQ(alpha, 7);
 }
 
+// The O(N) identification from one cumulative sum gives the exponent and the δ of the direct
+// definition (m-averages from the samples, QR detrending) at every octave m, for white, random
+// walk, Gauss–Markov and ramp series with a large offset, and keeps the 30-point rule.
+TEST(AllanConfidenceTest, CumulativeSumIdentificationEqualsTheDirectDefinition) {
+  constexpr double kDeltaTolerance = 1e-9;
+  testing::SimulatedTerms white, walk, markov, mixed;
+  white.n = 1.0;
+  walk.k = 1.0;
+  markov.q_b = 4.0;
+  markov.t_b = 5.0;
+  mixed.n = 0.1;
+  mixed.k = 0.01;
+  mixed.r = 1e-3;
+  int seed = 10;
+  for (const auto* terms : {&white, &walk, &markov, &mixed}) {
+    Eigen::VectorXd y = testing::SimulateRateSeries(*terms, 10.0, 50000, ++seed);
+    y.array() += 1e3;  // an offset, which neither path may depend on
+    const LagOneNoiseIdentifier fast(y);
+    for (std::int64_t m = 1; m <= 4096; m *= 2) {
+      int direct_alpha = 99, fast_alpha = 99;
+      double direct_delta = -9.0, fast_delta = -9.0;
+      const bool direct_ok = IdentifyNoiseExponent(y, m, direct_alpha, &direct_delta);
+      ASSERT_EQ(fast.Identify(m, fast_alpha, &fast_delta), direct_ok) << "m=" << m;
+      if (!direct_ok) {
+        EXPECT_EQ(fast_alpha, 99);
+        continue;
+      }
+      EXPECT_EQ(fast_alpha, direct_alpha) << "seed " << seed << " m=" << m;
+      EXPECT_NEAR(fast_delta, direct_delta, kDeltaTolerance) << "seed " << seed << " m=" << m;
+    }
+  }
+  // Samples near the largest double: the direct sums overflow, the scaled ones do not.
+  Eigen::VectorXd huge = testing::SimulateRateSeries(white, 10.0, 5000, 3) * 1e307;
+  int alpha = 99;
+  ASSERT_TRUE(LagOneNoiseIdentifier(huge).Identify(4, alpha));
+  EXPECT_EQ(alpha, 0);
+}
+
 // Over many seeds the interval at each τ covers the exact expected Allan variance at the nominal
 // rate: white noise (α = 0), random walk (α = −2) and the sum of white, random walk,
 // Gauss–Markov and ramp terms, all three estimators, the exponent taken from the lag-1

@@ -1,9 +1,9 @@
 // Checks the chunked (streaming) Allan variance: it equals the in-memory estimator for any
-// chunking, its memory does not grow with the series, and the text reader reports bad lines.
+// chunking, its memory does not grow with the series, and bad options are refused. (The CSV
+// column it is fed from in `vodoe allan --stream` is tested in tests/results/csv_table_test.cc.)
 #include "estimation/allan/streaming_allan.h"
 
 #include <random>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -70,27 +70,7 @@ TEST(AllanStreamingTest, MemoryIsIndependentOfTheSeriesLength) {
   EXPECT_LT(b.MemoryBytes(), 2u << 20);  // well under the 12 MB of the series itself
 }
 
-TEST(AllanStreamingTest, TextReaderMatchesBatchAndNamesTheBadLine) {
-  const Eigen::VectorXd y = Series(5000, 4);
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "# comment\r\nt,ex\r\n";
-  for (Eigen::Index i = 0; i < y.size(); ++i) csv << i << "," << y[i] << "\r\n";
-  std::istringstream in(csv.str());
-  const AllanResult streamed = StreamAllanVarianceFromText(in, "mem.csv", "ex", 10.0);
-  const AllanResult batch = ComputeAllanVariance(y, 10.0);
-  ASSERT_EQ(streamed.m, batch.m);
-  for (std::size_t i = 0; i < batch.m.size(); ++i) EXPECT_NEAR(streamed.avar[i] / batch.avar[i], 1.0, kBatchRelative);
-
-  std::istringstream bad("t,ex\n0,1\n1,2\n2,nan\n");
-  try {
-    StreamAllanVarianceFromText(bad, "bad.csv", "ex", 10.0);
-    FAIL() << "nan accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:4"), std::string::npos) << e.what();
-  }
-  std::istringstream no_column("t,ey\n0,1\n");
-  EXPECT_THROW(StreamAllanVarianceFromText(no_column, "x.csv", "ex", 10.0), std::invalid_argument);
+TEST(AllanStreamingTest, BadOptionsAreRefused) {
   EXPECT_THROW(StreamingAllanVariance(0.0), std::invalid_argument);
   EXPECT_THROW(StreamingAllanVariance(1.0, {.estimator = AllanEstimator::kModified}), std::invalid_argument);
 }

@@ -279,5 +279,33 @@ TEST(AllanVarianceTest, BadInputIsRejectedWithTheValueAndPlace) {
   EXPECT_THROW(ParseAllanEstimator("totdev"), std::invalid_argument);
 }
 
+// Samples beyond ~1e150 overflow the plain sums of squares: they are accumulated scaled by a
+// power of two and give the variance of the unscaled series exactly scaled; a variance beyond the
+// range of a double (samples of ±1e308) is an error naming tau, never an inf result.
+TEST(AllanVarianceTest, HugeSamplesAreScaledAndOverflowingVariancesRefused) {
+  Eigen::VectorXd y(4000);
+  for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = std::sin(0.37 * static_cast<double>(i * i % 1013));
+  const AllanResult unit = ComputeAllanVariance(y, 10.0);
+  const double scale = std::ldexp(1.0, 500);  // ~3.3e150: the sums of D² overflow at large m unscaled
+  const AllanResult big = ComputeAllanVariance(y * scale, 10.0);
+  ASSERT_EQ(big.avar.size(), unit.avar.size());
+  for (std::size_t l = 0; l < unit.avar.size(); ++l) {
+    ASSERT_TRUE(std::isfinite(big.avar[l]));
+    EXPECT_NEAR(big.adev[l] / scale, unit.adev[l], 1e-12 * unit.adev[l]);
+  }
+  Eigen::VectorXd extreme(1000);
+  for (Eigen::Index i = 0; i < extreme.size(); ++i) extreme[i] = (i % 2 == 0 ? 1e308 : -1e308);
+  for (const AllanEstimator e : {AllanEstimator::kOverlapping, AllanEstimator::kNonOverlapping, AllanEstimator::kModified}) {
+    AllanOptions o;
+    o.estimator = e;
+    try {
+      ComputeAllanVariance(extreme, 1.0, o);
+      FAIL() << "an overflowing Allan variance was returned";
+    } catch (const std::invalid_argument& err) {
+      EXPECT_NE(std::string(err.what()).find("is beyond the range of a double"), std::string::npos) << err.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vodoe::estimation
