@@ -40,12 +40,12 @@ echo "Depends: $depends"
 # 2. Every library vodoe needs comes from a package in Depends.
 missing=0
 for lib in $(readelf -d "$root/usr/bin/vodoe" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
-  path=$(ldconfig -p | awk -v l="$lib" '$1 == l && /x86-64/ {print $NF; exit}')
-  [ -n "$path" ] || path=$(ldconfig -p | awk -v l="$lib" '$1 == l {print $NF; exit}')
+  path=$(ldconfig -p | awk -v l="$lib" '$1 == l && /x86-64/ && !found {print $NF; found = 1}')
+  [ -n "$path" ] || path=$(ldconfig -p | awk -v l="$lib" '$1 == l && !found {print $NF; found = 1}')
   [ -n "$path" ] || fail "the library $lib that vodoe needs is not installed here"
   pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | head -1 | cut -d: -f1) || true
   [ -n "$pkg" ] || pkg=$(dpkg -S "$path" 2>/dev/null | head -1 | cut -d: -f1) || true
-  if [ -z "$pkg" ] || ! grep -qE "(^|[ ,|])$pkg( |,|$)" <<<"$depends"; then
+  if [ -z "$pkg" ] || ! tr ',|' '\n\n' <<<"$depends" | awk '{print $1}' | grep -qxF "$pkg"; then
     echo "check-package: vodoe needs $lib (package ${pkg:-unknown}), which Depends does not name" >&2
     missing=1
   fi
