@@ -25,7 +25,7 @@ def main():
     y = np.loadtxt(path, delimiter=",", skiprows=1, usecols=header.index(column))
     taus, devs, errors, ns = allantools.oadev(y, rate=rate, data_type="freq", taus="octave")
     out = [f"allantools {allantools.__version__} oadev of '{column}' in {path}: {y.size} samples at {rate} Hz"]
-    out += [f"{t:12.6g} {n:10d} {d:14.6e} {e:14.6e}" for t, n, d, e in zip(taus, ns, devs, errors)]
+    out += [f"{t:12.6g} {int(n):10d} {d:14.6e} {e:14.6e}" for t, n, d, e in zip(taus, ns, devs, errors)]
     print("\n".join(out))
 
 
