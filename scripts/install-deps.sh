@@ -17,7 +17,8 @@ build_pkgs=(
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran
-           python3-numpy python3-scipy python3-statsmodels python3-yaml python3-colorama)
+           python3-numpy python3-scipy python3-statsmodels python3-yaml python3-colorama
+           hyperfine)
 
 want=("${build_pkgs[@]}")
 for arg in "$@"; do
