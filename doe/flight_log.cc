@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -79,13 +78,10 @@ std::vector<std::string> SplitWhite(std::string line) {
   throw LogFormatError(source + ":" + std::to_string(line) + ": " + message);
 }
 
+// The shared reader's number rule (doe/delimited_text.h), with a log's messages.
 double ParseNumber(const std::string& field, const std::string& source, int line, const std::string& what) {
-  const char* begin = field.data();
-  const char* end = field.data() + field.size();
-  if (begin != end && *begin == '+') ++begin;
   double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (field.empty() || ec != std::errc() || ptr != end) {
+  if (doe::ParseNumber(field, v) != NumberParse::kOk) {
     Fail(source, line, "the " + what + " '" + field + "' is not a number; fix or remove the line.");
   }
   if (!std::isfinite(v)) {
