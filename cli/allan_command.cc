@@ -1,5 +1,5 @@
 // `vodoe allan --csv F --column C --rate HZ [--taus octave|decade|all|LIST]
-// [--estimator oadev|adev|mdev] [--confidence P] [--fit nk|nkgm|nkgmr]
+// [--estimator oadev|adev|mdev] [--confidence P] [--fit nk|nkgm|nkgmr|auto]
 // [--noise-model-out FILE] [--kalibr-out FILE] [--stream [--alpha A]] [--format table|json]`:
 // the Allan deviation of one CSV column treated as rate-type data (τ = m/fs, IEEE Std 952),
 // its chi-squared confidence intervals (Greenhall–Riley EDF, lag-1 noise identification), and
@@ -11,8 +11,14 @@
 //
 // JSON: {"estimator","rate_hz","samples","confidence","tau":[…],"m":[…],"avar":[…],"adev":[…],
 // "n":[…],"alpha":[…],"edf":[…],"ci_low":[…],"ci_high":[…] (bounds of adev),
-// "fit":{"model","N","K","T_B","Q_B","R","se":{"N","K","T_B","Q_B","R"},"at_bound":[…],
-// "chi2","dof","reduced_chi2"} or null, "slopes":{"N","K","B"} (null where not found)}.
+// "fit":{"model","automatic","N","K","T_B","Q_B","R","se":{"N","K","T_B","Q_B","R"},
+// "bound":{"N","K","T_B","Q_B","R": true where the term sits at its bound},"at_bound":[…],
+// "se_method":"correlated"|"independent","chi2","dof","reduced_chi2","misfit_threshold","misfit",
+// "warning" (null when the model describes the data),"effective_points","aicc",
+// "candidates":[{"model","chi2","dof","reduced_chi2","effective_points","aicc","misfit",
+// "chosen"}] (with --fit auto; else [])} or null, "slopes":{"N","K","B"} (null where not found)}.
+// A term at its bound prints as "0 (bound)" (T_B at the edge of the tau range as its value and
+// "(bound)"), never as a bare zero; a misfit prints a "warning:" line.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,6 +47,12 @@ nlohmann::json Number(double v) {
   return v;
 }
 
+std::string ShortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
 void WriteFile(const std::string& path, const std::string& text, const std::string& what) {
   std::ofstream file(path);
   file << text;
@@ -60,7 +72,7 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
       ("estimator", po::value<std::string>()->default_value("oadev"), "oadev (overlapping), adev, mdev")
       ("confidence", po::value<double>()->default_value(0.682689492137085897),
        "two-sided confidence of the intervals (default one sigma)")
-      ("fit", po::value<std::string>(), "fit the noise terms: nk, nkgm or nkgmr")
+      ("fit", po::value<std::string>(), "fit the noise terms: nk, nkgm, nkgmr, or auto (smallest AICc of the three)")
       ("noise-model-out", po::value<std::string>(), "with --fit: write the simulator's noise-model YAML here")
       ("kalibr-out", po::value<std::string>(), "with --fit: write a Kalibr-style imu.yaml summary here")
       ("stream", "read the CSV in chunks (octave grid; for files larger than memory)")
@@ -91,7 +103,7 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
   }
   if (!model && (vm.count("noise-model-out") || vm.count("kalibr-out"))) {
-    throw UsageError("--noise-model-out and --kalibr-out need --fit nk|nkgm|nkgmr");
+    throw UsageError("--noise-model-out and --kalibr-out need --fit nk|nkgm|nkgmr|auto");
   }
 
   const std::string path = vm["csv"].as<std::string>();
@@ -169,14 +181,38 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
     j["ci_high"] = ci.adev_high;
     if (fit) {
       const auto& t = fit->terms;
+      const int bound = fit->BoundMask();
+      nlohmann::json candidates = nlohmann::json::array();
+      for (const auto& c : fit->candidates) {
+        candidates.push_back({{"model", estimation::NoiseModelName(c.model)},
+                              {"chi2", Number(c.chi2)},
+                              {"dof", c.dof},
+                              {"reduced_chi2", Number(c.reduced_chi2)},
+                              {"effective_points", Number(c.effective_points)},
+                              {"aicc", Number(c.aicc)},
+                              {"misfit", c.misfit},
+                              {"chosen", c.model == fit->model}});
+      }
+      const std::string warning = estimation::NoiseFitWarning(*fit);
       j["fit"] = {{"model", estimation::NoiseModelName(fit->model)},
+                  {"automatic", fit->automatic},
                   {"N", t.n}, {"K", t.k}, {"T_B", Number(t.t_b)}, {"Q_B", t.q_b}, {"R", t.r},
                   {"se", {{"N", Number(fit->se.n)}, {"K", Number(fit->se.k)}, {"T_B", Number(fit->se.t_b)},
                           {"Q_B", Number(fit->se.q_b)}, {"R", Number(fit->se.r)}}},
+                  {"bound", {{"N", (bound & estimation::kBoundN) != 0}, {"K", (bound & estimation::kBoundK) != 0},
+                             {"T_B", (bound & estimation::kBoundTB) != 0}, {"Q_B", (bound & estimation::kBoundQB) != 0},
+                             {"R", (bound & estimation::kBoundR) != 0}}},
                   {"at_bound", fit->at_bound},
+                  {"se_method", fit->se_method},
                   {"chi2", fit->chi2},
                   {"dof", fit->dof},
-                  {"reduced_chi2", Number(fit->reduced_chi2)}};
+                  {"reduced_chi2", Number(fit->reduced_chi2)},
+                  {"misfit_threshold", Number(fit->misfit_threshold)},
+                  {"misfit", fit->misfit},
+                  {"warning", warning.empty() ? nlohmann::json(nullptr) : nlohmann::json(warning)},
+                  {"effective_points", Number(fit->effective_points)},
+                  {"aicc", Number(fit->aicc)},
+                  {"candidates", candidates}};
     } else {
       j["fit"] = nullptr;
     }
@@ -206,25 +242,44 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
   out << line;
   if (fit) {
     const auto& t = fit->terms;
-    out << "Noise-term fit (" << estimation::NoiseModelName(fit->model) << ", weighted LS):\n";
-    auto row = [&](const char* name, double v, double se) {
-      std::snprintf(line, sizeof line, "  %-4s %14.6e  se %12.4e\n", name, v, se);
+    const int bound = fit->BoundMask();
+    out << "Noise-term fit (" << estimation::NoiseModelName(fit->model) << (fit->automatic ? ", chosen by AICc" : "")
+        << ", weighted LS; standard errors "
+        << (fit->se_method == "correlated" ? "with the covariance of the correlated tau estimates" : "treating the tau as independent")
+        << "):\n";
+    auto row = [&](const char* name, double v, double se, int bit) {
+      if (bound & bit) {
+        std::snprintf(line, sizeof line, "  %-4s %14s  (bound)\n", name, v == 0.0 ? "0" : ShortNumber(v).c_str());
+      } else {
+        std::snprintf(line, sizeof line, "  %-4s %14.6e  se %12.4e\n", name, v, se);
+      }
       out << line;
     };
-    row("N", t.n, fit->se.n);
-    row("K", t.k, fit->se.k);
+    row("N", t.n, fit->se.n, estimation::kBoundN);
+    row("K", t.k, fit->se.k, estimation::kBoundK);
     if (fit->model != estimation::NoiseModelKind::kNK) {
-      row("T_B", t.t_b, fit->se.t_b);
-      row("Q_B", t.q_b, fit->se.q_b);
+      row("T_B", t.t_b, fit->se.t_b, estimation::kBoundTB);
+      row("Q_B", t.q_b, fit->se.q_b, estimation::kBoundQB);
     }
-    if (fit->model == estimation::NoiseModelKind::kNKGMR) row("R", t.r, fit->se.r);
-    std::snprintf(line, sizeof line, "  chi2 %.4g on %d dof (reduced %.4g)\n", fit->chi2, fit->dof, fit->reduced_chi2);
+    if (fit->model == estimation::NoiseModelKind::kNKGMR) row("R", t.r, fit->se.r, estimation::kBoundR);
+    std::snprintf(line, sizeof line, "  chi2 %.4g on %d dof (reduced %.4g; misfit above %.4g)\n", fit->chi2, fit->dof,
+                  fit->reduced_chi2, fit->misfit_threshold);
     out << line;
     if (!fit->at_bound.empty()) {
       out << "  at a bound (no standard error):";
       for (const auto& name : fit->at_bound) out << " " << name;
       out << "\n";
     }
+    if (!fit->candidates.empty()) {
+      out << "  candidates (AICc with " << ShortNumber(fit->effective_points) << " effective tau points for the chosen):\n";
+      for (const auto& c : fit->candidates) {
+        std::snprintf(line, sizeof line, "    %-6s AICc %10.4g  reduced chi2 %9.4g on %2d dof%s%s\n",
+                      estimation::NoiseModelName(c.model).c_str(), c.aicc, c.reduced_chi2, c.dof,
+                      c.misfit ? "  misfit" : "", c.model == fit->model ? "  <- chosen" : "");
+        out << line;
+      }
+    }
+    if (fit->misfit) out << "warning: " << estimation::NoiseFitWarning(*fit) << "\n";
   }
   out << "IEEE 952 slope read-outs:";
   auto readout = [&](const char* name, const estimation::SlopeReadout& s) {

@@ -17,7 +17,9 @@
 // dropped, the alignment and its RMS, the ATE RMSE and the fitted N per axis; then per flight the
 // ATE statistics and the RPE at each sub-trajectory length (estimation/ingest/trajectory_error.h),
 // the notes of the ingest (repeated timestamps, dropped samples, rate warnings), and the ANOVA
-// sources significant at analysis.anova.alpha. JSON (besides the keys below, per flight
+// sources significant at analysis.anova.alpha; "0 (bound)" where N sits at its bound and a
+// "warning:" line for every axis whose model does not describe the data (reduced χ² above its
+// 99.9 % point, estimation/allan/noise_fit.h). JSON (besides the keys below, per flight
 // "vo_format", "mocap_format", "duplicates":{"vo","mocap"}, "aligned_on", "ate":{"rmse","mean",
 // "median","std","min","max","pairs"}, "rpe":[{"length","pairs","trans":{…},"trans_perc":{…},
 // "rot_deg":{…}}], "notes":[…]):
@@ -25,7 +27,9 @@
 //  "vo_path","mocap_path","vo_rows","mocap_rows","time_offset","associated","dropped":{"outside",
 //  "in_gap","unmatched"},"largest_mocap_interval","timing":{"median_rate_hz","mean_rate_hz",
 //  "max_relative_deviation"},"resampled","rate_hz","samples","alignment":{"kind","rotation"
-//  (3 rows),"translation","scale","rms"},"N":[x,y,z],"N_se":[…],"ident_ok","ident_error"}],
+//  (3 rows),"translation","scale","rms"},"N":[x,y,z],"N_se":[…],"fit":[per axis {"model",
+//  "reduced_chi2","misfit_threshold","misfit","warning","at_bound":{"N","K","T_B","Q_B","R"},
+//  "aicc":{"nk","nkgm","nkgmr"} (auto only)}],"ident_ok","ident_error"}],
 //  "anova":{"model","sstype","alpha","responses":[{"response","ok","error","significant":[…]}]},
 //  "paths":{"out","results","report","errors"}}; numbers that do not exist are null.
 #include <cmath>
@@ -178,6 +182,26 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
         n.push_back(Finite(r.noise[a].fit.n));
         n_se.push_back(Finite(r.noise[a].se.n));
       }
+      nlohmann::ordered_json fits = nlohmann::ordered_json::array();
+      for (int a = 0; a < doe::kAxes; ++a) {
+        const doe::AxisNoiseResult& x = r.noise[a];
+        const std::string warning = estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold);
+        nlohmann::ordered_json bound = {{"N", (x.at_bound & estimation::kBoundN) != 0},
+                                        {"K", (x.at_bound & estimation::kBoundK) != 0},
+                                        {"T_B", (x.at_bound & estimation::kBoundTB) != 0},
+                                        {"Q_B", (x.at_bound & estimation::kBoundQB) != 0},
+                                        {"R", (x.at_bound & estimation::kBoundR) != 0}};
+        nlohmann::ordered_json entry = {{"model", estimation::NoiseModelName(x.model)},
+                                        {"reduced_chi2", Finite(x.reduced_chi2)},
+                                        {"misfit_threshold", Finite(x.misfit_threshold)},
+                                        {"misfit", x.misfit},
+                                        {"warning", warning.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(warning)},
+                                        {"at_bound", bound}};
+        if (manifest.analysis.noise_model == estimation::NoiseModelKind::kAuto) {
+          entry["aicc"] = {{"nk", Finite(x.aicc[0])}, {"nkgm", Finite(x.aicc[1])}, {"nkgmr", Finite(x.aicc[2])}};
+        }
+        fits.push_back(entry);
+      }
       flights.push_back({{"name", f.name},
                          {"run", r.run},
                          {"design_point", r.design_point},
@@ -213,6 +237,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                          {"notes", f.notes},
                          {"N", n},
                          {"N_se", n_se},
+                         {"fit", fits},
                          {"ident_ok", r.ident.ok},
                          {"ident_error", r.ident.error}});
     }
@@ -262,7 +287,10 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
         << (f.dropped_outside + f.dropped_in_gap + f.dropped_unmatched) << "  " << std::setw(9)
         << (f.resampled ? "yes" : "no") << "  " << std::setw(8) << Fixed(f.alignment.rms * 1e3, 2) << "mm"
         << "  " << std::setw(7) << Fixed(f.trajectory.ate.rmse * 1e3, 2) << "mm";
-    for (int a = 0; a < doe::kAxes; ++a) out << "  " << std::setw(9) << Scientific(r.noise[a].fit.n);
+    for (int a = 0; a < doe::kAxes; ++a) {
+      out << "  " << std::setw(9)
+          << ((r.noise[a].at_bound & estimation::kBoundN) ? std::string("0 (bound)") : Scientific(r.noise[a].fit.n));
+    }
     out << "\n";
   }
   out << "\nN in m/sqrt(Hz); align RMS = RMS of VO − MOCAP over the pairs the alignment was fitted on; ATE RMSE over "
@@ -303,6 +331,13 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
           << " s): the error was resampled at " << Fixed(f.rate_hz, 3) << " Hz\n";
     }
     for (const std::string& note : f.notes) out << "note: " << f.name << ": " << note << "\n";
+    for (int a = 0; a < doe::kAxes; ++a) {
+      const doe::AxisNoiseResult& x = results.flights[k].noise[a];
+      if (x.misfit) {
+        out << "warning: " << f.name << ": axis " << doe::kAxisNames[a] << ": "
+            << estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold) << "\n";
+      }
+    }
     if (!results.flights[k].ident.ok) out << "note: " << f.name << ": identification failed: " << results.flights[k].ident.error << "\n";
   }
   static const char* const kTypes[] = {"", "I", "II", "III"};

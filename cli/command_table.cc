@@ -20,6 +20,7 @@ const std::vector<Command>& Commands() {
       {"report", "write the HTML report (tables, gnuplot figures) of a campaign results file", &RunReportCommand},
       {"analyze", "analyse real flight logs (VO + MOCAP, TUM or CSV) listed in a manifest as vodoe run does", &RunAnalyzeCommand},
       {"power", "power of every ANOVA source against the replicates per cell: Monte Carlo and noncentral F, replicates needed", &RunPowerCommand},
+      {"fit", "model the noise terms of a logged campaign per factor (thesis ch. 4) and write the scenario that simulates them", &RunFitCommand},
   };
   return commands;
 }

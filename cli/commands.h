@@ -18,5 +18,6 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunReportCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunFitCommand(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace vodoe::cli

@@ -47,4 +47,24 @@ OutputFormat ParseFormat(const po::variables_map& vm, const std::vector<std::str
   return OutputFormat::kTable;
 }
 
+std::optional<estimation::TermSelectionRule> ParseSelectionRule(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  estimation::TermSelectionRule rule;
+  try {
+    if (text.rfind("p<", 0) == 0) {
+      rule.kind = estimation::TermSelectionRule::Kind::kPValueBelow;
+      rule.alpha = std::stod(text.substr(2));
+    } else if (text.rfind("top", 0) == 0) {
+      rule.kind = estimation::TermSelectionRule::Kind::kLargestF;
+      rule.count = std::stoi(text.substr(3));
+    } else {
+      throw std::invalid_argument("");
+    }
+    estimation::ValidateRule(rule);
+  } catch (const std::exception&) {
+    throw UsageError("--select '" + text + "' is not a rule; use p<ALPHA (e.g. p<0.05) or topK (e.g. top2)");
+  }
+  return rule;
+}
+
 }  // namespace vodoe::cli

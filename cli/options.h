@@ -8,11 +8,14 @@
 //   const OutputFormat format = ParseFormat(vm, {"table", "json"});
 #pragma once
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include <boost/program_options.hpp>
+
+#include "estimation/linear_model/term_selection.h"
 
 namespace vodoe::cli {
 
@@ -32,5 +35,9 @@ void AddFormatOption(boost::program_options::options_description& desc,
 // The value of `--format`, checked against `choices`.
 OutputFormat ParseFormat(const boost::program_options::variables_map& vm,
                          const std::vector<std::string>& choices);
+
+// The --select rule of `vodoe regress` and `vodoe fit`: "p<ALPHA" (keep terms with p < ALPHA) or
+// "topK" (the K terms of largest F); "" = none. Throws UsageError naming the text.
+std::optional<estimation::TermSelectionRule> ParseSelectionRule(const std::string& text);
 
 }  // namespace vodoe::cli

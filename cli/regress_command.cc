@@ -94,25 +94,6 @@ Eigen::MatrixXd Regressors(const results::CsvTable& table, const std::vector<std
   return x;
 }
 
-std::optional<estimation::TermSelectionRule> ParseRule(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  estimation::TermSelectionRule rule;
-  try {
-    if (text.rfind("p<", 0) == 0) {
-      rule.kind = estimation::TermSelectionRule::Kind::kPValueBelow;
-      rule.alpha = std::stod(text.substr(2));
-    } else if (text.rfind("top", 0) == 0) {
-      rule.kind = estimation::TermSelectionRule::Kind::kLargestF;
-      rule.count = std::stoi(text.substr(3));
-    } else {
-      throw std::invalid_argument("");
-    }
-    estimation::ValidateRule(rule);
-  } catch (const std::exception&) {
-    throw UsageError("--select '" + text + "' is not a rule; use p<ALPHA (e.g. p<0.05) or topK (e.g. top2)");
-  }
-  return rule;
-}
 
 }  // namespace
 
@@ -136,7 +117,7 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
   const std::vector<std::string> terms = results::SplitList(vm["terms"].as<std::string>());
   if (terms.empty()) throw UsageError("--terms names no column; give e.g. --terms height,tav");
   const std::string by = vm["by"].as<std::string>();
-  const auto rule = ParseRule(vm["select"].as<std::string>());
+  const auto rule = ParseSelectionRule(vm["select"].as<std::string>());
   estimation::RegressionOptions options;
   options.intercept = !vm["no-intercept"].as<bool>();
   options.confidence = vm["confidence"].as<double>();

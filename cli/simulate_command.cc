@@ -1,7 +1,13 @@
 // `vodoe simulate [SCENARIO] --run K [--replicate R] [--replicates N] [--out FILE.csv|FILE.h5]
-// [--threads T] [--format table|json]`: simulates one run of a scenario's design (or N
+// [--tum DIR] [--threads T] [--format table|json]`: simulates one run of a scenario's design (or N
 // replicates of it) and prints one summary line per flight — duration, samples, tracking RMS,
 // status — plus every coefficient the scenario's non-positive policy changed for that cell.
+// --tum DIR writes each flight as the logs a real campaign would have, in the TUM trajectory
+// format ("timestamp tx ty tz qx qy qz qw", what `vodoe analyze` and `vodoe fit` read):
+// DIR/runK_repR_vo.txt (VO position and yaw) and DIR/runK_repR_mocap.txt (MOCAP position and
+// attitude; only when the scenario records MOCAP, flight.record_mocap).
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -51,6 +57,36 @@ nlohmann::json SummaryJson(const sim::FlightRecord& r) {
           {"policy_adjustments", adjustments}};
 }
 
+// One TUM trajectory file: t x y z qx qy qz qw per row, full precision.
+void WriteTum(const std::string& path, const Eigen::VectorXd& t, const Eigen::MatrixX3d& p,
+              const Eigen::Matrix<double, Eigen::Dynamic, 4>& q_wxyz, const std::string& what) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("Cannot write the " + what + " log '" + path + "'; check the --tum directory.");
+  out << "# " << what << " of a flight simulated by vodoe simulate: timestamp tx ty tz qx qy qz qw\n"
+      << std::setprecision(17);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    out << t[i] << ' ' << p(i, 0) << ' ' << p(i, 1) << ' ' << p(i, 2) << ' ' << q_wxyz(i, 1) << ' ' << q_wxyz(i, 2) << ' '
+        << q_wxyz(i, 3) << ' ' << q_wxyz(i, 0) << '\n';
+  }
+  if (!out.flush()) throw std::runtime_error("Writing the " + what + " log '" + path + "' failed (disk full?).");
+}
+
+void WriteTumLogs(const std::string& dir, int run, const sim::FlightRecord& r) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Cannot create the directory '" + dir + "' (" + ec.message() + ").");
+  const std::string stem = (std::filesystem::path(dir) / ("run" + std::to_string(run) + "_rep" +
+                                                          std::to_string(r.spec.key.replicate + 1)))
+                               .string();
+  Eigen::Matrix<double, Eigen::Dynamic, 4> yaw(r.vo_t.size(), 4);
+  for (Eigen::Index i = 0; i < r.vo_t.size(); ++i) {
+    const double half = 0.5 * (i < r.vo_yaw.size() ? r.vo_yaw[i] : 0.0);
+    yaw.row(i) << std::cos(half), 0.0, 0.0, std::sin(half);
+  }
+  WriteTum(stem + "_vo.txt", r.vo_t, r.vo_position, yaw, "VO");
+  if (r.mocap_t.size() > 0) WriteTum(stem + "_mocap.txt", r.mocap_t, r.mocap_position, r.mocap_attitude, "MOCAP");
+}
+
 }  // namespace
 
 int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) {
@@ -62,6 +98,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
       "replicate", po::value<int>()->default_value(1), "1-based replicate of the first flight")(
       "replicates", po::value<int>()->default_value(1), "number of replicate flights to simulate")(
       "out", po::value<std::string>(), "write the flights to FILE.csv or FILE.h5")(
+      "tum", po::value<std::string>(), "also write each flight's VO and MOCAP logs in TUM form into this directory")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over replicates (0: all cores)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
@@ -88,6 +125,9 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   if (vm.count("out")) {
     results::WriteFlightFile(vm["out"].as<std::string>(), flights,
                              {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});
+  }
+  if (vm.count("tum")) {
+    for (const auto& f : flights) WriteTumLogs(vm["tum"].as<std::string>(), run, f);
   }
   if (format == OutputFormat::kJson) {
     nlohmann::json j;

@@ -105,7 +105,7 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
     try {
       s.noise_model = estimation::ParseNoiseModel(name);
     } catch (const std::invalid_argument&) {
-      r.Fail("noise_model", "expected nk, nkgm or nkgmr, found '" + name + "'");
+      r.Fail("noise_model", "expected nk, nkgm, nkgmr or auto, found '" + name + "'");
     }
   }
   const std::string taus = r.Get<std::string>("taus", "octave");

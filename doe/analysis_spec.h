@@ -5,7 +5,7 @@
 // (sections 2.2, 2.3, 3.3).
 //
 //   analysis:
-//     noise_model: nkgm          # nk | nkgm | nkgmr
+//     noise_model: nkgm          # nk | nkgm | nkgmr | auto
 //     taus: octave               # octave | decade | all
 //     estimator: overlapping     # overlapping | non_overlapping
 //     ident: {method: po-moesp, order: 3, block_rows: 10, feedthrough: false}
@@ -40,7 +40,9 @@ enum class AnovaModelChoice {
 struct AnalysisSpec {
   // The noise terms fitted to each axis' Allan variance; nkgm (N, K, T_B, Q_B) is the thesis'
   // model without the rate ramp. nkgmr adds R, which the thesis fitted too but which is
-  // poorly determined by flights of a minute; nk is the cheapest and most robust.
+  // poorly determined by flights of a minute; nk is the cheapest and most robust. auto fits
+  // all three per axis and keeps the one of smallest AICc (estimation/allan/noise_fit.h); the
+  // campaign's responses are then every term of nkgmr, 0 where the chosen model lacks it.
   estimation::NoiseModelKind noise_model = estimation::NoiseModelKind::kNKGM;
   // The averaging times of the Allan variance: octave (m = 1, 2, 4, …: about log2(N) points,
   // nearly independent) is what the fit's weights assume best; all costs O(N²) per axis.

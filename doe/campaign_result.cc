@@ -11,7 +11,8 @@ std::vector<std::string> ModelTermNames(estimation::NoiseModelKind model) {
   switch (model) {
     case estimation::NoiseModelKind::kNK: return {"N", "K"};
     case estimation::NoiseModelKind::kNKGM: return {"N", "K", "T_B", "Q_B"};
-    case estimation::NoiseModelKind::kNKGMR: return {"N", "K", "T_B", "Q_B", "R"};
+    case estimation::NoiseModelKind::kNKGMR:
+    case estimation::NoiseModelKind::kAuto: return {"N", "K", "T_B", "Q_B", "R"};
   }
   return {};
 }

@@ -19,6 +19,7 @@
 #include <array>
 #include <complex>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,21 @@ struct AxisNoiseResult {
   estimation::NoiseTerms fit;      // the fitted terms (model of the scenario's analysis)
   estimation::NoiseTermErrors se;  // their standard errors (NaN at a bound)
   double reduced_chi2 = 0.0;
+  // Goodness of fit and model choice (estimation/allan/noise_fit.h): the model fitted on this
+  // axis (with analysis.noise_model auto, the one chosen by AICc), the terms held at a bound
+  // (estimation::kBoundN | kBoundK | …), χ² on dof, the reduced χ² above which the model does
+  // not describe the data and whether it does not, how the standard errors were computed
+  // (true: with the covariance of the correlated τ estimates), and with auto the AICc of nk,
+  // nkgm, nkgmr (NaN otherwise or where a candidate could not be fitted).
+  estimation::NoiseModelKind model = estimation::NoiseModelKind::kNKGM;
+  int at_bound = 0;
+  double chi2 = 0.0;
+  int dof = 0;
+  double misfit_threshold = std::numeric_limits<double>::quiet_NaN();
+  bool misfit = false;
+  bool se_correlated = false;
+  std::array<double, 3> aicc = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::quiet_NaN()};
   // The overlapping Allan deviation the fit used, with its 68 % interval.
   std::vector<double> tau, adev, ci_low, ci_high;
 };
@@ -94,8 +110,9 @@ struct FlightResult {
 std::string FlightName(const FlightResult& flight);
 
 // The names of the per-flight responses the campaign ANOVA analyses, in this order:
-// N_x, N_y, N_z, K_x, …, Q_B_z (noise terms of the fitted model), then dsigma_B, sigma_G1_max,
-// sigma_G2_max, sigma_G3_max, e_max (model characteristics).
+// N_x, N_y, N_z, K_x, …, Q_B_z (noise terms of the fitted model; every term of nkgmr for auto,
+// a term the chosen model of a flight lacks being 0), then dsigma_B, sigma_G1_max, sigma_G2_max,
+// sigma_G3_max, e_max (model characteristics).
 std::vector<std::string> ResponseNames(estimation::NoiseModelKind model);
 // The value of response `index` (of ResponseNames) for a flight; NaN when it is missing
 // (identification failed).

@@ -39,6 +39,14 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
   r.fit = fit.terms;
   r.se = fit.se;
   r.reduced_chi2 = fit.reduced_chi2;
+  r.model = fit.model;
+  r.at_bound = fit.BoundMask();
+  r.chi2 = fit.chi2;
+  r.dof = fit.dof;
+  r.misfit_threshold = fit.misfit_threshold;
+  r.misfit = fit.misfit;
+  r.se_correlated = fit.se_method == "correlated";
+  for (std::size_t c = 0; c < fit.candidates.size() && c < r.aicc.size(); ++c) r.aicc[c] = fit.candidates[c].aicc;
   r.tau = allan.tau;
   r.adev = allan.adev;
   r.ci_low = ci.adev_low;

@@ -392,6 +392,30 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
     w.Doubles(noise.get(), "se", {n, doe::kAxes, kTerms}, se);
     w.Flags(noise.get(), "truth_known", {n, doe::kAxes}, known);
     w.Doubles(noise.get(), "reduced_chi2", {n, doe::kAxes}, chi2);
+    std::vector<std::string> model;
+    std::vector<int> bound, dof;
+    std::vector<double> raw_chi2, threshold, aicc;
+    std::vector<signed char> misfit, correlated;
+    for (const doe::FlightResult& f : flights) {
+      for (const doe::AxisNoiseResult& a : f.noise) {
+        model.push_back(estimation::NoiseModelName(a.model));
+        bound.push_back(a.at_bound);
+        dof.push_back(a.dof);
+        raw_chi2.push_back(a.chi2);
+        threshold.push_back(a.misfit_threshold);
+        misfit.push_back(a.misfit ? 1 : 0);
+        correlated.push_back(a.se_correlated ? 1 : 0);
+        for (double v : a.aicc) aicc.push_back(v);
+      }
+    }
+    w.Strings(noise.get(), "model", {n, doe::kAxes}, model);
+    w.Ints(noise.get(), "at_bound", {n, doe::kAxes}, bound);
+    w.Doubles(noise.get(), "chi2", {n, doe::kAxes}, raw_chi2);
+    w.Ints(noise.get(), "dof", {n, doe::kAxes}, dof);
+    w.Doubles(noise.get(), "misfit_threshold", {n, doe::kAxes}, threshold);
+    w.Flags(noise.get(), "misfit", {n, doe::kAxes}, misfit);
+    w.Flags(noise.get(), "se_correlated", {n, doe::kAxes}, correlated);
+    w.Doubles(noise.get(), "aicc", {n, doe::kAxes, 3}, aicc);
   }
   {
     Handle allan = w.Group(g.get(), "allan");
@@ -923,6 +947,22 @@ std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
   const std::vector<double> fit = r.Doubles("/flights/noise/fit", terms), truth = r.Doubles("/flights/noise/truth", terms),
                             se = r.Doubles("/flights/noise/se", terms), chi2 = r.Doubles("/flights/noise/reduced_chi2", axes);
   const std::vector<signed char> known = r.Flags("/flights/noise/truth_known", axes);
+  // The fit diagnostics of issue 13 (absent from files written before them: defaults kept).
+  const bool diagnostics = r.Exists("/flights/noise/model");
+  std::vector<std::string> model;
+  std::vector<int> bound, dof;
+  std::vector<double> raw_chi2, threshold, aicc;
+  std::vector<signed char> misfit, correlated;
+  if (diagnostics) {
+    model = r.Strings("/flights/noise/model", axes);
+    bound = r.Ints("/flights/noise/at_bound", axes);
+    dof = r.Ints("/flights/noise/dof", axes);
+    raw_chi2 = r.Doubles("/flights/noise/chi2", axes);
+    threshold = r.Doubles("/flights/noise/misfit_threshold", axes);
+    misfit = r.Flags("/flights/noise/misfit", axes);
+    correlated = r.Flags("/flights/noise/se_correlated", axes);
+    aicc = r.Doubles("/flights/noise/aicc", {n, doe::kAxes, 3});
+  }
   const std::vector<long long> start = r.Longs("/flights/allan/start", axes), count = r.Longs("/flights/allan/count", axes);
   const auto tau = Unflatten(r, "/flights/allan/tau", r.Flat("/flights/allan/tau"), start, count);
   const auto adev = Unflatten(r, "/flights/allan/adev", r.Flat("/flights/allan/adev"), start, count);
@@ -963,6 +1003,20 @@ std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
       x.se.r = se[t + 4];
       x.truth_known = known[ax] != 0;
       x.reduced_chi2 = chi2[ax];
+      if (diagnostics) {
+        try {
+          x.model = estimation::ParseNoiseModel(model[ax]);
+        } catch (const std::invalid_argument&) {
+          r.Fail("has the noise model '" + model[ax] + "' in /flights/noise/model, not nk, nkgm, nkgmr or auto.");
+        }
+        x.at_bound = bound[ax];
+        x.dof = dof[ax];
+        x.chi2 = raw_chi2[ax];
+        x.misfit_threshold = threshold[ax];
+        x.misfit = misfit[ax] != 0;
+        x.se_correlated = correlated[ax] != 0;
+        for (std::size_t c = 0; c < 3; ++c) x.aicc[c] = aicc[ax * 3 + c];
+      }
       x.tau = tau[ax];
       x.adev = adev[ax];
       x.ci_low = low[ax];

@@ -1,5 +1,6 @@
 #include "results/flight_journal.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -240,6 +241,14 @@ std::string FlightResultToJsonLine(const doe::FlightResult& f) {
                      {"fit", Terms(a.fit)},
                      {"se", Errors(a.se)},
                      {"reduced_chi2", Num(a.reduced_chi2)},
+                     {"model", estimation::NoiseModelName(a.model)},
+                     {"at_bound", a.at_bound},
+                     {"chi2", Num(a.chi2)},
+                     {"dof", a.dof},
+                     {"misfit_threshold", Num(a.misfit_threshold)},
+                     {"misfit", a.misfit},
+                     {"se_correlated", a.se_correlated},
+                     {"aicc", Vec(std::vector<double>(a.aicc.begin(), a.aicc.end()))},
                      {"tau", Vec(a.tau)},
                      {"adev", Vec(a.adev)},
                      {"ci_low", Vec(a.ci_low)},
@@ -309,6 +318,23 @@ doe::FlightResult FlightResultFromJsonLine(const std::string& line) {
     r.fit = GetTerms(Key(a, "fit", w), w + ".fit");
     r.se = GetErrors(Key(a, "se", w), w + ".se");
     r.reduced_chi2 = D(a, "reduced_chi2", w);
+    // The fit diagnostics of issue 13; a journal written before them has none (defaults kept).
+    if (a.contains("model")) {
+      try {
+        r.model = estimation::ParseNoiseModel(S(a, "model", w));
+      } catch (const std::invalid_argument& e) {
+        throw JournalError("'" + w + ".model': " + e.what());
+      }
+      r.at_bound = static_cast<int>(I(a, "at_bound", w));
+      r.chi2 = D(a, "chi2", w);
+      r.dof = static_cast<int>(I(a, "dof", w));
+      r.misfit_threshold = D(a, "misfit_threshold", w);
+      r.misfit = B(a, "misfit", w);
+      r.se_correlated = B(a, "se_correlated", w);
+      const std::vector<double> aicc = GetVec(a, "aicc", w);
+      if (aicc.size() != r.aicc.size()) throw JournalError("'" + w + ".aicc' does not have 3 entries.");
+      std::copy(aicc.begin(), aicc.end(), r.aicc.begin());
+    }
     r.tau = GetVec(a, "tau", w);
     r.adev = GetVec(a, "adev", w);
     r.ci_low = GetVec(a, "ci_low", w);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <set>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -120,6 +121,46 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
                                   for (const auto& n : NoiseTermNames(r.noise_model)) t += (t.empty() ? "" : ", ") + n;
                                   return Escape(t);
                                 }() + ")");
+  {
+    // The goodness of the noise-term fits (estimation/allan/noise_fit.h): how many axis fits the
+    // model does not describe, with the worst one, and the terms at their bounds.
+    int fitted = 0, misfits = 0, bounded = 0;
+    const doe::FlightResult* worst = nullptr;
+    int worst_axis = 0;
+    std::map<std::string, int> chosen;
+    for (const auto& f : r.flights) {
+      for (int a = 0; a < doe::kAxes; ++a) {
+        const doe::AxisNoiseResult& x = f.noise[static_cast<std::size_t>(a)];
+        if (x.tau.empty()) continue;
+        ++fitted;
+        bounded += x.at_bound != 0 ? 1 : 0;
+        ++chosen[estimation::NoiseModelName(x.model)];
+        if (!x.misfit) continue;
+        ++misfits;
+        if (worst == nullptr || x.reduced_chi2 > worst->noise[static_cast<std::size_t>(worst_axis)].reduced_chi2) {
+          worst = &f;
+          worst_axis = a;
+        }
+      }
+    }
+    std::string quality = std::to_string(fitted) + " axis fits; " + std::to_string(misfits) +
+                          " where the model does not describe the data (reduced χ² above its 99.9 % point)";
+    if (worst != nullptr) {
+      const doe::AxisNoiseResult& x = worst->noise[static_cast<std::size_t>(worst_axis)];
+      quality = "<strong>warning:</strong> " + Escape(quality) + "; worst: campaign " + std::to_string(worst->campaign + 1) +
+                ", run " + std::to_string(worst->run) + ", axis " + doe::kAxisNames[static_cast<std::size_t>(worst_axis)] + ": " +
+                Escape(estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold));
+    } else {
+      quality = Escape(quality);
+    }
+    quality += "; " + std::to_string(bounded) + " with a term at its bound (shown as 0 (bound))";
+    if (r.noise_model == estimation::NoiseModelKind::kAuto) {
+      std::string choice;
+      for (const auto& [name, count] : chosen) choice += (choice.empty() ? "" : ", ") + name + " " + std::to_string(count);
+      quality += "; models chosen by AICc: " + Escape(choice);
+    }
+    row("noise-term fits", quality);
+  }
   const std::string sstype = SumOfSquaresLabel(r);
   row("ANOVA model", Escape(r.anova_model.empty() ? "2way" : r.anova_model) +
                          (sstype.empty() ? "" : ", " + sstype + " sums of squares"));

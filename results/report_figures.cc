@@ -199,9 +199,19 @@ std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int 
     for (double v : truth.total) lo = std::min(lo, v);
     for (double v : truth.total) hi = std::max(hi, v);
   }
+  // A misfit is marked in the panel's title (in red) and by a key entry naming the test.
+  std::string panel_title = title + (a.truth_known ? "" : " (truth not known)");
+  if (a.misfit) {
+    char note[96];
+    std::snprintf(note, sizeof note, "\nMISFIT: %s, reduced χ² %.3g > %.3g", estimation::NoiseModelName(a.model).c_str(),
+                  a.reduced_chi2, a.misfit_threshold);
+    panel_title += note;
+    plots.push_back("NaN with lines lw 0 lc rgb \"white\" title " +
+                    GnuplotString("the fitted model does not describe the data (99.9 % point of χ²)"));
+  }
   entries = static_cast<int>(plots.size());
-  std::string s = kPanelReset + std::string("set title ") +
-                  GnuplotString(title + (a.truth_known ? "" : " (truth not known)")) +
+  std::string s = kPanelReset + std::string("set title ") + GnuplotString(panel_title) +
+                  (a.misfit ? " textcolor rgb \"#c00000\"" : "") +
                   (bottom_lines > 0.0 ? "\nset bmargin " + Num(bottom_lines) : std::string()) +
                   "\nset logscale xy\nset format x \"%g\"\n" + LogTics("y", lo / 2.0, hi * 2.0) +
                   "set xlabel \"τ [s]\"\nset ylabel \"Allan deviation σ(τ) [m]\"\n"
@@ -231,7 +241,9 @@ void DrawAllan(const Context& ctx, ReportFigure& figure) {
                    " (status " + first->status + "): the overlapping Allan deviation of the VO error per axis with "
                    "its 68 % confidence interval (points and bars), the fitted noise model (solid), each fitted "
                    "term on its own (dashed: N²/τ, K²τ/3, the Gauss–Markov form of eq. 2.17, R²τ²/2), and the "
-                   "total of the generator's true coefficients (dotted black) where the truth is known.";
+                   "total of the generator's true coefficients (dotted black) where the truth is known. An axis "
+                   "whose fitted model does not describe the data (reduced χ² above the 99.9 % point of its "
+                   "distribution under the model, estimation/allan/noise_fit.h) is titled MISFIT in red.";
   std::string s = Preamble(PngPath(ctx, figure.name), 1800, 760) + "set multiplot layout 1,3 title " +
                   GnuplotString("Allan deviation of the VO error, campaign " + std::to_string(first->campaign + 1) +
                                 ", run " + std::to_string(first->run) + ": data, fitted terms and truth") +

@@ -430,7 +430,8 @@ std::vector<std::string> NoiseTermNames(estimation::NoiseModelKind model) {
   switch (model) {
     case estimation::NoiseModelKind::kNK: return {"N", "K"};
     case estimation::NoiseModelKind::kNKGM: return {"N", "K", "T_B", "Q_B"};
-    case estimation::NoiseModelKind::kNKGMR: return {"N", "K", "T_B", "Q_B", "R"};
+    case estimation::NoiseModelKind::kNKGMR:
+    case estimation::NoiseModelKind::kAuto: return {"N", "K", "T_B", "Q_B", "R"};
   }
   return {};
 }

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/tools/minima.hpp>
+
+#include "estimation/allan/allan_covariance.h"
 
 namespace vodoe::estimation {
 
@@ -122,25 +126,20 @@ int ParameterCount(NoiseModelKind m) {
     case NoiseModelKind::kNK: return 2;
     case NoiseModelKind::kNKGM: return 4;
     case NoiseModelKind::kNKGMR: return 5;
+    case NoiseModelKind::kAuto: return 2;  // the smallest candidate
   }
   return 0;
 }
 
 }  // namespace
 
-NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>& avar,
-                       const std::vector<double>& edf, const NoiseFitOptions& options) {
+namespace {
+
+Problem MakeProblem(const std::vector<double>& tau, const std::vector<double>& avar, const std::vector<double>& edf) {
   if (tau.size() != avar.size() || tau.size() != edf.size()) {
     std::ostringstream msg;
     msg << "The noise fit got " << tau.size() << " averaging times, " << avar.size() << " variances and "
         << edf.size() << " EDFs; the three lists must have the same length.";
-    throw std::invalid_argument(msg.str());
-  }
-  const int parameters = ParameterCount(options.model);
-  if (static_cast<int>(tau.size()) < parameters) {
-    std::ostringstream msg;
-    msg << "The " << NoiseModelName(options.model) << " noise model has " << parameters
-        << " parameters but only " << tau.size() << " averaging times were given; use a longer series or a finer tau grid.";
     throw std::invalid_argument(msg.str());
   }
   Problem p;
@@ -161,8 +160,46 @@ NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>
     p.avar[i] = avar[u];
     p.edf[i] = edf[u];
   }
-  p.use[kColQ] = options.model != NoiseModelKind::kNK;
-  p.use[kColR] = options.model == NoiseModelKind::kNKGMR;
+  return p;
+}
+
+void RequireEnoughPoints(NoiseModelKind model, std::size_t points) {
+  const int parameters = ParameterCount(model);
+  if (static_cast<int>(points) < parameters) {
+    std::ostringstream msg;
+    msg << "The " << NoiseModelName(model) << " noise model has " << parameters << " parameters but only " << points
+        << " averaging times were given; use a longer series or a finer tau grid.";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+// The Satterthwaite point of the header: g · χ²_h quantile with the first two moments of the
+// weighted residual sum of squares under covariance sigma (whitened), P the residual projection.
+double MisfitPoint(const Eigen::MatrixXd& projection, const Eigen::MatrixXd& sigma, double probability) {
+  const Eigen::MatrixXd ps = projection * sigma;
+  const double mean = ps.trace();
+  const double var = 2.0 * (ps * ps).trace();
+  if (!(mean > 0.0) || !(var > 0.0) || !std::isfinite(mean) || !std::isfinite(var)) return kNaN;
+  const double g = var / (2.0 * mean);
+  const double h = 2.0 * mean * mean / var;
+  const boost::math::chi_squared_distribution<double> chi2(h);
+  return g * boost::math::quantile(boost::math::complement(chi2, probability));
+}
+
+// QAICc = χ²/ĉ + 2k + 2k(k+1)/(n − k − 1) (Burnham & Anderson 2002, eq. 6.3 with the small-sample
+// term of AICc); +∞ when n − k − 1 ≤ 0.
+double QuasiAicc(double chi2, double c_hat, int k, double n) {
+  const double denom = n - k - 1.0;
+  if (!(denom > 0.0)) return std::numeric_limits<double>::infinity();
+  return chi2 / c_hat + 2.0 * k + 2.0 * k * (k + 1.0) / denom;
+}
+
+NoiseFit FitFixed(const Problem& base, NoiseModelKind model, const NoiseFitOptions& options, const AllanResult* allan) {
+  RequireEnoughPoints(model, static_cast<std::size_t>(base.tau.size()));
+  Problem p = base;
+  const Eigen::Index n = p.tau.size();
+  p.use[kColQ] = model != NoiseModelKind::kNK;
+  p.use[kColR] = model == NoiseModelKind::kNKGMR;
 
   // Iteratively reweighted: w = edf / (2 v²), v the measured values first, then the model's.
   Eigen::VectorXd v = p.avar;
@@ -171,23 +208,23 @@ NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>
   for (int pass = 0; pass < std::max(1, options.reweight_passes); ++pass) {
     sqrt_w = (p.edf.array() / 2.0).sqrt() / v.array();
     fit = Profile(p, sqrt_w, options.t_b_grid_points);
-    const Eigen::VectorXd model = Basis(p, fit.t_b) * fit.solution.theta;
-    v = model.cwiseMax(1e-3 * p.avar);  // guard: never a zero weight denominator
+    const Eigen::VectorXd model_values = Basis(p, fit.t_b) * fit.solution.theta;
+    v = model_values.cwiseMax(1e-3 * p.avar);  // guard: never a zero weight denominator
   }
 
   NoiseFit out;
-  out.model = options.model;
+  out.model = model;
   const Eigen::Vector4d& th = fit.solution.theta;
   out.terms.n = std::sqrt(th[kColN]);
   out.terms.k = std::sqrt(th[kColK]);
   out.terms.q_b = p.use[kColQ] ? th[kColQ] : 0.0;
   out.terms.t_b = p.use[kColQ] ? fit.t_b : 0.0;
   out.terms.r = p.use[kColR] ? std::sqrt(th[kColR]) : 0.0;
-  out.model_avar.resize(tau.size());
-  const Eigen::VectorXd model = Basis(p, fit.t_b) * th;
-  for (Eigen::Index i = 0; i < n; ++i) out.model_avar[static_cast<std::size_t>(i)] = model[i];
+  out.model_avar.resize(static_cast<std::size_t>(n));
+  const Eigen::VectorXd model_values = Basis(p, fit.t_b) * th;
+  for (Eigen::Index i = 0; i < n; ++i) out.model_avar[static_cast<std::size_t>(i)] = model_values[i];
 
-  // Free parameters and the Jacobian of the weighted model with respect to (N, K, T_B, Q_B, R).
+  // Free parameters and the Jacobian of the model with respect to (N, K, T_B, Q_B, R).
   std::vector<std::string> names;
   std::vector<Eigen::VectorXd> derivative;
   auto add = [&](const std::string& name, bool free, const Eigen::VectorXd& d) {
@@ -215,17 +252,43 @@ NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>
   }
   if (p.use[kColR]) add("R", th[kColR] > 0.0, out.terms.r * p.tau.array().square().matrix());
 
+  // The covariance of the estimates under the fitted model, whitened: Σ̃ = W^{1/2} C W^{1/2}.
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd covariance;
+  if (allan != nullptr && options.correlated_errors && AllanCovarianceAvailable(allan->estimator, allan->length) &&
+      ModelAvar(out.terms, p.tau[0]) > 0.0) {
+    // The rate ramp: its f^-3 spectrum has no finite Allan covariance (eq. 2.18 diverges) and a
+    // deterministic ramp makes C nearly rank one, so R's share of each estimate enters as an
+    // independent chi-squared fluctuation at the estimate's EDF: 2(σ²(τ)² − σ²_{N,K,GM}(τ)²)/edf
+    // is added to the diagonal (without it the ramp-dominated smooth errors of issue 13 got a
+    // misfit point near 0 and n_eff ≈ 1).
+    NoiseTerms stochastic = out.terms;
+    stochastic.r = 0.0;
+    covariance = ModelAvar(stochastic, p.tau[0]) > 0.0 ? AllanCovariance(stochastic, *allan)
+                                                       : Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double total = model_values[i], rest = ModelAvar(stochastic, p.tau[i]);
+      covariance(i, i) += 2.0 * (total * total - rest * rest) / p.edf[i];
+    }
+    sigma = sqrt_w.asDiagonal() * covariance * sqrt_w.asDiagonal();
+    out.se_method = "correlated";
+  }
+
   out.se = {kNaN, kNaN, kNaN, kNaN, kNaN};
+  Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(n, n);
   if (!names.empty()) {
     Eigen::MatrixXd j(n, static_cast<Eigen::Index>(names.size()));
     for (std::size_t c = 0; c < names.size(); ++c) j.col(static_cast<Eigen::Index>(c)) = sqrt_w.cwiseProduct(derivative[c]);
-    // (JᵀJ)⁻¹ through the QR of J (better conditioned than forming JᵀJ).
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(j);
-    if (qr.rank() == j.cols()) {
+    const Eigen::Index rank = qr.rank();
+    const Eigen::MatrixXd q1 = qr.householderQ() * Eigen::MatrixXd::Identity(n, rank);
+    projection -= q1 * q1.transpose();
+    if (rank == j.cols()) {
+      // (JᵀWJ)⁻¹ through the QR of W^{1/2}J (better conditioned than forming JᵀWJ), then the sandwich.
       const Eigen::MatrixXd r = qr.matrixR().topLeftCorner(j.cols(), j.cols()).triangularView<Eigen::Upper>();
       const Eigen::MatrixXd r_inv = r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(j.cols(), j.cols()));
-      const Eigen::MatrixXd cov_permuted = r_inv * r_inv.transpose();
-      const Eigen::MatrixXd cov = qr.colsPermutation() * cov_permuted * qr.colsPermutation().transpose();
+      const Eigen::MatrixXd bread = qr.colsPermutation() * (r_inv * r_inv.transpose()) * qr.colsPermutation().transpose();
+      const Eigen::MatrixXd cov = out.se_method == "correlated" ? Eigen::MatrixXd(bread * j.transpose() * sigma * j * bread) : bread;
       for (std::size_t c = 0; c < names.size(); ++c) {
         const double se = std::sqrt(cov(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)));
         if (names[c] == "N") out.se.n = se;
@@ -236,14 +299,98 @@ NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>
       }
     }
   }
-  out.chi2 = (sqrt_w.cwiseProduct(p.avar - model)).squaredNorm();
+  out.chi2 = (sqrt_w.cwiseProduct(p.avar - model_values)).squaredNorm();
   out.dof = static_cast<int>(n) - static_cast<int>(names.size());
   out.reduced_chi2 = out.dof > 0 ? out.chi2 / out.dof : kNaN;
+  double point = MisfitPoint(projection, sigma, options.misfit_probability);
+  if (!std::isfinite(point) && out.se_method == "correlated") {
+    point = MisfitPoint(projection, Eigen::MatrixXd::Identity(n, n), options.misfit_probability);
+  }
+  out.misfit_threshold = out.dof > 0 ? point / out.dof : kNaN;
+  out.misfit = out.dof > 0 && std::isfinite(point) && out.chi2 > point;
+  out.effective_points = covariance.size() > 0 ? EffectiveCount(covariance) : static_cast<double>(n);
+  out.aicc = QuasiAicc(out.chi2, std::max(1.0, static_cast<double>(n) / out.effective_points), ParameterCount(model),
+                       static_cast<double>(n));
   return out;
 }
 
+NoiseFit Fit(const Problem& p, const NoiseFitOptions& options, const AllanResult* allan) {
+  if (options.model != NoiseModelKind::kAuto) return FitFixed(p, options.model, options, allan);
+  RequireEnoughPoints(NoiseModelKind::kNK, static_cast<std::size_t>(p.tau.size()));
+  std::vector<NoiseFit> fits;
+  std::vector<NoiseModelScore> scores;
+  std::size_t best = 0;
+  for (NoiseModelKind m : {NoiseModelKind::kNK, NoiseModelKind::kNKGM, NoiseModelKind::kNKGMR}) {
+    NoiseModelScore score;
+    score.model = m;
+    if (p.tau.size() < ParameterCount(m)) {
+      score.aicc = std::numeric_limits<double>::infinity();
+      score.chi2 = score.reduced_chi2 = score.effective_points = kNaN;
+      scores.push_back(score);
+      continue;
+    }
+    NoiseFit f = FitFixed(p, m, options, allan);
+    score.chi2 = f.chi2;
+    score.dof = f.dof;
+    score.reduced_chi2 = f.reduced_chi2;
+    score.effective_points = f.effective_points;
+    score.aicc = f.aicc;
+    score.misfit = f.misfit;
+    if (fits.empty() || f.aicc < fits[best].aicc) best = fits.size();
+    fits.push_back(std::move(f));
+    scores.push_back(score);
+  }
+  // QAICc: one variance-inflation factor ĉ = n / n_eff for every candidate, from the most general
+  // model fitted (Burnham & Anderson 2002, §6.2: ĉ from the global model).
+  const double c_hat = std::max(1.0, static_cast<double>(p.tau.size()) / fits.back().effective_points);
+  best = 0;
+  for (std::size_t i = 0, f = 0; i < scores.size(); ++i) {
+    if (!std::isfinite(scores[i].chi2)) continue;
+    const int k = ParameterCount(scores[i].model);
+    scores[i].aicc = QuasiAicc(scores[i].chi2, c_hat, k, static_cast<double>(p.tau.size()));
+    fits[f].aicc = scores[i].aicc;
+    if (fits[f].aicc < fits[best].aicc) best = f;
+    ++f;
+  }
+  NoiseFit chosen = std::move(fits[best]);
+  chosen.automatic = true;
+  chosen.candidates = std::move(scores);
+  return chosen;
+}
+
+}  // namespace
+
+int NoiseFit::BoundMask() const {
+  int mask = 0;
+  for (const std::string& name : at_bound) {
+    if (name == "N") mask |= kBoundN;
+    if (name == "K") mask |= kBoundK;
+    if (name == "T_B") mask |= kBoundTB;
+    if (name == "Q_B") mask |= kBoundQB;
+    if (name == "R") mask |= kBoundR;
+  }
+  return mask;
+}
+
+std::string NoiseFitWarning(NoiseModelKind model, double reduced_chi2, double threshold) {
+  if (!(reduced_chi2 > threshold)) return "";
+  char text[160];
+  std::snprintf(text, sizeof text, "%s does not describe the data: reduced chi2 %.3g > %.3g (99.9 %% point)",
+                NoiseModelName(model).c_str(), reduced_chi2, threshold);
+  return text;
+}
+
+std::string NoiseFitWarning(const NoiseFit& fit) {
+  return fit.misfit ? NoiseFitWarning(fit.model, fit.reduced_chi2, fit.misfit_threshold) : "";
+}
+
+NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>& avar,
+                       const std::vector<double>& edf, const NoiseFitOptions& options) {
+  return Fit(MakeProblem(tau, avar, edf), options, nullptr);
+}
+
 NoiseFit FitNoiseModel(const AllanResult& result, const AllanIntervals& intervals, const NoiseFitOptions& options) {
-  return FitNoiseModel(result.tau, result.avar, intervals.edf, options);
+  return Fit(MakeProblem(result.tau, result.avar, intervals.edf), options, &result);
 }
 
 SlopeReadouts ReadSlopes(const AllanResult& result, double slope_tolerance) {
@@ -281,6 +428,7 @@ std::string NoiseModelName(NoiseModelKind model) {
     case NoiseModelKind::kNK: return "nk";
     case NoiseModelKind::kNKGM: return "nkgm";
     case NoiseModelKind::kNKGMR: return "nkgmr";
+    case NoiseModelKind::kAuto: return "auto";
   }
   return "?";
 }
@@ -289,7 +437,8 @@ NoiseModelKind ParseNoiseModel(const std::string& name) {
   if (name == "nk") return NoiseModelKind::kNK;
   if (name == "nkgm") return NoiseModelKind::kNKGM;
   if (name == "nkgmr") return NoiseModelKind::kNKGMR;
-  throw std::invalid_argument("The noise model '" + name + "' is not one of nk, nkgm, nkgmr.");
+  if (name == "auto") return NoiseModelKind::kAuto;
+  throw std::invalid_argument("The noise model '" + name + "' is not one of nk, nkgm, nkgmr, auto.");
 }
 
 }  // namespace vodoe::estimation

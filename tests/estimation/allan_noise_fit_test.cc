@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -17,12 +18,13 @@ namespace {
 
 // Noiseless curves: the profile + NNLS must land on the generating terms.
 constexpr double kExactRelative = 1e-5;
-// The standard errors treat the τ of the octave grid as independent (noise_fit.h). Measured over
-// 12 seeds of the series below, the RMS of z = (est − true)/se is about 1.1 for N, T_B and Q_B
-// and about 1.9 for K (read from the few longest, strongly correlated τ). So: every |z| below
-// kSeMultiple, the RMS z below kRmsZ, and the mean z (bias) within 3/√seeds + kMeanZSlack.
-constexpr double kSeMultiple = 6.0;
-constexpr double kRmsZ = 2.5;
+// The standard errors include the correlation of the τ estimates (noise_fit.h). With the
+// independent-τ errors of before, the RMS of z = (est − true)/se over 12 seeds of the series
+// below was about 1.1 for N, T_B and Q_B and about 1.9 for K; allan_fit_honesty_test.cc checks
+// the coverage of the corrected intervals. Here: every |z| below kSeMultiple, the RMS z below
+// kRmsZ, and the mean z (bias) within 3/√seeds + kMeanZSlack.
+constexpr double kSeMultiple = 4.0;
+constexpr double kRmsZ = 1.6;
 constexpr double kMeanZSlack = 0.5;
 
 // Terms in the range of the thesis' fits at the VO rate; each dominates somewhere on the grid.
@@ -98,6 +100,7 @@ TEST(AllanNoiseFitTest, RecoversSimulatedTermsWithinStandardErrorsWithoutBias) {
     }
   }
   for (int j = 0; j < 4; ++j) {
+    std::printf("%s: mean z %.2f, RMS z %.2f over %d seeds\n", names[j], z_sum[j] / seeds, std::sqrt(z_squares[j] / seeds), seeds);
     EXPECT_LT(std::abs(z_sum[j] / seeds), 3.0 / std::sqrt(seeds) + kMeanZSlack) << names[j];
     EXPECT_LT(std::sqrt(z_squares[j] / seeds), kRmsZ) << names[j];
   }

@@ -1,0 +1,136 @@
+// `vodoe fit MANIFEST --out SCENARIO.yaml [--split FACTOR] [--select p<0.05|topK]
+// [--format table|json]`: the loop from real logs to the simulator. The logged campaign of the
+// manifest is analysed as `vodoe analyze` analyses it (doe/logged_campaign.h: per flight the
+// VO error, its Allan variance and noise-term fit per axis), then every noise coefficient of the
+// analysis' model on every axis is modelled over the flights as the thesis did (chapter 4:
+// ANOVA of the main effects, the terms the rule selects, least squares in natural units, one
+// model per level of --split), and a scenario is written whose error_model.noise.source: models
+// reproduces them, with the campaign's factors and design (doe/noise_term_models.h); `vodoe run
+// SCENARIO.yaml` then simulates campaigns with that noise.
+//
+// Output: one line per model — coefficient, axis, split level, the selected terms, the
+// coefficients with their standard errors, R² — and the path written. JSON:
+// {"manifest","scenario","split","models":[{"coefficient","axis","split_level","terms":[…],
+//  "coefficients":[{"name","estimate","std_error","p"}],"r_squared","residual_sd","df_residual"}],
+//  "misfits": number of flight axes whose noise model did not describe the data}.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "doe/logged_campaign.h"
+#include "doe/manifest.h"
+#include "doe/noise_term_models.h"
+
+namespace po = boost::program_options;
+
+namespace vodoe::cli {
+namespace {
+
+nlohmann::ordered_json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    if (!out) throw std::runtime_error("Cannot write the scenario '" + partial + "'; check that its directory exists.");
+    out << text;
+    if (!out.flush()) throw std::runtime_error("Writing the scenario '" + partial + "' failed (disk full?).");
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
+}
+
+}  // namespace
+
+int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
+  po::options_description desc(
+      "vodoe fit MANIFEST --out SCENARIO.yaml [options]\n"
+      "Analyses a logged campaign as vodoe analyze does, models every noise term per axis over the flights "
+      "(ANOVA-driven terms, least squares in natural units, split by a factor) and writes a scenario whose "
+      "error model reproduces them");
+  desc.add_options()("manifest", po::value<std::string>()->required(), "campaign manifest (YAML), as for vodoe analyze")(
+      "out", po::value<std::string>()->required(), "the scenario file to write")(
+      "split", po::value<std::string>(), "a two-level factor to model separately by level (the thesis' yaw following)")(
+      "select", po::value<std::string>()->default_value("p<0.05"),
+      "term selection: p<ALPHA (terms with p < ALPHA in the ANOVA of the main effects) or topK (the K largest F)");
+  const std::vector<std::string> formats = {"table", "json"};
+  AddFormatOption(desc, formats);
+  po::variables_map vm;
+  if (!ParseCommandLine(args, desc, {"manifest"}, vm, out)) return 0;
+  const OutputFormat format = ParseFormat(vm, formats);
+  const auto rule = ParseSelectionRule(vm["select"].as<std::string>());
+  if (!rule) throw UsageError("--select needs a rule, p<ALPHA or topK");
+
+  const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
+  const doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
+  doe::NoiseTermModelOptions options;
+  options.rule = *rule;
+  if (vm.count("split")) options.split_by = vm["split"].as<std::string>();
+  const doe::NoiseTermModels models = doe::FitNoiseTermModels(campaign.results, options);
+  const std::string path = vm["out"].as<std::string>();
+  WriteText(path, doe::FittedScenarioYaml(manifest, campaign, models));
+  int misfits = 0;
+  for (const doe::FlightResult& f : campaign.results.flights) {
+    for (const doe::AxisNoiseResult& a : f.noise) misfits += a.misfit ? 1 : 0;
+  }
+
+  if (format == OutputFormat::kJson) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const doe::CoefficientModelFit& m : models.fits) {
+      nlohmann::ordered_json coefficients = nlohmann::ordered_json::array();
+      for (const estimation::Coefficient& c : m.model.fit.coefficients) {
+        coefficients.push_back({{"name", c.name}, {"estimate", c.estimate}, {"std_error", Finite(c.std_error)}, {"p", Finite(c.p)}});
+      }
+      list.push_back({{"coefficient", m.coefficient},
+                      {"axis", doe::kAxisNames[static_cast<std::size_t>(m.axis)]},
+                      {"split_level", m.split_level},
+                      {"terms", m.model.selection.names},
+                      {"coefficients", coefficients},
+                      {"r_squared", Finite(m.model.fit.r_squared)},
+                      {"residual_sd", Finite(m.model.fit.residual_sd)},
+                      {"df_residual", m.model.fit.df_residual}});
+    }
+    out << nlohmann::ordered_json{{"manifest", manifest.name},
+                                  {"scenario", path},
+                                  {"split", models.split_factor},
+                                  {"models", list},
+                                  {"misfits", misfits}}
+               .dump(2)
+        << "\n";
+    return 0;
+  }
+  out << "vodoe fit: " << manifest.name << ", " << campaign.flights.size() << " logged flights, noise model "
+      << estimation::NoiseModelName(manifest.analysis.noise_model) << ", terms selected by ANOVA ("
+      << vm["select"].as<std::string>() << ")" << (models.split_factor.empty() ? "" : ", split by " + models.split_factor)
+      << "\n";
+  for (const doe::CoefficientModelFit& m : models.fits) {
+    std::ostringstream line;
+    line << "  " << std::left << std::setw(4) << m.coefficient << doe::kAxisNames[static_cast<std::size_t>(m.axis)];
+    if (!m.split_level.empty()) line << "  " << models.split_factor << "=" << m.split_level;
+    line << "  " << m.coefficient << " =";
+    for (const estimation::Coefficient& c : m.model.fit.coefficients) {
+      line << std::setprecision(4) << " " << (c.name == "(Intercept)" ? "" : "+ ") << c.estimate << " (± " << c.std_error
+           << ")" << (c.name == "(Intercept)" ? "" : "·" + c.name);
+    }
+    line << "  R² " << std::setprecision(3) << m.model.fit.r_squared;
+    out << line.str() << "\n";
+  }
+  if (misfits > 0) {
+    out << "warning: on " << misfits << " flight axes the noise model does not describe the data (vodoe analyze lists "
+           "them); the models above are fitted to those terms all the same\n";
+  }
+  out << "wrote " << path << " (error_model.noise.source: models; vodoe run " << path << " simulates it)\n";
+  return 0;
+}
+
+}  // namespace vodoe::cli

@@ -1,0 +1,247 @@
+#include "doe/noise_term_models.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "doe/analysis_spec.h"
+#include "estimation/linear_model/factorial_data.h"
+#include "estimation/linear_model/model_terms.h"
+#include "sim/vo_error/noise_coefficients.h"
+
+namespace vodoe::doe {
+namespace {
+
+constexpr const char* kCoefficients[5] = {"N", "K", "T_B", "Q_B", "R"};
+
+double TermOf(const estimation::NoiseTerms& t, int c) {
+  switch (c) {
+    case 0: return t.n;
+    case 1: return t.k;
+    case 2: return t.t_b;
+    case 3: return t.q_b;
+    default: return t.r;
+  }
+}
+
+int CoefficientCount(estimation::NoiseModelKind model) {
+  switch (model) {
+    case estimation::NoiseModelKind::kNK: return 2;
+    case estimation::NoiseModelKind::kNKGM: return 4;
+    case estimation::NoiseModelKind::kNKGMR:
+    case estimation::NoiseModelKind::kAuto: return 5;
+  }
+  return 5;
+}
+
+std::string Number(double v) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+// A YAML scalar that reads back as this exact text (double-quoted, escaped).
+std::string Quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string TauGridName(estimation::TauGrid grid) {
+  switch (grid) {
+    case estimation::TauGrid::kOctave: return "octave";
+    case estimation::TauGrid::kDecade: return "decade";
+    case estimation::TauGrid::kAll: return "all";
+    case estimation::TauGrid::kExplicit: break;
+  }
+  return "octave";
+}
+
+}  // namespace
+
+NoiseTermModels FitNoiseTermModels(const CampaignResults& results, const NoiseTermModelOptions& options) {
+  estimation::ValidateRule(options.rule);
+  const Design& design = results.design;
+  const std::size_t flights = results.flights.size();
+  if (flights != design.runs.size()) {
+    throw std::invalid_argument("The campaign has " + std::to_string(flights) + " flights but " +
+                                std::to_string(design.runs.size()) + " runs; the noise-term models need one flight per run.");
+  }
+  NoiseTermModels out;
+  std::optional<std::size_t> split;
+  if (options.split_by) {
+    for (std::size_t i = 0; i < design.factors.size(); ++i) {
+      if (design.factors[i].name == *options.split_by) split = i;
+    }
+    if (!split) {
+      std::string known;
+      for (const Factor& f : design.factors) known += (known.empty() ? "" : ", ") + f.name;
+      throw std::invalid_argument("The split factor '" + *options.split_by + "' is not a factor of the campaign (" + known + ").");
+    }
+    if (design.factors[*split].LevelCount() != 2) {
+      throw std::invalid_argument("The split factor '" + *options.split_by + "' has " +
+                                  std::to_string(design.factors[*split].LevelCount()) +
+                                  " levels; the scenario's with_yf / without_yf models need exactly two.");
+    }
+    out.split_factor = *options.split_by;
+    out.split_levels = design.factors[*split].labels;
+  }
+  // Regressors: every factor but the split one, in natural units (a qualitative factor as its
+  // level index, the simulator's coding); the split factor last, as text.
+  estimation::FactorialData data;
+  std::size_t regressors = 0;
+  for (std::size_t i = 0; i < design.factors.size(); ++i) {
+    if (split && i == *split) continue;
+    Eigen::VectorXd v(static_cast<Eigen::Index>(flights));
+    for (std::size_t k = 0; k < flights; ++k) {
+      const FactorSetting& s = design.runs[k].levels[i];
+      v[static_cast<Eigen::Index>(k)] = design.factors[i].IsQuantitative() ? s.value : static_cast<double>(s.level_index);
+    }
+    data.AddQualitativeNumeric(design.factors[i].name, v);
+    ++regressors;
+  }
+  if (split) {
+    std::vector<std::string> labels;
+    for (std::size_t k = 0; k < flights; ++k) labels.push_back(design.runs[k].levels[*split].label);
+    data.AddQualitative(out.split_factor, labels);
+  }
+  const estimation::ModelTerms terms = estimation::ModelTerms::MainEffects(regressors);
+
+  for (int c = 0; c < CoefficientCount(results.noise_model); ++c) {
+    for (int a = 0; a < kAxes; ++a) {
+      Eigen::VectorXd y(static_cast<Eigen::Index>(flights));
+      for (std::size_t k = 0; k < flights; ++k) {
+        y[static_cast<Eigen::Index>(k)] = TermOf(results.flights[k].noise[static_cast<std::size_t>(a)].fit, c);
+      }
+      const std::string response = std::string(kCoefficients[c]) + "_" + kAxisNames[static_cast<std::size_t>(a)];
+      std::vector<estimation::SelectedModel> fits;
+      try {
+        fits = estimation::SelectAndFit(data, y, terms, options.rule,
+                                        split ? std::optional<std::string>(out.split_factor) : std::nullopt);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("The model of " + response + " cannot be fitted: " + e.what());
+      }
+      for (estimation::SelectedModel& m : fits) {
+        CoefficientModelFit f;
+        f.coefficient = kCoefficients[c];
+        f.axis = a;
+        f.split_level = m.split_level;
+        f.with_yf = split && m.split_level == out.split_levels[1];
+        sim::LinearCoefficientModel lin;
+        lin.present = true;
+        lin.terms = m.selection.names;
+        for (const estimation::Coefficient& coef : m.fit.coefficients) lin.coef.push_back(coef.estimate);
+        sim::CoefficientModels& set = f.with_yf ? out.models.with_yf : out.models.without_yf;
+        set[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)] = lin;
+        if (!split) out.models.with_yf[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)] = lin;
+        f.model = std::move(m);
+        out.fits.push_back(std::move(f));
+      }
+    }
+  }
+  return out;
+}
+
+std::string FittedScenarioYaml(const Manifest& manifest, const LoggedCampaign& campaign, const NoiseTermModels& models) {
+  const CampaignResults& results = campaign.results;
+  const Design& design = results.design;
+  std::ostringstream y;
+  y << "# Written by `vodoe fit` from the logged campaign '" << manifest.name << "' (" << manifest.source << ", "
+    << results.flights.size() << " flights): the per-factor models of the noise terms fitted to its flights\n"
+       "# (ANOVA-driven terms, least squares in natural units";
+  if (!models.split_factor.empty()) y << ", split by " << models.split_factor;
+  y << "), so that `vodoe run` simulates campaigns with the same noise.\n";
+  y << "name: " << Quoted(manifest.name + "-fitted") << "\n";
+  y << "description: " << Quoted("noise-term models fitted by vodoe fit to the logged campaign " + manifest.name) << "\n";
+  y << "seed: 1\n";
+  y << "factors:\n";
+  for (const Factor& f : manifest.factors) {
+    y << "  - {name: " << Quoted(f.name);
+    if (!f.unit.empty()) y << ", unit: " << Quoted(f.unit);
+    y << ", levels: [";
+    for (std::size_t i = 0; i < f.labels.size(); ++i) {
+      y << (i ? ", " : "") << (f.IsQuantitative() ? Number(f.values[i]) : Quoted(f.labels[i]));
+    }
+    y << "]" << (f.IsQuantitative() ? "" : ", kind: qualitative") << "}\n";
+  }
+  // Replicates: flights per cell of the full factorial (the largest count when unbalanced).
+  std::map<int, int> per_cell;
+  for (const DesignRun& run : design.runs) ++per_cell[run.design_point];
+  int replicates = 1, fewest = 1 << 30;
+  for (const auto& [cell, count] : per_cell) {
+    replicates = std::max(replicates, count);
+    fewest = std::min(fewest, count);
+  }
+  if (static_cast<int>(per_cell.size()) < design.design_points || fewest != replicates) {
+    y << "# The logged campaign was unbalanced (" << per_cell.size() << " of " << design.design_points
+      << " cells flown, " << (per_cell.size() < static_cast<std::size_t>(design.design_points) ? 0 : fewest) << " to "
+      << replicates << " flights per cell): the design below is the full factorial with the largest count.\n";
+  }
+  y << "design: {type: full, replicates: " << replicates << ", randomize: true}\n";
+  // The flight: the logs' VO rate; the height, TAV and yaw-following factors by name when the
+  // campaign has them (the trajectory of the thesis otherwise).
+  std::vector<double> rates;
+  for (const IngestedFlight& f : campaign.flights) rates.push_back(f.rate_hz);
+  std::sort(rates.begin(), rates.end());
+  const double rate = rates.empty() ? 15.0 : rates[rates.size() / 2];
+  auto has = [&](const std::string& name, bool numeric) {
+    for (const Factor& f : manifest.factors) {
+      if (f.name == name && (!numeric || f.IsQuantitative())) return true;
+    }
+    return false;
+  };
+  y << "flight:\n  factors: {";
+  std::string sep;
+  if (has("height", true)) {
+    y << "height: height";
+    sep = ", ";
+  } else {
+    y << "height: \"\"";
+    sep = ", ";
+  }
+  y << sep << (has("tav", true) ? "tav: tav" : "tav: \"\"");
+  if (!models.split_factor.empty()) {
+    y << ", yaw_following: " << Quoted(models.split_factor) << ", yaw_following_on: " << Quoted(models.split_levels[1]);
+  } else {
+    y << ", yaw_following: \"\"";
+  }
+  y << "}\n  vo: {rate: " << Number(rate) << "}\n";
+  y << "error_model:\n  components: [noise]\n  noise:\n    source: models\n    non_positive_policy: thesis\n"
+       "    models:\n";
+  auto write_set = [&](const char* key, const sim::CoefficientModels& set) {
+    y << "      " << key << ":\n";
+    for (int c = 0; c < 5; ++c) {
+      bool any = false;
+      for (int a = 0; a < kAxes; ++a) any = any || set[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)].present;
+      if (!any) continue;
+      y << "        " << kCoefficients[c] << ":\n";
+      for (int a = 0; a < kAxes; ++a) {
+        const sim::LinearCoefficientModel& m = set[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)];
+        if (!m.present) continue;
+        y << "          " << kAxisNames[static_cast<std::size_t>(a)] << ": {terms: [";
+        for (std::size_t i = 0; i < m.terms.size(); ++i) y << (i ? ", " : "") << Quoted(m.terms[i]);
+        y << "], coef: [";
+        for (std::size_t i = 0; i < m.coef.size(); ++i) y << (i ? ", " : "") << Number(m.coef[i]);
+        y << "]}\n";
+      }
+    }
+  };
+  write_set("without_yf", models.models.without_yf);
+  if (!models.split_factor.empty()) write_set("with_yf", models.models.with_yf);
+  const AnalysisSpec& a = manifest.analysis;
+  y << "analysis:\n  noise_model: " << estimation::NoiseModelName(a.noise_model) << "\n  taus: " << TauGridName(a.taus)
+    << "\n  estimator: " << (a.estimator == estimation::AllanEstimator::kNonOverlapping ? "non_overlapping" : "overlapping")
+    << "\n  ident: {method: " << estimation::ToString(a.ident.method) << ", order: " << a.ident.order
+    << ", block_rows: " << a.ident.block_rows << ", feedthrough: " << (a.ident.feedthrough ? "true" : "false")
+    << "}\n  anova: {model: " << AnovaModelChoiceName(a.anova.model) << ", sstype: " << a.anova.sstype
+    << ", alpha: " << Number(a.anova.alpha) << "}\n";
+  return y.str();
+}
+
+}  // namespace vodoe::doe

@@ -1,0 +1,221 @@
+#include "estimation/allan/allan_covariance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace vodoe::estimation {
+
+namespace {
+
+// The discrete processes of the header, from the continuous coefficients of eq. 2.19.
+struct DiscreteTerms {
+  long double s2 = 0.0;      // white, per-sample variance N² fs
+  long double q = 0.0;       // random walk, step variance K² / fs
+  long double gm_var = 0.0;  // Gauss–Markov stationary variance Q_B T_B / 2
+  long double phi = 0.0;     // its lag-1 correlation e^{−1/(fs T_B)}
+  bool gm = false;
+  double ramp = 0.0;         // R, rate units per second
+};
+
+DiscreteTerms Discretise(const NoiseTerms& t, double rate_hz) {
+  DiscreteTerms d;
+  d.s2 = static_cast<long double>(t.n) * t.n * rate_hz;
+  d.q = static_cast<long double>(t.k) * t.k / rate_hz;
+  if (t.q_b != 0.0) {
+    if (!(t.t_b > 0.0)) {
+      std::ostringstream msg;
+      msg << "The Allan covariance needs a positive Gauss-Markov time constant with Q_B = " << t.q_b << "; got T_B = "
+          << t.t_b << " s.";
+      throw std::invalid_argument(msg.str());
+    }
+    d.gm = true;
+    d.gm_var = static_cast<long double>(t.q_b) * t.t_b / 2.0L;
+    d.phi = std::exp(-1.0L / (static_cast<long double>(rate_hz) * t.t_b));
+  }
+  d.ramp = t.r;
+  return d;
+}
+
+// K_S(h), h ≥ 0, the generalised covariance of the header (long double: the parts cancel).
+long double GeneralisedCovariance(const DiscreteTerms& d, long double h) {
+  long double v = -0.5L * d.s2 * h + d.q * (h * h * h - h) / 12.0L;
+  if (d.gm) {
+    const long double one_minus = 1.0L - d.phi;
+    v += -d.gm_var * h * (1.0L + d.phi) / (2.0L * one_minus) -
+         d.gm_var * d.phi * std::expm1(h * std::log(d.phi)) / (one_minus * one_minus);
+  }
+  return v;
+}
+
+constexpr long double kW[3] = {1.0L, -2.0L, 1.0L};
+
+class PairSums {
+ public:
+  PairSums(const DiscreteTerms& d, const std::vector<long double>& table, std::int64_t mi, std::int64_t mj)
+      : d_(d), table_(table), mi_(mi), mj_(mj) {
+    scale_ = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
+    if (d.gm) {
+      const long double b = d.gm_var * d.phi / ((1.0L - d.phi) * (1.0L - d.phi));
+      const long double fi = 1.0L - std::pow(d.phi, static_cast<long double>(mi));
+      const long double fj = 1.0L - std::pow(d.phi, static_cast<long double>(mj));
+      tail_ = -b * fi * fi * fj * fj * scale_;
+    }
+  }
+  // c_ij(d) where the windows overlap: −2 m_j < d < 2 m_i.
+  long double Inside(std::int64_t lag) const {
+    long double c = 0.0L;
+    for (int p = 0; p < 3; ++p) {
+      for (int q = 0; q < 3; ++q) {
+        const std::int64_t h = lag + q * mj_ - p * mi_;
+        c += kW[p] * kW[q] * table_[static_cast<std::size_t>(h < 0 ? -h : h)];
+      }
+    }
+    return c * scale_;
+  }
+  // c_ij(d) outside the overlap: only the Gauss–Markov exponential survives.
+  long double Outside(std::int64_t lag) const {
+    if (!d_.gm) return 0.0L;
+    const std::int64_t e = lag >= 2 * mi_ ? lag - 2 * mi_ : -lag - 2 * mj_;
+    return tail_ * std::pow(d_.phi, static_cast<long double>(e));
+  }
+  long double c(std::int64_t lag) const { return (lag > -2 * mj_ && lag < 2 * mi_) ? Inside(lag) : Outside(lag); }
+  long double tail() const { return tail_; }
+
+ private:
+  const DiscreteTerms& d_;
+  const std::vector<long double>& table_;
+  std::int64_t mi_, mj_;
+  long double scale_ = 1.0L, tail_ = 0.0L;
+};
+
+// Σ_{k,l} c(d_kl)² and Σ_{k,l} c(d_kl) for the overlapping estimator: the pairs grouped by lag
+// d = l − k, count(d) = min(n_i, n_j − d) − max(0, −d).
+void OverlappingSums(const PairSums& s, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni, std::int64_t mj,
+                     std::int64_t nj, long double& s2, long double& s1) {
+  auto count = [&](std::int64_t lag) -> long double {
+    return static_cast<long double>(std::min(ni, nj - lag) - std::max<std::int64_t>(0, -lag));
+  };
+  const std::int64_t lo = -(ni - 1), hi = nj - 1;
+  const std::int64_t in_lo = std::max(lo, -2 * mj + 1), in_hi = std::min(hi, 2 * mi - 1);
+  for (std::int64_t lag = in_lo; lag <= in_hi; ++lag) {
+    const long double c = s.Inside(lag), n = count(lag);
+    s2 += n * c * c;
+    s1 += n * c;
+  }
+  if (!d.gm) return;
+  // Geometric tails: c(d) = tail · φ^{d − 2m_i} to the right, tail · φ^{−d − 2m_j} to the left.
+  long double c = s.tail();
+  for (std::int64_t lag = 2 * mi; lag <= hi; ++lag, c *= d.phi) {
+    if (lag < lo) continue;
+    const long double n = count(lag);
+    s2 += n * c * c;
+    s1 += n * c;
+  }
+  c = s.tail();
+  for (std::int64_t lag = -2 * mj; lag >= lo; --lag, c *= d.phi) {
+    if (lag > hi) continue;
+    const long double n = count(lag);
+    s2 += n * c * c;
+    s1 += n * c;
+  }
+}
+
+}  // namespace
+
+bool AllanCovarianceAvailable(AllanEstimator estimator, std::int64_t length) {
+  switch (estimator) {
+    case AllanEstimator::kOverlapping: return length <= kAllanCovarianceMaxLength;
+    case AllanEstimator::kNonOverlapping: return length <= kAllanCovarianceMaxNonOverlappingLength;
+    case AllanEstimator::kModified: return false;
+  }
+  return false;
+}
+
+Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::int64_t length,
+                                const std::vector<std::int64_t>& m, AllanEstimator estimator) {
+  if (estimator == AllanEstimator::kModified) {
+    throw std::invalid_argument("The Allan covariance is implemented for the overlapping and non-overlapping "
+                                "estimators, not for the modified Allan variance.");
+  }
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
+    std::ostringstream msg;
+    msg << "The Allan covariance needs a positive finite sample rate; got " << rate_hz << " Hz.";
+    throw std::invalid_argument(msg.str());
+  }
+  if (!AllanCovarianceAvailable(estimator, length)) {
+    std::ostringstream msg;
+    msg << "The Allan covariance of " << length << " samples with the " << AllanEstimatorName(estimator)
+        << " estimator is beyond its limit of "
+        << (estimator == AllanEstimator::kOverlapping ? kAllanCovarianceMaxLength : kAllanCovarianceMaxNonOverlappingLength)
+        << " samples.";
+    throw std::invalid_argument(msg.str());
+  }
+  const std::int64_t max_m = MaxAveragingFactor(estimator, length);
+  std::int64_t largest = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (m[i] < 1 || m[i] > max_m) {
+      std::ostringstream msg;
+      msg << "Averaging factor " << m[i] << " (entry " << i << ") of the Allan covariance is outside 1 ... " << max_m
+          << " for " << length << " samples.";
+      throw std::invalid_argument(msg.str());
+    }
+    largest = std::max(largest, m[i]);
+  }
+  const DiscreteTerms d = Discretise(terms, rate_hz);
+  // |h| < 2(m_i + m_j) inside the overlap.
+  std::vector<long double> table(static_cast<std::size_t>(4 * largest + 1));
+  for (std::size_t h = 0; h < table.size(); ++h) table[h] = GeneralisedCovariance(d, static_cast<long double>(h));
+
+  const Eigen::Index count = static_cast<Eigen::Index>(m.size());
+  Eigen::MatrixXd cov(count, count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    for (Eigen::Index j = i; j < count; ++j) {
+      const std::int64_t mi = m[static_cast<std::size_t>(i)], mj = m[static_cast<std::size_t>(j)];
+      const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
+      const PairSums sums(d, table, mi, mj);
+      long double s2 = 0.0L, s1 = 0.0L;
+      if (estimator == AllanEstimator::kOverlapping) {
+        OverlappingSums(sums, d, mi, ni, mj, nj, s2, s1);
+      } else {
+        for (std::int64_t k = 0; k < ni; ++k) {
+          for (std::int64_t l = 0; l < nj; ++l) {
+            const long double c = sums.c(l * mj - k * mi);
+            s2 += c * c;
+            s1 += c;
+          }
+        }
+      }
+      const long double mu_i = d.ramp * static_cast<double>(mi) / rate_hz;  // R τ_i
+      const long double mu_j = d.ramp * static_cast<double>(mj) / rate_hz;
+      const long double v = (2.0L * s2 + 4.0L * mu_i * mu_j * s1) /
+                            (4.0L * static_cast<long double>(ni) * static_cast<long double>(nj));
+      cov(i, j) = cov(j, i) = static_cast<double>(v);
+    }
+  }
+  return cov;
+}
+
+Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, const AllanResult& result) {
+  return AllanCovariance(terms, result.rate_hz, result.length, result.m, result.estimator);
+}
+
+double EffectiveCount(const Eigen::MatrixXd& c) {
+  const Eigen::Index n = c.rows();
+  if (n == 0) return 0.0;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double denom = c(i, i) * c(j, j);
+      if (!(denom > 0.0)) {
+        if (i == j) sum += 1.0;
+        continue;
+      }
+      sum += c(i, j) * c(i, j) / denom;
+    }
+  }
+  return static_cast<double>(n) * static_cast<double>(n) / sum;
+}
+
+}  // namespace vodoe::estimation
