@@ -108,7 +108,7 @@ TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
     const char* what;
   };
   const Case cases[] = {
-      {"analysis:\n  noise_model: nkg\n", "user.yaml:5:16: analysis.noise_model", "expected nk, nkgm or nkgmr, found 'nkg'"},
+      {"analysis:\n  noise_model: nkg\n", "user.yaml:5:16: analysis.noise_model", "expected nk, nkgm, nkgmr or auto, found 'nkg'"},
       {"analysis:\n  taus: weekly\n", "user.yaml:5:9: analysis.taus", "found 'weekly'"},
       {"analysis:\n  estimator: modified\n", "user.yaml:5:14: analysis.estimator", "modified Allan variance"},
       {"analysis:\n  estimator: oadev\n", "analysis.estimator", "expected overlapping or non_overlapping"},
