@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/column_checks.h"
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
@@ -83,28 +84,15 @@ int RunAnovaCommand(const std::vector<std::string>& args, std::ostream& out) {
     (covariate ? columns.numeric : columns.text).push_back(f);
   }
   const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>(), columns);
-  const Eigen::VectorXd y = table.Numeric(response, /*allow_non_finite=*/true);
-  for (Eigen::Index i = 0; i < y.size(); ++i) {
-    if (!std::isfinite(y[i])) {
-      throw std::invalid_argument(table.SourceName() + ":" + std::to_string(table.LineOfRow(static_cast<std::size_t>(i))) +
-                                  ": the response '" + response + "' is " + (std::isnan(y[i]) ? "NaN" : "infinite") +
-                                  " in data row " + std::to_string(i + 1) +
-                                  "; ANOVA needs a finite response for every run.");
-    }
-  }
+  const Eigen::VectorXd y = CheckedResponse(table, response);
   estimation::FactorialData data;
   for (const auto& f : factors) {
     if (std::find(covariates.begin(), covariates.end(), f) != covariates.end()) {
-      data.AddCovariate(f, table.Numeric(f));
+      const Eigen::VectorXd x = table.Numeric(f);
+      CheckMagnitude(table, f, x);
+      data.AddCovariate(f, x);
     } else {
-      const std::vector<std::string> labels = table.Text(f);
-      for (std::size_t i = 0; i < labels.size(); ++i) {
-        if (labels[i].empty()) {
-          throw std::invalid_argument(table.SourceName() + ":" + std::to_string(table.LineOfRow(i)) + ": factor '" + f +
-                                      "' is empty in data row " + std::to_string(i + 1) + "; every run needs a level.");
-        }
-      }
-      data.AddQualitative(f, labels);
+      data.AddQualitative(f, CheckedLevels(table, f));
     }
   }
   const estimation::ModelTerms terms = estimation::ModelTerms::Parse(vm["model"].as<std::string>(), data.Names());

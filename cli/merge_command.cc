@@ -17,6 +17,7 @@
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
+#include "results/run_directory_lock.h"
 
 namespace po = boost::program_options;
 
@@ -80,6 +81,9 @@ int RunMergeCommand(const std::vector<std::string>& args, std::ostream& out) {
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
   }
+  // Held until the command ends: a run or another merge writing the same results file is refused.
+  const results::RunDirectoryLock lock = results::RunDirectoryLock::Acquire(
+      dir.empty() ? std::string(".") : dir.string(), fs::path(out_path).stem().string(), "vodoe merge");
   results::WriteCampaignHdf5(out_path, merged);
   std::string report;
   if (!vm.count("no-report")) {

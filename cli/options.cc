@@ -1,10 +1,77 @@
 #include "cli/options.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
 #include "cli/command.h"
 
 namespace po = boost::program_options;
 
 namespace vodoe::cli {
+namespace {
+
+bool AllDigits(const std::string& s, std::size_t from) {
+  return s.size() > from && s.find_first_not_of("0123456789", from) == std::string::npos;
+}
+
+// Checks the words given to integer and real options before Boost converts them: its
+// lexical_cast wraps "-1" into 18446744073709551615 for an unsigned option and accepts "nan"
+// for a real one. Names the option, the word and the range.
+void CheckNumberWords(const po::parsed_options& parsed, const po::options_description& all) {
+  for (const po::option& opt : parsed.options) {
+    const po::option_description* d = all.find_nothrow(opt.string_key, false);
+    if (d == nullptr) continue;
+    const po::value_semantic* v = d->semantic().get();
+    const std::string name = "--" + opt.string_key;
+    for (const std::string& word : opt.value) {
+      if (dynamic_cast<const po::typed_value<std::uint64_t>*>(v) != nullptr ||
+          dynamic_cast<const po::typed_value<unsigned>*>(v) != nullptr) {
+        const bool is_u64 = dynamic_cast<const po::typed_value<std::uint64_t>*>(v) != nullptr;
+        const std::string max = is_u64 ? std::to_string(std::numeric_limits<std::uint64_t>::max())
+                                       : std::to_string(std::numeric_limits<unsigned>::max());
+        bool ok = AllDigits(word, 0);
+        if (ok) {
+          try {
+            const unsigned long long x = std::stoull(word);
+            ok = is_u64 || x <= std::numeric_limits<unsigned>::max();
+          } catch (const std::exception&) {
+            ok = false;
+          }
+        }
+        if (!ok) throw UsageError(name + " must be a whole number from 0 to " + max + ", not '" + word + "'");
+      } else if (dynamic_cast<const po::typed_value<int>*>(v) != nullptr) {
+        bool ok = AllDigits(word, word.rfind('-', 0) == 0 || word.rfind('+', 0) == 0 ? 1 : 0);
+        if (ok) {
+          try {
+            const long long x = std::stoll(word);
+            ok = x >= std::numeric_limits<int>::min() && x <= std::numeric_limits<int>::max();
+          } catch (const std::exception&) {
+            ok = false;
+          }
+        }
+        if (!ok) {
+          throw UsageError(name + " must be a whole number from " + std::to_string(std::numeric_limits<int>::min()) +
+                           " to " + std::to_string(std::numeric_limits<int>::max()) + ", not '" + word + "'");
+        }
+      } else if (dynamic_cast<const po::typed_value<double>*>(v) != nullptr) {
+        bool ok = !word.empty();
+        if (ok) {
+          try {
+            std::size_t used = 0;
+            const double x = std::stod(word, &used);
+            ok = used == word.size() && std::isfinite(x);
+          } catch (const std::exception&) {  // out of range (1e999) or not a number
+            ok = false;
+          }
+        }
+        if (!ok) throw UsageError(name + " must be a finite number, not '" + word + "'");
+      }
+    }
+  }
+}
+
+}  // namespace
 
 bool ParseCommandLine(const std::vector<std::string>& args, const po::options_description& desc,
                       const std::vector<std::string>& positional, po::variables_map& vm,
@@ -15,7 +82,9 @@ bool ParseCommandLine(const std::vector<std::string>& args, const po::options_de
   po::positional_options_description pos;
   for (const auto& name : positional) pos.add(name.c_str(), 1);
   try {
-    po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+    const po::parsed_options parsed = po::command_line_parser(args).options(all).positional(pos).run();
+    CheckNumberWords(parsed, all);
+    po::store(parsed, vm);
     if (vm.count("help")) {
       out << all << "\n";
       return false;

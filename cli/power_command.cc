@@ -33,6 +33,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/power_study.h"
 #include "doe/scenario.h"
@@ -276,8 +277,7 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!(options.target > 0.0 && options.target < 1.0)) {
     throw UsageError("--target must lie strictly between 0 and 1, not " + std::to_string(options.target));
   }
-  options.threads = vm["threads"].as<int>();
-  if (options.threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(options.threads));
+  options.threads = ThreadsOption(vm);
   if (vm.count("responses")) options.responses = SplitList(vm["responses"].as<std::string>());
 
   const std::string name = doe::DisplayName(scenario);

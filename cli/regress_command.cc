@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/column_checks.h"
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
@@ -89,6 +90,7 @@ Eigen::MatrixXd Regressors(const results::CsvTable& table, const std::vector<std
       const Eigen::VectorXd v = table.Numeric(factor);
       for (std::size_t i = 0; i < rows.size(); ++i) column[static_cast<Eigen::Index>(i)] *= v[static_cast<Eigen::Index>(rows[i])];
     }
+    CheckMagnitude(table, terms[k], column, rows);
     x.col(static_cast<Eigen::Index>(k)) = column;
   }
   return x;
@@ -132,7 +134,6 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
   }
   if (!by.empty()) columns.text.push_back(by);
   const results::CsvTable table = results::CsvTable::Read(vm["csv"].as<std::string>(), columns);
-  const Eigen::VectorXd y = table.Numeric(response);
 
   // Groups of rows: all, or one per distinct value of --by (in order of first appearance).
   std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
@@ -155,12 +156,11 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
   nlohmann::ordered_json json_groups = nlohmann::ordered_json::array();
   bool first = true;
   for (const auto& [level, rows] : groups) {
-    Eigen::VectorXd ys(static_cast<Eigen::Index>(rows.size()));
-    for (std::size_t i = 0; i < rows.size(); ++i) ys[static_cast<Eigen::Index>(i)] = y[static_cast<Eigen::Index>(rows[i])];
+    const std::string where = by.empty() ? std::string() : " for " + by + " = " + level;
+    const Eigen::VectorXd ys = CheckedResponse(table, response, rows, where);
     std::vector<std::string> used = terms;
     nlohmann::ordered_json selected;
     estimation::RegressionFit fit;
-    const std::string where = by.empty() ? std::string() : " for " + by + " = " + level;
     try {
       if (rule) {
         // ANOVA of the candidate factors on this group, keep the selected terms.
@@ -172,6 +172,7 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
           const Eigen::VectorXd v = table.Numeric(f);
           Eigen::VectorXd vs(static_cast<Eigen::Index>(rows.size()));
           for (std::size_t i = 0; i < rows.size(); ++i) vs[static_cast<Eigen::Index>(i)] = v[static_cast<Eigen::Index>(rows[i])];
+          CheckMagnitude(table, f, vs, rows);
           data.AddQualitativeNumeric(f, vs);
         }
         const auto fits = estimation::SelectAndFit(

@@ -33,13 +33,16 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/analysis_spec.h"
+#include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/flight_journal.h"
 #include "results/report.h"
+#include "results/run_directory_lock.h"
 
 namespace po = boost::program_options;
 
@@ -128,7 +131,10 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       "seed", po::value<std::uint64_t>(), "master seed of every random stream, instead of the scenario's")(
       "resume", po::bool_switch(), "continue the run in --out from its journal, flying only the missing flights")(
       "shard", po::value<std::string>(), "fly only shard I of N (1-based, e.g. 2/4); merge the shards with vodoe merge")(
-      "no-report", po::bool_switch(), "do not write report.html");
+      "no-report", po::bool_switch(), "do not write report.html")(
+      "max-flights", po::value<std::int64_t>(), "refuse a run (or shard) of more flights (default: the scenario's limits.max_flights, 1000000)")(
+      "max-memory", po::value<double>(), "refuse a run whose estimated memory exceeds this many MB (default: limits.max_memory_mb, or 80% of RAM)")(
+      "max-disk", po::value<double>(), "refuse a run whose estimated output exceeds this many MB (default: limits.max_disk_mb, or the free space of --out)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -136,8 +142,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   const OutputFormat format = ParseFormat(vm, formats);
   const int campaigns = vm["replicates"].as<int>();
   if (campaigns < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(campaigns));
-  const int threads = vm["threads"].as<int>();
-  if (threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(threads));
+  const int threads = ThreadsOption(vm);
   const Shard shard = vm.count("shard") ? ParseShard(vm["shard"].as<std::string>()) : Shard{};
   const bool resume = vm["resume"].as<bool>();
 
@@ -152,24 +157,55 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
                                                                std::to_string(shard.count);
   const std::string journal_path = (dir / (stem + ".journal")).string();
   const std::string results_path = (dir / (stem + ".h5")).string();
-  if (!resume) {
-    for (const std::string& p : {journal_path, results_path}) {
-      std::error_code ec;
-      if (fs::exists(p, ec)) {
-        throw std::runtime_error("'" + p + "' exists from an earlier run; pass --resume to continue that run, or " +
-                                 "choose another --out directory.");
-      }
-    }
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
 
   doe::CampaignRunOptions options;
   options.campaigns = campaigns;
   options.threads = threads;
   options.shard_index = shard.index - 1;
   options.shard_count = shard.count;
+
+  // Everything the run needs is checked before the output directory, its lock or the journal
+  // exists, so that a refused command leaves nothing that would block it once corrected.
+  doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
+  if (vm.count("max-flights")) limits.max_flights = vm["max-flights"].as<std::int64_t>();
+  if (vm.count("max-memory")) limits.max_memory_mb = vm["max-memory"].as<double>();
+  if (vm.count("max-disk")) limits.max_disk_mb = vm["max-disk"].as<double>();
+  if (limits.max_flights < 1) throw UsageError("--max-flights must be at least 1");
+  if (limits.max_memory_mb < 0 || limits.max_disk_mb < 0) throw UsageError("--max-memory and --max-disk must be >= 0 (MB)");
+  const bool report = !vm["no-report"].as<bool>() && shard.count == 1;
+  doe::CheckCampaignNeeds(doe::EstimateCampaignNeeds(static_cast<std::int64_t>(design.runs.size()), campaigns,
+                                                     shard.count, threads, report),
+                          limits, dir.string());
+  try {
+    doe::CheckCampaignInputs(scenario, design, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(doe::LocateInScenario(scenario, e.what()));
+  }
+  const auto check_earlier_run = [&]() {
+    std::error_code ec;
+    if (resume) {
+      if (!fs::exists(journal_path, ec)) {
+        throw std::runtime_error("There is no journal '" + journal_path +
+                                 "' to resume; run without --resume to start the campaign.");
+      }
+      return;
+    }
+    for (const std::string& p : {journal_path, results_path}) {
+      if (fs::exists(p, ec)) {
+        throw std::runtime_error("'" + p + "' exists from an earlier run; pass --resume to continue that run, or " +
+                                 "choose another --out directory.");
+      }
+    }
+  };
+  check_earlier_run();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
+  // Held until the command ends: a second run, resume or merge into the same output is refused.
+  const results::RunDirectoryLock lock =
+      results::RunDirectoryLock::Acquire(dir.string(), stem, resume ? "vodoe run --resume" : "vodoe run");
+  check_earlier_run();  // again under the lock: another process may have started in between
+
   const std::size_t units = doe::CampaignUnits(design, options).size();
 
   results::JournalHeader header;

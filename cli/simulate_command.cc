@@ -16,6 +16,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/design.h"
 #include "doe/flight_setup.h"
@@ -108,6 +109,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   const int run = vm["run"].as<int>(), replicate = vm["replicate"].as<int>(), replicates = vm["replicates"].as<int>();
   if (replicate < 1) throw UsageError("--replicate must be at least 1, not " + std::to_string(replicate));
   if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
+  const int threads = ThreadsOption(vm);
 
   const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
   const doe::Design design = doe::BuildScenarioDesign(scenario);
@@ -119,7 +121,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
   ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =
-      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, vm["threads"].as<int>(), replicate - 1,
+      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, threads, replicate - 1,
                               [&progress] { progress.Advance(); });
   progress.Finish();
   if (vm.count("out")) {

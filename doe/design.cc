@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -124,6 +125,40 @@ std::vector<const DesignRun*> Design::InExecutionOrder() const {
   return ordered;
 }
 
+namespace {
+
+// The largest run sheet BuildDesign builds: a million runs hold ~100 MB and take days to fly;
+// more is a typing error (design.replicates: 1000000000) that would exhaust memory first.
+constexpr double kMaxDesignRuns = 1e6;
+
+// Refuses a run sheet beyond kMaxDesignRuns from the counts alone (in floating point, so that
+// 52 factors or a billion replicates cannot overflow), before any run is built.
+void CheckRunCount(const std::vector<Factor>& factors, const DesignSpec& spec) {
+  double cells = 1.0, qualitative_cells = 1.0;
+  for (const Factor& f : factors) {
+    cells *= static_cast<double>(f.LevelCount());
+    if (!f.IsQuantitative()) qualitative_cells *= static_cast<double>(f.LevelCount());
+  }
+  if (spec.type == DesignType::kFractional) cells = std::ldexp(cells, -spec.fraction);
+  const double blocks = std::max(1, spec.blocks);
+  const double per_replicate = cells + static_cast<double>(std::max(0, spec.center_points)) * blocks * qualitative_cells;
+  const double runs = per_replicate * static_cast<double>(std::max(1, spec.replicates));
+  if (runs <= kMaxDesignRuns) return;
+  std::ostringstream count;
+  count << std::setprecision(3) << runs;
+  const std::string limit = std::to_string(static_cast<long long>(kMaxDesignRuns));
+  if (per_replicate > kMaxDesignRuns) {
+    throw std::invalid_argument("design.type: the factors' level combinations make " + count.str() +
+                                " runs per replicate; a run sheet holds at most " + limit +
+                                " runs (use a fractional design or fewer factors)");
+  }
+  throw std::invalid_argument("design.replicates: " + std::to_string(spec.replicates) + " replicates of " +
+                              std::to_string(static_cast<long long>(per_replicate)) + " runs make " + count.str() +
+                              " runs; a run sheet holds at most " + limit + " runs");
+}
+
+}  // namespace
+
 Design BuildDesign(const std::vector<Factor>& factors, const DesignSpec& spec, std::uint64_t seed) {
   if (factors.empty()) throw std::invalid_argument("design: a design needs at least one factor");
   for (const Factor& f : factors) {
@@ -134,6 +169,7 @@ Design BuildDesign(const std::vector<Factor>& factors, const DesignSpec& spec, s
                                   " level values; give one value per level (NaN for a qualitative level)");
     }
   }
+  CheckRunCount(factors, spec);
   Design d;
   d.factors = factors;
   const int k = static_cast<int>(factors.size());

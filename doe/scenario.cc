@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "doe/design.h"
+#include "doe/resource_limits.h"
 #include "doe/yaml_reader.h"
 #include "embedded_scenarios.h"
 
@@ -19,6 +20,17 @@ bool IsNumericScalar(const YAML::Node& node) {
   try {
     const double v = node.as<double>();
     return std::isfinite(v);
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+// A plain (unquoted) YAML number that is NaN or infinite (.nan, .inf, -.Inf, 1e999): neither a
+// usable level value nor meant as a name.
+bool IsNonFiniteNumber(const YAML::Node& node) {
+  if (!node.IsScalar() || node.Tag() == "!") return false;
+  try {
+    return !std::isfinite(node.as<double>());
   } catch (const YAML::Exception&) {
     return false;
   }
@@ -47,6 +59,10 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
   bool all_numeric = true;
   for (const auto& level : levels) {
     if (!level.IsScalar()) r.Fail("levels", "every level must be a number or a name, not a list or mapping");
+    if (IsNonFiniteNumber(level)) {
+      r.Fail("levels", "the level '" + level.Scalar() + "' of factor '" + f.name +
+                           "' is not a finite number; give finite numbers (or quote a name)");
+    }
     all_numeric = all_numeric && IsNumericScalar(level);
   }
   const std::string kind = r.Get<std::string>("kind", all_numeric ? "quantitative" : "qualitative");
@@ -133,7 +149,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   }
   const YamlReader root(root_node, "", source);
   root.AllowKeys({"name", "description", "seed", "factors", "design", "flight", "error_model",
-                  "analysis", "studies"});
+                  "analysis", "studies", "limits"});
   Scenario s;
   s.source = source;
   s.text = text;
@@ -161,6 +177,8 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   ParseSimulationSections(root, s.simulation);
   if (root.Has("analysis")) s.analysis = ParseAnalysisSpec(root.Child("analysis"));
   if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));
+  // Read here for its checks (file and line); doe/campaign_checks.h ScenarioLimits gives it.
+  if (root.Has("limits")) ParseResourceLimits(root.Child("limits"));
   return s;
 }
 

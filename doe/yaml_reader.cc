@@ -1,6 +1,12 @@
 #include "doe/yaml_reader.h"
 
 #include <cstdint>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace vodoe::doe {
 
@@ -89,12 +95,156 @@ std::vector<YamlReader> YamlReader::Sequence(const std::string& key) const {
   return items;
 }
 
+namespace {
+
+std::string Location(const std::string& source, const YAML::Mark& mark) {
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// The first byte sequence of `text` that is not UTF-8 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF), as "file:line:column: …" with the column counted in
+// characters; empty when the whole text is UTF-8.
+std::string FirstNonUtf8(const std::string& text, const std::string& source) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    std::size_t length = 0;
+    std::uint32_t low = 0;  // smallest code point of that length (to refuse overlong forms)
+    std::uint32_t code = 0;
+    if (c < 0x80) {
+      length = 1;
+      code = c;
+    } else if ((c & 0xE0) == 0xC0) {
+      length = 2, low = 0x80, code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      length = 3, low = 0x800, code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      length = 4, low = 0x10000, code = c & 0x07;
+    }
+    bool ok = length > 0 && i + length <= n;
+    for (std::size_t k = 1; ok && k < length; ++k) {
+      ok = (s[i + k] & 0xC0) == 0x80;
+      code = (code << 6) | (s[i + k] & 0x3F);
+    }
+    ok = ok && code >= low && code <= 0x10FFFF && !(code >= 0xD800 && code <= 0xDFFF);
+    if (!ok) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02X", c);
+      return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the byte " + byte +
+             " is not UTF-8 text; save the file as UTF-8";
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += length;
+  }
+  return {};
+}
+
+// Walks the parse events of one document and throws on the second occurrence of a key in a
+// mapping, naming both lines: yaml-cpp's node API keeps the first and drops the rest silently.
+// Keys are compared by their scalar text (`seed` and `"seed"` are the same key); complex keys
+// (a list or mapping as a key) and aliases are not compared.
+class DuplicateKeyCheck : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+  // Where the last document began (to name a second document).
+  const YAML::Mark& DocumentStart() const { return document_start_; }
+
+  void OnDocumentStart(const YAML::Mark& mark) override { document_start_ = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark, "~", true); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark, "", false); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
+    Node(mark, value, true);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark, "", false);
+    stack_.push_back(Frame{false});
+  }
+  void OnSequenceEnd() override { stack_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark, "", false);
+    stack_.push_back(Frame{true});
+  }
+  void OnMapEnd() override { stack_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool expecting_key = true;   // map: the next node is a key (else its value)
+    std::size_t index = 0;       // sequence: the index of the next item
+    std::string last_key;        // map: the key whose value is being read
+    std::map<std::string, int> lines;  // map: key -> 1-based line of its first occurrence
+  };
+
+  // The dotted path of the node being read, as YamlReader names keys ("design.replicates").
+  std::string PathOfParent() const {
+    std::string path;
+    for (std::size_t d = 0; d + 1 < stack_.size(); ++d) {
+      const Frame& f = stack_[d];
+      if (f.map) {
+        path += (path.empty() ? "" : ".") + f.last_key;
+      } else {
+        path += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
+      }
+    }
+    return path;
+  }
+
+  // Called at the start of every node, in the context of its parent.
+  void Node(const YAML::Mark& mark, const std::string& scalar, bool is_scalar) {
+    if (stack_.empty()) return;
+    Frame& parent = stack_.back();
+    if (!parent.map) {
+      ++parent.index;
+      return;
+    }
+    if (!parent.expecting_key) {
+      parent.expecting_key = true;
+      return;
+    }
+    parent.expecting_key = false;
+    parent.last_key = is_scalar ? scalar : "?";
+    if (!is_scalar) return;
+    const auto [it, inserted] = parent.lines.emplace(scalar, mark.line + 1);
+    if (!inserted) {
+      const std::string path = PathOfParent();
+      throw ScenarioError(Location(source_, mark) + ": " + (path.empty() ? "" : path + ": ") + "the key '" + scalar +
+                          "' is given twice (first on line " + std::to_string(it->second) + ", again on line " +
+                          std::to_string(mark.line + 1) + "); give each key once");
+    }
+  }
+
+  std::string source_;
+  std::vector<Frame> stack_;
+  YAML::Mark document_start_;
+};
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  const std::string bad = FirstNonUtf8(text, source);
+  if (!bad.empty()) throw ScenarioError(bad);
   try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DuplicateKeyCheck check(source);
+    parser.HandleNextDocument(check);
+    if (parser.HandleNextDocument(check)) {
+      throw ScenarioError(Location(source, check.DocumentStart()) +
+                          ": a second YAML document ('---') follows the first; a file holds one document");
+    }
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+    throw ScenarioError(Location(source, e.mark) + ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(Location(source, e.mark) + ": malformed YAML: " + e.msg);
   }
 }
 

@@ -67,7 +67,9 @@ class YamlReader {
   std::string source_;
 };
 
-// Parses YAML text; a syntax error becomes a ScenarioError with file, line and column.
+// Parses YAML text; a syntax error, a byte that is not UTF-8, a key given twice in one mapping
+// (at any depth; both lines are named) or a second document becomes a ScenarioError with file,
+// line and column.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 
 // The name of the type T in messages: "a number", "a whole number", "text", "true or false".

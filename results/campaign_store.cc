@@ -17,6 +17,7 @@
 #include <hdf5.h>
 
 #include "doe/fractional_factorial.h"
+#include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -602,8 +603,10 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
 
 void WriteFile(const std::string& path, const std::string& target, const doe::CampaignResults& r) {
   const Writer w(target);
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-              "Cannot create the campaign file '" + path + "'; check that its directory exists and is writable.");
+  // Built in memory and written in one checked write (results/hdf5_file_image.h): a full disk
+  // is a failed write reported here, not a failed HDF5 flush that crashes HDF5's exit cleanup.
+  Handle file(CreateInMemoryHdf5(), H5Fclose,
+              "Cannot write the campaign file '" + target + "': HDF5 could not create it in memory.");
   const hid_t root = file.get();
   w.AttrString(root, "format", kFormat);
   w.AttrInt(root, "version", kVersion);
@@ -620,7 +623,11 @@ void WriteFile(const std::string& path, const std::string& target, const doe::Ca
   WriteDesign(w, root, r.design);
   WriteFlights(w, root, r.flights);
   WriteAnova(w, root, r.anova);
-  if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) w.Fail("flush the file (is the disk full?)");
+  const std::string error = WriteHdf5Image(root, path);
+  if (!error.empty()) {
+    throw CampaignFileError("Cannot write the campaign file '" + target + "': writing '" + path + "' failed (" + error +
+                            ").");
+  }
 }
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -1261,7 +1268,7 @@ doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>
       if (holder.count({c, run})) continue;
       if (++missing_count <= 10) {
         const std::size_t index = c * runs + k;
-        missing.push_back(FlightName(c, run) + " of shard " + std::to_string(index % first.shard_count) + "/" +
+        missing.push_back(FlightName(c, run) + " of shard " + std::to_string(index % first.shard_count + 1) + "/" +
                           std::to_string(first.shard_count));
       }
     }

@@ -9,6 +9,7 @@
 
 #include <hdf5.h>
 
+#include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -191,8 +192,8 @@ void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord
 void WriteFlightHdf5(const std::string& path, const std::vector<sim::FlightRecord>& flights,
                      const FlightFileInfo& info) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-              "create the file '" + path + "'");
+  // Built in memory and written in one checked write (results/hdf5_file_image.h).
+  Handle file(CreateInMemoryHdf5(), H5Fclose, "create the file '" + path + "' in memory");
   AttrString(file.get(), "format", "vodoe-flight");
   AttrInt(file.get(), "version", 1);
   AttrString(file.get(), "scenario", info.scenario_name);
@@ -205,6 +206,8 @@ void WriteFlightHdf5(const std::string& path, const std::vector<sim::FlightRecor
     std::snprintf(name, sizeof name, "replicate_%04u", r.spec.key.replicate + 1);
     WriteReplicate(file.get(), r, name);
   }
+  const std::string error = WriteHdf5Image(file.get(), path);
+  if (!error.empty()) throw std::runtime_error("Writing '" + path + "' failed (" + error + ").");
 }
 
 void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecord>& flights,

@@ -14,6 +14,7 @@ build_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox ccache python3
   chromium   # tests/browser: the report rendered in headless Chromium
   file       # cpack -G DEB finds the ELF files for dpkg-shlibdeps with it
+  clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 60 s)
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran

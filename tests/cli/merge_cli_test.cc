@@ -60,7 +60,7 @@ TEST_F(MergeCliTest, MergedFileHoldsEveryFlightAndTheRecomputedAnova) {
 TEST_F(MergeCliTest, MissingShardIsAnErrorNamingTheFlights) {
   const CliResult r = RunVodoe("merge '" + shards_[0] + "' --out '" + dir_ + "/merged.h5' --no-report");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("16 of 32 flights are missing: (campaign 1, run 2) of shard 1/2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("16 of 32 flights are missing: (campaign 1, run 2) of shard 2/2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/merged.h5"));
 }
 

@@ -306,12 +306,12 @@ TEST_F(CampaignStoreTest, MergeRefusesAFlightHeldTwice) {
 TEST_F(CampaignStoreTest, MergeNamesTheMissingFlightsAndTheirShard) {
   const doe::CampaignResults all = RandomResults(rng_, design_, 2, true);
   std::vector<doe::CampaignResults> shards = Split(all, 3);
-  shards.pop_back();  // shard 2/3 not given
+  shards.pop_back();  // the last shard, 3/3 (1-based, as --shard counts), not given
   const std::string error = MergeError(shards);
-  // Flight 2 in (campaign, run) order is campaign 1, run sheet index 2: shard 2 of 3.
+  // Flight 2 in (campaign, run) order is campaign 1, run sheet index 2: shard 3 of 3.
   const std::size_t flights = 2 * design_.runs.size(), missing = flights / 3;  // i % 3 == 2
   EXPECT_NE(error.find(std::to_string(missing) + " of " + std::to_string(flights) +
-                       " flights are missing: (campaign 1, run " + std::to_string(design_.runs[2].run) + ") of shard 2/3"),
+                       " flights are missing: (campaign 1, run " + std::to_string(design_.runs[2].run) + ") of shard 3/3"),
             std::string::npos)
       << error;
 }

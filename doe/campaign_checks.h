@@ -1,0 +1,32 @@
+// Checks of a campaign run made before anything of it exists — no output directory, lock or
+// journal — so that a refused `vodoe run` (or sweep) leaves nothing that blocks the corrected
+// command: every run's flight and error model, and the scenario's resource limits.
+//
+//   CheckCampaignInputs(scenario, design, options);             // std::invalid_argument
+//   ResourceLimits limits = ScenarioLimits(scenario);           // its `limits:` or the defaults
+//   std::string line = LocateInScenario(scenario, e.what());    // "file:line:column: …"
+#pragma once
+
+#include <string>
+
+#include "doe/campaign_runner.h"
+#include "doe/design.h"
+#include "doe/resource_limits.h"
+#include "doe/scenario.h"
+
+namespace vodoe::doe {
+
+// Every run's flight spec (the factors the flight and the error model name, the coefficients)
+// and trajectory, and that the last campaign's stream index fits. Throws std::invalid_argument
+// naming the run and what is wrong (as RunFlights would, after its journal exists).
+void CheckCampaignInputs(const Scenario& scenario, const Design& design, const CampaignRunOptions& options);
+
+// The scenario's `limits:` section (doe/resource_limits.h), or the defaults without one.
+ResourceLimits ScenarioLimits(const Scenario& scenario);
+
+// `message` (from a check of the flights, e.g. "error_model.noise.cells gives no coefficients
+// …") prefixed with "file:line:column: " of the first dotted key path of the scenario it names,
+// or with "file: " when it names none that the file holds.
+std::string LocateInScenario(const Scenario& scenario, const std::string& message);
+
+}  // namespace vodoe::doe

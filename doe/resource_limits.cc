@@ -1,0 +1,114 @@
+#include "doe/resource_limits.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include "doe/yaml_reader.h"
+
+namespace vodoe::doe {
+namespace {
+
+std::string Megabytes(double bytes) {
+  std::ostringstream s;
+  if (bytes >= 1e9) {
+    s.precision(3);
+    s << bytes / 1e9 << " GB";
+  } else if (bytes >= 1e7) {
+    s << static_cast<long long>(std::ceil(bytes / 1e6)) << " MB";
+  } else {
+    s << std::ceil(bytes / 1e5) / 10 << " MB";
+  }
+  return s.str();
+}
+
+// The free space of the file system that will hold `dir`: of `dir` or its nearest existing
+// ancestor. Negative when it cannot be measured.
+double FreeBytes(const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::path p = fs::absolute(dir.empty() ? fs::path(".") : fs::path(dir));
+  std::error_code ec;
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  const fs::space_info info = fs::space(p, ec);
+  if (ec) return -1.0;
+  return static_cast<double>(info.available);
+}
+
+}  // namespace
+
+double DefaultMemoryLimitMb() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 0.0;
+  return 0.8 * static_cast<double>(pages) * static_cast<double>(page) / 1e6;
+}
+
+CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, int shard_count, int threads,
+                                    bool report) {
+  CampaignNeeds n;
+  n.runs = runs;
+  n.campaigns = campaigns;
+  const double total = static_cast<double>(runs) * static_cast<double>(campaigns);
+  const double shard_flights = std::ceil(total / std::max(1, shard_count));
+  // Kept as a double until it is known to fit (a billion campaigns of a million runs).
+  n.flights = shard_flights > 9e18 ? INT64_MAX : static_cast<std::int64_t>(shard_flights);
+  const int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const double concurrent = std::min<double>(workers, std::max(1.0, shard_flights));
+  n.memory_bytes = kMemoryBaseBytes + concurrent * kMemoryPerThreadBytes + shard_flights * kMemoryPerFlightBytes;
+  n.disk_bytes = (report ? kDiskReportBytes : 0.0) + shard_flights * kDiskPerFlightBytes;
+  return n;
+}
+
+void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits, const std::string& out_dir) {
+  const std::string per = std::to_string(needs.campaigns) + " campaign" + (needs.campaigns == 1 ? "" : "s") + " x " +
+                          std::to_string(needs.runs) + " runs";
+  std::ostringstream flights;
+  flights << (needs.flights == INT64_MAX ? std::string("more than 9e18") : std::to_string(needs.flights));
+  if (needs.flights > limits.max_flights) {
+    throw ResourceLimitError("The run would fly " + flights.str() + " flights (" + per + " in this shard), beyond the limit of " +
+                             std::to_string(limits.max_flights) +
+                             " (limits.max_flights in the scenario, or --max-flights); run fewer campaigns or split "
+                             "the run with --shard I/N.");
+  }
+  const bool memory_default = limits.max_memory_mb <= 0.0;
+  const double memory_mb = memory_default ? DefaultMemoryLimitMb() : limits.max_memory_mb;
+  if (memory_mb > 0.0 && needs.memory_bytes > memory_mb * 1e6) {
+    throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
+                             Megabytes(needs.memory_bytes) + " of memory, beyond the limit of " +
+                             Megabytes(memory_mb * 1e6) +
+                             (memory_default ? " (80 % of this machine's memory)" : "") +
+                             "; run fewer campaigns, split the run with --shard I/N, or raise limits.max_memory_mb "
+                             "(or --max-memory MB).");
+  }
+  const bool disk_default = limits.max_disk_mb <= 0.0;
+  const double disk_bytes = disk_default ? FreeBytes(out_dir) : limits.max_disk_mb * 1e6;
+  if (disk_bytes >= 0.0 && needs.disk_bytes > disk_bytes) {
+    throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
+                             Megabytes(needs.disk_bytes) + " of disk in '" + out_dir + "', beyond " +
+                             (disk_default ? "the " + Megabytes(disk_bytes) + " free there"
+                                           : "the limit of " + Megabytes(disk_bytes)) +
+                             "; free space, choose another --out, or " +
+                             (disk_default ? "set" : "raise") + " limits.max_disk_mb (or --max-disk MB).");
+  }
+}
+
+ResourceLimits ParseResourceLimits(const YamlReader& r) {
+  r.AllowKeys({"max_flights", "max_memory_mb", "max_disk_mb"});
+  ResourceLimits l;
+  l.max_flights = r.Get<std::int64_t>("max_flights", l.max_flights);
+  if (l.max_flights < 1) r.Fail("max_flights", "must be 1 or more, found " + std::to_string(l.max_flights));
+  l.max_memory_mb = r.Get<double>("max_memory_mb", l.max_memory_mb);
+  if (!std::isfinite(l.max_memory_mb) || l.max_memory_mb < 0.0) {
+    r.Fail("max_memory_mb", "must be a number of MB >= 0 (0: 80 % of the machine's memory)");
+  }
+  l.max_disk_mb = r.Get<double>("max_disk_mb", l.max_disk_mb);
+  if (!std::isfinite(l.max_disk_mb) || l.max_disk_mb < 0.0) {
+    r.Fail("max_disk_mb", "must be a number of MB >= 0 (0: the free space of the output directory)");
+  }
+  return l;
+}
+
+}  // namespace vodoe::doe

@@ -1,0 +1,65 @@
+#include "results/run_directory_lock.h"
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+namespace vodoe::results {
+namespace {
+
+// What the holder wrote into the lock file ("12345 vodoe run"), or "" when it cannot be read.
+std::string ReadHolder(int fd) {
+  char buffer[256];
+  const ssize_t n = ::pread(fd, buffer, sizeof buffer - 1, 0);
+  if (n <= 0) return {};
+  std::string text(buffer, static_cast<std::size_t>(n));
+  const auto end = text.find('\n');
+  if (end != std::string::npos) text.resize(end);
+  return text;
+}
+
+}  // namespace
+
+RunDirectoryLock RunDirectoryLock::Acquire(const std::string& directory, const std::string& name,
+                                           const std::string& command) {
+  const std::string path = (directory.empty() ? std::string(".") : directory) + "/" + name + ".lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw RunDirectoryLockError("Cannot create the lock file '" + path + "' (" + std::strerror(errno) + ").");
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    const std::string holder = ReadHolder(fd);
+    ::close(fd);
+    if (error != EWOULDBLOCK) {
+      throw RunDirectoryLockError("Cannot lock '" + path + "' (" + std::strerror(error) + ").");
+    }
+    const auto space = holder.find(' ');
+    const std::string pid = holder.substr(0, space);
+    const std::string what = space == std::string::npos ? std::string() : holder.substr(space + 1);
+    throw RunDirectoryLockError("'" + directory + "' is in use by " +
+                                (pid.empty() ? std::string("another process") : "process " + pid) +
+                                (what.empty() ? std::string() : " (" + what + ")") + ", which holds the lock '" + path +
+                                "'; wait for it to end, or choose another output directory.");
+  }
+  // Ours now: replace the previous holder's line (a process that has ended) with ours.
+  const std::string line = std::to_string(::getpid()) + " " + command + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size())) {
+    // The lock is held all the same; only the next process's message loses the PID.
+  }
+  return RunDirectoryLock(fd, path);
+}
+
+RunDirectoryLock::RunDirectoryLock(RunDirectoryLock&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
+  other.fd_ = -1;
+}
+
+RunDirectoryLock::~RunDirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor of the open file releases the flock
+}
+
+}  // namespace vodoe::results
