@@ -20,7 +20,7 @@ seeds() {  # the seed files of a harness
   case "$1" in
     scenario_fuzzer) ls "$root"/scenarios/*.yaml "$root"/fuzz/seeds/yaml/* ;;
     manifest_fuzzer) ls "$root"/docs/example_manifest.yaml "$root"/fuzz/seeds/yaml/* ;;
-    table_fuzzer) find "$root/tests/fixtures" -name '*.csv' -size -64k | head -40; ls "$root"/fuzz/seeds/table/* ;;
+    table_fuzzer) find "$root/tests/fixtures" \( -name '*.csv' -o -name '*.txt' \) -size -256k | head -60; ls "$root"/fuzz/seeds/table/* ;;
     journal_fuzzer) ls "$root"/tests/fixtures/journal/* ;;
   esac
 }

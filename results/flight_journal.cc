@@ -292,7 +292,7 @@ doe::FlightResult FlightResultFromJsonLine(const std::string& line) {
   json j;
   try {
     j = json::parse(line);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     throw JournalError(std::string("the line is not valid JSON (") + e.what() + ").");
   }
   if (!j.is_object()) throw JournalError("the line is not a JSON object.");
@@ -406,7 +406,7 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
       json head;
       try {
         head = json::parse(text.substr(lines[0].first, lines[0].second - lines[0].first));
-      } catch (const json::parse_error&) {
+      } catch (const json::exception&) {  // parse_error, and out_of_range for a number like 1e999
         throw JournalError(path + ":1: the first line is not a vodoe journal header (not JSON); use another --out, or "
                            "run without --resume to start over.");
       }

@@ -93,6 +93,30 @@ TEST_F(FlightJournalTest, BadLineNamesTheKey) {
   EXPECT_THROW(FlightResultFromJsonLine("{\"campaign\": 0"), JournalError);
 }
 
+// Found by fuzz/journal_fuzzer (issue 14): a number beyond the range of a double (the fuzzer
+// made "0.0004e0773819473992573") is an out_of_range, not a parse_error, in nlohmann's parser;
+// it escaped the reader and ended `vodoe run --resume` in std::terminate.
+TEST_F(FlightJournalTest, NumberBeyondTheDoubleRangeIsAJournalErrorNotACrash) {
+  std::string line = FlightResultToJsonLine(RandomFlight(rng_, 0, 1, 3));
+  const std::size_t at = line.find("\"duration\":");
+  ASSERT_NE(at, std::string::npos);
+  line.insert(at + 11, "0.0004e0773819473992573,\"x\":");
+  try {
+    FlightResultFromJsonLine(line);
+    FAIL() << "a number beyond the double range was accepted";
+  } catch (const JournalError& e) {
+    EXPECT_NE(std::string(e.what()).find("the line is not valid JSON"), std::string::npos) << e.what();
+  }
+  // The same in the header line of a journal being resumed.
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, false);
+  }
+  std::string text = ReadAll();
+  text.insert(1, "\"big\":1e999,");
+  WriteAll(text);
+  EXPECT_EQ(ErrorOfOpen(header_, true).rfind(path_ + ":1: ", 0), 0u) << ErrorOfOpen(header_, true);
+}
+
 TEST_F(FlightJournalTest, AppendFromTwoThreadsKeepsEveryLineWhole) {
   const int per_thread = std::getenv("VODOE_TEST_QUICK") ? 40 : 150;
   std::vector<doe::FlightResult> flights;
