@@ -3,7 +3,7 @@
 // error (`--replicates 1000000000`) is refused at once and leaves nothing behind.
 //
 //   CampaignNeeds needs = EstimateCampaignNeeds(design.runs.size(), campaigns, shard_count, threads, report);
-//   CheckCampaignNeeds(needs, scenario.limits, "out/thesis");   // throws ResourceLimitError
+//   CheckCampaignNeeds(needs, ScenarioLimits(scenario), "out/thesis");   // throws ResourceLimitError
 //
 // The scenario's optional `limits:` section sets the limits (a command's --max-flights,
 // --max-memory, --max-disk override it):
