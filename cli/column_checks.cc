@@ -56,6 +56,13 @@ Eigen::VectorXd CheckedResponse(const results::CsvTable& table, const std::strin
   const Eigen::VectorXd all = table.Numeric(name, /*allow_non_finite=*/true);
   Eigen::VectorXd y(rows.empty() ? all.size() : static_cast<Eigen::Index>(rows.size()));
   for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = rows.empty() ? all[i] : all[static_cast<Eigen::Index>(rows[static_cast<std::size_t>(i)])];
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    if (std::isfinite(y[i])) continue;
+    const std::size_t row = rows.empty() ? static_cast<std::size_t>(i) : rows[static_cast<std::size_t>(i)];
+    throw std::invalid_argument(Where(table, row) + ": the response '" + name + "' is " +
+                                (std::isnan(y[i]) ? "NaN" : "infinite") + " in data row " + std::to_string(row + 1) +
+                                "; a model needs a finite response for every row.");
+  }
   CheckMagnitude(table, name, y, rows);
   if (y.size() > 0) {
     const double lo = y.minCoeff(), hi = y.maxCoeff();

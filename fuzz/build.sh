@@ -35,7 +35,7 @@ yaml_sources=(doe/yaml_reader.cc doe/scenario.cc doe/scenario_sections.cc doe/an
               doe/study_spec.cc doe/resource_limits.cc doe/design.cc doe/blocking.cc doe/factor.cc
               doe/fractional_factorial.cc doe/generator_parser.cc)
 manifest_sources=("${yaml_sources[@]}" doe/manifest.cc)
-table_sources=(results/csv_table.cc doe/flight_log.cc)
+table_sources=(doe/delimited_text.cc results/csv_table.cc doe/flight_log.cc)
 journal_sources=(results/flight_journal.cc doe/campaign_result.cc)
 
 compile() {  # source (relative) -> object path on stdout
