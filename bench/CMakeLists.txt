@@ -17,3 +17,7 @@ if(SLICOT AND SLICOT_LAPACK AND SLICOT_BLAS AND TARGET subspace_bench)
   target_compile_definitions(subspace_bench PRIVATE VODOE_HAVE_SLICOT=1)
   target_link_libraries(subspace_bench PRIVATE ${SLICOT} ${SLICOT_LAPACK} ${SLICOT_BLAS})
 endif()
+
+# reuse_compare: flight.reuse none vs cell, two results files side by side (bench/RESULTS.md).
+add_executable(reuse_compare reuse_compare.cc)
+target_link_libraries(reuse_compare PRIVATE vodoe_results)

@@ -1,6 +1,8 @@
-// Speed of the flight simulator: simulated seconds per wall-clock second for one thesis flight
-// (target ≥ 1 000× real time single-threaded with the physics at ≥ 250 Hz) at 250 and 500 Hz,
-// the VO error generation alone, and the 16 flights of the thesis design on 1 and 2 threads.
+// Speed of the flight simulator: one thesis flight at 250 and 500 Hz (target, issue 12: ≤ 35 ms
+// CPU at 500 Hz), the same with Bullet's collision pipeline every step (the reference of the
+// near-surface shortcut), its parts — the normal draws, the VO error generation, the path
+// without the error — the per-flight analysis alone, and the 16 flights of the thesis design on
+// 1 and 2 threads.
 //
 //   cmake --build build --target sim_bench && ./build/bench/sim_bench
 #include <vector>
@@ -9,6 +11,7 @@
 #include <omp.h>
 
 #include "doe/design.h"
+#include "doe/flight_analysis.h"
 #include "doe/flight_setup.h"
 #include "doe/scenario.h"
 #include "sim/flight_simulator.h"
@@ -46,6 +49,55 @@ void BM_ThesisFlight(benchmark::State& state) {
   state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ThesisFlight)->Arg(250)->Arg(500)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same flight at 500 Hz with the collision pipeline of Bullet run every step.
+void BM_ThesisFlightCollisionEveryStep(benchmark::State& state) {
+  const Thesis& t = GetThesis();
+  sim::FlightOptions options = t.scenario.simulation.flight;
+  options.collision = sim::CollisionMode::kEveryStep;
+  for (auto _ : state) {
+    const sim::FlightRecord r = sim::SimulateFlight(t.specs[4], options);
+    benchmark::DoNotOptimize(r.vo_position.data());
+  }
+}
+BENCHMARK(BM_ThesisFlightCollisionEveryStep)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The flight's path alone (no VO error), as flight.reuse: cell flies it, without the motion-capture record.
+void BM_ThesisFlightPath(benchmark::State& state) {
+  const Thesis& t = GetThesis();
+  sim::FlightOptions options = t.scenario.simulation.flight;
+  options.record_mocap = false;
+  for (auto _ : state) {
+    const sim::FlightRecord r = sim::SimulateFlightPath(t.specs[4], options);
+    benchmark::DoNotOptimize(r.vo_truth.data());
+  }
+}
+BENCHMARK(BM_ThesisFlightPath)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Standard normal draws from one Philox stream (ziggurat), in batches of 1 024.
+void BM_NormalDraws(benchmark::State& state) {
+  sim::RandomStream rng({.seed = 1, .stream = sim::StreamId::kDisturbance});
+  std::vector<double> z(1024);
+  for (auto _ : state) {
+    rng.Normals(z.data(), z.size());
+    benchmark::DoNotOptimize(z.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(z.size()));
+}
+BENCHMARK(BM_NormalDraws);
+
+// The analysis of one thesis flight (Allan variance + nkgm fit on 3 axes, PO-MOESP, characteristics, predictor).
+void BM_AnalyzeThesisFlight(benchmark::State& state) {
+  const Thesis& t = GetThesis();
+  sim::FlightOptions options = t.scenario.simulation.flight;
+  options.record_mocap = false;
+  const sim::FlightRecord record = sim::SimulateFlight(t.specs[4], options);
+  for (auto _ : state) {
+    const doe::FlightResult f = doe::AnalyzeFlight(record, t.scenario.analysis);
+    benchmark::DoNotOptimize(f.ident.e_max);
+  }
+}
+BENCHMARK(BM_AnalyzeThesisFlight)->Unit(benchmark::kMillisecond);
 
 // The VO error of one thesis flight alone (noise + state space), 1 600 samples at 15 Hz.
 void BM_VoErrorGeneration(benchmark::State& state) {

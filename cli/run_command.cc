@@ -18,7 +18,7 @@
 // Output: per response, the ANOVA sources significant at the scenario's analysis.anova.alpha in
 // campaign 1, and each source's rejection rate (share of campaigns with p < alpha). JSON:
 // {"scenario","seed","campaigns","runs","flights","flown","from_journal","not_completed",
-//  "ident_failed","shard":{"index","count"},"anova":{"model","sstype","alpha","responses":[
+//  "ident_failed","shard":{"index","count"},"flight_reuse":{"mode","block"},"anova":{"model","sstype","alpha","responses":[
 //  {"response","campaign_1":{"ok","error","significant":[…]},"analysed_campaigns",
 //   "rejection_rate":{source: rate,…}}]} (null for a shard),"paths":{"out","journal","results",
 //  "report"}}.
@@ -237,6 +237,8 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   results.shard_index = options.shard_index;
   results.shard_count = options.shard_count;
   results.vodoe_version = kVodoeVersion;
+  results.flight_reuse = doe::FlightReuseName(scenario.simulation.reuse.mode);
+  results.flight_reuse_block = scenario.simulation.reuse.mode == doe::FlightReuse::kCell ? scenario.simulation.reuse.block : 0;
   if (shard.count == 1) results.anova = doe::AnalyzeCampaigns(scenario, design, results.flights);
   results::WriteCampaignHdf5(results_path, results);
   std::string report_path;
@@ -267,6 +269,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
     j["not_completed"] = not_completed;
     j["ident_failed"] = ident_failed;
     j["shard"] = {{"index", shard.index}, {"count", shard.count}};
+    j["flight_reuse"] = {{"mode", results.flight_reuse}, {"block", results.flight_reuse_block}};
     if (shard.count == 1) {
       nlohmann::ordered_json responses = nlohmann::ordered_json::array();
       for (const ResponseSummary& s : summary) {
@@ -294,7 +297,12 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   out << "vodoe run: " << name << ", seed " << scenario.seed << ", " << campaigns << " campaign"
       << (campaigns == 1 ? "" : "s") << " x " << design.runs.size() << " runs";
-  if (shard.count > 1) out << ", shard " << shard.index << "/" << shard.count;
+ if (shard.count > 1) out << ", shard " << shard.index << "/" << shard.count;
+  if (results.flight_reuse == "cell") {
+    out << ", flight reuse: cell (one path per design point per "
+        << (results.flight_reuse_block > 0 ? std::to_string(results.flight_reuse_block) + " stream replicates" : "run")
+        << ")";
+  }
   out << ": " << results.flights.size() << " flights (" << flown << " flown now, " << from_journal
       << " from the journal), " << not_completed << " not completed, " << ident_failed << " identifications failed\n";
   if (shard.count > 1) {

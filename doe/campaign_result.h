@@ -142,6 +142,11 @@ struct CampaignResults {
   estimation::NoiseModelKind noise_model = estimation::NoiseModelKind::kNKGM;
   std::string anova_model;       // "main", "2way" or "full": the terms of every ANOVA
   int shard_index = 0, shard_count = 1;  // which flights this file holds (flight i: i % count == index)
+  // flight.reuse of the run: "none" (every flight flown) or "cell" (replicates of a design point
+  // share a flight path per block of flight_reuse_block stream replicates, 0 = one for the run,
+  // each with its own VO error); "none" for logged campaigns and files without the attribute.
+  std::string flight_reuse = "none";
+  int flight_reuse_block = 0;
   std::string vodoe_version;
   std::vector<FlightResult> flights;   // sorted by (campaign, run)
   std::vector<CampaignAnova> anova;    // one per complete campaign, sorted; empty in a partial shard

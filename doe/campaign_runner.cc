@@ -106,13 +106,22 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
   return spec;
 }
 
-FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit) {
+FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
+                                SharedFlightPaths* paths) {
   const sim::FlightSpec spec = CampaignFlightSpec(scenario, design, unit);
   sim::FlightOptions options = scenario.simulation.flight;
   // The analysis never reads the motion-capture series; keeping it only costs memory (it is 16×
   // the VO table). It changes nothing else: the samples are drawn either way.
   options.record_mocap = false;
-  const sim::FlightRecord record = sim::SimulateFlight(spec, options);
+  sim::FlightRecord record;
+  if (scenario.simulation.reuse.mode == FlightReuse::kCell) {
+    std::optional<SharedFlightPaths> own;
+    if (!paths) paths = &own.emplace(options, scenario.simulation.reuse);
+    record = *paths->PathOf(spec);
+    sim::DrawVoError(record, spec, options);
+  } else {
+    record = sim::SimulateFlight(spec, options);
+  }
   FlightResult f = AnalyzeFlight(record, scenario.analysis);
   const DesignRun& run = design.runs[static_cast<std::size_t>(unit.run_index)];
   f.campaign = unit.campaign;
@@ -148,6 +157,7 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
   // which would make the last bits depend on the team size.
   std::vector<FlightResult> fresh(todo.size());
   std::vector<std::string> errors(todo.size());
+  SharedFlightPaths paths(scenario.simulation.flight, scenario.simulation.reuse);
   std::atomic<bool> stop{false};
   std::mutex callback;
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
@@ -157,7 +167,7 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
     if (stop.load(std::memory_order_relaxed)) continue;
     const auto k = static_cast<std::size_t>(i);
     try {
-      fresh[k] = SimulateAndAnalyze(scenario, design, todo[k]);
+      fresh[k] = SimulateAndAnalyze(scenario, design, todo[k], &paths);
       if (on_flight_done) {
         const std::lock_guard<std::mutex> lock(callback);
         on_flight_done(fresh[k]);

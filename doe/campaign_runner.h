@@ -28,6 +28,7 @@
 
 #include "doe/campaign_result.h"
 #include "doe/design.h"
+#include "doe/flight_reuse.h"
 #include "doe/scenario.h"
 #include "estimation/linear_model/anova.h"
 #include "sim/flight_simulator.h"
@@ -67,7 +68,10 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 // recorded in the result (status, ident.ok / ident.error), never thrown: one bad replicate
 // must not end a campaign of thousands. Bad input (a spec that cannot be built, a trajectory
 // that leaves the arena) throws std::invalid_argument, as it would for every campaign.
-FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit);
+// With flight.reuse: cell the path comes from `paths` (RunFlights passes one for the whole run;
+// without it the unit's base path is flown here) and the unit draws its own VO error on it.
+FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
+                                SharedFlightPaths* paths = nullptr);
 
 // Every unit of the shard that is not in `done`; returns `done` plus the new flights, sorted.
 // `on_flight_done` (may be empty) is called once per new flight, serialised (never two at once),

@@ -93,9 +93,24 @@ void ParseTrajectory(const YamlReader& r, sim::FlightOptions& f) {
 }
 
 void ParseFlight(const YamlReader& r, SimulationSections& s) {
-  r.AllowKeys({"factors", "physics_rate", "thrust_margin", "record_mocap", "arena", "trajectory", "vehicle",
-               "controller", "estimator", "mocap", "vo", "disturbance"});
+  r.AllowKeys({"factors", "physics_rate", "thrust_margin", "record_mocap", "reuse", "reuse_block", "arena",
+               "trajectory", "vehicle", "controller", "estimator", "mocap", "vo", "disturbance"});
   sim::FlightOptions& f = s.flight;
+  if (r.Has("reuse")) {
+    const std::string reuse = r.Get<std::string>("reuse", "none");
+    if (reuse == "none") {
+      s.reuse.mode = FlightReuse::kNone;
+    } else if (reuse == "cell") {
+      s.reuse.mode = FlightReuse::kCell;
+    } else {
+      r.Fail("reuse", "expected 'none' or 'cell', found '" + reuse + "'");
+    }
+  }
+  Read(r, "reuse_block", s.reuse.block);
+  if (s.reuse.block < 0) {
+    r.Fail("reuse_block", "expected 0 (one flight per design point) or a positive number of replicates, found " +
+                              std::to_string(s.reuse.block));
+  }
   Read(r, "physics_rate", f.physics_rate);
   Read(r, "thrust_margin", f.thrust_margin);
   Read(r, "record_mocap", f.record_mocap);
@@ -349,5 +364,7 @@ void ParseSimulationSections(const YamlReader& root, SimulationSections& section
   if (root.Has("flight")) ParseFlight(root.Child("flight"), sections);
   if (root.Has("error_model")) ParseErrorModel(root.Child("error_model"), sections.error_model);
 }
+
+const char* FlightReuseName(FlightReuse r) { return r == FlightReuse::kCell ? "cell" : "none"; }
 
 }  // namespace vodoe::doe

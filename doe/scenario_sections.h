@@ -62,9 +62,29 @@ struct ErrorModelSection {
   sim::PhysicalErrorOptions physical;
 };
 
+// Whether the replicates of a design point share their flight (flight.reuse, flight.reuse_block).
+// With kCell the flight of stream replicate ρ of a design point (ρ = campaign · stride + the
+// cell's replicate, doe/campaign_runner.h) is the flight of the first stream replicate of its
+// block, ρ₀ = ρ − ρ mod block (ρ₀ = 0 for block 0), flown once; each replicate draws its own VO
+// error on it from its own stream key. The VO error generator of the noise component does not
+// read the trajectory, so every noise-term result is the same as without reuse; the
+// identification's input (the VO position) then differs only by the error, so its statistics
+// are conditional on ⌈replicates / block⌉ flights per design point (bench/RESULTS.md, issue 12).
+enum class FlightReuse { kNone, kCell };
+const char* FlightReuseName(FlightReuse r);  // "none" / "cell"
+
+struct FlightReuseSettings {
+  FlightReuse mode = FlightReuse::kNone;
+  // Consecutive stream replicates of a design point that share one flight under kCell; 0 = one
+  // flight per design point for the whole run. Smaller blocks fly more (one flight costs about
+  // as much as six analyses) and condition less on one trajectory.
+  int block = 100;
+};
+
 struct SimulationSections {
   SimulationSections();
   sim::FlightOptions flight;
+  FlightReuseSettings reuse;
   FlightFactorNames factors;
   ErrorModelSection error_model;
 };

@@ -619,6 +619,8 @@ void WriteFile(const std::string& path, const std::string& target, const doe::Ca
   w.AttrInt(root, "shard_index", r.shard_index);
   w.AttrInt(root, "shard_count", r.shard_count);
   w.AttrString(root, "vodoe_version", r.vodoe_version);
+  w.AttrString(root, "flight_reuse", r.flight_reuse);
+  w.AttrInt(root, "flight_reuse_block", r.flight_reuse_block);
   w.AttrInt(root, "flights", static_cast<long long>(r.flights.size()));
   WriteDesign(w, root, r.design);
   WriteFlights(w, root, r.flights);
@@ -1194,6 +1196,14 @@ doe::CampaignResults ReadCampaignHdf5(const std::string& path) {
   out.shard_index = ToInt(r.AttrInt("/", "shard_index"), r, "shard_index");
   out.shard_count = ToInt(r.AttrInt("/", "shard_count"), r, "shard_count");
   out.vodoe_version = r.AttrString("/", "vodoe_version");
+  // Files written before flight reuse existed have no attribute: every flight was flown.
+  if (H5Aexists(file.get(), "flight_reuse") > 0) {
+    out.flight_reuse = r.AttrString("/", "flight_reuse");
+    if (out.flight_reuse != "none" && out.flight_reuse != "cell") {
+      r.Fail("has the flight_reuse '" + out.flight_reuse + "', not none or cell.");
+    }
+    out.flight_reuse_block = ToInt(r.AttrInt("/", "flight_reuse_block"), r, "flight_reuse_block");
+  }
   const long long n = r.AttrInt("/", "flights");
   if (n < 0) r.Fail("has a negative flight count.");
   out.design = ReadDesign(r);
@@ -1227,6 +1237,10 @@ doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>
       differ("noise_model", estimation::NoiseModelName(first.noise_model), estimation::NoiseModelName(s.noise_model));
     }
     if (s.anova_model != first.anova_model) differ("anova_model", first.anova_model, s.anova_model);
+    if (s.flight_reuse != first.flight_reuse || s.flight_reuse_block != first.flight_reuse_block) {
+      differ("flight_reuse", first.flight_reuse + " (block " + std::to_string(first.flight_reuse_block) + ")",
+             s.flight_reuse + " (block " + std::to_string(s.flight_reuse_block) + ")");
+    }
     if (s.shard_count != first.shard_count) {
       differ("shard count", std::to_string(first.shard_count), std::to_string(s.shard_count));
     }

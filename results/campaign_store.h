@@ -14,7 +14,9 @@
 // S ANOVA sources; flags are int8 0/1, integers int32, reals float64 with NaN kept):
 //   /            attrs format="vodoe-campaign", version=1, scenario_name, scenario_text, seed (uint64),
 //                campaigns, noise_model ("nk"|"nkgm"|"nkgmr"), anova_model, shard_index, shard_count,
-//                vodoe_version, flights (= N)
+//                vodoe_version, flight_reuse ("none"|"cell"), flight_reuse_block (stream replicates
+//                per shared flight path, 0 = one per design point; files without them: none),
+//                flights (= N)
 //   /design      attrs design_points; factor_names, factor_units, factor_kinds
 //                ("quantitative"|"qualitative") (F); block_words (strings);
 //                run, std_order, order, block, design_point, replicate, center (R);

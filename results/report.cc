@@ -164,6 +164,13 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
   const std::string sstype = SumOfSquaresLabel(r);
   row("ANOVA model", Escape(r.anova_model.empty() ? "2way" : r.anova_model) +
                          (sstype.empty() ? "" : ", " + sstype + " sums of squares"));
+  row("flight reuse", r.flight_reuse == "cell"
+                          ? std::string("cell: the replicates of a design point share one flight path per ") +
+                                (r.flight_reuse_block > 0 ? std::to_string(r.flight_reuse_block) + " stream replicates"
+                                                          : std::string("run")) +
+                                ", each with its own VO error (noise-term results as if every flight were flown; "
+                                "identification conditional on the shared paths)"
+                          : std::string("none: every flight flown"));
   row("shard", std::to_string(r.shard_index + 1) + " of " + std::to_string(r.shard_count));
   row("vodoe version", Escape(r.vodoe_version.empty() ? "unknown" : r.vodoe_version));
   std::string factors;

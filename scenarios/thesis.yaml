@@ -25,6 +25,9 @@ flight:
   physics_rate: 500            # Hz, physics and controller (>= 250)
   thrust_margin: 0.8           # share of the maximum thrust a reference may demand
   record_mocap: true
+  reuse: none                  # none | cell: replicates of a design point share one flown path per
+                               # block and draw their own VO error on it (studies; issue 12)
+  reuse_block: 100             # stream replicates per shared path (cell only); 0 = one per design point
   arena: {min: [-6, -3, 0], max: [6, 3, 4], margin: 0.5}   # 12 x 6 x 4 m (section 1.3.2), take-off at the centre
   trajectory:                  # section 1.3.6; radius, centre and laps are not in the text: choices
     kind: thesis               # thesis | waypoints (then waypoints: [[x, y, z], ...], speed: m/s)

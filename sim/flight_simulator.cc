@@ -27,10 +27,7 @@ StreamKey With(StreamKey key, StreamId id, std::uint32_t substream = 0) {
   return key;
 }
 
-double Yaw(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d r = q.toRotationMatrix();
-  return std::atan2(r(1, 0), r(0, 0));
-}
+double Yaw(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
 double Wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
@@ -110,12 +107,26 @@ Trajectory BuildFlightTrajectory(const FlightSpec& spec, const FlightOptions& o)
 }
 
 FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
+  FlightRecord rec = SimulateFlightPath(spec, o);
+  DrawVoError(rec, spec, o);
+  return rec;
+}
+
+void DrawVoError(FlightRecord& rec, const FlightSpec& spec, const FlightOptions& o) {
+  rec.spec = spec;
+  rec.spec.error.rate = o.vo.rate;
+  rec.vo_error_parts = GenerateVoError(rec.spec.error, rec.vo_truth, rec.vo_yaw, spec.key);
+  rec.vo_error = rec.vo_error_parts.total;
+  rec.vo_position = rec.vo_truth + rec.vo_error;
+}
+
+FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& o) {
   const Trajectory traj = BuildFlightTrajectory(spec, o);
   FlightRecord rec;
   rec.spec = spec;
   rec.planned_duration = traj.Duration();
 
-  BulletQuadrotor body(o.vehicle, o.arena);
+  BulletQuadrotor body(o.vehicle, o.arena, o.collision);
   RotorModel rotors(o.vehicle);
   const Mixer mixer(o.vehicle);
   const GeometricController controller(o.vehicle, o.controller);
@@ -143,7 +154,17 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
   Eigen::Index vo_next = 0, mocap_count = 0;
   double sum_sq = 0.0, peak = 0.0;
   long long samples = 0;
-  double yaw_unwrapped = Yaw(body.State().attitude), yaw_raw = yaw_unwrapped;
+  // The unwrapped yaw is only needed at the VO samples: it is read off the attitude at the two
+  // ends of a step that holds a VO time and unwrapped against the last value read (the yaw
+  // moves far less than π between VO samples).
+  double yaw_raw = Yaw(body.State().rotation), yaw_unwrapped = yaw_raw;
+  const auto unwrap = [&yaw_raw, &yaw_unwrapped](const Eigen::Matrix3d& r) {
+    const double y = Yaw(r);
+    yaw_unwrapped += Wrap(y - yaw_raw);
+    yaw_raw = y;
+    return yaw_unwrapped;
+  };
+  const double cos_lost_tilt = std::cos(kLostControlTilt);
   FlightStatus status = FlightStatus::kCompleted;
   std::string message;
   double t = 0.0, t_end = 0.0;  // t_end: the last instant the state was integrated to
@@ -198,20 +219,19 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
       message = "The physics produced a non-finite state at t = " + std::to_string(t + dt) + " s.";
       break;
     }
-    const Eigen::Matrix3d r1 = s1.attitude.toRotationMatrix();
-    const double y1 = std::atan2(r1(1, 0), r1(0, 0));
-    const double yaw_prev = yaw_unwrapped;
-    yaw_unwrapped += Wrap(y1 - yaw_raw);
-    yaw_raw = y1;
+    const Eigen::Matrix3d& r1 = s1.rotation;
     // VO samples in (t, t + dt]: truth interpolated linearly within the step.
-    while (vo_next < n_vo && vo_times[vo_next] <= t + dt + 1e-12) {
-      const double tv = vo_times[vo_next];
-      const double alpha = std::clamp((tv - t) / dt, 0.0, 1.0);
-      rec.vo_t[vo_next] = tv;
-      rec.vo_truth.row(vo_next) = ((1.0 - alpha) * s0.position + alpha * s1.position).transpose();
-      rec.vo_yaw[vo_next] = (1.0 - alpha) * yaw_prev + alpha * yaw_unwrapped;
-      rec.vo_reference.row(vo_next) = traj.Evaluate(tv).position.transpose();
-      ++vo_next;
+    if (vo_next < n_vo && vo_times[vo_next] <= t + dt + 1e-12) {
+      const double yaw0 = unwrap(s0.rotation), yaw1 = unwrap(r1);
+      while (vo_next < n_vo && vo_times[vo_next] <= t + dt + 1e-12) {
+        const double tv = vo_times[vo_next];
+        const double alpha = std::clamp((tv - t) / dt, 0.0, 1.0);
+        rec.vo_t[vo_next] = tv;
+        rec.vo_truth.row(vo_next) = ((1.0 - alpha) * s0.position + alpha * s1.position).transpose();
+        rec.vo_yaw[vo_next] = (1.0 - alpha) * yaw0 + alpha * yaw1;
+        rec.vo_reference.row(vo_next) = traj.Evaluate(tv).position.transpose();
+        ++vo_next;
+      }
     }
     // Contacts and attitude.
     const ContactReport& c = body.LastContact();
@@ -228,8 +248,9 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
       message = "The vehicle hit the floor at " + Where(t + dt, s1.position) + " while the reference was airborne.";
       break;
     }
-    const double tilt = std::acos(std::clamp(r1(2, 2), -1.0, 1.0));
-    if (tilt > kLostControlTilt) {
+    // tilt = acos(r₃₃) > kLostControlTilt ⇔ r₃₃ < cos(kLostControlTilt): no acos per step.
+    if (r1(2, 2) < cos_lost_tilt) {
+      const double tilt = std::acos(std::clamp(r1(2, 2), -1.0, 1.0));
       status = FlightStatus::kLostControl;
       message = "The vehicle tilted " + std::to_string(tilt * 180.0 / std::numbers::pi) + "° at " +
                 Where(t + dt, s1.position) + ".";
@@ -273,12 +294,7 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
       }
     }
   }
-  VoErrorParameters error = spec.error;
-  error.rate = o.vo.rate;
-  rec.spec.error = error;
-  rec.vo_error_parts = GenerateVoError(error, rec.vo_truth, rec.vo_yaw, spec.key);
-  rec.vo_error = rec.vo_error_parts.total;
-  rec.vo_position = rec.vo_truth + rec.vo_error;
+  rec.spec.error.rate = o.vo.rate;
   return rec;
 }
 

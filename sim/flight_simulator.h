@@ -32,6 +32,7 @@
 #include "sim/trajectory/thesis_trajectory.h"
 #include "sim/trajectory/waypoint_trajectory.h"
 #include "sim/vehicle/arena.h"
+#include "sim/vehicle/bullet_quadrotor.h"
 #include "sim/vehicle/disturbance.h"
 #include "sim/vehicle/quadrotor_params.h"
 #include "sim/vo_error/vo_error_model.h"
@@ -59,6 +60,10 @@ struct FlightOptions {
   double thrust_margin = 0.8;
   // Keep the motion-capture series in the record (it is 16× the VO table at the defaults).
   bool record_mocap = true;
+  // When the physics runs Bullet's collision pipeline (sim/vehicle/bullet_quadrotor.h): only
+  // near a surface (default), or every step (the reference the default is tested against; it
+  // gives bit-identical flights at about twice the cost).
+  CollisionMode collision = CollisionMode::kNearSurfaces;
 
   void Validate() const;
 };
@@ -109,6 +114,15 @@ struct FlightRecord {
 };
 
 FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& options);
+
+// The two halves of SimulateFlight, for flights whose path is shared by several replicates
+// (doe's flight.reuse: cell): SimulateFlightPath flies the spec and fills everything but the VO
+// error (vo_error, vo_position and vo_error_parts stay empty); DrawVoError draws the VO error of
+// `spec` — its stream key and generator parameters, error.rate set to options.vo.rate — on the
+// VO-rate truth and yaw of a path record and sets record.spec = that spec. SimulateFlight(spec)
+// is DrawVoError(SimulateFlightPath(spec), spec) exactly.
+FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& options);
+void DrawVoError(FlightRecord& record, const FlightSpec& spec, const FlightOptions& options);
 
 // The reference trajectory a spec flies with these options, after the arena and feasibility
 // checks (throws std::invalid_argument naming the problem).

@@ -1,7 +1,6 @@
 #include "sim/random_stream.h"
 
 #include <cmath>
-#include <numbers>
 
 namespace vodoe::sim {
 
@@ -21,27 +20,32 @@ void RandomStream::Refill() {
   next_word_ = 0;
 }
 
-std::uint64_t RandomStream::NextU64() {
-  if (next_word_ == 4) Refill();
-  return block_[next_word_++];
-}
-
-double RandomStream::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
-
-double RandomStream::UniformOpen() {
-  return (static_cast<double>(NextU64() >> 11) + 0.5) * 0x1.0p-53;
-}
-
-double RandomStream::Normal() {
-  if (has_spare_normal_) {
-    has_spare_normal_ = false;
-    return spare_normal_;
+double RandomStream::NormalOutside(unsigned layer, double x) {
+  for (;;) {
+    if (layer == 0) {
+      // The tail |x| > r of the base layer (Marsaglia 1964): x = r + a with a ~ Exp(r) accepted
+      // with probability exp(−a²/2), i.e. while 2b < a² for b ~ Exp(1) reject.
+      double a = 0.0, b = 0.0;
+      do {
+        a = -std::log(UniformOpen()) / kZigguratR;
+        b = -std::log(UniformOpen());
+      } while (b + b < a * a);
+      return x < 0.0 ? -(kZigguratR + a) : kZigguratR + a;
+    }
+    // The wedge between the rectangle of the layer and the curve: a point uniform in the
+    // layer's height range [F[layer], F[layer + 1]] is under f(x) with the right probability.
+    const double y = kZigguratF[layer] + (kZigguratF[layer + 1] - kZigguratF[layer]) * Uniform();
+    if (y < std::exp(-0.5 * x * x)) return x;
+    // Rejected: a fresh draw, as in Normal().
+    const std::uint64_t bits = NextU64();
+    layer = static_cast<unsigned>(bits & 0xffu);
+    x = ((static_cast<double>(bits >> 12) + 0.5) * 0x1.0p-51 - 1.0) * kZigguratX[layer];
+    if (std::abs(x) < kZigguratX[layer + 1]) return x;
   }
-  const double radius = std::sqrt(-2.0 * std::log(UniformOpen()));
-  const double angle = 2.0 * std::numbers::pi * Uniform();
-  spare_normal_ = radius * std::sin(angle);
-  has_spare_normal_ = true;
-  return radius * std::cos(angle);
+}
+
+void RandomStream::Normals(double* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = Normal();
 }
 
 std::uint64_t RandomStream::UniformIndex(std::uint64_t n) {

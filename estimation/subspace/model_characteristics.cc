@@ -1,9 +1,11 @@
 #include "estimation/subspace/model_characteristics.h"
 
 #include <algorithm>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <boost/math/tools/minima.hpp>
 
@@ -14,6 +16,42 @@ namespace vodoe::estimation {
 Eigen::VectorXd FrequencyResponseSingularValues(const StateSpaceModel& model, double omega) {
   return Eigen::JacobiSVD<Eigen::MatrixXcd>(FrequencyResponse(model, omega)).singularValues();
 }
+
+namespace {
+
+// σ(G(e^{jω})) for the grid and the peak refinement. The sweep evaluates G about 1 150 times
+// per model; for the 3-state, 3-input, 3-output models of every VO flight it uses fixed-size
+// Eigen types — the same partial-pivoting LU of e^{jω}I − A and Jacobi SVD as
+// FrequencyResponseSingularValues, without the eight heap allocations per frequency that
+// dominated the per-flight analysis — and the general path otherwise.
+class SingularValueSweep {
+ public:
+  explicit SingularValueSweep(const StateSpaceModel& model) : model_(model) {
+    fixed_ = model.Order() == 3 && model.Inputs() == 3 && model.Outputs() == 3;
+    if (fixed_) {
+      a_ = model.A.cast<std::complex<double>>();
+      b_ = model.B.cast<std::complex<double>>();
+      c_ = model.C.cast<std::complex<double>>();
+      d_ = model.D.cast<std::complex<double>>();
+    }
+  }
+
+  // The singular values at ω, in decreasing order (as FrequencyResponseSingularValues).
+  Eigen::VectorXd operator()(double omega) const {
+    if (!fixed_) return FrequencyResponseSingularValues(model_, omega);
+    const std::complex<double> z = std::polar(1.0, omega);
+    const Eigen::Matrix3cd zi_a = z * Eigen::Matrix3cd::Identity() - a_;
+    const Eigen::Matrix3cd g = c_ * zi_a.partialPivLu().solve(b_) + d_;
+    return Eigen::JacobiSVD<Eigen::Matrix3cd>(g).singularValues();
+  }
+
+ private:
+  const StateSpaceModel& model_;
+  bool fixed_ = false;
+  Eigen::Matrix3cd a_, b_, c_, d_;
+};
+
+}  // namespace
 
 ModelCharacteristics ComputeModelCharacteristics(const StateSpaceModel& model, const Eigen::MatrixXd& outputs,
                                                  const CharacteristicsOptions& options) {
@@ -29,7 +67,8 @@ ModelCharacteristics ComputeModelCharacteristics(const StateSpaceModel& model, c
   const double step = std::numbers::pi / (points - 1);
   const Eigen::Index count = std::min(model.Inputs(), model.Outputs());
   Eigen::MatrixXd grid(count, points);
-  for (int k = 0; k < points; ++k) grid.col(k) = FrequencyResponseSingularValues(model, k * step).head(count);
+  const SingularValueSweep sweep(model);
+  for (int k = 0; k < points; ++k) grid.col(k) = sweep(k * step).head(count);
   mc.sigma_G_max.resize(count);
   mc.omega_at_max.resize(count);
   for (Eigen::Index i = 0; i < count; ++i) {
@@ -39,7 +78,7 @@ ModelCharacteristics ComputeModelCharacteristics(const StateSpaceModel& model, c
     // Refine in the bracket of the neighbouring grid points (clamped to [0, pi]).
     const double lo = std::max(0.0, (best - 1) * step);
     const double hi = std::min(std::numbers::pi, (best + 1) * step);
-    const auto negative = [&](double omega) { return -FrequencyResponseSingularValues(model, omega)[i]; };
+    const auto negative = [&](double omega) { return -sweep(omega)[i]; };
     const std::pair<double, double> refined = boost::math::tools::brent_find_minima(negative, lo, hi, options.refine_bits);
     if (-refined.second > best_value) {
       best_value = -refined.second;

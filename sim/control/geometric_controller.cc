@@ -7,10 +7,6 @@
 
 namespace vodoe::sim {
 
-namespace {
-Eigen::Vector3d Vee(const Eigen::Matrix3d& m) { return Eigen::Vector3d(m(2, 1), m(0, 2), m(1, 0)); }
-}  // namespace
-
 void GeometricControllerOptions::Validate() const {
   for (const auto& [name, v] : {std::pair{"position_bandwidth", position_bandwidth},
                                 std::pair{"position_damping", position_damping},
@@ -35,6 +31,7 @@ GeometricController::GeometricController(const QuadrotorParams& params,
   kv_ = 2.0 * options_.position_damping * params_.mass * wx;
   kr_ = params_.inertia * wr * wr;
   kw_ = params_.inertia * 2.0 * options_.attitude_damping * wr;
+  tan_max_tilt_ = std::tan(options_.max_tilt);
 }
 
 ControlOutput GeometricController::Compute(const ReferenceState& ref, const VehicleEstimate& est) const {
@@ -48,12 +45,13 @@ ControlOutput GeometricController::Compute(const ReferenceState& ref, const Vehi
   // Limit the tilt of the thrust vector, keeping its vertical component.
   force.z() = std::max(force.z(), 0.1 * m * g);
   const double horizontal = force.head<2>().norm();
-  const double max_horizontal = force.z() * std::tan(options_.max_tilt);
+  const double max_horizontal = force.z() * tan_max_tilt_;
   if (horizontal > max_horizontal) force.head<2>() *= max_horizontal / horizontal;
   const Eigen::Vector3d b3d = force.normalized();
   ControlOutput out;
   out.thrust = force.dot(r.col(2));
   // Desired attitude (eq. 16–17): b3 along the force, b1 as close as possible to the yaw.
+  // The only trigonometry of a control step: one sincos of the reference yaw.
   const Eigen::Vector3d b1c(std::cos(ref.yaw), std::sin(ref.yaw), 0.0);
   const Eigen::Vector3d b2d = b3d.cross(b1c).normalized();
   Eigen::Matrix3d rd;
@@ -64,9 +62,12 @@ ControlOutput GeometricController::Compute(const ReferenceState& ref, const Vehi
   const double f = std::max(force.norm(), 1e-6);
   const Eigen::Vector3d h = (m / f) * (ref.jerk - b3d.dot(ref.jerk) * b3d);
   const Eigen::Vector3d omega_d(-h.dot(rd.col(1)), h.dot(rd.col(0)), ref.yaw_rate * b3d.z());
-  // Attitude loop (eq. 18–20).
-  const Eigen::Vector3d er = 0.5 * Vee(rd.transpose() * r - r.transpose() * rd);
-  const Eigen::Vector3d ew = est.body_rates - r.transpose() * rd * omega_d;
+  // Attitude loop (eq. 18–20). With M = R_dᵀR, R_dᵀR − RᵀR_d = M − Mᵀ, so e_R needs only the
+  // off-diagonal entries of M; RᵀR_dΩ_d is two matrix-vector products.
+  const Eigen::Vector3d er(0.5 * (rd.col(2).dot(r.col(1)) - rd.col(1).dot(r.col(2))),
+                           0.5 * (rd.col(0).dot(r.col(2)) - rd.col(2).dot(r.col(0))),
+                           0.5 * (rd.col(1).dot(r.col(0)) - rd.col(0).dot(r.col(1))));
+  const Eigen::Vector3d ew = est.body_rates - r.transpose() * (rd * omega_d);
   const Eigen::Vector3d j_omega = params_.inertia.cwiseProduct(est.body_rates);
   out.torque = -kr_.cwiseProduct(er) - kw_.cwiseProduct(ew) + est.body_rates.cross(j_omega);
   return out;

@@ -59,6 +59,7 @@ class GeometricController {
   GeometricControllerOptions options_;
   double kx_, kv_;
   Eigen::Vector3d kr_, kw_;
+  double tan_max_tilt_;  // tan(options.max_tilt), once
 };
 
 }  // namespace vodoe::sim

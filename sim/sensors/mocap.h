@@ -26,6 +26,10 @@ struct MocapSample {
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
 };
 
+// The unit quaternion of the rotation vector r (axis r/|r|, angle |r|), as
+// Eigen::AngleAxisd(|r|, r/|r|) gives it; exact series without libm calls for |r| < 0.02 rad.
+Eigen::Quaterniond RotationVectorQuaternion(const Eigen::Vector3d& r);
+
 class MocapSensor {
  public:
   MocapSensor(const MocapOptions& options, const StreamKey& key);

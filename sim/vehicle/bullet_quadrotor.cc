@@ -14,10 +14,20 @@ constexpr double kContactDistance = 1e-3;
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// One body and six slabs make at most six contact manifolds and collision algorithms: pools of
+// a few dozen instead of Bullet's default 4 096 each (megabytes allocated and zeroed per flight).
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 32;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 32;
+  return info;
+}
+
 }  // namespace
 
 struct BulletQuadrotor::BulletObjects {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{SmallPools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
@@ -29,10 +39,11 @@ struct BulletQuadrotor::BulletObjects {
   std::unique_ptr<btRigidBody> body;
 };
 
-BulletQuadrotor::BulletQuadrotor(const QuadrotorParams& params, const ArenaOptions& arena)
-    : params_(params), arena_(arena), bt_(std::make_unique<BulletObjects>()) {
+BulletQuadrotor::BulletQuadrotor(const QuadrotorParams& params, const ArenaOptions& arena, CollisionMode mode)
+    : params_(params), arena_(arena), bt_(std::make_unique<BulletObjects>()), mode_(mode) {
   params_.Validate();
   arena_.Validate();
+  bounding_radius_ = 0.5 * params_.size.norm();
   BulletObjects& b = *bt_;
   b.world.setGravity(btVector3(0, 0, -params_.gravity));
   // Only the vehicle moves: do not recompute the bounding boxes of the static slabs every step.
@@ -92,15 +103,54 @@ BulletQuadrotor::~BulletQuadrotor() {
 
 void BulletQuadrotor::Step(const BodyWrench& wrench, const Eigen::Vector3d& wind, double dt) {
   btRigidBody& body = *bt_->body;
-  const Eigen::Matrix3d r = state_.attitude.toRotationMatrix();
+  const Eigen::Matrix3d& r = state_.rotation;
   const Eigen::Vector3d thrust = r.col(2) * wrench.thrust;
   const Eigen::Vector3d drag = -params_.linear_drag.cwiseProduct(state_.velocity - wind);
   body.applyCentralForce(ToBt(thrust + drag));
   body.applyTorque(ToBt(r * wrench.torque));
   velocity_before_step_ = state_.velocity;
-  bt_->world.stepSimulation(dt, 0);
-  ReadState();
-  ReadContacts();
+  if (mode_ == CollisionMode::kEveryStep || NearSurface(dt)) {
+    ++collision_steps_;
+    bt_->world.stepSimulation(dt, 0);
+    ReadState();
+    ReadContacts();
+  } else {
+    FreeFlightStep(dt);
+    ReadState();
+    contact_ = ContactReport{};
+  }
+}
+
+bool BulletQuadrotor::NearSurface(double dt) const {
+  // The CG of the body in Bullet's frame (the state is relative to the rest point).
+  const Eigen::Vector3d p = state_.position + Eigen::Vector3d(0.0, 0.0, arena_.min_corner.z() + rest_height_);
+  const double reach = bounding_radius_ + kFreeFlightGap + 2.0 * dt * state_.velocity.norm();
+  for (int i = 0; i < 3; ++i) {
+    if (p[i] - arena_.min_corner[i] < reach || arena_.max_corner[i] - p[i] < reach) return true;
+  }
+  return false;
+}
+
+void BulletQuadrotor::FreeFlightStep(double dt) {
+  // btDiscreteDynamicsWorld::stepSimulation(dt, 0) for one active body with no contact and no
+  // constraint, call for call (Bullet 3.24): applyGravity; predictUnconstraintMotion's damping
+  // (a factor pow(1 − 0, dt) = 1 here: the body has no damping) and interpolation transform
+  // (set again by proceedToTransform); no CCD (motion threshold 0); the sequential-impulse
+  // solver's initSolverBody + convertBodies (external impulses and the implicit gyroscopic
+  // term) and writeBackBodies (velocity + external impulse; no deltas, no split-impulse push
+  // without contacts); integrateTransforms; clearForces. The motion state is not synchronised
+  // (nothing reads it).
+  btRigidBody& body = *bt_->body;
+  body.applyGravity();
+  const btVector3 force_impulse = body.getTotalForce() * body.getInvMass() * dt;
+  btVector3 torque_impulse = body.getTotalTorque() * body.getInvInertiaTensorWorld() * dt;
+  torque_impulse += body.computeGyroscopicImpulseImplicit_Body(dt);
+  body.setLinearVelocity(body.getLinearVelocity() + force_impulse);
+  body.setAngularVelocity(body.getAngularVelocity() + torque_impulse);
+  btTransform predicted;
+  body.predictIntegratedTransform(dt, predicted);
+  body.proceedToTransform(predicted);
+  body.clearForces();
 }
 
 void BulletQuadrotor::ReadState() {
@@ -108,10 +158,15 @@ void BulletQuadrotor::ReadState() {
   const btTransform& tf = body.getWorldTransform();
   const btQuaternion q = tf.getRotation();
   state_.attitude = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
+  // The basis Bullet integrates (set from a unit quaternion by integrateTransform).
+  const btMatrix3x3& basis = tf.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) state_.rotation(i, j) = basis[i][j];
+  }
   state_.position = ToEigen(tf.getOrigin());
   state_.position.z() -= arena_.min_corner.z() + rest_height_;
   state_.velocity = ToEigen(body.getLinearVelocity());
-  state_.body_rates = state_.attitude.conjugate() * ToEigen(body.getAngularVelocity());
+  state_.body_rates = state_.rotation.transpose() * ToEigen(body.getAngularVelocity());
 }
 
 void BulletQuadrotor::ReadContacts() {

@@ -27,11 +27,11 @@ void Disturbance::Advance(double dt) {
     dt_ = dt;
     phi_gust_ = std::exp(-dt / options_.gust_time_constant);
     phi_act_ = std::exp(-dt / options_.actuator_time_constant);
+    sigma_gust_ = options_.gust_std * std::sqrt(1.0 - phi_gust_ * phi_gust_);
+    sigma_act_ = options_.actuator_noise * std::sqrt(1.0 - phi_act_ * phi_act_);
   }
-  const double sg = options_.gust_std * std::sqrt(1.0 - phi_gust_ * phi_gust_);
-  const double sa = options_.actuator_noise * std::sqrt(1.0 - phi_act_ * phi_act_);
-  for (int i = 0; i < 3; ++i) gust_[i] = phi_gust_ * gust_[i] + sg * rng_.Normal();
-  for (int i = 0; i < 4; ++i) actuator_[i] = phi_act_ * actuator_[i] + sa * rng_.Normal();
+  for (int i = 0; i < 3; ++i) gust_[i] = phi_gust_ * gust_[i] + sigma_gust_ * rng_.Normal();
+  for (int i = 0; i < 4; ++i) actuator_[i] = phi_act_ * actuator_[i] + sigma_act_ * rng_.Normal();
   if (options_.gyro_noise > 0.0) {
     for (int i = 0; i < 3; ++i) gyro_[i] = options_.gyro_noise * gyro_rng_.Normal();
   }

@@ -40,6 +40,7 @@ class Disturbance {
   Eigen::Vector4d actuator_ = Eigen::Vector4d::Zero();
   Eigen::Vector3d gyro_ = Eigen::Vector3d::Zero();
   double dt_ = -1.0, phi_gust_ = 0.0, phi_act_ = 0.0;
+  double sigma_gust_ = 0.0, sigma_act_ = 0.0;  // innovation standard deviations at dt_
 };
 
 }  // namespace vodoe::sim

@@ -6,7 +6,9 @@
 
 namespace vodoe::sim {
 
-RotorModel::RotorModel(const QuadrotorParams& params) : params_(params) {}
+RotorModel::RotorModel(const QuadrotorParams& params) : params_(params) {
+  for (int i = 0; i < 4; ++i) positions_[i] = RotorPosition(i, params_.arm_length);
+}
 
 Eigen::Vector2d RotorModel::RotorPosition(int i, double arm_length) {
   const double phi = std::numbers::pi / 4.0 + i * std::numbers::pi / 2.0;
@@ -40,7 +42,7 @@ BodyWrench RotorModel::Wrench(const Eigen::Vector4d& thrust_scale) const {
   for (int i = 0; i < 4; ++i) {
     const double w2 = omega_[i] * omega_[i] * thrust_scale[i];
     const double f = params_.thrust_coefficient * w2;
-    const Eigen::Vector2d r = RotorPosition(i, params_.arm_length);
+    const Eigen::Vector2d& r = positions_[i];
     w.thrust += f;
     w.torque.x() += r.y() * f;
     w.torque.y() -= r.x() * f;

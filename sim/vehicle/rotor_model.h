@@ -7,6 +7,8 @@
 //   BodyWrench w = rotors.Wrench(noise);       // total thrust (body z) and body torque
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "sim/vehicle/quadrotor_params.h"
@@ -41,6 +43,7 @@ class RotorModel {
   QuadrotorParams params_;
   Eigen::Vector4d omega_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d omega_cmd_ = Eigen::Vector4d::Zero();
+  std::array<Eigen::Vector2d, 4> positions_;  // RotorPosition(i, arm_length), once
   double lag_dt_ = -1.0;
   double lag_decay_ = 0.0;
 };

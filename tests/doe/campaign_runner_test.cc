@@ -480,5 +480,134 @@ TEST_F(ThesisAnova, ExplicitModelsAndSumsOfSquaresAreUsed) {
   }
 }
 
+// ---- flight reuse (flight.reuse: cell)
+
+TEST(FlightReuse, BaseReplicateIsTheFirstOfItsBlock) {
+  EXPECT_EQ(ReuseBase({.mode = FlightReuse::kCell, .block = 100}, 0), 0u);
+  EXPECT_EQ(ReuseBase({.mode = FlightReuse::kCell, .block = 100}, 99), 0u);
+  EXPECT_EQ(ReuseBase({.mode = FlightReuse::kCell, .block = 100}, 100), 100u);
+  EXPECT_EQ(ReuseBase({.mode = FlightReuse::kCell, .block = 3}, 8), 6u);
+  EXPECT_EQ(ReuseBase({.mode = FlightReuse::kCell, .block = 0}, 12345), 0u);
+}
+
+TEST(FlightReuse, ScenarioKeysAreReadAndCheckedWithTheirPlace) {
+  const Scenario none = LoadEmbeddedScenario("thesis");
+  EXPECT_EQ(none.simulation.reuse.mode, FlightReuse::kNone);
+  const std::string base = testing::kSmallCampaignYaml;
+  const std::string at = "flight:\n";
+  std::string text = base;
+  text.insert(text.find(at) + at.size(), "  reuse: cell\n  reuse_block: 0\n");
+  const Scenario cell = LoadScenarioText(text, "cell.yaml");
+  EXPECT_EQ(cell.simulation.reuse.mode, FlightReuse::kCell);
+  EXPECT_EQ(cell.simulation.reuse.block, 0);
+  text = base;
+  text.insert(text.find(at) + at.size(), "  reuse: cells\n");
+  try {
+    LoadScenarioText(text, "bad.yaml");
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected 'none' or 'cell', found 'cells'"), std::string::npos) << e.what();
+  }
+  text = base;
+  text.insert(text.find(at) + at.size(), "  reuse_block: -1\n");
+  EXPECT_THROW(LoadScenarioText(text, "bad.yaml"), std::exception);
+}
+
+Scenario SmallWithReuse(int block) {
+  std::string text = testing::kSmallCampaignYaml;
+  const std::string at = "flight:\n";
+  text.insert(text.find(at) + at.size(), "  reuse: cell\n  reuse_block: " + std::to_string(block) + "\n");
+  return LoadScenarioText(text, "small-reuse.yaml");
+}
+
+// Blocks of two stream replicates over three campaigns: campaigns 0 and 2 fly their own paths
+// (the bases), campaign 1 reuses campaign 0's. The noise-term analysis is that of reuse: none
+// to the bit in every flight (the generator reads only its key and the sample count); the base
+// campaigns are reuse: none in everything; the rest share the path (duration, tracking) but
+// draw their own error; 1 and 2 threads agree.
+TEST(FlightReuse, CellReuseSharesPathsDrawsOwnErrorsAndKeepsNoiseResults) {
+  const SmallCampaignSetup& s = Small();
+  const Scenario cell = SmallWithReuse(2);
+  const int campaigns = Quick() ? 2 : 3;
+  const std::vector<FlightResult> reused = RunFlights(cell, s.design, {.campaigns = campaigns, .threads = 1}, {}, nullptr);
+  const std::vector<FlightResult> plain = RunFlights(s.scenario, s.design, {.campaigns = campaigns, .threads = 1}, {}, nullptr);
+  ASSERT_EQ(reused.size(), plain.size());
+  const std::size_t runs = s.design.runs.size();
+  for (std::size_t i = 0; i < reused.size(); ++i) {
+    const FlightResult &a = reused[i], &b = plain[i];
+    SCOPED_TRACE("campaign " + std::to_string(a.campaign) + " run " + std::to_string(a.run));
+    if (a.campaign % 2 == 0) {
+      ExpectSameFlight(a, b);
+      continue;
+    }
+    const FlightResult& base = reused[i - runs];  // same run, campaign − 1
+    ExpectSame(a.duration, base.duration, "duration");
+    ExpectSame(a.tracking_rms, base.tracking_rms, "tracking_rms");
+    EXPECT_NE(a.tracking_rms, b.tracking_rms);  // not the path of its own key
+    for (int k = 0; k < kAxes; ++k) {
+      ExpectSameTerms(a.noise[k].fit, b.noise[k].fit, "fit");
+      ExpectSame(a.noise[k].adev, b.noise[k].adev, "adev");
+      ASSERT_FALSE(a.noise[k].adev.empty());
+      EXPECT_NE(a.noise[k].adev[0], base.noise[k].adev[0]);  // a fresh error, not the base's
+    }
+    EXPECT_TRUE(a.ident.ok) << a.ident.error;
+    EXPECT_NE(a.ident.dsigma_B, b.ident.dsigma_B);
+  }
+  ExpectSameFlights(RunFlights(cell, s.design, {.campaigns = campaigns, .threads = 2}, {}, nullptr), reused);
+  // A lone unit (no shared cache) flies its base itself and gives the same flight.
+  ExpectSameFlight(SimulateAndAnalyze(cell, s.design, {1, 2}), reused[runs + 2]);
+  // One path per design point and block.
+  SharedFlightPaths paths(cell.simulation.flight, cell.simulation.reuse);
+  for (int c = 0; c < campaigns; ++c) {
+    for (int r = 0; r < static_cast<int>(runs); ++r) paths.PathOf(CampaignFlightSpec(cell, s.design, {c, r}));
+  }
+  EXPECT_EQ(paths.Flown(), static_cast<long long>(runs) * ((campaigns + 1) / 2));
+}
+
+// On the thesis scenario (one path per design point for the run), the identification
+// statistics with reuse: cell agree with reuse: none within their Monte Carlo intervals (the
+// paths of one cell differ only by millimetres of gusts and actuator noise, so sharing one
+// changes the identification's input by far less than the VO error does), and the noise-term
+// responses are equal to the bit. bench/RESULTS.md has the same comparison over 1 000 campaigns
+// with the ANOVA rejection rates.
+TEST(FlightReuse, ThesisIdentificationStatisticsAgreeWithAndWithoutReuse) {
+  Scenario none = LoadEmbeddedScenario("thesis");
+  Scenario cell = none;
+  cell.simulation.reuse = {.mode = FlightReuse::kCell, .block = 0};
+  const Design d = BuildScenarioDesign(none);
+  const int campaigns = Quick() ? 2 : 4;
+  const std::vector<FlightResult> a = RunFlights(none, d, {.campaigns = campaigns, .threads = 2}, {}, nullptr);
+  const std::vector<FlightResult> b = RunFlights(cell, d, {.campaigns = campaigns, .threads = 2}, {}, nullptr);
+  ASSERT_EQ(a.size(), b.size());
+  const estimation::NoiseModelKind model = none.analysis.noise_model;
+  const std::vector<std::string> names = ResponseNames(model);
+  const std::size_t noise_responses = names.size() - 5;
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    if (j < noise_responses) {
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ExpectSame(ResponseValue(a[i], model, j), ResponseValue(b[i], model, j), names[j].c_str());
+      }
+      continue;
+    }
+    // Mean of the statistic over all flights, reuse: cell against reuse: none.
+    double ma = 0.0, mb = 0.0, va = 0.0, vb = 0.0;
+    const double n = static_cast<double>(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ma += ResponseValue(a[i], model, j) / n;
+      mb += ResponseValue(b[i], model, j) / n;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      va += std::pow(ResponseValue(a[i], model, j) - ma, 2) / (n - 1);
+      vb += std::pow(ResponseValue(b[i], model, j) - mb, 2) / (n - 1);
+    }
+    EXPECT_NEAR(mb, ma, 4.0 * std::sqrt((va + vb) / n)) << names[j];
+    EXPECT_GT(vb, 0.0) << names[j];
+  }
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].campaign == 0) ExpectSameFlight(a[i], b[i]);  // the paths are campaign 0's flights
+  }
+}
+
 }  // namespace
 }  // namespace vodoe::doe

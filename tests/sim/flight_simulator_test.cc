@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "sim/flight_simulator.h"
+#include "sim/sensors/mocap.h"
+#include "sim/vehicle/bullet_quadrotor.h"
 
 namespace vodoe::sim {
 namespace {
@@ -113,6 +115,75 @@ TEST(FlightSimulator, FlyingIntoAWallEndsWithACollisionStatusNotANaN) {
   EXPECT_NE(r.status_message.find("hit a wall"), std::string::npos) << r.status_message;
   EXPECT_LT(r.duration, r.planned_duration);
   EXPECT_TRUE(r.vo_position.allFinite());
+}
+
+// The near-surface shortcut of BulletQuadrotor (collision pipeline only within kFreeFlightGap of
+// a slab) gives the same flight, to the bit, as stepping the whole Bullet world every step —
+// on a whole flight with take-off and landing, and on one that ends against a wall.
+void ExpectSameFlight(const FlightRecord& a, const FlightRecord& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.status_message, b.status_message);
+  EXPECT_EQ(a.duration, b.duration);
+  EXPECT_TRUE(a.vo_truth == b.vo_truth);
+  EXPECT_TRUE(a.vo_yaw == b.vo_yaw);
+  EXPECT_TRUE(a.mocap_position == b.mocap_position);
+  EXPECT_TRUE(a.mocap_attitude == b.mocap_attitude);
+  EXPECT_EQ(a.tracking_rms, b.tracking_rms);
+  EXPECT_EQ(a.tracking_peak, b.tracking_peak);
+  EXPECT_TRUE(a.final_position == b.final_position);
+}
+
+TEST(FlightSimulator, CollisionTestsOnlyNearSurfacesGiveTheSameFlightAsEveryStep) {
+  FlightOptions every = ShortFlight();
+  every.collision = CollisionMode::kEveryStep;
+  const FlightRecord reference = SimulateFlight(Spec(), every);
+  const FlightRecord fast = SimulateFlight(Spec(), ShortFlight());
+  ASSERT_EQ(reference.status, FlightStatus::kCompleted) << reference.status_message;
+  ExpectSameFlight(fast, reference);
+  // It landed where it took off: the floor contact at both ends went through the pipeline.
+  EXPECT_LT(fast.final_position.norm(), 0.05);
+
+  FlightOptions wall = ShortFlight();
+  wall.use_waypoints = true;
+  wall.arena_margin = 0.0;
+  wall.waypoints.waypoints = {{0, 0, 0}, {0, 0, 1}, {5.9, 0, 1}};
+  FlightOptions wall_every = wall;
+  wall_every.collision = CollisionMode::kEveryStep;
+  const FlightRecord hit = SimulateFlight(Spec(), wall);
+  ASSERT_EQ(hit.status, FlightStatus::kWallCollision) << hit.status_message;
+  ExpectSameFlight(hit, SimulateFlight(Spec(), wall_every));
+}
+
+TEST(FlightSimulator, FreeFlightSkipsTheCollisionPipelineAwayFromSurfaces) {
+  const QuadrotorParams params;
+  const ArenaOptions arena;
+  BulletQuadrotor body(params, arena);
+  BodyWrench hover;
+  hover.thrust = params.mass * params.gravity * 1.5;  // climbs
+  int steps = 0;
+  while (body.State().position.z() < 1.5 && steps < 5000) {
+    body.Step(hover, Eigen::Vector3d::Zero(), 0.002);
+    ++steps;
+  }
+  ASSERT_LT(steps, 5000);
+  const long long near_floor = body.CollisionSteps();
+  EXPECT_GT(near_floor, 0);
+  EXPECT_LT(near_floor, steps);
+  hover.thrust = params.mass * params.gravity;  // no more climbing: far from every slab
+  for (int i = 0; i < 100; ++i) body.Step(hover, Eigen::Vector3d::Zero(), 0.002);
+  EXPECT_EQ(body.CollisionSteps(), near_floor);
+  EXPECT_FALSE(body.LastContact().touching);
+}
+
+TEST(FlightSimulator, RotationVectorQuaternionEqualsAngleAxisOnBothSidesOfItsSeries) {
+  for (double angle : {1e-9, 1e-5, 8.7e-4, 5e-3, 0.0199, 0.0201, 0.3, 2.0}) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    const Eigen::Quaterniond expected(Eigen::AngleAxisd(angle, axis));
+    const Eigen::Quaterniond q = RotationVectorQuaternion(angle * axis);
+    EXPECT_NEAR(q.w(), expected.w(), 1e-16) << angle;
+    EXPECT_LT((q.vec() - expected.vec()).norm(), 2e-17 + 2e-16 * expected.vec().norm()) << angle;
+  }
+  EXPECT_EQ(RotationVectorQuaternion(Eigen::Vector3d::Zero()).w(), 1.0);
 }
 
 TEST(FlightSimulator, DefaultOptionsAreValid) {
