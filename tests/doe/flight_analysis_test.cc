@@ -82,8 +82,15 @@ TEST_F(ThesisFlight, FittedNoiseTermsLieWithinTheirStandardErrorsOfTheTruth) {
     EXPECT_EQ(n.truth.n, record_->spec.error.noise[a].N);
     EXPECT_EQ(n.truth.k, record_->spec.error.noise[a].K);
     EXPECT_EQ(n.truth.t_b, record_->spec.error.noise[a].T_B);
-    ASSERT_TRUE(std::isfinite(n.se.n)) << "N at its bound";
-    EXPECT_NEAR(n.fit.n, n.truth.n, kSeTolerance * n.se.n);
+    if (a == 2 && !std::isfinite(n.se.n)) {
+      // On z the rate random walk dominates the shortest τ (N ≈ 3e-5 against K ≈ 8e-3): the fit
+      // puts N at its bound 0 on most flights (README, "What the simulated thesis campaign
+      // shows"), and then it has no standard error.
+      EXPECT_EQ(n.fit.n, 0.0);
+    } else {
+      ASSERT_TRUE(std::isfinite(n.se.n)) << "N at its bound";
+      EXPECT_NEAR(n.fit.n, n.truth.n, kSeTolerance * n.se.n);
+    }
     if (std::isfinite(n.se.k)) {
       EXPECT_NEAR(n.fit.k, n.truth.k, kSeTolerance * n.se.k);
     }
