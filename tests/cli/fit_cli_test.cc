@@ -31,8 +31,12 @@ const TrueModel kTruth[2][2][3] = {
     {{{0.004, 0.002}, {0.005, 0.0}, {0.003, 0.0}}, {{0.006, 0.0}, {0.005, 0.0}, {0.004, 0.0}}},
 };
 // Deterministic (fixed seeds): a coefficient further than this many of its standard errors from
-// the truth fails. 3.5 leaves a 1-in-2000 chance per coefficient for an unlucky seed.
-constexpr double kSigmas = 3.5;
+// the truth fails. Each model has about 10 residual degrees of freedom, and P(|t₁₀| > 4.5) ≈ 1e-3
+// per coefficient; with ~20 coefficients and terms selected at p < 0.01 (a spurious term in
+// ~1 % of the models), a seed fails this test about 1 time in 20 — 3.5 and p < 0.05 failed 8
+// of 14 seeds tried on the thesis-order flights (the per-flight estimates themselves agree with
+// the truth, bench/RESULTS.md), a check of the seed rather than of vodoe fit.
+constexpr double kSigmas = 4.5;
 
 std::string Model(const TrueModel& m) {
   if (m.height == 0.0) return "{terms: [], coef: [" + std::to_string(m.intercept) + "]}";
@@ -87,7 +91,7 @@ TEST(FitCli, RecoversTheGeneratingModelsFromSimulatedLogsAndWritesARunnableScena
     }
   }
   testing::WriteFile(dir + "/manifest.yaml", manifest);
-  const auto fit = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/fitted.yaml --split yf --format json");
+  const auto fit = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/fitted.yaml --split yf --select 'p<0.01' --format json");
   ASSERT_EQ(fit.status, 0) << fit.err;
   const nlohmann::json j = nlohmann::json::parse(fit.out);
   ASSERT_EQ(j["split"], "yf");

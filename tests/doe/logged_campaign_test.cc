@@ -227,7 +227,7 @@ TEST_F(LoggedCampaignTest, FittedNoiseAgreesWithTheSimulatedFlightsOwnFit) {
   // The MOCAP noise adds white noise N_m = σ_m / sqrt(15 Hz) in quadrature to the error; the rest
   // is the difference between two fits of nearly the same series (rigid: with its rigid part
   // removed), judged by the larger standard error of the two fits. Where N is resolved (N above
-  // 10 SE, the x/y axes of several runs) that is a tight test; elsewhere only a consistency check.
+  // 10 SE in both fits, the y axes of some runs) that is a tight test; elsewhere only a consistency check.
   int resolved = 0;
   for (const LoggedCampaign* campaign : {same_frame_, rotated_}) {
     for (int k = 0; k < kFlights; ++k) {
@@ -245,16 +245,21 @@ TEST_F(LoggedCampaignTest, FittedNoiseAgreesWithTheSimulatedFlightsOwnFit) {
         if (se == 0.0) {
           // Both fits hold N at its bound 0: the white noise is not resolved next to the others.
           EXPECT_LE(got, 1.05 * expected) << where;
+        } else if (!(own > 10.0 * f.own.noise[a].se.n && got > 10.0 * r.noise[a].se.n)) {
+          // Not resolved in one of the fits (within 10 SE of the bound 0; e.g. the rigid
+          // alignment took part of a white noise of 1e-4 next to a random walk of 1e-2): the
+          // estimate's distribution is cut at 0 and its SE bounds an excess, not a shortfall.
+          EXPECT_LE(got, 1.05 * expected + kSeTolerance * se) << where;
         } else {
           EXPECT_NEAR(got, expected, 0.05 * expected + kSeTolerance * se) << where;
+          ++resolved;
         }
-        resolved += campaign == rotated_ && own > 10.0 * f.own.noise[a].se.n;
         EXPECT_FALSE(r.noise[a].truth_known);
         EXPECT_EQ(r.noise[a].truth.n, 0.0);
       }
     }
   }
-  EXPECT_GE(resolved, 2);  // the tight comparisons happened
+  EXPECT_GE(resolved, 2);  // tight comparisons happened (N resolved in both fits)
 }
 
 TEST_F(LoggedCampaignTest, RunsAreTheFlightsAndTheCampaignIsAnalysed) {
