@@ -20,4 +20,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunFitCommand(const std::vector<std::string>& args, std::ostream& out);
 
+int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out);
+
 }  // namespace vodoe::cli

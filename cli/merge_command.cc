@@ -4,6 +4,10 @@
 // holds only every N-th flight, so it has none), writes RESULTS.h5 and, unless --no-report, the
 // HTML report beside it. Shards of different runs, a flight in two shards or a missing flight
 // are errors naming the files and flights.
+//
+// `vodoe merge DIR --out MERGED` with the directory of a sharded sweep (`vodoe sweep --shard I/N
+// --out DIR`) merges every variant's shards into MERGED/<variant>/results.h5 and writes the
+// sweep's summary and report into MERGED (cli/sweep_files.h, RunSweepMerge).
 #include <filesystem>
 #include <stdexcept>
 
@@ -13,6 +17,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/sweep_files.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
@@ -25,7 +30,9 @@ namespace vodoe::cli {
 
 int RunMergeCommand(const std::vector<std::string>& args, std::ostream& out) {
   po::options_description desc("vodoe merge SHARD.h5... --out RESULTS.h5 [options]\n"
-                               "Merges the results files of the shards of one `vodoe run` and recomputes the ANOVAs");
+                               "vodoe merge SWEEP_DIR --out MERGED_DIR [options]\n"
+                               "Merges the results files of the shards of one `vodoe run` (or of every variant of a sharded "
+                               "`vodoe sweep`) and recomputes the ANOVAs");
   desc.add_options()("out", po::value<std::string>()->required(), "the merged results file (.h5)")(
       "no-report", "do not write the HTML report beside --out")(
       "format", po::value<std::string>()->default_value("table"), "output format: table json")(
@@ -54,6 +61,13 @@ int RunMergeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const std::vector<std::string> paths = vm["shards"].as<std::vector<std::string>>();
   const std::string out_path = vm["out"].as<std::string>();
   namespace fs = std::filesystem;
+  {
+    std::error_code ec;
+    if (paths.size() == 1 && fs::is_directory(paths[0], ec)) {
+      // `vodoe merge DIR --out MERGED`: the shards of a sweep (cli/sweep_files.h).
+      return RunSweepMerge(paths[0], out_path, vm.count("no-report") > 0, format == "json", out);
+    }
+  }
   for (std::size_t i = 0; i < paths.size(); ++i) {
     std::error_code ec;
     if (fs::equivalent(paths[i], out_path, ec)) {

@@ -149,7 +149,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   }
   const YamlReader root(root_node, "", source);
   root.AllowKeys({"name", "description", "seed", "factors", "design", "flight", "error_model",
-                  "analysis", "studies", "limits"});
+                  "analysis", "studies", "limits", "sweep"});
   Scenario s;
   s.source = source;
   s.text = text;
@@ -179,6 +179,8 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));
   // Read here for its checks (file and line); doe/campaign_checks.h ScenarioLimits gives it.
   if (root.Has("limits")) ParseResourceLimits(root.Child("limits"));
+  // `sweep:` is read by the sweep study (doe/sweep.h, ExpandSweep), which checks every variant;
+  // the scenario itself is the sweep's base.
   return s;
 }
 

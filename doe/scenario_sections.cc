@@ -211,7 +211,11 @@ void ParseModelSet(const YamlReader& r, sim::CoefficientModels& models) {
 }
 
 void ParseNoise(const YamlReader& r, ErrorModelSection& e) {
-  r.AllowKeys({"source", "non_positive_policy", "models", "cells"});
+  r.AllowKeys({"source", "non_positive_policy", "models", "cells", "scale"});
+  e.noise_scale = r.Get<double>("scale", e.noise_scale);
+  if (!(e.noise_scale > 0.0) || !std::isfinite(e.noise_scale)) {
+    r.Fail("scale", "expected a factor greater than 0 on every noise coefficient, found " + r.Node()["scale"].Scalar());
+  }
   const std::string source = r.Get<std::string>("source", "thesis");
   if (source == "thesis") {
     e.noise_source = ErrorModelSection::NoiseSource::kThesis;

@@ -30,7 +30,8 @@ void PowerStudyOptions::Validate() const {
 }
 
 StudySpec ParseStudySpec(const YamlReader& r) {
-  r.AllowKeys({"power"});
+  // plan: the planning study's candidates, read with their YAML by doe/plan.h (ParsePlan).
+  r.AllowKeys({"power", "plan"});
   StudySpec spec;
   if (!r.Has("power")) return spec;
   const YamlReader p = r.Child("power");

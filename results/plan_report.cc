@@ -1,0 +1,192 @@
+#include "results/plan_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "results/gnuplot_figure.h"
+
+namespace vodoe::results {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "–";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string Dat(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string Colour(std::size_t i) {
+  static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                                         "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  return std::string("\"") + kColours[i % std::size(kColours)] + "\"";
+}
+
+// The figure; returns why it was not drawn ("" when drawn).
+std::string DrawPowerCost(const doe::PlanStudy& plan, const std::string& png, const std::string& gnuplot) {
+  if (gnuplot.empty()) return "no gnuplot was given";
+  std::vector<std::string> series;
+  for (const doe::PlanCandidateResult& c : plan.candidates) {
+    for (const doe::PlanSourceResult& s : c.sources) {
+      const std::string key = s.response + ": " + s.source;
+      if (s.named && std::find(series.begin(), series.end(), key) == series.end()) series.push_back(key);
+    }
+  }
+  if (series.empty()) return "no named source was analysed";
+  std::vector<std::size_t> order(plan.candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return plan.candidates[a].flight_minutes < plan.candidates[b].flight_minutes;
+  });
+  const GnuplotWorkspace ws;
+  std::ostringstream data, labels;
+  for (const std::string& key : series) {
+    data << "# " << key << "\n";
+    for (std::size_t i : order) {
+      const doe::PlanCandidateResult& c = plan.candidates[i];
+      for (const doe::PlanSourceResult& s : c.sources) {
+        if (s.response + ": " + s.source != key) continue;
+        data << Dat(c.flight_minutes) << " " << Dat(s.mc_power) << " " << Dat(s.mc_low) << " " << Dat(s.mc_high) << " "
+             << Dat(s.analytic_power) << "\n";
+      }
+    }
+    data << "\n\n";
+  }
+  for (std::size_t i : order) {
+    labels << Dat(plan.candidates[i].flight_minutes) << " -0.02 " << GnuplotString(plan.candidates[i].name) << "\n";
+  }
+  const std::string file = ws.WriteFile("power_cost.dat", data.str());
+  const std::string label_file = ws.WriteFile("labels.dat", labels.str());
+  double max_minutes = 0.0;
+  for (const doe::PlanCandidateResult& c : plan.candidates) max_minutes = std::max(max_minutes, c.flight_minutes);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output "
+     << GnuplotString(PartialPath(png)) << "\nset encoding utf8\nset grid\nset xlabel \"flight minutes per campaign\"\n"
+     << "set ylabel \"Monte Carlo power\"\nset yrange [-0.12:1.05]\nset xrange [0:" << Dat(max_minutes * 1.15 + 0.1)
+     << "]\nset key outside right top vertical font \",9\"\n"
+     << "set arrow 1 from graph 0, first " << plan.target << " to graph 1, first " << plan.target
+     << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Power against cost, target " + Num(plan.target))
+     << "\nplot ";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    gp << (i ? ", " : "") << GnuplotString(file) << " index " << i << " using 1:2:3:4 with yerrorlines pt 7 ps 0.8 lw 1.5 lc rgb "
+       << Colour(i) << " title " << GnuplotString(series[i]) << ", " << GnuplotString(file) << " index " << i
+       << " using 1:5 with points pt 6 ps 1.2 lc rgb " << Colour(i) << " notitle";
+  }
+  gp << ", " << GnuplotString(label_file) << " using 1:2:3 with labels rotate by 20 left font \",8\" notitle\n";
+  const GnuplotRun run = RunGnuplot(gnuplot, ws, "plan_power_cost", gp.str(), png);
+  return run.ok ? "" : run.error;
+}
+
+constexpr const char* kStyle = R"css(
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 1300px;
+       padding: 0 1.5em; color: #222; line-height: 1.45; }
+h2 { border-bottom: 2px solid #1f77b4; padding-bottom: 0.15em; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.55em; text-align: right; }
+th { background: #eef3f8; }
+td.text, th.text { text-align: left; }
+tr.chosen td { background: #e3f1e3; font-weight: bold; }
+p.verdict { font-size: 1.15em; background: #fff3cd; padding: 0.6em; }
+.missing { color: #a00; }
+img { max-width: 100%; border: 1px solid #ddd; }
+)css";
+
+}  // namespace
+
+std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_dir, const std::string& gnuplot) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "figures", ec);
+  if (ec) throw std::runtime_error("Cannot create '" + (dir / "figures").string() + "' (" + ec.message() + ").");
+  const std::string png = (dir / "figures" / "plan_power_cost.png").string();
+  const std::string missing = DrawPowerCost(plan, png, gnuplot);
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan: " << Escape(plan.scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan: " << Escape(plan.scenario) << "</h1>\n"
+    << "<p class=\"verdict\">" << Escape(plan.verdict) << "</p>\n<p>" << plan.candidates.size() << " candidates, "
+    << plan.campaigns << " Monte Carlo campaigns each (" << plan.flights_flown << " distinct flights simulated), F tests at "
+    << "alpha " << Num(plan.alpha) << ", target power " << Num(plan.target)
+    << ". Candidates that differ only in their replicates per cell share their flights.</p>\n"
+    << "<h2>Candidates</h2>\n<table><tr><th class=\"text\">candidate</th><th>flights</th><th>flight minutes</th>"
+    << "<th>replicates</th><th class=\"text\">ANOVA model</th><th class=\"text\">weakest named source</th><th>its power</th>"
+    << "<th class=\"text\">reaches the target</th></tr>\n";
+  for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+    const doe::PlanCandidateResult& c = plan.candidates[i];
+    h << "<tr" << (static_cast<int>(i) == plan.chosen ? " class=\"chosen\"" : "") << "><td class=\"text\">" << Escape(c.name)
+      << "</td><td>" << c.flights << "</td><td>" << Num(c.flight_minutes) << "</td><td>" << c.replicates
+      << "</td><td class=\"text\">" << c.anova_model << "</td><td class=\"text\">" << Escape(c.worst_source) << "</td><td>"
+      << Num(c.worst_power) << "</td><td class=\"text\">" << (c.reaches_target ? "yes" : "no") << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Power against cost</h2>\n";
+  if (missing.empty()) {
+    h << "<img src=\"figures/plan_power_cost.png\" alt=\"power against flight minutes\">\n";
+  } else {
+    h << "<p class=\"missing\">Not drawn: " << Escape(missing) << ".</p>\n";
+  }
+  h << "<p>Filled points with Wilson 95 % bars: the Monte Carlo power of each named source; open circles: the analytic "
+       "(noncentral F) power from the candidate's own flights; dashed: the target.</p>\n";
+  for (const doe::PlanCandidateResult& c : plan.candidates) {
+    h << "<h2>" << Escape(c.name) << "</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">source</th>"
+      << "<th class=\"text\">role</th><th class=\"text\">true effect</th><th>MC power</th><th>± se</th><th>analytic</th>"
+      << "<th>analytic (true means)</th><th>campaigns</th></tr>\n";
+    for (const doe::PlanSourceResult& s : c.sources) {
+      h << "<tr><td class=\"text\">" << Escape(s.response) << "</td><td class=\"text\">" << Escape(s.source)
+        << "</td><td class=\"text\">" << (s.named ? "named: power" : "null: type-I error") << "</td><td class=\"text\">"
+        << doe::TrueEffectName(s.truth) << "</td><td>" << Num(s.mc_power) << "</td><td>" << Num(s.mc_se, 2) << "</td><td>"
+        << Num(s.analytic_power) << "</td><td>" << Num(s.analytic_power_true) << "</td><td>" << s.analysed << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    if (!c.terms.empty()) {
+      h << "<table><tr><th class=\"text\">fitted term</th><th>flights</th><th>bias</th><th>RMSE</th><th>rel. bias</th>"
+           "<th>rel. RMSE</th></tr>\n";
+      for (const doe::PlanTermResult& t : c.terms) {
+        h << "<tr><td class=\"text\">" << Escape(t.response) << "</td><td>" << t.flights << "</td><td>" << Num(t.bias)
+          << "</td><td>" << Num(t.rmse) << "</td><td>" << Num(t.rel_bias) << "</td><td>" << Num(t.rel_rmse) << "</td></tr>\n";
+      }
+      h << "</table>\n";
+    }
+  }
+  h << "</body></html>\n";
+  const fs::path html = dir / "report.html";
+  const std::string partial = html.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the directory is writable.");
+    out << h.str();
+    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
+  }
+  fs::rename(partial, html, ec);
+  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + html.string() + "' (" + ec.message() + ").");
+  return html.string();
+}
+
+}  // namespace vodoe::results

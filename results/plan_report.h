@@ -1,0 +1,22 @@
+// The report page of the planning study (`vodoe plan`, doe/plan.h): DIR/report.html with the
+// verdict, one table per candidate (flights, flight minutes, Monte Carlo and analytic power of
+// the named sources, type-I error of the null ones, bias and RMSE of the named fitted terms) and
+// the figure DIR/figures/plan_power_cost.png: the Monte Carlo power of each named source against
+// the candidates' flight minutes (Wilson 95 % bars, candidates labelled, the target dashed), so
+// that the cheapest design that clears the line can be read off. Without gnuplot the page says
+// why the figure is missing.
+//
+//   WritePlanReport(plan, "out/plan");   // out/plan/report.html
+#pragma once
+
+#include <string>
+
+#include "doe/plan.h"
+
+namespace vodoe::results {
+
+// Writes DIR/report.html and DIR/figures/plan_power_cost.png (gnuplot = "" draws nothing);
+// returns the HTML path; std::runtime_error naming a path that cannot be written.
+std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_dir, const std::string& gnuplot = "gnuplot");
+
+}  // namespace vodoe::results

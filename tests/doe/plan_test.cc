@@ -1,0 +1,186 @@
+// Tests of the planning study (doe/plan.h): the thesis' default candidates; candidates merged into
+// the scenario; bad plan sections as one error at the file, line and key; the verdict's rule
+// (cheapest candidate reaching the target, else the closest and its shortfall); and, on a synthetic
+// scenario whose only true effect needs r = 2 replicates per cell to reach 80 % power analytically,
+// that the plan flies the replicate candidates once (shared flights) and names the r = 2 candidate.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "doe/plan.h"
+#include "doe/scenario.h"
+#include "doe/yaml_reader.h"
+
+namespace vodoe::doe {
+namespace {
+
+// A 2^2 design — height 1 or 2 m, and a camera 'a' or 'b' that changes nothing — of short flights
+// at a fixed TAV; the noise is set per cell and only N differs, by height, on every axis:
+// N = 1e-4 at 1 m and 1.25e-4 at 2 m, δ = 2.5e-5. The within-cell variance of the fitted N_x at
+// this flight length is σ² ≈ 4.6e-11 (the pooled variance of the r = 3 pilot of 40 campaigns,
+// `vodoe power` on this scenario), so δ²/σ² ≈ 13.5. The main effect of a two-level factor in the
+// 4r runs has SS = 4r(δ/2)² = rδ², the noncentrality is λ(r) = 13.5 r, and the noncentral F
+// power at α = 0.05 (Boost.Math) is
+//   r = 1: main-effects model, F(1, 1):  0.22
+//   r = 2: two-way model,      F(1, 4):  0.96
+//   r = 3: two-way model,      F(1, 8):  1.00
+// so r = 2 is the cheapest design that reaches 80 % power: the answer the plan must give.
+std::string SyntheticPlanYaml(const std::string& candidates) {
+  return "name: synthetic\n"
+         "seed: 3\n"
+         "factors:\n"
+         "  - {name: height, unit: m, levels: [1, 2]}\n"
+         "  - {name: cam, levels: ['a', 'b']}\n"
+         "design: {type: full}\n"
+         "flight:\n"
+         "  physics_rate: 250\n"
+         "  factors: {tav: '', yaw_following: '', fixed_tav: 1.0}\n"
+         "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
+         "               cruise_speed: 1.0, ramp_time: 1.0}\n"
+         "error_model:\n"
+         "  noise:\n"
+         "    source: cells\n"
+         "    cells:\n"
+         "      - {design_point: 0, N: [1.0e-4, 1.0e-4, 1.0e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
+         "      - {design_point: 1, N: [1.25e-4, 1.25e-4, 1.25e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
+         "      - {design_point: 2, N: [1.0e-4, 1.0e-4, 1.0e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
+         "      - {design_point: 3, N: [1.25e-4, 1.25e-4, 1.25e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
+         "analysis: {noise_model: nk}\n"
+         "studies:\n"
+         "  plan:\n"
+         "    campaigns: 40\n"
+         "    responses: [N_x]\n" +
+         candidates;
+}
+
+const char* const kReplicateCandidates =
+    "    candidates:\n"
+    "      - {name: r1, design: {replicates: 1}}\n"
+    "      - {name: r2, design: {replicates: 2}}\n"
+    "      - {name: r3, design: {replicates: 3}}\n";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParsePlan(LoadScenarioText(text, "plan.yaml"));
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Plan, ThesisDefaultsAreTheReplicateCountsAndLongerFlights) {
+  const Scenario thesis = LoadEmbeddedScenario("thesis");
+  const PlanSpec spec = ParsePlan(thesis);
+  ASSERT_EQ(spec.candidates.size(), 4u);
+  EXPECT_EQ(spec.responses, (std::vector<std::string>{"N_x", "N_y"}));
+  EXPECT_TRUE(spec.sources.empty());
+  EXPECT_EQ(spec.candidates[0].design.runs.size(), 16u);
+  EXPECT_EQ(spec.candidates[1].design.runs.size(), 32u);
+  EXPECT_EQ(spec.candidates[2].design.runs.size(), 48u);
+  EXPECT_EQ(spec.candidates[3].design.runs.size(), 16u);
+  EXPECT_EQ(spec.candidates[3].scenario.simulation.flight.trajectory.laps, 6);
+  EXPECT_EQ(spec.candidates[1].scenario.simulation.flight.trajectory.laps, 2);
+  EXPECT_EQ(spec.candidates[2].scenario.seed, thesis.seed);  // common random numbers: one seed
+  EXPECT_EQ(spec.candidates[0].name, "1 replicate per cell");
+}
+
+TEST(Plan, CandidatesAreMergedIntoTheScenario) {
+  const PlanSpec spec = ParsePlan(LoadScenarioText(SyntheticPlanYaml(
+      "    target: 0.9\n    sources: [height]\n    candidates:\n"
+      "      - {name: long, design: {replicates: 2}, flight: {trajectory: {laps: 2}}}\n"
+      "      - name: two factors\n"
+      "        factors: [{name: height, unit: m, levels: [1, 2]}, {name: cam, levels: ['a', 'b']}]\n"
+      "        design: {replicates: 2}\n"), "plan.yaml"));
+  ASSERT_EQ(spec.candidates.size(), 2u);
+  EXPECT_EQ(spec.target, 0.9);
+  EXPECT_EQ(spec.campaigns, 40);
+  EXPECT_EQ(spec.sources, (std::vector<std::string>{"height"}));
+  const Scenario& a = spec.candidates[0].scenario;
+  EXPECT_EQ(a.simulation.flight.trajectory.laps, 2);
+  EXPECT_EQ(a.simulation.flight.trajectory.hover_time, 0.5);  // merged, not replaced
+  EXPECT_EQ(a.design.replicates, 2);
+  EXPECT_EQ(spec.candidates[0].design.runs.size(), 8u);
+  EXPECT_EQ(spec.candidates[1].scenario.factors.size(), 2u);
+  EXPECT_EQ(spec.candidates[1].design.runs.size(), 8u);
+  EXPECT_EQ(spec.candidates[1].scenario.name, "synthetic/two factors");
+}
+
+TEST(Plan, BadPlanSectionsAreOneErrorAtTheFileLineAndKey) {
+  const std::string unknown = ErrorOf(SyntheticPlanYaml("    candidates:\n      - {name: a, desing: {replicates: 2}}\n"));
+  EXPECT_NE(unknown.find("plan.yaml:26:19: studies.plan.candidates[0]: unknown key 'desing'"), std::string::npos) << unknown;
+  const std::string twice = ErrorOf(SyntheticPlanYaml("    candidates:\n      - {name: a}\n      - {name: a}\n"));
+  EXPECT_NE(twice.find("studies.plan.candidates[1].name: the candidate name 'a' is given twice"), std::string::npos) << twice;
+  const std::string bad_design = ErrorOf(SyntheticPlanYaml(
+      "    candidates:\n      - {name: half, design: {type: fractional, fraction: 1, generators: ['height = cam']}}\n"));
+  EXPECT_NE(bad_design.find("plan.yaml:26:9: studies.plan.candidates[0]: the candidate 'half' is not a valid campaign: design"),
+            std::string::npos)
+      << bad_design;
+  const std::string empty = ErrorOf(SyntheticPlanYaml("    candidates: []\n"));
+  EXPECT_NE(empty.find("studies.plan.candidates: expected a list of one or more candidates"), std::string::npos) << empty;
+  const std::string response = ErrorOf(SyntheticPlanYaml("    target: 1.5\n"));
+  EXPECT_NE(response.find("studies.plan.target: expected a power strictly between 0 and 1"), std::string::npos) << response;
+}
+
+PlanCandidateResult Candidate(const std::string& name, double minutes, double worst, bool reaches) {
+  PlanCandidateResult c;
+  c.name = name;
+  c.flights = 16;
+  c.flight_minutes = minutes;
+  c.worst_power = worst;
+  c.worst_source = "N_x: light";
+  c.reaches_target = reaches;
+  return c;
+}
+
+TEST(Plan, VerdictIsTheCheapestCandidateReachingTheTargetElseTheClosest) {
+  PlanStudy plan;
+  plan.target = 0.8;
+  plan.candidates = {Candidate("a", 30, 0.5, false), Candidate("b", 60, 0.9, true), Candidate("c", 45, 0.85, true)};
+  DecidePlan(plan);
+  EXPECT_EQ(plan.chosen, 2);
+  EXPECT_NE(plan.verdict.find("Fly 'c'"), std::string::npos) << plan.verdict;
+  plan.candidates = {Candidate("a", 30, 0.5, false), Candidate("b", 60, 0.7, false)};
+  DecidePlan(plan);
+  EXPECT_EQ(plan.chosen, -1);
+  EXPECT_EQ(plan.verdict, "No candidate reaches 0.80 for every named source; the closest is 'b', where N_x: light has "
+                          "power 0.70, short by 0.10.");
+}
+
+TEST(Plan, SyntheticScenarioNeedsTwoReplicatesAndThePlanSaysSo) {
+  const Scenario s = LoadScenarioText(SyntheticPlanYaml(kReplicateCandidates), "synthetic.yaml");
+  PlanSpec spec = ParsePlan(s);
+  if (std::getenv("VODOE_TEST_QUICK")) spec.campaigns = 20;  // the sanitizer build
+  spec.threads = 2;
+  // The three candidates differ only in their replicates: one study, the 12 flights per campaign
+  // of r = 3 shared (24 would be flown without sharing).
+  EXPECT_EQ(PlanFlightCount(spec), static_cast<std::size_t>(12 * spec.campaigns));
+  const PlanStudy plan = RunPlanStudy(s, spec, nullptr);
+  EXPECT_EQ(plan.flights_flown, static_cast<std::size_t>(12 * spec.campaigns));
+  ASSERT_EQ(plan.candidates.size(), 3u);
+  for (const PlanCandidateResult& c : plan.candidates) {
+    EXPECT_EQ(c.group, 0);
+    ASSERT_FALSE(c.sources.empty()) << c.name;
+    EXPECT_EQ(c.sources[0].source, "height");
+    EXPECT_TRUE(c.sources[0].named);
+    EXPECT_EQ(c.sources[0].truth, TrueEffect::kYes);
+    ASSERT_EQ(c.terms.size(), 1u);
+    EXPECT_EQ(c.terms[0].response, "N_x");
+    EXPECT_GT(c.terms[0].flights, 0);
+    EXPECT_TRUE(std::isfinite(c.terms[0].rel_rmse));
+  }
+  // The construction: not reachable at r = 1, reached analytically at r = 2.
+  const PlanSourceResult& r1 = plan.candidates[0].sources[0];
+  const PlanSourceResult& r2 = plan.candidates[1].sources[0];
+  EXPECT_FALSE(r1.analytic_power >= 0.8) << r1.analytic_power;
+  EXPECT_GE(r2.analytic_power, 0.8);
+  EXPECT_GE(r2.mc_power, 0.8);
+  EXPECT_NEAR(plan.candidates[1].flight_minutes, 2 * plan.candidates[0].flight_minutes, 1e-9);
+  EXPECT_EQ(plan.chosen, 1) << plan.verdict;
+  EXPECT_NE(plan.verdict.find("Fly 'r2'"), std::string::npos) << plan.verdict;
+}
+
+}  // namespace
+}  // namespace vodoe::doe
