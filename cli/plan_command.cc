@@ -12,7 +12,7 @@
 // JSON: {"scenario","seed","alpha","target","campaigns","flights_flown","seconds","verdict",
 //  "chosen" (the verdict's candidate name, null when none reaches the target),"candidates":[
 //  {"name","flights","flight_minutes","replicates","anova_model","group","reaches_target",
-//   "worst_source","worst_power","sources":[{"response","source","named","truth","power","mc_se",
+//   "worst_source","worst_power","sources":[{"response","source","named","truth","true_share","power","mc_se",
 //   "mc_low","mc_high","analysed","rejected","analytic_power","analytic_power_true","note"}],
 //   "terms":[{"response","flights","bias","rmse","rel_bias","rel_rmse"}]}],"paths":{…}};
 // unknown numbers are null; truth is "yes", "no" or "unknown".
@@ -92,7 +92,7 @@ nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, 
     nlohmann::ordered_json sources = nlohmann::ordered_json::array(), terms = nlohmann::ordered_json::array();
     for (const doe::PlanSourceResult& s : c.sources) {
       sources.push_back({{"response", s.response}, {"source", s.source}, {"named", s.named},
-                         {"truth", doe::TrueEffectName(s.truth)}, {"power", Number(s.mc_power)}, {"mc_se", Number(s.mc_se)},
+                         {"truth", doe::TrueEffectName(s.truth)}, {"true_share", Number(s.true_share)}, {"power", Number(s.mc_power)}, {"mc_se", Number(s.mc_se)},
                          {"mc_low", Number(s.mc_low)}, {"mc_high", Number(s.mc_high)}, {"analysed", s.analysed},
                          {"rejected", s.rejected}, {"analytic_power", Number(s.analytic_power)},
                          {"analytic_power_true", Number(s.analytic_power_true)}, {"note", s.note}});

@@ -96,17 +96,6 @@ sim::FlightSpec MakeFlightSpec(const Scenario& scenario, const Design& d, const 
     }
     e.noise = noise.coefficients;
     e.adjustments = noise.adjustments;
-    // error_model.noise.scale (doe/scenario_sections.h): σ_A(τ) of every term × s, so N, K, R × s
-    // and the intensity Q_B × s² (eq. 2.17 is proportional to Q_B).
-    const double s = em.noise_scale;
-    if (s != 1.0) {
-      for (sim::NoiseCoefficients& c : e.noise) {
-        c.N *= s;
-        c.K *= s;
-        c.R *= s;
-        c.Q_B *= s * s;
-      }
-    }
   }
   if (em.use_state_space) {
     double v = spec.tav;

@@ -119,6 +119,14 @@ PlanTermResult TermError(const std::vector<FlightResult>& flights, estimation::N
   return t;
 }
 
+// Without studies.plan.sources: the main effects with a true effect of at least
+// kDefaultNamedShare of the true cell values' variation — the effects a campaign is flown to see;
+// a source the truth barely has (the thesis models' small YF terms) would make every candidate fail.
+constexpr double kDefaultNamedShare = 0.05;
+bool IsDefaultNamed(const SourcePower& sp) {
+  return sp.truth == TrueEffect::kYes && sp.source.find('*') == std::string::npos && sp.true_ss_share >= kDefaultNamedShare;
+}
+
 std::string Percent(double p) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", p);
@@ -142,10 +150,11 @@ std::vector<PlanCandidateSpec> DefaultPlanCandidates(const Scenario& scenario) {
   design["replicates"] = 1;
   if (scenario.design.blocks == r0 && r0 > 1) design["blocks"] = 1;
   YAML::Node flight(YAML::NodeType::Map);
-  flight["trajectory"]["laps"] = 3 * scenario.simulation.flight.trajectory.laps;
-  out.push_back(BuildCandidate(base, "1 replicate, " + std::to_string(3 * scenario.simulation.flight.trajectory.laps) +
-                                         " laps (3x the flight)",
-                               nullptr, &design, &flight));
+  const double laps = 3 * scenario.simulation.flight.trajectory.laps;
+  flight["trajectory"]["laps"] = laps;
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", laps);
+  out.push_back(BuildCandidate(base, std::string("1 replicate, ") + text + " laps", nullptr, &design, &flight));
   return out;
 }
 
@@ -321,7 +330,8 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
           r.analytic_power_true = p.power_true;
           r.note = p.note.empty() ? rp.error : p.note;
           if (!p.in_model) continue;
-          r.named = spec.sources.empty() ? sp.truth == TrueEffect::kYes
+          r.true_share = sp.true_ss_share;
+          r.named = spec.sources.empty() ? IsDefaultNamed(sp)
                                          : std::find(spec.sources.begin(), spec.sources.end(), sp.source) != spec.sources.end();
           if (r.named) named_seen.insert(sp.source);
           if (r.named) {

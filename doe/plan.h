@@ -13,7 +13,7 @@
 //       campaigns: 100
 //       target: 0.8
 //       responses: [N_x, N_y]          # default: N_x, N_y
-//       sources: [height, light]       # default: every source with a true effect
+//       sources: [height, light]       # default: the main effects with ≥ 5 % of the true variation
 //       candidates:
 //         - {name: "2^4 x1", design: {replicates: 1}}
 //         - {name: "2^4 x2", design: {replicates: 2}}
@@ -61,13 +61,15 @@ struct PlanSpec {
   int threads = 0;                        // OpenMP threads over flights; changes no result
   double target = 0.8;                    // the power every named source must reach
   std::vector<std::string> responses;     // the responses that matter (names of ResponseNames)
-  std::vector<std::string> sources;       // the named sources; empty = every source with a true effect
+  // The named sources; empty = the main effects with a true effect of at least 5 % of the true
+  // cell values' variation (SourcePower::true_ss_share).
+  std::vector<std::string> sources;
   std::vector<PlanCandidateSpec> candidates;
 };
 
 // The scenario's studies.plan section, or, when it has none, the default plan of the thesis
-// campaign: 2^4 with 1, 2 and 3 replicates per cell, and 2^4 × 1 with flights three times as long
-// (three times the laps, ramps, hovers and lines of the trajectory), for N_x and N_y. Throws
+// campaign: 2^4 with 1, 2 and 3 replicates per cell, and 2^4 × 1 with three times the laps of the
+// trajectory (the flights about twice as long), for N_x and N_y. Throws
 // ScenarioError ("file:line:column: studies.plan…: …") for an unknown key, an empty candidate list,
 // a candidate without a name or with a name given twice, and a candidate the scenario loader or
 // the design builder rejects (naming the candidate and the key).
@@ -80,6 +82,7 @@ struct PlanSourceResult {
   std::string response, source;
   bool named = false;                    // one of the sources that matter (else: a null source's type-I error)
   TrueEffect truth = TrueEffect::kUnknown;
+  double true_share = 0.0;               // SS_source / SS_total of the true cell values (NaN if unknown)
   bool in_model = false;
   int analysed = 0, rejected = 0;
   double mc_power = 0.0, mc_se = 0.0, mc_low = 0.0, mc_high = 0.0;  // NaN when not analysed

@@ -210,10 +210,34 @@ void ParseModelSet(const YamlReader& r, sim::CoefficientModels& models) {
   }
 }
 
+// error_model.noise.scale s: every term of the Allan deviation × s, so N, K and R × s and the
+// Gauss–Markov intensity Q_B × s² (eq. 2.17 is proportional to Q_B; T_B is kept). Applied to the
+// coefficients given (cells) and to the models' coefficients (a linear model scaled term by term
+// is the scaled model, and s > 0 keeps every sign, so the non-positive policy acts as on the
+// unscaled values); the truth stored with each flight is then the scaled coefficients.
+void ScaleNoise(double s, ErrorModelSection& e) {
+  const double factor[5] = {s, s, 1.0, s * s, s};  // N, K, T_B, Q_B, R
+  for (sim::CoefficientModels* models : {&e.noise_models.without_yf, &e.noise_models.with_yf}) {
+    for (int c = 0; c < 5; ++c) {
+      for (auto& axis : (*models)[static_cast<std::size_t>(c)]) {
+        for (double& coef : axis.coef) coef *= factor[c];
+      }
+    }
+  }
+  for (CellNoiseCoefficients& cell : e.cells) {
+    for (NoiseCoefficients& n : cell.coefficients) {
+      n.N *= s;
+      n.K *= s;
+      n.Q_B *= s * s;
+      n.R *= s;
+    }
+  }
+}
+
 void ParseNoise(const YamlReader& r, ErrorModelSection& e) {
   r.AllowKeys({"source", "non_positive_policy", "models", "cells", "scale"});
-  e.noise_scale = r.Get<double>("scale", e.noise_scale);
-  if (!(e.noise_scale > 0.0) || !std::isfinite(e.noise_scale)) {
+  const double scale = r.Get<double>("scale", 1.0);
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
     r.Fail("scale", "expected a factor greater than 0 on every noise coefficient, found " + r.Node()["scale"].Scalar());
   }
   const std::string source = r.Get<std::string>("source", "thesis");
@@ -265,6 +289,7 @@ void ParseNoise(const YamlReader& r, ErrorModelSection& e) {
       e.cells.push_back(cell);
     }
   }
+  if (scale != 1.0) ScaleNoise(scale, e);
 }
 
 Eigen::Matrix3d Matrix3(const YamlReader& r, const std::string& key) {

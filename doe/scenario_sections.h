@@ -57,11 +57,6 @@ struct ErrorModelSection {
   sim::NoiseModelSet noise_models;  // thesis models unless `models:` is given
   std::vector<CellNoiseCoefficients> cells;
   sim::NonPositivePolicy policy = sim::NonPositivePolicy::kError;
-  // error_model.noise.scale: a factor s > 0 on the noise coefficients of every cell, applied
-  // after the non-positive policy: N, K and R are multiplied by s and the Gauss–Markov intensity
-  // Q_B by s² (T_B is kept), so that every term of the Allan deviation — and the whole error —
-  // is s times larger. The truth recorded with each flight is the scaled coefficients.
-  double noise_scale = 1.0;
   sim::StateSpaceErrorModel state_space;  // thesis eq. 4.71–4.74 unless `matrices` given
   bool state_space_input_is_truth = false;
   sim::PhysicalErrorOptions physical;

@@ -150,11 +150,6 @@ std::vector<ParsedAxis> ParseAxes(const YAML::Node& section, const std::string& 
 
 }  // namespace
 
-bool HasSweep(const Scenario& scenario) {
-  const YAML::Node root = ParseYaml(scenario.text, scenario.source);
-  return root.IsMap() && root["sweep"].IsDefined() && !root["sweep"].IsNull();
-}
-
 std::uint64_t VariantSeed(std::uint64_t seed, const std::vector<int>& value_index) {
   std::uint64_t s = seed;
   for (int i : value_index) s = SplitMix64(s ^ SplitMix64(static_cast<std::uint64_t>(i) + 1));

@@ -68,9 +68,6 @@ struct Sweep {
   std::vector<SweepVariant> variants;
 };
 
-// True when the scenario text has a `sweep:` section.
-bool HasSweep(const Scenario& scenario);
-
 // Every variant of the scenario's sweep, each loaded and its design built. Throws ScenarioError
 // ("file:line:column: sweep…: …") for a scenario without a sweep section, a malformed section
 // (no axes, an empty or duplicate key, empty values, zip axes of different lengths), and any

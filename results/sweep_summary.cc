@@ -1,15 +1,19 @@
 #include "results/sweep_summary.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <hdf5.h>
 
+#include "doe/flight_setup.h"
+#include "estimation/subspace/model_characteristics.h"
 #include "results/hdf5_handle.h"
 #include "results/report_statistics.h"
 
@@ -27,8 +31,32 @@ std::string TruthWord(TruthEffect t) {
   return "unknown";
 }
 
+// The true model characteristics (Δσ_B, σ_G1..3 max) per design point, when the state-space
+// model is the only error component (then it is what the identification estimates); empty
+// otherwise. e_max depends on the flight's samples and has no truth.
+std::map<int, std::array<double, 4>> TrueCharacteristics(const doe::SweepVariant& v) {
+  std::map<int, std::array<double, 4>> truth;
+  const doe::ErrorModelSection& em = v.scenario.simulation.error_model;
+  if (!em.use_state_space || em.use_noise || em.use_physical) return truth;
+  try {
+    for (const doe::DesignRun& run : v.design.runs) {
+      if (truth.count(run.design_point)) continue;
+      const sim::StateSpaceMatrices m = doe::MakeFlightSpec(v.scenario, v.design, run).error.state_space;
+      estimation::StateSpaceModel model{m.A, m.B, m.C, Eigen::MatrixXd::Zero(m.C.rows(), m.B.cols())};
+      const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(model, Eigen::MatrixXd(), {});
+      std::array<double, 4> t{mc.dsigma_B, kNaN, kNaN, kNaN};
+      for (int k = 0; k < 3 && k < mc.sigma_G_max.size(); ++k) t[static_cast<std::size_t>(k) + 1] = mc.sigma_G_max[k];
+      truth[run.design_point] = t;
+    }
+  } catch (const std::exception&) {
+    truth.clear();  // a model the generator could not use either: no truth to compare with
+  }
+  return truth;
+}
+
 // The error statistics of response `j` over the variant's flights (see the header).
-void ResponseError(const doe::CampaignResults& r, std::size_t j, SweepRow& row) {
+void ResponseError(const doe::CampaignResults& r, std::size_t j, const std::map<int, std::array<double, 4>>& model_truth,
+                   SweepRow& row) {
   const std::size_t noise_responses = doe::ResponseNames(r.noise_model).size() - 5;
   std::vector<double> values, errors, relative;
   for (const doe::FlightResult& f : r.flights) {
@@ -36,10 +64,16 @@ void ResponseError(const doe::CampaignResults& r, std::size_t j, SweepRow& row) 
     const double v = doe::ResponseValue(f, r.noise_model, j);
     if (!std::isfinite(v)) continue;
     values.push_back(v);
-    if (j >= noise_responses) continue;
-    const doe::AxisNoiseResult& axis = f.noise[j % doe::kAxes];
-    if (!axis.truth_known) continue;
-    const double truth = NoiseTermValue(axis.truth, NoiseTermNames(r.noise_model)[j / doe::kAxes]);
+    double truth = kNaN;
+    if (j < noise_responses) {
+      const doe::AxisNoiseResult& axis = f.noise[j % doe::kAxes];
+      if (!axis.truth_known) continue;
+      truth = NoiseTermValue(axis.truth, NoiseTermNames(r.noise_model)[j / doe::kAxes]);
+    } else if (j - noise_responses < 4) {
+      const auto it = model_truth.find(f.design_point);
+      if (it == model_truth.end()) continue;
+      truth = it->second[j - noise_responses];
+    }
     if (!std::isfinite(truth)) continue;
     errors.push_back(v - truth);
     if (truth > 0.0) relative.push_back(v / truth - 1.0);
@@ -174,11 +208,12 @@ SweepSummary SummarizeSweep(const doe::Sweep& sweep, const std::vector<doe::Camp
     }
     s.variants.push_back(info);
     const RejectionTable table = RejectionRates(r, info.alpha);
+    const std::map<int, std::array<double, 4>> model_truth = TrueCharacteristics(variant);
     for (std::size_t j = 0; j < table.responses.size(); ++j) {
       SweepRow base;
       base.variant = static_cast<int>(v);
       base.response = table.responses[j];
-      ResponseError(r, j, base);
+      ResponseError(r, j, model_truth, base);
       bool any = false;
       for (std::size_t k = 0; k < table.sources.size(); ++k) {
         const RejectionRate& cell = table.At(j, k);

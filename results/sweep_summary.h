@@ -13,8 +13,11 @@
 // analysis.anova.alpha (binomial se √(p(1−p)/n), Wilson 95 % interval), truth from TruthEffects.
 // The error of a response is taken over the completed flights with a finite value: for a fitted
 // noise term (N_x, …) whose truth is known, bias = mean(fit − truth), rmse = √mean((fit − truth)²),
-// and rel_bias, rel_rmse the same of fit/truth − 1 over the flights with truth > 0; for the model
-// characteristics (Δσ_B, σ_G max, e_max) the truth is not known, so only mean and sd are given.
+// and rel_bias, rel_rmse the same of fit/truth − 1 over the flights with truth > 0. The identified
+// models' characteristics Δσ_B and σ_G1..3 max have a truth when the state-space model is the
+// only error component (the characteristics of its matrices at the run's TAV, D = 0): then their
+// bias and RMSE are given the same way; otherwise (and always for e_max, a function of the
+// flight's samples) only mean and sd.
 //
 // summary.csv: one row per variant × response × source (a response with no analysable ANOVA has
 // one row with an empty source), columns

@@ -178,24 +178,29 @@ TEST(NoiseScale, MultipliesTheAllanDeviationOfEveryTerm) {
   const std::string policy = "non_positive_policy: thesis";
   text.replace(text.find(policy), policy.size(), policy + "\n    scale: 3");
   const Scenario scaled = LoadScenarioText(text, "scaled.yaml");
-  EXPECT_EQ(scaled.simulation.error_model.noise_scale, 3.0);
   const Design d = BuildScenarioDesign(base);
   for (const DesignRun& run : d.runs) {
     const sim::FlightSpec a = MakeFlightSpec(base, d, run), b = MakeFlightSpec(scaled, d, run);
     for (int axis = 0; axis < 3; ++axis) {
       const sim::NoiseCoefficients& x = a.error.noise[axis];
       const sim::NoiseCoefficients& y = b.error.noise[axis];
-      EXPECT_DOUBLE_EQ(y.N, 3 * x.N);
-      EXPECT_DOUBLE_EQ(y.K, 3 * x.K);
-      EXPECT_DOUBLE_EQ(y.R, 3 * x.R);
+      EXPECT_NEAR(y.N, 3 * x.N, 1e-12 * y.N);
+      EXPECT_NEAR(y.K, 3 * x.K, 1e-12 * y.K);
+      EXPECT_NEAR(y.R, 3 * x.R, 1e-12 * y.R);
       EXPECT_DOUBLE_EQ(y.T_B, x.T_B);
-      EXPECT_DOUBLE_EQ(y.Q_B, 9 * x.Q_B);
+      EXPECT_NEAR(y.Q_B, 9 * x.Q_B, 1e-12 * y.Q_B);
       for (double tau : {0.1, 1.0, 10.0}) {
         EXPECT_NEAR(sim::NoiseAllanVariance(y, tau), 9 * sim::NoiseAllanVariance(x, tau),
-                    1e-12 * sim::NoiseAllanVariance(y, tau));
+                    1e-11 * sim::NoiseAllanVariance(y, tau));
       }
     }
   }
+  // Coefficients given per cell are scaled too.
+  const std::string small = testing::SmallSweepYaml();
+  const Scenario cells = LoadScenarioText(small.substr(0, small.find("sweep:")) + "    scale: 2\n", "cells.yaml");
+  ASSERT_EQ(cells.simulation.error_model.cells.size(), 4u);
+  EXPECT_EQ(cells.simulation.error_model.cells[1].coefficients[0].N, 1.2e-3);
+  EXPECT_EQ(cells.simulation.error_model.cells[3].coefficients[2].K, 4.0e-2);
   text.replace(text.find("scale: 3"), 8, "scale: 0");
   try {
     LoadScenarioText(text, "scaled.yaml");
