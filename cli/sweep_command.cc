@@ -19,6 +19,7 @@
 //  "paths":{"out","manifest","summary_csv","summary_h5","report"}} (the summary paths null for a
 //  shard); with --list {"scenario","zip","axes":[{"key","label","values"}],"variants":[{"name",
 //  "values","seed","runs","text"}]}.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -33,11 +34,14 @@
 #include "cli/progress_line.h"
 #include "cli/sweep_files.h"
 #include "doe/analysis_spec.h"
+#include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
+#include "doe/resource_limits.h"
 #include "doe/scenario.h"
 #include "doe/sweep.h"
 #include "results/campaign_store.h"
 #include "results/flight_journal.h"
+#include "results/run_directory_lock.h"
 #include "results/report.h"
 #include "results/sweep_summary.h"
 
@@ -159,11 +163,6 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
       }
     }
   }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
-  WriteSweepManifest(dir.string(), scenario);
-
   // Which flights of each variant are this shard's, and how many there are in all.
   const std::vector<std::int64_t> offsets = doe::VariantFlightOffsets(sweep, campaigns);
   std::vector<doe::CampaignRunOptions> options(sweep.variants.size());
@@ -176,13 +175,48 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     units += doe::CampaignUnits(sweep.variants[v].design, options[v]).size();
   }
 
-  // Open every journal first (a resume with another scenario or options fails before any flight).
+  // As vodoe run: every variant's flights and error models checked, and what the whole sweep
+  // needs (its flights and disk summed; memory that of the largest variant, they run one after
+  // the other) held against the base scenario's limits, before any directory or journal exists.
+  doe::CampaignNeeds needs;
+  for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
+    const doe::SweepVariant& variant = sweep.variants[v];
+    try {
+      doe::CheckCampaignInputs(variant.scenario, variant.design, options[v]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("sweep variant " + variant.name + ": " + doe::LocateInScenario(scenario, e.what()));
+    }
+    const doe::CampaignNeeds n = doe::EstimateCampaignNeeds(static_cast<std::int64_t>(variant.design.runs.size()),
+                                                            campaigns, shard.count, threads, report);
+    needs.runs += n.runs;
+    needs.campaigns = n.campaigns;
+    needs.flights += n.flights;
+    needs.disk_bytes += n.disk_bytes;
+    needs.memory_bytes = std::max(needs.memory_bytes, n.memory_bytes);
+  }
+  doe::CheckCampaignNeeds(needs, doe::ScenarioLimits(scenario), dir.string());
+
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
+  WriteSweepManifest(dir.string(), scenario);
+
+
+  // Every variant's output is locked first, as vodoe run locks its own
+  // (results/run_directory_lock.h): a second sweep, run or merge into one of them is refused
+  // before this sweep touches any journal. Then every journal is opened (a resume with another
+  // scenario or options fails before any flight).
+  std::vector<results::RunDirectoryLock> locks;
+  for (const doe::SweepVariant& variant : sweep.variants) {
+    fs::create_directories(dir / variant.name, ec);
+    if (ec) throw std::runtime_error("Cannot create '" + (dir / variant.name).string() + "' (" + ec.message() + ").");
+    locks.push_back(results::RunDirectoryLock::Acquire((dir / variant.name).string(), stem,
+                                                       resume ? "vodoe sweep --resume" : "vodoe sweep"));
+  }
   std::vector<results::FlightJournal> journals;
   std::size_t from_journal = 0;
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
     const doe::SweepVariant& variant = sweep.variants[v];
-    fs::create_directories(dir / variant.name, ec);
-    if (ec) throw std::runtime_error("Cannot create '" + (dir / variant.name).string() + "' (" + ec.message() + ").");
     results::JournalHeader header;
     header.scenario_name = doe::DisplayName(variant.scenario);
     header.scenario_hash = results::HashText(variant.scenario.text);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "results/campaign_store.h"
 #include "results/csv_table.h"
 #include "results/flight_journal.h"
+#include "results/run_directory_lock.h"
 
 namespace vodoe {
 namespace {
@@ -122,7 +124,14 @@ TEST_F(SweepCli, WritesEveryVariantTheSummaryAndTheReportPage) {
     ASSERT_EQ(res.anova.size(), 2u);
     for (std::size_t j = 0; j < res.anova[0].responses.size(); ++j) {
       const doe::ResponseAnova& ra = res.anova[0].responses[j];
-      expected_rows += ra.ok ? ra.sources.size() : 1;
+      // One row per source analysed in at least one campaign; one row when no campaign's ANOVA of
+      // this response could be computed (campaign 0's alone may fail where others do not).
+      std::set<std::string> analysed_sources;
+      for (const doe::CampaignAnova& c : res.anova) {
+        if (!c.responses[j].ok) continue;
+        for (const auto& source : c.responses[j].sources) analysed_sources.insert(source.name);
+      }
+      expected_rows += std::max<std::size_t>(analysed_sources.size(), 1);
       for (std::size_t k = 0; ra.ok && k < ra.sources.size(); ++k) {
         int rejected = 0, analysed = 0;
         for (const doe::CampaignAnova& c : res.anova) {
@@ -237,6 +246,28 @@ TEST_F(SweepCli, BadSweepSectionIsOneLineBeforeAnyFlight) {
   const auto no_sweep = RunVodoe("sweep embedded:thesis --list", dir_);
   EXPECT_EQ(no_sweep.status, 1);
   EXPECT_NE(no_sweep.err.find("the scenario has no 'sweep:' section"), std::string::npos) << no_sweep.err;
+}
+
+TEST_F(SweepCli, SweepBeyondTheLimitsIsRefusedBeforeAnyDirectory) {
+  // 24 flights in the four variants of one campaign against a limit of 10 (issue 14's checks).
+  WriteFile(dir_ + "/limited.yaml", testing::SmallSweepYaml() + "limits: {max_flights: 10}\n");
+  const auto r = RunVodoe("sweep '" + dir_ + "/limited.yaml' --out '" + dir_ + "/limited' --no-report", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("The run would fly 24 flights"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("beyond the limit of 10"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/limited"));
+}
+
+TEST_F(SweepCli, AVariantLockedByAnotherProcessIsRefusedNamingIt) {
+  const std::string variant = dir_ + "/locked/" + kVariants[2];
+  fs::create_directories(variant);
+  const results::RunDirectoryLock held = results::RunDirectoryLock::Acquire(variant, "results", "vodoe run");
+  const auto r = Sweep("locked", "--no-report");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is in use by process " + std::to_string(::getpid()) + " (vodoe run)"), std::string::npos) << r.err;
+  for (const char* v : kVariants) EXPECT_FALSE(fs::exists(dir_ + "/locked/" + v + "/results.journal")) << v;
 }
 
 }  // namespace
