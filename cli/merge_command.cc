@@ -19,6 +19,7 @@
 #include "cli/commands.h"
 #include "cli/sweep_files.h"
 #include "doe/campaign_runner.h"
+#include "doe/anova_transforms.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
@@ -89,6 +90,8 @@ int RunMergeCommand(const std::vector<std::string>& args, std::ostream& out) {
   // The ANOVA from the scenario the shards were run with, as `vodoe run` computes it unsharded.
   const doe::Scenario scenario = doe::LoadScenarioText(merged.scenario_text, "<results of " + merged.scenario_name + ">");
   merged.anova = doe::AnalyzeCampaigns(scenario, merged.design, merged.flights);
+  merged.anova_transform = estimation::ResponseTransformName(scenario.analysis.anova.transform);
+  merged.anova_transforms = doe::AnalyzeEveryTransform(scenario, merged.design, merged.flights);
   const fs::path dir = fs::path(out_path).parent_path();
   if (!dir.empty()) {
     std::error_code ec;

@@ -36,6 +36,7 @@
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/analysis_spec.h"
+#include "doe/anova_transforms.h"
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
@@ -239,7 +240,11 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   results.vodoe_version = kVodoeVersion;
   results.flight_reuse = doe::FlightReuseName(scenario.simulation.reuse.mode);
   results.flight_reuse_block = scenario.simulation.reuse.mode == doe::FlightReuse::kCell ? scenario.simulation.reuse.block : 0;
-  if (shard.count == 1) results.anova = doe::AnalyzeCampaigns(scenario, design, results.flights);
+  results.anova_transform = estimation::ResponseTransformName(scenario.analysis.anova.transform);
+  if (shard.count == 1) {
+    results.anova = doe::AnalyzeCampaigns(scenario, design, results.flights);
+    results.anova_transforms = doe::AnalyzeEveryTransform(scenario, design, results.flights);
+  }
   results::WriteCampaignHdf5(results_path, results);
   std::string report_path;
   if (!vm["no-report"].as<bool>() && shard.count == 1) {

@@ -22,6 +22,7 @@
 #include "doe/flight_setup.h"
 #include "doe/scenario.h"
 #include "results/flight_file.h"
+#include "results/flight_truth.h"
 #include "sim/flight_simulator.h"
 
 namespace po = boost::program_options;
@@ -125,8 +126,10 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
                               [&progress] { progress.Advance(); });
   progress.Finish();
   if (vm.count("out")) {
-    results::WriteFlightFile(vm["out"].as<std::string>(), flights,
-                             {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});
+    const std::string path = vm["out"].as<std::string>();
+    results::WriteFlightFile(path, flights, {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});
+    // The CSV has no room for the generator's truth: it goes beside it (F.truth.json).
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) results::WriteFlightTruthSidecar(path, flights);
   }
   if (vm.count("tum")) {
     for (const auto& f : flights) WriteTumLogs(vm["tum"].as<std::string>(), run, f);

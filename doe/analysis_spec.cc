@@ -22,6 +22,29 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
   if (s.taus == estimation::TauGrid::kExplicit) {
     return std::pair<std::string, std::string>("taus", "expected octave, decade or all");
   }
+  if (s.ident.methods.empty() || s.ident.methods.front() != s.ident.method) {
+    return std::pair<std::string, std::string>("ident.methods",
+                                               "must list at least one method, the primary method first");
+  }
+  for (std::size_t i = 0; i < s.ident.methods.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (s.ident.methods[i] == s.ident.methods[j]) {
+        return std::pair<std::string, std::string>(
+            "ident.methods", "lists " + estimation::ToString(s.ident.methods[i]) + " twice; give each method once");
+      }
+    }
+  }
+  if (s.ident.inputs.empty()) {
+    return std::pair<std::string, std::string>("ident.inputs", "must list at least one of vo_position, true_position");
+  }
+  if (s.ident.inputs.size() == 2 && s.ident.inputs[0] == s.ident.inputs[1]) {
+    return std::pair<std::string, std::string>(
+        "ident.inputs", "lists " + IdentInputName(s.ident.inputs[0]) + " twice; give each input once");
+  }
+  if (s.ident.inputs.size() > 2) {
+    return std::pair<std::string, std::string>("ident.inputs", "has " + std::to_string(s.ident.inputs.size()) +
+                                                                   " entries; there are only vo_position and true_position");
+  }
   if (s.ident.block_rows < 2) {
     return std::pair<std::string, std::string>(
         "ident.block_rows", "must be 2 or more, found " + std::to_string(s.ident.block_rows));
@@ -74,6 +97,16 @@ std::string ShortestNumber(double v) {
 }
 
 }  // namespace
+
+std::string IdentInputName(IdentInput input) {
+  return input == IdentInput::kTruePosition ? "true_position" : "vo_position";
+}
+
+IdentInput ParseIdentInput(const std::string& name) {
+  if (name == "vo_position") return IdentInput::kVoPosition;
+  if (name == "true_position") return IdentInput::kTruePosition;
+  throw std::invalid_argument("The identification input '" + name + "' is not one of vo_position, true_position.");
+}
 
 void AnalysisSpec::Validate() const {
   if (const auto v = FirstViolation(*this)) throw std::invalid_argument("analysis." + v->first + ": " + v->second + ".");
@@ -131,11 +164,37 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   std::optional<YamlReader> ident, anova;
   if (r.Has("ident")) {
     ident = r.Child("ident");
-    ident->AllowKeys({"method", "order", "block_rows", "feedthrough"});
+    ident->AllowKeys({"method", "methods", "inputs", "order", "block_rows", "feedthrough"});
+    if (ident->Has("method") && ident->Has("methods")) {
+      ident->Fail("methods", "give method (one) or methods (a list), not both");
+    }
+    if (ident->Has("methods")) {
+      s.ident.methods.clear();
+      for (const std::string& method : ident->List<std::string>("methods")) {
+        try {
+          s.ident.methods.push_back(estimation::ParseSubspaceMethod(method));
+        } catch (const std::invalid_argument&) {
+          ident->Fail("methods", "expected moesp or po-moesp, found '" + method + "'");
+        }
+      }
+      if (s.ident.methods.empty()) ident->Fail("methods", "must list at least one of po-moesp, moesp");
+      s.ident.method = s.ident.methods.front();
+    }
+    if (ident->Has("inputs")) {
+      s.ident.inputs.clear();
+      for (const std::string& input : ident->List<std::string>("inputs")) {
+        try {
+          s.ident.inputs.push_back(ParseIdentInput(input));
+        } catch (const std::invalid_argument&) {
+          ident->Fail("inputs", "expected vo_position or true_position, found '" + input + "'");
+        }
+      }
+    }
     if (ident->Has("method")) {
       const std::string method = ident->Require<std::string>("method");
       try {
         s.ident.method = estimation::ParseSubspaceMethod(method);
+        s.ident.methods = {s.ident.method};
       } catch (const std::invalid_argument&) {
         ident->Fail("method", "expected moesp or po-moesp, found '" + method + "'");
       }
@@ -158,7 +217,15 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   }
   if (r.Has("anova")) {
     anova = r.Child("anova");
-    anova->AllowKeys({"model", "sstype", "alpha"});
+    anova->AllowKeys({"model", "sstype", "alpha", "transform"});
+    if (anova->Has("transform")) {
+      const std::string transform = anova->Require<std::string>("transform");
+      try {
+        s.anova.transform = estimation::ParseResponseTransform(transform);
+      } catch (const std::invalid_argument&) {
+        anova->Fail("transform", "expected none, log or boxcox, found '" + transform + "'");
+      }
+    }
     if (anova->Has("model")) {
       const std::string model = anova->Require<std::string>("model");
       try {
@@ -184,12 +251,24 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
 }
 
 std::string DescribeAnalysis(const AnalysisSpec& s) {
+  // The lists are named only when they go beyond the one-method, VO-input default, so that the
+  // description (and the journals that store it) of every earlier analysis stays the same.
+  std::string variants;
+  if (s.ident.methods.size() > 1 || s.ident.inputs != std::vector<IdentInput>{IdentInput::kVoPosition}) {
+    variants = " ident.methods=";
+    for (std::size_t i = 0; i < s.ident.methods.size(); ++i) variants += (i ? "," : "") + estimation::ToString(s.ident.methods[i]);
+    variants += " ident.inputs=";
+    for (std::size_t i = 0; i < s.ident.inputs.size(); ++i) variants += (i ? "," : "") + IdentInputName(s.ident.inputs[i]);
+  }
   return "noise_model=" + estimation::NoiseModelName(s.noise_model) + " taus=" + TauGridName(s.taus) +
          " estimator=" + EstimatorName(s.estimator) + " ident.method=" + estimation::ToString(s.ident.method) +
          " ident.order=" + std::to_string(s.ident.order) + " ident.block_rows=" + std::to_string(s.ident.block_rows) +
-         " ident.feedthrough=" + (s.ident.feedthrough ? "true" : "false") +
+         " ident.feedthrough=" + (s.ident.feedthrough ? "true" : "false") + variants +
          " anova.model=" + AnovaModelChoiceName(s.anova.model) + " anova.sstype=" + std::to_string(s.anova.sstype) +
-         " anova.alpha=" + ShortestNumber(s.anova.alpha);
+         " anova.alpha=" + ShortestNumber(s.anova.alpha) +
+         (s.anova.transform == estimation::ResponseTransform::kNone
+              ? std::string()
+              : " anova.transform=" + estimation::ResponseTransformName(s.anova.transform));
 }
 
 }  // namespace vodoe::doe

@@ -9,7 +9,9 @@
 //     taus: octave               # octave | decade | all
 //     estimator: overlapping     # overlapping | non_overlapping
 //     ident: {method: po-moesp, order: 3, block_rows: 10, feedthrough: false}
-//     anova: {model: auto, sstype: 3, alpha: 0.05}
+//     # or several identifications per flight, every method × input (the first is the primary):
+//     # ident: {methods: [po-moesp, moesp], inputs: [vo_position, true_position], …}
+//     anova: {model: auto, sstype: 3, alpha: 0.05, transform: none}   # none | log | boxcox
 //
 //   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
 //   DescribeAnalysis(a);   // "noise_model=nkgm taus=octave … anova.alpha=0.05"
@@ -19,10 +21,12 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "estimation/allan/allan_variance.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/linear_model/anova.h"
+#include "estimation/linear_model/response_transform.h"
 #include "estimation/subspace/subspace_identification.h"
 
 namespace vodoe::doe {
@@ -36,6 +40,12 @@ enum class AnovaModelChoice {
   kTwoWay,  // "2way": main effects and every two-factor interaction (the thesis' 2-way ANOVA)
   kFull,    // "full": every interaction (needs replicates for error degrees of freedom)
 };
+
+// The input signal u of an identification: the VO position (the thesis' choice, eq. 3.31: it
+// contains the VO error, so the input is correlated with the noise) or the true position.
+enum class IdentInput { kVoPosition, kTruePosition };
+std::string IdentInputName(IdentInput input);        // "vo_position" | "true_position"
+IdentInput ParseIdentInput(const std::string& name);  // throws std::invalid_argument naming the word
 
 struct AnalysisSpec {
   // The noise terms fitted to each axis' Allan variance; nkgm (N, K, T_B, Q_B) is the thesis'
@@ -53,7 +63,14 @@ struct AnalysisSpec {
 
   struct Ident {
     // po-moesp (the thesis' MOESP-PO, eq. 3.25–3.30) or moesp (biased under coloured noise).
+    // The primary method: always methods.front().
     estimation::SubspaceMethod method = estimation::SubspaceMethod::kPoMoesp;
+    // Every method to identify each flight with (`methods:`, or `method:` alone); each costs
+    // one identification per input per flight. The primary identification (FlightResult::ident,
+    // the campaign ANOVA of the characteristics) is (methods.front(), inputs.front()).
+    std::vector<estimation::SubspaceMethod> methods = {estimation::SubspaceMethod::kPoMoesp};
+    // The inputs u to identify with: vo_position (the thesis') and/or true_position.
+    std::vector<IdentInput> inputs = {IdentInput::kVoPosition};
     // Model order n; 0 (written "auto" or 0) = the largest logarithmic singular-value gap.
     // The thesis' models have n = 3 (section 3.2: input, state and output are 3-vectors).
     int order = 3;
@@ -70,6 +87,11 @@ struct AnalysisSpec {
     // Significance level of the summaries (significant sources, rejection rates); it changes
     // no stored number.
     double alpha = 0.05;
+    // The transform of every response before its ANOVA: none, log, or boxcox (λ per response
+    // by profile likelihood on the pooled campaigns, estimation/linear_model/response_transform.h).
+    // log and boxcox need positive values: a response with a value ≤ 0 is then not analysed.
+    // `vodoe run` also computes the ANOVAs under all three side by side (doe/anova_transforms.h).
+    estimation::ResponseTransform transform = estimation::ResponseTransform::kNone;
   } anova;
 
   // Throws std::invalid_argument naming the key, the value and the rule it broke.

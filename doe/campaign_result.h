@@ -87,6 +87,33 @@ struct TrajectoryErrorResult {
   std::vector<estimation::RelativeError> rpe;     // per sub-trajectory length; empty: no orientations
 };
 
+// The generator's state-space error dynamics of a flight (thesis eq. 4.71–4.74 evaluated at the
+// flight's TAV): x(t+1) = A x + B u_gen + K e, y = C x + e, e ~ N(0, Σe), u_gen the generator's
+// input (error_model.state_space.input). Empty matrices when the scenario has no state-space
+// component.
+struct StateSpaceTruth {
+  bool present = false;      // the state-space component is used
+  bool alone = false;        // … and is the only error component: the dynamics are all of y
+  double tav = 0.0;          // the factor value the matrices were evaluated at
+  std::string generator_input = "vo_position";  // "vo_position" | "true_position"
+  Eigen::MatrixXd A, B, C, K, innovation_cov;
+};
+
+// One identification of a flight (one method × input of analysis.ident) and, when the truth is
+// known (StateSpaceTruth::alone), its state-basis-free comparison with the true model for that
+// input (estimation/subspace/model_comparison.h) and the characteristics of the true model.
+struct IdentVariant {
+  std::string method;        // "po-moesp" | "moesp"
+  std::string input;         // "vo_position" | "true_position"
+  IdentResult ident;
+  bool truth_known = false;  // the comparison below was computed (NaN otherwise)
+  std::vector<double> eig_abs, eig_abs_true;  // |eig A| sorted decreasing
+  double rel_h2_error = 0.0, rel_h2_noise_error = 0.0, rel_freq_error = 0.0;
+  double dsigma_B_true = 0.0;
+  std::array<double, kAxes> sigma_G_max_true{};
+  double e_max_true = 0.0;   // of the flight's y, as e_max (the same samples)
+};
+
 // One flight (simulated or logged) and its analysis.
 struct FlightResult {
   std::string name;          // logged: the manifest's flight name; simulated: empty (FlightName labels it)
@@ -99,11 +126,15 @@ struct FlightResult {
   double tracking_rms = 0.0; // m
   int vo_samples = 0;
   std::array<AxisNoiseResult, kAxes> noise;
-  IdentResult ident;
+  IdentResult ident;         // the primary identification (first method × first input)
   TrajectoryErrorResult trajectory;
   // What the ingest of a logged flight did that the user should know (repeated timestamps
   // dropped, samples not associated, rate warnings), one note a line; empty for simulated flights.
   std::string notes;
+  StateSpaceTruth state_space_truth;
+  // Every method × input of analysis.ident, methods outer, the primary first (its IdentResult
+  // equals `ident`); empty for flights analysed before the variants existed, or logged flights.
+  std::vector<IdentVariant> ident_variants;
 };
 
 // The flight's name, or for a simulated flight "c<campaign>-r<run>" (1-based), e.g. "c1-r3".
@@ -125,11 +156,21 @@ struct ResponseAnova {
   std::string error;
   std::vector<estimation::AnovaRow> sources;
   estimation::AnovaRow residual;
+  estimation::AnovaRow total;  // corrected total: ss, df (NaN in files written before it was stored)
+  // The Box–Cox λ the response was transformed with (analysis.anova.transform boxcox); NaN
+  // for none and log.
+  double lambda = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CampaignAnova {
   int campaign = 0;
   std::vector<ResponseAnova> responses;  // in ResponseNames order
+};
+
+// The campaign ANOVAs of every response under one transform (doe/anova_transforms.h).
+struct TransformedAnova {
+  std::string transform;                 // "none" | "log" | "boxcox"
+  std::vector<CampaignAnova> anova;      // as CampaignResults::anova
 };
 
 // Everything `vodoe run` produced.
@@ -150,6 +191,10 @@ struct CampaignResults {
   std::string vodoe_version;
   std::vector<FlightResult> flights;   // sorted by (campaign, run)
   std::vector<CampaignAnova> anova;    // one per complete campaign, sorted; empty in a partial shard
+  std::string anova_transform = "none";  // analysis.anova.transform of `anova`
+  // The same ANOVAs under none, log and boxcox side by side (empty when not computed: a
+  // partial shard, a logged campaign, a file of before).
+  std::vector<TransformedAnova> anova_transforms;
 };
 
 }  // namespace vodoe::doe

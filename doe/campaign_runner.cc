@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -13,10 +14,12 @@
 
 #include <omp.h>
 
+#include "doe/anova_transforms.h"
 #include "doe/flight_analysis.h"
 #include "doe/flight_setup.h"
 #include "estimation/linear_model/factorial_data.h"
 #include "estimation/linear_model/model_terms.h"
+#include "estimation/linear_model/response_transform.h"
 
 namespace vodoe::doe {
 namespace {
@@ -235,6 +238,30 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
   std::optional<estimation::AnovaModel> model;
   std::string model_error;
   bool model_built = false;
+  // analysis.anova.transform; Box–Cox λ per response pooled over the complete campaigns.
+  const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
+  std::vector<double> lambda(names.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::string> lambda_error(names.size());
+  if (transform == estimation::ResponseTransform::kBoxCox) {
+    std::vector<int> cells;
+    for (const DesignRun& run : design.runs) cells.push_back(run.design_point);
+    Eigen::MatrixXd model_matrix;
+    try {
+      model_matrix = CampaignAnovaModel(scenario, design, ResolveAnovaModel(scenario, design)).Design().matrix;
+    } catch (const std::invalid_argument&) {
+      // The campaign ANOVA below reports why the model cannot be fitted.
+    }
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      std::vector<Eigen::VectorXd> values;
+      for (const auto& [campaign, rows] : campaigns) {
+        if (std::find(rows.begin(), rows.end(), nullptr) != rows.end()) continue;
+        Eigen::VectorXd v(static_cast<Eigen::Index>(rows.size()));
+        for (std::size_t i = 0; i < rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = ResponseValue(*rows[i], noise_model, j);
+        values.push_back(std::move(v));
+      }
+      lambda[j] = PooledBoxCoxLambda(values, cells, model_matrix, &lambda_error[j]);
+    }
+  }
   std::vector<CampaignAnova> result;
   for (const auto& [campaign, rows] : campaigns) {
     if (std::find(rows.begin(), rows.end(), nullptr) != rows.end()) continue;
@@ -264,6 +291,19 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
           ra.error = MissingReason(*rows[i], names[j], j < noise_responses);
         }
       }
+      if (ra.error.empty() && transform != estimation::ResponseTransform::kNone) {
+        if (transform == estimation::ResponseTransform::kBoxCox && std::isnan(lambda[j])) {
+          ra.error = "no Box-Cox transform of " + names[j] + ": " + lambda_error[j];
+        } else {
+          try {
+            y = estimation::ApplyTransform(transform, y, lambda[j]);
+            ra.lambda = lambda[j];
+          } catch (const std::invalid_argument& e) {
+            ra.error = "no " + estimation::ResponseTransformName(transform) + " transform of " + names[j] +
+                       " in campaign " + std::to_string(campaign + 1) + ": " + e.what();
+          }
+        }
+      }
       if (ra.error.empty() && y.maxCoeff() == y.minCoeff()) {
         // E.g. T_B held at the same bound in every run: F would be 0/0.
         ra.error = "the response " + names[j] + " has the same value in every run of campaign " +
@@ -274,6 +314,7 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
           const estimation::AnovaTable table = model->Analyze(y);
           ra.sources = table.sources;
           ra.residual = table.error;
+          ra.total = table.total;
           ra.ok = true;
         } catch (const std::invalid_argument& e) {
           ra.error = e.what();

@@ -1,6 +1,7 @@
 #include "doe/flight_analysis.h"
 
 #include <exception>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include "estimation/allan/allan_confidence.h"
 #include "estimation/subspace/kalman_predictor.h"
 #include "estimation/subspace/model_characteristics.h"
+#include "estimation/subspace/model_comparison.h"
 #include "estimation/subspace/model_invariants.h"
 
 namespace vodoe::doe {
@@ -23,7 +25,48 @@ estimation::NoiseTerms TruthOf(const sim::NoiseCoefficients& c) {
   return t;
 }
 
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
 }  // namespace
+
+StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& e) {
+  StateSpaceTruth t;
+  t.present = e.use_state_space;
+  t.alone = e.use_state_space && !e.use_noise && !e.use_physical;
+  t.generator_input = e.state_space_input_is_truth ? "true_position" : "vo_position";
+  if (!t.present) return t;
+  t.tav = e.state_space.variable_value;
+  t.A = e.state_space.A;
+  t.B = e.state_space.B;
+  t.C = e.state_space.C;
+  t.K = e.state_space.K;
+  t.innovation_cov = e.state_space.innovation_covariance;
+  return t;
+}
+
+estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& t, IdentInput input) {
+  estimation::InnovationForm f;
+  f.model.A = t.A;
+  f.model.B = t.B;
+  f.model.C = t.C;
+  f.model.D = Eigen::MatrixXd::Zero(t.C.rows(), t.B.cols());
+  f.K = t.K;
+  f.innovation_cov = t.innovation_cov;
+  const bool generator_truth = t.generator_input == "true_position";
+  const bool input_truth = input == IdentInput::kTruePosition;
+  if (generator_truth == input_truth) return f;
+  if (input_truth) {
+    // The generator is driven by u = p + y (VO position): with y = C x + e,
+    // x' = A x + B (p + C x + e) + K e = (A + BC) x + B p + (B + K) e.
+    f.model.A = t.A + t.B * t.C;
+    f.K = t.K + t.B;
+  } else {
+    // The generator is driven by p; in terms of u = p + y: x' = (A − BC) x + B u + (K − B) e.
+    f.model.A = t.A - t.B * t.C;
+    f.K = t.K - t.B;
+  }
+  return f;
+}
 
 AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error, double rate_hz,
                                  const AnalysisSpec& spec) {
@@ -96,6 +139,39 @@ IdentResult IdentifyFlightModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd&
   return r;
 }
 
+void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput input, const Eigen::MatrixXd& y) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  v.truth_known = false;
+  v.eig_abs.clear();
+  v.eig_abs_true.clear();
+  v.rel_h2_error = v.rel_h2_noise_error = v.rel_freq_error = v.dsigma_B_true = v.e_max_true = kNaN;
+  v.sigma_G_max_true.fill(kNaN);
+  if (!v.ident.ok) return;
+  try {
+    const estimation::InnovationForm true_model = TrueModelForInput(truth, input);
+    estimation::InnovationForm identified;
+    identified.model.A = v.ident.A;
+    identified.model.B = v.ident.B;
+    identified.model.C = v.ident.C;
+    identified.model.D = Eigen::MatrixXd::Zero(v.ident.C.rows(), v.ident.B.cols());
+    identified.K = v.ident.K;
+    identified.innovation_cov = v.ident.innovation_cov;
+    const estimation::ModelComparison c = estimation::CompareInnovationModels(identified, true_model);
+    v.eig_abs = ToVector(c.eig_abs);
+    v.eig_abs_true = ToVector(c.eig_abs_true);
+    v.rel_h2_error = c.rel_h2_error;
+    v.rel_h2_noise_error = c.rel_h2_noise_error;
+    v.rel_freq_error = c.rel_freq_error;
+    const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(true_model.model, y, {});
+    v.dsigma_B_true = mc.dsigma_B;
+    for (int k = 0; k < kAxes && k < mc.sigma_G_max.size(); ++k) v.sigma_G_max_true[k] = mc.sigma_G_max[k];
+    v.e_max_true = mc.e_max;
+    v.truth_known = true;
+  } catch (const std::exception&) {
+    // A comparison that cannot be made (shapes that do not fit) leaves NaN and truth_known false.
+  }
+}
+
 FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec) {
   FlightResult f;
   f.design_point = static_cast<int>(record.spec.key.design_point);
@@ -122,7 +198,22 @@ FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& 
     f.noise[a].truth_known = truth_known;
   }
   if (!not_analysed.empty()) f.status += ": not analysed: " + not_analysed;
-  f.ident = IdentifyFlightModel(record.vo_position, record.vo_error, spec);
+  f.state_space_truth = StateSpaceTruthOf(truth);
+  for (const estimation::SubspaceMethod method : spec.ident.methods) {
+    for (const IdentInput input : spec.ident.inputs) {
+      AnalysisSpec one = spec;
+      one.ident.method = method;
+      IdentVariant v;
+      v.method = estimation::ToString(method);
+      v.input = IdentInputName(input);
+      const Eigen::MatrixXd u = input == IdentInput::kTruePosition ? Eigen::MatrixXd(record.vo_truth)
+                                                                   : Eigen::MatrixXd(record.vo_position);
+      v.ident = IdentifyFlightModel(u, record.vo_error, one);
+      if (f.state_space_truth.alone && v.ident.ok) CompareWithTruth(v, f.state_space_truth, input, record.vo_error);
+      f.ident_variants.push_back(std::move(v));
+    }
+  }
+  f.ident = f.ident_variants.front().ident;
   return f;
 }
 

@@ -17,6 +17,10 @@
 //  - truth = the coefficients the generator used for that axis (after the non-positive policy);
 //    truth_known only when the noise component is the only error component, since the
 //    state-space and physical parts add Allan variance that eq. 2.19 does not describe.
+//  - Identification against the truth: with analysis.ident.methods × inputs, one identification
+//    per pair (ident_variants, the primary first; u = VO or true position); when the state-space
+//    component is the only error component, each is compared with TrueModelForInput
+//    (estimation/subspace/model_comparison.h) and the true model's characteristics.
 //  - Identification: u = VO position, y = VO error (both T × 3), the spec's method, order,
 //    block rows and feedthrough, noise model (K, innovation covariance) estimated. Predictor
 //    from the estimated x(0); |y_k − ŷ_k| statistics per output (eq. 3.70 taken per axis).
@@ -35,6 +39,7 @@
 
 #include "doe/analysis_spec.h"
 #include "doe/campaign_result.h"
+#include "estimation/subspace/model_comparison.h"
 #include "sim/flight_simulator.h"
 
 namespace vodoe::doe {
@@ -47,6 +52,19 @@ FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& 
 // Throws std::invalid_argument when the series is too short for the grid or the fit.
 AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error, double rate_hz,
                                  const AnalysisSpec& spec);
+
+// The generator's state-space truth of a flight (FlightResult::state_space_truth).
+StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& error);
+
+// The true innovation model from the identification input `input` to y: the generator's
+// matrices when `input` is its own input, else the same loop seen from the other signal — the
+// generator driven by u = p + y seen from p: (A + BC, B, C, K + B); driven by p seen from
+// u = p + y: (A − BC, B, C, K − B). Σe is the same.
+estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& truth, IdentInput input);
+
+// Fills the comparison fields of `v` (identified with `input` on outputs y) against the truth;
+// NaN and truth_known = false when the identification failed. Never throws.
+void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput input, const Eigen::MatrixXd& y);
 
 // The identification part alone; never throws (failures are in ok / error).
 IdentResult IdentifyFlightModel(const Eigen::MatrixXd& vo_position, const Eigen::MatrixXd& vo_error,

@@ -347,6 +347,162 @@ void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::Flig
   }
 }
 
+// Matrices of every flight stacked N × rows × cols, each padded with NaN to the largest shape
+// (an absent matrix is all NaN).
+struct Stack {
+  hsize_t rows = 0, cols = 0;
+  std::vector<double> values;
+};
+Stack StackMatrices(const std::vector<const Eigen::MatrixXd*>& ms) {
+  Stack s;
+  for (const Eigen::MatrixXd* m : ms) {
+    s.rows = std::max<hsize_t>(s.rows, m->rows());
+    s.cols = std::max<hsize_t>(s.cols, m->cols());
+  }
+  s.values.assign(ms.size() * s.rows * s.cols, kNaN);
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    for (Eigen::Index r = 0; r < ms[i]->rows(); ++r)
+      for (Eigen::Index c = 0; c < ms[i]->cols(); ++c) s.values[(i * s.rows + r) * s.cols + c] = (*ms[i])(r, c);
+  }
+  return s;
+}
+Stack StackVectors(const std::vector<const std::vector<double>*>& vs) {
+  Stack s;
+  s.rows = 1;
+  for (const auto* v : vs) s.cols = std::max<hsize_t>(s.cols, v->size());
+  s.values.assign(vs.size() * s.cols, kNaN);
+  for (std::size_t i = 0; i < vs.size(); ++i) std::copy(vs[i]->begin(), vs[i]->end(), s.values.begin() + i * s.cols);
+  return s;
+}
+
+void WriteStack(const Writer& w, hid_t g, const std::string& name, const Stack& s, hsize_t n, bool matrix = true) {
+  if (matrix) {
+    w.Doubles(g, name, {n, s.rows, s.cols}, s.values);
+  } else {
+    w.Doubles(g, name, {n, s.cols}, s.values);
+  }
+}
+
+// /flights/state_space_truth, written when some flight has a state-space component.
+void WriteStateSpaceTruth(const Writer& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights) {
+  if (std::none_of(flights.begin(), flights.end(), [](const doe::FlightResult& f) { return f.state_space_truth.present; })) {
+    return;
+  }
+  Handle g = w.Group(flights_group, "state_space_truth");
+  const hsize_t n = flights.size();
+  std::vector<signed char> present, alone;
+  std::vector<double> tav;
+  std::vector<std::string> input;
+  std::array<std::vector<const Eigen::MatrixXd*>, 5> ms;
+  for (const doe::FlightResult& f : flights) {
+    const doe::StateSpaceTruth& t = f.state_space_truth;
+    present.push_back(t.present ? 1 : 0);
+    alone.push_back(t.alone ? 1 : 0);
+    tav.push_back(t.present ? t.tav : kNaN);
+    input.push_back(t.generator_input);
+    ms[0].push_back(&t.A);
+    ms[1].push_back(&t.B);
+    ms[2].push_back(&t.C);
+    ms[3].push_back(&t.K);
+    ms[4].push_back(&t.innovation_cov);
+  }
+  w.Flags(g.get(), "present", {n}, present);
+  w.Flags(g.get(), "alone", {n}, alone);
+  w.Doubles(g.get(), "tav", {n}, tav);
+  w.Strings(g.get(), "generator_input", {n}, input);
+  static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
+  for (int i = 0; i < 5; ++i) WriteStack(w, g.get(), kNames[i], StackMatrices(ms[i]), n);
+}
+
+// The (method, input) list every flight's variants share, or empty when the flights do not all
+// have the same non-empty list (then no variants are stored).
+std::vector<std::pair<std::string, std::string>> CommonVariants(const std::vector<doe::FlightResult>& flights) {
+  std::vector<std::pair<std::string, std::string>> list;
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    std::vector<std::pair<std::string, std::string>> mine;
+    for (const doe::IdentVariant& v : flights[i].ident_variants) mine.emplace_back(v.method, v.input);
+    if (mine.empty()) return {};
+    if (i == 0) {
+      list = mine;
+    } else if (mine != list) {
+      return {};
+    }
+  }
+  return list;
+}
+
+// /flights/ident_variants/METHOD.INPUT: every identification of analysis.ident.methods × inputs
+// and its comparison with the truth; matrices NaN-padded to the largest order.
+void WriteIdentVariants(const Writer& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights) {
+  const auto variants = CommonVariants(flights);
+  if (variants.empty()) return;
+  Handle group = w.Group(flights_group, "ident_variants");
+  std::string order_text;
+  for (const auto& [method, input] : variants) order_text += (order_text.empty() ? "" : ",") + method + "." + input;
+  w.AttrString(group.get(), "variants", order_text);
+  const hsize_t n = flights.size();
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    Handle g = w.Group(group.get(), variants[k].first + "." + variants[k].second);
+    w.AttrString(g.get(), "method", variants[k].first);
+    w.AttrString(g.get(), "input", variants[k].second);
+    w.AttrInt(g.get(), "index", static_cast<long long>(k));
+    std::vector<signed char> ok, known, has;
+    std::vector<std::string> error;
+    std::vector<int> order;
+    std::vector<double> dsigma, emax, h2, h2n, freq, dsigma_t, emax_t, sigma_g, sigma_g_t, pmean, pstd;
+    std::array<std::vector<const Eigen::MatrixXd*>, 5> ms;
+    std::vector<const std::vector<double>*> eig, eig_t;
+    for (const doe::FlightResult& f : flights) {
+      const doe::IdentVariant& v = f.ident_variants[k];
+      ok.push_back(v.ident.ok ? 1 : 0);
+      has.push_back(HasModel(v.ident) ? 1 : 0);
+      known.push_back(v.truth_known ? 1 : 0);
+      error.push_back(v.ident.error);
+      order.push_back(v.ident.order);
+      dsigma.push_back(v.ident.dsigma_B);
+      emax.push_back(v.ident.e_max);
+      h2.push_back(v.rel_h2_error);
+      h2n.push_back(v.rel_h2_noise_error);
+      freq.push_back(v.rel_freq_error);
+      dsigma_t.push_back(v.dsigma_B_true);
+      emax_t.push_back(v.e_max_true);
+      for (int a = 0; a < doe::kAxes; ++a) {
+        sigma_g.push_back(v.ident.sigma_G_max[a]);
+        sigma_g_t.push_back(v.sigma_G_max_true[a]);
+        pmean.push_back(v.ident.predictor_abs_mean[a]);
+        pstd.push_back(v.ident.predictor_abs_std[a]);
+      }
+      ms[0].push_back(&v.ident.A);
+      ms[1].push_back(&v.ident.B);
+      ms[2].push_back(&v.ident.C);
+      ms[3].push_back(&v.ident.K);
+      ms[4].push_back(&v.ident.innovation_cov);
+      eig.push_back(&v.eig_abs);
+      eig_t.push_back(&v.eig_abs_true);
+    }
+    w.Flags(g.get(), "ok", {n}, ok);
+    w.Flags(g.get(), "has_model", {n}, has);
+    w.Strings(g.get(), "error", {n}, error);
+    w.Ints(g.get(), "order", {n}, order);
+    w.Flags(g.get(), "truth_known", {n}, known);
+    w.Doubles(g.get(), "dsigma_B", {n}, dsigma);
+    w.Doubles(g.get(), "e_max", {n}, emax);
+    w.Doubles(g.get(), "sigma_G_max", {n, doe::kAxes}, sigma_g);
+    w.Doubles(g.get(), "predictor_abs_mean", {n, doe::kAxes}, pmean);
+    w.Doubles(g.get(), "predictor_abs_std", {n, doe::kAxes}, pstd);
+    w.Doubles(g.get(), "rel_h2_error", {n}, h2);
+    w.Doubles(g.get(), "rel_h2_noise_error", {n}, h2n);
+    w.Doubles(g.get(), "rel_freq_error", {n}, freq);
+    w.Doubles(g.get(), "dsigma_B_true", {n}, dsigma_t);
+    w.Doubles(g.get(), "e_max_true", {n}, emax_t);
+    w.Doubles(g.get(), "sigma_G_max_true", {n, doe::kAxes}, sigma_g_t);
+    static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
+    for (int i = 0; i < 5; ++i) WriteStack(w, g.get(), kNames[i], StackMatrices(ms[i]), n);
+    WriteStack(w, g.get(), "eig_abs", StackVectors(eig), n, false);
+    WriteStack(w, g.get(), "eig_abs_true", StackVectors(eig_t), n, false);
+  }
+}
+
 void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResult>& flights) {
   Handle g = w.Group(file, "flights");
   const hsize_t n = flights.size();
@@ -518,10 +674,12 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
       }
     }
   }
+  WriteStateSpaceTruth(w, g.get(), flights);
+  WriteIdentVariants(w, g.get(), flights);
 }
 
-void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnova>& anova) {
-  Handle g = w.Group(file, "anova");
+void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const std::vector<doe::CampaignAnova>& anova) {
+  Handle g = w.Group(parent, group);
   const hsize_t nc = anova.size();
   std::vector<std::string> responses, sources;
   if (!anova.empty()) {
@@ -542,7 +700,7 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
   std::vector<signed char> ok;
   std::vector<std::string> error, residual_name;
   std::vector<double> ss(nc * nj * ns, kNaN), df = ss, ms = ss, f = ss, p = ss;
-  std::vector<double> rss, rdf, rms, rf, rp;
+  std::vector<double> rss, rdf, rms, rf, rp, tss, tdf, lambda;
   for (std::size_t c = 0; c < anova.size(); ++c) {
     campaign.push_back(anova[c].campaign);
     if (anova[c].responses.size() != nj) {
@@ -580,6 +738,9 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
       rms.push_back(r.residual.ms);
       rf.push_back(r.residual.f);
       rp.push_back(r.residual.p);
+      tss.push_back(r.total.ss);
+      tdf.push_back(r.total.df);
+      lambda.push_back(r.lambda);
     }
   }
   w.Ints(g.get(), "campaign", {nc}, campaign);
@@ -599,6 +760,9 @@ void WriteAnova(const Writer& w, hid_t file, const std::vector<doe::CampaignAnov
   w.Doubles(g.get(), "residual_ms", {nc, nj}, rms);
   w.Doubles(g.get(), "residual_f", {nc, nj}, rf);
   w.Doubles(g.get(), "residual_p", {nc, nj}, rp);
+  w.Doubles(g.get(), "total_ss", {nc, nj}, tss);
+  w.Doubles(g.get(), "total_df", {nc, nj}, tdf);
+  w.Doubles(g.get(), "lambda", {nc, nj}, lambda);
 }
 
 void WriteFile(const std::string& path, const std::string& target, const doe::CampaignResults& r) {
@@ -624,7 +788,23 @@ void WriteFile(const std::string& path, const std::string& target, const doe::Ca
   w.AttrInt(root, "flights", static_cast<long long>(r.flights.size()));
   WriteDesign(w, root, r.design);
   WriteFlights(w, root, r.flights);
-  WriteAnova(w, root, r.anova);
+  WriteAnova(w, root, "anova", r.anova);
+  {
+    Handle a(H5Gopen2(root, "anova", H5P_DEFAULT), H5Gclose, "Cannot reopen /anova of '" + target + "'.");
+    w.AttrString(a.get(), "transform", r.anova_transform);
+  }
+  if (!r.anova_transforms.empty()) {
+    Handle g = w.Group(root, "anova_transforms");
+    std::string names;
+    for (const doe::TransformedAnova& t : r.anova_transforms) {
+      if (t.transform.empty() || t.transform.find('/') != std::string::npos) {
+        throw CampaignFileError("The transform name '" + t.transform + "' cannot name an HDF5 group.");
+      }
+      names += (names.empty() ? "" : ",") + t.transform;
+      WriteAnova(w, g.get(), t.transform, t.anova);
+    }
+    w.AttrString(g.get(), "transforms", names);
+  }
   const std::string error = WriteHdf5Image(root, path);
   if (!error.empty()) {
     throw CampaignFileError("Cannot write the campaign file '" + target + "': writing '" + path + "' failed (" + error +
@@ -946,6 +1126,128 @@ void ReadTrajectoryErrors(const Reader& r, hsize_t n, std::vector<doe::FlightRes
   }
 }
 
+// The top-left rows × cols block of flight i of a stack read back as (N, R, C) values.
+Eigen::MatrixXd Unstack(const std::vector<double>& v, const Dims& dims, std::size_t i, Eigen::Index rows,
+                        Eigen::Index cols) {
+  Eigen::MatrixXd m(rows, cols);
+  const std::size_t R = dims[1], C = dims[2];
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c) m(r, c) = v[(i * R + r) * C + c];
+  return m;
+}
+
+// A stacked N × R × C dataset of doubles, its shape checked.
+std::pair<std::vector<double>, Dims> ReadStack(const Reader& r, const std::string& name, hsize_t n) {
+  const Dims dims = r.ShapeOf(name);
+  if (dims.size() != 3 || dims[0] != n) {
+    r.Fail("has '" + name + "' of shape " + DimsText(dims) + ", expected " + std::to_string(n) + " x rows x cols.");
+  }
+  return {r.Doubles(name, dims), dims};
+}
+
+void ReadStateSpaceTruth(const Reader& r, hsize_t n, std::vector<doe::FlightResult>& flights) {
+  const std::string g = "/flights/state_space_truth/";
+  if (!r.Exists("/flights/state_space_truth")) return;
+  const std::vector<signed char> present = r.Flags(g + "present", {n}), alone = r.Flags(g + "alone", {n});
+  const std::vector<double> tav = r.Doubles(g + "tav", {n});
+  const std::vector<std::string> input = r.Strings(g + "generator_input", {n});
+  static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
+  std::array<std::pair<std::vector<double>, Dims>, 5> stacks;
+  for (int k = 0; k < 5; ++k) stacks[k] = ReadStack(r, g + kNames[k], n);
+  for (std::size_t i = 0; i < n; ++i) {
+    doe::StateSpaceTruth& t = flights[i].state_space_truth;
+    t.present = present[i] != 0;
+    t.alone = alone[i] != 0;
+    t.generator_input = input[i];
+    if (!t.present) continue;
+    t.tav = tav[i];
+    std::array<Eigen::MatrixXd*, 5> out = {&t.A, &t.B, &t.C, &t.K, &t.innovation_cov};
+    for (int k = 0; k < 5; ++k) {
+      const Dims& d = stacks[k].second;
+      *out[k] = Unstack(stacks[k].first, d, i, static_cast<Eigen::Index>(d[1]), static_cast<Eigen::Index>(d[2]));
+    }
+  }
+}
+
+std::vector<double> FinitePrefix(const std::vector<double>& v, const Dims& dims, std::size_t i) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < dims[1]; ++k) {
+    const double x = v[i * dims[1] + k];
+    if (std::isnan(x)) break;
+    out.push_back(x);
+  }
+  return out;
+}
+
+void ReadIdentVariants(const Reader& r, hsize_t n, std::vector<doe::FlightResult>& flights) {
+  if (!r.Exists("/flights/ident_variants")) return;
+  std::vector<std::string> names;
+  {
+    std::stringstream list(r.AttrString("/flights/ident_variants", "variants"));
+    for (std::string part; std::getline(list, part, ',');) names.push_back(part);
+  }
+  for (doe::FlightResult& f : flights) f.ident_variants.resize(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string g = "/flights/ident_variants/" + names[k] + "/";
+    const std::string method = r.AttrString("/flights/ident_variants/" + names[k], "method"),
+                      input = r.AttrString("/flights/ident_variants/" + names[k], "input");
+    const std::vector<signed char> ok = r.Flags(g + "ok", {n}), has = r.Flags(g + "has_model", {n}),
+                                   known = r.Flags(g + "truth_known", {n});
+    const std::vector<std::string> error = r.Strings(g + "error", {n});
+    const std::vector<int> order = r.Ints(g + "order", {n});
+    const Dims axes = {n, doe::kAxes};
+    const std::vector<double> dsigma = r.Doubles(g + "dsigma_B", {n}), emax = r.Doubles(g + "e_max", {n}),
+                              h2 = r.Doubles(g + "rel_h2_error", {n}), h2n = r.Doubles(g + "rel_h2_noise_error", {n}),
+                              freq = r.Doubles(g + "rel_freq_error", {n}), dsigma_t = r.Doubles(g + "dsigma_B_true", {n}),
+                              emax_t = r.Doubles(g + "e_max_true", {n}), sigma_g = r.Doubles(g + "sigma_G_max", axes),
+                              sigma_g_t = r.Doubles(g + "sigma_G_max_true", axes),
+                              pmean = r.Doubles(g + "predictor_abs_mean", axes),
+                              pstd = r.Doubles(g + "predictor_abs_std", axes);
+    static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
+    std::array<std::pair<std::vector<double>, Dims>, 5> stacks;
+    for (int m = 0; m < 5; ++m) stacks[m] = ReadStack(r, g + kNames[m], n);
+    const Dims eig_dims = r.ShapeOf(g + "eig_abs"), eig_t_dims = r.ShapeOf(g + "eig_abs_true");
+    if (eig_dims.size() != 2 || eig_dims[0] != n || eig_t_dims.size() != 2 || eig_t_dims[0] != n) {
+      r.Fail("has '" + g + "eig_abs' or 'eig_abs_true' not of shape " + std::to_string(n) + " x count.");
+    }
+    const std::vector<double> eig = r.Doubles(g + "eig_abs", eig_dims), eig_t = r.Doubles(g + "eig_abs_true", eig_t_dims);
+    for (std::size_t i = 0; i < n; ++i) {
+      doe::IdentVariant& v = flights[i].ident_variants[k];
+      v.method = method;
+      v.input = input;
+      v.ident.ok = ok[i] != 0;
+      v.ident.error = error[i];
+      v.ident.order = order[i];
+      v.ident.dsigma_B = dsigma[i];
+      v.ident.e_max = emax[i];
+      for (int a = 0; a < doe::kAxes; ++a) {
+        v.ident.sigma_G_max[a] = sigma_g[i * doe::kAxes + a];
+        v.sigma_G_max_true[a] = sigma_g_t[i * doe::kAxes + a];
+        v.ident.predictor_abs_mean[a] = pmean[i * doe::kAxes + a];
+        v.ident.predictor_abs_std[a] = pstd[i * doe::kAxes + a];
+      }
+      v.truth_known = known[i] != 0;
+      v.rel_h2_error = h2[i];
+      v.rel_h2_noise_error = h2n[i];
+      v.rel_freq_error = freq[i];
+      v.dsigma_B_true = dsigma_t[i];
+      v.e_max_true = emax_t[i];
+      v.eig_abs = FinitePrefix(eig, eig_dims, i);
+      v.eig_abs_true = FinitePrefix(eig_t, eig_t_dims, i);
+      if (has[i]) {
+        const Eigen::Index nx = order[i], m = static_cast<Eigen::Index>(stacks[1].second[2]),
+                           l = static_cast<Eigen::Index>(stacks[2].second[1]);
+        if (nx < 0 || static_cast<hsize_t>(nx) > stacks[0].second[1]) r.Fail("has an order outside the stacked A in '" + g + "'.");
+        v.ident.A = Unstack(stacks[0].first, stacks[0].second, i, nx, nx);
+        v.ident.B = Unstack(stacks[1].first, stacks[1].second, i, nx, m);
+        v.ident.C = Unstack(stacks[2].first, stacks[2].second, i, l, nx);
+        v.ident.K = Unstack(stacks[3].first, stacks[3].second, i, nx, l);
+        v.ident.innovation_cov = Unstack(stacks[4].first, stacks[4].second, i, l, l);
+      }
+    }
+  }
+}
+
 std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
   const Dims axes = {n, doe::kAxes}, terms = {n, doe::kAxes, kTerms};
   const std::vector<int> campaign = r.Ints("/flights/campaign", {n}), run = r.Ints("/flights/run", {n}),
@@ -1089,26 +1391,40 @@ std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
   } else {
     r.Fail("has the layout '" + layout + "' on /flights/ident, not 'stacked' or 'per_flight'.");
   }
+  ReadStateSpaceTruth(r, n, flights);
+  ReadIdentVariants(r, n, flights);
+  // The primary variant is the primary identification (its singular values and complex
+  // eigenvalues are stored only there).
+  for (doe::FlightResult& f : flights) {
+    if (!f.ident_variants.empty()) f.ident_variants.front().ident = f.ident;
+  }
   return flights;
 }
 
-std::vector<doe::CampaignAnova> ReadAnova(const Reader& r) {
-  const Dims c_dims = r.ShapeOf("/anova/campaign");
-  if (c_dims.size() != 1) r.Fail("has '/anova/campaign' that is not one-dimensional.");
+std::vector<doe::CampaignAnova> ReadAnova(const Reader& r, const std::string& group = "/anova") {
+  const std::string g = group + "/";
+  const Dims c_dims = r.ShapeOf(g + "campaign");
+  if (c_dims.size() != 1) r.Fail("has '" + g + "campaign' that is not one-dimensional.");
   const hsize_t nc = c_dims[0];
-  const std::vector<int> campaign = r.Ints("/anova/campaign", {nc});
-  const std::vector<std::string> responses = r.StringList("/anova/response_names"),
-                                 sources = r.StringList("/anova/source_names");
+  const std::vector<int> campaign = r.Ints(g + "campaign", {nc});
+  const std::vector<std::string> responses = r.StringList(g + "response_names"),
+                                 sources = r.StringList(g + "source_names");
   const hsize_t nj = responses.size(), ns = sources.size();
   const Dims cj = {nc, nj}, cjs = {nc, nj, ns};
-  const std::vector<signed char> ok = r.Flags("/anova/ok", cj);
-  const std::vector<std::string> error = r.Strings("/anova/error", cj), rname = r.Strings("/anova/residual_name", cj);
-  const std::vector<int> count = r.Ints("/anova/source_count", cj);
-  const std::vector<double> ss = r.Doubles("/anova/ss", cjs), df = r.Doubles("/anova/df", cjs),
-                            ms = r.Doubles("/anova/ms", cjs), f = r.Doubles("/anova/f", cjs), p = r.Doubles("/anova/p", cjs),
-                            rss = r.Doubles("/anova/residual_ss", cj), rdf = r.Doubles("/anova/residual_df", cj),
-                            rms = r.Doubles("/anova/residual_ms", cj), rf = r.Doubles("/anova/residual_f", cj),
-                            rp = r.Doubles("/anova/residual_p", cj);
+  const std::vector<signed char> ok = r.Flags(g + "ok", cj);
+  const std::vector<std::string> error = r.Strings(g + "error", cj), rname = r.Strings(g + "residual_name", cj);
+  const std::vector<int> count = r.Ints(g + "source_count", cj);
+  const std::vector<double> ss = r.Doubles(g + "ss", cjs), df = r.Doubles(g + "df", cjs),
+                            ms = r.Doubles(g + "ms", cjs), f = r.Doubles(g + "f", cjs), p = r.Doubles(g + "p", cjs),
+                            rss = r.Doubles(g + "residual_ss", cj), rdf = r.Doubles(g + "residual_df", cj),
+                            rms = r.Doubles(g + "residual_ms", cj), rf = r.Doubles(g + "residual_f", cj),
+                            rp = r.Doubles(g + "residual_p", cj);
+  // The corrected total and λ came later; older files read back NaN.
+  const bool has_lambda = r.Exists(g + "lambda");
+  const std::vector<double> lambda = has_lambda ? r.Doubles(g + "lambda", cj) : std::vector<double>(nc * nj, kNaN);
+  const bool has_total = r.Exists(g + "total_ss");
+  const std::vector<double> tss = has_total ? r.Doubles(g + "total_ss", cj) : std::vector<double>(nc * nj, kNaN),
+                            tdf = has_total ? r.Doubles(g + "total_df", cj) : std::vector<double>(nc * nj, kNaN);
   std::vector<doe::CampaignAnova> out(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     out[c].campaign = campaign[c];
@@ -1119,13 +1435,15 @@ std::vector<doe::CampaignAnova> ReadAnova(const Reader& r) {
       a.ok = ok[at] != 0;
       a.error = error[at];
       if (count[at] < 0 || static_cast<hsize_t>(count[at]) > ns) {
-        r.Fail("has /anova/source_count " + std::to_string(count[at]) + " outside 0 … " + std::to_string(ns) + ".");
+        r.Fail("has " + g + "source_count " + std::to_string(count[at]) + " outside 0 … " + std::to_string(ns) + ".");
       }
       for (int k = 0; k < count[at]; ++k) {
         const std::size_t s = at * ns + k;
         a.sources.push_back({.name = sources[k], .ss = ss[s], .df = df[s], .ms = ms[s], .f = f[s], .p = p[s]});
       }
       a.residual = {.name = rname[at], .ss = rss[at], .df = rdf[at], .ms = rms[at], .f = rf[at], .p = rp[at]};
+      a.lambda = lambda[at];
+      a.total = {.name = "Total", .ss = tss[at], .df = tdf[at], .ms = kNaN, .f = kNaN, .p = kNaN};
       out[c].responses.push_back(std::move(a));
     }
   }
@@ -1209,6 +1527,13 @@ doe::CampaignResults ReadCampaignHdf5(const std::string& path) {
   out.design = ReadDesign(r);
   out.flights = ReadFlights(r, static_cast<hsize_t>(n));
   out.anova = ReadAnova(r);
+  if (H5Aexists_by_name(file.get(), "/anova", "transform", H5P_DEFAULT) > 0) out.anova_transform = r.AttrString("/anova", "transform");
+  if (r.Exists("/anova_transforms")) {
+    std::stringstream names(r.AttrString("/anova_transforms", "transforms"));
+    for (std::string name; std::getline(names, name, ',');) {
+      out.anova_transforms.push_back({.transform = name, .anova = ReadAnova(r, "/anova_transforms/" + name)});
+    }
+  }
   return out;
 }
 
@@ -1255,6 +1580,7 @@ doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>
   merged.shard_index = 0;
   merged.shard_count = 1;
   merged.anova.clear();
+  merged.anova_transforms.clear();
   merged.flights.clear();
   // (campaign, run) -> the shard holding it.
   std::map<std::pair<int, int>, std::size_t> holder;

@@ -52,11 +52,29 @@
 //                innovation_cov (N × p × p), eig_A (N × n × 2: re, im), NaN where has_model is 0.
 //                attr layout="per_flight" otherwise: models/FLIGHT (0-based row, zero-padded
 //                "000012") with A, B, C, K, innovation_cov (their own shapes) and eig_A (n × 2).
+//   /flights/state_space_truth   (when some flight has a state-space error component) present,
+//                alone (N: the component is the only one), tav (N), generator_input (N strings);
+//                A, B, C, K, innovation_cov (N × 3 × 3, NaN where not present): the generator's
+//                matrices at the flight's TAV.
+//   /flights/ident_variants      (when every flight has the same analysis.ident.methods × inputs)
+//                attr variants ("po-moesp.vo_position,…", the primary first); one group per
+//                variant METHOD.INPUT with attrs method, input, index: ok, has_model, truth_known
+//                (N), error (N strings), order (N), dsigma_B, e_max (N), sigma_G_max,
+//                predictor_abs_mean, predictor_abs_std (N × 3); A, B, C, K, innovation_cov
+//                (N × rows × cols, NaN-padded to the largest order); the comparison with the
+//                truth: eig_abs, eig_abs_true (N × count, NaN-padded), rel_h2_error,
+//                rel_h2_noise_error, rel_freq_error, dsigma_B_true, e_max_true (N),
+//                sigma_G_max_true (N × 3). The primary variant's singular values and complex
+//                eigenvalues are those of /flights/ident.
 //   /anova       one entry per analysed campaign: campaign (C); response_names (J),
 //                source_names (S); ok (C × J), error (C × J strings); source_count (C × J: how
 //                many of source_names the response has, 0 when not analysed); ss, df, ms, f, p
 //                (C × J × S, NaN past source_count); residual_name (C × J strings),
-//                residual_ss, residual_df, residual_ms, residual_f, residual_p (C × J).
+//                residual_ss, residual_df, residual_ms, residual_f, residual_p (C × J);
+//                total_ss, total_df (C × J: the corrected total; absent in files of before, read as NaN);
+//                lambda (C × J: the Box–Cox λ, NaN unless boxcox); attr transform (none|log|boxcox).
+//   /anova_transforms   (doe/anova_transforms.h) attr transforms = "none,log,boxcox"; one group per
+//                transform with the layout of /anova: the same ANOVAs under each transform.
 // has_model is 1 where the identification produced matrices (A is not empty). h5py returns
 // the variable-length strings as bytes: f['flights/status'].asstr()[:] gives str.
 // Not stored: the bias-instability terms b, f0 of NoiseTerms (neither the generator nor the fit
@@ -87,7 +105,7 @@ doe::CampaignResults ReadCampaignHdf5(const std::string& path);
 
 // The union of the flights of shards of one campaign run (same scenario text, seed, campaigns,
 // models, shard count and vodoe version; each flight in exactly one shard); the result has
-// shard 0 of 1 and no ANOVA (the caller recomputes it, doe::AnalyzeCampaigns). Throws
+// shard 0 of 1 and no ANOVA, transformed or not (the caller recomputes it, doe::AnalyzeCampaigns). Throws
 // CampaignFileError naming the shard that differs, a flight held twice, or the flights that are
 // missing (and the shard index that should hold them). `names` (optional, one per shard, e.g.
 // the file paths) name the shards in messages; otherwise "shard 1", "shard 2", ….

@@ -9,6 +9,7 @@
 
 #include <hdf5.h>
 
+#include "doe/flight_analysis.h"
 #include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
@@ -160,6 +161,17 @@ void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& n
     WriteEigen(ss.get(), "C", e.state_space.C, false);
     WriteEigen(ss.get(), "K", e.state_space.K, false);
     WriteEigen(ss.get(), "innovation_covariance", e.state_space.innovation_covariance, false);
+    // The true innovation model from either identification input (the generator's own, or the
+    // same loop seen from the other signal), so a user's identification can be compared directly.
+    const doe::StateSpaceTruth truth = doe::StateSpaceTruthOf(e);
+    for (const doe::IdentInput input : {doe::IdentInput::kVoPosition, doe::IdentInput::kTruePosition}) {
+      const estimation::InnovationForm m = doe::TrueModelForInput(truth, input);
+      Handle g = Group(ss.get(), "seen_from_" + doe::IdentInputName(input));
+      WriteEigen(g.get(), "A", m.model.A, false);
+      WriteEigen(g.get(), "B", m.model.B, false);
+      WriteEigen(g.get(), "C", m.model.C, false);
+      WriteEigen(g.get(), "K", m.K, false);
+    }
   }
   Handle phys = Group(gen.get(), "physical");
   AttrInt(phys.get(), "used", e.use_physical ? 1 : 0);

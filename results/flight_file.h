@@ -16,7 +16,10 @@
 //   /replicate_R/mocap/       t (M), position (M × 3), attitude (M × 4, w x y z); attr rate
 //   /replicate_R/generator/   noise_coefficients (3 × 5: axes x y z × N K T_B Q_B R), attrs
 //                             rate, components, seed; policy_adjustments (strings);
-//                             state_space/ A B C K innovation_covariance (3 × 3), attr tav;
+//                             state_space/ A B C K innovation_covariance (3 × 3), attrs tav,
+//                             used, input (the generator's: vo_position | true_position);
+//                             state_space/seen_from_vo_position/, seen_from_true_position/ A B C K:
+//                             the true innovation model from that identification input;
 //                             physical attrs distance_drift, yaw_drift, depth_coefficient
 // CSV columns: replicate (1-based), t, ref_x, ref_y, ref_z, true_x, true_y, true_z, yaw, vo_x, vo_y, vo_z,
 // err_x, err_y, err_z (err = vo − true at the VO time), full precision.

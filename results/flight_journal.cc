@@ -157,6 +157,98 @@ estimation::NoiseTermErrors GetErrors(const json& j, const std::string& w) {
   return e;
 }
 
+json IdentJson(const doe::IdentResult& id) {
+  json eig = json::array();
+  for (const std::complex<double>& z : id.eig_A) eig.push_back({Num(z.real()), Num(z.imag())});
+  std::vector<double> sv(id.singular_values.data(), id.singular_values.data() + id.singular_values.size());
+  return {{"ok", id.ok},
+                {"error", id.error},
+                {"order", id.order},
+                {"A", Matrix(id.A)},
+                {"B", Matrix(id.B)},
+                {"C", Matrix(id.C)},
+                {"K", Matrix(id.K)},
+                {"innovation_cov", Matrix(id.innovation_cov)},
+                {"singular_values", Vec(sv)},
+                {"eig_A", eig},
+                {"dsigma_B", Num(id.dsigma_B)},
+                {"sigma_G_max", Arr(id.sigma_G_max)},
+                {"e_max", Num(id.e_max)},
+                {"predictor_abs_mean", Arr(id.predictor_abs_mean)},
+                {"predictor_abs_std", Arr(id.predictor_abs_std)}};
+}
+
+doe::IdentResult GetIdent(const json& id, const std::string& w) {
+  doe::IdentResult r;
+  r.ok = B(id, "ok", w);
+  r.error = S(id, "error", w);
+  r.order = static_cast<int>(I(id, "order", w));
+  r.A = GetMatrix(id, "A", w);
+  r.B = GetMatrix(id, "B", w);
+  r.C = GetMatrix(id, "C", w);
+  r.K = GetMatrix(id, "K", w);
+  r.innovation_cov = GetMatrix(id, "innovation_cov", w);
+  const std::vector<double> sv = GetVec(id, "singular_values", w);
+  r.singular_values = Eigen::Map<const Eigen::VectorXd>(sv.data(), static_cast<Eigen::Index>(sv.size()));
+  const json& eig = Array(id, "eig_A", w);
+  for (std::size_t i = 0; i < eig.size(); ++i) {
+    const std::string e = w + ".eig_A[" + std::to_string(i) + "]";
+    if (!eig[i].is_array() || eig[i].size() != 2) throw JournalError("'" + e + "' is not a pair [re, im].");
+    r.eig_A.emplace_back(GetDouble(eig[i][0], e + "[0]"), GetDouble(eig[i][1], e + "[1]"));
+  }
+  r.dsigma_B = D(id, "dsigma_B", w);
+  r.sigma_G_max = GetArr<doe::kAxes>(id, "sigma_G_max", w);
+  r.e_max = D(id, "e_max", w);
+  r.predictor_abs_mean = GetArr<doe::kAxes>(id, "predictor_abs_mean", w);
+  r.predictor_abs_std = GetArr<doe::kAxes>(id, "predictor_abs_std", w);
+  return r;
+}
+
+json TruthJson(const doe::StateSpaceTruth& t) {
+  return {{"present", t.present}, {"alone", t.alone}, {"tav", Num(t.tav)}, {"generator_input", t.generator_input},
+          {"A", Matrix(t.A)}, {"B", Matrix(t.B)}, {"C", Matrix(t.C)}, {"K", Matrix(t.K)},
+          {"innovation_cov", Matrix(t.innovation_cov)}};
+}
+
+doe::StateSpaceTruth GetTruth(const json& j, const std::string& w) {
+  doe::StateSpaceTruth t;
+  t.present = B(j, "present", w);
+  t.alone = B(j, "alone", w);
+  t.tav = D(j, "tav", w);
+  t.generator_input = S(j, "generator_input", w);
+  t.A = GetMatrix(j, "A", w);
+  t.B = GetMatrix(j, "B", w);
+  t.C = GetMatrix(j, "C", w);
+  t.K = GetMatrix(j, "K", w);
+  t.innovation_cov = GetMatrix(j, "innovation_cov", w);
+  return t;
+}
+
+json VariantJson(const doe::IdentVariant& v) {
+  return {{"method", v.method}, {"input", v.input}, {"ident", IdentJson(v.ident)}, {"truth_known", v.truth_known},
+          {"eig_abs", Vec(v.eig_abs)}, {"eig_abs_true", Vec(v.eig_abs_true)}, {"rel_h2_error", Num(v.rel_h2_error)},
+          {"rel_h2_noise_error", Num(v.rel_h2_noise_error)}, {"rel_freq_error", Num(v.rel_freq_error)},
+          {"dsigma_B_true", Num(v.dsigma_B_true)}, {"sigma_G_max_true", Arr(v.sigma_G_max_true)},
+          {"e_max_true", Num(v.e_max_true)}};
+}
+
+doe::IdentVariant GetVariant(const json& j, const std::string& w) {
+  doe::IdentVariant v;
+  v.method = S(j, "method", w);
+  v.input = S(j, "input", w);
+  if (j.contains("ident")) v.ident = GetIdent(Key(j, "ident", w), w + ".ident");
+  v.truth_known = B(j, "truth_known", w);
+  v.eig_abs = GetVec(j, "eig_abs", w);
+  v.eig_abs_true = GetVec(j, "eig_abs_true", w);
+  v.rel_h2_error = D(j, "rel_h2_error", w);
+  v.rel_h2_noise_error = D(j, "rel_h2_noise_error", w);
+  v.rel_freq_error = D(j, "rel_freq_error", w);
+  v.dsigma_B_true = D(j, "dsigma_B_true", w);
+  v.sigma_G_max_true = GetArr<doe::kAxes>(j, "sigma_G_max_true", w);
+  v.e_max_true = D(j, "e_max_true", w);
+  return v;
+}
+
 json HeaderJson(const JournalHeader& h) {
   return {{"format", kFormat},          {"version", kVersion},         {"scenario_name", h.scenario_name},
           {"scenario_hash", h.scenario_hash}, {"seed", h.seed},          {"campaigns", h.campaigns},
@@ -254,25 +346,6 @@ std::string FlightResultToJsonLine(const doe::FlightResult& f) {
                      {"ci_low", Vec(a.ci_low)},
                      {"ci_high", Vec(a.ci_high)}});
   }
-  const doe::IdentResult& id = f.ident;
-  json eig = json::array();
-  for (const std::complex<double>& z : id.eig_A) eig.push_back({Num(z.real()), Num(z.imag())});
-  std::vector<double> sv(id.singular_values.data(), id.singular_values.data() + id.singular_values.size());
-  json ident = {{"ok", id.ok},
-                {"error", id.error},
-                {"order", id.order},
-                {"A", Matrix(id.A)},
-                {"B", Matrix(id.B)},
-                {"C", Matrix(id.C)},
-                {"K", Matrix(id.K)},
-                {"innovation_cov", Matrix(id.innovation_cov)},
-                {"singular_values", Vec(sv)},
-                {"eig_A", eig},
-                {"dsigma_B", Num(id.dsigma_B)},
-                {"sigma_G_max", Arr(id.sigma_G_max)},
-                {"e_max", Num(id.e_max)},
-                {"predictor_abs_mean", Arr(id.predictor_abs_mean)},
-                {"predictor_abs_std", Arr(id.predictor_abs_std)}};
   // nlohmann's json keeps object keys sorted, so the line is a pure function of the flight.
   json j = {{"campaign", f.campaign},
             {"run", f.run},
@@ -283,7 +356,18 @@ std::string FlightResultToJsonLine(const doe::FlightResult& f) {
             {"tracking_rms", Num(f.tracking_rms)},
             {"vo_samples", f.vo_samples},
             {"noise", std::move(noise)},
-            {"ident", std::move(ident)}};
+            {"ident", IdentJson(f.ident)}};
+  // The state-space truth and the identification variants (issue 10); older journals lack them.
+  if (f.state_space_truth.present) j["state_space_truth"] = TruthJson(f.state_space_truth);
+  if (!f.ident_variants.empty()) {
+    json variants = json::array();
+    for (std::size_t i = 0; i < f.ident_variants.size(); ++i) {
+      json v = VariantJson(f.ident_variants[i]);
+      if (i == 0) v.erase("ident");  // the primary identification is "ident" itself
+      variants.push_back(std::move(v));
+    }
+    j["ident_variants"] = std::move(variants);
+  }
   // Invalid UTF-8 in an error message (it can quote a file) is replaced rather than thrown on.
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
@@ -340,30 +424,15 @@ doe::FlightResult FlightResultFromJsonLine(const std::string& line) {
     r.ci_low = GetVec(a, "ci_low", w);
     r.ci_high = GetVec(a, "ci_high", w);
   }
-  const std::string w = "ident";
-  const json& id = Key(j, "ident", "");
-  doe::IdentResult& r = f.ident;
-  r.ok = B(id, "ok", w);
-  r.error = S(id, "error", w);
-  r.order = static_cast<int>(I(id, "order", w));
-  r.A = GetMatrix(id, "A", w);
-  r.B = GetMatrix(id, "B", w);
-  r.C = GetMatrix(id, "C", w);
-  r.K = GetMatrix(id, "K", w);
-  r.innovation_cov = GetMatrix(id, "innovation_cov", w);
-  const std::vector<double> sv = GetVec(id, "singular_values", w);
-  r.singular_values = Eigen::Map<const Eigen::VectorXd>(sv.data(), static_cast<Eigen::Index>(sv.size()));
-  const json& eig = Array(id, "eig_A", w);
-  for (std::size_t i = 0; i < eig.size(); ++i) {
-    const std::string e = "ident.eig_A[" + std::to_string(i) + "]";
-    if (!eig[i].is_array() || eig[i].size() != 2) throw JournalError("'" + e + "' is not a pair [re, im].");
-    r.eig_A.emplace_back(GetDouble(eig[i][0], e + "[0]"), GetDouble(eig[i][1], e + "[1]"));
+  f.ident = GetIdent(Key(j, "ident", ""), "ident");
+  if (j.contains("state_space_truth")) f.state_space_truth = GetTruth(Key(j, "state_space_truth", ""), "state_space_truth");
+  if (j.contains("ident_variants")) {
+    const json& variants = Array(j, "ident_variants", "");
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+      f.ident_variants.push_back(GetVariant(variants[i], "ident_variants[" + std::to_string(i) + "]"));
+      if (i == 0) f.ident_variants[0].ident = f.ident;
+    }
   }
-  r.dsigma_B = D(id, "dsigma_B", w);
-  r.sigma_G_max = GetArr<doe::kAxes>(id, "sigma_G_max", w);
-  r.e_max = D(id, "e_max", w);
-  r.predictor_abs_mean = GetArr<doe::kAxes>(id, "predictor_abs_mean", w);
-  r.predictor_abs_std = GetArr<doe::kAxes>(id, "predictor_abs_std", w);
   return f;
 }
 

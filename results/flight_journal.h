@@ -12,7 +12,10 @@
 // File format (JSON Lines, UTF-8, one object per '\n'-terminated line):
 //   line 1   {"format":"vodoe-journal","version":1,"scenario_name":…,"scenario_hash":…,"seed":…,
 //             "campaigns":…,"shard_index":…,"shard_count":…,"analysis":…}
-//   line 2…  one FlightResult each (FlightResultToJsonLine), in the order the flights finished.
+//   line 2…  one FlightResult each (FlightResultToJsonLine), in the order the flights finished;
+//            "state_space_truth" (when the flight has a state-space component) and
+//            "ident_variants" (the primary's "ident" left out: it is the flight's own) are absent
+//            from journals of before and read back empty.
 // Doubles are written in the shortest form that reads back to the same bits (nlohmann's
 // Grisu2-based dump), so a resumed run is bit-identical to an uninterrupted one; JSON has no
 // NaN or infinity, so those are written as the strings "nan", "inf" and "-inf" (a NaN's sign

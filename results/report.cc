@@ -17,6 +17,7 @@
 #include "results/gnuplot_figure.h"
 #include "results/report_figures.h"
 #include "results/report_statistics.h"
+#include "results/report_studies.h"
 
 namespace vodoe::results {
 
@@ -498,7 +499,8 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
     << " runs; written by vodoe " << Escape(results.vodoe_version.empty() ? "" : results.vodoe_version) << ".</p>\n"
     << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a><a href=\"#anova\">ANOVA</a>"
        "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
-       "<a href=\"#characteristics\">identified models</a><a href=\"#failures\">failed flights</a></nav>\n";
+       "<a href=\"#characteristics\">identified models</a><a href=\"#ident-truth\">models vs truth</a>"
+       "<a href=\"#failures\">failed flights</a></nav>\n";
   ProvenanceSection(h, results);
   FiguresSection(h, figures, figures_dir, options.self_contained);
   AnovaSection(h, results, options.alpha);
@@ -506,6 +508,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   BiasSection(h, results);
   CharacteristicsSection(h, results);
   TrajectorySection(h, results);
+  h << IdentificationTruthSection(results);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";
 

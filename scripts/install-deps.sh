@@ -15,8 +15,8 @@ build_pkgs=(
   chromium   # tests/browser: the report rendered in headless Chromium
   file       # cpack -G DEB finds the ELF files for dpkg-shlibdeps with it
   clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 60 s)
-
   slurm-wlm munge   # the one-node cluster of scripts/slurm/ and its test (sweep job arrays)
+  python3-pandas python3-h5py   # tests/cli/export_readback.py: `vodoe export` read back by pandas
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
 peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran

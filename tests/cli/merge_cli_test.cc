@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/cli_test_support.h"
+#include "doe/anova_transforms.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
@@ -53,6 +54,8 @@ TEST_F(MergeCliTest, MergedFileHoldsEveryFlightAndTheRecomputedAnova) {
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/report.html"));
   doe::CampaignResults want = all_;
   want.anova = doe::AnalyzeCampaigns(scenario_, want.design, want.flights);
+  want.anova_transform = "none";
+  want.anova_transforms = doe::AnalyzeEveryTransform(scenario_, want.design, want.flights);
   ASSERT_EQ(want.anova.size(), 2u);
   results::testing::ExpectSameResults(want, results::ReadCampaignHdf5(out));
 }

@@ -151,3 +151,41 @@ TEST(AnalysisSpecErrors, ValidateNamesTheKeyAndTheRule) {
 
 }  // namespace
 }  // namespace vodoe::doe
+
+namespace vodoe::doe {
+namespace {
+
+TEST(AnalysisSpecIdentVariants, MethodsAndInputsListsWithThePrimaryFirst) {
+  const AnalysisSpec a = Load("analysis:\n  ident: {methods: [moesp, po-moesp], inputs: [true_position, vo_position]}\n");
+  ASSERT_EQ(a.ident.methods.size(), 2u);
+  EXPECT_EQ(a.ident.method, estimation::SubspaceMethod::kMoesp);
+  EXPECT_EQ(a.ident.methods[1], estimation::SubspaceMethod::kPoMoesp);
+  ASSERT_EQ(a.ident.inputs.size(), 2u);
+  EXPECT_EQ(a.ident.inputs[0], IdentInput::kTruePosition);
+  EXPECT_NE(DescribeAnalysis(a).find(" ident.methods=moesp,po-moesp ident.inputs=true_position,vo_position"),
+            std::string::npos)
+      << DescribeAnalysis(a);
+  // The one-method shorthand keeps the description every earlier journal stored.
+  const AnalysisSpec one = Load("analysis:\n  ident: {method: moesp}\n");
+  EXPECT_EQ(one.ident.methods, std::vector<estimation::SubspaceMethod>{estimation::SubspaceMethod::kMoesp});
+  EXPECT_EQ(DescribeAnalysis(one).find("ident.methods"), std::string::npos);
+  EXPECT_EQ(DescribeAnalysis(AnalysisSpec{}).find("ident.inputs"), std::string::npos);
+}
+
+TEST(AnalysisSpecIdentVariants, BadListsAreNamedErrors) {
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {method: moesp, methods: [moesp]}\n")
+                .find("give method (one) or methods (a list), not both"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [n4sid]}\n").find("expected moesp or po-moesp, found 'n4sid'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {inputs: [gps]}\n").find("expected vo_position or true_position, found 'gps'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [moesp, moesp]}\n").find("lists moesp twice"), std::string::npos)
+      << ErrorOf("analysis:\n  ident: {methods: [moesp, moesp]}\n");
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {inputs: []}\n").find("must list at least one of vo_position, true_position"),
+            std::string::npos)
+      << ErrorOf("analysis:\n  ident: {inputs: []}\n");
+}
+
+}  // namespace
+}  // namespace vodoe::doe

@@ -86,6 +86,7 @@ class CampaignStoreTest : public ::testing::Test {
     for (int s = 0; s < count; ++s) {
       shards[s].flights.clear();
       shards[s].anova.clear();
+      shards[s].anova_transforms.clear();
       shards[s].shard_index = s;
       shards[s].shard_count = count;
     }
@@ -287,7 +288,8 @@ TEST_F(CampaignStoreTest, MergeOfShardsEqualsTheUnshardedResults) {
     shards[s] = ReadCampaignHdf5(p);
   }
   const doe::CampaignResults merged = MergeCampaignShards({shards[1], shards[0]});
-  all.anova.clear();  // recomputed by the caller
+  all.anova.clear();  // recomputed by the caller, with its transforms
+  all.anova_transforms.clear();
   ExpectSameResults(all, merged);
 }
 

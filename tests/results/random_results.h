@@ -113,6 +113,60 @@ inline doe::FlightResult RandomFlight(std::mt19937_64& rng, int campaign, int ru
     id.predictor_abs_std[a] = AnyDouble(rng);
   }
   id.e_max = AnyDouble(rng);
+  // The state-space truth on some flights, and two identification variants: the primary (the
+  // flight's own ident) and one of another order, without the singular values and complex
+  // eigenvalues that only the primary keeps.
+  doe::StateSpaceTruth& t = f.state_space_truth;
+  t.present = rng() % 2 == 0;
+  t.alone = t.present && rng() % 2 == 0;
+  t.generator_input = t.present ? (rng() % 2 ? "vo_position" : "true_position") : "vo_position";
+  if (t.present) {
+    t.tav = AnyFinite(rng);
+    t.A = AnyMatrix(rng, 3, 3);
+    t.B = AnyMatrix(rng, 3, 3);
+    t.C = AnyMatrix(rng, 3, 3);
+    t.K = AnyMatrix(rng, 3, 3);
+    t.innovation_cov = AnyMatrix(rng, 3, 3);
+  }
+  for (int k = 0; k < 2; ++k) {
+    doe::IdentVariant v;
+    v.method = k == 0 ? "po-moesp" : "moesp";
+    v.input = k == 0 ? "vo_position" : "true_position";
+    if (k == 0) {
+      v.ident = id;
+    } else {
+      const int n = static_cast<int>(rng() % 4);
+      v.ident.ok = n > 0;
+      v.ident.order = n;
+      v.ident.error = v.ident.ok ? "" : "variant failed";
+      if (n > 0) {
+        v.ident.A = AnyMatrix(rng, n, n);
+        v.ident.B = AnyMatrix(rng, n, doe::kAxes);
+        v.ident.C = AnyMatrix(rng, doe::kAxes, n);
+        v.ident.K = AnyMatrix(rng, n, doe::kAxes);
+        v.ident.innovation_cov = AnyMatrix(rng, doe::kAxes, doe::kAxes);
+      }
+      v.ident.dsigma_B = AnyDouble(rng);
+      v.ident.e_max = AnyDouble(rng);
+      for (int a = 0; a < doe::kAxes; ++a) {
+        v.ident.sigma_G_max[a] = AnyDouble(rng);
+        v.ident.predictor_abs_mean[a] = AnyDouble(rng);
+        v.ident.predictor_abs_std[a] = AnyDouble(rng);
+      }
+    }
+    v.truth_known = t.alone && v.ident.ok;
+    if (v.truth_known) {
+      for (int i = 0; i < v.ident.order; ++i) v.eig_abs.push_back(AnyFinite(rng));
+      for (int i = 0; i < 3; ++i) v.eig_abs_true.push_back(AnyFinite(rng));
+    }
+    v.rel_h2_error = AnyDouble(rng);
+    v.rel_h2_noise_error = AnyDouble(rng);
+    v.rel_freq_error = AnyDouble(rng);
+    v.dsigma_B_true = AnyDouble(rng);
+    v.e_max_true = AnyDouble(rng);
+    for (int a = 0; a < doe::kAxes; ++a) v.sigma_G_max_true[a] = AnyDouble(rng);
+    f.ident_variants.push_back(std::move(v));
+  }
   return f;
 }
 
@@ -196,6 +250,48 @@ inline void ExpectSameFlight(const doe::FlightResult& a, const doe::FlightResult
     VODOE_EXPECT_SAME_DOUBLE(p.predictor_abs_mean[i], q.predictor_abs_mean[i], w + " predictor_abs_mean");
     VODOE_EXPECT_SAME_DOUBLE(p.predictor_abs_std[i], q.predictor_abs_std[i], w + " predictor_abs_std");
   }
+  const doe::StateSpaceTruth &s = a.state_space_truth, &t = b.state_space_truth;
+  EXPECT_EQ(s.present, t.present) << w;
+  EXPECT_EQ(s.alone, t.alone) << w;
+  EXPECT_EQ(s.generator_input, t.generator_input) << w;
+  if (s.present) {
+    VODOE_EXPECT_SAME_DOUBLE(s.tav, t.tav, w + " tav");
+  }
+  ExpectSameMatrix(s.A, t.A, w + " truth A");
+  ExpectSameMatrix(s.B, t.B, w + " truth B");
+  ExpectSameMatrix(s.C, t.C, w + " truth C");
+  ExpectSameMatrix(s.K, t.K, w + " truth K");
+  ExpectSameMatrix(s.innovation_cov, t.innovation_cov, w + " truth innovation_cov");
+  ASSERT_EQ(a.ident_variants.size(), b.ident_variants.size()) << w;
+  for (std::size_t k = 0; k < a.ident_variants.size(); ++k) {
+    const doe::IdentVariant &u = a.ident_variants[k], &v = b.ident_variants[k];
+    const std::string x = w + " variant " + std::to_string(k);
+    EXPECT_EQ(u.method, v.method) << x;
+    EXPECT_EQ(u.input, v.input) << x;
+    EXPECT_EQ(u.ident.ok, v.ident.ok) << x;
+    EXPECT_EQ(u.ident.error, v.ident.error) << x;
+    EXPECT_EQ(u.ident.order, v.ident.order) << x;
+    ExpectSameMatrix(u.ident.A, v.ident.A, x + " A");
+    ExpectSameMatrix(u.ident.B, v.ident.B, x + " B");
+    ExpectSameMatrix(u.ident.C, v.ident.C, x + " C");
+    ExpectSameMatrix(u.ident.K, v.ident.K, x + " K");
+    ExpectSameMatrix(u.ident.innovation_cov, v.ident.innovation_cov, x + " innovation_cov");
+    VODOE_EXPECT_SAME_DOUBLE(u.ident.dsigma_B, v.ident.dsigma_B, x + " dsigma_B");
+    VODOE_EXPECT_SAME_DOUBLE(u.ident.e_max, v.ident.e_max, x + " e_max");
+    for (int i = 0; i < doe::kAxes; ++i) {
+      VODOE_EXPECT_SAME_DOUBLE(u.ident.sigma_G_max[i], v.ident.sigma_G_max[i], x + " sigma_G_max");
+      VODOE_EXPECT_SAME_DOUBLE(u.ident.predictor_abs_mean[i], v.ident.predictor_abs_mean[i], x + " predictor_abs_mean");
+      VODOE_EXPECT_SAME_DOUBLE(u.sigma_G_max_true[i], v.sigma_G_max_true[i], x + " sigma_G_max_true");
+    }
+    EXPECT_EQ(u.truth_known, v.truth_known) << x;
+    ExpectSameVector(u.eig_abs, v.eig_abs, x + " eig_abs");
+    ExpectSameVector(u.eig_abs_true, v.eig_abs_true, x + " eig_abs_true");
+    VODOE_EXPECT_SAME_DOUBLE(u.rel_h2_error, v.rel_h2_error, x + " rel_h2_error");
+    VODOE_EXPECT_SAME_DOUBLE(u.rel_h2_noise_error, v.rel_h2_noise_error, x + " rel_h2_noise_error");
+    VODOE_EXPECT_SAME_DOUBLE(u.rel_freq_error, v.rel_freq_error, x + " rel_freq_error");
+    VODOE_EXPECT_SAME_DOUBLE(u.dsigma_B_true, v.dsigma_B_true, x + " dsigma_B_true");
+    VODOE_EXPECT_SAME_DOUBLE(u.e_max_true, v.e_max_true, x + " e_max_true");
+  }
 }
 
 // Results of `campaigns` campaigns over the runs of `design`, every field random; `stacked`
@@ -235,13 +331,19 @@ inline doe::CampaignResults RandomResults(std::mt19937_64& rng, const doe::Desig
                                 .p = AnyDouble(rng)});
         }
         ra.residual = {.name = "Error", .ss = AnyDouble(rng), .df = AnyDouble(rng), .ms = AnyDouble(rng)};
-      } else {
+      }
+      // The store keeps the total's ss and df (ms, F, p are NaN, as estimation::AnovaModel gives them).
+      ra.total = {.name = "Total", .ss = AnyDouble(rng), .df = AnyDouble(rng), .ms = std::nan(""), .f = std::nan(""), .p = std::nan("")};
+      ra.lambda = AnyDouble(rng);
+      if (!ra.ok) {
         ra.error = "the response " + name + " is missing in run 3";
       }
       a.responses.push_back(std::move(ra));
     }
     r.anova.push_back(std::move(a));
   }
+  r.anova_transform = "log";
+  if (!r.anova.empty()) r.anova_transforms = {{.transform = "none", .anova = r.anova}, {.transform = "log", .anova = r.anova}};
   return r;
 }
 
@@ -301,6 +403,26 @@ inline void ExpectSameDesign(const doe::Design& a, const doe::Design& b) {
   }
 }
 
+inline void ExpectSameAnova(const std::vector<doe::CampaignAnova>& aa, const std::vector<doe::CampaignAnova>& bb) {
+  ASSERT_EQ(aa.size(), bb.size());
+  for (std::size_t c = 0; c < aa.size(); ++c) {
+    EXPECT_EQ(aa[c].campaign, bb[c].campaign);
+    ASSERT_EQ(aa[c].responses.size(), bb[c].responses.size());
+    for (std::size_t j = 0; j < aa[c].responses.size(); ++j) {
+      const doe::ResponseAnova &p = aa[c].responses[j], &q = bb[c].responses[j];
+      const std::string w = "campaign " + std::to_string(c) + " " + p.response;
+      EXPECT_EQ(p.response, q.response);
+      EXPECT_EQ(p.ok, q.ok) << w;
+      EXPECT_EQ(p.error, q.error) << w;
+      ASSERT_EQ(p.sources.size(), q.sources.size()) << w;
+      for (std::size_t k = 0; k < p.sources.size(); ++k) ExpectSameRow(p.sources[k], q.sources[k], w);
+      ExpectSameRow(p.residual, q.residual, w + " residual");
+      ExpectSameRow(p.total, q.total, w + " total");
+      VODOE_EXPECT_SAME_DOUBLE(p.lambda, q.lambda, w + " lambda");
+    }
+  }
+}
+
 inline void ExpectSameResults(const doe::CampaignResults& a, const doe::CampaignResults& b) {
   EXPECT_EQ(a.scenario_name, b.scenario_name);
   EXPECT_EQ(a.scenario_text, b.scenario_text);
@@ -314,20 +436,12 @@ inline void ExpectSameResults(const doe::CampaignResults& a, const doe::Campaign
   ExpectSameDesign(a.design, b.design);
   ASSERT_EQ(a.flights.size(), b.flights.size());
   for (std::size_t i = 0; i < a.flights.size(); ++i) ExpectSameFlight(a.flights[i], b.flights[i]);
-  ASSERT_EQ(a.anova.size(), b.anova.size());
-  for (std::size_t c = 0; c < a.anova.size(); ++c) {
-    EXPECT_EQ(a.anova[c].campaign, b.anova[c].campaign);
-    ASSERT_EQ(a.anova[c].responses.size(), b.anova[c].responses.size());
-    for (std::size_t j = 0; j < a.anova[c].responses.size(); ++j) {
-      const doe::ResponseAnova &p = a.anova[c].responses[j], &q = b.anova[c].responses[j];
-      const std::string w = "campaign " + std::to_string(c) + " " + p.response;
-      EXPECT_EQ(p.response, q.response);
-      EXPECT_EQ(p.ok, q.ok) << w;
-      EXPECT_EQ(p.error, q.error) << w;
-      ASSERT_EQ(p.sources.size(), q.sources.size()) << w;
-      for (std::size_t k = 0; k < p.sources.size(); ++k) ExpectSameRow(p.sources[k], q.sources[k], w);
-      ExpectSameRow(p.residual, q.residual, w + " residual");
-    }
+  ExpectSameAnova(a.anova, b.anova);
+  EXPECT_EQ(a.anova_transform, b.anova_transform);
+  ASSERT_EQ(a.anova_transforms.size(), b.anova_transforms.size());
+  for (std::size_t t = 0; t < a.anova_transforms.size(); ++t) {
+    EXPECT_EQ(a.anova_transforms[t].transform, b.anova_transforms[t].transform);
+    ExpectSameAnova(a.anova_transforms[t].anova, b.anova_transforms[t].anova);
   }
 }
 

@@ -107,6 +107,7 @@ inline void AddAnova(doe::CampaignResults& r) {
         ra.ok = true;
         ra.sources = t.sources;
         ra.residual = t.error;
+        ra.total = t.total;
       }
       a.responses.push_back(ra);
     }

@@ -1,0 +1,58 @@
+// `vodoe export RESULTS.h5 --table runs|anova|bias|models|cv [--format csv|json] [--out FILE]`:
+// one table of a campaign results file as rows for pandas, R or MATLAB (results/table_export.h
+// says what each table holds); CSV with a header line or JSON as an array of objects, on
+// standard output or into FILE.
+#include <fstream>
+#include <sstream>
+
+#include <boost/program_options.hpp>
+
+#include "cli/command.h"
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "results/table_export.h"
+
+namespace po = boost::program_options;
+
+namespace vodoe::cli {
+
+int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
+  po::options_description desc("vodoe export RESULTS.h5 --table runs|anova|bias|models|cv [options]\n"
+                               "Writes one table of a campaign results file as CSV (header line) or JSON (array of objects)");
+  desc.add_options()("results", po::value<std::string>(), "the results file of `vodoe run`, `merge` or `analyze` (.h5)")(
+      "table", po::value<std::string>(),
+      "runs (one row per flight: levels, status, every per-flight number), anova (every source, Error and Total "
+      "row of every campaign), bias (fits against the truth per cell and pooled), models, cv")(
+      "out", po::value<std::string>(), "write into this file instead of standard output");
+  const std::vector<std::string> formats = {"csv", "json"};
+  AddFormatOption(desc, formats);
+  po::variables_map vm;
+  if (!ParseCommandLine(args, desc, {"results"}, vm, out)) return 0;
+  const OutputFormat format = ParseFormat(vm, formats);
+  if (!vm.count("results")) throw UsageError("give the results file to export from (vodoe export RESULTS.h5 --table T)");
+  if (!vm.count("table")) throw UsageError("give the table to export with --table (runs, anova, bias, models or cv)");
+  const std::string table_name = vm["table"].as<std::string>();
+  bool known = false;
+  for (const std::string& n : results::ExportTableNames()) known = known || n == table_name;
+  if (!known) throw UsageError("--table must be one of runs, anova, bias, models, cv, not '" + table_name + "'");
+
+  const results::ExportTable table = results::ExportNamedTable(vm["results"].as<std::string>(), table_name);
+  std::ostringstream text;
+  if (format == OutputFormat::kJson) {
+    results::WriteTableJson(table, text);
+  } else {
+    results::WriteTableCsv(table, text);
+  }
+  if (vm.count("out")) {
+    const std::string path = vm["out"].as<std::string>();
+    std::ofstream file(path, std::ios::binary);
+    if (!file) throw std::runtime_error("Cannot write the export file '" + path + "'; check that its directory exists.");
+    file << text.str();
+    if (!file.flush()) throw std::runtime_error("Writing the export file '" + path + "' failed (is the disk full?).");
+  } else {
+    out << text.str();
+  }
+  return 0;
+}
+
+}  // namespace vodoe::cli

@@ -1,0 +1,21 @@
+// The report sections of the studies over a campaign run (doe/identification_bias.h, …): HTML
+// fragments that results/report.cc places in the page, each a section with its table and a
+// one-paragraph finding written from the numbers.
+//
+//   std::string html = IdentificationTruthSection(results);   // "<section id=\"ident-truth\">…"
+#pragma once
+
+#include <string>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+// The identified models of every method × input against the generator's state-space dynamics:
+// pooled bias, spread and RMSE of |eig A|, the relative H2 errors (input and noise channel), the
+// largest relative frequency-response error and the characteristics, with the finding (which
+// variant is closest to the truth, and by how much). Says so when no flight has a known
+// state-space truth (the error model must be `components: [state_space]` alone).
+std::string IdentificationTruthSection(const doe::CampaignResults& results);
+
+}  // namespace vodoe::results

@@ -1,0 +1,61 @@
+// The tables of `vodoe export`: the numbers of a campaign results file (results/campaign_store.h)
+// as rows for pandas, R and MATLAB users — CSV with one header line, or JSON as an array of
+// objects — one table at a time:
+//
+//   runs   one row per flight: campaign, run, design_point, replicate, the factor levels of its
+//          run, then every per-flight dataset of /flights of the file (read generically: a
+//          dataset added to the store appears without code here), multi-dimensional ones as one
+//          column per element, named PATH[i][j] with the labels of the group (attribute axes
+//          "x,y,z" for a dimension of that length, terms "N,K,…" likewise) or 0-based indices:
+//          noise/fit[x][N], ident/sigma_G_max[0]. Ragged groups (start/count: the Allan
+//          deviations, the singular values) and per-flight model groups are left out.
+//   anova  one row per campaign, response and ANOVA source, then its Error and Total rows:
+//          campaign, response, model ("1way" = main effects, "2way", "full"), transform, source,
+//          ss, df, ms, F, p; responses whose ANOVA could not be computed have no rows.
+//   bias   doe::NoiseTermBias: quantity, method, input, cell, truth, mean, bias, sd, rmse, n.
+//
+//   ExportTable t = ExportRunsTable("out/results.h5");
+//   WriteTableCsv(t, std::cout);
+//
+// Numbers are written in their shortest round-trip form (what is read back equals the stored
+// double); NaN and missing cells are empty CSV fields and JSON null. Campaigns and design points
+// are 0-based, as stored in the file (the report prints campaigns 1-based); a pooled bias row has
+// cell null.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "doe/campaign_result.h"
+
+namespace vodoe::results {
+
+// null, an integer, a real or a string.
+using ExportCell = std::variant<std::monostate, long long, double, std::string>;
+
+struct ExportTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<ExportCell>> rows;  // each of columns.size() cells
+};
+
+// The names `vodoe export --table` accepts, in its order: runs, anova, bias, models, cv.
+const std::vector<std::string>& ExportTableNames();
+
+// Reads the file generically (see above). Throws CampaignFileError (results/campaign_store.h)
+// for a file that is not a campaign results file or is damaged.
+ExportTable ExportRunsTable(const std::string& results_path);
+ExportTable ExportAnovaTable(const doe::CampaignResults& results);
+ExportTable ExportBiasTable(const doe::CampaignResults& results);
+
+// The table called `name` of the results file; throws std::invalid_argument for a name that is
+// not one of ExportTableNames, or a table this file (or this version) does not hold.
+ExportTable ExportNamedTable(const std::string& results_path, const std::string& name);
+
+// RFC 4180 CSV: a header line, fields with a comma, quote or line break quoted.
+void WriteTableCsv(const ExportTable& table, std::ostream& out);
+// [{"column": value, …}, …], one object per row, columns in table order.
+void WriteTableJson(const ExportTable& table, std::ostream& out);
+
+}  // namespace vodoe::results

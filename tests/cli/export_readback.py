@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Reads the tables `vodoe export` wrote with pandas and checks every number against the HDF5
+datasets of the results file, read with h5py (tests/cli/export_cli_test.cc runs it).
+
+usage: export_readback.py RESULTS.h5 DIR   (DIR holds runs.csv, runs.json, anova.csv, …)
+Prints one line per check that failed and exits 1, or prints "ok: …" and exits 0.
+"""
+import json
+import math
+import sys
+
+import h5py
+import numpy as np
+import pandas as pd
+
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def same(a, b):
+    """Equal doubles, NaN equal to NaN (CSV empty field, JSON null)."""
+    if a is None:
+        a = math.nan
+    if b is None:
+        b = math.nan
+    a, b = float(a), float(b)
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
+results, folder = sys.argv[1], sys.argv[2]
+f = h5py.File(results, "r")
+n = int(f.attrs["flights"])
+tables = {}
+for name in ("runs", "anova", "bias"):
+    # round_trip: pandas' default fast float parser may be off by an ulp.
+    csv = pd.read_csv(f"{folder}/{name}.csv", float_precision="round_trip")
+    with open(f"{folder}/{name}.json") as fh:
+        rows = json.load(fh)
+    js = pd.DataFrame(rows)
+    check(list(csv.columns) == list(js.columns), f"{name}: CSV and JSON columns differ")
+    check(len(csv) == len(js), f"{name}: CSV has {len(csv)} rows, JSON {len(js)}")
+    tables[name] = (csv, js)
+
+# runs: one row per flight; every numeric dataset of /flights with first dimension n is there,
+# element by element, and equal.
+csv, js = tables["runs"]
+check(len(csv) == n, f"runs: {len(csv)} rows for {n} flights")
+compared = 0
+
+
+def visit(name, obj):
+    global compared
+    if not isinstance(obj, h5py.Dataset) or obj.ndim < 1 or obj.shape[0] != n:
+        return
+    parent = obj.parent
+    if "start" in parent and "count" in parent:
+        return  # ragged: not in the table
+    if "/models/" in obj.name:
+        return
+    rel = obj.name[len("/flights/"):]
+    if obj.dtype.kind in "SOU":
+        values = obj.asstr()[:]
+        check(rel in csv.columns, f"runs: no column {rel}")
+        if rel in csv.columns:
+            got = csv[rel].fillna("").astype(str).tolist()
+            check(got == list(values), f"runs: {rel} differs from the HDF5 strings")
+        return
+    data = obj[:]
+    labels = []
+    axes = parent.attrs.get("axes", "")
+    terms = parent.attrs.get("terms", "")
+    lists = [x.split(",") for x in (axes, terms) if x]
+    used = [False] * len(lists)
+    for d in data.shape[1:]:
+        chosen = None
+        for k, l in enumerate(lists):
+            if not used[k] and len(l) == d:
+                chosen, used[k] = l, True
+                break
+        labels.append(chosen or [str(i) for i in range(d)])
+    for index in np.ndindex(*data.shape[1:]):
+        column = rel + "".join(f"[{labels[k][i]}]" for k, i in enumerate(index))
+        check(column in csv.columns, f"runs: no column {column}")
+        if column not in csv.columns:
+            continue
+        want = data[(slice(None),) + index]
+        for i in range(n):
+            ok_csv = same(csv[column].iloc[i], want[i])
+            ok_js = same(js[column].iloc[i], want[i])
+            check(ok_csv and ok_js, f"runs: {column} row {i}: csv {csv[column].iloc[i]} json {js[column].iloc[i]} hdf5 {want[i]}")
+        compared += 1
+
+
+f["flights"].visititems(visit)
+check(compared > 30, f"runs: only {compared} numeric columns compared")
+check((csv["campaign"].values == f["flights/campaign"][:]).all(), "runs: campaign column")
+level_labels = f["design/level_label"].asstr()[:]
+runs = f["design/run"][:]
+factor_names = f["design/factor_names"].asstr()[:]
+kinds = f["design/factor_kinds"].asstr()[:]
+values = f["design/level_value"][:]
+row_of = {int(r): k for k, r in enumerate(runs)}
+for j, name in enumerate(factor_names):
+    check(name in csv.columns, f"runs: no factor column {name}")
+    for i in range(n):
+        k = row_of[int(f["flights/run"][i])]
+        if kinds[j] == "quantitative":
+            check(same(csv[name].iloc[i], values[k, j]), f"runs: {name} row {i}")
+        else:
+            check(str(csv[name].iloc[i]) == level_labels[k, j], f"runs: {name} row {i}")
+
+# anova: for every transform group (/anova_transforms/T, or /anova alone in older files), every
+# source row of every ok response of every campaign, then Error and Total, equal to ss, df, ms,
+# f, p and residual_*, total_*, lambda of that group.
+csv_all, js_all = tables["anova"]
+groups = {}
+if "anova_transforms" in f:
+    for name in f["anova_transforms"].attrs["transforms"].split(","):
+        groups[name] = f["anova_transforms"][name]
+else:
+    groups[f["anova"].attrs["transform"]] = f["anova"]
+check(set(csv_all["transform"]) == set(groups), f"anova: transforms {set(csv_all['transform'])} vs {set(groups)}")
+expected_rows = 0
+for transform, g in groups.items():
+    csv = csv_all[csv_all["transform"] == transform]
+    js = js_all[js_all["transform"] == transform]
+    responses = g["response_names"].asstr()[:]
+    sources = g["source_names"].asstr()[:]
+    ok = g["ok"][:]
+    count = g["source_count"][:]
+    for c in range(len(g["campaign"])):
+        campaign = int(g["campaign"][c])
+        for j, response in enumerate(responses):
+            if not ok[c, j]:
+                continue
+            sub = csv[(csv["campaign"] == campaign) & (csv["response"] == response)]
+            sub_js = js[(js["campaign"] == campaign) & (js["response"] == response)]
+            check(len(sub) == count[c, j] + 2, f"anova {transform}: campaign {campaign} {response}: {len(sub)} rows")
+            expected_rows += count[c, j] + 2
+            for k in range(count[c, j]):
+                row = sub[sub["source"] == sources[k]]
+                row_js = sub_js[sub_js["source"] == sources[k]]
+                for col, ds in (("ss", "ss"), ("df", "df"), ("ms", "ms"), ("F", "f"), ("p", "p")):
+                    want = g[ds][c, j, k]
+                    check(len(row) == 1 and same(row[col].iloc[0], want) and same(row_js[col].iloc[0], want),
+                          f"anova {transform}: campaign {campaign} {response} {sources[k]} {col}")
+                check(len(row) == 1 and same(row["lambda"].iloc[0], g["lambda"][c, j]), f"anova {transform}: lambda")
+            err = sub[sub["source"] == "Error"]
+            tot = sub[sub["source"] == "Total"]
+            check(len(err) == 1 and same(err["ss"].iloc[0], g["residual_ss"][c, j]) and same(err["df"].iloc[0], g["residual_df"][c, j])
+                  and same(err["ms"].iloc[0], g["residual_ms"][c, j]), f"anova {transform}: {campaign} {response} Error")
+            check(len(tot) == 1 and same(tot["ss"].iloc[0], g["total_ss"][c, j]) and same(tot["df"].iloc[0], g["total_df"][c, j]),
+                  f"anova {transform}: {campaign} {response} Total")
+check(len(csv_all) == expected_rows and expected_rows > 0, f"anova: {len(csv_all)} rows, expected {expected_rows}")
+
+# bias: the pooled row of N_x recomputed from /flights/noise (fit − truth over completed flights
+# whose truth is known).
+csv, js = tables["bias"]
+fit = f["flights/noise/fit"][:]
+truth = f["flights/noise/truth"][:]
+known = f["flights/noise/truth_known"][:]
+status = f["flights/status"].asstr()[:]
+counts = f["flights/allan/count"][:]
+terms = f["flights/noise"].attrs["terms"].split(",")
+for q in ("N_x", "K_y", "N_z"):
+    term, axis = q.rsplit("_", 1)
+    a, t = "xyz".index(axis), terms.index(term)
+    use = [i for i in range(n) if status[i] == "completed" and known[i, a] and counts[i, a] > 0]
+    e = np.array([fit[i, a, t] - truth[i, a, t] for i in use])
+    row = csv[(csv["quantity"] == q) & csv["cell"].isna()]
+    check(len(row) == 1, f"bias: pooled row of {q}")
+    if len(row) == 1 and len(e):
+        check(int(row["n"].iloc[0]) == len(use), f"bias: n of {q}")
+        check(abs(row["bias"].iloc[0] - e.mean()) <= 1e-12 * max(1.0, abs(e).max()), f"bias: bias of {q}")
+        check(abs(row["rmse"].iloc[0] - math.sqrt((e * e).mean())) <= 1e-12 * max(1.0, abs(e).max()), f"bias: rmse of {q}")
+        check(row["input"].isna().all() and (row["method"] == "allan-fit").all(), f"bias: method/input of {q}")
+    # the JSON pooled row has cell null
+    rows_js = js[(js["quantity"] == q) & js["cell"].isna()]
+    check(len(rows_js) == 1, f"bias: JSON pooled row of {q}")
+
+if failures:
+    for line in failures[:40]:
+        print(line)
+    print(f"{len(failures)} checks failed")
+    sys.exit(1)
+print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows")
