@@ -43,7 +43,7 @@ class TableExportTest : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     path_ = (dir_ / "results.h5").string();
-    results_ = testing::MakeCampaign(testing::TwoLevelDesign({"height", "yf"}), 2,
+    results_ = testing::MakeCampaign(testing::TwoLevelDesign({"height", "yf", "light"}), 2,
                                       [](doe::FlightResult& f, const doe::DesignRun& run) {
                                         for (int a = 0; a < doe::kAxes; ++a) {
                                           f.noise[a].truth_known = true;
@@ -137,7 +137,7 @@ TEST_F(TableExportTest, AnovaHasEverySourceThenErrorAndTotal) {
   EXPECT_EQ(Number(error_row[5]), first.residual.ss);
   EXPECT_EQ(std::get<std::string>(total_row[4]), "Total");
   EXPECT_EQ(Number(total_row[5]), first.total.ss);
-  EXPECT_EQ(Number(total_row[6]), 3.0);  // 4 runs − 1
+  EXPECT_EQ(Number(total_row[6]), 7.0);  // 8 runs − 1
 }
 
 TEST_F(TableExportTest, CsvQuotesAndJsonRoundTripsTheDoubles) {
