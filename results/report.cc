@@ -499,7 +499,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
     << " runs; written by vodoe " << Escape(results.vodoe_version.empty() ? "" : results.vodoe_version) << ".</p>\n"
     << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a><a href=\"#anova\">ANOVA</a>"
        "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
-       "<a href=\"#characteristics\">identified models</a><a href=\"#ident-truth\">models vs truth</a>"
+       "<a href=\"#characteristics\">identified models</a><a href=\"#transforms\">transforms</a><a href=\"#ident-truth\">models vs truth</a>"
        "<a href=\"#failures\">failed flights</a></nav>\n";
   ProvenanceSection(h, results);
   FiguresSection(h, figures, figures_dir, options.self_contained);
@@ -508,6 +508,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   BiasSection(h, results);
   CharacteristicsSection(h, results);
   TrajectorySection(h, results);
+  h << TransformSection(results, options.alpha);
   h << IdentificationTruthSection(results);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";

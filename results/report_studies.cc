@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "doe/identification_bias.h"
+#include "results/report_statistics.h"
 
 namespace vodoe::results {
 namespace {
@@ -17,8 +18,23 @@ std::string Num(double v) {
   return buffer;
 }
 
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A table cell; its text (names from the results file) is escaped.
 std::string Td(const std::string& text, bool left = false) {
-  return left ? "<td class=\"text\">" + text + "</td>" : "<td>" + text + "</td>";
+  return (left ? "<td class=\"text\">" : "<td>") + Escape(text) + "</td>";
 }
 
 }  // namespace
@@ -57,12 +73,12 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results) {
     }
     h << "<p><b>Finding.</b> ";
     if (h2.size() == 1) {
-      h << best->first.first << " with u = " << best->first.second << " identifies the input channel with a mean "
+      h << Escape(best->first.first) << " with u = " << Escape(best->first.second) << " identifies the input channel with a mean "
         << "relative H2 error of " << Num(best->second) << ".";
     } else {
-      h << "Closest to the true input channel: " << best->first.first << " with u = " << best->first.second
-        << " (mean relative H2 error " << Num(best->second) << "); farthest: " << worst->first.first << " with u = "
-        << worst->first.second << " (" << Num(worst->second) << ", " << Num(worst->second / best->second)
+      h << "Closest to the true input channel: " << Escape(best->first.first) << " with u = "
+        << Escape(best->first.second) << " (mean relative H2 error " << Num(best->second)
+        << "); farthest: " << Escape(worst->first.first) << " with u = " << Escape(worst->first.second) << " (" << Num(worst->second) << ", " << Num(worst->second / best->second)
         << " times as large).";
       for (const char* method : {"po-moesp", "moesp"}) {
         const auto vo = h2.find({method, "vo_position"}), truth = h2.find({method, "true_position"});
@@ -77,6 +93,81 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results) {
     h << "</p>\n";
   }
   h << "</section>\n";
+  return h.str();
+}
+
+std::string TransformSection(const doe::CampaignResults& results, double alpha) {
+  std::ostringstream h;
+  h << "<section id=\"transforms\"><h2>ANOVA under each response transform</h2>\n";
+  if (results.anova_transforms.empty() || results.anova.size() < 2) {
+    h << "<p>The results hold no ANOVAs under the transforms side by side, or fewer than two campaigns "
+         "(they are computed by <code>vodoe run</code> and <code>vodoe merge</code> of two or more campaigns).</p>"
+         "</section>\n";
+    return h.str();
+  }
+  std::vector<RejectionTable> tables;
+  std::vector<std::string> names;
+  for (const doe::TransformedAnova& t : results.anova_transforms) {
+    doe::CampaignResults copy;
+    copy.design = results.design;
+    copy.noise_model = results.noise_model;
+    copy.anova_model = results.anova_model;
+    copy.flights = results.flights;
+    copy.anova = t.anova;
+    tables.push_back(RejectionRates(copy, alpha));
+    names.push_back(t.transform);
+  }
+  const RejectionTable& first = tables.front();
+  h << "<p class=\"note\">Share of the campaigns in which each source was significant (p &lt; " << Num(alpha)
+    << ") with the responses untransformed, log-transformed and Box–Cox-transformed (λ per response by profile "
+       "likelihood on the pooled campaigns). Red: the truth does not depend on the source (type-I error, expected "
+       "near α); green: it does (power). A response with a value ≤ 0 is not analysed under log or Box–Cox (n/a). "
+       "The analysis.anova.transform of this run is <b>"
+    << Escape(results.anova_transform) << "</b>. All rows: <code>vodoe export --table anova</code>.</p>\n"
+    << "<table><tr><th class=\"text\">response</th><th class=\"text\">source</th><th class=\"text\">truth</th>";
+  for (const std::string& n : names) h << "<th>" << Escape(n) << "</th>";
+  h << "<th>Box–Cox λ</th></tr>\n";
+  // Per transform: Σ |type-I − α| and Σ power, with their counts, for the finding.
+  std::vector<double> dev(names.size(), 0.0), power(names.size(), 0.0);
+  std::vector<int> dev_n(names.size(), 0), power_n(names.size(), 0);
+  for (std::size_t i = 0; i < first.responses.size(); ++i) {
+    double lambda = std::nan("");
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == "boxcox" && !results.anova_transforms[k].anova.empty()) {
+        lambda = results.anova_transforms[k].anova.front().responses[i].lambda;
+      }
+    }
+    for (std::size_t s = 0; s < first.sources.size(); ++s) {
+      const RejectionRate& base = first.At(i, s);
+      const std::string cls = base.truth == TruthEffect::kActive ? " class=\"power\"" : (base.truth == TruthEffect::kNull ? " class=\"typeI\"" : "");
+      h << "<tr>" << Td(first.responses[i], true) << Td(first.sources[s], true) << Td(TruthEffectName(base.truth), true);
+      for (std::size_t k = 0; k < tables.size(); ++k) {
+        const RejectionTable& t = tables[k];
+        const bool same_shape = t.responses.size() == first.responses.size() && t.sources.size() == first.sources.size();
+        const RejectionRate* c = same_shape ? &t.At(i, s) : nullptr;
+        if (!c || c->rejected.trials == 0) {
+          h << "<td" << cls << ">n/a</td>";
+          continue;
+        }
+        h << "<td" << cls << ">" << Num(c->rejected.rate) << "</td>";
+        if (base.truth == TruthEffect::kNull) {
+          dev[k] += std::abs(c->rejected.rate - alpha);
+          ++dev_n[k];
+        } else if (base.truth == TruthEffect::kActive) {
+          power[k] += c->rejected.rate;
+          ++power_n[k];
+        }
+      }
+      h << Td(Num(lambda)) << "</tr>\n";
+    }
+  }
+  h << "</table>\n<p><b>Finding.</b> ";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    h << (k ? "; " : "") << Escape(names[k]) << ": mean |type-I error − α| " << (dev_n[k] ? Num(dev[k] / dev_n[k]) : "–")
+      << " over " << dev_n[k] << " null source(s), mean power " << (power_n[k] ? Num(power[k] / power_n[k]) : "–")
+      << " over " << power_n[k] << " active";
+  }
+  h << ". Compare only where both transforms analysed the response (the counts).</p>\n</section>\n";
   return h.str();
 }
 

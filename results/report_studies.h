@@ -18,4 +18,11 @@ namespace vodoe::results {
 // state-space truth (the error model must be `components: [state_space]` alone).
 std::string IdentificationTruthSection(const doe::CampaignResults& results);
 
+// The rejection rates of every response and source under each transform the run computed
+// (CampaignResults::anova_transforms: none, log, Box–Cox side by side, with the pooled λ), each
+// rate marked as power or type-I error where the truth says which, and the finding: per
+// transform the mean distance of the null sources' type-I error from α and the mean power of
+// the active ones. Says so when the results hold no transformed ANOVAs or fewer than two campaigns.
+std::string TransformSection(const doe::CampaignResults& results, double alpha);
+
 }  // namespace vodoe::results
