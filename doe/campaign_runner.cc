@@ -280,6 +280,9 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
     for (std::size_t j = 0; j < names.size(); ++j) {
       ResponseAnova ra;
       ra.response = names[j];
+      // As the store reads back a response that was not analysed: a Total row of NaN.
+      ra.total = {.name = "Total", .ss = std::nan(""), .df = std::nan(""), .ms = std::nan(""), .f = std::nan(""),
+                  .p = std::nan("")};
       if (!model) {
         ra.error = model_error;
         ca.responses.push_back(std::move(ra));

@@ -104,14 +104,14 @@ TEST_F(TableExportTest, RunsPickUpADatasetTheStoreDoesNotKnow) {
     std::vector<double> ate(results_.flights.size() * 3);
     for (std::size_t i = 0; i < ate.size(); ++i) ate[i] = 0.25 * static_cast<double>(i);
     const hid_t space = H5Screate_simple(2, dims, nullptr);
-    const hid_t set = H5Dcreate2(file, "/flights/ate_rmse", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t set = H5Dcreate2(file, "/flights/user_metric", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, ate.data()), 0);
     H5Dclose(set);
     H5Sclose(space);
     H5Fclose(file);
   }
   const ExportTable t = ExportRunsTable(path_);
-  const std::size_t c = ColumnIndex(t, "ate_rmse[2]");
+  const std::size_t c = ColumnIndex(t, "user_metric[2]");
   for (std::size_t i = 0; i < t.rows.size(); ++i) EXPECT_EQ(Number(t.rows[i][c]), 0.25 * static_cast<double>(3 * i + 2));
 }
 
