@@ -62,14 +62,8 @@ def visit(name, obj):
     if "/models/" in obj.name:
         return
     rel = obj.name[len("/flights/"):]
-    if obj.dtype.kind in "SOU":
-        values = obj.asstr()[:]
-        check(rel in csv.columns, f"runs: no column {rel}")
-        if rel in csv.columns:
-            got = csv[rel].fillna("").astype(str).tolist()
-            check(got == list(values), f"runs: {rel} differs from the HDF5 strings")
-        return
-    data = obj[:]
+    strings = obj.dtype.kind in "SOU"
+    data = obj.asstr()[:] if strings else obj[:]
     labels = []
     axes = parent.attrs.get("axes", "")
     terms = parent.attrs.get("terms", "")
@@ -88,6 +82,10 @@ def visit(name, obj):
         if column not in csv.columns:
             continue
         want = data[(slice(None),) + index]
+        if strings:  # e.g. noise/model[x]: the model fitted to each axis
+            got = csv[column].fillna("").astype(str).tolist()
+            check(got == list(want), f"runs: {column} differs from the HDF5 strings")
+            continue
         for i in range(n):
             ok_csv = same(csv[column].iloc[i], want[i])
             ok_js = same(js[column].iloc[i], want[i])

@@ -130,38 +130,36 @@ double MedianRelH2(const std::vector<FlightResult>& flights, std::size_t variant
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// Consistency of PO-MOESP with u = true position on the thesis' state-space model (innovation
-// std 2 mm): the flights of 2 and 8 laps of the short test trajectory (about 38 s and 117 s).
-// Measured with seed 7, 6 campaigns × 4 cells per laps count (vodoe run + export): median
-// rel_h2_error 3.36 (2 laps), 1.08 (4), 1.08 (8) for u = true position, 2.49, 1.98, 1.90 for
-// u = VO position; this test's flights (seed 11, 3 campaigns): 19.7 (2 laps) → 1.12 (8) for
-// u = true position, 2.22 → 1.91 for u = VO position. The error falls from 2 to 4 laps and not
-// further —
-// the thesis' poles sit at |λ| ≈ 0.998, so the H2 norm weighs the lowest frequencies, which a
-// few laps of a periodic trajectory hardly excite. The test checks the fall from 2 to 8 laps by
-// at least the factor 2 (measured: 3.1 and 17.6) and reports the VO-input figures beside it.
-TEST(IdentificationAgainstTruth, PoMoespWithTrueInputImprovesWithFlightLength) {
+// Consistency of PO-MOESP with u = true position on the thesis' state-space model: as the
+// innovation (the only noise of the generator) shrinks, the identified model must approach the
+// true one — the noise-free flight gives it to 1e-6 (above). Measured on this test's flights
+// (4 laps of the short trajectory, ~75 s, seed 11, 3 campaigns × 4 cells): median rel_h2_error
+// for u = true position 0.80, 0.087, 0.0099 at innovation std 2 mm, 0.2 mm, 20 µm (∝ the noise,
+// as a consistent estimator's error is); for u = VO position 2.07, 0.24, 0.012. Flight length is a weak
+// lever here: the thesis' poles sit at |λ| ≈ 0.998, so the H2 norm weighs the lowest
+// frequencies, which a few laps of a periodic trajectory hardly excite (2 → 8 laps moved the
+// median from 0.8–20 to about 1.1 depending on the random streams, not a monotone fall).
+TEST(IdentificationAgainstTruth, PoMoespWithTrueInputApproachesTheTruthAsTheNoiseShrinks) {
   const int campaigns = 3;
   std::vector<double> true_input, vo_input;
-  for (const int laps : {2, 8}) {
-    const Scenario s = LoadScenarioText(StateSpaceScenario(laps, "[0.002, 0.002, 0.002]", "vo_position", "[po-moesp]"),
-                                        "ss.yaml");
+  for (const char* innovation : {"[0.002, 0.002, 0.002]", "[0.0002, 0.0002, 0.0002]", "[0.00002, 0.00002, 0.00002]"}) {
+    const Scenario s = LoadScenarioText(StateSpaceScenario(4, innovation, "vo_position", "[po-moesp]"), "ss.yaml");
     const Design d = BuildScenarioDesign(s);
     const std::vector<FlightResult> flights = RunFlights(s, d, {.campaigns = campaigns}, {}, nullptr);
     ASSERT_EQ(flights.front().ident_variants.size(), 2u);
     ASSERT_EQ(flights.front().ident_variants[1].input, "true_position");
     vo_input.push_back(MedianRelH2(flights, 0));
     true_input.push_back(MedianRelH2(flights, 1));
-    std::cout << laps << " laps (" << flights.front().duration << " s): median rel_h2_error u = true position "
-              << true_input.back() << ", u = VO position " << vo_input.back() << "\n";
+    std::cout << "innovation std " << innovation << ": median rel_h2_error u = true position " << true_input.back()
+              << ", u = VO position " << vo_input.back() << "\n";
   }
-  EXPECT_LT(true_input[1], true_input[0] / 2.0);
-  EXPECT_TRUE(std::isfinite(true_input[1]));
-  // What u = VO position does is measured, not assumed: reported, and its error at 8 laps is
-  // finite (the loop closed through the VO error still gives stable models).
-  RecordProperty("vo_input_rel_h2_2_laps", std::to_string(vo_input[0]));
-  RecordProperty("vo_input_rel_h2_8_laps", std::to_string(vo_input[1]));
-  EXPECT_TRUE(std::isfinite(vo_input[1]));
+  for (std::size_t k = 1; k < true_input.size(); ++k) {
+    EXPECT_LT(true_input[k], true_input[k - 1] / 3.0) << "10x less innovation noise, step " << k;
+    EXPECT_LT(vo_input[k], vo_input[k - 1] / 3.0) << "u = VO position, 10x less innovation noise, step " << k;
+  }
+  EXPECT_TRUE(std::isfinite(true_input.back()));
+  RecordProperty("vo_input_rel_h2_2mm", std::to_string(vo_input[0]));
+  RecordProperty("vo_input_rel_h2_20um", std::to_string(vo_input[2]));
 }
 
 }  // namespace
