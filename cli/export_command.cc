@@ -1,7 +1,8 @@
-// `vodoe export RESULTS.h5 --table runs|anova|bias|models|cv [--format csv|json] [--out FILE]`:
-// one table of a campaign results file as rows for pandas, R or MATLAB (results/table_export.h
-// says what each table holds); CSV with a header line or JSON as an array of objects, on
-// standard output or into FILE.
+// `vodoe export RESULTS.h5 --table runs|anova|bias|models|cv [--format csv|json] [--out FILE]
+// [--select p<0.05|topK] [--split FACTOR|none]`: one table of a campaign results file as rows for
+// pandas, R or MATLAB (results/table_export.h says what each table holds); CSV with a header line
+// or JSON as an array of objects, on standard output or into FILE. --select and --split set the
+// chapter-4 model building of the models table.
 #include <fstream>
 #include <sstream>
 
@@ -23,7 +24,11 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
       "table", po::value<std::string>(),
       "runs (one row per flight: levels, status, every per-flight number), anova (every source, Error and Total "
       "row of every campaign), bias (fits against the truth per cell and pooled), models, cv")(
-      "out", po::value<std::string>(), "write into this file instead of standard output");
+      "out", po::value<std::string>(), "write into this file instead of standard output")(
+      "select", po::value<std::string>()->default_value("p<0.05"),
+      "models: the term-selection rule of the re-run chapter 4, p<ALPHA (ANOVA p-value) or topK (K largest F)")(
+      "split", po::value<std::string>(),
+      "models: the two-level factor to fit by level (default: the scenario's yaw-following factor; none: no split)");
   const std::vector<std::string> formats = {"csv", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -36,7 +41,12 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
   for (const std::string& n : results::ExportTableNames()) known = known || n == table_name;
   if (!known) throw UsageError("--table must be one of runs, anova, bias, models, cv, not '" + table_name + "'");
 
-  const results::ExportTable table = results::ExportNamedTable(vm["results"].as<std::string>(), table_name);
+  doe::ModelBuildingOptions model_building;
+  const auto rule = ParseSelectionRule(vm["select"].as<std::string>());
+  if (!rule) throw UsageError("--select must be p<ALPHA or topK, not '" + vm["select"].as<std::string>() + "'");
+  model_building.rule = *rule;
+  if (vm.count("split")) model_building.split_by = vm["split"].as<std::string>() == "none" ? "" : vm["split"].as<std::string>();
+  const results::ExportTable table = results::ExportNamedTable(vm["results"].as<std::string>(), table_name, model_building);
   std::ostringstream text;
   if (format == OutputFormat::kJson) {
     results::WriteTableJson(table, text);

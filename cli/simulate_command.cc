@@ -6,6 +6,7 @@
 // format ("timestamp tx ty tz qx qy qz qw", what `vodoe analyze` and `vodoe fit` read):
 // DIR/runK_repR_vo.txt (VO position and yaw) and DIR/runK_repR_mocap.txt (MOCAP position and
 // attitude; only when the scenario records MOCAP, flight.record_mocap).
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -19,7 +20,9 @@
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/design.h"
+#include "doe/campaign_checks.h"
 #include "doe/flight_setup.h"
+#include "doe/resource_limits.h"
 #include "doe/scenario.h"
 #include "results/flight_file.h"
 #include "results/flight_truth.h"
@@ -89,6 +92,42 @@ void WriteTumLogs(const std::string& dir, int run, const sim::FlightRecord& r) {
   if (r.mocap_t.size() > 0) WriteTum(stem + "_mocap.txt", r.mocap_t, r.mocap_position, r.mocap_attitude, "MOCAP");
 }
 
+// Every record is kept until the output is written, so `--replicates 1000000000` is refused
+// before the first flight, not by std::bad_alloc: the count against limits.max_flights and the
+// records' memory (the planned duration's VO and MOCAP rows, doubled as in doe/resource_limits.h)
+// against limits.max_memory_mb.
+void CheckReplicatesFit(const doe::Scenario& scenario, const sim::FlightSpec& spec, int replicates,
+                        const po::variables_map& vm) {
+  doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
+  if (vm.count("max-flights")) limits.max_flights = vm["max-flights"].as<std::int64_t>();
+  if (vm.count("max-memory")) limits.max_memory_mb = vm["max-memory"].as<double>();
+  if (limits.max_flights < 1) throw UsageError("--max-flights must be at least 1");
+  if (limits.max_memory_mb < 0) throw UsageError("--max-memory must be >= 0 (MB)");
+  if (replicates > limits.max_flights) {
+    throw doe::ResourceLimitError("--replicates " + std::to_string(replicates) + " is beyond the limit of " +
+                                  std::to_string(limits.max_flights) +
+                                  " flights (limits.max_flights in the scenario, or --max-flights); vodoe run flies "
+                                  "large numbers of flights into its journal instead of memory.");
+  }
+  const sim::FlightOptions& o = scenario.simulation.flight;
+  const double seconds = sim::BuildFlightTrajectory(spec, o).Duration();
+  constexpr double kVoDoubles = 16.0, kMocapDoubles = 8.0;  // per row of a FlightRecord (sim/flight_simulator.h)
+  const double record_bytes =
+      2.0 * 8.0 * seconds * (o.vo.rate * kVoDoubles + (o.record_mocap ? o.mocap.rate * kMocapDoubles : 0.0));
+  const double needed = doe::kMemoryBaseBytes + replicates * record_bytes;
+  const bool memory_default = limits.max_memory_mb <= 0.0;
+  const double limit_mb = memory_default ? doe::DefaultMemoryLimitMb() : limits.max_memory_mb;
+  if (limit_mb > 0.0 && needed > limit_mb * 1e6) {
+    std::ostringstream msg;
+    msg << std::setprecision(3) << "--replicates " << replicates << " keeps every flight in memory until the output is "
+        << "written: an estimated " << needed / 1e6 << " MB (" << record_bytes / 1e6 << " MB a flight of "
+        << seconds << " s), beyond the limit of " << limit_mb << " MB"
+        << (memory_default ? " (80 % of this machine's memory)" : "")
+        << "; simulate fewer replicates, or raise limits.max_memory_mb (or --max-memory MB).";
+    throw doe::ResourceLimitError(msg.str());
+  }
+}
+
 }  // namespace
 
 int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) {
@@ -101,7 +140,10 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
       "replicates", po::value<int>()->default_value(1), "number of replicate flights to simulate")(
       "out", po::value<std::string>(), "write the flights to FILE.csv or FILE.h5")(
       "tum", po::value<std::string>(), "also write each flight's VO and MOCAP logs in TUM form into this directory")(
-      "threads", po::value<int>()->default_value(0), "OpenMP threads over replicates (0: all cores)");
+      "threads", po::value<int>()->default_value(0), "OpenMP threads over replicates (0: all cores)")(
+      "max-flights", po::value<std::int64_t>(), "most replicates to simulate (default: the scenario's limits.max_flights)")(
+      "max-memory", po::value<double>(),
+      "MB of memory the replicates may take (default: the scenario's limits.max_memory_mb, 0 = 80 % of the machine)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -120,6 +162,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   }
   const doe::DesignRun& design_run = design.runs[static_cast<std::size_t>(run - 1)];
   const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
+  CheckReplicatesFit(scenario, spec, replicates, vm);
   ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =
       sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, threads, replicate - 1,

@@ -125,7 +125,9 @@ NoiseTermModels FitNoiseTermModels(const CampaignResults& results, const NoiseTe
         fits = estimation::SelectAndFit(data, y, terms, options.rule,
                                         split ? std::optional<std::string>(out.split_factor) : std::nullopt);
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("The model of " + response + " cannot be fitted: " + e.what());
+        if (!options.skip_unfittable) throw std::invalid_argument("The model of " + response + " cannot be fitted: " + e.what());
+        out.unfitted.push_back(response + ": " + e.what());
+        continue;
       }
       for (estimation::SelectedModel& m : fits) {
         CoefficientModelFit f;

@@ -42,6 +42,10 @@ struct NoiseTermModelOptions {
   std::optional<std::string> split_by;
   // The ANOVA-driven term selection (p < 0.05 by default; Type III sums of squares).
   estimation::TermSelectionRule rule;
+  // A response whose model cannot be fitted (a constant response: every flight's term at its
+  // bound) is listed in NoiseTermModels::unfitted instead of failing the whole set — for the
+  // model-building study over Monte Carlo campaigns (doe/model_building_study.h).
+  bool skip_unfittable = false;
 };
 
 // One fitted model: coefficient c on one axis, for one level of the split factor.
@@ -58,6 +62,7 @@ struct NoiseTermModels {
   std::vector<std::string> split_levels;  // its labels (first → without_yf, second → with_yf)
   std::vector<CoefficientModelFit> fits;
   sim::NoiseModelSet models;   // the same as the scenario's error_model.noise.models
+  std::vector<std::string> unfitted;  // with skip_unfittable: "N_z: <why>" per response skipped
 };
 
 // Throws std::invalid_argument naming the factor when split_by is not a two-level factor of the

@@ -510,6 +510,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   TrajectorySection(h, results);
   h << TransformSection(results, options.alpha);
   h << IdentificationTruthSection(results);
+  h << ModelBuildingSection(results);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";
 

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "doe/model_building_study.h"
+#include "doe/scenario.h"
 #include "results/gnuplot_figure.h"
 #include "results/report_statistics.h"
 
@@ -742,6 +744,71 @@ void DrawCharacteristics(const Context& ctx, ReportFigure& figure) {
 
 }  // namespace
 
+// ---- (h) Model building re-run on every campaign (doe/model_building_study.h) --------------
+
+void DrawModelSelection(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  doe::Scenario scenario;
+  try {
+    scenario = doe::LoadScenarioText(r.scenario_text, r.scenario_name);
+  } catch (const std::exception&) {
+    throw NothingToDraw("the results hold no simulation scenario (logged flights have no generator to compare with)");
+  }
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(r, scenario, {});
+  if (study.campaigns < 2) {
+    throw NothingToDraw(std::to_string(study.campaigns) + " complete campaign(s); selection rates need two or more");
+  }
+  // Rows: response (and yf level); columns: the candidate terms (the intercept is always in).
+  std::vector<std::string> rows, columns;
+  std::map<std::pair<std::string, std::string>, const doe::TermRecovery*> cell;
+  for (const doe::TermRecovery& t : study.terms) {
+    if (t.term == "(Intercept)") continue;
+    const std::string row = t.response + (t.split_level.empty() ? "" : ", " + study.split_factor + "=" + t.split_level);
+    if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+    if (std::find(columns.begin(), columns.end(), t.term) == columns.end()) columns.push_back(t.term);
+    cell[{row, t.term}] = &t;
+  }
+  if (rows.empty() || columns.empty()) throw NothingToDraw("no response model has a candidate term");
+  std::ostringstream matrix, labels;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      const auto it = cell.find({rows[i], columns[j]});
+      const doe::TermRecovery* t = it == cell.end() ? nullptr : it->second;
+      const bool known = t && t->campaigns > 0;
+      matrix << (j ? " " : "") << (known ? Num(t->selected_rate) : "NaN");
+      std::string text = known ? Num(t->selected_rate, 2) : "n/a";
+      if (known && study.coefficient_truth_known) text += t->truth_in_model ? " (T)" : " (N)";
+      labels << j << ' ' << i << " \"" << text << "\" " << (known && t->selected_rate > 0.6 ? 1 : 0) << '\n';
+    }
+    matrix << '\n';
+  }
+  const std::string mfile = ctx.workspace.WriteFile("selection_matrix.dat", matrix.str());
+  const std::string lfile = ctx.workspace.WriteFile("selection_labels.dat", labels.str());
+  std::string xtics = "set xtics (", ytics = "set ytics (";
+  for (std::size_t j = 0; j < columns.size(); ++j) xtics += (j ? ", " : "") + GnuplotString(columns[j]) + " " + std::to_string(j);
+  for (std::size_t i = 0; i < rows.size(); ++i) ytics += (i ? ", " : "") + GnuplotString(rows[i]) + " " + std::to_string(i);
+  const int width = 360 + 110 * static_cast<int>(columns.size());
+  const int height = 200 + 26 * static_cast<int>(rows.size());
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), std::max(width, 820), std::max(height, 420)) + "set grid noxtics noytics\n" +
+      xtics + ")\n" + ytics + ")\nset xrange [-0.5:" + Num(columns.size() - 0.5) + "]\nset yrange [" +
+      Num(rows.size() - 0.5) + ":-0.5]\nset tics scale 0\n"
+      "set cbrange [0:1]\nset palette defined (0 \"#ffffff\", 0.05 \"#fde0c5\", 0.5 \"#6baed6\", 1 \"#08306b\")\n"
+      "set cblabel \"share of campaigns whose model holds the term\"\nset xlabel \"candidate term\"\nset ylabel \"model\"\n"
+      "set title " +
+      GnuplotString("Terms selected by the campaign ANOVA (" + study.rule + ") over " + std::to_string(study.campaigns) +
+                    " campaigns\nT: the generator's model has the term (power), N: it has not (false selection)") +
+      "\nplot " + GnuplotString(mfile) + " matrix with image, \\\n     " + GnuplotString(lfile) +
+      " using 1:2:3:($4 > 0 ? 0xffffff : 0x000000) with labels tc rgb variable font \",9\" notitle\n";
+  figure.caption = "The thesis' chapter 4 re-run on each of the " + std::to_string(study.campaigns) +
+                   " campaigns: the ANOVA of the main effects of the campaign's fitted noise terms selects the terms (" +
+                   study.rule + ")" + (study.split_factor.empty() ? "" : ", one model per level of " + study.split_factor) +
+                   ". Each cell is the share of campaigns whose model holds the term: for a term the generator's "
+                   "model has (T) the power of the procedure, for one it has not (N) its false-selection rate, "
+                   "which should be near the rule's α. Coefficients: vodoe export --table models.";
+  Draw(ctx, figure, s);
+}
+
 std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
                                             const std::string& gnuplot, double alpha) {
   struct Spec {
@@ -770,6 +837,10 @@ std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results,
       {{"characteristics_per_run", "Identified models per run",
         "Model characteristics of every identified flight by run", "", false, ""},
        &DrawCharacteristics},
+      {{"model_selection", "Model building re-run on every campaign",
+        "Heat map of the share of campaigns whose re-fitted model of each noise term holds each candidate term", "",
+        false, ""},
+       &DrawModelSelection},
   };
   std::vector<ReportFigure> out;
   std::set<int> campaigns;

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "doe/identification_bias.h"
+#include "doe/model_building_study.h"
+#include "doe/scenario.h"
 #include "results/report_statistics.h"
 
 namespace vodoe::results {
@@ -168,6 +170,77 @@ std::string TransformSection(const doe::CampaignResults& results, double alpha) 
       << " over " << power_n[k] << " active";
   }
   h << ". Compare only where both transforms analysed the response (the counts).</p>\n</section>\n";
+  return h.str();
+}
+
+std::string ModelBuildingSection(const doe::CampaignResults& results) {
+  std::ostringstream h;
+  h << "<section id=\"model-building\"><h2>The thesis' model building re-run on every campaign</h2>\n";
+  doe::Scenario scenario;
+  try {
+    scenario = doe::LoadScenarioText(results.scenario_text, results.scenario_name);
+  } catch (const std::exception&) {
+    h << "<p>These results hold no simulation scenario (logged flights): there is no generator to compare the "
+         "models with. <code>vodoe fit</code> builds the models of a logged campaign.</p></section>\n";
+    return h.str();
+  }
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, scenario, {});
+  if (study.campaigns == 0) {
+    h << "<p>No complete campaign (every run flown to the end) with a noise component to model.</p></section>\n";
+    return h.str();
+  }
+  h << "<p class=\"note\">Chapter 4 on each of the " << study.campaigns
+    << " campaigns: the ANOVA of the main effects of the campaign's fitted noise terms selects the terms ("
+    << Escape(study.rule) << ")"
+    << (study.split_factor.empty() ? std::string() : ", least squares in natural units per level of " + Escape(study.split_factor))
+    << ". Against the generator's models"
+    << (study.coefficient_truth_known ? "" : " (not known for this noise source: only the cell predictions are compared)")
+    << ": how often each term is selected, and the coefficient's bias and RMSE over the campaigns, an unselected term "
+       "counting as 0. All rows and the predictions per cell: <code>vodoe export --table models</code> (its "
+       "<code>--select</code> and <code>--split</code> change the rule).";
+  if (study.skipped_campaigns > 0) h << " " << study.skipped_campaigns << " incomplete campaign(s) left out.";
+  h << "</p>\n<table><tr><th class=\"text\">model</th><th class=\"text\">term</th><th class=\"text\">in the "
+       "truth</th><th>truth</th><th>selected</th><th>mean</th><th>bias</th><th>RMSE</th><th>mean when selected</th></tr>\n";
+  double true_rate = 0.0, null_rate = 0.0;
+  int true_n = 0, null_n = 0;
+  for (const doe::TermRecovery& t : study.terms) {
+    const std::string model = t.response + (t.split_level.empty() ? "" : ", " + study.split_factor + "=" + t.split_level);
+    const std::string in = !study.coefficient_truth_known ? "?" : (t.truth_in_model ? "yes" : "no");
+    const std::string cls = !study.coefficient_truth_known || t.term == "(Intercept)" ? ""
+                            : (t.truth_in_model ? " class=\"power\"" : " class=\"typeI\"");
+    h << "<tr>" << Td(model, true) << Td(t.term, true) << Td(in, true) << Td(Num(t.truth)) << "<td" << cls << ">"
+      << Num(t.selected_rate) << "</td>" << Td(Num(t.mean)) << Td(Num(t.bias)) << Td(Num(t.rmse))
+      << Td(Num(t.mean_when_selected)) << "</tr>\n";
+    if (study.coefficient_truth_known && t.term != "(Intercept)") {
+      (t.truth_in_model ? true_rate : null_rate) += t.selected_rate;
+      ++(t.truth_in_model ? true_n : null_n);
+    }
+  }
+  h << "</table>\n";
+  // The cell predictions, summarised per response: RMSE relative to the true cell value.
+  std::map<std::string, std::pair<double, int>> relative;
+  for (const doe::CellPrediction& p : study.cells) {
+    if (!(std::abs(p.truth) > 0.0) || !std::isfinite(p.rmse)) continue;
+    relative[p.response].first += p.rmse / std::abs(p.truth);
+    ++relative[p.response].second;
+  }
+  h << "<p><b>Finding.</b> ";
+  if (study.coefficient_truth_known) {
+    h << "The terms of the generator's models were selected in " << (true_n ? Num(true_rate / true_n) : "–")
+      << " of the campaigns on average (" << true_n << " term(s)); terms it lacks in "
+      << (null_n ? Num(null_rate / null_n) : "–") << " (" << null_n << " term(s); the rule's nominal rate is its α). ";
+  }
+  if (!relative.empty()) {
+    h << "Mean RMSE of the re-fitted models' predictions at the design cells, relative to the true cell value: ";
+    bool first = true;
+    for (const auto& [response, v] : relative) {
+      h << (first ? "" : ", ") << Escape(response) << " " << Num(v.first / v.second);
+      first = false;
+    }
+    h << ".";
+  }
+  for (const std::string& note : study.notes) h << " " << Escape(note) << ".";
+  h << "</p>\n</section>\n";
   return h.str();
 }
 

@@ -24,5 +24,10 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results);
 // transform the mean distance of the null sources' type-I error from α and the mean power of
 // the active ones. Says so when the results hold no transformed ANOVAs or fewer than two campaigns.
 std::string TransformSection(const doe::CampaignResults& results, double alpha);
+// The thesis' chapter 4 re-run on every campaign (doe/model_building_study.h): per model and
+// candidate term the selection rate, the truth, bias and RMSE of the coefficient, and the
+// finding (mean selection rate of the true and of the null terms, the cell predictions' relative
+// RMSE per response). Says so for logged flights (no generator) or no complete campaign.
+std::string ModelBuildingSection(const doe::CampaignResults& results);
 
 }  // namespace vodoe::results

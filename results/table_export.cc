@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "doe/identification_bias.h"
+#include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/hdf5_handle.h"
 
@@ -327,14 +328,47 @@ ExportTable ExportBiasTable(const doe::CampaignResults& results) {
   return t;
 }
 
-ExportTable ExportNamedTable(const std::string& results_path, const std::string& name) {
+ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options) {
+  doe::Scenario scenario;
+  try {
+    scenario = doe::LoadScenarioText(results.scenario_text, results.scenario_name);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("The table 'models' compares the model building with the scenario a campaign was "
+                                "simulated from, and this file's scenario cannot be read (" + std::string(e.what()) +
+                                "); it is not a results file of vodoe run or merge.");
+  }
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, scenario, options);
+  ExportTable t;
+  t.columns = {"response", "yf", "term", "cell", "truth", "mean", "bias", "rmse", "selected_rate", "truth_in_model",
+               "mean_when_selected", "campaigns", "rule", "split"};
+  const auto text_or_null = [](const std::string& s) { return s.empty() ? ExportCell(std::monostate{}) : ExportCell(s); };
+  const ExportCell rule(study.rule), split = text_or_null(study.split_factor);
+  for (const doe::TermRecovery& r : study.terms) {
+    t.rows.push_back({ExportCell(r.response), text_or_null(r.split_level), ExportCell(r.term), ExportCell(std::monostate{}),
+                      Real(r.truth), Real(r.mean), Real(r.bias), Real(r.rmse), Real(r.selected_rate),
+                      study.coefficient_truth_known ? ExportCell(static_cast<long long>(r.truth_in_model))
+                                                    : ExportCell(std::monostate{}),
+                      Real(r.mean_when_selected), ExportCell(static_cast<long long>(r.campaigns)), rule, split});
+  }
+  // The re-fitted models' predictions at each design cell: term "(prediction)", cell its label.
+  for (const doe::CellPrediction& p : study.cells) {
+    t.rows.push_back({ExportCell(p.response), ExportCell(std::monostate{}), ExportCell(std::string("(prediction)")),
+                      ExportCell(p.cell), Real(p.truth), Real(p.mean), Real(p.bias), Real(p.rmse),
+                      ExportCell(std::monostate{}), ExportCell(std::monostate{}), ExportCell(std::monostate{}),
+                      ExportCell(static_cast<long long>(p.campaigns)), rule, split});
+  }
+  return t;
+}
+
+ExportTable ExportNamedTable(const std::string& results_path, const std::string& name,
+                             const doe::ModelBuildingOptions& model_building) {
   if (name == "runs") return ExportRunsTable(results_path);
   if (name == "anova") return ExportAnovaTable(ReadCampaignHdf5(results_path));
   if (name == "bias") return ExportBiasTable(ReadCampaignHdf5(results_path));
-  if (name == "models" || name == "cv") {
-    throw std::invalid_argument("The table '" + name + "' is not in results files of this vodoe version: the " +
-                                (name == "models" ? std::string("chapter-4 model-building") : std::string("cross-validation")) +
-                                " study is not implemented yet; export runs, anova or bias.");
+  if (name == "models") return ExportModelsTable(ReadCampaignHdf5(results_path), model_building);
+  if (name == "cv") {
+    throw std::invalid_argument("The table 'cv' is not in results files of this vodoe version: the cross-validation "
+                                "study is not implemented yet; export runs, anova, bias or models.");
   }
   throw std::invalid_argument("There is no table '" + name + "'; give one of runs, anova, bias, models, cv.");
 }

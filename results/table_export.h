@@ -13,6 +13,11 @@
 //          campaign, response, model ("1way" = main effects, "2way", "full"), transform, source,
 //          ss, df, ms, F, p; responses whose ANOVA could not be computed have no rows.
 //   bias   doe::NoiseTermBias: quantity, method, input, cell, truth, mean, bias, sd, rmse, n.
+//   models doe::RunModelBuildingStudy (chapter 4 re-run on every campaign, against the
+//          generator's models): per response, yf level and term — truth, mean, bias, rmse,
+//          selected_rate, truth_in_model, mean_when_selected, campaigns; then per response and
+//          design cell a row of term "(prediction)" with the cell's label: the re-fitted models'
+//          prediction against the cell's true value. rule and split name the selection.
 //
 //   ExportTable t = ExportRunsTable("out/results.h5");
 //   WriteTableCsv(t, std::cout);
@@ -29,6 +34,7 @@
 #include <vector>
 
 #include "doe/campaign_result.h"
+#include "doe/model_building_study.h"
 
 namespace vodoe::results {
 
@@ -49,9 +55,12 @@ ExportTable ExportRunsTable(const std::string& results_path);
 ExportTable ExportAnovaTable(const doe::CampaignResults& results);
 ExportTable ExportBiasTable(const doe::CampaignResults& results);
 
+ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {});
 // The table called `name` of the results file; throws std::invalid_argument for a name that is
 // not one of ExportTableNames, or a table this file (or this version) does not hold.
-ExportTable ExportNamedTable(const std::string& results_path, const std::string& name);
+// `model_building` sets the selection rule and split of the models table.
+ExportTable ExportNamedTable(const std::string& results_path, const std::string& name,
+                             const doe::ModelBuildingOptions& model_building = {});
 
 // RFC 4180 CSV: a header line, fields with a comma, quote or line break quoted.
 void WriteTableCsv(const ExportTable& table, std::ostream& out);

@@ -141,6 +141,16 @@ TEST_F(BadInput, BillionCampaignsAreRefusedAtOnceLeavingNothing) {
   EXPECT_FALSE(fs::exists(Path("out")));
 }
 
+TEST_F(BadInput, BillionSimulatedReplicatesAreRefusedBeforeTheFirstFlight) {
+  // vodoe simulate keeps every record in memory until it writes: refused by count, then by memory.
+  ExpectOneLine(Vodoe("simulate --run 1 --replicates 1000000000 --out " + Quoted("f.h5")), 1,
+                {"--replicates 1000000000 is beyond the limit of 1000000 flights (limits.max_flights in the scenario, "
+                 "or --max-flights)"});
+  ExpectOneLine(Vodoe("simulate --run 1 --replicates 3000 --max-memory 100 --out " + Quoted("f.h5")), 1,
+                {"--replicates 3000 keeps every flight in memory until the output is written", "beyond the limit of 100 MB"});
+  EXPECT_FALSE(fs::exists(Path("f.h5")));
+}
+
 TEST_F(BadInput, MemoryAndDiskEstimatesBeyondTheirLimitsAreRefused) {
   WriteFile(Path("small.yaml"), testing::kSmallCampaignYaml);
   ExpectOneLine(Vodoe("run " + Quoted("small.yaml") + " --replicates 1000 --max-memory 100 --out " + Quoted("out")), 1,

@@ -77,10 +77,17 @@ TEST_F(ExportCli, StandardOutputByDefaultAndJsonIsAnArrayOfObjects) {
 TEST_F(ExportCli, TablesNotHeldAndBadOptionsAreOneLineErrors) {
   RunCampaign();
   const auto models = RunVodoe("export '" + Results() + "' --table models", dir_);
-  EXPECT_EQ(models.status, 1);
-  EXPECT_NE(models.err.find("The table 'models' is not in results files of this vodoe version"), std::string::npos)
-      << models.err;
-  EXPECT_EQ(testing::CountLines(models.err), 1);
+  ASSERT_EQ(models.status, 0) << models.err;
+  EXPECT_EQ(models.out.rfind("response,yf,term,cell,truth,mean,bias,rmse,selected_rate,truth_in_model,", 0), 0u)
+      << models.out.substr(0, 200);
+  EXPECT_NE(models.out.find(",(prediction),"), std::string::npos);
+  const auto cv = RunVodoe("export '" + Results() + "' --table cv", dir_);
+  EXPECT_EQ(cv.status, 1);
+  EXPECT_NE(cv.err.find("The table 'cv' is not in results files of this vodoe version"), std::string::npos) << cv.err;
+  EXPECT_EQ(testing::CountLines(cv.err), 1);
+  const auto rule = RunVodoe("export '" + Results() + "' --table models --select 'q<1'", dir_);
+  EXPECT_EQ(rule.status, 2);
+  EXPECT_EQ(testing::CountLines(rule.err), 1) << rule.err;
   const auto bad = RunVodoe("export '" + Results() + "' --table nope", dir_);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--table must be one of runs, anova, bias, models, cv, not 'nope'"), std::string::npos) << bad.err;

@@ -157,6 +157,7 @@ TEST_F(TableExportTest, CsvQuotesAndJsonRoundTripsTheDoubles) {
 }
 
 TEST_F(TableExportTest, TablesNotYetBuiltAreNamedErrors) {
+  // The models table needs the scenario the campaign was simulated from; this file's is not one.
   EXPECT_THROW(ExportNamedTable(path_, "models"), std::invalid_argument);
   EXPECT_THROW(ExportNamedTable(path_, "cv"), std::invalid_argument);
   EXPECT_THROW(ExportNamedTable(path_, "other"), std::invalid_argument);

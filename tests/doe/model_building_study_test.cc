@@ -1,0 +1,157 @@
+// The model-building study (issue 10, part 2): the thesis' chapter 4 re-run on every Monte Carlo
+// campaign of a run whose noise comes from known per-factor models, checked against them — a
+// true term is selected in most campaigns, a null term at about the rule's α, the coefficients
+// and the cell predictions are unbiased within their Monte Carlo error; without model truth
+// (noise.source: cells) only the cell predictions are compared.
+#include "doe/model_building_study.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "doe/campaign_runner.h"
+#include "doe/scenario.h"
+#include "small_campaign.h"
+
+namespace vodoe::doe {
+namespace {
+
+// N_x = 2e-3 + 4e-3·height (3e-3 + 4e-3·height with yaw following); every other coefficient
+// constant per level of yf; tav has no effect anywhere.
+std::string ModelsScenario() {
+  return "name: model-building\n"
+         "seed: 21\n"
+         "factors:\n"
+         "  - {name: height, unit: m, levels: [1, 2]}\n"
+         "  - {name: tav, unit: rad/s, levels: [0.4, 0.6]}\n"
+         "  - {name: yf, levels: [\"no\", \"yes\"]}\n"
+         "design: {type: full, replicates: 2, randomize: false}\n"
+         "flight:\n"
+         "  physics_rate: 250\n"
+         "  factors: {height: height, tav: tav, yaw_following: yf, yaw_following_on: \"yes\"}\n"
+         "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
+         "               cruise_speed: 1.0, ramp_time: 1.5}\n"
+         "error_model:\n"
+         "  components: [noise]\n"
+         "  noise:\n"
+         "    source: models\n"
+         "    models:\n"
+         "      without_yf:\n"
+         "        N: {x: {terms: [height], coef: [0.002, 0.004]}, y: {terms: [], coef: [0.003]}, z: {terms: [], coef: [0.002]}}\n"
+         "        K: {x: {terms: [], coef: [0.004]}, y: {terms: [], coef: [0.004]}, z: {terms: [], coef: [0.003]}}\n"
+         "      with_yf:\n"
+         "        N: {x: {terms: [height], coef: [0.003, 0.004]}, y: {terms: [], coef: [0.005]}, z: {terms: [], coef: [0.003]}}\n"
+         "        K: {x: {terms: [], coef: [0.006]}, y: {terms: [], coef: [0.005]}, z: {terms: [], coef: [0.004]}}\n"
+         "analysis: {noise_model: nk}\n";
+}
+
+CampaignResults RunCampaigns(const Scenario& s, int campaigns) {
+  CampaignResults r;
+  r.design = BuildScenarioDesign(s);
+  r.campaigns = campaigns;
+  r.noise_model = s.analysis.noise_model;
+  r.flights = RunFlights(s, r.design, {.campaigns = campaigns}, {}, nullptr);
+  return r;
+}
+
+const TermRecovery& Row(const ModelBuildingStudy& s, const std::string& response, const std::string& level,
+                        const std::string& term) {
+  for (const TermRecovery& t : s.terms) {
+    if (t.response == response && t.split_level == level && t.term == term) return t;
+  }
+  throw std::runtime_error("no row " + response + " " + level + " " + term);
+}
+
+class ModelBuildingStudyTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new Scenario(LoadScenarioText(ModelsScenario(), "models.yaml"));
+    results_ = new CampaignResults(RunCampaigns(*scenario_, kCampaigns));
+    study_ = new ModelBuildingStudy(RunModelBuildingStudy(*results_, *scenario_, {}));
+  }
+  static void TearDownTestSuite() {
+    delete study_;
+    delete results_;
+    delete scenario_;
+  }
+  static constexpr int kCampaigns = 16;
+  static Scenario* scenario_;
+  static CampaignResults* results_;
+  static ModelBuildingStudy* study_;
+};
+Scenario* ModelBuildingStudyTest::scenario_ = nullptr;
+CampaignResults* ModelBuildingStudyTest::results_ = nullptr;
+ModelBuildingStudy* ModelBuildingStudyTest::study_ = nullptr;
+
+TEST_F(ModelBuildingStudyTest, SplitsByTheYawFollowingFactorAndUsesEveryCampaign) {
+  EXPECT_EQ(study_->split_factor, "yf");
+  EXPECT_EQ(study_->rule, "p<0.05");
+  EXPECT_EQ(study_->campaigns, kCampaigns);
+  EXPECT_EQ(study_->skipped_campaigns, 0);
+  EXPECT_TRUE(study_->coefficient_truth_known);
+  // N and K × 3 axes × 2 levels, each with the intercept and the two candidates height, tav.
+  EXPECT_EQ(study_->terms.size(), 2u * 3u * 2u * 3u);
+  EXPECT_EQ(study_->cells.size(), 2u * 3u * 8u);
+}
+
+TEST_F(ModelBuildingStudyTest, TheTrueHeightTermIsFoundAndItsCoefficientRecovered) {
+  for (const char* level : {"no", "yes"}) {
+    SCOPED_TRACE(level);
+    const TermRecovery& h = Row(*study_, "N_x", level, "height");
+    EXPECT_TRUE(h.truth_in_model);
+    EXPECT_DOUBLE_EQ(h.truth, 0.004);
+    EXPECT_EQ(h.campaigns, kCampaigns);
+    EXPECT_GE(h.selected_rate, 0.9);
+    std::printf("N_x height, yf %s: selected in %d of %d campaigns, bias %.3g, rmse %.3g\n", level, h.selected, h.campaigns, h.bias, h.rmse);
+    // Unbiased within its Monte Carlo error (the spread over campaigns is about the RMSE).
+    EXPECT_LT(std::abs(h.bias), 4.0 * h.rmse / std::sqrt(static_cast<double>(h.campaigns)) + 1e-12) << h.bias;
+    const TermRecovery& i = Row(*study_, "N_x", level, "(Intercept)");
+    EXPECT_DOUBLE_EQ(i.truth, std::string(level) == "no" ? 0.002 : 0.003);
+    EXPECT_EQ(i.selected, i.campaigns);
+  }
+}
+
+TEST_F(ModelBuildingStudyTest, NullTermsAreSelectedAtAboutTheRulesAlpha) {
+  int trials = 0, selected = 0;
+  for (const TermRecovery& t : study_->terms) {
+    if (t.term == "(Intercept)" || t.truth_in_model) continue;
+    EXPECT_EQ(t.truth, 0.0) << t.response << " " << t.term;
+    trials += t.campaigns;
+    selected += t.selected;
+  }
+  // 22 null rows (tav everywhere, height off N_x) × 16 campaigns: the binomial's 99.9 % band
+  // around 0.05 reaches about 0.09. A true effect leaking into the null terms would exceed it.
+  ASSERT_GT(trials, 300);
+  const double rate = static_cast<double>(selected) / trials;
+  EXPECT_LT(rate, 0.09) << selected << " of " << trials;
+  std::printf("null terms selected in %d of %d models (%.3f)\n", selected, trials, rate);
+}
+
+TEST_F(ModelBuildingStudyTest, CellPredictionsAreUnbiasedAgainstTheGeneratedTruth) {
+  for (const CellPrediction& p : study_->cells) {
+    SCOPED_TRACE(p.response + " at " + p.cell);
+    ASSERT_TRUE(std::isfinite(p.truth));
+    EXPECT_EQ(p.campaigns, kCampaigns);
+    // A model fitted on 4 runs per level: its prediction's spread is about the RMSE.
+    EXPECT_LT(std::abs(p.bias), 4.0 * p.rmse / std::sqrt(static_cast<double>(p.campaigns)) + 0.02 * p.truth);
+  }
+}
+
+TEST(ModelBuildingStudy, WithoutModelTruthOnlyTheCellsAreCompared) {
+  const Scenario s = LoadScenarioText(testing::kSmallCampaignYaml, "small.yaml");
+  const CampaignResults r = RunCampaigns(s, 3);
+  const ModelBuildingStudy study = RunModelBuildingStudy(r, s, {});
+  EXPECT_FALSE(study.coefficient_truth_known);
+  EXPECT_EQ(study.split_factor, "");  // the small campaign has no yaw-following factor
+  EXPECT_EQ(study.campaigns, 3);
+  ASSERT_FALSE(study.terms.empty());
+  for (const TermRecovery& t : study.terms) EXPECT_TRUE(std::isnan(t.truth)) << t.response << " " << t.term;
+  ASSERT_FALSE(study.cells.empty());
+  for (const CellPrediction& p : study.cells) EXPECT_TRUE(std::isfinite(p.truth)) << p.response;
+  EXPECT_THROW(RunModelBuildingStudy(r, s, {.split_by = std::string("light")}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vodoe::doe
