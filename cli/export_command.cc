@@ -1,8 +1,8 @@
 // `vodoe export RESULTS.h5 --table runs|anova|bias|models|cv [--format csv|json] [--out FILE]
 // [--select p<0.05|topK] [--split FACTOR|none]`: one table of a campaign results file as rows for
 // pandas, R or MATLAB (results/table_export.h says what each table holds); CSV with a header line
-// or JSON as an array of objects, on standard output or into FILE. --select and --split set the
-// chapter-4 model building of the models table.
+// or JSON as an array of objects, on standard output or into FILE. --select, --split and --folds
+// set the chapter-4 model building of the models and cv tables.
 #include <fstream>
 #include <sstream>
 
@@ -28,7 +28,8 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
       "select", po::value<std::string>()->default_value("p<0.05"),
       "models: the term-selection rule of the re-run chapter 4, p<ALPHA (ANOVA p-value) or topK (K largest F)")(
       "split", po::value<std::string>(),
-      "models: the two-level factor to fit by level (default: the scenario's yaw-following factor; none: no split)");
+      "models: the two-level factor to fit by level (default: the scenario's yaw-following factor; none: no split)")(
+      "folds", po::value<int>()->default_value(4), "cv: k of the k-fold cross-validation (>= 2)");
   const std::vector<std::string> formats = {"csv", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -45,6 +46,8 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
   const auto rule = ParseSelectionRule(vm["select"].as<std::string>());
   if (!rule) throw UsageError("--select must be p<ALPHA or topK, not '" + vm["select"].as<std::string>() + "'");
   model_building.rule = *rule;
+  model_building.folds = vm["folds"].as<int>();
+  if (model_building.folds < 2) throw UsageError("--folds must be at least 2, not " + std::to_string(model_building.folds));
   if (vm.count("split")) model_building.split_by = vm["split"].as<std::string>() == "none" ? "" : vm["split"].as<std::string>();
   const results::ExportTable table = results::ExportNamedTable(vm["results"].as<std::string>(), table_name, model_building);
   std::ostringstream text;

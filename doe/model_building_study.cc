@@ -1,11 +1,14 @@
 #include "doe/model_building_study.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 
 #include "doe/flight_setup.h"
 #include "doe/noise_term_models.h"
@@ -55,6 +58,58 @@ std::vector<FlightResult> CompleteCampaign(const CampaignResults& results, int c
     if (flights[k].run != static_cast<int>(k + 1) || flights[k].status != "completed") return {};
   }
   return flights;
+}
+
+// RMS errors of the least-squares model y ~ x (x with its intercept column) on these rows.
+struct CrossValidationErrors {
+  double loo = kNaN, kfold = kNaN, in_sample = kNaN, actual = kNaN;
+};
+
+CrossValidationErrors CrossValidate(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& y_next,
+                                    int folds) {
+  CrossValidationErrors e;
+  const Eigen::Index n = x.rows(), p = x.cols();
+  if (n <= p) return e;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);
+  if (qr.rank() < p) return e;
+  const Eigen::VectorXd b = qr.solve(y);
+  const Eigen::VectorXd residual = y - x * b;
+  e.in_sample = std::sqrt(residual.squaredNorm() / static_cast<double>(n));
+  if (y_next.allFinite()) e.actual = std::sqrt((x * b - y_next).squaredNorm() / static_cast<double>(n));
+  // PRESS: the leave-one-out residual is e_i / (1 − h_ii), h the hat matrix X (XᵀX)⁻¹ Xᵀ.
+  const Eigen::MatrixXd xtx_inv = (x.transpose() * x).inverse();
+  double press = 0.0;
+  bool loo_defined = true;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = x.row(i) * xtx_inv * x.row(i).transpose();
+    if (!(1.0 - h > 1e-10)) loo_defined = false;
+    const double r = residual[i] / (1.0 - h);
+    press += r * r;
+  }
+  if (loo_defined) e.loo = std::sqrt(press / static_cast<double>(n));
+  // k-fold: rows i with i mod k = j held out, the model refitted on the rest.
+  double sum = 0.0;
+  for (int j = 0; j < folds; ++j) {
+    std::vector<Eigen::Index> train, test;
+    for (Eigen::Index i = 0; i < n; ++i) (i % folds == j ? test : train).push_back(i);
+    if (test.empty()) continue;
+    if (static_cast<Eigen::Index>(train.size()) <= p) return e;
+    Eigen::MatrixXd xt(static_cast<Eigen::Index>(train.size()), p);
+    Eigen::VectorXd yt(static_cast<Eigen::Index>(train.size()));
+    for (std::size_t t = 0; t < train.size(); ++t) {
+      xt.row(static_cast<Eigen::Index>(t)) = x.row(train[t]);
+      yt[static_cast<Eigen::Index>(t)] = y[train[t]];
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> fold_qr(xt);
+    if (fold_qr.rank() < p) return e;  // a fold without both levels of a term: k-fold undefined
+    const Eigen::VectorXd bt = fold_qr.solve(yt);
+    for (Eigen::Index i : test) {
+      const double r = y[i] - x.row(i).dot(bt);
+      sum += r * r;
+    }
+  }
+  e.kfold = std::sqrt(sum / static_cast<double>(n));
+  return e;
 }
 
 // Sums over campaigns of one coefficient estimate.
@@ -136,16 +191,28 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
     return &set[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)];
   };
 
+  if (options.folds < 2) throw std::invalid_argument("The k-fold cross-validation needs k >= 2 folds, not " +
+                                                       std::to_string(options.folds) + ".");
+  std::vector<std::vector<FlightResult>> complete;
   for (int campaign = 0; campaign < results.campaigns; ++campaign) {
+    std::vector<FlightResult> flights = CompleteCampaign(results, campaign);
+    if (flights.empty()) {
+      ++study.skipped_campaigns;
+    } else {
+      complete.push_back(std::move(flights));
+    }
+  }
+  study.campaigns = static_cast<int>(complete.size());
+  // (response, level) → loo / kfold / in-sample / actual sums of squared RMSEs.
+  std::map<std::pair<std::string, std::string>, std::array<Accumulator, 4>> cv;
+  std::map<std::pair<std::string, std::string>, int> cv_runs;
+
+  for (std::size_t index = 0; index < complete.size(); ++index) {
     CampaignResults one;
     one.design = design;
     one.noise_model = results.noise_model;
-    one.flights = CompleteCampaign(results, campaign);
-    if (one.flights.empty()) {
-      ++study.skipped_campaigns;
-      continue;
-    }
-    ++study.campaigns;
+    one.flights = complete[index];
+    const std::vector<FlightResult>* next = complete.size() > 1 ? &complete[(index + 1) % complete.size()] : nullptr;
     const NoiseTermModels models = FitNoiseTermModels(one, fit_options);
     for (const std::string& u : models.unfitted) ++unfitted[u.substr(0, u.find(':'))];
     for (const CoefficientModelFit& fit : models.fits) {
@@ -182,6 +249,33 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
         if (it != estimate.end()) {
           ++a.selected;
           a.sum_selected += value;
+        }
+      }
+      // Cross-validation of this model (its selected terms fixed).
+      {
+        const std::vector<std::size_t>& model_rows = fit.model.rows;
+        const std::vector<std::string>& selected = fit.model.selection.names;
+        const Eigen::Index n = static_cast<Eigen::Index>(model_rows.size()), p = static_cast<Eigen::Index>(selected.size()) + 1;
+        Eigen::MatrixXd x(n, p);
+        Eigen::VectorXd y(n), y_next(n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const std::size_t row = model_rows[static_cast<std::size_t>(i)];
+          const std::map<std::string, double> values = FactorValues(design, design.runs[row]);
+          x(i, 0) = 1.0;
+          for (Eigen::Index j = 1; j < p; ++j) x(i, j) = values.at(selected[static_cast<std::size_t>(j - 1)]);
+          y[i] = TermOf(one.flights[row].noise[static_cast<std::size_t>(fit.axis)].fit, c);
+          y_next[i] = next ? TermOf((*next)[row].noise[static_cast<std::size_t>(fit.axis)].fit, c) : kNaN;
+        }
+        const CrossValidationErrors e = CrossValidate(x, y, y_next, options.folds);
+        std::array<Accumulator, 4>& a = cv[key];
+        cv_runs[key] = static_cast<int>(n);
+        const double values[4] = {e.loo, e.kfold, e.in_sample, e.actual};
+        // Only campaigns where every measure is defined, so that the four compare like with like.
+        if (std::isfinite(e.loo) && std::isfinite(e.kfold) && std::isfinite(e.in_sample) && std::isfinite(e.actual)) {
+          for (int m = 0; m < 4; ++m) {
+            ++a[static_cast<std::size_t>(m)].n;
+            a[static_cast<std::size_t>(m)].sum_sq_error += values[m] * values[m];
+          }
         }
       }
       // Prediction at every cell of this level: intercept + Σ b·x in the coding of the fit.
@@ -273,6 +367,24 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
     p.bias = p.mean - p.truth;
     p.rmse = a.n ? std::sqrt(a.sum_sq_error / a.n) : kNaN;
     study.cells.push_back(p);
+  }
+  for (const auto& key : order) {
+    const auto it = cv.find(key);
+    if (it == cv.end()) continue;
+    const std::array<Accumulator, 4>& a = it->second;
+    const auto rms = [](const Accumulator& acc) { return acc.n ? std::sqrt(acc.sum_sq_error / acc.n) : kNaN; };
+    for (const bool loo : {true, false}) {
+      CrossValidation v;
+      v.response = key.first;
+      v.split_level = key.second;
+      v.scheme = loo ? "loo" : "kfold";
+      v.k = loo ? cv_runs[key] : options.folds;
+      v.cv_rmse = rms(a[loo ? 0 : 1]);
+      v.in_sample_rmse = rms(a[2]);
+      v.actual_rmse = rms(a[3]);
+      v.campaigns = a[0].n;
+      study.cross_validation.push_back(v);
+    }
   }
   for (const auto& [response, count] : unfitted) {
     study.notes.push_back(response + ": no model in " + std::to_string(count) + " of " + std::to_string(study.campaigns) +

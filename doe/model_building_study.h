@@ -20,7 +20,8 @@
 //   ModelBuildingStudy s = RunModelBuildingStudy(results, scenario, {});   // p < 0.05, split by YF
 //   for (const TermRecovery& t : s.terms) t.selected_rate …
 //
-// Not here yet: the matrix interpolation in TAV (eq. 4.71–4.74) of identified models.
+// Cross-validation of the same models: CrossValidation below. Not here yet: the matrix
+// interpolation in TAV (eq. 4.71–4.74) of identified models, and the CV of the Kalman predictors.
 #pragma once
 
 #include <optional>
@@ -38,6 +39,7 @@ struct ModelBuildingOptions {
   // The factor to split by; unset: the scenario's yaw-following factor when it is a two-level
   // factor of the design, else no split. An empty string: no split.
   std::optional<std::string> split_by;
+  int folds = 4;  // k of the k-fold cross-validation (>= 2)
 };
 
 // One candidate term (or the intercept) of one response's model at one split level.
@@ -65,6 +67,22 @@ struct CellPrediction {
   double mean = 0.0, bias = 0.0, rmse = 0.0;
 };
 
+// Cross-validation of one response's re-fitted models (the validation the thesis lists as future
+// work), root mean squares over the campaigns: leave-one-run-out (PRESS, by the hat matrix) and
+// k-fold (runs i with i mod k = j held out) errors of the model with the campaign's selected
+// terms, the in-sample residual RMS, and the actual error — the model's predictions against the
+// fitted terms of the next complete campaign of the same design, an independent campaign the
+// simulator flew. The terms are selected once on all runs, not inside each fold, so CV sees
+// the coefficients' variance but not the selection's.
+struct CrossValidation {
+  std::string response;
+  std::string split_level;
+  std::string scheme;          // "loo" or "kfold"
+  int k = 0;                   // runs per model (loo) or folds (kfold)
+  double cv_rmse = 0.0, in_sample_rmse = 0.0, actual_rmse = 0.0;
+  int campaigns = 0;           // campaigns whose CV error was defined (and a next campaign exists)
+};
+
 struct ModelBuildingStudy {
   bool coefficient_truth_known = false;  // noise.source thesis or models
   std::string split_factor;              // empty when not split
@@ -73,6 +91,7 @@ struct ModelBuildingStudy {
   int skipped_campaigns = 0;             // incomplete ones (a shard, a failed flight)
   std::vector<TermRecovery> terms;
   std::vector<CellPrediction> cells;
+  std::vector<CrossValidation> cross_validation;
   std::vector<std::string> notes;        // responses that could not be fitted, with how often
 };
 

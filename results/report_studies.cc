@@ -240,7 +240,35 @@ std::string ModelBuildingSection(const doe::CampaignResults& results) {
     h << ".";
   }
   for (const std::string& note : study.notes) h << " " << Escape(note) << ".";
-  h << "</p>\n</section>\n";
+  h << "</p>\n";
+  // Cross-validation: does CV on one campaign estimate the error on the next one?
+  double loo_ratio = 0.0, in_ratio = 0.0;
+  int ratios = 0;
+  if (!study.cross_validation.empty()) {
+    h << "<h3>Cross-validation of the re-fitted models</h3>\n<p class=\"note\">Per model, root mean squares over "
+         "the campaigns: the leave-one-run-out (PRESS) and k-fold errors, the in-sample residual, and the actual "
+         "error of the model's predictions against the fitted terms of the next campaign of the same design. The terms "
+         "are selected once on all runs. <code>vodoe export --table cv</code>.</p>\n<table><tr><th class=\"text\">"
+         "model</th><th class=\"text\">scheme</th><th>k</th><th>CV RMSE</th><th>in-sample RMSE</th><th>actual "
+         "RMSE</th><th>campaigns</th></tr>\n";
+    for (const doe::CrossValidation& v : study.cross_validation) {
+      const std::string model = v.response + (v.split_level.empty() ? "" : ", " + study.split_factor + "=" + v.split_level);
+      h << "<tr>" << Td(model, true) << Td(v.scheme, true) << Td(std::to_string(v.k)) << Td(Num(v.cv_rmse))
+        << Td(Num(v.in_sample_rmse)) << Td(Num(v.actual_rmse)) << Td(std::to_string(v.campaigns)) << "</tr>\n";
+      if (v.scheme == "loo" && v.actual_rmse > 0.0 && std::isfinite(v.cv_rmse) && std::isfinite(v.in_sample_rmse)) {
+        loo_ratio += v.cv_rmse / v.actual_rmse;
+        in_ratio += v.in_sample_rmse / v.actual_rmse;
+        ++ratios;
+      }
+    }
+    h << "</table>\n";
+    if (ratios > 0) {
+      h << "<p><b>Finding.</b> Over " << ratios << " models the leave-one-out error is " << Num(loo_ratio / ratios)
+        << " times the actual error on an independent campaign, the in-sample error " << Num(in_ratio / ratios)
+        << " times it (below 1: optimistic).</p>\n";
+    }
+  }
+  h << "</section>\n";
   return h.str();
 }
 

@@ -328,16 +328,23 @@ ExportTable ExportBiasTable(const doe::CampaignResults& results) {
   return t;
 }
 
-ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options) {
-  doe::Scenario scenario;
+namespace {
+
+// The scenario a simulated campaign was run from (the models and cv tables compare with it).
+doe::Scenario ScenarioOf(const doe::CampaignResults& results, const std::string& table) {
   try {
-    scenario = doe::LoadScenarioText(results.scenario_text, results.scenario_name);
+    return doe::LoadScenarioText(results.scenario_text, results.scenario_name);
   } catch (const std::exception& e) {
-    throw std::invalid_argument("The table 'models' compares the model building with the scenario a campaign was "
-                                "simulated from, and this file's scenario cannot be read (" + std::string(e.what()) +
+    throw std::invalid_argument("The table '" + table + "' re-runs the model building of a campaign simulated from a "
+                                "scenario, and this file's scenario cannot be read (" + std::string(e.what()) +
                                 "); it is not a results file of vodoe run or merge.");
   }
-  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, scenario, options);
+}
+
+}  // namespace
+
+ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options) {
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, ScenarioOf(results, "models"), options);
   ExportTable t;
   t.columns = {"response", "yf", "term", "cell", "truth", "mean", "bias", "rmse", "selected_rate", "truth_in_model",
                "mean_when_selected", "campaigns", "rule", "split"};
@@ -360,16 +367,26 @@ ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::Mo
   return t;
 }
 
+ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options) {
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, ScenarioOf(results, "cv"), options);
+  ExportTable t;
+  t.columns = {"family", "response", "yf", "scheme", "k", "cv_rmse", "in_sample_rmse", "actual_rmse", "campaigns"};
+  for (const doe::CrossValidation& v : study.cross_validation) {
+    t.rows.push_back({ExportCell(std::string("parametric")), ExportCell(v.response),
+                      v.split_level.empty() ? ExportCell(std::monostate{}) : ExportCell(v.split_level),
+                      ExportCell(v.scheme), ExportCell(static_cast<long long>(v.k)), Real(v.cv_rmse),
+                      Real(v.in_sample_rmse), Real(v.actual_rmse), ExportCell(static_cast<long long>(v.campaigns))});
+  }
+  return t;
+}
+
 ExportTable ExportNamedTable(const std::string& results_path, const std::string& name,
                              const doe::ModelBuildingOptions& model_building) {
   if (name == "runs") return ExportRunsTable(results_path);
   if (name == "anova") return ExportAnovaTable(ReadCampaignHdf5(results_path));
   if (name == "bias") return ExportBiasTable(ReadCampaignHdf5(results_path));
   if (name == "models") return ExportModelsTable(ReadCampaignHdf5(results_path), model_building);
-  if (name == "cv") {
-    throw std::invalid_argument("The table 'cv' is not in results files of this vodoe version: the cross-validation "
-                                "study is not implemented yet; export runs, anova, bias or models.");
-  }
+  if (name == "cv") return ExportCvTable(ReadCampaignHdf5(results_path), model_building);
   throw std::invalid_argument("There is no table '" + name + "'; give one of runs, anova, bias, models, cv.");
 }
 

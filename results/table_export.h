@@ -18,6 +18,9 @@
 //          selected_rate, truth_in_model, mean_when_selected, campaigns; then per response and
 //          design cell a row of term "(prediction)" with the cell's label: the re-fitted models'
 //          prediction against the cell's true value. rule and split name the selection.
+//   cv     doe::CrossValidation of the same models: family ("parametric"), response, yf, scheme
+//          ("loo", "kfold"), k, cv_rmse, in_sample_rmse, actual_rmse (against the next campaign),
+//          campaigns.
 //
 //   ExportTable t = ExportRunsTable("out/results.h5");
 //   WriteTableCsv(t, std::cout);
@@ -56,6 +59,7 @@ ExportTable ExportAnovaTable(const doe::CampaignResults& results);
 ExportTable ExportBiasTable(const doe::CampaignResults& results);
 
 ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {});
+ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {});
 // The table called `name` of the results file; throws std::invalid_argument for a name that is
 // not one of ExportTableNames, or a table this file (or this version) does not hold.
 // `model_building` sets the selection rule and split of the models table.

@@ -81,10 +81,16 @@ TEST_F(ExportCli, TablesNotHeldAndBadOptionsAreOneLineErrors) {
   EXPECT_EQ(models.out.rfind("response,yf,term,cell,truth,mean,bias,rmse,selected_rate,truth_in_model,", 0), 0u)
       << models.out.substr(0, 200);
   EXPECT_NE(models.out.find(",(prediction),"), std::string::npos);
-  const auto cv = RunVodoe("export '" + Results() + "' --table cv", dir_);
-  EXPECT_EQ(cv.status, 1);
-  EXPECT_NE(cv.err.find("The table 'cv' is not in results files of this vodoe version"), std::string::npos) << cv.err;
-  EXPECT_EQ(testing::CountLines(cv.err), 1);
+  const auto cv = RunVodoe("export '" + Results() + "' --table cv --folds 2 --format json", dir_);
+  ASSERT_EQ(cv.status, 0) << cv.err;
+  const nlohmann::json rows = nlohmann::json::parse(cv.out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0]["family"], "parametric");
+  EXPECT_EQ(rows[1]["scheme"], "kfold");
+  EXPECT_EQ(rows[1]["k"], 2);
+  const auto folds = RunVodoe("export '" + Results() + "' --table cv --folds 1", dir_);
+  EXPECT_EQ(folds.status, 2);
+  EXPECT_NE(folds.err.find("--folds must be at least 2, not 1"), std::string::npos) << folds.err;
   const auto rule = RunVodoe("export '" + Results() + "' --table models --select 'q<1'", dir_);
   EXPECT_EQ(rule.status, 2);
   EXPECT_EQ(testing::CountLines(rule.err), 1) << rule.err;

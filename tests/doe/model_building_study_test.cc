@@ -139,6 +139,25 @@ TEST_F(ModelBuildingStudyTest, CellPredictionsAreUnbiasedAgainstTheGeneratedTrut
   }
 }
 
+TEST_F(ModelBuildingStudyTest, CrossValidationIsMeasuredAgainstTheNextCampaignsError) {
+  // N, K × 3 axes × 2 levels, each by leave-one-out and 4-fold.
+  ASSERT_EQ(study_->cross_validation.size(), 2u * 3u * 2u * 2u);
+  for (const CrossValidation& v : study_->cross_validation) {
+    SCOPED_TRACE(v.response + " yf=" + v.split_level + " " + v.scheme);
+    EXPECT_EQ(v.k, v.scheme == "loo" ? 8 : 4);  // 8 runs per level of yf (2 replicates of 4 cells)
+    ASSERT_EQ(v.campaigns, kCampaigns);
+    // PRESS residuals e/(1 − h) are never smaller than the residuals: CV ≥ in-sample, exactly.
+    if (v.scheme == "loo") EXPECT_GE(v.cv_rmse, v.in_sample_rmse);
+    // The in-sample error is optimistic against a new campaign of the same design; CV estimates
+    // that error (a factor 1.5 allows for 16 campaigns' Monte Carlo error of an RMS).
+    EXPECT_LT(v.in_sample_rmse, v.actual_rmse);
+    EXPECT_GT(v.cv_rmse, v.actual_rmse / 1.5);
+    EXPECT_LT(v.cv_rmse, v.actual_rmse * 1.5);
+    std::printf("%s yf=%s %s: cv %.3g in-sample %.3g actual %.3g\n", v.response.c_str(), v.split_level.c_str(),
+                v.scheme.c_str(), v.cv_rmse, v.in_sample_rmse, v.actual_rmse);
+  }
+}
+
 TEST(ModelBuildingStudy, WithoutModelTruthOnlyTheCellsAreCompared) {
   const Scenario s = LoadScenarioText(testing::kSmallCampaignYaml, "small.yaml");
   const CampaignResults r = RunCampaigns(s, 3);
@@ -151,6 +170,7 @@ TEST(ModelBuildingStudy, WithoutModelTruthOnlyTheCellsAreCompared) {
   ASSERT_FALSE(study.cells.empty());
   for (const CellPrediction& p : study.cells) EXPECT_TRUE(std::isfinite(p.truth)) << p.response;
   EXPECT_THROW(RunModelBuildingStudy(r, s, {.split_by = std::string("light")}), std::invalid_argument);
+  EXPECT_THROW(RunModelBuildingStudy(r, s, {.folds = 1}), std::invalid_argument);
 }
 
 }  // namespace
