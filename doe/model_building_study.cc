@@ -27,16 +27,6 @@ int CoefficientIndex(const std::string& name) {
   return -1;
 }
 
-double TermOf(const estimation::NoiseTerms& t, int c) {
-  switch (c) {
-    case 0: return t.n;
-    case 1: return t.k;
-    case 2: return t.t_b;
-    case 3: return t.q_b;
-    default: return t.r;
-  }
-}
-
 std::string RuleName(const estimation::TermSelectionRule& rule) {
   if (rule.kind == estimation::TermSelectionRule::Kind::kLargestF) return "top" + std::to_string(rule.count);
   char buffer[32];
@@ -263,8 +253,8 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
           const std::map<std::string, double> values = FactorValues(design, design.runs[row]);
           x(i, 0) = 1.0;
           for (Eigen::Index j = 1; j < p; ++j) x(i, j) = values.at(selected[static_cast<std::size_t>(j - 1)]);
-          y[i] = TermOf(one.flights[row].noise[static_cast<std::size_t>(fit.axis)].fit, c);
-          y_next[i] = next ? TermOf((*next)[row].noise[static_cast<std::size_t>(fit.axis)].fit, c) : kNaN;
+          y[i] = NoiseCoefficient(one.flights[row].noise[static_cast<std::size_t>(fit.axis)].fit, c);
+          y_next[i] = next ? NoiseCoefficient((*next)[row].noise[static_cast<std::size_t>(fit.axis)].fit, c) : kNaN;
         }
         const CrossValidationErrors e = CrossValidate(x, y, y_next, options.folds);
         std::array<Accumulator, 4>& a = cv[key];
@@ -293,7 +283,7 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
           double t = kNaN;
           for (const FlightResult& f : one.flights) {
             const AxisNoiseResult& axis = f.noise[static_cast<std::size_t>(fit.axis)];
-            if (f.design_point == run.design_point && axis.truth_known) t = TermOf(axis.truth, c);
+            if (f.design_point == run.design_point && axis.truth_known) t = NoiseCoefficient(axis.truth, c);
           }
           cell_truth[cell_key] = t;
         }

@@ -17,15 +17,6 @@ namespace {
 
 constexpr const char* kCoefficients[5] = {"N", "K", "T_B", "Q_B", "R"};
 
-double TermOf(const estimation::NoiseTerms& t, int c) {
-  switch (c) {
-    case 0: return t.n;
-    case 1: return t.k;
-    case 2: return t.t_b;
-    case 3: return t.q_b;
-    default: return t.r;
-  }
-}
 
 int CoefficientCount(estimation::NoiseModelKind model) {
   switch (model) {
@@ -64,6 +55,16 @@ std::string TauGridName(estimation::TauGrid grid) {
 }
 
 }  // namespace
+
+double NoiseCoefficient(const estimation::NoiseTerms& t, int c) {
+  switch (c) {
+    case 0: return t.n;
+    case 1: return t.k;
+    case 2: return t.t_b;
+    case 3: return t.q_b;
+    default: return t.r;
+  }
+}
 
 NoiseTermModels FitNoiseTermModels(const CampaignResults& results, const NoiseTermModelOptions& options) {
   estimation::ValidateRule(options.rule);
@@ -117,7 +118,7 @@ NoiseTermModels FitNoiseTermModels(const CampaignResults& results, const NoiseTe
     for (int a = 0; a < kAxes; ++a) {
       Eigen::VectorXd y(static_cast<Eigen::Index>(flights));
       for (std::size_t k = 0; k < flights; ++k) {
-        y[static_cast<Eigen::Index>(k)] = TermOf(results.flights[k].noise[static_cast<std::size_t>(a)].fit, c);
+        y[static_cast<Eigen::Index>(k)] = NoiseCoefficient(results.flights[k].noise[static_cast<std::size_t>(a)].fit, c);
       }
       const std::string response = std::string(kCoefficients[c]) + "_" + kAxisNames[static_cast<std::size_t>(a)];
       std::vector<estimation::SelectedModel> fits;

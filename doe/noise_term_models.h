@@ -65,6 +65,9 @@ struct NoiseTermModels {
   std::vector<std::string> unfitted;  // with skip_unfittable: "N_z: <why>" per response skipped
 };
 
+// Coefficient c of a fit or truth, in the order N, K, T_B, Q_B, R (c = 0 … 4).
+double NoiseCoefficient(const estimation::NoiseTerms& terms, int c);
+
 // Throws std::invalid_argument naming the factor when split_by is not a two-level factor of the
 // campaign or a level has too few flights for the model, and naming the response when a fit fails.
 NoiseTermModels FitNoiseTermModels(const CampaignResults& results, const NoiseTermModelOptions& options = {});
