@@ -14,6 +14,7 @@
 
 #include "doe/flight_setup.h"
 #include "estimation/subspace/model_characteristics.h"
+#include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 #include "results/report_statistics.h"
 
@@ -266,8 +267,9 @@ void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
   const std::string partial = path + ".partial";
   {
     const H5Out w(path);
-    Handle file(H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "Cannot create the sweep summary '" + partial + "'; check that the directory exists and is writable.");
+    // Built in memory and written with one checked write (results/hdf5_file_image.h): a full disk
+    // is one error line, not a failure inside HDF5's flush and its exit-time cleanup.
+    Handle file(CreateInMemoryHdf5(), H5Fclose, "Cannot create the sweep summary '" + path + "' in memory.");
     const hid_t f = file.get();
     w.AttrString(f, "format", "vodoe-sweep-summary");
     w.AttrInt(f, "version", 1);
@@ -350,7 +352,13 @@ void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
       w.Doubles(g.get(), "rel_bias", rel_bias);
       w.Doubles(g.get(), "rel_rmse", rel_rmse);
     }
-    if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(w.Why("flush the file (is the disk full?)"));
+    const std::string error = WriteHdf5Image(f, partial);
+    if (!error.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw std::runtime_error("Cannot write the sweep summary '" + path + "': writing '" + partial + "' failed (" +
+                               error + ").");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(partial, path, ec);
