@@ -64,42 +64,32 @@ const TermRecovery& Row(const ModelBuildingStudy& s, const std::string& response
   throw std::runtime_error("no row " + response + " " + level + " " + term);
 }
 
-class ModelBuildingStudyTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    scenario_ = new Scenario(LoadScenarioText(ModelsScenario(), "models.yaml"));
-    results_ = new CampaignResults(RunCampaigns(*scenario_, kCampaigns));
-    study_ = new ModelBuildingStudy(RunModelBuildingStudy(*results_, *scenario_, {}));
-  }
-  static void TearDownTestSuite() {
-    delete study_;
-    delete results_;
-    delete scenario_;
-  }
-  static constexpr int kCampaigns = 16;
-  static Scenario* scenario_;
-  static CampaignResults* results_;
-  static ModelBuildingStudy* study_;
-};
-Scenario* ModelBuildingStudyTest::scenario_ = nullptr;
-CampaignResults* ModelBuildingStudyTest::results_ = nullptr;
-ModelBuildingStudy* ModelBuildingStudyTest::study_ = nullptr;
+constexpr int kCampaigns = 16;
 
-TEST_F(ModelBuildingStudyTest, SplitsByTheYawFollowingFactorAndUsesEveryCampaign) {
-  EXPECT_EQ(study_->split_factor, "yf");
-  EXPECT_EQ(study_->rule, "p<0.05");
-  EXPECT_EQ(study_->campaigns, kCampaigns);
-  EXPECT_EQ(study_->skipped_campaigns, 0);
-  EXPECT_TRUE(study_->coefficient_truth_known);
-  // N and K × 3 axes × 2 levels, each with the intercept and the two candidates height, tav.
-  EXPECT_EQ(study_->terms.size(), 2u * 3u * 2u * 3u);
-  EXPECT_EQ(study_->cells.size(), 2u * 3u * 8u);
+// One run of the study for every check (256 flights; under ASan each ctest process would fly
+// them again, so the checks below are parts of one test).
+const ModelBuildingStudy& Study() {
+  static const Scenario scenario = LoadScenarioText(ModelsScenario(), "models.yaml");
+  static const CampaignResults results = RunCampaigns(scenario, kCampaigns);
+  static const ModelBuildingStudy study = RunModelBuildingStudy(results, scenario, {});
+  return study;
 }
 
-TEST_F(ModelBuildingStudyTest, TheTrueHeightTermIsFoundAndItsCoefficientRecovered) {
+void SplitsByTheYawFollowingFactorAndUsesEveryCampaign(const ModelBuildingStudy& study) {
+  EXPECT_EQ(study.split_factor, "yf");
+  EXPECT_EQ(study.rule, "p<0.05");
+  EXPECT_EQ(study.campaigns, kCampaigns);
+  EXPECT_EQ(study.skipped_campaigns, 0);
+  EXPECT_TRUE(study.coefficient_truth_known);
+  // N and K × 3 axes × 2 levels, each with the intercept and the two candidates height, tav.
+  EXPECT_EQ(study.terms.size(), 2u * 3u * 2u * 3u);
+  EXPECT_EQ(study.cells.size(), 2u * 3u * 8u);
+}
+
+void TheTrueHeightTermIsFoundAndItsCoefficientRecovered(const ModelBuildingStudy& study) {
   for (const char* level : {"no", "yes"}) {
     SCOPED_TRACE(level);
-    const TermRecovery& h = Row(*study_, "N_x", level, "height");
+    const TermRecovery& h = Row(study, "N_x", level, "height");
     EXPECT_TRUE(h.truth_in_model);
     EXPECT_DOUBLE_EQ(h.truth, 0.004);
     EXPECT_EQ(h.campaigns, kCampaigns);
@@ -107,15 +97,15 @@ TEST_F(ModelBuildingStudyTest, TheTrueHeightTermIsFoundAndItsCoefficientRecovere
     std::printf("N_x height, yf %s: selected in %d of %d campaigns, bias %.3g, rmse %.3g\n", level, h.selected, h.campaigns, h.bias, h.rmse);
     // Unbiased within its Monte Carlo error (the spread over campaigns is about the RMSE).
     EXPECT_LT(std::abs(h.bias), 4.0 * h.rmse / std::sqrt(static_cast<double>(h.campaigns)) + 1e-12) << h.bias;
-    const TermRecovery& i = Row(*study_, "N_x", level, "(Intercept)");
+    const TermRecovery& i = Row(study, "N_x", level, "(Intercept)");
     EXPECT_DOUBLE_EQ(i.truth, std::string(level) == "no" ? 0.002 : 0.003);
     EXPECT_EQ(i.selected, i.campaigns);
   }
 }
 
-TEST_F(ModelBuildingStudyTest, NullTermsAreSelectedAtAboutTheRulesAlpha) {
+void NullTermsAreSelectedAtAboutTheRulesAlpha(const ModelBuildingStudy& study) {
   int trials = 0, selected = 0;
-  for (const TermRecovery& t : study_->terms) {
+  for (const TermRecovery& t : study.terms) {
     if (t.term == "(Intercept)" || t.truth_in_model) continue;
     EXPECT_EQ(t.truth, 0.0) << t.response << " " << t.term;
     trials += t.campaigns;
@@ -129,8 +119,8 @@ TEST_F(ModelBuildingStudyTest, NullTermsAreSelectedAtAboutTheRulesAlpha) {
   std::printf("null terms selected in %d of %d models (%.3f)\n", selected, trials, rate);
 }
 
-TEST_F(ModelBuildingStudyTest, CellPredictionsAreUnbiasedAgainstTheGeneratedTruth) {
-  for (const CellPrediction& p : study_->cells) {
+void CellPredictionsAreUnbiasedAgainstTheGeneratedTruth(const ModelBuildingStudy& study) {
+  for (const CellPrediction& p : study.cells) {
     SCOPED_TRACE(p.response + " at " + p.cell);
     ASSERT_TRUE(std::isfinite(p.truth));
     EXPECT_EQ(p.campaigns, kCampaigns);
@@ -139,10 +129,10 @@ TEST_F(ModelBuildingStudyTest, CellPredictionsAreUnbiasedAgainstTheGeneratedTrut
   }
 }
 
-TEST_F(ModelBuildingStudyTest, CrossValidationIsMeasuredAgainstTheNextCampaignsError) {
+void CrossValidationIsMeasuredAgainstTheNextCampaignsError(const ModelBuildingStudy& study) {
   // N, K × 3 axes × 2 levels, each by leave-one-out and 4-fold.
-  ASSERT_EQ(study_->cross_validation.size(), 2u * 3u * 2u * 2u);
-  for (const CrossValidation& v : study_->cross_validation) {
+  ASSERT_EQ(study.cross_validation.size(), 2u * 3u * 2u * 2u);
+  for (const CrossValidation& v : study.cross_validation) {
     SCOPED_TRACE(v.response + " yf=" + v.split_level + " " + v.scheme);
     EXPECT_EQ(v.k, v.scheme == "loo" ? 8 : 4);  // 8 runs per level of yf (2 replicates of 4 cells)
     ASSERT_EQ(v.campaigns, kCampaigns);
@@ -155,6 +145,30 @@ TEST_F(ModelBuildingStudyTest, CrossValidationIsMeasuredAgainstTheNextCampaignsE
     EXPECT_LT(v.cv_rmse, v.actual_rmse * 1.5);
     std::printf("%s yf=%s %s: cv %.3g in-sample %.3g actual %.3g\n", v.response.c_str(), v.split_level.c_str(),
                 v.scheme.c_str(), v.cv_rmse, v.in_sample_rmse, v.actual_rmse);
+  }
+}
+
+TEST(ModelBuildingStudy, ChapterFourOnEveryCampaignRecoversTheGeneratingModels) {
+  const ModelBuildingStudy& study = Study();
+  {
+    SCOPED_TRACE("SplitsByTheYawFollowingFactorAndUsesEveryCampaign");
+    SplitsByTheYawFollowingFactorAndUsesEveryCampaign(study);
+  }
+  {
+    SCOPED_TRACE("TheTrueHeightTermIsFoundAndItsCoefficientRecovered");
+    TheTrueHeightTermIsFoundAndItsCoefficientRecovered(study);
+  }
+  {
+    SCOPED_TRACE("NullTermsAreSelectedAtAboutTheRulesAlpha");
+    NullTermsAreSelectedAtAboutTheRulesAlpha(study);
+  }
+  {
+    SCOPED_TRACE("CellPredictionsAreUnbiasedAgainstTheGeneratedTruth");
+    CellPredictionsAreUnbiasedAgainstTheGeneratedTruth(study);
+  }
+  {
+    SCOPED_TRACE("CrossValidationIsMeasuredAgainstTheNextCampaignsError");
+    CrossValidationIsMeasuredAgainstTheNextCampaignsError(study);
   }
 }
 
