@@ -66,6 +66,17 @@ std::string DrawPowerCost(const doe::PlanStudy& plan, const std::string& png, co
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return plan.candidates[a].flight_minutes < plan.candidates[b].flight_minutes;
   });
+  double max_minutes = 0.0;
+  for (const doe::PlanCandidateResult& c : plan.candidates) max_minutes = std::max(max_minutes, c.flight_minutes);
+  // Candidates of (nearly) the same cost — 2 replicates and 2× the laps — are drawn a little
+  // apart, and their labels at alternating heights, so that neither hides the other.
+  std::vector<double> x(plan.candidates.size());
+  double previous = -1e300;
+  for (std::size_t i : order) {
+    const double step = 0.025 * max_minutes;
+    x[i] = std::max(plan.candidates[i].flight_minutes, previous + step);
+    previous = x[i];
+  }
   const GnuplotWorkspace ws;
   std::ostringstream data, labels;
   for (const std::string& key : series) {
@@ -74,29 +85,28 @@ std::string DrawPowerCost(const doe::PlanStudy& plan, const std::string& png, co
       const doe::PlanCandidateResult& c = plan.candidates[i];
       for (const doe::PlanSourceResult& s : c.sources) {
         if (s.response + ": " + s.source != key) continue;
-        data << Dat(c.flight_minutes) << " " << Dat(s.mc_power) << " " << Dat(s.mc_low) << " " << Dat(s.mc_high) << " "
+        data << Dat(x[i]) << " " << Dat(s.mc_power) << " " << Dat(s.mc_low) << " " << Dat(s.mc_high) << " "
              << Dat(s.analytic_power) << "\n";
       }
     }
     data << "\n\n";
   }
-  for (std::size_t i : order) {
-    labels << Dat(plan.candidates[i].flight_minutes) << " -0.02 " << GnuplotString(plan.candidates[i].name) << "\n";
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    labels << Dat(x[i]) << (k % 2 ? " -0.09 " : " -0.03 ") << GnuplotString(plan.candidates[i].name) << "\n";
   }
   const std::string file = ws.WriteFile("power_cost.dat", data.str());
   const std::string label_file = ws.WriteFile("labels.dat", labels.str());
-  double max_minutes = 0.0;
-  for (const doe::PlanCandidateResult& c : plan.candidates) max_minutes = std::max(max_minutes, c.flight_minutes);
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output "
      << GnuplotString(PartialPath(png)) << "\nset encoding utf8\nset grid\nset xlabel \"flight minutes per campaign\"\n"
-     << "set ylabel \"Monte Carlo power\"\nset yrange [-0.12:1.05]\nset xrange [0:" << Dat(max_minutes * 1.15 + 0.1)
+     << "set ylabel \"Monte Carlo power (filled, Wilson interval; open: analytic)\"\nset yrange [-0.16:1.05]\nset xrange [0:" << Dat(max_minutes * 1.15 + 0.1)
      << "]\nset key outside right top vertical font \",9\"\n"
      << "set arrow 1 from graph 0, first " << plan.target << " to graph 1, first " << plan.target
      << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Power against cost, target " + Num(plan.target))
      << "\nplot ";
   for (std::size_t i = 0; i < series.size(); ++i) {
-    gp << (i ? ", " : "") << GnuplotString(file) << " index " << i << " using 1:2:3:4 with yerrorlines pt 7 ps 0.8 lw 1.5 lc rgb "
+    gp << (i ? ", " : "") << GnuplotString(file) << " index " << i << " using 1:2:3:4 with yerrorbars pt 7 ps 1.0 lw 1.5 lc rgb "
        << Colour(i) << " title " << GnuplotString(series[i]) << ", " << GnuplotString(file) << " index " << i
        << " using 1:5 with points pt 6 ps 1.2 lc rgb " << Colour(i) << " notitle";
   }
