@@ -180,11 +180,11 @@ std::string AllanPanel(const Context& ctx, const doe::FlightResult& flight, int 
   const estimation::NoiseTerms& t = a.fit;
   if (t.n > 0.0) {
     plots.push_back(GnuplotString(lines) + " using 1:3 with lines dt 2 lw 2 lc rgb \"" + kWhiteColour +
-                    "\" title " + GnuplotString("N²/τ, N = " + Short(t.n) + " m·s^½"));
+                    "\" title " + GnuplotString("N²/τ, N = " + Short(t.n) + " m·√s"));
   }
   if (t.k > 0.0) {
     plots.push_back(GnuplotString(lines) + " using 1:4 with lines dt 2 lw 2 lc rgb \"" + kRandomWalkColour +
-                    "\" title " + GnuplotString("K²τ/3, K = " + Short(t.k) + " m/s^½"));
+                    "\" title " + GnuplotString("K²τ/3, K = " + Short(t.k) + " m/√s"));
   }
   if (t.q_b > 0.0 && t.t_b > 0.0) {
     plots.push_back(GnuplotString(lines) + " using 1:5 with lines dt 2 lw 2 lc rgb \"" + kGaussMarkovColour +

@@ -446,8 +446,8 @@ double NoiseTermValue(const estimation::NoiseTerms& terms, const std::string& na
 }
 
 std::string NoiseTermUnit(const std::string& name) {
-  if (name == "N") return "m·s^½";
-  if (name == "K") return "m/s^½";
+  if (name == "N") return "m·√s";  // √ not ^½: the figures use gnuplot's noenhanced text
+  if (name == "K") return "m/√s";
   if (name == "T_B") return "s";
   if (name == "Q_B") return "m²/s";
   if (name == "R") return "m/s";
