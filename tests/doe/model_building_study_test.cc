@@ -172,6 +172,26 @@ TEST(ModelBuildingStudy, ChapterFourOnEveryCampaignRecoversTheGeneratingModels) 
   }
 }
 
+TEST(ModelBuildingStudy, TheTrueTermIsSelectedMoreOftenWithMoreReplicates) {
+  // The same campaign with one replicate per cell: 4 runs per level of yf, one residual degree
+  // of freedom per model, so the F test of height has little power.
+  std::string text = ModelsScenario();
+  const std::string two = "replicates: 2";
+  text.replace(text.find(two), two.size(), "replicates: 1");
+  const Scenario one = LoadScenarioText(text, "models_r1.yaml");
+  const ModelBuildingStudy single = RunModelBuildingStudy(RunCampaigns(one, kCampaigns), one, {});
+  const ModelBuildingStudy& doubled = Study();
+  int fewer = 0;
+  for (const char* level : {"no", "yes"}) {
+    const double r1 = Row(single, "N_x", level, "height").selected_rate;
+    const double r2 = Row(doubled, "N_x", level, "height").selected_rate;
+    std::printf("N_x height, yf %s: selected in %.3f of the campaigns with 1 replicate, %.3f with 2\n", level, r1, r2);
+    EXPECT_LE(r1, r2) << level;
+    fewer += r1 < r2;
+  }
+  EXPECT_GE(fewer, 1);
+}
+
 TEST(ModelBuildingStudy, WithoutModelTruthOnlyTheCellsAreCompared) {
   const Scenario s = LoadScenarioText(testing::kSmallCampaignYaml, "small.yaml");
   const CampaignResults r = RunCampaigns(s, 3);
