@@ -38,7 +38,7 @@ class ExportCli : public ::testing::Test {
 
 TEST_F(ExportCli, EveryTableReadByPandasEqualsTheHdf5Datasets) {
   RunCampaign();
-  for (const std::string table : {"runs", "anova", "bias"}) {
+  for (const std::string table : {"runs", "anova", "bias", "models", "cv"}) {
     for (const std::string format : {"csv", "json"}) {
       const auto r = RunVodoe("export '" + Results() + "' --table " + table + " --format " + format + " --out '" + dir_ +
                                   "/" + table + "." + format + "'",

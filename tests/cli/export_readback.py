@@ -3,6 +3,8 @@
 datasets of the results file, read with h5py (tests/cli/export_cli_test.cc runs it).
 
 usage: export_readback.py RESULTS.h5 DIR   (DIR holds runs.csv, runs.json, anova.csv, …)
+The models and cv tables are computed from the file, not stored: they are checked CSV against
+JSON, and the models table's cell truths against the flights' generator truth.
 Prints one line per check that failed and exits 1, or prints "ok: …" and exits 0.
 """
 import json
@@ -35,7 +37,7 @@ results, folder = sys.argv[1], sys.argv[2]
 f = h5py.File(results, "r")
 n = int(f.attrs["flights"])
 tables = {}
-for name in ("runs", "anova", "bias"):
+for name in ("runs", "anova", "bias", "models", "cv"):
     # round_trip: pandas' default fast float parser may be off by an ulp.
     csv = pd.read_csv(f"{folder}/{name}.csv", float_precision="round_trip")
     with open(f"{folder}/{name}.json") as fh:
@@ -180,9 +182,34 @@ for q in ("N_x", "K_y", "N_z"):
     rows_js = js[(js["quantity"] == q) & js["cell"].isna()]
     check(len(rows_js) == 1, f"bias: JSON pooled row of {q}")
 
+# models and cv: the CSV and the JSON hold the same cells; every (prediction) row's truth is a
+# true value the flights of the file were generated with, and every such value has its row.
+for name in ("models", "cv"):
+    csv, js = tables[name]
+    for column in csv.columns:
+        for i in range(min(len(csv), len(js))):
+            a, b = csv[column].iloc[i], js[column].iloc[i]
+            numeric = isinstance(a, (int, float, np.integer, np.floating)) and not isinstance(a, bool)
+            ok = same(a, b) if numeric and (b is None or isinstance(b, (int, float))) else (
+                (pd.isna(a) and b is None) or str(a) == str(b))
+            check(ok, f"{name}: {column} row {i}: csv {a!r} json {b!r}")
+models = tables["models"][0]
+pred = models[models["term"] == "(prediction)"]
+check(len(pred) > 0, "models: no (prediction) rows")
+for q in sorted(set(pred["response"])):
+    term, axis = q.rsplit("_", 1)
+    a, t = "xyz".index(axis), terms.index(term)
+    want = sorted({float(truth[i, a, t]) for i in range(n) if status[i] == "completed" and known[i, a]})
+    got = sorted(set(float(v) for v in pred[pred["response"] == q]["truth"]))
+    check(got == want, f"models: cell truths of {q} {got} are not the flights' {want}")
+cv = tables["cv"][0]
+check(set(cv["scheme"]) == {"loo", "kfold"}, "cv: schemes")
+check((cv["family"] == "parametric").all(), "cv: family")
+
 if failures:
     for line in failures[:40]:
         print(line)
     print(f"{len(failures)} checks failed")
     sys.exit(1)
-print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows")
+print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows, "
+      f"{len(models)} model rows, {len(cv)} cv rows")
