@@ -10,25 +10,12 @@
 #include <stdexcept>
 
 #include "results/gnuplot_figure.h"
+#include "results/html_text.h"
 
 namespace vodoe::results {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Num(double v, int digits = 3) {
   if (!std::isfinite(v)) return "–";
@@ -140,9 +127,9 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
   const std::string missing = DrawPowerCost(plan, png, gnuplot);
 
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan: " << Escape(plan.scenario)
-    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan: " << Escape(plan.scenario) << "</h1>\n"
-    << "<p class=\"verdict\">" << Escape(plan.verdict) << "</p>\n<p>" << plan.candidates.size() << " candidates, "
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan: " << HtmlEscape(plan.scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan: " << HtmlEscape(plan.scenario) << "</h1>\n"
+    << "<p class=\"verdict\">" << HtmlEscape(plan.verdict) << "</p>\n<p>" << plan.candidates.size() << " candidates, "
     << plan.campaigns << " Monte Carlo campaigns each (" << plan.flights_flown << " distinct flights simulated), F tests at "
     << "alpha " << Num(plan.alpha) << ", target power " << Num(plan.target)
     << ". Candidates that differ only in their replicates per cell share their flights.</p>\n"
@@ -151,25 +138,25 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
     << "<th class=\"text\">reaches the target</th></tr>\n";
   for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
     const doe::PlanCandidateResult& c = plan.candidates[i];
-    h << "<tr" << (static_cast<int>(i) == plan.chosen ? " class=\"chosen\"" : "") << "><td class=\"text\">" << Escape(c.name)
+    h << "<tr" << (static_cast<int>(i) == plan.chosen ? " class=\"chosen\"" : "") << "><td class=\"text\">" << HtmlEscape(c.name)
       << "</td><td>" << c.flights << "</td><td>" << Num(c.flight_minutes) << "</td><td>" << c.replicates
-      << "</td><td class=\"text\">" << c.anova_model << "</td><td class=\"text\">" << Escape(c.worst_source) << "</td><td>"
+      << "</td><td class=\"text\">" << c.anova_model << "</td><td class=\"text\">" << HtmlEscape(c.worst_source) << "</td><td>"
       << Num(c.worst_power) << "</td><td class=\"text\">" << (c.reaches_target ? "yes" : "no") << "</td></tr>\n";
   }
   h << "</table>\n<h2>Power against cost</h2>\n";
   if (missing.empty()) {
     h << "<img src=\"figures/plan_power_cost.png\" alt=\"power against flight minutes\">\n";
   } else {
-    h << "<p class=\"missing\">Not drawn: " << Escape(missing) << ".</p>\n";
+    h << "<p class=\"missing\">Not drawn: " << HtmlEscape(missing) << ".</p>\n";
   }
   h << "<p>Filled points with Wilson 95 % bars: the Monte Carlo power of each named source; open circles: the analytic "
        "(noncentral F) power from the candidate's own flights; dashed: the target.</p>\n";
   for (const doe::PlanCandidateResult& c : plan.candidates) {
-    h << "<h2>" << Escape(c.name) << "</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">source</th>"
+    h << "<h2>" << HtmlEscape(c.name) << "</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">source</th>"
       << "<th class=\"text\">role</th><th class=\"text\">true effect</th><th>MC power</th><th>± se</th><th>analytic</th>"
       << "<th>analytic (true means)</th><th>campaigns</th></tr>\n";
     for (const doe::PlanSourceResult& s : c.sources) {
-      h << "<tr><td class=\"text\">" << Escape(s.response) << "</td><td class=\"text\">" << Escape(s.source)
+      h << "<tr><td class=\"text\">" << HtmlEscape(s.response) << "</td><td class=\"text\">" << HtmlEscape(s.source)
         << "</td><td class=\"text\">" << (s.named ? "named: power" : "null: type-I error") << "</td><td class=\"text\">"
         << doe::TrueEffectName(s.truth) << "</td><td>" << Num(s.mc_power) << "</td><td>" << Num(s.mc_se, 2) << "</td><td>"
         << Num(s.analytic_power) << "</td><td>" << Num(s.analytic_power_true) << "</td><td>" << s.analysed << "</td></tr>\n";
@@ -179,7 +166,7 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
       h << "<table><tr><th class=\"text\">fitted term</th><th>flights</th><th>bias</th><th>RMSE</th><th>rel. bias</th>"
            "<th>rel. RMSE</th></tr>\n";
       for (const doe::PlanTermResult& t : c.terms) {
-        h << "<tr><td class=\"text\">" << Escape(t.response) << "</td><td>" << t.flights << "</td><td>" << Num(t.bias)
+        h << "<tr><td class=\"text\">" << HtmlEscape(t.response) << "</td><td>" << t.flights << "</td><td>" << Num(t.bias)
           << "</td><td>" << Num(t.rmse) << "</td><td>" << Num(t.rel_bias) << "</td><td>" << Num(t.rel_rmse) << "</td></tr>\n";
       }
       h << "</table>\n";

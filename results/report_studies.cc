@@ -8,6 +8,7 @@
 #include "doe/identification_bias.h"
 #include "doe/model_building_study.h"
 #include "doe/scenario.h"
+#include "results/html_text.h"
 #include "results/report_statistics.h"
 
 namespace vodoe::results {
@@ -20,23 +21,9 @@ std::string Num(double v) {
   return buffer;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 // A table cell; its text (names from the results file) is escaped.
 std::string Td(const std::string& text, bool left = false) {
-  return (left ? "<td class=\"text\">" : "<td>") + Escape(text) + "</td>";
+  return (left ? "<td class=\"text\">" : "<td>") + HtmlEscape(text) + "</td>";
 }
 
 }  // namespace
@@ -75,12 +62,12 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results) {
     }
     h << "<p><b>Finding.</b> ";
     if (h2.size() == 1) {
-      h << Escape(best->first.first) << " with u = " << Escape(best->first.second) << " identifies the input channel with a mean "
+      h << HtmlEscape(best->first.first) << " with u = " << HtmlEscape(best->first.second) << " identifies the input channel with a mean "
         << "relative H2 error of " << Num(best->second) << ".";
     } else {
-      h << "Closest to the true input channel: " << Escape(best->first.first) << " with u = "
-        << Escape(best->first.second) << " (mean relative H2 error " << Num(best->second)
-        << "); farthest: " << Escape(worst->first.first) << " with u = " << Escape(worst->first.second) << " (" << Num(worst->second) << ", " << Num(worst->second / best->second)
+      h << "Closest to the true input channel: " << HtmlEscape(best->first.first) << " with u = "
+        << HtmlEscape(best->first.second) << " (mean relative H2 error " << Num(best->second)
+        << "); farthest: " << HtmlEscape(worst->first.first) << " with u = " << HtmlEscape(worst->first.second) << " (" << Num(worst->second) << ", " << Num(worst->second / best->second)
         << " times as large).";
       for (const char* method : {"po-moesp", "moesp"}) {
         const auto vo = h2.find({method, "vo_position"}), truth = h2.find({method, "true_position"});
@@ -125,9 +112,9 @@ std::string TransformSection(const doe::CampaignResults& results, double alpha) 
        "likelihood on the pooled campaigns). Red: the truth does not depend on the source (type-I error, expected "
        "near α); green: it does (power). A response with a value ≤ 0 is not analysed under log or Box–Cox (n/a). "
        "The analysis.anova.transform of this run is <b>"
-    << Escape(results.anova_transform) << "</b>. All rows: <code>vodoe export --table anova</code>.</p>\n"
+    << HtmlEscape(results.anova_transform) << "</b>. All rows: <code>vodoe export --table anova</code>.</p>\n"
     << "<table><tr><th class=\"text\">response</th><th class=\"text\">source</th><th class=\"text\">truth</th>";
-  for (const std::string& n : names) h << "<th>" << Escape(n) << "</th>";
+  for (const std::string& n : names) h << "<th>" << HtmlEscape(n) << "</th>";
   h << "<th>Box–Cox λ</th></tr>\n";
   // Per transform: Σ |type-I − α| and Σ power, with their counts, for the finding.
   std::vector<double> dev(names.size(), 0.0), power(names.size(), 0.0);
@@ -165,7 +152,7 @@ std::string TransformSection(const doe::CampaignResults& results, double alpha) 
   }
   h << "</table>\n<p><b>Finding.</b> ";
   for (std::size_t k = 0; k < names.size(); ++k) {
-    h << (k ? "; " : "") << Escape(names[k]) << ": mean |type-I error − α| " << (dev_n[k] ? Num(dev[k] / dev_n[k]) : "–")
+    h << (k ? "; " : "") << HtmlEscape(names[k]) << ": mean |type-I error − α| " << (dev_n[k] ? Num(dev[k] / dev_n[k]) : "–")
       << " over " << dev_n[k] << " null source(s), mean power " << (power_n[k] ? Num(power[k] / power_n[k]) : "–")
       << " over " << power_n[k] << " active";
   }
@@ -191,8 +178,8 @@ std::string ModelBuildingSection(const doe::CampaignResults& results) {
   }
   h << "<p class=\"note\">Chapter 4 on each of the " << study.campaigns
     << " campaigns: the ANOVA of the main effects of the campaign's fitted noise terms selects the terms ("
-    << Escape(study.rule) << ")"
-    << (study.split_factor.empty() ? std::string() : ", least squares in natural units per level of " + Escape(study.split_factor))
+    << HtmlEscape(study.rule) << ")"
+    << (study.split_factor.empty() ? std::string() : ", least squares in natural units per level of " + HtmlEscape(study.split_factor))
     << ". Against the generator's models"
     << (study.coefficient_truth_known ? "" : " (not known for this noise source: only the cell predictions are compared)")
     << ": how often each term is selected, and the coefficient's bias and RMSE over the campaigns, an unselected term "
@@ -234,12 +221,12 @@ std::string ModelBuildingSection(const doe::CampaignResults& results) {
     h << "Mean RMSE of the re-fitted models' predictions at the design cells, relative to the true cell value: ";
     bool first = true;
     for (const auto& [response, v] : relative) {
-      h << (first ? "" : ", ") << Escape(response) << " " << Num(v.first / v.second);
+      h << (first ? "" : ", ") << HtmlEscape(response) << " " << Num(v.first / v.second);
       first = false;
     }
     h << ".";
   }
-  for (const std::string& note : study.notes) h << " " << Escape(note) << ".";
+  for (const std::string& note : study.notes) h << " " << HtmlEscape(note) << ".";
   h << "</p>\n";
   // Cross-validation: does CV on one campaign estimate the error on the next one?
   double loo_ratio = 0.0, in_ratio = 0.0;

@@ -11,25 +11,12 @@
 #include <stdexcept>
 
 #include "results/gnuplot_figure.h"
+#include "results/html_text.h"
 
 namespace vodoe::results {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Num(double v, int digits = 3) {
   if (!std::isfinite(v)) return "–";
@@ -256,37 +243,37 @@ std::string WriteSweepReport(const SweepSummary& s, const std::string& out_dir, 
   }
 
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe sweep: " << Escape(s.scenario)
-    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe sweep: " << Escape(s.scenario) << "</h1>\n<p>"
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe sweep: " << HtmlEscape(s.scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe sweep: " << HtmlEscape(s.scenario) << "</h1>\n<p>"
     << s.variants.size() << " variants (" << (s.zip ? "axes paired, zip" : "grid of the axes") << "), " << s.campaigns
     << " Monte Carlo campaign" << (s.campaigns == 1 ? "" : "s") << " per variant. The numbers are in summary.csv and "
     << "summary.h5 beside this page.</p>\n<h2>Axes</h2>\n<table><tr><th class=\"text\">key</th><th class=\"text\">values</th></tr>\n";
   for (const doe::SweepAxis& a : s.axes) {
     std::string values;
     for (const std::string& v : a.values) values += (values.empty() ? "" : ", ") + v;
-    h << "<tr><td class=\"text\">" << Escape(a.key) << "</td><td class=\"text\">" << Escape(values) << "</td></tr>\n";
+    h << "<tr><td class=\"text\">" << HtmlEscape(a.key) << "</td><td class=\"text\">" << HtmlEscape(values) << "</td></tr>\n";
   }
   h << "</table>\n<h2>Variants</h2>\n<table><tr><th class=\"text\">variant</th>";
-  for (const doe::SweepAxis& a : s.axes) h << "<th>" << Escape(a.label) << "</th>";
+  for (const doe::SweepAxis& a : s.axes) h << "<th>" << HtmlEscape(a.label) << "</th>";
   h << "<th>seed</th><th>flights</th><th>not completed</th><th>identifications failed</th></tr>\n";
   for (const SweepVariantInfo& v : s.variants) {
     const bool has_report = fs::exists(dir / v.name / "report.html", ec);
     h << "<tr><td class=\"text\">"
-      << (has_report ? "<a href=\"" + Escape(v.name) + "/report.html\">" + Escape(v.name) + "</a>" : Escape(v.name))
+      << (has_report ? "<a href=\"" + HtmlEscape(v.name) + "/report.html\">" + HtmlEscape(v.name) + "</a>" : HtmlEscape(v.name))
       << "</td>";
-    for (const std::string& value : v.values) h << "<td>" << Escape(value) << "</td>";
+    for (const std::string& value : v.values) h << "<td>" << HtmlEscape(value) << "</td>";
     h << "<td>" << v.seed << "</td><td>" << v.flights << "</td><td>" << v.not_completed << "</td><td>" << v.ident_failed
       << "</td></tr>\n";
   }
   h << "</table>\n<h2>Figures</h2>\n";
   for (const Figure& f : figures) {
-    h << "<h3>" << Escape(f.title) << "</h3>\n";
+    h << "<h3>" << HtmlEscape(f.title) << "</h3>\n";
     if (f.drawn) {
-      h << "<img src=\"figures/" << f.name << ".png\" alt=\"" << Escape(f.title) << "\">\n";
+      h << "<img src=\"figures/" << f.name << ".png\" alt=\"" << HtmlEscape(f.title) << "\">\n";
     } else {
-      h << "<p class=\"missing\">Not drawn: " << Escape(f.missing) << ".</p>\n";
+      h << "<p class=\"missing\">Not drawn: " << HtmlEscape(f.missing) << ".</p>\n";
     }
-    h << "<p>" << Escape(f.caption) << "</p>\n";
+    h << "<p>" << HtmlEscape(f.caption) << "</p>\n";
   }
   h << "<h2>Rejection rates and errors per variant</h2>\n<p>Power (green) where the truth has the source's effect, "
        "type-I error (red) where it has not; ± is the Monte Carlo standard error √(p(1−p)/n). Bias and RMSE are "
@@ -295,8 +282,8 @@ std::string WriteSweepReport(const SweepSummary& s, const std::string& out_dir, 
        "<th>± se</th><th>campaigns</th><th>rel. bias</th><th>rel. RMSE</th></tr>\n";
   for (const SweepRow& r : s.rows) {
     const std::string cls = r.truth == "active" ? "power" : r.truth == "null" ? "typeone" : "";
-    h << "<tr><td class=\"text\">" << Escape(s.variants[static_cast<std::size_t>(r.variant)].name)
-      << "</td><td class=\"text\">" << Escape(r.response) << "</td><td class=\"text\">" << Escape(r.source)
+    h << "<tr><td class=\"text\">" << HtmlEscape(s.variants[static_cast<std::size_t>(r.variant)].name)
+      << "</td><td class=\"text\">" << HtmlEscape(r.response) << "</td><td class=\"text\">" << HtmlEscape(r.source)
       << "</td><td class=\"text\">" << r.truth << "</td><td" << (cls.empty() ? "" : " class=\"" + cls + "\"") << ">"
       << Num(r.power) << "</td><td>" << Num(r.mc_se, 2) << "</td><td>" << r.analysed << "</td><td>" << Num(r.rel_bias)
       << "</td><td>" << Num(r.rel_rmse) << "</td></tr>\n";
