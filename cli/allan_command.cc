@@ -140,7 +140,7 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
     ci = estimation::ComputeConfidenceIntervals(Eigen::VectorXd(), r, ci_options);
   } else {
     const results::CsvTable table = results::CsvTable::Read(path, {.numeric = {column}, .text = {}});
-    const Eigen::VectorXd y = table.Numeric(column);  // throws naming file:line on NaN, Inf, text
+    const Eigen::Map<const Eigen::VectorXd> y = table.NumericView(column);  // throws naming file:line on NaN, Inf
     if (y.size() == 0) throw std::invalid_argument("Column '" + column + "' of " + path + " has no samples.");
     try {
       r = estimation::ComputeAllanVariance(y, rate, options);

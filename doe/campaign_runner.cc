@@ -110,7 +110,7 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 }
 
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                                SharedFlightPaths* paths) {
+                                SharedFlightPaths* paths, const sim::Trajectory* reference) {
   const sim::FlightSpec spec = CampaignFlightSpec(scenario, design, unit);
   sim::FlightOptions options = scenario.simulation.flight;
   // The analysis never reads the motion-capture series; keeping it only costs memory (it is 16×
@@ -123,7 +123,7 @@ FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, 
     record = *paths->PathOf(spec);
     sim::DrawVoError(record, spec, options);
   } else {
-    record = sim::SimulateFlight(spec, options);
+    record = sim::SimulateFlight(spec, options, reference);
   }
   FlightResult f = AnalyzeFlight(record, scenario.analysis);
   const DesignRun& run = design.runs[static_cast<std::size_t>(unit.run_index)];
@@ -149,11 +149,13 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
   for (const FlightUnit& u : units) {
     if (!have.count({u.campaign, design.runs[static_cast<std::size_t>(u.run_index)].run})) todo.push_back(u);
   }
-  // Bad input is the same for every campaign: find it before any thread starts.
-  std::set<int> checked;
+  // Bad input is the same for every campaign: find it before any thread starts. The checked
+  // reference of each design point is flown by all its units.
+  std::map<int, sim::Trajectory> references;
   for (const FlightUnit& u : todo) {
-    if (!checked.insert(u.run_index).second) continue;
-    sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, u), scenario.simulation.flight);
+    if (references.count(u.run_index)) continue;
+    references.emplace(u.run_index,
+                       sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, u), scenario.simulation.flight));
   }
 
   // Flights are the parallel unit; Eigen does not thread inside them (EIGEN_DONT_PARALLELIZE),
@@ -170,7 +172,7 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
     if (stop.load(std::memory_order_relaxed)) continue;
     const auto k = static_cast<std::size_t>(i);
     try {
-      fresh[k] = SimulateAndAnalyze(scenario, design, todo[k], &paths);
+      fresh[k] = SimulateAndAnalyze(scenario, design, todo[k], &paths, &references.at(todo[k].run_index));
       if (on_flight_done) {
         const std::lock_guard<std::mutex> lock(callback);
         on_flight_done(fresh[k]);

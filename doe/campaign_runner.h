@@ -70,8 +70,9 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 // that leaves the arena) throws std::invalid_argument, as it would for every campaign.
 // With flight.reuse: cell the path comes from `paths` (RunFlights passes one for the whole run;
 // without it the unit's base path is flown here) and the unit draws its own VO error on it.
+// `reference` (may be null) is the unit's sim::BuildFlightTrajectory, built once per design point.
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                                SharedFlightPaths* paths = nullptr);
+                                SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
 
 // Every unit of the shard that is not in `done`; returns `done` plus the new flights, sorted.
 // `on_flight_done` (may be empty) is called once per new flight, serialised (never two at once),

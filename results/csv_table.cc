@@ -196,22 +196,26 @@ std::size_t CsvTable::ColumnIndex(const std::string& name) const {
   throw std::runtime_error(source_name_ + ": no column named '" + name + "' (columns: " + KnownColumns(header_) + ")");
 }
 
-Eigen::VectorXd CsvTable::Numeric(const std::string& name, bool allow_non_finite) const {
+Eigen::Map<const Eigen::VectorXd> CsvTable::NumericView(const std::string& name, bool allow_non_finite) const {
   const Column& c = columns_[ColumnIndex(name)];
-  Eigen::VectorXd values(static_cast<Eigen::Index>(rows_));
-  if (c.numeric) {
-    std::copy(c.numbers.begin(), c.numbers.end(), values.data());
-    if (!allow_non_finite && !values.allFinite()) {
-      for (std::size_t r = 0; r < rows_; ++r) {
-        if (!std::isfinite(c.numbers[r])) {
-          throw std::runtime_error(Where(source_name_, LineOfRow(r)) + ": column '" + name +
-                                   "' holds the non-finite value '" + NonFinite(c.numbers[r]) +
-                                   "'; remove or interpolate the sample");
-        }
+  if (!c.numeric) throw std::logic_error("CsvTable: column '" + name + "' of " + source_name_ + " was not kept as numbers");
+  const Eigen::Map<const Eigen::VectorXd> values(c.numbers.data(), static_cast<Eigen::Index>(rows_));
+  if (!allow_non_finite && !values.allFinite()) {
+    for (std::size_t r = 0; r < rows_; ++r) {
+      if (!std::isfinite(c.numbers[r])) {
+        throw std::runtime_error(Where(source_name_, LineOfRow(r)) + ": column '" + name +
+                                 "' holds the non-finite value '" + NonFinite(c.numbers[r]) +
+                                 "'; remove or interpolate the sample");
       }
     }
-    return values;
   }
+  return values;
+}
+
+Eigen::VectorXd CsvTable::Numeric(const std::string& name, bool allow_non_finite) const {
+  const Column& c = columns_[ColumnIndex(name)];
+  if (c.numeric) return NumericView(name, allow_non_finite);
+  Eigen::VectorXd values(static_cast<Eigen::Index>(rows_));
   if (!c.text) throw std::logic_error("CsvTable: column '" + name + "' of " + source_name_ + " was not kept when read");
   std::uint64_t begin = 0;
   for (std::size_t r = 0; r < rows_; ++r) {

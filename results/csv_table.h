@@ -59,6 +59,9 @@ class CsvTable {
   // `allow_non_finite`, naming the file, line and column; std::logic_error for a column that
   // was not kept.
   Eigen::VectorXd Numeric(const std::string& name, bool allow_non_finite = false) const;
+  // The same numbers without a copy (a 10^6-row column is 8 MB), valid while the table lives,
+  // for a column kept as numbers (CsvColumns::numeric); std::logic_error for any other.
+  Eigen::Map<const Eigen::VectorXd> NumericView(const std::string& name, bool allow_non_finite = false) const;
   // Several numeric columns as a matrix, one column per name, in the order given.
   Eigen::MatrixXd NumericColumns(const std::vector<std::string>& names) const;
   // A column as text, surrounding quotes removed; std::logic_error for a column not kept as text.

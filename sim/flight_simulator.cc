@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,8 +107,8 @@ Trajectory BuildFlightTrajectory(const FlightSpec& spec, const FlightOptions& o)
   return traj;
 }
 
-FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o) {
-  FlightRecord rec = SimulateFlightPath(spec, o);
+FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& o, const Trajectory* reference) {
+  FlightRecord rec = SimulateFlightPath(spec, o, reference);
   DrawVoError(rec, spec, o);
   return rec;
 }
@@ -120,8 +121,9 @@ void DrawVoError(FlightRecord& rec, const FlightSpec& spec, const FlightOptions&
   rec.vo_position = rec.vo_truth + rec.vo_error;
 }
 
-FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& o) {
-  const Trajectory traj = BuildFlightTrajectory(spec, o);
+FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& o, const Trajectory* reference) {
+  std::optional<Trajectory> built;
+  const Trajectory& traj = reference != nullptr ? *reference : built.emplace(BuildFlightTrajectory(spec, o));
   FlightRecord rec;
   rec.spec = spec;
   rec.planned_duration = traj.Duration();

@@ -113,7 +113,10 @@ struct FlightRecord {
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();  // m, at the end of the flight
 };
 
-FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& options);
+// `reference`, when given, is the trajectory BuildFlightTrajectory(spec, options) returned, flown
+// as it is: a campaign flies every design point hundreds of times and builds and checks its
+// reference once (the arena and feasibility checks sample the whole trajectory every 10 ms).
+FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& options, const Trajectory* reference = nullptr);
 
 // The two halves of SimulateFlight, for flights whose path is shared by several replicates
 // (doe's flight.reuse: cell): SimulateFlightPath flies the spec and fills everything but the VO
@@ -121,7 +124,8 @@ FlightRecord SimulateFlight(const FlightSpec& spec, const FlightOptions& options
 // `spec` — its stream key and generator parameters, error.rate set to options.vo.rate — on the
 // VO-rate truth and yaw of a path record and sets record.spec = that spec. SimulateFlight(spec)
 // is DrawVoError(SimulateFlightPath(spec), spec) exactly.
-FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& options);
+FlightRecord SimulateFlightPath(const FlightSpec& spec, const FlightOptions& options,
+                                const Trajectory* reference = nullptr);
 void DrawVoError(FlightRecord& record, const FlightSpec& spec, const FlightOptions& options);
 
 // The reference trajectory a spec flies with these options, after the arena and feasibility

@@ -183,14 +183,18 @@ double AllanEdf(AllanEstimator estimator, int alpha, std::int64_t m, std::int64_
 
 namespace {
 
-// Riley–Greenhall's loop on the detrended m-averages x: difference until δ < 0.25 (or d = 2).
-void LagOneExponent(Eigen::VectorXd x, int& alpha, double* delta_out) {
+// Riley–Greenhall's loop on the detrended m-averages x[0..n): difference until δ < 0.25 (or
+// d = 2). In place, without temporaries: at m = 1 the series is as long as the input, and the
+// three n-vectors per difference the direct form allocated were most of `vodoe allan`'s memory
+// traffic (and, fresh from the kernel, its page faults). The mean is removed in place before the
+// lag-1 sums; the next difference of the centred values equals that of the raw ones.
+void LagOneExponent(double* x, Eigen::Index n, int& alpha, double* delta_out) {
   int d = 0;
   while (true) {
-    const double mean = x.mean();
-    const Eigen::VectorXd c = x.array() - mean;
+    Eigen::Map<Eigen::VectorXd> c(x, n);
+    c.array() -= c.mean();
     const double denominator = c.squaredNorm();
-    const double r1 = denominator > 0.0 ? c.head(c.size() - 1).dot(c.tail(c.size() - 1)) / denominator : 0.0;
+    const double r1 = denominator > 0.0 ? c.head(n - 1).dot(c.tail(n - 1)) / denominator : 0.0;
     const double delta = r1 / (1.0 + r1);
     if (delta < kDeltaThreshold || d >= kMaxDifferences) {
       alpha = static_cast<int>(-std::round(2.0 * delta)) - 2 * d;
@@ -198,8 +202,8 @@ void LagOneExponent(Eigen::VectorXd x, int& alpha, double* delta_out) {
       if (delta_out != nullptr) *delta_out = delta;
       return;
     }
-    const Eigen::VectorXd diff = x.tail(x.size() - 1) - x.head(x.size() - 1);
-    x = diff;
+    for (Eigen::Index i = 0; i + 1 < n; ++i) x[i] = x[i + 1] - x[i];
+    --n;
     ++d;
   }
 }
@@ -217,7 +221,7 @@ bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std
   design.col(0).setOnes();
   design.col(1) = Eigen::VectorXd::LinSpaced(points, 0.0, static_cast<double>(points - 1));
   x -= design * design.colPivHouseholderQr().solve(x);
-  LagOneExponent(std::move(x), alpha, delta);
+  LagOneExponent(x.data(), x.size(), alpha, delta);
   return true;
 }
 
@@ -238,10 +242,11 @@ LagOneNoiseIdentifier::LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::Vecto
   }
 }
 
-bool LagOneNoiseIdentifier::Identify(std::int64_t m, int& alpha, double* delta) const {
+bool LagOneNoiseIdentifier::Identify(std::int64_t m, int& alpha, double* delta) {
   const Eigen::Index points = (sum_.size() - 1) / m;
   if (points < kMinIdentificationPoints) return false;
-  Eigen::VectorXd x(points);
+  if (scratch_.size() < points) scratch_.resize(points);
+  Eigen::Map<Eigen::VectorXd> x(scratch_.data(), points);
   const double inv_m = 1.0 / static_cast<double>(m);
   for (Eigen::Index i = 0; i < points; ++i) x[i] = (sum_[(i + 1) * m] - sum_[i * m]) * inv_m;
   // Remove the least-squares line a + b·i in closed form: i about its mean ī = (P − 1)/2, whose
@@ -255,7 +260,7 @@ bool LagOneNoiseIdentifier::Identify(std::int64_t m, int& alpha, double* delta) 
   for (Eigen::Index i = 0; i < points; ++i) x[i] -= x_mean + slope * (static_cast<double>(i) - i_mean);
   const double largest = x.cwiseAbs().maxCoeff();
   if (largest > 0.0 && std::isfinite(largest)) x /= largest;
-  LagOneExponent(std::move(x), alpha, delta);
+  LagOneExponent(x.data(), points, alpha, delta);
   return true;
 }
 

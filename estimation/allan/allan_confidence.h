@@ -58,11 +58,13 @@ bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std
 class LagOneNoiseIdentifier {
  public:
   explicit LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::VectorXd>& samples);
-  // As IdentifyNoiseExponent(samples, m, alpha, delta).
-  bool Identify(std::int64_t m, int& alpha, double* delta = nullptr) const;
+  // As IdentifyNoiseExponent(samples, m, alpha, delta). Not const: the m-averages are formed
+  // in one scratch buffer kept across calls (an identifier serves one thread).
+  bool Identify(std::int64_t m, int& alpha, double* delta = nullptr);
 
  private:
-  Eigen::VectorXd sum_;  // S_0 = 0, S_{k+1} = S_k + (y_k − ȳ)·scale
+  Eigen::VectorXd sum_;      // S_0 = 0, S_{k+1} = S_k + (y_k − ȳ)·scale
+  Eigen::VectorXd scratch_;  // the m-averages of the current Identify
 };
 
 // The interval on a variance with `edf` degrees of freedom at two-sided `confidence`.

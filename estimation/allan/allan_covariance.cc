@@ -4,6 +4,10 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <omp.h>
 
 namespace vodoe::estimation {
 
@@ -106,19 +110,30 @@ void OverlappingSums(const PairSums& s, const DiscreteTerms& d, std::int64_t mi,
   }
   if (!d.gm) return;
   // Geometric tails: c(d) = tail · φ^{d − 2m_i} to the right, tail · φ^{−d − 2m_j} to the left.
+  // Their terms fall monotonically away from the overlap (|c| by φ a lag, and the pair count
+  // never grows), so what is left of a tail is below the current term / (1 − φ²) in s2 and
+  // / (1 − φ) in s1: each tail stops once that is below kTailTolerance of the sum — beneath
+  // long double's own rounding — instead of running over all ~N lags (a 10^6-sample series
+  // took 10^6 lags × every pair of τ, a second of `vodoe allan --fit`).
+  constexpr long double kTailTolerance = 1e-21L;
+  const long double rest_s2 = 1.0L / (1.0L - d.phi * d.phi), rest_s1 = 1.0L / (1.0L - d.phi);
+  long double s1_magnitude = std::fabs(s1);
+  const auto add = [&](long double n, long double c) {
+    s2 += n * c * c;
+    s1 += n * c;
+    s1_magnitude += std::fabs(n * c);
+    return n * c * c * rest_s2 <= kTailTolerance * s2 &&
+           (d.ramp == 0.0 || std::fabs(n * c) * rest_s1 <= kTailTolerance * s1_magnitude);
+  };
   long double c = s.tail();
   for (std::int64_t lag = 2 * mi; lag <= hi; ++lag, c *= d.phi) {
     if (lag < lo) continue;
-    const long double n = count(lag);
-    s2 += n * c * c;
-    s1 += n * c;
+    if (add(count(lag), c)) break;
   }
   c = s.tail();
   for (std::int64_t lag = -2 * mj; lag >= lo; --lag, c *= d.phi) {
     if (lag > hi) continue;
-    const long double n = count(lag);
-    s2 += n * c * c;
-    s1 += n * c;
+    if (add(count(lag), c)) break;
   }
 }
 
@@ -170,8 +185,19 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
 
   const Eigen::Index count = static_cast<Eigen::Index>(m.size());
   Eigen::MatrixXd cov(count, count);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
   for (Eigen::Index i = 0; i < count; ++i) {
-    for (Eigen::Index j = i; j < count; ++j) {
+    for (Eigen::Index j = i; j < count; ++j) pairs.emplace_back(i, j);
+  }
+  // The pairs are independent, and a pair of long τ costs O(m_i + m_j) exact long double sums
+  // (most of `vodoe allan --fit` on 10^6 samples): threads share them when nothing outside runs
+  // in parallel (a campaign's flights already do). Each entry is computed alone, so the matrix
+  // does not depend on the thread count.
+  const std::int64_t pair_count = static_cast<std::int64_t>(pairs.size());
+#pragma omp parallel for schedule(dynamic) if (!omp_in_parallel() && largest > 4096)
+  for (std::int64_t pair = 0; pair < pair_count; ++pair) {
+    {
+      const auto [i, j] = pairs[static_cast<std::size_t>(pair)];
       const std::int64_t mi = m[static_cast<std::size_t>(i)], mj = m[static_cast<std::size_t>(j)];
       const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
       const PairSums sums(d, table, mi, mj);

@@ -23,6 +23,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kBrentBits = 40;
 // T_B within this relative distance of τ_min or τ_max counts as "at the edge of the τ range".
 constexpr double kEdgeRelative = 1e-3;
+// Smallest Cholesky pivot L_jj² of a subset's unit-diagonal normal matrix solved that way
+// (SolveNonNegative); below it the pivoted QR is used.
+constexpr double kCholeskyPivot = 1e-8;
 // Relative step of the central difference ∂σ²/∂T_B (the closed form is smooth; error ~ step²).
 constexpr double kTbStep = 1e-4;
 
@@ -52,41 +55,74 @@ struct LinearSolution {
   double cost = std::numeric_limits<double>::infinity();
 };
 
-// Non-negative weighted LS over the used columns by enumerating active sets (≤ 16).
+// Non-negative weighted LS over the used columns by enumerating active sets (≤ 15 of ≤ 4 columns).
+// One Householder QR of the whitened, column-scaled n × m basis, A = Q R, turns every subset S into
+// a problem of m rows: ‖A_S x − b‖² = ‖R_S x − (Qᵀb)₁‖² + ‖(Qᵀb)₂‖², with R_S the columns S of R
+// (same singular values as A_S, so the same rank decisions). The profile over T_B calls this
+// ~100 times per reweighting pass, so each subset is a fixed-size ≤ 4 × 4 QR on the stack.
 LinearSolution SolveNonNegative(const Problem& p, const Eigen::MatrixXd& g, const Eigen::VectorXd& sqrt_w) {
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kColumns, kColumns>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kColumns, 1>;
   const Eigen::VectorXd b = sqrt_w.cwiseProduct(p.avar);
-  Eigen::MatrixXd a = sqrt_w.asDiagonal() * g;
-  Eigen::Vector4d scale = Eigen::Vector4d::Ones();
+  int used[kColumns];
+  int m = 0;
   for (int j = 0; j < kColumns; ++j) {
-    const double norm = a.col(j).norm();
-    if (norm > 0.0) {
-      scale[j] = norm;
-      a.col(j) /= norm;
-    }
+    if (p.use[j]) used[m++] = j;
   }
+  const Eigen::Index n = g.rows();
+  Eigen::MatrixXd a(n, m);
+  double scale[kColumns];
+  for (int c = 0; c < m; ++c) {
+    a.col(c) = sqrt_w.cwiseProduct(g.col(used[c]));
+    const double norm = a.col(c).norm();
+    scale[c] = norm > 0.0 ? norm : 1.0;
+    a.col(c) /= scale[c];
+  }
+  const Eigen::HouseholderQR<Eigen::MatrixXd> full(a);
+  const Eigen::VectorXd qtb = full.householderQ().transpose() * b;
+  const Eigen::Index r_rows = std::min<Eigen::Index>(n, m);
+  const Small r = full.matrixQR().topRows(r_rows).triangularView<Eigen::Upper>();
+  const SmallVector c_head = qtb.head(r_rows);
+  const double floor_cost = qtb.tail(n - r_rows).squaredNorm();
+  const Small r_t_r = r.transpose() * r;
+  const SmallVector r_t_c = r.transpose() * c_head;
+
   LinearSolution best;
   best.cost = b.squaredNorm();  // the empty set
-  std::vector<int> used;
-  for (int j = 0; j < kColumns; ++j) {
-    if (p.use[j]) used.push_back(j);
-  }
-  const int subsets = 1 << used.size();
-  for (int mask = 1; mask < subsets; ++mask) {
-    std::vector<int> cols;
-    for (std::size_t j = 0; j < used.size(); ++j) {
-      if (mask & (1 << j)) cols.push_back(used[j]);
+  for (int mask = 1; mask < (1 << m); ++mask) {
+    int cols[kColumns];
+    int k = 0;
+    for (int c = 0; c < m; ++c) {
+      if (mask & (1 << c)) cols[k++] = c;
     }
-    Eigen::MatrixXd sub(a.rows(), static_cast<Eigen::Index>(cols.size()));
-    for (std::size_t j = 0; j < cols.size(); ++j) sub.col(static_cast<Eigen::Index>(j)) = a.col(cols[j]);
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(sub);
-    if (qr.rank() < sub.cols()) continue;
-    const Eigen::VectorXd x = qr.solve(b);
+    Small sub(r_rows, k);
+    Small gram(k, k);
+    SmallVector rhs(k);
+    for (int c = 0; c < k; ++c) {
+      sub.col(c) = r.col(cols[c]);
+      rhs[c] = r_t_c[cols[c]];
+      for (int e = 0; e < k; ++e) gram(c, e) = r_t_r(cols[c], cols[e]);
+    }
+    // The subset's normal equations R_Sᵀ R_S x = R_Sᵀ c by Cholesky (the columns have unit norm,
+    // so the pivots L_jj² lie in (0, 1]); where a pivot falls below kCholeskyPivot the subset is
+    // ill-conditioned and the column-pivoting QR of R_S decides its rank and solution, as for
+    // every subset before (the Cholesky is ~10× cheaper, and its error ε·cond² stays below 1e-8
+    // relative where it is used).
+    SmallVector x;
+    const Eigen::LLT<Small> llt(gram);
+    if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().array().square().minCoeff() > kCholeskyPivot) {
+      x = llt.solve(rhs);
+    } else {
+      const Eigen::ColPivHouseholderQR<Small> qr(sub);
+      if (qr.rank() < k) continue;
+      x = qr.solve(c_head);
+    }
     if ((x.array() < 0.0).any()) continue;
-    const double cost = (sub * x - b).squaredNorm();
+    const double cost = floor_cost + (sub * x - c_head).squaredNorm();
     if (cost < best.cost) {
       best.cost = cost;
       best.theta.setZero();
-      for (std::size_t j = 0; j < cols.size(); ++j) best.theta[cols[j]] = x[static_cast<Eigen::Index>(j)] / scale[cols[j]];
+      for (int c = 0; c < k; ++c) best.theta[used[cols[c]]] = x[c] / scale[cols[c]];
     }
   }
   return best;

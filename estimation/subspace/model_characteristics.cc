@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <boost/math/tools/minima.hpp>
@@ -41,8 +42,15 @@ class SingularValueSweep {
     if (!fixed_) return FrequencyResponseSingularValues(model_, omega);
     const std::complex<double> z = std::polar(1.0, omega);
     const Eigen::Matrix3cd zi_a = z * Eigen::Matrix3cd::Identity() - a_;
-    const Eigen::Matrix3cd g = c_ * zi_a.partialPivLu().solve(b_) + d_;
-    return Eigen::JacobiSVD<Eigen::Matrix3cd>(g).singularValues();
+    // (e^{jω}I − A)⁻¹ by cofactors: A is stable, so e^{jω}I − A is far from singular on the
+    // unit circle, and Eigen's generic triangular solves cost more than the whole 3 × 3 inverse.
+    const Eigen::Matrix3cd g = c_ * (zi_a.inverse() * b_) + d_;
+    // σᵢ(G) = √λᵢ(GᴴG): the Hermitian eigenproblem of 3 × 3 is a third of the Jacobi SVD's
+    // work; squaring costs σ₃ a relative accuracy of ε·(σ₁/σ₃)², far below what the
+    // characteristics are compared at.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3cd> eig(g.adjoint() * g, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);  // increasing
+    return Eigen::VectorXd(Eigen::Vector3d(std::sqrt(lambda[2]), std::sqrt(lambda[1]), std::sqrt(lambda[0])));
   }
 
  private:

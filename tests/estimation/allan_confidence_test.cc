@@ -106,7 +106,7 @@ TEST(AllanConfidenceTest, CumulativeSumIdentificationEqualsTheDirectDefinition) 
   for (const auto* terms : {&white, &walk, &markov, &mixed}) {
     Eigen::VectorXd y = testing::SimulateRateSeries(*terms, 10.0, 50000, ++seed);
     y.array() += 1e3;  // an offset, which neither path may depend on
-    const LagOneNoiseIdentifier fast(y);
+    LagOneNoiseIdentifier fast(y);
     for (std::int64_t m = 1; m <= 4096; m *= 2) {
       int direct_alpha = 99, fast_alpha = 99;
       double direct_delta = -9.0, fast_delta = -9.0;
