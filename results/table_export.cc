@@ -1,5 +1,6 @@
 #include "results/table_export.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -230,7 +231,7 @@ void WriteCsvField(std::ostream& out, const ExportCell& cell) {
 }  // namespace
 
 const std::vector<std::string>& ExportTableNames() {
-  static const std::vector<std::string> names = {"runs", "anova", "bias", "models", "cv"};
+  static const std::vector<std::string> names = {"runs", "anova", "bias", "models", "cv", "interpolation"};
   return names;
 }
 
@@ -367,27 +368,82 @@ ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::Mo
   return t;
 }
 
-ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options) {
-  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, ScenarioOf(results, "cv"), options);
+ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options,
+                          const doe::PredictorCrossValidationOptions& predictor) {
+  const doe::Scenario scenario = ScenarioOf(results, "cv");
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(results, scenario, options);
   ExportTable t;
-  t.columns = {"family", "response", "yf", "scheme", "k", "cv_rmse", "in_sample_rmse", "actual_rmse", "campaigns"};
+  t.columns = {"family", "response", "yf", "scheme", "k", "cv_rmse", "in_sample_rmse", "actual_rmse", "campaigns",
+               "pairs", "unstable"};
+  const ExportCell null{std::monostate{}};
   for (const doe::CrossValidation& v : study.cross_validation) {
     t.rows.push_back({ExportCell(std::string("parametric")), ExportCell(v.response),
-                      v.split_level.empty() ? ExportCell(std::monostate{}) : ExportCell(v.split_level),
-                      ExportCell(v.scheme), ExportCell(static_cast<long long>(v.k)), Real(v.cv_rmse),
-                      Real(v.in_sample_rmse), Real(v.actual_rmse), ExportCell(static_cast<long long>(v.campaigns))});
+                      v.split_level.empty() ? null : ExportCell(v.split_level), ExportCell(v.scheme),
+                      ExportCell(static_cast<long long>(v.k)), Real(v.cv_rmse), Real(v.in_sample_rmse), Real(v.actual_rmse),
+                      ExportCell(static_cast<long long>(v.campaigns)), null, null});
+  }
+  // The Kalman predictors (doe/predictor_cross_validation.h): cv_rmse the mean E_abs of the held-out
+  // predictors, in_sample_rmse of the in-sample ones on the same flights, actual_rmse of the true
+  // model's predictor there (the floor), in m.
+  const doe::PredictorCrossValidation pcv = doe::RunPredictorCrossValidation(results, scenario, predictor);
+  for (const doe::PredictorValidation& v : pcv.rows) {
+    t.rows.push_back({ExportCell(std::string("predictor")), ExportCell(v.response), null, ExportCell(v.scheme),
+                      ExportCell(static_cast<long long>(v.k)), Real(v.held_out), Real(v.in_sample), Real(v.truth),
+                      ExportCell(static_cast<long long>(v.campaigns)), ExportCell(static_cast<long long>(v.pairs)),
+                      ExportCell(static_cast<long long>(v.unstable))});
+  }
+  return t;
+}
+
+ExportTable ExportInterpolationTable(const doe::CampaignResults& results,
+                                     const doe::MatrixInterpolationStudyOptions& options) {
+  const doe::MatrixInterpolationStudy study =
+      doe::RunMatrixInterpolationStudy(results, ScenarioOf(results, "interpolation"), options);
+  std::size_t order = 0;
+  for (const doe::InterpolationLevel& l : study.levels) order = std::max({order, l.eig_abs_mean.size(), l.eig_abs_true.size()});
+  ExportTable t;
+  t.columns = {"method", "input", "basis", "tav", "held_out", "campaigns", "predictor_stable", "predictor_stable_rate",
+               "a_stable_rate", "mean_predictor_radius", "true_predictor_radius", "mean_linear_entries"};
+  for (std::size_t i = 1; i <= order; ++i) {
+    for (const char* what : {"true", "mean", "rmse"}) t.columns.push_back("eig_abs_" + std::to_string(i) + "_" + what);
+  }
+  for (const char* c : {"compared", "median_rel_h2_error", "median_rel_h2_noise_error", "median_rel_freq_error", "threshold"}) {
+    t.columns.push_back(c);
+  }
+  const auto element = [](const std::vector<double>& v, std::size_t i) {
+    return i < v.size() ? Real(v[i]) : ExportCell(std::monostate{});
+  };
+  for (const doe::InterpolationLevel& l : study.levels) {
+    std::vector<ExportCell> row = {ExportCell(study.method), ExportCell(study.input), ExportCell(l.basis), Real(l.tav),
+                                   ExportCell(static_cast<long long>(l.held_out)), ExportCell(static_cast<long long>(l.campaigns)),
+                                   ExportCell(static_cast<long long>(l.predictor_stable)), Real(l.predictor_stable_rate),
+                                   Real(l.a_stable_rate), Real(l.mean_predictor_radius), Real(l.true_predictor_radius),
+                                   Real(l.mean_linear_entries)};
+    for (std::size_t i = 0; i < order; ++i) {
+      row.push_back(element(l.eig_abs_true, i));
+      row.push_back(element(l.eig_abs_mean, i));
+      row.push_back(element(l.eig_abs_rmse, i));
+    }
+    row.push_back(ExportCell(static_cast<long long>(l.compared)));
+    row.push_back(Real(l.median_rel_h2_error));
+    row.push_back(Real(l.median_rel_h2_noise_error));
+    row.push_back(Real(l.median_rel_freq_error));
+    row.push_back(Real(study.threshold));
+    t.rows.push_back(std::move(row));
   }
   return t;
 }
 
 ExportTable ExportNamedTable(const std::string& results_path, const std::string& name,
-                             const doe::ModelBuildingOptions& model_building) {
+                             const doe::ModelBuildingOptions& model_building,
+                             const doe::PredictorCrossValidationOptions& predictor) {
   if (name == "runs") return ExportRunsTable(results_path);
   if (name == "anova") return ExportAnovaTable(ReadCampaignHdf5(results_path));
   if (name == "bias") return ExportBiasTable(ReadCampaignHdf5(results_path));
   if (name == "models") return ExportModelsTable(ReadCampaignHdf5(results_path), model_building);
-  if (name == "cv") return ExportCvTable(ReadCampaignHdf5(results_path), model_building);
-  throw std::invalid_argument("There is no table '" + name + "'; give one of runs, anova, bias, models, cv.");
+  if (name == "cv") return ExportCvTable(ReadCampaignHdf5(results_path), model_building, predictor);
+  if (name == "interpolation") return ExportInterpolationTable(ReadCampaignHdf5(results_path), predictor.interpolation);
+  throw std::invalid_argument("There is no table '" + name + "'; give one of runs, anova, bias, models, cv, interpolation.");
 }
 
 void WriteTableCsv(const ExportTable& table, std::ostream& out) {

@@ -20,7 +20,21 @@
 //          prediction against the cell's true value. rule and split name the selection.
 //   cv     doe::CrossValidation of the same models: family ("parametric"), response, yf, scheme
 //          ("loo", "kfold"), k, cv_rmse, in_sample_rmse, actual_rmse (against the next campaign),
-//          campaigns.
+//          campaigns; then the Kalman predictors (doe::RunPredictorCrossValidation, family
+//          "predictor"): response E_abs (eq. 3.70) or E_abs_x … per axis, scheme "flight" (k 1:
+//          the predictor of another flight of the cell) or "tav_level" (k = TAV levels: the
+//          interpolation fitted without the level), cv_rmse the mean E_abs of the held-out
+//          predictors, in_sample_rmse of the flights' own (or the all-level interpolation) on the
+//          same flights, actual_rmse of the true model's predictor (the floor; null when unknown
+//          or unstable), campaigns the test campaigns, pairs and unstable the (model, flight)
+//          pairs averaged and those left out with an unstable held-out predictor (null for
+//          parametric rows). Flies the test campaigns again (max_campaigns of them).
+//   interpolation doe::RunMatrixInterpolationStudy (eq. 4.71–4.74 re-run on every campaign): per
+//          basis ("identified", "output"), TAV level and held_out (0/1) — campaigns,
+//          predictor_stable (count) and predictor_stable_rate of A − K C, a_stable_rate,
+//          mean_predictor_radius, true_predictor_radius, mean_linear_entries, eig_abs_I_true /
+//          _mean / _rmse, compared, median_rel_h2_error, median_rel_h2_noise_error,
+//          median_rel_freq_error, threshold.
 //
 //   ExportTable t = ExportRunsTable("out/results.h5");
 //   WriteTableCsv(t, std::cout);
@@ -37,7 +51,9 @@
 #include <vector>
 
 #include "doe/campaign_result.h"
+#include "doe/matrix_interpolation_study.h"
 #include "doe/model_building_study.h"
+#include "doe/predictor_cross_validation.h"
 
 namespace vodoe::results {
 
@@ -49,7 +65,7 @@ struct ExportTable {
   std::vector<std::vector<ExportCell>> rows;  // each of columns.size() cells
 };
 
-// The names `vodoe export --table` accepts, in its order: runs, anova, bias, models, cv.
+// The names `vodoe export --table` accepts, in its order: runs, anova, bias, models, cv, interpolation.
 const std::vector<std::string>& ExportTableNames();
 
 // Reads the file generically (see above). Throws CampaignFileError (results/campaign_store.h)
@@ -59,12 +75,17 @@ ExportTable ExportAnovaTable(const doe::CampaignResults& results);
 ExportTable ExportBiasTable(const doe::CampaignResults& results);
 
 ExportTable ExportModelsTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {});
-ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {});
+ExportTable ExportCvTable(const doe::CampaignResults& results, const doe::ModelBuildingOptions& options = {},
+                          const doe::PredictorCrossValidationOptions& predictor = {});
+ExportTable ExportInterpolationTable(const doe::CampaignResults& results,
+                                     const doe::MatrixInterpolationStudyOptions& options = {});
 // The table called `name` of the results file; throws std::invalid_argument for a name that is
 // not one of ExportTableNames, or a table this file (or this version) does not hold.
-// `model_building` sets the selection rule and split of the models table.
+// `model_building` sets the selection rule and split of the models table, `predictor` the
+// predictor rows of the cv table and (its .interpolation) the interpolation table.
 ExportTable ExportNamedTable(const std::string& results_path, const std::string& name,
-                             const doe::ModelBuildingOptions& model_building = {});
+                             const doe::ModelBuildingOptions& model_building = {},
+                             const doe::PredictorCrossValidationOptions& predictor = {});
 
 // RFC 4180 CSV: a header line, fields with a comma, quote or line break quoted.
 void WriteTableCsv(const ExportTable& table, std::ostream& out);

@@ -38,7 +38,7 @@ class ExportCli : public ::testing::Test {
 
 TEST_F(ExportCli, EveryTableReadByPandasEqualsTheHdf5Datasets) {
   RunCampaign();
-  for (const std::string table : {"runs", "anova", "bias", "models", "cv"}) {
+  for (const std::string table : {"runs", "anova", "bias", "models", "cv", "interpolation"}) {
     for (const std::string format : {"csv", "json"}) {
       const auto r = RunVodoe("export '" + Results() + "' --table " + table + " --format " + format + " --out '" + dir_ +
                                   "/" + table + "." + format + "'",
@@ -88,6 +88,16 @@ TEST_F(ExportCli, TablesNotHeldAndBadOptionsAreOneLineErrors) {
   EXPECT_EQ(rows[0]["family"], "parametric");
   EXPECT_EQ(rows[1]["scheme"], "kfold");
   EXPECT_EQ(rows[1]["k"], 2);
+  bool predictor = false;
+  for (const auto& row : rows) predictor = predictor || (row["family"] == "predictor" && row["scheme"] == "flight");
+  EXPECT_TRUE(predictor) << cv.out.substr(0, 400);
+  const auto interpolation = RunVodoe("export '" + Results() + "' --table interpolation --threshold 0", dir_);
+  ASSERT_EQ(interpolation.status, 0) << interpolation.err;
+  EXPECT_EQ(interpolation.out.rfind("method,input,basis,tav,held_out,campaigns,predictor_stable,predictor_stable_rate,", 0), 0u)
+      << interpolation.out.substr(0, 200);
+  const auto threshold = RunVodoe("export '" + Results() + "' --table interpolation --threshold -1", dir_);
+  EXPECT_EQ(threshold.status, 2);
+  EXPECT_NE(threshold.err.find("--threshold must be >= 0"), std::string::npos) << threshold.err;
   const auto folds = RunVodoe("export '" + Results() + "' --table cv --folds 1", dir_);
   EXPECT_EQ(folds.status, 2);
   EXPECT_NE(folds.err.find("--folds must be at least 2, not 1"), std::string::npos) << folds.err;
@@ -96,7 +106,7 @@ TEST_F(ExportCli, TablesNotHeldAndBadOptionsAreOneLineErrors) {
   EXPECT_EQ(testing::CountLines(rule.err), 1) << rule.err;
   const auto bad = RunVodoe("export '" + Results() + "' --table nope", dir_);
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("--table must be one of runs, anova, bias, models, cv, not 'nope'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--table must be one of runs, anova, bias, models, cv, interpolation, not 'nope'"), std::string::npos) << bad.err;
   const auto none = RunVodoe("export '" + Results() + "'", dir_);
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("give the table to export with --table"), std::string::npos) << none.err;

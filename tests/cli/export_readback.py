@@ -3,8 +3,10 @@
 datasets of the results file, read with h5py (tests/cli/export_cli_test.cc runs it).
 
 usage: export_readback.py RESULTS.h5 DIR   (DIR holds runs.csv, runs.json, anova.csv, …)
-The models and cv tables are computed from the file, not stored: they are checked CSV against
-JSON, and the models table's cell truths against the flights' generator truth.
+The models, cv and interpolation tables are computed from the file, not stored: they are checked
+CSV against JSON, the models table's cell truths against the flights' generator truth, and the
+interpolation table's count of stable predictors against the thesis' interpolation redone here
+with numpy on the identified matrices of the file.
 Prints one line per check that failed and exits 1, or prints "ok: …" and exits 0.
 """
 import json
@@ -37,7 +39,7 @@ results, folder = sys.argv[1], sys.argv[2]
 f = h5py.File(results, "r")
 n = int(f.attrs["flights"])
 tables = {}
-for name in ("runs", "anova", "bias", "models", "cv"):
+for name in ("runs", "anova", "bias", "models", "cv", "interpolation"):
     # round_trip: pandas' default fast float parser may be off by an ulp.
     csv = pd.read_csv(f"{folder}/{name}.csv", float_precision="round_trip")
     with open(f"{folder}/{name}.json") as fh:
@@ -184,7 +186,7 @@ for q in ("N_x", "K_y", "N_z"):
 
 # models and cv: the CSV and the JSON hold the same cells; every (prediction) row's truth is a
 # true value the flights of the file were generated with, and every such value has its row.
-for name in ("models", "cv"):
+for name in ("models", "cv", "interpolation"):
     csv, js = tables[name]
     for column in csv.columns:
         for i in range(min(len(csv), len(js))):
@@ -203,8 +205,52 @@ for q in sorted(set(pred["response"])):
     got = sorted(set(float(v) for v in pred[pred["response"] == q]["truth"]))
     check(got == want, f"models: cell truths of {q} {got} are not the flights' {want}")
 cv = tables["cv"][0]
-check(set(cv["scheme"]) == {"loo", "kfold"}, "cv: schemes")
-check((cv["family"] == "parametric").all(), "cv: family")
+parametric, predictor = cv[cv["family"] == "parametric"], cv[cv["family"] == "predictor"]
+check(set(cv["family"]) == {"parametric", "predictor"}, f"cv: families {set(cv['family'])}")
+check(set(parametric["scheme"]) == {"loo", "kfold"}, "cv: parametric schemes")
+check(set(predictor["scheme"]) == {"flight"}, f"cv: predictor schemes {set(predictor['scheme'])} (two TAV levels: flight only)")
+check(set(predictor["response"]) == {"E_abs", "E_abs_x", "E_abs_y", "E_abs_z"}, "cv: predictor responses")
+check(parametric["pairs"].isna().all() and (predictor["pairs"] > 0).all(), "cv: pairs")
+check(((predictor["cv_rmse"] > 0) & (predictor["in_sample_rmse"] > 0)).all(), "cv: predictor E_abs not positive")
+
+# interpolation: the identified-basis rows' stable counts against the interpolation of eq.
+# 4.71-4.74 redone with numpy on /flights/ident (entries whose TAV level means differ by more than
+# the threshold get the least-squares line, the others the mean), A - K C at every level.
+interp = tables["interpolation"][0]
+runs_table = tables["runs"][0]
+ident_ok = f["flights/ident/ok"][:].astype(bool)
+mats = {m: f[f"flights/ident/{m}"][:] for m in ("A", "C", "K")}
+threshold = float(interp["threshold"].iloc[0])
+levels = sorted(set(float(v) for v in runs_table["tav"]))
+stable = {v: 0 for v in levels}
+built = 0
+for c in sorted(set(runs_table["campaign"])):
+    idx = [i for i in range(n) if runs_table["campaign"].iloc[i] == c]
+    if not all(ident_ok[i] and status[i] == "completed" for i in idx):
+        continue
+    built += 1
+    x = np.array([float(runs_table["tav"].iloc[i]) for i in idx])
+
+    def fitted(m, at):
+        v = mats[m][idx]  # runs x rows x cols
+        means = np.array([v[x == lv].mean(axis=0) for lv in levels])
+        linear = means.max(axis=0) - means.min(axis=0) > threshold
+        xc = x - x.mean()
+        slope = np.tensordot(xc, v - v.mean(axis=0), axes=(0, 0)) / (xc @ xc)
+        line = v.mean(axis=0) + slope * (at - x.mean())
+        return np.where(linear, line, v.mean(axis=0))
+
+    for lv in levels:
+        a, k, cm = fitted("A", lv), fitted("K", lv), fitted("C", lv)
+        if max(abs(np.linalg.eigvals(a - k @ cm))) < 1.0:
+            stable[lv] += 1
+rows = interp[(interp["basis"] == "identified") & (interp["held_out"] == 0)]
+check(len(rows) == len(levels), f"interpolation: {len(rows)} identified-basis rows for {len(levels)} TAV levels")
+for _, row in rows.iterrows():
+    check(int(row["campaigns"]) == built, f"interpolation: {row['campaigns']} campaigns, numpy built {built}")
+    check(int(row["predictor_stable"]) == stable[float(row["tav"])],
+          f"interpolation: tav {row['tav']}: {row['predictor_stable']} stable, numpy {stable[float(row['tav'])]}")
+    check(0.0 <= float(row["predictor_stable_rate"]) <= 1.0, "interpolation: rate outside [0, 1]")
 
 if failures:
     for line in failures[:40]:
@@ -212,4 +258,4 @@ if failures:
     print(f"{len(failures)} checks failed")
     sys.exit(1)
 print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows, "
-      f"{len(models)} model rows, {len(cv)} cv rows")
+      f"{len(models)} model rows, {len(cv)} cv rows, {len(interp)} interpolation rows")
