@@ -500,6 +500,8 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
     << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a><a href=\"#anova\">ANOVA</a>"
        "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
        "<a href=\"#characteristics\">identified models</a><a href=\"#transforms\">transforms</a><a href=\"#ident-truth\">models vs truth</a>"
+       "<a href=\"#model-building\">model building</a><a href=\"#interpolation\">interpolation</a>"
+       "<a href=\"#predictor-cv\">predictor CV</a>"
        "<a href=\"#failures\">failed flights</a></nav>\n";
   ProvenanceSection(h, results);
   FiguresSection(h, figures, figures_dir, options.self_contained);
@@ -511,6 +513,8 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   h << TransformSection(results, options.alpha);
   h << IdentificationTruthSection(results);
   h << ModelBuildingSection(results);
+  h << InterpolationSection(results);
+  h << PredictorCrossValidationSection(results);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";
 

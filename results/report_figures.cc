@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "doe/matrix_interpolation_study.h"
 #include "doe/model_building_study.h"
 #include "doe/scenario.h"
 #include "results/gnuplot_figure.h"
@@ -809,6 +810,89 @@ void DrawModelSelection(const Context& ctx, ReportFigure& figure) {
   Draw(ctx, figure, s);
 }
 
+// ---- (i) Matrix interpolation in TAV re-run on every campaign (doe/matrix_interpolation_study.h)
+
+void DrawInterpolationStability(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  doe::Scenario scenario;
+  try {
+    scenario = doe::LoadScenarioText(r.scenario_text, r.scenario_name);
+  } catch (const std::exception&) {
+    throw NothingToDraw("the results hold no simulation scenario (logged flights)");
+  }
+  const doe::MatrixInterpolationStudy study = doe::RunMatrixInterpolationStudy(r, scenario, {});
+  if (study.campaigns == 0) throw NothingToDraw(study.notes.empty() ? "no identified campaign" : study.notes.front());
+  // One series per basis × (all levels | held out); x = the TAV level's index, bars side by side.
+  struct Series {
+    std::string title, color;
+    std::string basis;
+    bool held_out;
+  };
+  const std::vector<Series> series = {{"identified basis (the thesis)", "#d95f02", "identified", false},
+                                      {"output basis C = I", "#1b9e77", "output", false},
+                                      {"identified, level held out", "#fdb863", "identified", true},
+                                      {"output, level held out", "#80cdc1", "output", true}};
+  std::ostringstream data, radius;
+  std::vector<std::size_t> used;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    bool any = false;
+    for (std::size_t t = 0; t < study.tav_levels.size(); ++t) {
+      for (const doe::InterpolationLevel& l : study.levels) {
+        if (l.basis != series[k].basis || l.held_out != series[k].held_out || l.tav != study.tav_levels[t]) continue;
+        data << k << ' ' << t << ' ' << Num(l.predictor_stable_rate) << ' ' << l.predictor_stable << '/' << l.campaigns << '\n';
+        radius << k << ' ' << t << ' ' << Num(l.mean_predictor_radius) << ' ' << Num(l.true_predictor_radius) << '\n';
+        any = true;
+      }
+    }
+    data << "\n\n";
+    radius << "\n\n";
+    if (any) used.push_back(k);
+  }
+  if (used.empty()) throw NothingToDraw("no interpolated level");
+  const std::string dfile = ctx.workspace.WriteFile("interpolation_stable.dat", data.str());
+  const std::string rfile = ctx.workspace.WriteFile("interpolation_radius.dat", radius.str());
+  const double width = 0.8 / static_cast<double>(used.size());
+  std::string xtics = "set xtics (";
+  for (std::size_t t = 0; t < study.tav_levels.size(); ++t) {
+    xtics += (t ? ", " : "") + GnuplotString("TAV " + Num(study.tav_levels[t])) + " " + std::to_string(t);
+  }
+  xtics += ")\n";
+  std::string bars, marks;
+  for (std::size_t u = 0; u < used.size(); ++u) {
+    const std::size_t k = used[u];
+    const std::string shift = Num(-0.4 + width * (static_cast<double>(u) + 0.5));
+    bars += std::string(u ? ", \\\n     " : "") + GnuplotString(dfile) + " index " + std::to_string(k) + " using ($2 + " + shift +
+            "):3:(" + Num(width * 0.9) + ") with boxes fs solid 0.85 lc rgb " + GnuplotString(series[k].color) +
+            " title " + GnuplotString(series[k].title) + ", " + GnuplotString(dfile) + " index " + std::to_string(k) +
+            " using ($2 + " + shift + "):($3 + 0.03):4 with labels font \",9\" notitle";
+    marks += std::string(u ? ", \\\n     " : "") + GnuplotString(rfile) + " index " + std::to_string(k) + " using ($2 + " +
+             shift + "):3 with points pt 7 ps 1.4 lc rgb " + GnuplotString(series[k].color) + " title " +
+             GnuplotString(series[k].title);
+  }
+  const std::string xrange = "set xrange [-0.6:" + Num(static_cast<double>(study.tav_levels.size()) - 0.4) + "]\n";
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), 1500, 560) + "set multiplot layout 1,2 title " +
+      GnuplotString("TAV interpolation of the identified models, per campaign (" + std::to_string(study.campaigns) +
+                    " campaigns, threshold " + Num(study.threshold) + ")") +
+      "\n" + xtics + xrange + "set yrange [0:1.12]\nset ylabel \"share of campaigns with A - KC stable\"\n"
+      "set key outside bottom center horizontal font \",9\"\nset boxwidth " + Num(width * 0.9) + " absolute\nset title \"stable predictor\"\nplot " +
+      bars + "\nset yrange [*:*]\nset ylabel \"mean spectral radius of A - KC\"\nset title " +
+      GnuplotString(study.truth_known ? "spectral radius (1 = stability limit; x: the true model's)"
+                                      : "spectral radius (1 = stability limit)") +
+      "\nset key outside bottom center horizontal font \",9\"\nplot " + marks +
+      (study.truth_known ? ", \\\n     " + GnuplotString(rfile) + " index " + std::to_string(used.front()) +
+                               " using 2:4 with points pt 2 ps 2 lw 2 lc rgb \"black\" title \"true model\""
+                         : std::string()) +
+      ", 1 with lines dt 2 lc rgb \"#666666\" title \"stability limit\"\nunset multiplot\n";
+  figure.caption = "The identified A, B, C, K of each campaign's flights interpolated in TAV as in the thesis (eq. 4.71–4.74; "
+                   "an entry is linear when its level means differ by more than " + Num(study.threshold) +
+                   "), evaluated at each TAV level. Left: the share of campaigns whose interpolated Kalman predictor "
+                   "A − KC is stable (label: count); right: its mean spectral radius, with the true model's where known. "
+                   "Identified basis: the matrices as the identification returns them, whose state bases differ between "
+                   "flights; output basis: each model first transformed to C = I. Table: vodoe export --table interpolation.";
+  Draw(ctx, figure, s);
+}
+
 std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
                                             const std::string& gnuplot, double alpha) {
   struct Spec {
@@ -841,6 +925,11 @@ std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results,
         "Heat map of the share of campaigns whose re-fitted model of each noise term holds each candidate term", "",
         false, ""},
        &DrawModelSelection},
+      {{"interpolation_stability", "Matrix interpolation in TAV on every campaign",
+        "Bars of the share of campaigns whose interpolated predictor A - KC is stable at each TAV level, per state "
+        "basis, and its mean spectral radius",
+        "", false, ""},
+       &DrawInterpolationStability},
   };
   std::vector<ReportFigure> out;
   std::set<int> campaigns;

@@ -9,6 +9,9 @@
 //   rejection_rates             share of campaigns in which each ANOVA source was significant
 //   bias_distributions          box plots of fit/truth per term and axis (log axis, 1 = unbiased)
 //   characteristics_per_run     Δσ_B, σ_G max, e_max of every identified model, per run
+//   model_selection             share of campaigns whose re-fitted chapter-4 model holds each term
+//   interpolation_stability     share of campaigns whose TAV-interpolated predictor A − KC is
+//                               stable at each TAV level, per state basis, and its spectral radius
 // A figure that cannot be drawn (no gnuplot, gnuplot failed, nothing to draw) is returned with
 // `drawn` false and the reason, and any stale PNG of that name is removed.
 //

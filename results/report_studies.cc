@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "doe/identification_bias.h"
+#include "doe/matrix_interpolation_study.h"
 #include "doe/model_building_study.h"
+#include "doe/predictor_cross_validation.h"
 #include "doe/scenario.h"
 #include "results/html_text.h"
 #include "results/report_statistics.h"
@@ -256,6 +258,187 @@ std::string ModelBuildingSection(const doe::CampaignResults& results) {
     }
   }
   h << "</section>\n";
+  return h.str();
+}
+
+namespace {
+
+// "0.998, 0.97, 0.47" of a sorted |eig| vector.
+std::string List(const std::vector<double>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Num(v[i]);
+  return out.empty() ? "–" : out;
+}
+
+std::string Rate(int count, int of) {
+  return of ? Num(static_cast<double>(count) / of) + " (" + std::to_string(count) + "/" + std::to_string(of) + ")" : "–";
+}
+
+// A note as a sentence: its first letter capitalised.
+std::string Sentence(std::string note) {
+  if (!note.empty() && note[0] >= 'a' && note[0] <= 'z') note[0] = static_cast<char>(note[0] - 'a' + 'A');
+  return note;
+}
+
+bool ReadScenario(const doe::CampaignResults& results, doe::Scenario& scenario) {
+  try {
+    scenario = doe::LoadScenarioText(results.scenario_text, results.scenario_name);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::string InterpolationSection(const doe::CampaignResults& results) {
+  std::ostringstream h;
+  h << "<section id=\"interpolation\"><h2>Matrix interpolation in TAV re-run on every campaign</h2>\n";
+  doe::Scenario scenario;
+  if (!ReadScenario(results, scenario)) {
+    h << "<p>These results hold no simulation scenario (logged flights): the interpolation is re-run only on "
+         "simulated campaigns.</p></section>\n";
+    return h.str();
+  }
+  const doe::MatrixInterpolationStudy study = doe::RunMatrixInterpolationStudy(results, scenario, {});
+  if (study.campaigns == 0) {
+    h << "<p>No interpolation";
+    for (const std::string& note : study.notes) h << ": " << HtmlEscape(note);
+    h << ".</p></section>\n";
+    return h.str();
+  }
+  h << "<p class=\"note\">Per campaign, the identified A, B, C, K (" << HtmlEscape(study.method) << ", u = "
+    << HtmlEscape(study.input) << ") of its flights interpolated in " << HtmlEscape(study.tav_factor)
+    << " as the thesis did (eq. 4.71–4.74: an entry whose level means differ by more than " << Num(study.threshold)
+    << " gets the least-squares line, the others the mean of every flight), evaluated at every TAV level of the design, "
+       "over " << study.campaigns << " campaign(s). Two state bases: <i>identified</i>, the matrices as PO-MOESP / MOESP "
+       "return them — each flight in the basis of its own data's singular vectors, with arbitrary signs, so the entries "
+       "interpolated across flights mix bases (the thesis' procedure) — and <i>output</i>, every model first brought to "
+       "the unique basis where C = I (x' = C x), so that only the system is interpolated. "
+    << (study.truth_known ? "The truth is the generator's model at each TAV, seen from the identification input. "
+                          : "The VO error is not the state-space component alone, so there is no true model to compare with: "
+                            "only the stability is reported. ")
+    << "All rows: <code>vodoe export --table interpolation</code>.";
+  if (study.skipped_campaigns > 0) {
+    h << " " << study.skipped_campaigns << " campaign(s) left out (incomplete, or a flight whose identification failed).";
+  }
+  h << "</p>\n<table><tr><th class=\"text\">basis</th><th>TAV</th><th class=\"text\">fitted on</th><th>campaigns</th>"
+       "<th>A − KC stable</th><th>mean ρ(A − KC)</th><th>A stable</th><th>true ρ(A − KC)</th><th class=\"text\">|eig A| "
+       "interpolated (mean)</th><th class=\"text\">|eig A| true</th><th>median rel. H2 error</th></tr>\n";
+  for (const doe::InterpolationLevel& l : study.levels) {
+    h << "<tr>" << Td(l.basis, true) << Td(Num(l.tav)) << Td(l.held_out ? "other levels" : "all levels", true)
+      << Td(std::to_string(l.campaigns)) << Td(Rate(l.predictor_stable, l.campaigns)) << Td(Num(l.mean_predictor_radius))
+      << Td(Rate(l.a_stable, l.campaigns)) << Td(Num(l.true_predictor_radius)) << Td(List(l.eig_abs_mean), true)
+      << Td(List(l.eig_abs_true), true) << Td(Num(l.median_rel_h2_error)) << "</tr>\n";
+  }
+  h << "</table>\n<p><b>Finding.</b> ";
+  for (const char* basis : {"identified", "output"}) {
+    std::string rates;
+    for (const doe::InterpolationLevel& l : study.levels) {
+      if (l.basis != basis || l.held_out) continue;
+      rates += (rates.empty() ? "" : ", ") + Num(100.0 * l.predictor_stable_rate) + " % at TAV " + Num(l.tav);
+    }
+    if (rates.empty()) continue;
+    h << "In the " << basis << " basis the interpolated predictor A − KC is stable in " << rates << " of the campaigns";
+    std::string held;
+    for (const doe::InterpolationLevel& l : study.levels) {
+      if (l.basis != basis || !l.held_out) continue;
+      held += (held.empty() ? "" : ", ") + Num(100.0 * l.predictor_stable_rate) + " % at TAV " + Num(l.tav);
+    }
+    if (!held.empty()) h << " (fitted without the level: " << held << ")";
+    h << ". ";
+  }
+  if (study.truth_known) {
+    double worst = 0.0;
+    std::string where;
+    for (const doe::InterpolationLevel& l : study.levels) {
+      if (l.held_out || l.eig_abs_rmse.empty()) continue;
+      for (std::size_t i = 0; i < l.eig_abs_rmse.size(); ++i) {
+        if (l.eig_abs_rmse[i] > worst) {
+          worst = l.eig_abs_rmse[i];
+          where = l.basis + " basis, TAV " + Num(l.tav) + ", |eig " + std::to_string(i + 1) + "| " + Num(l.eig_abs_true[i]);
+        }
+      }
+    }
+    h << "The largest RMSE of an interpolated |eig A| against the truth is " << Num(worst) << " (" << HtmlEscape(where)
+      << "). ";
+    std::string unstable;
+    for (const doe::InterpolationLevel& l : study.levels) {
+      if (l.basis == "identified" && !l.held_out && l.true_predictor_radius >= 1.0) {
+        unstable += (unstable.empty() ? "" : ", ") + Num(l.tav) + " (ρ = " + Num(l.true_predictor_radius) + ")";
+      }
+    }
+    if (!unstable.empty()) {
+      h << "The true model's own A − KC is unstable at TAV " << unstable
+        << ": its innovation form is not a predictor there, so a stable interpolated predictor cannot equal it. ";
+    }
+  }
+  h << "A stable rate below 1 means that a Kalman predictor built from the campaign's interpolated model diverges at "
+       "that TAV, as the thesis' own does at 0.2 (ρ = 1.009).";
+  for (const std::string& note : study.notes) h << " " << HtmlEscape(Sentence(note)) << ".";
+  h << "</p>\n</section>\n";
+  return h.str();
+}
+
+std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns) {
+  std::ostringstream h;
+  h << "<section id=\"predictor-cv\"><h2>Cross-validation of the Kalman predictors</h2>\n";
+  doe::Scenario scenario;
+  if (!ReadScenario(results, scenario)) {
+    h << "<p>These results hold no simulation scenario (logged flights): the held-out flights cannot be flown "
+         "again.</p></section>\n";
+    return h.str();
+  }
+  doe::PredictorCrossValidation cv;
+  try {
+    cv = doe::RunPredictorCrossValidation(results, scenario, {.max_campaigns = max_campaigns, .threads = 0, .interpolation = {}});
+  } catch (const std::exception& e) {
+    h << "<p>The held-out flights could not be flown again: " << HtmlEscape(e.what()) << "</p></section>\n";
+    return h.str();
+  }
+  if (cv.rows.empty()) {
+    h << "<p>No cross-validation";
+    for (const std::string& note : cv.notes) h << ": " << HtmlEscape(note);
+    h << ".</p></section>\n";
+    return h.str();
+  }
+  h << "<p class=\"note\">The steady-state complete predictor (eq. 3.59–3.63) of the model identified on one flight ("
+    << HtmlEscape(cv.method) << ", u = " << HtmlEscape(cv.input) << "), run on a held-out flight of the same cell — the "
+    << HtmlEscape(cv.held_out_flight) << "'s — against the held-out flight's own predictor on it (in sample): E_abs of "
+       "eq. 3.70, ‖y − ŷ‖ over the outputs and |y − ŷ| per axis, mean over the flight, then over the (model, flight) "
+       "pairs; every predictor from x(0) = 0. "
+    << cv.campaigns << " test campaign(s), " << cv.flights_flown
+    << " flights flown again (the series are not stored; each flight is a pure function of its indices)."
+    << (cv.tav_basis.empty() ? "" : " <i>tav_level</i>: the campaign's models interpolated in TAV (" + cv.tav_basis +
+                                         " basis) without one level, at that level, against the interpolation on "
+                                         "every level.")
+    << " The true model's predictor, where it is known and stable on every pair, is the floor. <code>vodoe export "
+       "--table cv</code> (family <code>predictor</code>).</p>\n<table><tr><th class=\"text\">scheme</th><th "
+       "class=\"text\">response</th><th>held out, m</th><th>in sample, m</th><th>ratio</th><th>true predictor, m</th>"
+       "<th>pairs</th><th>left out (unstable)</th></tr>\n";
+  for (const doe::PredictorValidation& v : cv.rows) {
+    h << "<tr>" << Td(v.scheme, true) << Td(v.response, true) << Td(Num(v.held_out)) << Td(Num(v.in_sample))
+      << Td(Num(v.held_out / v.in_sample)) << Td(Num(v.truth)) << Td(std::to_string(v.pairs))
+      << Td(std::to_string(v.unstable)) << "</tr>\n";
+  }
+  h << "</table>\n<p><b>Finding.</b> ";
+  for (const doe::PredictorValidation& v : cv.rows) {
+    if (v.response != "E_abs" || v.pairs == 0) continue;
+    if (v.scheme == "flight") {
+      h << "A predictor identified on another flight of the same cell predicts a flight with E_abs " << Num(v.held_out)
+        << " m against " << Num(v.in_sample) << " m for the flight's own predictor (" << Num(v.held_out / v.in_sample)
+        << " times, over " << v.pairs << " pairs in " << v.campaigns << " campaign(s)): the in-sample E_abs the thesis "
+        << "reported per flight is " << (v.held_out > v.in_sample ? "optimistic" : "not optimistic") << " by "
+        << Num(std::abs(v.held_out / v.in_sample - 1.0) * 100.0) << " %. ";
+    } else {
+      h << "Interpolated at a TAV level left out of the fit, the predictor's E_abs is " << Num(v.held_out) << " m against "
+        << Num(v.in_sample) << " m with every level in the fit (" << Num(v.held_out / v.in_sample) << " times, "
+        << v.pairs << " flights); " << v.unstable << " held-out interpolation(s) gave an unstable predictor. ";
+    }
+    if (std::isfinite(v.truth)) h << "The true predictor reaches " << Num(v.truth) << " m on the same flights. ";
+  }
+  for (const std::string& note : cv.notes) h << HtmlEscape(Sentence(note)) << ". ";
+  h << "</p>\n</section>\n";
   return h.str();
 }
 

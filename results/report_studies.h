@@ -30,4 +30,17 @@ std::string TransformSection(const doe::CampaignResults& results, double alpha);
 // RMSE per response). Says so for logged flights (no generator) or no complete campaign.
 std::string ModelBuildingSection(const doe::CampaignResults& results);
 
+// The thesis' matrix interpolation in TAV re-run on every campaign
+// (doe/matrix_interpolation_study.h): per basis and TAV level (and held-out level) the share of
+// campaigns whose interpolated predictor A − K C is stable, ρ(A − K C), |eig A| against the truth
+// and the relative H2 error when the truth is known, with the finding and what the state basis
+// implies. Says so when there is no scenario, no TAV factor with two levels or no identified campaign.
+std::string InterpolationSection(const doe::CampaignResults& results);
+
+// The Kalman predictors' cross-validation (doe/predictor_cross_validation.h): E_abs (eq. 3.70) of
+// the predictor of another flight of the cell against the flight's own, and of the interpolation at
+// a held-out TAV level, per output axis, beside the true predictor's, with the finding. Flies the
+// first `max_campaigns` test campaigns again.
+std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns = 4);
+
 }  // namespace vodoe::results

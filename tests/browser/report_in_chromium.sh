@@ -11,7 +11,7 @@ vodoe=$1
 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
 # The figures of results/report_figures.h; each must be drawn and shown.
-figures=8
+figures=9
 rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "report_in_chromium: $*" >&2; exit 1; }

@@ -45,7 +45,7 @@ TEST(ReportCli, WritesThePageBesideTheResultsAndSaysWhatIsMissing) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["report"], (fs::path(dir) / "report.html").string());
   EXPECT_TRUE(j["figures"].empty());
-  ASSERT_EQ(j["missing_figures"].size(), 8u);
+  ASSERT_EQ(j["missing_figures"].size(), 9u);
   EXPECT_NE(j["missing_figures"][0].get<std::string>().find("no gnuplot executable was given"), std::string::npos);
   const std::string html = vodoe::testing::ReadWholeFile(dir + "/report.html");
   EXPECT_NE(html.find("ANOVA of campaign 1"), std::string::npos);
@@ -58,9 +58,12 @@ TEST(ReportCli, DrawsTheFiguresIntoOut) {
   const std::string h5 = WriteResults(dir);
   const auto r = RunVodoe("report '" + h5 + "' --out '" + dir + "/page'", dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  // Only the model building's figure is missing: these synthetic results hold no scenario.
+  // Only the model building's and the interpolation's figures are missing: these synthetic
+  // results hold no scenario.
   EXPECT_EQ(r.out, dir + "/page/report.html\nmissing figure model_selection: nothing to draw: the results hold no "
-                         "simulation scenario (logged flights have no generator to compare with)\n");
+                         "simulation scenario (logged flights have no generator to compare with)\nmissing figure "
+                         "interpolation_stability: nothing to draw: the results hold no simulation scenario (logged "
+                         "flights)\n");
   EXPECT_TRUE(fs::exists(dir + "/page/figures/allan_first_flight.png"));
 }
 

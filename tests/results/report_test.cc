@@ -32,10 +32,11 @@ const std::vector<std::string> kFigures = {"allan_first_flight",      "main_effe
                                            "main_effects_characteristics", "effects_normal_plot",
                                            "rejection_rates",         "bias_distributions",
                                            "characteristics_per_run"};
-// The one figure these synthetic results cannot have: the model building re-run needs the
-// scenario a campaign was simulated from (their scenario text is not one) and two complete
-// campaigns; the Chromium test (tests/browser) checks it drawn on a real run.
+// The figures these synthetic results cannot have: the model building and the matrix interpolation
+// re-run need the scenario a campaign was simulated from (their scenario text is not one); the
+// Chromium test (tests/browser) checks them drawn on a real run.
 const std::string kNotDrawnHere = "model_selection: nothing to draw";
+const std::string kAlsoNotDrawnHere = "interpolation_stability: nothing to draw";
 // A drawn figure of this report is tens of kB; an empty or truncated PNG is far smaller.
 constexpr std::uintmax_t kMinPngBytes = 10000;
 
@@ -153,8 +154,9 @@ TEST_F(ReportTest, FiguresAreValidPngsReferencedByThePage) {
   const ReportFiles files = WriteReportFiles(TwoCampaigns(), dir_.string());
   std::string missing;
   for (const auto& m : files.missing_figures) missing += m + "\n";
-  ASSERT_EQ(files.missing_figures.size(), 1u) << missing;
+  ASSERT_EQ(files.missing_figures.size(), 2u) << missing;
   EXPECT_EQ(files.missing_figures[0].rfind(kNotDrawnHere, 0), 0u) << missing;
+  EXPECT_EQ(files.missing_figures[1].rfind(kAlsoNotDrawnHere, 0), 0u) << missing;
   ASSERT_EQ(files.figures.size(), kFigures.size());
   const std::string html = Read(files.html);
   for (const std::string& name : kFigures) {
@@ -167,6 +169,7 @@ TEST_F(ReportTest, FiguresAreValidPngsReferencedByThePage) {
     EXPECT_NE(html.find("<img src=\"figures/" + name + ".png\" alt=\""), std::string::npos) << name;
   }
   EXPECT_NE(html.find("<li><b>model_selection.png</b>"), std::string::npos);
+  EXPECT_NE(html.find("<li><b>interpolation_stability.png</b>"), std::string::npos);
 }
 
 TEST_F(ReportTest, SelfContainedPageEmbedsEveryFigureAndWritesNoOtherFile) {
@@ -174,8 +177,9 @@ TEST_F(ReportTest, SelfContainedPageEmbedsEveryFigureAndWritesNoOtherFile) {
   ReportOptions options;
   options.self_contained = true;
   const ReportFiles files = WriteReportFiles(TwoCampaigns(), dir_.string(), options);
-  ASSERT_EQ(files.missing_figures.size(), 1u);
+  ASSERT_EQ(files.missing_figures.size(), 2u);
   EXPECT_EQ(files.missing_figures[0].rfind(kNotDrawnHere, 0), 0u) << files.missing_figures[0];
+  EXPECT_EQ(files.missing_figures[1].rfind(kAlsoNotDrawnHere, 0), 0u) << files.missing_figures[1];
   ASSERT_EQ(files.figures.size(), kFigures.size());
   // One file: no figures/ directory, nothing else beside the page.
   std::vector<std::string> written;
@@ -200,7 +204,7 @@ TEST_F(ReportTest, WithoutGnuplotThePageListsTheMissingFigures) {
   if (GnuplotAvailable()) WriteReport(r, dir_.string());  // leaves figures a later page must not keep
   const ReportFiles files = WriteReportFiles(r, dir_.string(), WithGnuplot("no-such-gnuplot"));
   EXPECT_TRUE(files.figures.empty());
-  ASSERT_EQ(files.missing_figures.size(), kFigures.size() + 1);  // and model_selection
+  ASSERT_EQ(files.missing_figures.size(), kFigures.size() + 2);  // and model_selection, interpolation_stability
   const std::string html = Read(files.html);
   EXPECT_NE(html.find("Figures not drawn"), std::string::npos);
   for (const std::string& name : kFigures) {
@@ -221,9 +225,10 @@ TEST_F(ReportTest, OneCampaignSaysRejectionRatesNeedMore) {
   const std::string html = Read(files.html);
   EXPECT_NE(html.find("rejection rates need two or more Monte Carlo campaigns"), std::string::npos);
   if (GnuplotAvailable()) {
-    ASSERT_EQ(files.missing_figures.size(), 2u);
+    ASSERT_EQ(files.missing_figures.size(), 3u);
     EXPECT_EQ(files.missing_figures[0].rfind("rejection_rates: nothing to draw", 0), 0u) << files.missing_figures[0];
     EXPECT_EQ(files.missing_figures[1].rfind(kNotDrawnHere, 0), 0u) << files.missing_figures[1];
+    EXPECT_EQ(files.missing_figures[2].rfind(kAlsoNotDrawnHere, 0), 0u) << files.missing_figures[2];
   }
 }
 
