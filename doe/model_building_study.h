@@ -20,8 +20,9 @@
 //   ModelBuildingStudy s = RunModelBuildingStudy(results, scenario, {});   // p < 0.05, split by YF
 //   for (const TermRecovery& t : s.terms) t.selected_rate …
 //
-// Cross-validation of the same models: CrossValidation below. Not here yet: the matrix
-// interpolation in TAV (eq. 4.71–4.74) of identified models, and the CV of the Kalman predictors.
+// Cross-validation of the same models: CrossValidation below. The matrix interpolation in TAV
+// (eq. 4.71–4.74) of the identified models is doe/matrix_interpolation_study.h, the CV of the
+// Kalman predictors doe/predictor_cross_validation.h.
 #pragma once
 
 #include <optional>
