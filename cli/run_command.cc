@@ -250,6 +250,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!vm["no-report"].as<bool>() && shard.count == 1) {
     results::ReportOptions report;
     report.alpha = scenario.analysis.anova.alpha;
+    report.threads = threads;
     report_path = results::WriteReport(results, dir.string(), report);
   }
 

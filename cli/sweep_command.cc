@@ -257,6 +257,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     if (report && shard.count == 1) {
       results::ReportOptions ro;
       ro.alpha = variant.scenario.analysis.anova.alpha;
+      ro.threads = threads;
       results::WriteReport(r, (dir / variant.name).string(), ro);
     }
     runs[v].flights = r.flights.size();

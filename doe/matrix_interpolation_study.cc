@@ -34,7 +34,7 @@ std::vector<double> EigAbs(const Eigen::MatrixXd& a) {
 
 // Sums over campaigns for one InterpolationLevel.
 struct LevelSums {
-  int campaigns = 0, predictor_stable = 0, a_stable = 0;
+  int campaigns = 0, predictor_stable = 0, a_stable = 0, eig_n = 0;
   double radius = 0.0, linear = 0.0;
   std::vector<double> eig_sum, eig_sq_error;
   std::vector<double> h2, h2_noise, freq;
@@ -226,6 +226,7 @@ MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& resu
             const estimation::InnovationForm& t = truth.at(level);
             const std::vector<double> eig = EigAbs(m.model.A), eig_true = EigAbs(t.model.A);
             if (eig.size() == eig_true.size()) {
+              ++s.eig_n;
               s.eig_sum.resize(eig.size(), 0.0);
               s.eig_sq_error.resize(eig.size(), 0.0);
               for (std::size_t i = 0; i < eig.size(); ++i) {
@@ -270,8 +271,8 @@ MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& resu
       l.true_predictor_radius = estimation::SpectralRadius(t.model.A - t.K * t.model.C);
       l.eig_abs_true = EigAbs(t.model.A);
       for (std::size_t i = 0; i < s.eig_sum.size(); ++i) {
-        l.eig_abs_mean.push_back(s.eig_sum[i] / s.campaigns);
-        l.eig_abs_rmse.push_back(std::sqrt(s.eig_sq_error[i] / s.campaigns));
+        l.eig_abs_mean.push_back(s.eig_sum[i] / s.eig_n);
+        l.eig_abs_rmse.push_back(std::sqrt(s.eig_sq_error[i] / s.eig_n));
       }
     }
     l.compared = static_cast<int>(s.h2.size());

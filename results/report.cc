@@ -514,7 +514,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   h << IdentificationTruthSection(results);
   h << ModelBuildingSection(results);
   h << InterpolationSection(results);
-  h << PredictorCrossValidationSection(results);
+  h << PredictorCrossValidationSection(results, 4, options.threads);
   FailuresSection(h, results);
   h << "</body>\n</html>\n";
 

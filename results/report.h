@@ -34,6 +34,8 @@ struct ReportOptions {
                                     // Lenth's margins; in (0, 1)
   bool self_contained = false;      // embed the figures in report.html (data: URIs) and write no
                                     // figures/ directory
+  int threads = 0;                  // OpenMP threads of the predictor cross-validation's flights
+                                    // (results/report_studies.h); 0: all cores
 };
 
 // Writes DIR/report.html and DIR/figures/ (only DIR/report.html when self-contained); returns the

@@ -380,7 +380,7 @@ std::string InterpolationSection(const doe::CampaignResults& results) {
   return h.str();
 }
 
-std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns) {
+std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns, int threads) {
   std::ostringstream h;
   h << "<section id=\"predictor-cv\"><h2>Cross-validation of the Kalman predictors</h2>\n";
   doe::Scenario scenario;
@@ -391,7 +391,7 @@ std::string PredictorCrossValidationSection(const doe::CampaignResults& results,
   }
   doe::PredictorCrossValidation cv;
   try {
-    cv = doe::RunPredictorCrossValidation(results, scenario, {.max_campaigns = max_campaigns, .threads = 0, .interpolation = {}});
+    cv = doe::RunPredictorCrossValidation(results, scenario, {.max_campaigns = max_campaigns, .threads = threads, .interpolation = {}});
   } catch (const std::exception& e) {
     h << "<p>The held-out flights could not be flown again: " << HtmlEscape(e.what()) << "</p></section>\n";
     return h.str();

@@ -40,7 +40,8 @@ std::string InterpolationSection(const doe::CampaignResults& results);
 // The Kalman predictors' cross-validation (doe/predictor_cross_validation.h): E_abs (eq. 3.70) of
 // the predictor of another flight of the cell against the flight's own, and of the interpolation at
 // a held-out TAV level, per output axis, beside the true predictor's, with the finding. Flies the
-// first `max_campaigns` test campaigns again.
-std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns = 4);
+// first `max_campaigns` test campaigns again, on `threads` OpenMP threads (0: all cores).
+std::string PredictorCrossValidationSection(const doe::CampaignResults& results, int max_campaigns = 4,
+                                            int threads = 0);
 
 }  // namespace vodoe::results
