@@ -134,9 +134,14 @@ TEST(PredictorCrossValidation, ThreeTavLevelsValidateTheInterpolationAtTheLevelL
   EXPECT_EQ(e->k, 3);
   EXPECT_GT(e->pairs + e->unstable, 0);
   EXPECT_LE(e->pairs + e->unstable, 6);  // the flights of the one test campaign
-  if (e->pairs > 0) {
-    EXPECT_TRUE(std::isfinite(e->held_out));
-    EXPECT_TRUE(std::isfinite(e->in_sample));
+  ASSERT_GT(e->pairs, 0);
+  EXPECT_TRUE(std::isfinite(e->held_out));
+  EXPECT_TRUE(std::isfinite(e->in_sample));
+  // The true model's predictor is the floor (measured: 0.0032 m against 0.082 m in sample). It is
+  // defined when no averaged pair lies at TAV 0.2, where the thesis' true A − K C is unstable.
+  if (std::isfinite(e->truth)) {
+    EXPECT_LT(e->truth, e->in_sample);
+    EXPECT_LT(e->truth, e->held_out);
   }
 }
 
