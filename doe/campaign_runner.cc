@@ -109,22 +109,24 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
   return spec;
 }
 
-FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                                SharedFlightPaths* paths, const sim::Trajectory* reference) {
+sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const FlightUnit& unit,
+                          SharedFlightPaths* paths, const sim::Trajectory* reference) {
   const sim::FlightSpec spec = CampaignFlightSpec(scenario, design, unit);
   sim::FlightOptions options = scenario.simulation.flight;
   // The analysis never reads the motion-capture series; keeping it only costs memory (it is 16×
   // the VO table). It changes nothing else: the samples are drawn either way.
   options.record_mocap = false;
-  sim::FlightRecord record;
-  if (scenario.simulation.reuse.mode == FlightReuse::kCell) {
-    std::optional<SharedFlightPaths> own;
-    if (!paths) paths = &own.emplace(options, scenario.simulation.reuse);
-    record = *paths->PathOf(spec);
-    sim::DrawVoError(record, spec, options);
-  } else {
-    record = sim::SimulateFlight(spec, options, reference);
-  }
+  if (scenario.simulation.reuse.mode != FlightReuse::kCell) return sim::SimulateFlight(spec, options, reference);
+  std::optional<SharedFlightPaths> own;
+  if (!paths) paths = &own.emplace(options, scenario.simulation.reuse);
+  sim::FlightRecord record = *paths->PathOf(spec);
+  sim::DrawVoError(record, spec, options);
+  return record;
+}
+
+FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
+                                SharedFlightPaths* paths, const sim::Trajectory* reference) {
+  const sim::FlightRecord record = FlyUnit(scenario, design, unit, paths, reference);
   FlightResult f = AnalyzeFlight(record, scenario.analysis);
   const DesignRun& run = design.runs[static_cast<std::size_t>(unit.run_index)];
   f.campaign = unit.campaign;

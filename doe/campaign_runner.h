@@ -70,7 +70,15 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 // that leaves the arena) throws std::invalid_argument, as it would for every campaign.
 // With flight.reuse: cell the path comes from `paths` (RunFlights passes one for the whole run;
 // without it the unit's base path is flown here) and the unit draws its own VO error on it.
-// `reference` (may be null) is the unit's sim::BuildFlightTrajectory, built once per design point.
+// The unit's flight record as SimulateAndAnalyze analyses it (no motion-capture series): flown,
+// or with flight.reuse: cell its path from `paths` (null: the unit's own base path is flown)
+// with the unit's own VO error. `reference` (may be null) is the unit's
+// sim::BuildFlightTrajectory, built once per design point. A flight is a pure function of the
+// unit, so a unit flown again (the predictor cross-validation) is the flight its results came from.
+sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const FlightUnit& unit,
+                          SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
+
+// FlyUnit, then AnalyzeFlight (doe/flight_analysis.h) and the unit's run-sheet labels.
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
                                 SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
 

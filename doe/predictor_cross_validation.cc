@@ -83,20 +83,6 @@ void Emit(PredictorCrossValidation& cv, const Sums& s, const std::string& scheme
 
 }  // namespace
 
-sim::FlightRecord FlyUnitAgain(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                               SharedFlightPaths& paths) {
-  // As SimulateAndAnalyze (doe/campaign_runner.cc) flies a unit before analysing it.
-  const sim::FlightSpec spec = CampaignFlightSpec(scenario, design, unit);
-  sim::FlightOptions options = scenario.simulation.flight;
-  options.record_mocap = false;
-  if (scenario.simulation.reuse.mode == FlightReuse::kCell) {
-    sim::FlightRecord record = *paths.PathOf(spec);
-    sim::DrawVoError(record, spec, options);
-    return record;
-  }
-  return sim::SimulateFlight(spec, options);
-}
-
 std::vector<double> PredictorAbsoluteErrors(const estimation::InnovationForm& model, const Eigen::MatrixXd& u,
                                             const Eigen::MatrixXd& y) {
   const Eigen::Index l = y.cols();
@@ -178,7 +164,7 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
     for (std::size_t i = 0; i < units.size(); ++i) {
       try {
-        const sim::FlightRecord record = FlyUnitAgain(scenario, design, units[i], paths);
+        const sim::FlightRecord record = FlyUnit(scenario, design, units[i], &paths);
         series[i].u = input == IdentInput::kTruePosition ? Eigen::MatrixXd(record.vo_truth) : Eigen::MatrixXd(record.vo_position);
         series[i].y = record.vo_error;
       } catch (const std::exception& e) {

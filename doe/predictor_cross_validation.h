@@ -79,12 +79,6 @@ struct PredictorCrossValidation {
 PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& results, const Scenario& scenario,
                                                      const PredictorCrossValidationOptions& options);
 
-// The series SimulateAndAnalyze analysed for `unit` (the same spec, path and VO error; MOCAP not
-// recorded), flown again. `paths` serves flight.reuse: cell (built with the scenario's flight
-// options and reuse settings).
-sim::FlightRecord FlyUnitAgain(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                               SharedFlightPaths& paths);
-
 // E_abs (eq. 3.70) of the complete predictor of `model` (A, B, C, K, D = 0) on (u, y) from
 // x_p(0) = 0: element 0 the mean of ‖y − ŷ‖₂, then the mean of |y_k − ŷ_k| per output. NaN
 // everywhere when A − K C is not stable.

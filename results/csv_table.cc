@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "doe/delimited_text.h"
+#include "estimation/huge_pages.h"
 
 namespace vodoe::results {
 namespace {
@@ -148,7 +149,11 @@ class CsvTable::Builder {
  private:
   static void Reserve(CsvTable& t, std::size_t rows) {
     for (auto& c : t.columns_) {
-      if (c.numeric) c.numbers.reserve(rows);
+      if (c.numeric) {
+        c.numbers.reserve(rows);
+        // The rows read so far sit in the first page; the rest of the buffer is still untouched.
+        estimation::AdviseHugePages(c.numbers.data(), rows * sizeof(double));
+      }
       if (c.text) {
         c.ends.reserve(rows);
         const double per_row = static_cast<double>(c.chars.size()) / static_cast<double>(c.ends.size());

@@ -11,6 +11,8 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/special_functions/binomial.hpp>
 
+#include "estimation/huge_pages.h"
+
 namespace vodoe::estimation {
 
 namespace {
@@ -228,6 +230,7 @@ bool IdentifyNoiseExponent(const Eigen::Ref<const Eigen::VectorXd>& samples, std
 LagOneNoiseIdentifier::LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::VectorXd>& samples) {
   const Eigen::Index n = samples.size();
   sum_.resize(n + 1);
+  AdviseHugePages(sum_.data(), static_cast<std::size_t>(n + 1) * sizeof(double));
   sum_[0] = 0.0;
   if (n == 0) return;
   // Mean and scale without overflow: the samples divided by their largest magnitude (a power of
@@ -245,7 +248,10 @@ LagOneNoiseIdentifier::LagOneNoiseIdentifier(const Eigen::Ref<const Eigen::Vecto
 bool LagOneNoiseIdentifier::Identify(std::int64_t m, int& alpha, double* delta) {
   const Eigen::Index points = (sum_.size() - 1) / m;
   if (points < kMinIdentificationPoints) return false;
-  if (scratch_.size() < points) scratch_.resize(points);
+  if (scratch_.size() < points) {
+    scratch_.resize(points);
+    AdviseHugePages(scratch_.data(), static_cast<std::size_t>(points) * sizeof(double));
+  }
   Eigen::Map<Eigen::VectorXd> x(scratch_.data(), points);
   const double inv_m = 1.0 / static_cast<double>(m);
   for (Eigen::Index i = 0; i < points; ++i) x[i] = (sum_[(i + 1) * m] - sum_[i * m]) * inv_m;

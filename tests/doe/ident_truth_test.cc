@@ -3,8 +3,9 @@
 // component alone carry the generator's matrices and one identification per method × input;
 // on noise-free flights every identified model matches the truth to 1e-6 in every invariant
 // (measured: ≤ 3e-8 for rel_h2_error, ≤ 3e-13 for rel_freq_error, ≤ 2e-15 for |eig A|);
-// PO-MOESP with u = true position is consistent (rel_h2_error falls as the flight gets longer,
-// laps 2 → 4 → 8) and what u = VO position does is measured and reported beside it.
+// PO-MOESP with u = true position is consistent (rel_h2_error falls in proportion to the
+// innovation noise; more laps of the periodic trajectory are not a monotone lever, see below)
+// and what u = VO position does is measured and reported beside it.
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -72,7 +72,7 @@ TEST(PredictorCrossValidation, FlightsFlownAgainAreTheOnesTheModelsWereIdentifie
   SharedFlightPaths paths(options, r.scenario.simulation.reuse);
   const FlightResult& stored = r.results.flights[5];
   const sim::FlightRecord again =
-      FlyUnitAgain(r.scenario, r.results.design, {.campaign = stored.campaign, .run_index = stored.run - 1}, paths);
+      FlyUnit(r.scenario, r.results.design, {.campaign = stored.campaign, .run_index = stored.run - 1}, &paths);
   const FlightResult analysed = AnalyzeFlight(again, r.scenario.analysis);
   ASSERT_TRUE(stored.ident.ok);
   EXPECT_EQ(analysed.ident.A, stored.ident.A);
