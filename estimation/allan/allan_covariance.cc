@@ -19,6 +19,7 @@ struct DiscreteTerms {
   long double q = 0.0;       // random walk, step variance K² / fs
   long double gm_var = 0.0;  // Gauss–Markov stationary variance Q_B T_B / 2
   long double phi = 0.0;     // its lag-1 correlation e^{−1/(fs T_B)}
+  long double log_phi = 0.0; // ln φ = −1/(fs T_B)
   bool gm = false;
   double ramp = 0.0;         // R, rate units per second
 };
@@ -36,7 +37,8 @@ DiscreteTerms Discretise(const NoiseTerms& t, double rate_hz) {
     }
     d.gm = true;
     d.gm_var = static_cast<long double>(t.q_b) * t.t_b / 2.0L;
-    d.phi = std::exp(-1.0L / (static_cast<long double>(rate_hz) * t.t_b));
+    d.log_phi = -1.0L / (static_cast<long double>(rate_hz) * t.t_b);
+    d.phi = std::exp(d.log_phi);
   }
   d.ramp = t.r;
   return d;
@@ -48,7 +50,7 @@ long double GeneralisedCovariance(const DiscreteTerms& d, long double h) {
   if (d.gm) {
     const long double one_minus = 1.0L - d.phi;
     v += -d.gm_var * h * (1.0L + d.phi) / (2.0L * one_minus) -
-         d.gm_var * d.phi * std::expm1(h * std::log(d.phi)) / (one_minus * one_minus);
+         d.gm_var * d.phi * std::expm1(h * d.log_phi) / (one_minus * one_minus);
   }
   return v;
 }
@@ -94,6 +96,40 @@ class PairSums {
   long double scale_ = 1.0L, tail_ = 0.0L;
 };
 
+// Σ_{k<count} r^k and Σ_{k<count} k·r^k for 0 ≤ r < 1, by doubling blocks — G_{2B} = G_B(1 + r^B),
+// H_{2B} = H_B(1 + r^B) + B·r^B·G_B — joined over the bits of `count`: O(log count) sums of
+// positive terms, so no cancellation whatever count·(1 − r) is (the closed form
+// (1 − r^K)/(1 − r) and its derivative lose every digit when K(1 − r) is small, i.e. for the
+// long T_B of a fit to white noise). The Gauss–Markov tails of a 10^6-sample series took 10^6
+// lags for every pair of τ this replaces, most of `vodoe allan --fit`.
+struct GeometricSums {
+  long double g = 0.0L;  // Σ r^k
+  long double h = 0.0L;  // Σ k r^k
+};
+
+GeometricSums ArithmeticGeometricSums(long double r, std::int64_t count) {
+  GeometricSums total;
+  long double total_power = 1.0L;  // r^(terms so far)
+  long double total_terms = 0.0L;
+  long double block_g = 1.0L, block_h = 0.0L, block_power = r;  // a block of one term: k = 0
+  long double block_terms = 1.0L;
+  while (count > 0) {
+    if (count & 1) {  // append the block: its terms k = total_terms + j
+      total.h += total_power * (block_h + total_terms * block_g);
+      total.g += total_power * block_g;
+      total_power *= block_power;
+      total_terms += block_terms;
+    }
+    count >>= 1;
+    if (count == 0) break;
+    block_h = block_h * (1.0L + block_power) + block_terms * block_power * block_g;
+    block_g *= 1.0L + block_power;
+    block_power *= block_power;
+    block_terms *= 2.0L;
+  }
+  return total;
+}
+
 // Σ_{k,l} c(d_kl)² and Σ_{k,l} c(d_kl) for the overlapping estimator: the pairs grouped by lag
 // d = l − k, count(d) = min(n_i, n_j − d) − max(0, −d).
 void OverlappingSums(const PairSums& s, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni, std::int64_t mj,
@@ -109,32 +145,30 @@ void OverlappingSums(const PairSums& s, const DiscreteTerms& d, std::int64_t mi,
     s1 += n * c;
   }
   if (!d.gm) return;
-  // Geometric tails: c(d) = tail · φ^{d − 2m_i} to the right, tail · φ^{−d − 2m_j} to the left.
-  // Their terms fall monotonically away from the overlap (|c| by φ a lag, and the pair count
-  // never grows), so what is left of a tail is below the current term / (1 − φ²) in s2 and
-  // / (1 − φ) in s1: each tail stops once that is below kTailTolerance of the sum — beneath
-  // long double's own rounding — instead of running over all ~N lags (a 10^6-sample series
-  // took 10^6 lags × every pair of τ, a second of `vodoe allan --fit`).
-  constexpr long double kTailTolerance = 1e-21L;
-  const long double rest_s2 = 1.0L / (1.0L - d.phi * d.phi), rest_s1 = 1.0L / (1.0L - d.phi);
-  long double s1_magnitude = std::fabs(s1);
-  const auto add = [&](long double n, long double c) {
-    s2 += n * c * c;
-    s1 += n * c;
-    s1_magnitude += std::fabs(n * c);
-    return n * c * c * rest_s2 <= kTailTolerance * s2 &&
-           (d.ramp == 0.0 || std::fabs(n * c) * rest_s1 <= kTailTolerance * s1_magnitude);
+  // Geometric tails: c(d) = tail · φ^k at k = d − 2m_i to the right and k = −d − 2m_j to the left,
+  // over the rest of the ~N lags; the pair count is constant, then falls by one a lag.
+  const long double tail = s.tail();
+  const auto add_piece = [&](std::int64_t k0, std::int64_t terms, long double n0, long double slope) {
+    if (terms <= 0) return;
+    // Σ_{k<terms} (n0 + slope·k) · c(k0 + k)² and · c(k0 + k), c(k) = tail · φ^k.
+    const GeometricSums sq = ArithmeticGeometricSums(d.phi * d.phi, terms);
+    const GeometricSums lin = ArithmeticGeometricSums(d.phi, terms);
+    const long double start = tail * std::pow(d.phi, static_cast<long double>(k0));
+    s2 += start * start * (n0 * sq.g + slope * sq.h);
+    s1 += start * (n0 * lin.g + slope * lin.h);
   };
-  long double c = s.tail();
-  for (std::int64_t lag = 2 * mi; lag <= hi; ++lag, c *= d.phi) {
-    if (lag < lo) continue;
-    if (add(count(lag), c)) break;
-  }
-  c = s.tail();
-  for (std::int64_t lag = -2 * mj; lag >= lo; --lag, c *= d.phi) {
-    if (lag > hi) continue;
-    if (add(count(lag), c)) break;
-  }
+  // Right: lags a = 2m_i … nj − 1, count min(ni, nj − d): ni up to d = nj − ni, then nj − d.
+  const std::int64_t a = 2 * mi, b = hi, flat_end = std::min(b, nj - ni);
+  const std::int64_t right_flat = std::max<std::int64_t>(0, flat_end - a + 1);
+  add_piece(0, right_flat, static_cast<long double>(ni), 0.0L);
+  const std::int64_t right_first = a + right_flat;
+  add_piece(right_flat, b - right_first + 1, static_cast<long double>(nj - right_first), -1.0L);
+  // Left: lags −2m_j … −(ni − 1), k = −d − 2m_j, count min(ni + d, nj): nj while
+  // k ≤ ni − nj − 2m_j, then ni − 2m_j − k.
+  const std::int64_t left_terms = std::max<std::int64_t>(0, ni - 2 * mj);
+  const std::int64_t left_flat = std::clamp<std::int64_t>(ni - nj - 2 * mj + 1, 0, left_terms);
+  add_piece(0, left_flat, static_cast<long double>(nj), 0.0L);
+  add_piece(left_flat, left_terms - left_flat, static_cast<long double>(ni - 2 * mj - left_flat), -1.0L);
 }
 
 }  // namespace
