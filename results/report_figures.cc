@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "doe/identification_bias.h"
 #include "doe/matrix_interpolation_study.h"
 #include "doe/model_building_study.h"
 #include "doe/scenario.h"
@@ -596,7 +597,7 @@ constexpr double kRatioFloor = 1e-3;
 constexpr double kRatioCeiling = 1e3;
 
 void DrawBias(const Context& ctx, ReportFigure& figure) {
-  const std::vector<BiasSummary> bias = NoiseTermBias(ctx.results);
+  const std::vector<BiasSummary> bias = results::NoiseTermBias(ctx.results);  // not doe::NoiseTermBias (ADL)
   const std::vector<std::string> terms = NoiseTermNames(ctx.results.noise_model);
   bool any = false;
   for (const auto& b : bias) any = any || !b.relative_errors.empty();
@@ -893,6 +894,155 @@ void DrawInterpolationStability(const Context& ctx, ReportFigure& figure) {
   Draw(ctx, figure, s);
 }
 
+// ---- (j) Identified models against the true dynamics, by method and input (doe/identification_bias.h)
+
+void DrawIdentificationBias(const Context& ctx, ReportFigure& figure) {
+  const std::vector<doe::BiasRow> rows = doe::IdentificationBias(ctx.results);
+  if (rows.empty()) {
+    throw NothingToDraw("no flight carries the generator's state-space dynamics (error_model.components: [state_space] "
+                        "alone gives them)");
+  }
+  // Scale-free quantities of the pooled rows: the relative errors themselves (their mean and
+  // RMSE over the flights), and |bias| / truth of every |eig A|.
+  std::vector<std::string> quantities, variants;
+  std::map<std::pair<std::string, std::string>, std::pair<double, double>> value;  // (quantity, variant) → (mean, rmse)
+  for (const doe::BiasRow& b : rows) {
+    if (b.cell != -1) continue;
+    const std::string variant = b.method + ", u = " + (b.input == "true_position" ? "true position" : "VO position");
+    double mean = 0.0, rmse = 0.0;
+    std::string label;
+    if (b.quantity == "rel_h2_error" || b.quantity == "rel_h2_noise_error" || b.quantity == "rel_freq_error") {
+      label = b.quantity == "rel_h2_error"         ? "rel. H2 error, G"
+              : b.quantity == "rel_h2_noise_error" ? "rel. H2 error, noise channel"
+                                                   : "rel. frequency-response error";
+      mean = b.mean;
+      rmse = b.rmse;
+    } else if (b.quantity.rfind("eig_abs_", 0) == 0 && b.truth > 0.0) {
+      label = "|eig A|_" + b.quantity.substr(8) + " |bias| / truth";
+      mean = std::abs(b.bias) / b.truth;
+      rmse = b.rmse / b.truth;
+    } else {
+      continue;
+    }
+    if (std::find(quantities.begin(), quantities.end(), label) == quantities.end()) quantities.push_back(label);
+    if (std::find(variants.begin(), variants.end(), variant) == variants.end()) variants.push_back(variant);
+    value[{label, variant}] = {mean, rmse};
+  }
+  if (quantities.empty()) throw NothingToDraw("no pooled error of the identified models is defined");
+  // One block per variant: x = quantity index + a small offset per variant, y = mean and RMSE.
+  std::ostringstream data;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const double offset = (static_cast<double>(v) - 0.5 * static_cast<double>(variants.size() - 1)) * 0.12;
+    for (std::size_t q = 0; q < quantities.size(); ++q) {
+      const auto it = value.find({quantities[q], variants[v]});
+      if (it == value.end() || !(it->second.first > 0.0) || !(it->second.second > 0.0)) continue;
+      data << Num(static_cast<double>(q) + offset) << ' ' << Num(it->second.first) << ' ' << Num(it->second.second) << '\n';
+      lo = std::min({lo, it->second.first, it->second.second});
+      hi = std::max({hi, it->second.first, it->second.second});
+    }
+    data << "\n\n";
+  }
+  if (!(hi > 0.0)) throw NothingToDraw("every pooled error of the identified models is zero");
+  const std::string file = ctx.workspace.WriteFile("identification_bias.dat", data.str());
+  std::string xtics = "set xtics (";
+  for (std::size_t q = 0; q < quantities.size(); ++q) xtics += (q ? ", " : "") + GnuplotString(quantities[q]) + " " + std::to_string(q);
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  std::string plots;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const std::string colour = kColours[v % 6];
+    plots += std::string(v ? ", \\\n     " : "") + GnuplotString(file) + " index " + std::to_string(v) +
+             " using 1:2 with points pt 7 ps 1.6 lc rgb \"" + colour + "\" title " +
+             GnuplotString(variants[v] + ": mean") + ", \\\n     " + GnuplotString(file) + " index " +
+             std::to_string(v) + " using 1:3 with points pt 4 ps 1.6 lw 2 lc rgb \"" + colour + "\" title " +
+             GnuplotString(variants[v] + ": RMSE");
+  }
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), std::max(900, 260 + 190 * static_cast<int>(quantities.size())), 560) +
+      xtics + ") rotate by -20\nset xrange [-0.6:" + Num(quantities.size() - 0.4) + "]\nset logscale y\nset yrange [" +
+      Num(lo / 3.0) + ":" + Num(hi * 3.0) + "]\n" + LogTics("y", lo / 3.0, hi * 3.0) +
+      "set ylabel \"relative error over the flights\"\nset grid ytics\nset key outside bottom center horizontal font \",9\"\n"
+      "set title " +
+      GnuplotString("Identified models against the generator's dynamics, by method and input") +
+      "\nplot " + plots + "\n";
+  figure.caption = "Every identified model of the run against the generator's (A, B, C, K) at its flight's TAV, in "
+                   "state-basis-free terms, pooled over the cells: the relative H2 norm of G − G_true (input → output) "
+                   "and of the noise channel, the largest relative error of the frequency response up to Nyquist, and "
+                   "the relative bias of the sorted |eigenvalues| of A; filled: mean over the flights, open: RMSE. "
+                   "Per cell and absolute: vodoe export --table bias.";
+  Draw(ctx, figure, s);
+}
+
+// ---- (k) Cross-validation of the re-fitted models (doe/model_building_study.h) -------------
+
+void DrawCrossValidation(const Context& ctx, ReportFigure& figure) {
+  const doe::CampaignResults& r = ctx.results;
+  doe::Scenario scenario;
+  try {
+    scenario = doe::LoadScenarioText(r.scenario_text, r.scenario_name);
+  } catch (const std::exception&) {
+    throw NothingToDraw("the results hold no simulation scenario (the actual error needs an independent campaign)");
+  }
+  const doe::ModelBuildingStudy study = doe::RunModelBuildingStudy(r, scenario, {});
+  // Per model (response and split level): the LOO and k-fold CV RMSE and the in-sample RMSE, each
+  // over the actual prediction error on the next campaign — 1 means the estimate is right.
+  std::vector<std::string> models;
+  std::map<std::string, std::map<std::string, double>> ratio;  // model → series → ratio
+  int k_folds = 0;
+  for (const doe::CrossValidation& cv : study.cross_validation) {
+    if (!(cv.actual_rmse > 0.0) || cv.campaigns == 0) continue;
+    const std::string model = cv.response + (cv.split_level.empty() ? "" : ", " + study.split_factor + "=" + cv.split_level);
+    if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
+    if (cv.scheme == "kfold") k_folds = cv.k;
+    if (cv.cv_rmse > 0.0) ratio[model][cv.scheme] = cv.cv_rmse / cv.actual_rmse;
+    if (cv.in_sample_rmse > 0.0) ratio[model]["in_sample"] = cv.in_sample_rmse / cv.actual_rmse;
+  }
+  if (models.empty()) {
+    throw NothingToDraw(std::to_string(study.campaigns) +
+                        " complete campaign(s); the actual error needs a next campaign of the same design");
+  }
+  const std::vector<std::pair<std::string, std::string>> series = {
+      {"loo", "leave-one-run-out CV"}, {"kfold", std::to_string(k_folds) + "-fold CV"}, {"in_sample", "in-sample"}};
+  std::ostringstream data;
+  double hi = 1.0;
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const double offset = (static_cast<double>(s) - 1.0) * 0.15;
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      const auto it = ratio[models[m]].find(series[s].first);
+      if (it == ratio[models[m]].end()) continue;
+      data << Num(static_cast<double>(m) + offset) << ' ' << Num(it->second) << '\n';
+      hi = std::max(hi, it->second);
+    }
+    data << "\n\n";
+  }
+  const std::string file = ctx.workspace.WriteFile("cross_validation.dat", data.str());
+  std::string xtics = "set xtics (";
+  for (std::size_t m = 0; m < models.size(); ++m) xtics += (m ? ", " : "") + GnuplotString(models[m]) + " " + std::to_string(m);
+  static const char* kMarks[] = {"pt 7 ps 1.6 lc rgb \"#1f77b4\"", "pt 9 ps 1.8 lc rgb \"#2ca02c\"",
+                                 "pt 5 ps 1.4 lc rgb \"#d62728\""};
+  std::string plots;
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    plots += GnuplotString(file) + " index " + std::to_string(s) + " using 1:2 with points " + kMarks[s] + " title " +
+             GnuplotString(series[s].second + " / actual") + ", \\\n     ";
+  }
+  plots += "1 with lines dt 2 lw 2 lc rgb \"#666666\" title \"= the actual error on the next campaign\"";
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), std::max(900, 220 + 70 * static_cast<int>(models.size())), 560) + xtics +
+      ") rotate by -45\nset xrange [-0.6:" + Num(models.size() - 0.4) + "]\nset yrange [0:" +
+      Num(std::max(1.25, 1.1 * hi)) + "]\nset ytics 0.1\n" +
+      "set ylabel \"prediction RMSE / actual RMSE\"\nset grid ytics\nset key outside bottom center horizontal font \",9\"\n"
+      "set title " +
+      GnuplotString("Does cross-validation on one campaign estimate the real prediction error? (" +
+                    std::to_string(study.campaigns) + " campaigns)") +
+      "\nplot " + plots + "\n";
+  figure.caption = "For every re-fitted chapter-4 model (response, split level): its prediction RMSE estimated on the "
+                   "campaign itself — leave-one-run-out (PRESS), k-fold and in-sample — divided by the actual RMSE of "
+                   "its predictions of the next campaign's runs (an independent campaign of the same design), averaged "
+                   "over the campaigns. On the dashed line an estimate is right; the in-sample error sits below it by "
+                   "construction. Table: vodoe export --table cv.";
+  Draw(ctx, figure, s);
+}
+
 std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
                                             const std::string& gnuplot, double alpha) {
   struct Spec {
@@ -930,6 +1080,15 @@ std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results,
         "basis, and its mean spectral radius",
         "", false, ""},
        &DrawInterpolationStability},
+      {{"identification_bias", "Identified models against the true dynamics",
+        "Mean and RMSE over the flights of the relative errors of the identified models, by method and input", "",
+        false, ""},
+       &DrawIdentificationBias},
+      {{"cross_validation", "Cross-validation against the actual prediction error",
+        "Ratio of the cross-validated and in-sample prediction errors to the actual error on the next campaign, "
+        "per re-fitted model",
+        "", false, ""},
+       &DrawCrossValidation},
   };
   std::vector<ReportFigure> out;
   std::set<int> campaigns;

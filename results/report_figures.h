@@ -12,6 +12,10 @@
 //   model_selection             share of campaigns whose re-fitted chapter-4 model holds each term
 //   interpolation_stability     share of campaigns whose TAV-interpolated predictor A − KC is
 //                               stable at each TAV level, per state basis, and its spectral radius
+//   identification_bias         mean and RMSE of the identified models' relative errors against
+//                               the true dynamics (H2, frequency response, |eig A|), per method × input
+//   cross_validation            LOO, k-fold and in-sample prediction RMSE of the re-fitted models
+//                               over the actual RMSE on the next campaign (1 = the estimate is right)
 // A figure that cannot be drawn (no gnuplot, gnuplot failed, nothing to draw) is returned with
 // `drawn` false and the reason, and any stale PNG of that name is removed.
 //

@@ -10,15 +10,19 @@ set -euo pipefail
 vodoe=$1
 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
-# The figures of results/report_figures.h; each must be drawn and shown.
-figures=9
+# The figures of results/report_figures.h; each must be drawn and shown — but identification_bias,
+# which needs flights of the state-space error component alone (the thesis scenario's error is
+# the noise model; tests/results/report_test.cc draws it from such flights).
+figures=10
+allowed_missing='identification_bias.png</b> (Identified models against the true dynamics): nothing to draw: no flight carries'
 rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "report_in_chromium: $*" >&2; exit 1; }
 
 "$vodoe" run --out "$out/run" --replicates 2 >"$out/run.log" 2>&1 || { cat "$out/run.log"; fail "vodoe run failed"; }
-if grep -q "Figures not drawn" "$out/run/report.html"; then
-  sed -n '/Figures not drawn/,/<\/div>/p' "$out/run/report.html"
+missing=$(sed -n '/Figures not drawn/,/<\/div>/p' "$out/run/report.html" | grep '^<li>' | grep -vF "$allowed_missing" || true)
+if [ -n "$missing" ]; then
+  echo "$missing"
   fail "$out/run/report.html lists figures that were not drawn"
 fi
 /usr/bin/python3 "$here/chromium_page_check.py" "$out/run/report.html" --screenshot "$out/report.png" \

@@ -45,7 +45,7 @@ TEST(ReportCli, WritesThePageBesideTheResultsAndSaysWhatIsMissing) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["report"], (fs::path(dir) / "report.html").string());
   EXPECT_TRUE(j["figures"].empty());
-  ASSERT_EQ(j["missing_figures"].size(), 9u);
+  ASSERT_EQ(j["missing_figures"].size(), 11u);
   EXPECT_NE(j["missing_figures"][0].get<std::string>().find("no gnuplot executable was given"), std::string::npos);
   const std::string html = vodoe::testing::ReadWholeFile(dir + "/report.html");
   EXPECT_NE(html.find("ANOVA of campaign 1"), std::string::npos);
@@ -63,7 +63,10 @@ TEST(ReportCli, DrawsTheFiguresIntoOut) {
   EXPECT_EQ(r.out, dir + "/page/report.html\nmissing figure model_selection: nothing to draw: the results hold no "
                          "simulation scenario (logged flights have no generator to compare with)\nmissing figure "
                          "interpolation_stability: nothing to draw: the results hold no simulation scenario (logged "
-                         "flights)\n");
+                         "flights)\nmissing figure identification_bias: nothing to draw: no flight carries the "
+                         "generator's state-space dynamics (error_model.components: [state_space] alone gives them)\n"
+                         "missing figure cross_validation: nothing to draw: the results hold no simulation scenario "
+                         "(the actual error needs an independent campaign)\n");
   EXPECT_TRUE(fs::exists(dir + "/page/figures/allan_first_flight.png"));
 }
 

@@ -37,6 +37,9 @@ const std::vector<std::string> kFigures = {"allan_first_flight",      "main_effe
 // Chromium test (tests/browser) checks them drawn on a real run.
 const std::string kNotDrawnHere = "model_selection: nothing to draw";
 const std::string kAlsoNotDrawnHere = "interpolation_stability: nothing to draw";
+// … nor the true dynamics of a state-space error model, nor a scenario to cross-validate with.
+const std::string kNoTruthHere = "identification_bias: nothing to draw";
+const std::string kNoCrossValidationHere = "cross_validation: nothing to draw";
 // A drawn figure of this report is tens of kB; an empty or truncated PNG is far smaller.
 constexpr std::uintmax_t kMinPngBytes = 10000;
 
@@ -154,9 +157,11 @@ TEST_F(ReportTest, FiguresAreValidPngsReferencedByThePage) {
   const ReportFiles files = WriteReportFiles(TwoCampaigns(), dir_.string());
   std::string missing;
   for (const auto& m : files.missing_figures) missing += m + "\n";
-  ASSERT_EQ(files.missing_figures.size(), 2u) << missing;
+  ASSERT_EQ(files.missing_figures.size(), 4u) << missing;
   EXPECT_EQ(files.missing_figures[0].rfind(kNotDrawnHere, 0), 0u) << missing;
   EXPECT_EQ(files.missing_figures[1].rfind(kAlsoNotDrawnHere, 0), 0u) << missing;
+  EXPECT_EQ(files.missing_figures[2].rfind(kNoTruthHere, 0), 0u) << missing;
+  EXPECT_EQ(files.missing_figures[3].rfind(kNoCrossValidationHere, 0), 0u) << missing;
   ASSERT_EQ(files.figures.size(), kFigures.size());
   const std::string html = Read(files.html);
   for (const std::string& name : kFigures) {
@@ -170,6 +175,8 @@ TEST_F(ReportTest, FiguresAreValidPngsReferencedByThePage) {
   }
   EXPECT_NE(html.find("<li><b>model_selection.png</b>"), std::string::npos);
   EXPECT_NE(html.find("<li><b>interpolation_stability.png</b>"), std::string::npos);
+  EXPECT_NE(html.find("<li><b>identification_bias.png</b>"), std::string::npos);
+  EXPECT_NE(html.find("<li><b>cross_validation.png</b>"), std::string::npos);
 }
 
 TEST_F(ReportTest, SelfContainedPageEmbedsEveryFigureAndWritesNoOtherFile) {
@@ -177,9 +184,11 @@ TEST_F(ReportTest, SelfContainedPageEmbedsEveryFigureAndWritesNoOtherFile) {
   ReportOptions options;
   options.self_contained = true;
   const ReportFiles files = WriteReportFiles(TwoCampaigns(), dir_.string(), options);
-  ASSERT_EQ(files.missing_figures.size(), 2u);
+  ASSERT_EQ(files.missing_figures.size(), 4u);
   EXPECT_EQ(files.missing_figures[0].rfind(kNotDrawnHere, 0), 0u) << files.missing_figures[0];
   EXPECT_EQ(files.missing_figures[1].rfind(kAlsoNotDrawnHere, 0), 0u) << files.missing_figures[1];
+  EXPECT_EQ(files.missing_figures[2].rfind(kNoTruthHere, 0), 0u) << files.missing_figures[2];
+  EXPECT_EQ(files.missing_figures[3].rfind(kNoCrossValidationHere, 0), 0u) << files.missing_figures[3];
   ASSERT_EQ(files.figures.size(), kFigures.size());
   // One file: no figures/ directory, nothing else beside the page.
   std::vector<std::string> written;
@@ -204,7 +213,8 @@ TEST_F(ReportTest, WithoutGnuplotThePageListsTheMissingFigures) {
   if (GnuplotAvailable()) WriteReport(r, dir_.string());  // leaves figures a later page must not keep
   const ReportFiles files = WriteReportFiles(r, dir_.string(), WithGnuplot("no-such-gnuplot"));
   EXPECT_TRUE(files.figures.empty());
-  ASSERT_EQ(files.missing_figures.size(), kFigures.size() + 2);  // and model_selection, interpolation_stability
+  // and model_selection, interpolation_stability, identification_bias, cross_validation
+  ASSERT_EQ(files.missing_figures.size(), kFigures.size() + 4);
   const std::string html = Read(files.html);
   EXPECT_NE(html.find("Figures not drawn"), std::string::npos);
   for (const std::string& name : kFigures) {
@@ -225,11 +235,45 @@ TEST_F(ReportTest, OneCampaignSaysRejectionRatesNeedMore) {
   const std::string html = Read(files.html);
   EXPECT_NE(html.find("rejection rates need two or more Monte Carlo campaigns"), std::string::npos);
   if (GnuplotAvailable()) {
-    ASSERT_EQ(files.missing_figures.size(), 3u);
+    ASSERT_EQ(files.missing_figures.size(), 5u);
     EXPECT_EQ(files.missing_figures[0].rfind("rejection_rates: nothing to draw", 0), 0u) << files.missing_figures[0];
     EXPECT_EQ(files.missing_figures[1].rfind(kNotDrawnHere, 0), 0u) << files.missing_figures[1];
     EXPECT_EQ(files.missing_figures[2].rfind(kAlsoNotDrawnHere, 0), 0u) << files.missing_figures[2];
+    EXPECT_EQ(files.missing_figures[3].rfind(kNoTruthHere, 0), 0u) << files.missing_figures[3];
+    EXPECT_EQ(files.missing_figures[4].rfind(kNoCrossValidationHere, 0), 0u) << files.missing_figures[4];
   }
+}
+
+// Flights of the state-space error component alone carry the true dynamics: the identification
+// bias figure is drawn from their variants (the Chromium test's thesis run has none).
+TEST_F(ReportTest, StateSpaceTruthDrawsTheIdentificationBiasFigure) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not on PATH (scripts/install-deps.sh installs gnuplot-nox)";
+  doe::CampaignResults r = TwoCampaigns();
+  int i = 0;
+  for (doe::FlightResult& f : r.flights) {
+    f.ident_variants.clear();
+    for (const char* input : {"vo_position", "true_position"}) {
+      doe::IdentVariant v;
+      v.method = "po-moesp";
+      v.input = input;
+      v.ident = f.ident;
+      v.truth_known = true;
+      const double scale = std::string(input) == "vo_position" ? 1.0 : 0.05;
+      v.eig_abs_true = {0.998, 0.99, 0.97};
+      v.eig_abs = {0.998 - scale * 0.002, 0.99 - scale * 0.01, 0.97 - scale * (0.2 + 0.01 * (i % 3))};
+      v.rel_h2_error = scale * (0.8 + 0.1 * (i % 4));
+      v.rel_h2_noise_error = scale * (2.0 + 0.2 * (i % 5));
+      v.rel_freq_error = scale * (1.5 + 0.1 * (i % 2));
+      f.ident_variants.push_back(v);
+    }
+    ++i;
+  }
+  const ReportFiles files = WriteReportFiles(r, dir_.string());
+  for (const std::string& m : files.missing_figures) EXPECT_EQ(m.rfind("identification_bias", 0), std::string::npos) << m;
+  const fs::path png = dir_ / "figures" / "identification_bias.png";
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), kMinPngBytes);
+  EXPECT_NE(Read(files.html).find("<img src=\"figures/identification_bias.png\""), std::string::npos);
 }
 
 TEST_F(ReportTest, UnwritableDirectoryIsAnErrorNamingIt) {
