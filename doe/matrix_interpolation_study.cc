@@ -99,6 +99,34 @@ InterpolatedModels InterpolateModels(const std::vector<IdentResult>& models, con
   return out;
 }
 
+std::vector<std::vector<const FlightResult*>> CompleteCampaigns(const CampaignResults& results, bool identified,
+                                                                int* skipped) {
+  const std::size_t runs = results.design.runs.size();
+  std::vector<std::vector<const FlightResult*>> complete;
+  std::map<int, std::vector<const FlightResult*>> by_campaign;
+  for (const FlightResult& f : results.flights) by_campaign[f.campaign].push_back(&f);
+  for (int c = 0; c < results.campaigns; ++c) {
+    std::vector<const FlightResult*>& flights = by_campaign[c];
+    std::sort(flights.begin(), flights.end(), [](const FlightResult* a, const FlightResult* b) { return a->run < b->run; });
+    bool ok = runs > 0 && flights.size() == runs;
+    for (std::size_t k = 0; ok && k < runs; ++k) {
+      ok = flights[k]->run == static_cast<int>(k + 1) && flights[k]->status == "completed" &&
+           (!identified || flights[k]->ident.ok);
+    }
+    if (ok) {
+      complete.push_back(flights);
+    } else if (skipped != nullptr) {
+      ++*skipped;
+    }
+  }
+  return complete;
+}
+
+PrimaryIdentification PrimaryIdentificationOf(const FlightResult& flight, const Scenario& scenario) {
+  if (!flight.ident_variants.empty()) return {flight.ident_variants.front().method, flight.ident_variants.front().input};
+  return {estimation::ToString(scenario.analysis.ident.methods.front()), IdentInputName(scenario.analysis.ident.inputs.front())};
+}
+
 MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& results, const Scenario& scenario,
                                                      const MatrixInterpolationStudyOptions& options) {
   MatrixInterpolationStudy study;
@@ -128,36 +156,14 @@ MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& resu
   };
 
   // Complete campaigns in run order, every identification ok.
-  std::vector<std::vector<const FlightResult*>> complete;
-  {
-    std::map<int, std::vector<const FlightResult*>> by_campaign;
-    for (const FlightResult& f : results.flights) by_campaign[f.campaign].push_back(&f);
-    for (int c = 0; c < results.campaigns; ++c) {
-      std::vector<const FlightResult*>& flights = by_campaign[c];
-      std::sort(flights.begin(), flights.end(), [](const FlightResult* a, const FlightResult* b) { return a->run < b->run; });
-      bool ok = flights.size() == runs;
-      for (std::size_t k = 0; ok && k < runs; ++k) {
-        ok = flights[k]->run == static_cast<int>(k + 1) && flights[k]->status == "completed" && flights[k]->ident.ok;
-      }
-      if (ok) {
-        complete.push_back(flights);
-      } else {
-        ++study.skipped_campaigns;
-      }
-    }
-  }
+  const std::vector<std::vector<const FlightResult*>> complete = CompleteCampaigns(results, true, &study.skipped_campaigns);
   if (complete.empty()) {
     study.notes.push_back("no interpolation: no campaign is complete with every flight identified");
     return study;
   }
-  const FlightResult& first = *complete.front().front();
-  if (!first.ident_variants.empty()) {
-    study.method = first.ident_variants.front().method;
-    study.input = first.ident_variants.front().input;
-  } else {
-    study.method = estimation::ToString(scenario.analysis.ident.methods.front());
-    study.input = IdentInputName(scenario.analysis.ident.inputs.front());
-  }
+  const PrimaryIdentification primary = PrimaryIdentificationOf(*complete.front().front(), scenario);
+  study.method = primary.method;
+  study.input = primary.input;
   const IdentInput input = ParseIdentInput(study.input);
 
   // The truth at each TAV level, seen from the identification input.

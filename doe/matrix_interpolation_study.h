@@ -67,6 +67,20 @@ struct InterpolatedModels {
 // std::invalid_argument when C is not square or is singular (condition number above 1e12).
 IdentResult ToOutputBasis(const IdentResult& model);
 
+// The flights of every campaign of `results` whose run sheet is complete — every run present, in
+// run order, completed, and with `identified` its primary identification ok — in campaign order.
+// `skipped` (may be null) receives the number of campaigns left out.
+std::vector<std::vector<const FlightResult*>> CompleteCampaigns(const CampaignResults& results, bool identified,
+                                                                int* skipped = nullptr);
+
+// The method and input of the identification the studies of identified models use: the flights'
+// first variant, or the scenario's first method × input for flights analysed before the
+// variants existed.
+struct PrimaryIdentification {
+  std::string method, input;
+};
+PrimaryIdentification PrimaryIdentificationOf(const FlightResult& flight, const Scenario& scenario);
+
 // Interpolates `models` (one per flight, all ok and of one size) in `tav` (one value per model).
 // Throws what estimation::InterpolateMatrices throws (e.g. a single TAV value).
 InterpolatedModels InterpolateModels(const std::vector<IdentResult>& models, const std::vector<double>& tav,

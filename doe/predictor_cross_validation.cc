@@ -113,18 +113,7 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
   if (runs == 0) return cv;
 
   // Complete campaigns, flights in run order.
-  std::vector<std::vector<const FlightResult*>> complete;
-  {
-    std::map<int, std::vector<const FlightResult*>> by_campaign;
-    for (const FlightResult& f : results.flights) by_campaign[f.campaign].push_back(&f);
-    for (int c = 0; c < results.campaigns; ++c) {
-      std::vector<const FlightResult*>& flights = by_campaign[c];
-      std::sort(flights.begin(), flights.end(), [](const FlightResult* a, const FlightResult* b) { return a->run < b->run; });
-      bool ok = flights.size() == runs;
-      for (std::size_t k = 0; ok && k < runs; ++k) ok = flights[k]->run == static_cast<int>(k + 1) && flights[k]->status == "completed";
-      if (ok) complete.push_back(flights);
-    }
-  }
+  const std::vector<std::vector<const FlightResult*>> complete = CompleteCampaigns(results, false);
   const int stride = CampaignReplicateStride(design);
   cv.held_out_flight = stride >= 2 ? "replicate" : "previous campaign";
   const std::size_t first_test = stride >= 2 ? 0 : 1;
@@ -136,14 +125,9 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
   std::size_t last_test = complete.size();
   if (options.max_campaigns > 0) last_test = std::min(last_test, first_test + static_cast<std::size_t>(options.max_campaigns));
   cv.campaigns = static_cast<int>(last_test - first_test);
-  const FlightResult& first = *complete.front().front();
-  if (!first.ident_variants.empty()) {
-    cv.method = first.ident_variants.front().method;
-    cv.input = first.ident_variants.front().input;
-  } else {
-    cv.method = estimation::ToString(scenario.analysis.ident.methods.front());
-    cv.input = IdentInputName(scenario.analysis.ident.inputs.front());
-  }
+  const PrimaryIdentification primary = PrimaryIdentificationOf(*complete.front().front(), scenario);
+  cv.method = primary.method;
+  cv.input = primary.input;
   const IdentInput input = ParseIdentInput(cv.input);
 
   // Fly the test campaigns again: (u, y) of every flight.
