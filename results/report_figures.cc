@@ -789,12 +789,52 @@ void DrawModelSelection(const Context& ctx, ReportFigure& figure) {
   std::string xtics = "set xtics (", ytics = "set ytics (";
   for (std::size_t j = 0; j < columns.size(); ++j) xtics += (j ? ", " : "") + GnuplotString(columns[j]) + " " + std::to_string(j);
   for (std::size_t i = 0; i < rows.size(); ++i) ytics += (i ? ", " : "") + GnuplotString(rows[i]) + " " + std::to_string(i);
+  // Right panel (when the generator's coefficients are known): the RMSE of every true
+  // coefficient over the campaigns, relative to it (0 where not selected counts as an error).
+  std::vector<std::string> coefficient_columns = {"(Intercept)"};
+  coefficient_columns.insert(coefficient_columns.end(), columns.begin(), columns.end());
+  for (const doe::TermRecovery& t : study.terms) {
+    if (t.term != "(Intercept)") continue;
+    cell[{t.response + (t.split_level.empty() ? "" : ", " + study.split_factor + "=" + t.split_level), t.term}] = &t;
+  }
+  std::ostringstream errors, error_labels;
+  bool any_error = false;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < coefficient_columns.size(); ++j) {
+      const auto it = cell.find({rows[i], coefficient_columns[j]});
+      const doe::TermRecovery* t = it == cell.end() ? nullptr : it->second;
+      const bool known = study.coefficient_truth_known && t && t->campaigns > 0 && t->truth_in_model &&
+                         std::isfinite(t->truth) && t->truth != 0.0 && std::isfinite(t->rmse);
+      const double ratio = known ? t->rmse / std::abs(t->truth) : 0.0;
+      errors << (j ? " " : "") << (known && ratio > 0.0 ? Num(std::log10(ratio)) : "NaN");
+      error_labels << j << ' ' << i << " \"" << (known ? Num(ratio, 2) : "-") << "\" "
+                   << (known && ratio > 0.0 && std::log10(ratio) > 0.2 ? 1 : 0) << '\n';
+      any_error = any_error || known;
+    }
+    errors << '\n';
+  }
+  std::string right;
+  if (any_error) {
+    const std::string efile = ctx.workspace.WriteFile("coefficient_errors.dat", errors.str());
+    const std::string elfile = ctx.workspace.WriteFile("coefficient_error_labels.dat", error_labels.str());
+    std::string etics = "set xtics (";
+    for (std::size_t j = 0; j < coefficient_columns.size(); ++j) {
+      etics += (j ? ", " : "") + GnuplotString(coefficient_columns[j]) + " " + std::to_string(j);
+    }
+    right = etics + ")\nset xrange [-0.5:" + Num(coefficient_columns.size() - 0.5) +
+            "]\nset cbrange [-2:1]\nset cbtics (\"0.01\" -2, \"0.1\" -1, \"1\" 0, \"10\" 1)\n"
+            "set palette defined (-2 \"#f7fcf5\", -1 \"#a1d99b\", 0 \"#fdae6b\", 1 \"#a63603\")\n"
+            "set cblabel \"coefficient RMSE / |true coefficient|\"\nset xlabel \"coefficient (the generator's terms)\"\n"
+            "unset ylabel\nset format y \"\"\nset title " +
+            GnuplotString("Error of the re-fitted coefficients over the campaigns\n(a term not selected counts as 0)") +
+            "\nplot " + GnuplotString(efile) + " matrix with image, \\\n     " + GnuplotString(elfile) +
+            " using 1:2:3:($4 > 0 ? 0xffffff : 0x000000) with labels tc rgb variable font \",9\" notitle\n";
+  }
   const int width = 360 + 110 * static_cast<int>(columns.size());
   const int height = 200 + 26 * static_cast<int>(rows.size());
-  const std::string s =
-      Preamble(PngPath(ctx, figure.name), std::max(width, 820), std::max(height, 420)) + "set grid noxtics noytics\n" +
-      xtics + ")\n" + ytics + ")\nset xrange [-0.5:" + Num(columns.size() - 0.5) + "]\nset yrange [" +
-      Num(rows.size() - 0.5) + ":-0.5]\nset tics scale 0\n"
+  const std::string left =
+      "set grid noxtics noytics\n" + xtics + ")\n" + ytics + ")\nset xrange [-0.5:" + Num(columns.size() - 0.5) +
+      "]\nset yrange [" + Num(rows.size() - 0.5) + ":-0.5]\nset tics scale 0\n"
       "set cbrange [0:1]\nset palette defined (0 \"#ffffff\", 0.05 \"#fde0c5\", 0.5 \"#6baed6\", 1 \"#08306b\")\n"
       "set cblabel \"share of campaigns whose model holds the term\"\nset xlabel \"candidate term\"\nset ylabel \"model\"\n"
       "set title " +
@@ -802,12 +842,19 @@ void DrawModelSelection(const Context& ctx, ReportFigure& figure) {
                     " campaigns\nT: the generator's model has the term (power), N: it has not (false selection)") +
       "\nplot " + GnuplotString(mfile) + " matrix with image, \\\n     " + GnuplotString(lfile) +
       " using 1:2:3:($4 > 0 ? 0xffffff : 0x000000) with labels tc rgb variable font \",9\" notitle\n";
+  const int panel_width = std::max(width, 820);
+  const int right_width = any_error ? 300 + 110 * static_cast<int>(coefficient_columns.size()) : 0;
+  const std::string s =
+      Preamble(PngPath(ctx, figure.name), panel_width + right_width, std::max(height, 420)) +
+      (any_error ? "set multiplot layout 1,2\n" + left + right + "unset multiplot\n" : left);
   figure.caption = "The thesis' chapter 4 re-run on each of the " + std::to_string(study.campaigns) +
                    " campaigns: the ANOVA of the main effects of the campaign's fitted noise terms selects the terms (" +
                    study.rule + ")" + (study.split_factor.empty() ? "" : ", one model per level of " + study.split_factor) +
                    ". Each cell is the share of campaigns whose model holds the term: for a term the generator's "
                    "model has (T) the power of the procedure, for one it has not (N) its false-selection rate, "
-                   "which should be near the rule's α. Coefficients: vodoe export --table models.";
+                   "which should be near the rule's α. Right, where the generator's coefficients are known: the RMSE "
+                   "over the campaigns of each of its coefficients as re-fitted (0 where the term was not selected), "
+                   "relative to the true coefficient. Coefficients: vodoe export --table models.";
   Draw(ctx, figure, s);
 }
 
