@@ -163,8 +163,12 @@ TEST_F(SweepCli, WritesEveryVariantTheSummaryAndTheReportPage) {
   // Bias and RMSE of a fitted term with known truth are numbers; of e_max there is no truth.
   const std::vector<std::string> rmse = csv.Text("rmse");
   for (std::size_t row = 0; row < csv.Rows(); ++row) {
-    if (response[row] == "N_x") EXPECT_FALSE(rmse[row].empty()) << row;
-    if (response[row] == "e_max") EXPECT_TRUE(rmse[row].empty()) << row;
+    if (response[row] == "N_x") {
+      EXPECT_FALSE(rmse[row].empty()) << row;
+    }
+    if (response[row] == "e_max") {
+      EXPECT_TRUE(rmse[row].empty()) << row;
+    }
   }
 }
 

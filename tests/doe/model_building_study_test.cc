@@ -137,7 +137,9 @@ void CrossValidationIsMeasuredAgainstTheNextCampaignsError(const ModelBuildingSt
     EXPECT_EQ(v.k, v.scheme == "loo" ? 8 : 4);  // 8 runs per level of yf (2 replicates of 4 cells)
     ASSERT_EQ(v.campaigns, kCampaigns);
     // PRESS residuals e/(1 − h) are never smaller than the residuals: CV ≥ in-sample, exactly.
-    if (v.scheme == "loo") EXPECT_GE(v.cv_rmse, v.in_sample_rmse);
+    if (v.scheme == "loo") {
+      EXPECT_GE(v.cv_rmse, v.in_sample_rmse);
+    }
     // The in-sample error is optimistic against a new campaign of the same design; CV estimates
     // that error (a factor 1.5 allows for 16 campaigns' Monte Carlo error of an RMS).
     EXPECT_LT(v.in_sample_rmse, v.actual_rmse);
@@ -203,8 +205,12 @@ TEST(ModelBuildingStudy, WithoutModelTruthOnlyTheCellsAreCompared) {
   for (const TermRecovery& t : study.terms) EXPECT_TRUE(std::isnan(t.truth)) << t.response << " " << t.term;
   ASSERT_FALSE(study.cells.empty());
   for (const CellPrediction& p : study.cells) EXPECT_TRUE(std::isfinite(p.truth)) << p.response;
-  EXPECT_THROW(RunModelBuildingStudy(r, s, {.split_by = std::string("light")}), std::invalid_argument);
-  EXPECT_THROW(RunModelBuildingStudy(r, s, {.folds = 1}), std::invalid_argument);
+  ModelBuildingOptions by_light;
+  by_light.split_by = "light";
+  EXPECT_THROW(RunModelBuildingStudy(r, s, by_light), std::invalid_argument);
+  ModelBuildingOptions one_fold;
+  one_fold.folds = 1;
+  EXPECT_THROW(RunModelBuildingStudy(r, s, one_fold), std::invalid_argument);
 }
 
 }  // namespace
