@@ -230,29 +230,27 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
   const std::int64_t pair_count = static_cast<std::int64_t>(pairs.size());
 #pragma omp parallel for schedule(dynamic) if (!omp_in_parallel() && largest > 4096)
   for (std::int64_t pair = 0; pair < pair_count; ++pair) {
-    {
-      const auto [i, j] = pairs[static_cast<std::size_t>(pair)];
-      const std::int64_t mi = m[static_cast<std::size_t>(i)], mj = m[static_cast<std::size_t>(j)];
-      const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
-      const PairSums sums(d, table, mi, mj);
-      long double s2 = 0.0L, s1 = 0.0L;
-      if (estimator == AllanEstimator::kOverlapping) {
-        OverlappingSums(sums, d, mi, ni, mj, nj, s2, s1);
-      } else {
-        for (std::int64_t k = 0; k < ni; ++k) {
-          for (std::int64_t l = 0; l < nj; ++l) {
-            const long double c = sums.c(l * mj - k * mi);
-            s2 += c * c;
-            s1 += c;
-          }
+    const auto [i, j] = pairs[static_cast<std::size_t>(pair)];
+    const std::int64_t mi = m[static_cast<std::size_t>(i)], mj = m[static_cast<std::size_t>(j)];
+    const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
+    const PairSums sums(d, table, mi, mj);
+    long double s2 = 0.0L, s1 = 0.0L;
+    if (estimator == AllanEstimator::kOverlapping) {
+      OverlappingSums(sums, d, mi, ni, mj, nj, s2, s1);
+    } else {
+      for (std::int64_t k = 0; k < ni; ++k) {
+        for (std::int64_t l = 0; l < nj; ++l) {
+          const long double c = sums.c(l * mj - k * mi);
+          s2 += c * c;
+          s1 += c;
         }
       }
-      const long double mu_i = d.ramp * static_cast<double>(mi) / rate_hz;  // R τ_i
-      const long double mu_j = d.ramp * static_cast<double>(mj) / rate_hz;
-      const long double v = (2.0L * s2 + 4.0L * mu_i * mu_j * s1) /
-                            (4.0L * static_cast<long double>(ni) * static_cast<long double>(nj));
-      cov(i, j) = cov(j, i) = static_cast<double>(v);
     }
+    const long double mu_i = d.ramp * static_cast<double>(mi) / rate_hz;  // R τ_i
+    const long double mu_j = d.ramp * static_cast<double>(mj) / rate_hz;
+    const long double v = (2.0L * s2 + 4.0L * mu_i * mu_j * s1) /
+                          (4.0L * static_cast<long double>(ni) * static_cast<long double>(nj));
+    cov(i, j) = cov(j, i) = static_cast<double>(v);
   }
   return cov;
 }

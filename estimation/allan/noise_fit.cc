@@ -59,7 +59,7 @@ struct LinearSolution {
 // One Householder QR of the whitened, column-scaled n × m basis, A = Q R, turns every subset S into
 // a problem of m rows: ‖A_S x − b‖² = ‖R_S x − (Qᵀb)₁‖² + ‖(Qᵀb)₂‖², with R_S the columns S of R
 // (same singular values as A_S, so the same rank decisions). The profile over T_B calls this
-// ~100 times per reweighting pass, so each subset is a fixed-size ≤ 4 × 4 QR on the stack.
+// ~100 times per reweighting pass, so each subset is a fixed-size ≤ 4 × 4 problem on the stack.
 LinearSolution SolveNonNegative(const Problem& p, const Eigen::MatrixXd& g, const Eigen::VectorXd& sqrt_w) {
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kColumns, kColumns>;
   using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kColumns, 1>;

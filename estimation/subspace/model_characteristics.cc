@@ -22,9 +22,9 @@ namespace {
 
 // σ(G(e^{jω})) for the grid and the peak refinement. The sweep evaluates G about 1 150 times
 // per model; for the 3-state, 3-input, 3-output models of every VO flight it uses fixed-size
-// Eigen types — the same partial-pivoting LU of e^{jω}I − A and Jacobi SVD as
-// FrequencyResponseSingularValues, without the eight heap allocations per frequency that
-// dominated the per-flight analysis — and the general path otherwise.
+// Eigen types without heap allocations (the cofactor inverse of e^{jω}I − A and the Hermitian
+// eigenvalues of GᴴG, which agree with FrequencyResponseSingularValues' LU and Jacobi SVD to
+// rounding; subspace_characteristics_test), and the general path otherwise.
 class SingularValueSweep {
  public:
   explicit SingularValueSweep(const StateSpaceModel& model) : model_(model) {
@@ -42,8 +42,9 @@ class SingularValueSweep {
     if (!fixed_) return FrequencyResponseSingularValues(model_, omega);
     const std::complex<double> z = std::polar(1.0, omega);
     const Eigen::Matrix3cd zi_a = z * Eigen::Matrix3cd::Identity() - a_;
-    // (e^{jω}I − A)⁻¹ by cofactors: A is stable, so e^{jω}I − A is far from singular on the
-    // unit circle, and Eigen's generic triangular solves cost more than the whole 3 × 3 inverse.
+    // (e^{jω}I − A)⁻¹ by cofactors: Eigen's generic triangular solves cost more than the whole
+    // 3 × 3 inverse. e^{jω}I − A is near singular only where a pole of the model sits on the unit
+    // circle, where G itself is unbounded and every method's σ(G) is as large.
     const Eigen::Matrix3cd g = c_ * (zi_a.inverse() * b_) + d_;
     // σᵢ(G) = √λᵢ(GᴴG): the Hermitian eigenproblem of 3 × 3 is a third of the Jacobi SVD's
     // work; squaring costs σ₃ a relative accuracy of ε·(σ₁/σ₃)², far below what the
