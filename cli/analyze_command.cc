@@ -1,4 +1,5 @@
-// `vodoe analyze MANIFEST [--out DIR] [--format table|json] [--no-report] [--write-errors]`: the
+// `vodoe analyze MANIFEST [--out DIR] [--format table|json] [--no-report] [--write-errors]
+// [--threads T]`: the
 // analysis of a campaign of real flights (doe/logged_campaign.h) — every flight's VO and MOCAP
 // logs associated, aligned and turned into the VO error VO − MOCAP, then analysed as `vodoe run`
 // analyses a simulated flight (Allan variance and noise-term fit per axis, PO-MOESP model, its
@@ -46,6 +47,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/threads_option.h"
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
 #include "results/campaign_store.h"
@@ -117,7 +119,8 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
   desc.add_options()("manifest", po::value<std::string>()->required(), "campaign manifest (YAML)")(
       "out", po::value<std::string>(), "output directory (default: vodoe-out/<manifest name>)")(
       "no-report", po::bool_switch(), "do not write report.html")(
-      "write-errors", po::bool_switch(), "also write DIR/errors/<flight>.csv: t, VO, MOCAP and VO − MOCAP per sample");
+      "write-errors", po::bool_switch(), "also write DIR/errors/<flight>.csv: t, VO, MOCAP and VO − MOCAP per sample")(
+      "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -125,7 +128,8 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const OutputFormat format = ParseFormat(vm, formats);
 
   const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
-  doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
+  const int threads = ThreadsOption(vm);
+  doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest, threads);
   doe::CampaignResults& results = campaign.results;
   results.vodoe_version = kVodoeVersion;
 
@@ -141,6 +145,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
     results::ReportOptions report;
     report.alpha = manifest.analysis.anova.alpha;
     report.title = "vodoe logged campaign: " + manifest.name;
+    report.threads = threads;
     report_path = results::WriteReport(results, dir.string(), report);
   }
   std::string errors_dir;

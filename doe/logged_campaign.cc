@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <exception>
 #include <map>
 #include <sstream>
+#include <vector>
+
+#include <omp.h>
 
 #include "doe/campaign_runner.h"
 #include "doe/flight_analysis.h"
@@ -267,38 +272,60 @@ Scenario LoggedScenario(const Manifest& manifest) {
   return s;
 }
 
-LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest) {
+namespace {
+
+// One flight of the manifest, ingested and analysed (throws LoggedFlightError naming it).
+FlightResult AnalyzeLoggedFlight(const Manifest& manifest, const Design& design, std::size_t i, IngestedFlight& in) {
+  const ManifestFlight& flight = manifest.flights[i];
+  in = IngestFlight(manifest, flight);
+  FlightResult r;
+  r.campaign = 0;
+  r.run = design.runs[i].run;
+  r.design_point = design.runs[i].design_point;
+  r.replicate = design.runs[i].replicate;
+  r.status = "logged";
+  r.name = flight.name;
+  r.trajectory = in.trajectory;
+  for (const std::string& note : in.notes) r.notes += (r.notes.empty() ? "" : "\n") + note;
+  r.duration = in.analysed_t[in.analysed_t.size() - 1] - in.analysed_t[0];
+  r.tracking_rms = std::nan("");
+  r.vo_samples = static_cast<int>(in.analysed_t.size());
+  for (int axis = 0; axis < kAxes; ++axis) {
+    try {
+      r.noise[axis] = AnalyzeAxisNoise(in.analysed_error.col(axis), in.rate_hz, manifest.analysis);
+    } catch (const std::exception& e) {
+      throw LoggedFlightError(FlightLabel(flight) + ": the Allan analysis of axis " + kAxisNames[axis] +
+                              " of the VO error (" + flight.vo.path + " − " + flight.mocap.path + ", " +
+                              std::to_string(r.vo_samples) + " samples at " + Number(in.rate_hz) +
+                              " Hz) failed: " + e.what());
+    }
+  }
+  r.ident = IdentifyFlightModel(in.analysed_vo, in.analysed_error, manifest.analysis);
+  return r;
+}
+
+}  // namespace
+
+LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest, int threads) {
   const Design design = LoggedDesign(manifest);
   const Scenario scenario = LoggedScenario(manifest);
   LoggedCampaign c;
-  for (std::size_t i = 0; i < manifest.flights.size(); ++i) {
-    const ManifestFlight& flight = manifest.flights[i];
-    IngestedFlight in = IngestFlight(manifest, flight);
-    FlightResult r;
-    r.campaign = 0;
-    r.run = design.runs[i].run;
-    r.design_point = design.runs[i].design_point;
-    r.replicate = design.runs[i].replicate;
-    r.status = "logged";
-    r.name = flight.name;
-    r.trajectory = in.trajectory;
-    for (const std::string& note : in.notes) r.notes += (r.notes.empty() ? "" : "\n") + note;
-    r.duration = in.analysed_t[in.analysed_t.size() - 1] - in.analysed_t[0];
-    r.tracking_rms = std::nan("");
-    r.vo_samples = static_cast<int>(in.analysed_t.size());
-    for (int axis = 0; axis < kAxes; ++axis) {
-      try {
-        r.noise[axis] = AnalyzeAxisNoise(in.analysed_error.col(axis), in.rate_hz, manifest.analysis);
-      } catch (const std::exception& e) {
-        throw LoggedFlightError(FlightLabel(flight) + ": the Allan analysis of axis " + kAxisNames[axis] +
-                                " of the VO error (" + flight.vo.path + " − " + flight.mocap.path + ", " +
-                                std::to_string(r.vo_samples) + " samples at " + Number(in.rate_hz) +
-                                " Hz) failed: " + e.what());
-      }
+  const std::size_t count = manifest.flights.size();
+  c.results.flights.resize(count);
+  c.flights.resize(count);
+  std::vector<std::exception_ptr> errors(count);
+  // Eigen does not thread inside a flight (EIGEN_DONT_PARALLELIZE): flights are the unit.
+#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (std::int64_t k = 0; k < static_cast<std::int64_t>(count); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    try {
+      c.results.flights[i] = AnalyzeLoggedFlight(manifest, design, i, c.flights[i]);
+    } catch (...) {
+      errors[i] = std::current_exception();
     }
-    r.ident = IdentifyFlightModel(in.analysed_vo, in.analysed_error, manifest.analysis);
-    c.results.flights.push_back(std::move(r));
-    c.flights.push_back(std::move(in));
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
   CampaignResults& res = c.results;
   res.scenario_name = manifest.name;
@@ -314,8 +341,8 @@ LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest) {
   return c;
 }
 
-CampaignResults AnalyzeLoggedCampaign(const Manifest& manifest) {
-  return AnalyzeLoggedCampaignDetailed(manifest).results;
+CampaignResults AnalyzeLoggedCampaign(const Manifest& manifest, int threads) {
+  return AnalyzeLoggedCampaignDetailed(manifest, threads).results;
 }
 
 }  // namespace vodoe::doe

@@ -124,9 +124,11 @@ struct LoggedCampaign {
   std::vector<IngestedFlight> flights;  // in manifest order (results.flights[k] is flights[k])
 };
 
-// Every flight ingested and analysed, then the campaign ANOVA. Throws LoggedFlightError for the
-// first flight that cannot be analysed.
-LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest);
-CampaignResults AnalyzeLoggedCampaign(const Manifest& manifest);
+// Every flight ingested and analysed, then the campaign ANOVA. The flights are read and analysed
+// on `threads` OpenMP threads (0: the OpenMP default); each is a pure function of its logs, so no
+// result depends on the count. Throws LoggedFlightError for the first flight of the manifest that
+// cannot be analysed (the same one on any thread count).
+LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest, int threads = 0);
+CampaignResults AnalyzeLoggedCampaign(const Manifest& manifest, int threads = 0);
 
 }  // namespace vodoe::doe

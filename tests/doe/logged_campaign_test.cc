@@ -315,6 +315,41 @@ TEST(LoggedDesign, TwoFlightsAtOneCellAreReplicates) {
   EXPECT_EQ(d.runs[2].levels[1].value, 0.6);
 }
 
+// The flights are analysed on threads; each is a pure function of its logs, so one thread and
+// two give the same numbers bit for bit (same_frame_ used the OpenMP default).
+TEST_F(LoggedCampaignTest, OneThreadAndTwoGiveTheSameAnalysis) {
+  const LoggedCampaign one = AnalyzeLoggedCampaignDetailed(ManifestFor("none", ""), 1);
+  const LoggedCampaign two = AnalyzeLoggedCampaignDetailed(ManifestFor("none", ""), 2);
+  ASSERT_EQ(one.results.flights.size(), static_cast<std::size_t>(kFlights));
+  ASSERT_EQ(two.results.flights.size(), one.results.flights.size());
+  for (std::size_t k = 0; k < one.results.flights.size(); ++k) {
+    const FlightResult& a = one.results.flights[k];
+    const FlightResult& b = two.results.flights[k];
+    const FlightResult& c = same_frame_->results.flights[k];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.run, b.run);
+    for (int axis = 0; axis < kAxes; ++axis) {
+      EXPECT_EQ(a.noise[axis].fit.n, b.noise[axis].fit.n) << k << " " << axis;
+      EXPECT_EQ(a.noise[axis].fit.k, b.noise[axis].fit.k) << k << " " << axis;
+      EXPECT_EQ(a.noise[axis].fit.n, c.noise[axis].fit.n) << k << " " << axis;
+      EXPECT_EQ(a.noise[axis].adev, b.noise[axis].adev) << k << " " << axis;
+    }
+    ASSERT_EQ(a.ident.ok, b.ident.ok) << k;
+    EXPECT_EQ(a.ident.A, b.ident.A) << k;
+    EXPECT_EQ(a.ident.K, b.ident.K) << k;
+    EXPECT_EQ(a.ident.dsigma_B, b.ident.dsigma_B) << k;
+  }
+  ASSERT_EQ(one.results.anova.size(), two.results.anova.size());
+  for (std::size_t r = 0; r < one.results.anova.front().responses.size(); ++r) {
+    const ResponseAnova& x = one.results.anova.front().responses[r];
+    const ResponseAnova& y = two.results.anova.front().responses[r];
+    ASSERT_EQ(x.ok, y.ok) << x.response;
+    if (!x.ok) continue;
+    ASSERT_EQ(x.sources.size(), y.sources.size());
+    for (std::size_t j = 0; j < x.sources.size(); ++j) EXPECT_EQ(x.sources[j].p, y.sources[j].p) << x.response;
+  }
+}
+
 TEST_F(LoggedCampaignTest, DroppedFramesAndMocapGapsAreCountedAndResampled) {
   // run01 without VO frames 300–302 (file lines 302–304 after the comment line) and without the
   // MOCAP samples strictly inside (30.0, 30.3) s: a 0.3 s occlusion, longer than max_gap 0.1 s.
