@@ -44,14 +44,12 @@ StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& e) {
   return t;
 }
 
+estimation::InnovationForm InnovationFormOf(const IdentResult& ident) {
+  return estimation::MakeInnovationForm(ident.A, ident.B, ident.C, ident.K, ident.innovation_cov);
+}
+
 estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& t, IdentInput input) {
-  estimation::InnovationForm f;
-  f.model.A = t.A;
-  f.model.B = t.B;
-  f.model.C = t.C;
-  f.model.D = Eigen::MatrixXd::Zero(t.C.rows(), t.B.cols());
-  f.K = t.K;
-  f.innovation_cov = t.innovation_cov;
+  estimation::InnovationForm f = estimation::MakeInnovationForm(t.A, t.B, t.C, t.K, t.innovation_cov);
   const bool generator_truth = t.generator_input == "true_position";
   const bool input_truth = input == IdentInput::kTruePosition;
   if (generator_truth == input_truth) return f;
@@ -149,14 +147,7 @@ void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput 
   if (!v.ident.ok) return;
   try {
     const estimation::InnovationForm true_model = TrueModelForInput(truth, input);
-    estimation::InnovationForm identified;
-    identified.model.A = v.ident.A;
-    identified.model.B = v.ident.B;
-    identified.model.C = v.ident.C;
-    identified.model.D = Eigen::MatrixXd::Zero(v.ident.C.rows(), v.ident.B.cols());
-    identified.K = v.ident.K;
-    identified.innovation_cov = v.ident.innovation_cov;
-    const estimation::ModelComparison c = estimation::CompareInnovationModels(identified, true_model);
+    const estimation::ModelComparison c = estimation::CompareInnovationModels(InnovationFormOf(v.ident), true_model);
     v.eig_abs = ToVector(c.eig_abs);
     v.eig_abs_true = ToVector(c.eig_abs_true);
     v.rel_h2_error = c.rel_h2_error;

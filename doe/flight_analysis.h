@@ -56,6 +56,9 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
 // The generator's state-space truth of a flight (FlightResult::state_space_truth).
 StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& error);
 
+// An identified model (A, B, C, K, Σe of `ident`, D = 0) as an innovation form.
+estimation::InnovationForm InnovationFormOf(const IdentResult& ident);
+
 // The true innovation model from the identification input `input` to y: the generator's
 // matrices when `input` is its own input, else the same loop seen from the other signal — the
 // generator driven by u = p + y seen from p: (A + BC, B, C, K + B); driven by p seen from

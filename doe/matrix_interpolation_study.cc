@@ -43,15 +43,9 @@ struct LevelSums {
 }  // namespace
 
 estimation::InnovationForm InterpolatedModels::At(double x) const {
-  estimation::InnovationForm f;
-  f.model.A = A.Evaluate(x);
-  f.model.B = B.Evaluate(x);
-  f.model.C = C.Evaluate(x);
-  f.model.D = Eigen::MatrixXd::Zero(f.model.C.rows(), f.model.B.cols());
-  f.K = K.Evaluate(x);
   const Eigen::MatrixXd s = innovation_cov.Evaluate(x);
-  f.innovation_cov = 0.5 * (s + s.transpose());
-  return f;
+  return estimation::MakeInnovationForm(A.Evaluate(x), B.Evaluate(x), C.Evaluate(x), K.Evaluate(x),
+                                        0.5 * (s + s.transpose()));
 }
 
 IdentResult ToOutputBasis(const IdentResult& model) {

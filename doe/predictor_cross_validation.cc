@@ -24,17 +24,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kResponses = 1 + kAxes;  // E_abs, E_abs_x, E_abs_y, E_abs_z
 const char* const kResponseNames[kResponses] = {"E_abs", "E_abs_x", "E_abs_y", "E_abs_z"};
 
-estimation::InnovationForm FormOf(const IdentResult& m) {
-  estimation::InnovationForm f;
-  f.model.A = m.A;
-  f.model.B = m.B;
-  f.model.C = m.C;
-  f.model.D = Eigen::MatrixXd::Zero(m.C.rows(), m.B.cols());
-  f.K = m.K;
-  f.innovation_cov = m.innovation_cov;
-  return f;
-}
-
 // One (model, flight) comparison: E_abs of the held-out, in-sample and true predictors.
 struct Pair {
   std::vector<double> held_out, in_sample, truth;
@@ -185,8 +174,8 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
       other = complete[t - 1][k];
     }
     if (!other || other == &f || !f.ident.ok || !other->ident.ok) continue;
-    pairs[i].in_sample = PredictorAbsoluteErrors(FormOf(f.ident), series[i].u, series[i].y);
-    pairs[i].held_out = PredictorAbsoluteErrors(FormOf(other->ident), series[i].u, series[i].y);
+    pairs[i].in_sample = PredictorAbsoluteErrors(InnovationFormOf(f.ident), series[i].u, series[i].y);
+    pairs[i].held_out = PredictorAbsoluteErrors(InnovationFormOf(other->ident), series[i].u, series[i].y);
     pairs[i].truth = truth_errors(f, series[i]);
   }
   for (std::size_t i = 0; i < units.size(); ++i) Add(flight_sums, pairs[i], units[i].campaign);

@@ -2,7 +2,7 @@
 
 namespace vodoe::results {
 
-std::string HtmlEscape(const std::string& text) {
+std::string HtmlEscape(const std::string& text, Apostrophe apostrophe) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
@@ -11,6 +11,13 @@ std::string HtmlEscape(const std::string& text) {
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
+      case '\'':
+        if (apostrophe == Apostrophe::kEscape) {
+          out += "&#39;";
+        } else {
+          out += c;
+        }
+        break;
       default: out += c;
     }
   }

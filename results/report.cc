@@ -15,6 +15,7 @@
 #include "estimation/allan/noise_fit.h"
 #include "results/base64.h"
 #include "results/gnuplot_figure.h"
+#include "results/html_text.h"
 #include "results/report_figures.h"
 #include "results/report_statistics.h"
 #include "results/report_studies.h"
@@ -28,21 +29,7 @@ namespace fs = std::filesystem;
 // Failed flights listed one by one, at most; the rest are counted.
 constexpr std::size_t kMaxFailedRows = 200;
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string Escape(const std::string& text) { return HtmlEscape(text, Apostrophe::kEscape); }
 
 std::string Num(double v, int digits = 4) {
   if (std::isnan(v)) return "–";

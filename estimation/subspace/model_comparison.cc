@@ -56,6 +56,13 @@ void Check(const InnovationForm& f, const char* what) {
 
 }  // namespace
 
+InnovationForm MakeInnovationForm(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,
+                                  const Eigen::MatrixXd& k, const Eigen::MatrixXd& innovation_cov) {
+  return {.model = {.A = a, .B = b, .C = c, .D = Eigen::MatrixXd::Zero(c.rows(), b.cols())},
+          .K = k,
+          .innovation_cov = innovation_cov};
+}
+
 Eigen::MatrixXd SymmetricSquareRoot(const Eigen::MatrixXd& s) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (s + s.transpose()));
   const Eigen::VectorXd root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();

@@ -30,6 +30,10 @@ struct InnovationForm {
   Eigen::MatrixXd innovation_cov;  // l × l Σe
 };
 
+// The innovation form of (A, B, C, K, Σe) with D = 0, as the thesis' models are.
+InnovationForm MakeInnovationForm(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,
+                                  const Eigen::MatrixXd& k, const Eigen::MatrixXd& innovation_cov);
+
 struct ModelComparison {
   Eigen::VectorXd eig_abs, eig_abs_true;   // sorted decreasing
   double rel_h2_error = 0.0;
