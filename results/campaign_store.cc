@@ -1,10 +1,14 @@
 #include "results/campaign_store.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -17,7 +21,6 @@
 #include <hdf5.h>
 
 #include "doe/fractional_factorial.h"
-#include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -77,8 +80,20 @@ class Writer {
  public:
   explicit Writer(std::string path) : path_(std::move(path)) {}
 
-  void Fail(const std::string& what) const {
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void Fail(const std::string& what) const {
     throw CampaignFileError("Cannot write the campaign file '" + path_ + "': HDF5 could not " + what + ".");
+  }
+  // A failed write, flush or sync of PATH.partial: the system's reason when HDF5 left one in
+  // errno (the caller clears it before the call), e.g. "No space left on device".
+  [[noreturn]] void FailWrite(const std::string& what) const {
+    const int error = errno;
+    if (error != 0) {
+      throw CampaignFileError("Cannot write the campaign file '" + path_ + "': writing '" + path_ + ".partial' failed (" +
+                              std::strerror(error) + ").");
+    }
+    Fail(what + " (is the disk full?)");
   }
 
   Handle Group(hid_t parent, const std::string& name) const {
@@ -92,8 +107,9 @@ class Writer {
                  "Cannot write the campaign file '" + path_ + "': HDF5 could not create the shape of '" + name + "'.");
     Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose, "Cannot write the campaign file '" + path_ + "': HDF5 could not create '" + name + "'.");
+    errno = 0;
     if (Count(dims) > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
-      Fail("write '" + name + "' (is the disk full?)");
+      FailWrite("write '" + name + "'");
     }
   }
 
@@ -222,6 +238,110 @@ void WriteDesign(const Writer& w, hid_t file, const doe::Design& d) {
   }
 }
 
+// The per-flight datasets of /flights, written in batches of rows: the first batch creates every
+// group, attribute and dataset (with the layout's total row count), each batch writes its rows
+// [offset, offset + batch) as a hyperslab, and the flat values of the ragged arrays are written
+// at their own running offsets (`flat_written`, kept across batches by the caller).
+class RowWriter {
+ public:
+  RowWriter(const Writer& w, bool first, hsize_t total, hsize_t offset, std::map<std::string, hsize_t>& flat_written)
+      : w_(w), first_(first), total_(total), offset_(offset), flat_written_(flat_written) {}
+
+  bool first() const { return first_; }
+  hsize_t offset() const { return offset_; }
+  // A flight the file cannot hold as laid out.
+  [[noreturn]] void Refuse(const std::string& what) const {
+    throw CampaignFileError("Cannot write the campaign file '" + w_.path() + "': " + what);
+  }
+  const Writer& plain() const { return w_; }
+
+  Handle Group(hid_t parent, const std::string& name) const {
+    if (first_) return w_.Group(parent, name);
+    return Handle(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose,
+                  "Cannot write the campaign file '" + w_.path() + "': HDF5 could not reopen the group '" + name + "'.");
+  }
+  // Attributes are the first batch's.
+  void AttrString(hid_t obj, const char* name, const std::string& v) const {
+    if (first_) w_.AttrString(obj, name, v);
+  }
+  void AttrInt(hid_t obj, const char* name, long long v) const {
+    if (first_) w_.AttrInt(obj, name, v);
+  }
+
+  // Rows of a per-flight dataset: dims[0] is the batch's row count.
+  void Rows(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, Dims dims, const void* values) const {
+    const hsize_t rows = dims[0];
+    Dims start(dims.size(), 0);
+    start[0] = offset_;
+    dims[0] = total_;
+    Slab(parent, name, file_type, mem_type, dims, start, rows, values);
+  }
+  void Doubles(hid_t parent, const std::string& name, const Dims& dims, const std::vector<double>& v) const {
+    Rows(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, v.data());
+  }
+  void Ints(hid_t parent, const std::string& name, const Dims& dims, const std::vector<int>& v) const {
+    Rows(parent, name, H5T_STD_I32LE, H5T_NATIVE_INT, dims, v.data());
+  }
+  void Int64s(hid_t parent, const std::string& name, const Dims& dims, const std::vector<long long>& v) const {
+    Rows(parent, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, dims, v.data());
+  }
+  void Flags(hid_t parent, const std::string& name, const Dims& dims, const std::vector<signed char>& v) const {
+    Rows(parent, name, H5T_STD_I8LE, H5T_NATIVE_SCHAR, dims, v.data());
+  }
+  void Strings(hid_t parent, const std::string& name, const Dims& dims, const std::vector<std::string>& v) const {
+    Handle type = StringType(w_.path());
+    std::vector<const char*> ptrs;
+    ptrs.reserve(v.size());
+    for (const std::string& s : v) ptrs.push_back(s.c_str());
+    Rows(parent, name, type.get(), type.get(), dims, ptrs.data());
+  }
+
+  // The next values of a flat (ragged) dataset of `total` values; `key` names it across batches.
+  // Returns the offset they were written at (the start of the batch's first item).
+  hsize_t Flat(hid_t parent, const std::string& name, const std::string& key, hsize_t total,
+               const std::vector<double>& v) const {
+    hsize_t& written = flat_written_[key];
+    if (written + v.size() > total) {
+      throw CampaignFileError("Cannot write the campaign file '" + w_.path() + "': the flights hold more values of '" +
+                              key + "' than its layout (" + std::to_string(total) + ").");
+    }
+    const hsize_t at = written;
+    Slab(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {total}, {at}, v.size(), v.data());
+    written += v.size();
+    return at;
+  }
+
+ private:
+  // Creates (first batch) or opens the dataset of shape `full` and writes `rows` rows from `start`.
+  void Slab(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, const Dims& full,
+            const Dims& start, hsize_t rows, const void* values) const {
+    const std::string prefix = "Cannot write the campaign file '" + w_.path() + "': HDF5 could not ";
+    Handle file_space(H5Screate_simple(static_cast<int>(full.size()), full.data(), nullptr), H5Sclose,
+                      prefix + "create the shape of '" + name + "'.");
+    Handle set = first_ ? Handle(H5Dcreate2(parent, name.c_str(), file_type, file_space.get(), H5P_DEFAULT,
+                                            H5P_DEFAULT, H5P_DEFAULT),
+                                 H5Dclose, prefix + "create '" + name + "'.")
+                        : Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, prefix + "reopen '" + name + "'.");
+    Dims count = full;
+    count[0] = rows;
+    if (Count(count) == 0) return;
+    Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose,
+                     prefix + "create the shape of a batch of '" + name + "'.");
+    if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0) {
+      w_.Fail("select rows of '" + name + "'");
+    }
+    errno = 0;
+    if (H5Dwrite(set.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values) < 0) {
+      w_.FailWrite("write '" + name + "'");
+    }
+  }
+
+  const Writer& w_;
+  bool first_;
+  hsize_t total_, offset_;
+  std::map<std::string, hsize_t>& flat_written_;
+};
+
 // Flat values plus (start, count) per item: the ragged layout of /flights/allan.
 struct Ragged {
   std::vector<double> values;
@@ -233,9 +353,12 @@ struct Ragged {
   }
 };
 
-void WriteRaggedIndex(const Writer& w, hid_t g, const Dims& dims, const Ragged& r) {
-  w.Data(g, "start", H5T_STD_I64LE, H5T_NATIVE_LLONG, dims, r.start.data());
-  w.Data(g, "count", H5T_STD_I64LE, H5T_NATIVE_LLONG, dims, r.count.data());
+// The (start, count) index of a batch whose first item's values begin at `base` of the flat array.
+void WriteRaggedIndex(const RowWriter& w, hid_t g, const Dims& dims, const Ragged& r, hsize_t base) {
+  std::vector<long long> start = r.start;
+  for (long long& s : start) s += static_cast<long long>(base);
+  w.Int64s(g, "start", dims, start);
+  w.Int64s(g, "count", dims, r.count);
 }
 
 std::vector<double> RowMajor(const Eigen::MatrixXd& m) {
@@ -257,36 +380,27 @@ std::vector<double> EigPairs(const std::vector<std::complex<double>>& eig) {
 
 bool HasModel(const doe::IdentResult& id) { return id.A.size() > 0; }
 
-using Shape = std::pair<Eigen::Index, Eigen::Index>;
+using Shape = CampaignFileLayout::Shape;
 Shape ShapeOf(const Eigen::MatrixXd& m) { return {m.rows(), m.cols()}; }
+void Widen(Shape& s, const Eigen::MatrixXd& m) {
+  s.first = std::max<std::int64_t>(s.first, m.rows());
+  s.second = std::max<std::int64_t>(s.second, m.cols());
+}
 
-// The shapes of A, B, C, K, innovation_cov and the eigenvalue count when every flight that has
-// a model has these same shapes and every flight without one has none at all; empty otherwise.
-std::optional<std::array<Shape, 6>> StackedShapes(const std::vector<doe::FlightResult>& flights) {
-  std::optional<std::array<Shape, 6>> shapes;
-  for (const doe::FlightResult& f : flights) {
-    const doe::IdentResult& id = f.ident;
-    const std::array<Shape, 6> s = {ShapeOf(id.A), ShapeOf(id.B), ShapeOf(id.C), ShapeOf(id.K),
-                                    ShapeOf(id.innovation_cov),
-                                    Shape(static_cast<Eigen::Index>(id.eig_A.size()), 2)};
-    if (!HasModel(id)) {
-      if (id.B.size() || id.C.size() || id.K.size() || id.innovation_cov.size() || !id.eig_A.empty()) return std::nullopt;
-      // A 0 × 0 A; B or C with a zero dimension but not 0 × 0 would not come back.
-      for (int i = 0; i < 5; ++i)
-        if (s[i] != Shape(0, 0)) return std::nullopt;
-      continue;
-    }
-    if (!shapes) {
-      shapes = s;
-    } else if (*shapes != s) {
-      return std::nullopt;
-    }
-  }
-  if (!shapes) {  // no flight has a model: stacked, 0-sized
-    shapes = std::array<Shape, 6>{};
-    (*shapes)[5] = Shape(0, 2);
-  }
-  return shapes;
+// The shapes of A, B, C, K, innovation_cov and eig_A (count × 2) of one identification.
+std::vector<Shape> ModelShapes(const doe::IdentResult& id) {
+  return {ShapeOf(id.A), ShapeOf(id.B), ShapeOf(id.C), ShapeOf(id.K), ShapeOf(id.innovation_cov),
+          Shape(static_cast<std::int64_t>(id.eig_A.size()), 2)};
+}
+
+// A layout's stacked model shapes as the writer uses them: none when the shapes differ, all zero
+// (eig_A 0 × 2) when no flight has a model.
+std::optional<std::vector<Shape>> StackedShapes(const CampaignFileLayout& layout) {
+  if (layout.stack_differs) return std::nullopt;
+  if (layout.stack) return layout.stack;
+  std::vector<Shape> zero(6, Shape(0, 0));
+  zero[5] = Shape(0, 2);
+  return zero;
 }
 
 std::array<double, 6> StatValues(const estimation::ErrorStatistics& s) {
@@ -294,13 +408,17 @@ std::array<double, 6> StatValues(const estimation::ErrorStatistics& s) {
 }
 constexpr std::array<const char*, 6> kStatNames = {"rmse", "mean", "median", "std", "min", "max"};
 
+std::string FlightLabel(const doe::FlightResult& f) {
+  return "flight (campaign " + std::to_string(f.campaign + 1) + ", run " + std::to_string(f.run) + ")";
+}
+
 // name, notes, ate_* (N) and the rpe group (N × L) of /flights.
-void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::FlightResult>& flights) {
+void WriteTrajectoryErrors(const RowWriter& w, hid_t g, const std::vector<doe::FlightResult>& flights,
+                           std::size_t lengths) {
   const hsize_t n = flights.size();
   std::vector<std::string> names, notes;
   std::vector<int> ate_pairs;
   std::array<std::vector<double>, 6> ate;
-  std::size_t lengths = 0;
   for (const doe::FlightResult& f : flights) {
     names.push_back(doe::FlightName(f));
     notes.push_back(f.notes);
@@ -308,7 +426,6 @@ void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::Flig
     ate_pairs.push_back(have ? static_cast<int>(f.trajectory.ate.count) : 0);
     const std::array<double, 6> v = StatValues(f.trajectory.ate);
     for (std::size_t k = 0; k < 6; ++k) ate[k].push_back(have ? v[k] : kNaN);
-    lengths = std::max(lengths, f.trajectory.rpe.size());
   }
   w.Strings(g, "name", {n}, names);
   w.Strings(g, "notes", {n}, notes);
@@ -325,6 +442,7 @@ void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::Flig
     for (auto& v : kind) v.assign(n * l, kNaN);
   for (std::size_t i = 0; i < flights.size(); ++i) {
     const auto& rpe_i = flights[i].trajectory.rpe;
+    if (rpe_i.size() > l) w.Refuse("the layout has fewer RPE lengths than " + FlightLabel(flights[i]) + ".");
     for (std::size_t j = 0; j < rpe_i.size(); ++j) {
       const estimation::RelativeError& e = rpe_i[j];
       const std::size_t at = i * l + j;
@@ -347,47 +465,39 @@ void WriteTrajectoryErrors(const Writer& w, hid_t g, const std::vector<doe::Flig
   }
 }
 
-// Matrices of every flight stacked N × rows × cols, each padded with NaN to the largest shape
-// (an absent matrix is all NaN).
-struct Stack {
-  hsize_t rows = 0, cols = 0;
-  std::vector<double> values;
-};
-Stack StackMatrices(const std::vector<const Eigen::MatrixXd*>& ms) {
-  Stack s;
-  for (const Eigen::MatrixXd* m : ms) {
-    s.rows = std::max<hsize_t>(s.rows, m->rows());
-    s.cols = std::max<hsize_t>(s.cols, m->cols());
-  }
-  s.values.assign(ms.size() * s.rows * s.cols, kNaN);
+// Matrices of a batch of flights stacked N × rows × cols, each padded with NaN to the layout's
+// shape (an absent matrix is all NaN).
+void WriteMatrixStack(const RowWriter& w, hid_t g, const std::string& name, const std::vector<const Eigen::MatrixXd*>& ms,
+                      Shape shape) {
+  const auto rows = static_cast<hsize_t>(shape.first), cols = static_cast<hsize_t>(shape.second);
+  std::vector<double> values(ms.size() * rows * cols, kNaN);
   for (std::size_t i = 0; i < ms.size(); ++i) {
+    if (static_cast<hsize_t>(ms[i]->rows()) > rows || static_cast<hsize_t>(ms[i]->cols()) > cols) {
+      w.Refuse("a " + std::to_string(ms[i]->rows()) + " x " + std::to_string(ms[i]->cols()) + " " + name +
+                              " is larger than the layout of the file (" + DimsText({rows, cols}) + ").");
+    }
     for (Eigen::Index r = 0; r < ms[i]->rows(); ++r)
-      for (Eigen::Index c = 0; c < ms[i]->cols(); ++c) s.values[(i * s.rows + r) * s.cols + c] = (*ms[i])(r, c);
+      for (Eigen::Index c = 0; c < ms[i]->cols(); ++c) values[(i * rows + r) * cols + c] = (*ms[i])(r, c);
   }
-  return s;
+  w.Doubles(g, name, {ms.size(), rows, cols}, values);
 }
-Stack StackVectors(const std::vector<const std::vector<double>*>& vs) {
-  Stack s;
-  s.rows = 1;
-  for (const auto* v : vs) s.cols = std::max<hsize_t>(s.cols, v->size());
-  s.values.assign(vs.size() * s.cols, kNaN);
-  for (std::size_t i = 0; i < vs.size(); ++i) std::copy(vs[i]->begin(), vs[i]->end(), s.values.begin() + i * s.cols);
-  return s;
-}
-
-void WriteStack(const Writer& w, hid_t g, const std::string& name, const Stack& s, hsize_t n, bool matrix = true) {
-  if (matrix) {
-    w.Doubles(g, name, {n, s.rows, s.cols}, s.values);
-  } else {
-    w.Doubles(g, name, {n, s.cols}, s.values);
+void WriteVectorStack(const RowWriter& w, hid_t g, const std::string& name, const std::vector<const std::vector<double>*>& vs,
+                      std::int64_t length) {
+  const auto cols = static_cast<hsize_t>(length);
+  std::vector<double> values(vs.size() * cols, kNaN);
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    if (vs[i]->size() > cols) {
+      w.Refuse("a " + name + " of " + std::to_string(vs[i]->size()) +
+                              " values is longer than the layout of the file (" + std::to_string(cols) + ").");
+    }
+    std::copy(vs[i]->begin(), vs[i]->end(), values.begin() + i * cols);
   }
+  w.Doubles(g, name, {vs.size(), cols}, values);
 }
 
 // /flights/state_space_truth, written when some flight has a state-space component.
-void WriteStateSpaceTruth(const Writer& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights) {
-  if (std::none_of(flights.begin(), flights.end(), [](const doe::FlightResult& f) { return f.state_space_truth.present; })) {
-    return;
-  }
+void WriteStateSpaceTruth(const RowWriter& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights,
+                          const std::vector<Shape>& shapes) {
   Handle g = w.Group(flights_group, "state_space_truth");
   const hsize_t n = flights.size();
   std::vector<signed char> present, alone;
@@ -411,40 +521,22 @@ void WriteStateSpaceTruth(const Writer& w, hid_t flights_group, const std::vecto
   w.Doubles(g.get(), "tav", {n}, tav);
   w.Strings(g.get(), "generator_input", {n}, input);
   static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
-  for (int i = 0; i < 5; ++i) WriteStack(w, g.get(), kNames[i], StackMatrices(ms[i]), n);
-}
-
-// The (method, input) list every flight's variants share, or empty when the flights do not all
-// have the same non-empty list (then no variants are stored).
-std::vector<std::pair<std::string, std::string>> CommonVariants(const std::vector<doe::FlightResult>& flights) {
-  std::vector<std::pair<std::string, std::string>> list;
-  for (std::size_t i = 0; i < flights.size(); ++i) {
-    std::vector<std::pair<std::string, std::string>> mine;
-    for (const doe::IdentVariant& v : flights[i].ident_variants) mine.emplace_back(v.method, v.input);
-    if (mine.empty()) return {};
-    if (i == 0) {
-      list = mine;
-    } else if (mine != list) {
-      return {};
-    }
-  }
-  return list;
+  for (int i = 0; i < 5; ++i) WriteMatrixStack(w, g.get(), kNames[i], ms[i], shapes[i]);
 }
 
 // /flights/ident_variants/METHOD.INPUT: every identification of analysis.ident.methods × inputs
 // and its comparison with the truth; matrices NaN-padded to the largest order.
-void WriteIdentVariants(const Writer& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights) {
-  const auto variants = CommonVariants(flights);
-  if (variants.empty()) return;
+void WriteIdentVariants(const RowWriter& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights,
+                        const std::vector<CampaignFileLayout::Variant>& variants) {
   Handle group = w.Group(flights_group, "ident_variants");
   std::string order_text;
-  for (const auto& [method, input] : variants) order_text += (order_text.empty() ? "" : ",") + method + "." + input;
+  for (const CampaignFileLayout::Variant& v : variants) order_text += (order_text.empty() ? "" : ",") + v.method + "." + v.input;
   w.AttrString(group.get(), "variants", order_text);
   const hsize_t n = flights.size();
   for (std::size_t k = 0; k < variants.size(); ++k) {
-    Handle g = w.Group(group.get(), variants[k].first + "." + variants[k].second);
-    w.AttrString(g.get(), "method", variants[k].first);
-    w.AttrString(g.get(), "input", variants[k].second);
+    Handle g = w.Group(group.get(), variants[k].method + "." + variants[k].input);
+    w.AttrString(g.get(), "method", variants[k].method);
+    w.AttrString(g.get(), "input", variants[k].input);
     w.AttrInt(g.get(), "index", static_cast<long long>(k));
     std::vector<signed char> ok, known, has;
     std::vector<std::string> error;
@@ -453,6 +545,10 @@ void WriteIdentVariants(const Writer& w, hid_t flights_group, const std::vector<
     std::array<std::vector<const Eigen::MatrixXd*>, 5> ms;
     std::vector<const std::vector<double>*> eig, eig_t;
     for (const doe::FlightResult& f : flights) {
+      if (f.ident_variants.size() != variants.size() || f.ident_variants[k].method != variants[k].method ||
+          f.ident_variants[k].input != variants[k].input) {
+        w.Refuse("the identification variants of " + FlightLabel(f) + " are not those of the layout.");
+      }
       const doe::IdentVariant& v = f.ident_variants[k];
       ok.push_back(v.ident.ok ? 1 : 0);
       has.push_back(HasModel(v.ident) ? 1 : 0);
@@ -497,13 +593,15 @@ void WriteIdentVariants(const Writer& w, hid_t flights_group, const std::vector<
     w.Doubles(g.get(), "e_max_true", {n}, emax_t);
     w.Doubles(g.get(), "sigma_G_max_true", {n, doe::kAxes}, sigma_g_t);
     static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
-    for (int i = 0; i < 5; ++i) WriteStack(w, g.get(), kNames[i], StackMatrices(ms[i]), n);
-    WriteStack(w, g.get(), "eig_abs", StackVectors(eig), n, false);
-    WriteStack(w, g.get(), "eig_abs_true", StackVectors(eig_t), n, false);
+    for (int i = 0; i < 5; ++i) WriteMatrixStack(w, g.get(), kNames[i], ms[i], variants[k].matrices[i]);
+    WriteVectorStack(w, g.get(), "eig_abs", eig, variants[k].eig_abs);
+    WriteVectorStack(w, g.get(), "eig_abs_true", eig_t, variants[k].eig_abs_true);
   }
 }
 
-void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResult>& flights) {
+// One batch of /flights: rows [w.offset(), w.offset() + flights.size()).
+void WriteFlights(const RowWriter& w, hid_t file, const std::vector<doe::FlightResult>& flights,
+                  const CampaignFileLayout& layout) {
   Handle g = w.Group(file, "flights");
   const hsize_t n = flights.size();
   std::vector<int> campaign, run, point, replicate, samples;
@@ -527,7 +625,7 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
   w.Strings(g.get(), "status", {n}, status);
   w.Doubles(g.get(), "duration", {n}, duration);
   w.Doubles(g.get(), "tracking_rms", {n}, rms);
-  WriteTrajectoryErrors(w, g.get(), flights);
+  WriteTrajectoryErrors(w, g.get(), flights, layout.rpe_lengths);
 
   {
     Handle noise = w.Group(g.get(), "noise");
@@ -535,6 +633,10 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
     w.AttrString(noise.get(), "terms", "N,K,T_B,Q_B,R");
     std::vector<double> fit, truth, se, chi2;
     std::vector<signed char> known;
+    std::vector<std::string> model;
+    std::vector<int> bound, dof;
+    std::vector<double> raw_chi2, threshold, aicc;
+    std::vector<signed char> misfit, correlated;
     for (const doe::FlightResult& f : flights) {
       for (const doe::AxisNoiseResult& a : f.noise) {
         for (double v : TermValues(a.fit)) fit.push_back(v);
@@ -542,19 +644,6 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
         for (double v : TermValues(a.se)) se.push_back(v);
         known.push_back(a.truth_known ? 1 : 0);
         chi2.push_back(a.reduced_chi2);
-      }
-    }
-    w.Doubles(noise.get(), "fit", {n, doe::kAxes, kTerms}, fit);
-    w.Doubles(noise.get(), "truth", {n, doe::kAxes, kTerms}, truth);
-    w.Doubles(noise.get(), "se", {n, doe::kAxes, kTerms}, se);
-    w.Flags(noise.get(), "truth_known", {n, doe::kAxes}, known);
-    w.Doubles(noise.get(), "reduced_chi2", {n, doe::kAxes}, chi2);
-    std::vector<std::string> model;
-    std::vector<int> bound, dof;
-    std::vector<double> raw_chi2, threshold, aicc;
-    std::vector<signed char> misfit, correlated;
-    for (const doe::FlightResult& f : flights) {
-      for (const doe::AxisNoiseResult& a : f.noise) {
         model.push_back(estimation::NoiseModelName(a.model));
         bound.push_back(a.at_bound);
         dof.push_back(a.dof);
@@ -565,6 +654,11 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
         for (double v : a.aicc) aicc.push_back(v);
       }
     }
+    w.Doubles(noise.get(), "fit", {n, doe::kAxes, kTerms}, fit);
+    w.Doubles(noise.get(), "truth", {n, doe::kAxes, kTerms}, truth);
+    w.Doubles(noise.get(), "se", {n, doe::kAxes, kTerms}, se);
+    w.Flags(noise.get(), "truth_known", {n, doe::kAxes}, known);
+    w.Doubles(noise.get(), "reduced_chi2", {n, doe::kAxes}, chi2);
     w.Strings(noise.get(), "model", {n, doe::kAxes}, model);
     w.Ints(noise.get(), "at_bound", {n, doe::kAxes}, bound);
     w.Doubles(noise.get(), "chi2", {n, doe::kAxes}, raw_chi2);
@@ -579,21 +673,18 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
     Ragged tau, adev, low, high;
     for (const doe::FlightResult& f : flights) {
       for (const doe::AxisNoiseResult& a : f.noise) {
-        if (a.adev.size() != a.tau.size() || a.ci_low.size() != a.tau.size() || a.ci_high.size() != a.tau.size()) {
-          throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign + 1) + ", run " +
-                                  std::to_string(f.run) + ") has tau, adev, ci_low, ci_high of different lengths.");
-        }
         tau.Add(a.tau);
         adev.Add(a.adev);
         low.Add(a.ci_low);
         high.Add(a.ci_high);
       }
     }
-    w.Doubles(allan.get(), "tau", {tau.values.size()}, tau.values);
-    w.Doubles(allan.get(), "adev", {adev.values.size()}, adev.values);
-    w.Doubles(allan.get(), "ci_low", {low.values.size()}, low.values);
-    w.Doubles(allan.get(), "ci_high", {high.values.size()}, high.values);
-    WriteRaggedIndex(w, allan.get(), {n, doe::kAxes}, tau);
+    const hsize_t total = layout.allan_values;
+    const hsize_t base = w.Flat(allan.get(), "tau", "allan/tau", total, tau.values);
+    w.Flat(allan.get(), "adev", "allan/adev", total, adev.values);
+    w.Flat(allan.get(), "ci_low", "allan/ci_low", total, low.values);
+    w.Flat(allan.get(), "ci_high", "allan/ci_high", total, high.values);
+    WriteRaggedIndex(w, allan.get(), {n, doe::kAxes}, tau, base);
   }
   {
     Handle ident = w.Group(g.get(), "ident");
@@ -626,8 +717,8 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
     w.Doubles(ident.get(), "predictor_abs_std", {n, doe::kAxes}, pstd);
     {
       Handle s = w.Group(ident.get(), "singular_values");
-      w.Doubles(s.get(), "values", {sv.values.size()}, sv.values);
-      WriteRaggedIndex(w, s.get(), {n}, sv);
+      const hsize_t base = w.Flat(s.get(), "values", "ident/singular_values", layout.singular_values, sv.values);
+      WriteRaggedIndex(w, s.get(), {n}, sv, base);
     }
     static const char* const kMatrices[] = {"A", "B", "C", "K", "innovation_cov"};
     auto matrix = [](const doe::IdentResult& id, int i) -> const Eigen::MatrixXd& {
@@ -639,18 +730,21 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
         default: return id.innovation_cov;
       }
     };
-    if (const auto shapes = StackedShapes(flights)) {
+    if (const std::optional<std::vector<Shape>> stacked = StackedShapes(layout)) {
+      const std::vector<Shape>& shapes = *stacked;
       w.AttrString(ident.get(), "layout", "stacked");
       std::vector<signed char> has;
       for (const doe::FlightResult& f : flights) has.push_back(HasModel(f.ident) ? 1 : 0);
       w.Flags(ident.get(), "has_model", {n}, has);
       for (int i = 0; i < 6; ++i) {
-        const auto [rows, cols] = (*shapes)[i];
+        const auto [rows, cols] = shapes[i];
         std::vector<double> all;
         all.reserve(n * rows * cols);
         for (const doe::FlightResult& f : flights) {
           if (!HasModel(f.ident)) {
             all.insert(all.end(), static_cast<std::size_t>(rows * cols), kNaN);
+          } else if (ModelShapes(f.ident) != shapes) {
+            w.Refuse("the model of " + FlightLabel(f) + " does not have the shapes of the layout.");
           } else {
             const std::vector<double> v = i < 5 ? RowMajor(matrix(f.ident, i)) : EigPairs(f.ident.eig_A);
             all.insert(all.end(), v.begin(), v.end());
@@ -663,19 +757,19 @@ void WriteFlights(const Writer& w, hid_t file, const std::vector<doe::FlightResu
       Handle models = w.Group(ident.get(), "models");
       for (std::size_t k = 0; k < flights.size(); ++k) {
         char name[32];
-        std::snprintf(name, sizeof name, "%06zu", k);
-        Handle m = w.Group(models.get(), name);
+        std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(w.offset() + k));
+        Handle m = w.plain().Group(models.get(), name);
         const doe::IdentResult& id = flights[k].ident;
         for (int i = 0; i < 5; ++i) {
           const Eigen::MatrixXd& x = matrix(id, i);
-          w.Doubles(m.get(), kMatrices[i], {hsize_t(x.rows()), hsize_t(x.cols())}, RowMajor(x));
+          w.plain().Doubles(m.get(), kMatrices[i], {hsize_t(x.rows()), hsize_t(x.cols())}, RowMajor(x));
         }
-        w.Doubles(m.get(), "eig_A", {id.eig_A.size(), 2}, EigPairs(id.eig_A));
+        w.plain().Doubles(m.get(), "eig_A", {id.eig_A.size(), 2}, EigPairs(id.eig_A));
       }
     }
   }
-  WriteStateSpaceTruth(w, g.get(), flights);
-  WriteIdentVariants(w, g.get(), flights);
+  if (layout.state_space) WriteStateSpaceTruth(w, g.get(), flights, layout.state_space_matrices);
+  if (!layout.variants_differ && !layout.variants.empty()) WriteIdentVariants(w, g.get(), flights, layout.variants);
 }
 
 void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const std::vector<doe::CampaignAnova>& anova) {
@@ -765,13 +859,7 @@ void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const s
   w.Doubles(g.get(), "lambda", {nc, nj}, lambda);
 }
 
-void WriteFile(const std::string& path, const std::string& target, const doe::CampaignResults& r) {
-  const Writer w(target);
-  // Built in memory and written in one checked write (results/hdf5_file_image.h): a full disk
-  // is a failed write reported here, not a failed HDF5 flush that crashes HDF5's exit cleanup.
-  Handle file(CreateInMemoryHdf5(), H5Fclose,
-              "Cannot write the campaign file '" + target + "': HDF5 could not create it in memory.");
-  const hid_t root = file.get();
+void WriteRootAttributes(const Writer& w, hid_t root, const doe::CampaignResults& r, std::size_t flights) {
   w.AttrString(root, "format", kFormat);
   w.AttrInt(root, "version", kVersion);
   w.AttrString(root, "scenario_name", r.scenario_name);
@@ -785,32 +873,29 @@ void WriteFile(const std::string& path, const std::string& target, const doe::Ca
   w.AttrString(root, "vodoe_version", r.vodoe_version);
   w.AttrString(root, "flight_reuse", r.flight_reuse);
   w.AttrInt(root, "flight_reuse_block", r.flight_reuse_block);
-  w.AttrInt(root, "flights", static_cast<long long>(r.flights.size()));
-  WriteDesign(w, root, r.design);
-  WriteFlights(w, root, r.flights);
-  WriteAnova(w, root, "anova", r.anova);
-  {
-    Handle a(H5Gopen2(root, "anova", H5P_DEFAULT), H5Gclose, "Cannot reopen /anova of '" + target + "'.");
-    w.AttrString(a.get(), "transform", r.anova_transform);
-  }
-  if (!r.anova_transforms.empty()) {
-    Handle g = w.Group(root, "anova_transforms");
-    std::string names;
-    for (const doe::TransformedAnova& t : r.anova_transforms) {
-      if (t.transform.empty() || t.transform.find('/') != std::string::npos) {
-        throw CampaignFileError("The transform name '" + t.transform + "' cannot name an HDF5 group.");
-      }
-      names += (names.empty() ? "" : ",") + t.transform;
-      WriteAnova(w, g.get(), t.transform, t.anova);
-    }
-    w.AttrString(g.get(), "transforms", names);
-  }
-  const std::string error = WriteHdf5Image(root, path);
-  if (!error.empty()) {
-    throw CampaignFileError("Cannot write the campaign file '" + target + "': writing '" + path + "' failed (" + error +
-                            ").");
-  }
+  w.AttrInt(root, "flights", static_cast<long long>(flights));
 }
+
+void WriteAnovas(const Writer& w, hid_t root, const std::vector<doe::CampaignAnova>& anova, const std::string& transform,
+                 const std::vector<doe::TransformedAnova>& transforms) {
+  WriteAnova(w, root, "anova", anova);
+  {
+    Handle a(H5Gopen2(root, "anova", H5P_DEFAULT), H5Gclose, "Cannot reopen /anova of '" + w.path() + "'.");
+    w.AttrString(a.get(), "transform", transform);
+  }
+  if (transforms.empty()) return;
+  Handle g = w.Group(root, "anova_transforms");
+  std::string names;
+  for (const doe::TransformedAnova& t : transforms) {
+    if (t.transform.empty() || t.transform.find('/') != std::string::npos) {
+      throw CampaignFileError("The transform name '" + t.transform + "' cannot name an HDF5 group.");
+    }
+    names += (names.empty() ? "" : ",") + t.transform;
+    WriteAnova(w, g.get(), t.transform, t.anova);
+  }
+  w.AttrString(g.get(), "transforms", names);
+}
+
 
 // ---- reading ---------------------------------------------------------------------------------
 
@@ -1457,21 +1542,182 @@ std::string FlightName(int campaign, int run) {
 
 }  // namespace
 
-void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& results) {
-  const QuietHdf5 quiet;
-  // Written beside the target and renamed into place, so that a failure or a kill half-way
-  // never leaves a truncated file where a good one stood.
-  const std::string partial = path + ".partial";
-  try {
-    WriteFile(partial, path, results);  // closes the file before the rename
-    std::error_code ec;
-    std::filesystem::rename(partial, path, ec);
-    if (ec) throw CampaignFileError("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
-  } catch (...) {
+void CampaignFileLayout::Add(const doe::FlightResult& f) {
+  for (const doe::AxisNoiseResult& a : f.noise) {
+    if (a.adev.size() != a.tau.size() || a.ci_low.size() != a.tau.size() || a.ci_high.size() != a.tau.size()) {
+      throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign + 1) + ", run " +
+                              std::to_string(f.run) + ") has tau, adev, ci_low, ci_high of different lengths.");
+    }
+    allan_values += a.tau.size();
+  }
+  singular_values += static_cast<std::uint64_t>(f.ident.singular_values.size());
+  rpe_lengths = std::max(rpe_lengths, f.trajectory.rpe.size());
+
+  const doe::StateSpaceTruth& t = f.state_space_truth;
+  state_space = state_space || t.present;
+  Widen(state_space_matrices[0], t.A);
+  Widen(state_space_matrices[1], t.B);
+  Widen(state_space_matrices[2], t.C);
+  Widen(state_space_matrices[3], t.K);
+  Widen(state_space_matrices[4], t.innovation_cov);
+
+  // The variants every flight shares, in the same order, or none.
+  if (!variants_differ) {
+    const auto& mine = f.ident_variants;
+    bool same = !mine.empty() && (flights == 0 || mine.size() == variants.size());
+    for (std::size_t k = 0; same && flights > 0 && k < mine.size(); ++k) {
+      same = mine[k].method == variants[k].method && mine[k].input == variants[k].input;
+    }
+    if (!same) {
+      variants_differ = true;
+      variants.clear();
+    } else {
+      if (flights == 0) {
+        for (const doe::IdentVariant& v : mine) variants.push_back(Variant{.method = v.method, .input = v.input});
+      }
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        const doe::IdentResult& id = mine[k].ident;
+        std::vector<Shape>& m = variants[k].matrices;
+        Widen(m[0], id.A);
+        Widen(m[1], id.B);
+        Widen(m[2], id.C);
+        Widen(m[3], id.K);
+        Widen(m[4], id.innovation_cov);
+        variants[k].eig_abs = std::max<std::int64_t>(variants[k].eig_abs, mine[k].eig_abs.size());
+        variants[k].eig_abs_true = std::max<std::int64_t>(variants[k].eig_abs_true, mine[k].eig_abs_true.size());
+      }
+    }
+  }
+
+  // The stacked layout holds while every flight with a model has the same shapes and every flight
+  // without one has none at all (a B or C with a zero dimension but not 0 × 0 would not come back).
+  if (!stack_differs) {
+    const doe::IdentResult& id = f.ident;
+    const std::vector<Shape> s = ModelShapes(id);
+    if (!HasModel(id)) {
+      stack_differs = !id.eig_A.empty() ||
+                      std::any_of(s.begin(), s.begin() + 5, [](const Shape& x) { return x.first != 0 || x.second != 0; });
+    } else if (!stack || stack->empty()) {
+      stack = s;
+    } else {
+      stack_differs = *stack != s;
+    }
+  }
+  ++flights;
+}
+
+struct CampaignFileWriter::State {
+  State(const std::string& path, const CampaignFileLayout& l) : target(path), partial(path + ".partial"), w(path), layout(l) {}
+  ~State() {
+    if (finished) return;
+    const QuietHdf5 quiet;
+    // A full disk: free the partial file's blocks first, so that closing (which flushes HDF5's
+    // metadata) cannot fail on the same full disk and leave HDF5 a file to flush again at exit.
+    if (file) ::truncate(partial.c_str(), 0);
+    file.reset();
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
-    throw;
   }
+  // Flushes what HDF5 holds to the file and checks it: a full disk is reported here, by name.
+  void Flush(bool sync) const {
+    errno = 0;
+    if (H5Fflush(file->get(), H5F_SCOPE_LOCAL) < 0) w.FailWrite("flush the file");
+    if (!sync) return;
+    void* handle = nullptr;
+    if (H5Fget_vfd_handle(file->get(), H5P_DEFAULT, &handle) < 0 || handle == nullptr) return;
+    // Space on some file systems (NFS, delayed allocation) is only claimed at fsync or close.
+    const int fd = *static_cast<int*>(handle);
+    errno = 0;
+    if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) w.FailWrite("sync the file");
+  }
+
+  std::string target, partial;
+  Writer w;
+  CampaignFileLayout layout;
+  std::optional<Handle> file;
+  std::map<std::string, hsize_t> flat_written;
+  hsize_t written = 0;
+  bool flights_created = false;
+  bool finished = false;
+  std::optional<std::pair<int, int>> last;  // (campaign, run) of the last flight written
+};
+
+CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::CampaignResults& header,
+                                       const CampaignFileLayout& layout)
+    : state_(std::make_unique<State>(path, layout)) {
+  const QuietHdf5 quiet;
+  State& s = *state_;
+  errno = 0;
+  const hid_t id = H5Fcreate(s.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) {
+    const int error = errno;
+    throw CampaignFileError("Cannot write the campaign file '" + path + "': creating '" + s.partial + "' failed (" +
+                            (error ? std::strerror(error) : "HDF5 could not create it") + ").");
+  }
+  s.file.emplace(id, H5Fclose, "");
+  WriteRootAttributes(s.w, id, header, layout.flights);
+  WriteDesign(s.w, id, header.design);
+  s.Flush(false);
+}
+
+CampaignFileWriter::~CampaignFileWriter() = default;
+
+void CampaignFileWriter::AddFlights(const std::vector<doe::FlightResult>& flights) {
+  const QuietHdf5 quiet;
+  State& s = *state_;
+  if (s.finished) throw CampaignFileError("The campaign file '" + s.target + "' is finished; no flight can be added.");
+  if (flights.empty() && s.flights_created) return;
+  if (s.written + flights.size() > s.layout.flights) {
+    throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " +
+                            std::to_string(s.written + flights.size()) + " flights for a layout of " +
+                            std::to_string(s.layout.flights) + ".");
+  }
+  for (const doe::FlightResult& f : flights) {
+    const std::pair<int, int> key(f.campaign, f.run);
+    if (s.last && !(*s.last < key)) {
+      throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " + FlightLabel(f) +
+                              " comes after (campaign " + std::to_string(s.last->first + 1) + ", run " +
+                              std::to_string(s.last->second) + "), out of (campaign, run) order.");
+    }
+    s.last = key;
+  }
+  const RowWriter rows(s.w, !s.flights_created, s.layout.flights, s.written, s.flat_written);
+  WriteFlights(rows, s.file->get(), flights, s.layout);
+  s.flights_created = true;
+  s.written += flights.size();
+  s.Flush(false);
+}
+
+void CampaignFileWriter::Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,
+                                const std::vector<doe::TransformedAnova>& anova_transforms) {
+  State& s = *state_;
+  AddFlights({});  // a file of no flights still has every dataset of /flights
+  const QuietHdf5 quiet;
+  if (s.written != s.layout.flights) {
+    throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " + std::to_string(s.written) +
+                            " of the layout's " + std::to_string(s.layout.flights) + " flights were added.");
+  }
+  WriteAnovas(s.w, s.file->get(), anova, anova_transform, anova_transforms);
+  s.Flush(true);
+  errno = 0;
+  const hid_t id = s.file->release();
+  s.file.reset();
+  if (H5Fclose(id) < 0) {
+    ::truncate(s.partial.c_str(), 0);  // the blocks freed, as in ~State
+    s.w.FailWrite("close the file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(s.partial, s.target, ec);
+  if (ec) throw CampaignFileError("Cannot rename '" + s.partial + "' to '" + s.target + "' (" + ec.message() + ").");
+  s.finished = true;
+}
+
+void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& results) {
+  CampaignFileLayout layout;
+  for (const doe::FlightResult& f : results.flights) layout.Add(f);
+  CampaignFileWriter file(path, results, layout);
+  file.AddFlights(results.flights);
+  file.Finish(results.anova, results.anova_transform, results.anova_transforms);
 }
 
 doe::CampaignResults ReadCampaignHdf5(const std::string& path) {

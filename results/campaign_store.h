@@ -82,10 +82,26 @@
 // Size (thesis scenario: ~10 τ per axis, order 3, 30 singular values): about 2.9 kB per flight
 // plus ~50 kB of structure; 1600 flights (100 campaigns) make a 4.7 MB file. Contiguous,
 // uncompressed datasets: at these sizes chunking and gzip would cost more time than they save.
+//
+// Streaming (what `vodoe run` does, so that its memory does not grow with the campaigns): the
+// shapes of every per-flight dataset are gathered first (CampaignFileLayout::Add per flight, as
+// the flights finish), then CampaignFileWriter writes the flights in their file order batch by
+// batch — each batch a hyperslab of rows of datasets created at their full size — and the
+// ANOVAs at the end. WriteCampaignHdf5 is the same writer with every flight at once.
+//
+//   CampaignFileLayout layout;  for (f : flights) layout.Add(f);
+//   CampaignFileWriter file("out/results.h5", header, layout);   // header: no flights needed
+//   file.AddFlights(batch_1); file.AddFlights(batch_2); …         // sorted by (campaign, run)
+//   file.Finish(anova, transform, anova_transforms);              // renames the .partial
 #pragma once
 
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "doe/campaign_result.h"
@@ -95,6 +111,59 @@ namespace vodoe::results {
 class CampaignFileError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// What the streamed writer must know of all the flights before it writes the first: the
+// datasets are created at their full size, stacked matrices padded to the largest shape of any
+// flight, ragged arrays sized by their total, and optional groups (RPE, state-space truth,
+// identification variants, the stacked or per-flight model layout) decided over every flight.
+// Add in any order: the result depends only on the set of flights.
+struct CampaignFileLayout {
+  // Throws CampaignFileError for a flight that cannot be stored (Allan arrays of different lengths).
+  void Add(const doe::FlightResult& flight);
+
+  // What Add gathered, read by CampaignFileWriter.
+  using Shape = std::pair<std::int64_t, std::int64_t>;
+  struct Variant {
+    std::string method, input;
+    std::vector<Shape> matrices = std::vector<Shape>(5);  // A, B, C, K, innovation_cov: the largest
+    std::int64_t eig_abs = 0, eig_abs_true = 0;
+  };
+  std::size_t flights = 0;
+  std::size_t rpe_lengths = 0;                  // the most RPE lengths of any flight (0: no /flights/rpe)
+  bool state_space = false;                     // some flight has a state-space component
+  std::vector<Shape> state_space_matrices = std::vector<Shape>(5);
+  bool variants_differ = false;                 // the flights' method × input lists differ (or one is empty)
+  std::vector<Variant> variants;                // the common list, while !variants_differ
+  bool stack_differs = false;                   // some models' shapes differ: the per-flight layout
+  std::optional<std::vector<Shape>> stack;      // the common A, B, C, K, innovation_cov, eig_A (count × 2)
+  std::uint64_t allan_values = 0;               // Σ τ over flights × axes
+  std::uint64_t singular_values = 0;            // Σ over flights
+};
+
+// The results file written flight batch by flight batch (see the header). The constructor
+// creates PATH.partial with the root attributes and the design of `header` (its flights and
+// ANOVAs are not read); AddFlights writes the next flights of the file's order; Finish writes
+// the ANOVAs, checks that every flight of the layout came, closes and renames PATH.partial to
+// PATH. Until Finish succeeds PATH is untouched; a writer destroyed before (an exception, a full
+// disk) removes PATH.partial. Every failure is a CampaignFileError naming PATH and what failed
+// ("writing 'PATH.partial' failed (No space left on device)").
+class CampaignFileWriter {
+ public:
+  CampaignFileWriter(const std::string& path, const doe::CampaignResults& header, const CampaignFileLayout& layout);
+  ~CampaignFileWriter();
+  CampaignFileWriter(const CampaignFileWriter&) = delete;
+  CampaignFileWriter& operator=(const CampaignFileWriter&) = delete;
+
+  // Throws CampaignFileError for flights out of (campaign, run) order, more flights than the
+  // layout holds, or a flight whose shapes the layout did not see.
+  void AddFlights(const std::vector<doe::FlightResult>& flights);
+  void Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,
+              const std::vector<doe::TransformedAnova>& anova_transforms);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 // Writes PATH.partial and renames it to PATH. Throws CampaignFileError naming the path (a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -145,6 +146,78 @@ void ExpectSameStatistics(const estimation::ErrorStatistics& a, const estimation
     EXPECT_TRUE(testing::SameDouble(x, y)) << w << ": " << x << " vs " << y;
   }
   EXPECT_EQ(a.count, b.count) << w;
+}
+
+// The streamed writer (what `vodoe run` uses): the flights in uneven batches, the layout gathered
+// in another order than the file's, make the file one write makes — in both model layouts.
+TEST_F(CampaignStoreTest, FlightsWrittenInBatchesReadBackAsOneWrite) {
+  for (const bool stacked : {true, false}) {
+    fs::remove(path_);
+    doe::CampaignResults results = RandomResults(rng_, design_, 3, stacked);
+    for (std::size_t i = 0; i < results.flights.size(); i += 3) {
+      results.flights[i].trajectory.computed = true;
+      estimation::RelativeError e;
+      e.length = 1.0 + static_cast<double>(i);
+      results.flights[i].trajectory.rpe.resize(i % 4, e);
+    }
+    CampaignFileLayout layout;
+    for (std::size_t i = results.flights.size(); i-- > 0;) layout.Add(results.flights[i]);
+    {
+      CampaignFileWriter file(path_, results, layout);
+      std::size_t next = 0;
+      for (const std::size_t batch : {std::size_t{1}, std::size_t{2}, std::size_t{5}, results.flights.size()}) {
+        const std::size_t end = std::min(results.flights.size(), next + batch);
+        file.AddFlights({results.flights.begin() + static_cast<std::ptrdiff_t>(next),
+                         results.flights.begin() + static_cast<std::ptrdiff_t>(end)});
+        next = end;
+      }
+      EXPECT_FALSE(fs::exists(path_)) << "the file appears only when it is finished";
+      file.Finish(results.anova, results.anova_transform, results.anova_transforms);
+    }
+    EXPECT_FALSE(fs::exists(path_ + ".partial"));
+    EXPECT_EQ(ReadHdf5StringAttribute(path_, "/flights/ident", "layout"), stacked ? "stacked" : "per_flight");
+    const doe::CampaignResults back = ReadCampaignHdf5(path_);
+    ExpectSameResults(results, back);
+    for (std::size_t i = 0; i < results.flights.size(); ++i) {
+      ASSERT_EQ(back.flights[i].trajectory.rpe.size(), results.flights[i].trajectory.rpe.size()) << i;
+    }
+    const std::string one = (dir_ / "one.h5").string();
+    WriteCampaignHdf5(one, results);
+    ExpectSameResults(ReadCampaignHdf5(one), back);
+  }
+}
+
+// Flights out of order, more or fewer than the layout holds: an error naming the file, and
+// neither the file nor its .partial is left behind.
+TEST_F(CampaignStoreTest, StreamedWriterRefusesFlightsTheLayoutDoesNotHold) {
+  const doe::CampaignResults results = RandomResults(rng_, design_, 2, true);
+  CampaignFileLayout layout;
+  for (const doe::FlightResult& f : results.flights) layout.Add(f);
+  auto expect_error = [&](const std::function<void(CampaignFileWriter&)>& misuse, const std::string& part) {
+    try {
+      CampaignFileWriter file(path_, results, layout);
+      misuse(file);
+      ADD_FAILURE() << "no error; expected one with '" << part << "'";
+    } catch (const CampaignFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path_), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(path_));
+    EXPECT_FALSE(fs::exists(path_ + ".partial"));
+  };
+  expect_error([&](CampaignFileWriter& f) { f.AddFlights({results.flights[1], results.flights[0]}); },
+               "out of (campaign, run) order");
+  expect_error([&](CampaignFileWriter& f) {
+    f.AddFlights(results.flights);
+    f.AddFlights({results.flights.back()});
+  }, "flights for a layout of");
+  expect_error([&](CampaignFileWriter& f) {
+    f.AddFlights({results.flights.front()});
+    f.Finish(results.anova, results.anova_transform, results.anova_transforms);
+  }, "flights were added");
+  doe::CampaignResults larger = results;
+  larger.flights[0].ident.A = Eigen::MatrixXd::Zero(7, 7);
+  expect_error([&](CampaignFileWriter& f) { f.AddFlights(larger.flights); }, "does not have the shapes of the layout");
 }
 
 TEST_F(CampaignStoreTest, RoundTripKeepsNamesNotesAndTrajectoryErrors) {
