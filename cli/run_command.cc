@@ -22,11 +22,15 @@
 //  {"response","campaign_1":{"ok","error","significant":[…]},"analysed_campaigns",
 //   "rejection_rate":{source: rate,…}}]} (null for a shard),"paths":{"out","journal","results",
 //  "report"}}.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -83,33 +87,82 @@ struct ResponseSummary {
   std::vector<std::pair<std::string, double>> rejection;  // in model order, every source
 };
 
-std::vector<ResponseSummary> Summarise(const std::vector<doe::CampaignAnova>& anova, double alpha) {
-  std::vector<ResponseSummary> out;
-  if (anova.empty()) return out;
-  for (std::size_t j = 0; j < anova[0].responses.size(); ++j) {
-    ResponseSummary s;
-    const doe::ResponseAnova& first = anova[0].responses[j];
-    s.response = first.response;
-    s.first_ok = first.ok;
-    s.first_error = first.error;
-    for (const auto& row : first.sources) {
-      if (row.p < alpha) s.first_significant.push_back(row.name);
-    }
-    std::vector<std::string> names;
-    std::map<std::string, int> rejected;
-    for (const doe::CampaignAnova& c : anova) {
-      const doe::ResponseAnova& r = c.responses[j];
-      if (!r.ok) continue;
-      ++s.analysed;
-      for (const auto& row : r.sources) {
-        if (!rejected.count(row.name)) names.push_back(row.name);
-        rejected[row.name] += row.p < alpha ? 1 : 0;
+// The summary of the campaign ANOVAs, gathered campaign by campaign (in campaign order) as
+// they are written to the results file.
+class AnovaSummary {
+ public:
+  explicit AnovaSummary(double alpha) : alpha_(alpha) {}
+
+  void Add(const doe::CampaignAnova& c) {
+    if (tallies_.empty()) {  // the first campaign
+      for (const doe::ResponseAnova& first : c.responses) {
+        Tally t;
+        t.summary.response = first.response;
+        t.summary.first_ok = first.ok;
+        t.summary.first_error = first.error;
+        for (const auto& row : first.sources) {
+          if (row.p < alpha_) t.summary.first_significant.push_back(row.name);
+        }
+        tallies_.push_back(std::move(t));
       }
     }
-    for (const std::string& n : names) s.rejection.emplace_back(n, static_cast<double>(rejected[n]) / s.analysed);
-    out.push_back(std::move(s));
+    for (std::size_t j = 0; j < tallies_.size() && j < c.responses.size(); ++j) {
+      const doe::ResponseAnova& r = c.responses[j];
+      if (!r.ok) continue;
+      Tally& t = tallies_[j];
+      ++t.summary.analysed;
+      for (const auto& row : r.sources) {
+        if (!t.rejected.count(row.name)) t.names.push_back(row.name);
+        t.rejected[row.name] += row.p < alpha_ ? 1 : 0;
+      }
+    }
   }
-  return out;
+
+  std::vector<ResponseSummary> Responses() const {
+    std::vector<ResponseSummary> out;
+    for (const Tally& t : tallies_) {
+      ResponseSummary s = t.summary;
+      for (const std::string& n : t.names) {
+        s.rejection.emplace_back(n, static_cast<double>(t.rejected.at(n)) / s.analysed);
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  }
+
+ private:
+  struct Tally {
+    ResponseSummary summary;
+    std::vector<std::string> names;  // in the order they were first seen
+    std::map<std::string, int> rejected;
+  };
+  double alpha_;
+  std::vector<Tally> tallies_;
+};
+
+// The shape of the campaign ANOVAs of a run before any is computed: every campaign, the
+// responses of the noise model, the terms of the campaign model (none when it cannot be fitted:
+// then no response has sources), under the scenario's transform and the three of the
+// transform study.
+results::CampaignAnovaLayout CampaignAnovaLayoutOf(const doe::Scenario& scenario, const doe::Design& design,
+                                                   const doe::CampaignResults& results, bool analysed) {
+  results::CampaignAnovaLayout layout;
+  layout.transform = results.anova_transform;
+  if (!analysed) return layout;
+  results::AnovaGroupLayout group;
+  group.campaigns = static_cast<std::size_t>(results.campaigns);
+  group.responses = doe::ResponseNames(scenario.analysis.noise_model);
+  try {
+    group.sources = doe::CampaignAnovaModel(scenario, design, results.anova_model).TermNames();
+  } catch (const std::invalid_argument&) {
+    // No response can be analysed; AnalyzeCampaigns says why in each.
+  }
+  layout.anova = group;
+  for (const auto t : {estimation::ResponseTransform::kNone, estimation::ResponseTransform::kLog,
+                       estimation::ResponseTransform::kBoxCox}) {
+    layout.transforms.emplace_back(estimation::ResponseTransformName(t), group);
+  }
+  return layout;
 }
 
 std::string Join(const std::vector<std::string>& items) {
@@ -217,17 +270,37 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   header.shard_index = options.shard_index;
   header.shard_count = options.shard_count;
   header.analysis = doe::DescribeAnalysis(scenario.analysis);
-  results::FlightJournal journal = results::FlightJournal::Open(journal_path, header, resume);
-  const std::size_t from_journal = journal.Finished().size();
+  // What the run keeps of each finished flight: where its journal line is, and what the results
+  // file's layout and the summary need. The flights themselves are read back from the journal
+  // in batches when the file is written, so memory does not grow with the campaigns.
+  struct JournalLine {
+    int campaign = 0, run = 0;
+    std::uint64_t offset = 0;
+  };
+  std::vector<JournalLine> lines;
+  results::CampaignFileLayout layout;
+  doe::PooledBoxCox box_cox(scenario, design);  // every campaign's Box–Cox ANOVA uses the λ of the run
+  int not_completed = 0, ident_failed = 0;
+  const auto note = [&](const doe::FlightResult& f, std::uint64_t offset) {
+    layout.Add(f);
+    box_cox.Add(f);
+    lines.push_back({f.campaign, f.run, offset});
+    not_completed += f.status != "completed";
+    ident_failed += !f.ident.ok;
+  };
+  results::FlightJournal journal = results::FlightJournal::Open(journal_path, header, resume, note);
+  const std::size_t from_journal = lines.size();
+  std::set<std::pair<int, int>> done;
+  for (const JournalLine& l : lines) done.emplace(l.campaign, l.run);
 
   ProgressLine progress("flying", units > from_journal ? units - from_journal : 0, "flights");
-  doe::CampaignResults results;
-  results.flights = doe::RunFlights(scenario, design, options, journal.Finished(), [&](const doe::FlightResult& f) {
-    journal.Append(f);
+  doe::FlyFlights(scenario, design, options, done, [&](const doe::FlightResult& f) {
+    note(f, journal.Append(f));
     progress.Advance();
   });
   progress.Finish();
 
+  doe::CampaignResults results;
   results.scenario_name = name;
   results.scenario_text = scenario.text;
   results.seed = scenario.seed;
@@ -241,27 +314,51 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   results.flight_reuse = doe::FlightReuseName(scenario.simulation.reuse.mode);
   results.flight_reuse_block = scenario.simulation.reuse.mode == doe::FlightReuse::kCell ? scenario.simulation.reuse.block : 0;
   results.anova_transform = estimation::ResponseTransformName(scenario.analysis.anova.transform);
-  if (shard.count == 1) {
-    results.anova = doe::AnalyzeCampaigns(scenario, design, results.flights);
-    results.anova_transforms = doe::AnalyzeEveryTransform(scenario, design, results.flights);
+
+  // The results file in (campaign, run) order, a few whole campaigns at a time, each batch's
+  // campaign ANOVAs computed as it passes (they depend on that campaign's flights only).
+  std::sort(lines.begin(), lines.end(), [](const JournalLine& x, const JournalLine& y) {
+    return std::pair(x.campaign, x.run) < std::pair(y.campaign, y.run);
+  });
+  AnovaSummary summary(scenario.analysis.anova.alpha);
+  {
+    results::CampaignFileWriter file(results_path, results, layout);
+    file.BeginAnovas(CampaignAnovaLayoutOf(scenario, design, results, shard.count == 1));
+    results::FlightJournalReader reader(journal_path);
+    constexpr std::size_t kBatchFlights = 128;  // about 1.3 MB of thesis flights
+    std::vector<doe::FlightResult> batch;
+    const doe::BoxCoxLambdas lambdas = box_cox.Lambdas();
+    const auto write_batch = [&]() {
+      file.AddFlights(batch);
+      if (shard.count == 1) {
+        const std::vector<doe::CampaignAnova> anova = doe::AnalyzeCampaigns(scenario, design, batch, &lambdas);
+        file.AddAnovas(anova, doe::AnalyzeEveryTransform(scenario, design, batch, &lambdas));
+        for (const doe::CampaignAnova& c : anova) summary.Add(c);
+      }
+      batch.clear();
+    };
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      batch.push_back(reader.ReadAt(lines[i].offset));
+      const bool campaign_ends = i + 1 == lines.size() || lines[i + 1].campaign != lines[i].campaign;
+      if (campaign_ends && batch.size() >= kBatchFlights) write_batch();
+    }
+    if (!batch.empty()) write_batch();
+    file.Finish();
   }
-  results::WriteCampaignHdf5(results_path, results);
   std::string report_path;
   if (!vm["no-report"].as<bool>() && shard.count == 1) {
+    // The report reads every flight: from the file just written.
+    doe::CampaignResults all = results::ReadCampaignHdf5(results_path);
     results::ReportOptions report;
     report.alpha = scenario.analysis.anova.alpha;
     report.threads = threads;
-    report_path = results::WriteReport(results, dir.string(), report);
+    report_path = results::WriteReport(all, dir.string(), report);
   }
 
-  int not_completed = 0, ident_failed = 0;
-  for (const doe::FlightResult& f : results.flights) {
-    not_completed += f.status != "completed";
-    ident_failed += !f.ident.ok;
-  }
   const double alpha = scenario.analysis.anova.alpha;
-  const std::vector<ResponseSummary> summary = Summarise(results.anova, alpha);
-  const std::size_t flown = results.flights.size() - from_journal;
+  const std::vector<ResponseSummary> summarised = summary.Responses();
+  const std::size_t flights = lines.size();
+  const std::size_t flown = flights - from_journal;
 
   if (format == OutputFormat::kJson) {
     nlohmann::ordered_json j;
@@ -269,7 +366,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
     j["seed"] = scenario.seed;
     j["campaigns"] = campaigns;
     j["runs"] = design.runs.size();
-    j["flights"] = results.flights.size();
+    j["flights"] = flights;
     j["flown"] = flown;
     j["from_journal"] = from_journal;
     j["not_completed"] = not_completed;
@@ -278,7 +375,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
     j["flight_reuse"] = {{"mode", results.flight_reuse}, {"block", results.flight_reuse_block}};
     if (shard.count == 1) {
       nlohmann::ordered_json responses = nlohmann::ordered_json::array();
-      for (const ResponseSummary& s : summary) {
+      for (const ResponseSummary& s : summarised) {
         nlohmann::ordered_json rates = nlohmann::ordered_json::object();
         for (const auto& [source, rate] : s.rejection) rates[source] = rate;
         responses.push_back({{"response", s.response},
@@ -309,7 +406,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
         << (results.flight_reuse_block > 0 ? std::to_string(results.flight_reuse_block) + " stream replicates" : "run")
         << ")";
   }
-  out << ": " << results.flights.size() << " flights (" << flown << " flown now, " << from_journal
+  out << ": " << flights << " flights (" << flown << " flown now, " << from_journal
       << " from the journal), " << not_completed << " not completed, " << ident_failed << " identifications failed\n";
   if (shard.count > 1) {
     out << "no ANOVA in a shard: merge the shards with 'vodoe merge' to analyse the campaigns\n";
@@ -318,12 +415,12 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
     out << "ANOVA of each campaign: " << results.anova_model << " model, Type " << kTypes[scenario.analysis.anova.sstype]
         << " sums of squares, significance level " << alpha << "\n\n";
     std::size_t width = 8;
-    for (const ResponseSummary& s : summary) width = std::max(width, s.response.size());
+    for (const ResponseSummary& s : summarised) width = std::max(width, s.response.size());
     std::ostringstream rate_header;
     rate_header << "rejection rate over " << campaigns << " campaign" << (campaigns == 1 ? "" : "s");
     out << std::left << std::setw(static_cast<int>(width)) << "response" << "  " << std::setw(34)
         << "significant in campaign 1" << "  " << rate_header.str() << "\n";
-    for (const ResponseSummary& s : summary) {
+    for (const ResponseSummary& s : summarised) {
       std::ostringstream rates;
       rates << std::fixed << std::setprecision(2);
       bool any = false;
@@ -337,7 +434,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       out << std::setw(static_cast<int>(width)) << s.response << "  " << std::setw(34)
           << (s.first_ok ? Join(s.first_significant) : std::string("not analysed")) << "  " << rate_text << "\n";
     }
-    for (const ResponseSummary& s : summary) {
+    for (const ResponseSummary& s : summarised) {
       if (!s.first_ok) out << "note: " << s.response << " in campaign 1: " << s.first_error << "\n";
     }
     out << "\n";

@@ -47,13 +47,14 @@ double PooledBoxCoxLambda(const std::vector<Eigen::VectorXd>& values, const std:
 }
 
 std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, const Design& design,
-                                                    const std::vector<FlightResult>& flights) {
+                                                    const std::vector<FlightResult>& flights,
+                                                    const BoxCoxLambdas* lambdas) {
   std::vector<TransformedAnova> out;
   for (const auto t : {estimation::ResponseTransform::kNone, estimation::ResponseTransform::kLog,
                        estimation::ResponseTransform::kBoxCox}) {
     Scenario s = scenario;
     s.analysis.anova.transform = t;
-    out.push_back({.transform = estimation::ResponseTransformName(t), .anova = AnalyzeCampaigns(s, design, flights)});
+    out.push_back({.transform = estimation::ResponseTransformName(t), .anova = AnalyzeCampaigns(s, design, flights, lambdas)});
   }
   return out;
 }

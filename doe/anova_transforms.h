@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "doe/campaign_result.h"
+#include "doe/campaign_runner.h"
 #include "doe/design.h"
 #include "doe/scenario.h"
 
@@ -29,8 +30,10 @@ namespace vodoe::doe {
 
 // AnalyzeCampaigns (doe/campaign_runner.h) with analysis.anova.transform set to none, log and
 // boxcox in turn; the ANOVA of the scenario's own transform is one of them.
+// `lambdas` (may be null) as in AnalyzeCampaigns: the pooled λ of the whole run for boxcox.
 std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, const Design& design,
-                                                    const std::vector<FlightResult>& flights);
+                                                    const std::vector<FlightResult>& flights,
+                                                    const BoxCoxLambdas* lambdas = nullptr);
 
 // The pooled Box–Cox λ of one response: values[c] the response over the runs of complete
 // campaign c (run-sheet order), cells[i] the design point of run i, model_matrix the campaign

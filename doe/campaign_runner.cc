@@ -136,20 +136,13 @@ FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, 
   return f;
 }
 
-std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& design, const CampaignRunOptions& options,
-                                     const std::vector<FlightResult>& done,
-                                     const std::function<void(const FlightResult&)>& on_flight_done) {
+void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRunOptions& options,
+                const std::set<std::pair<int, int>>& done,
+                const std::function<void(const FlightResult&)>& on_flight_done) {
   const std::vector<FlightUnit> units = CampaignUnits(design, options);
-  std::set<std::pair<int, int>> have;
-  for (const FlightResult& f : done) {
-    if (!have.insert({f.campaign, f.run}).second) {
-      throw std::invalid_argument("The finished flights hold run " + std::to_string(f.run) + " of campaign " +
-                                  std::to_string(f.campaign + 1) + " twice.");
-    }
-  }
   std::vector<FlightUnit> todo;
   for (const FlightUnit& u : units) {
-    if (!have.count({u.campaign, design.runs[static_cast<std::size_t>(u.run_index)].run})) todo.push_back(u);
+    if (!done.count({u.campaign, design.runs[static_cast<std::size_t>(u.run_index)].run})) todo.push_back(u);
   }
   // Bad input is the same for every campaign: find it before any thread starts. The checked
   // reference of each design point is flown by all its units.
@@ -162,7 +155,6 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
 
   // Flights are the parallel unit; Eigen does not thread inside them (EIGEN_DONT_PARALLELIZE),
   // which would make the last bits depend on the team size.
-  std::vector<FlightResult> fresh(todo.size());
   std::vector<std::string> errors(todo.size());
   SharedFlightPaths paths(scenario.simulation.flight, scenario.simulation.reuse);
   std::atomic<bool> stop{false};
@@ -174,10 +166,10 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
     if (stop.load(std::memory_order_relaxed)) continue;
     const auto k = static_cast<std::size_t>(i);
     try {
-      fresh[k] = SimulateAndAnalyze(scenario, design, todo[k], &paths, &references.at(todo[k].run_index));
+      const FlightResult flight = SimulateAndAnalyze(scenario, design, todo[k], &paths, &references.at(todo[k].run_index));
       if (on_flight_done) {
         const std::lock_guard<std::mutex> lock(callback);
-        on_flight_done(fresh[k]);
+        on_flight_done(flight);
       }
     } catch (const std::exception& e) {
       errors[k] = "Run " + std::to_string(design.runs[static_cast<std::size_t>(todo[k].run_index)].run) +
@@ -192,8 +184,23 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
   for (const std::string& e : errors) {
     if (!e.empty()) throw std::runtime_error(e);
   }
+}
+
+std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& design, const CampaignRunOptions& options,
+                                     const std::vector<FlightResult>& done,
+                                     const std::function<void(const FlightResult&)>& on_flight_done) {
+  std::set<std::pair<int, int>> have;
+  for (const FlightResult& f : done) {
+    if (!have.insert({f.campaign, f.run}).second) {
+      throw std::invalid_argument("The finished flights hold run " + std::to_string(f.run) + " of campaign " +
+                                  std::to_string(f.campaign + 1) + " twice.");
+    }
+  }
   std::vector<FlightResult> all = done;
-  all.insert(all.end(), std::make_move_iterator(fresh.begin()), std::make_move_iterator(fresh.end()));
+  FlyFlights(scenario, design, options, have, [&](const FlightResult& f) {
+    if (on_flight_done) on_flight_done(f);
+    all.push_back(f);
+  });
   std::sort(all.begin(), all.end(), FlightBefore);
   return all;
 }
@@ -218,8 +225,54 @@ estimation::AnovaModel CampaignAnovaModel(const Scenario& scenario, const Design
                                 AnovaOptionsOf(scenario.analysis));
 }
 
+PooledBoxCox::PooledBoxCox(const Scenario& scenario, const Design& design)
+    : noise_model_(scenario.analysis.noise_model), responses_(ResponseNames(noise_model_).size()) {
+  for (std::size_t i = 0; i < design.runs.size(); ++i) {
+    row_of_run_[design.runs[i].run] = static_cast<Eigen::Index>(i);
+    cells_.push_back(design.runs[i].design_point);
+  }
+  try {
+    model_matrix_ = CampaignAnovaModel(scenario, design, ResolveAnovaModel(scenario, design)).Design().matrix;
+  } catch (const std::invalid_argument&) {
+    // The campaign ANOVA reports why the model cannot be fitted.
+  }
+}
+
+void PooledBoxCox::Add(const FlightResult& f) {
+  const auto it = row_of_run_.find(f.run);
+  if (it == row_of_run_.end()) {
+    throw std::invalid_argument("A flight of campaign " + std::to_string(f.campaign + 1) + " names run " +
+                                std::to_string(f.run) + ", which the run sheet of " + std::to_string(cells_.size()) +
+                                " runs does not have.");
+  }
+  Campaign& c = campaigns_[f.campaign];
+  if (c.present.empty()) {
+    c.values.setZero(static_cast<Eigen::Index>(responses_), static_cast<Eigen::Index>(cells_.size()));
+    c.present.assign(cells_.size(), false);
+  }
+  c.present[static_cast<std::size_t>(it->second)] = true;
+  for (std::size_t j = 0; j < responses_; ++j) {
+    c.values(static_cast<Eigen::Index>(j), it->second) = ResponseValue(f, noise_model_, j);
+  }
+}
+
+BoxCoxLambdas PooledBoxCox::Lambdas() const {
+  BoxCoxLambdas out;
+  out.lambda.assign(responses_, std::numeric_limits<double>::quiet_NaN());
+  out.error.assign(responses_, "");
+  for (std::size_t j = 0; j < responses_; ++j) {
+    std::vector<Eigen::VectorXd> values;
+    for (const auto& [campaign, c] : campaigns_) {
+      if (std::find(c.present.begin(), c.present.end(), false) != c.present.end()) continue;
+      values.push_back(c.values.row(static_cast<Eigen::Index>(j)).transpose());
+    }
+    out.lambda[j] = PooledBoxCoxLambda(values, cells_, model_matrix_, &out.error[j]);
+  }
+  return out;
+}
+
 std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Design& design,
-                                            const std::vector<FlightResult>& flights) {
+                                            const std::vector<FlightResult>& flights, const BoxCoxLambdas* lambdas) {
   const estimation::NoiseModelKind noise_model = scenario.analysis.noise_model;
   const std::vector<std::string> names = ResponseNames(noise_model);
   const std::size_t noise_responses = names.size() - 5;  // the last five are model characteristics
@@ -242,29 +295,24 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
   std::optional<estimation::AnovaModel> model;
   std::string model_error;
   bool model_built = false;
-  // analysis.anova.transform; Box–Cox λ per response pooled over the complete campaigns.
+  // analysis.anova.transform; Box–Cox λ per response pooled over the complete campaigns (of
+  // `flights`, or of the whole run when the caller gives them).
   const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
-  std::vector<double> lambda(names.size(), std::numeric_limits<double>::quiet_NaN());
-  std::vector<std::string> lambda_error(names.size());
-  if (transform == estimation::ResponseTransform::kBoxCox) {
-    std::vector<int> cells;
-    for (const DesignRun& run : design.runs) cells.push_back(run.design_point);
-    Eigen::MatrixXd model_matrix;
-    try {
-      model_matrix = CampaignAnovaModel(scenario, design, ResolveAnovaModel(scenario, design)).Design().matrix;
-    } catch (const std::invalid_argument&) {
-      // The campaign ANOVA below reports why the model cannot be fitted.
-    }
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      std::vector<Eigen::VectorXd> values;
-      for (const auto& [campaign, rows] : campaigns) {
-        if (std::find(rows.begin(), rows.end(), nullptr) != rows.end()) continue;
-        Eigen::VectorXd v(static_cast<Eigen::Index>(rows.size()));
-        for (std::size_t i = 0; i < rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = ResponseValue(*rows[i], noise_model, j);
-        values.push_back(std::move(v));
-      }
-      lambda[j] = PooledBoxCoxLambda(values, cells, model_matrix, &lambda_error[j]);
-    }
+  BoxCoxLambdas own;
+  if (transform == estimation::ResponseTransform::kBoxCox && lambdas == nullptr) {
+    PooledBoxCox pooled(scenario, design);
+    for (const FlightResult& f : flights) pooled.Add(f);
+    own = pooled.Lambdas();
+    lambdas = &own;
+  }
+  if (transform != estimation::ResponseTransform::kBoxCox) lambdas = nullptr;  // λ is NaN unless boxcox
+  const std::vector<double> no_lambda(names.size(), std::numeric_limits<double>::quiet_NaN());
+  const std::vector<double>& lambda = lambdas ? lambdas->lambda : no_lambda;
+  const std::vector<std::string> no_error(names.size());
+  const std::vector<std::string>& lambda_error = lambdas ? lambdas->error : no_error;
+  if (lambda.size() != names.size() || lambda_error.size() != names.size()) {
+    throw std::invalid_argument("The Box-Cox lambdas given are for " + std::to_string(lambda.size()) + " responses, not " +
+                                std::to_string(names.size()) + ".");
   }
   std::vector<CampaignAnova> result;
   for (const auto& [campaign, rows] : campaigns) {

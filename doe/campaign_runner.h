@@ -23,8 +23,13 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "doe/campaign_result.h"
 #include "doe/design.h"
@@ -82,6 +87,14 @@ sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const 
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
                                 SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
 
+// Flies every unit of the shard whose (campaign, run) is not in `done` and hands each finished
+// flight to `on_flight_done` (may be empty; serialised, never two at once, from the worker
+// thread that flew it) without keeping it: what `vodoe run` uses, so that its memory does not
+// grow with the campaigns (the callback journals the flight). Checks and errors as RunFlights.
+void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRunOptions& options,
+                const std::set<std::pair<int, int>>& done,
+                const std::function<void(const FlightResult&)>& on_flight_done);
+
 // Every unit of the shard that is not in `done`; returns `done` plus the new flights, sorted.
 // `on_flight_done` (may be empty) is called once per new flight, serialised (never two at once),
 // from the worker thread that flew it. Every run's spec and trajectory is checked before any
@@ -109,7 +122,40 @@ estimation::AnovaModel CampaignAnovaModel(const Scenario& scenario, const Design
 // sheet's level labels. A response with a missing value (a failed identification or Allan
 // analysis), a constant response, or a model that cannot be fitted to the design gives
 // ok = false with the reason. Campaigns in increasing order; incomplete ones are skipped.
+// The Box–Cox λ of every response (ResponseNames order) pooled over the complete campaigns, NaN
+// with the reason where none can be taken (a value that is not positive or finite).
+struct BoxCoxLambdas {
+  std::vector<double> lambda;
+  std::vector<std::string> error;
+};
+
+// The pooled Box–Cox λ of analysis.anova.transform boxcox, gathered flight by flight (in any
+// order) from their responses only — 8 bytes a response a flight — so that a run that analyses
+// its campaigns batch by batch can transform every campaign with the λ of the whole run.
+class PooledBoxCox {
+ public:
+  PooledBoxCox(const Scenario& scenario, const Design& design);
+  // Throws std::invalid_argument for a flight whose run the run sheet does not have.
+  void Add(const FlightResult& flight);
+  BoxCoxLambdas Lambdas() const;  // over the campaigns whose every run was added
+
+ private:
+  struct Campaign {
+    Eigen::MatrixXd values;     // responses × runs (run-sheet order)
+    std::vector<bool> present;  // per run
+  };
+  estimation::NoiseModelKind noise_model_;
+  std::size_t responses_;
+  std::map<int, Eigen::Index> row_of_run_;
+  std::vector<int> cells_;      // the design point of each run
+  Eigen::MatrixXd model_matrix_;
+  std::map<int, Campaign> campaigns_;
+};
+
+// `lambdas` (may be null): the Box–Cox λ to transform with under boxcox; null pools them over
+// the complete campaigns of `flights` (PooledBoxCox).
 std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Design& design,
-                                            const std::vector<FlightResult>& flights);
+                                            const std::vector<FlightResult>& flights,
+                                            const BoxCoxLambdas* lambdas = nullptr);
 
 }  // namespace vodoe::doe

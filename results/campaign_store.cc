@@ -772,24 +772,35 @@ void WriteFlights(const RowWriter& w, hid_t file, const std::vector<doe::FlightR
   if (!layout.variants_differ && !layout.variants.empty()) WriteIdentVariants(w, g.get(), flights, layout.variants);
 }
 
-void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const std::vector<doe::CampaignAnova>& anova) {
-  Handle g = w.Group(parent, group);
-  const hsize_t nc = anova.size();
-  std::vector<std::string> responses, sources;
+// The layout of one ANOVA group as its data has it: the first campaign's responses, the longest
+// list of sources of any response.
+AnovaGroupLayout AnovaLayoutOf(const std::vector<doe::CampaignAnova>& anova) {
+  AnovaGroupLayout layout;
+  layout.campaigns = anova.size();
   if (!anova.empty()) {
-    for (const doe::ResponseAnova& r : anova.front().responses) responses.push_back(r.response);
+    for (const doe::ResponseAnova& r : anova.front().responses) layout.responses.push_back(r.response);
   }
-  // The source names: the longest list of any response; every other must be a prefix of it
-  // (a response that could not be analysed has none).
   for (const doe::CampaignAnova& c : anova) {
     for (const doe::ResponseAnova& r : c.responses) {
-      if (r.sources.size() > sources.size()) {
-        sources.clear();
-        for (const estimation::AnovaRow& row : r.sources) sources.push_back(row.name);
+      if (r.sources.size() > layout.sources.size()) {
+        layout.sources.clear();
+        for (const estimation::AnovaRow& row : r.sources) layout.sources.push_back(row.name);
       }
     }
   }
-  const hsize_t nj = responses.size(), ns = sources.size();
+  return layout;
+}
+
+// Rows [w.offset(), w.offset() + anova.size()) of the ANOVA group `g` laid out as `layout`.
+void WriteAnovaRows(const RowWriter& w, hid_t g, const std::vector<doe::CampaignAnova>& anova,
+                    const AnovaGroupLayout& layout) {
+  const std::vector<std::string>& responses = layout.responses;
+  const std::vector<std::string>& sources = layout.sources;
+  const hsize_t nc = anova.size(), nj = responses.size(), ns = sources.size();
+  if (w.first()) {
+    w.plain().Strings(g, "response_names", {nj}, responses);
+    w.plain().Strings(g, "source_names", {ns}, sources);
+  }
   std::vector<int> campaign, source_count;
   std::vector<signed char> ok;
   std::vector<std::string> error, residual_name;
@@ -798,26 +809,26 @@ void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const s
   for (std::size_t c = 0; c < anova.size(); ++c) {
     campaign.push_back(anova[c].campaign);
     if (anova[c].responses.size() != nj) {
-      throw CampaignFileError("The ANOVA of campaign " + std::to_string(anova[c].campaign + 1) + " has " +
-                              std::to_string(anova[c].responses.size()) + " responses, the first campaign " +
-                              std::to_string(nj) + "; every campaign must analyse the same responses.");
+      w.Refuse("the ANOVA of campaign " + std::to_string(anova[c].campaign + 1) + " has " +
+               std::to_string(anova[c].responses.size()) + " responses, the first campaign " + std::to_string(nj) +
+               "; every campaign must analyse the same responses.");
     }
     for (std::size_t j = 0; j < nj; ++j) {
       const doe::ResponseAnova& r = anova[c].responses[j];
       if (r.response != responses[j]) {
-        throw CampaignFileError("Response " + std::to_string(j + 1) + " of the ANOVA of campaign " +
-                                std::to_string(anova[c].campaign + 1) + " is '" + r.response + "', of the first campaign '" +
-                                responses[j] + "'; every campaign must analyse the same responses in the same order.");
+        w.Refuse("response " + std::to_string(j + 1) + " of the ANOVA of campaign " +
+                 std::to_string(anova[c].campaign + 1) + " is '" + r.response + "', of the first campaign '" +
+                 responses[j] + "'; every campaign must analyse the same responses in the same order.");
       }
       ok.push_back(r.ok ? 1 : 0);
       error.push_back(r.error);
       source_count.push_back(static_cast<int>(r.sources.size()));
       for (std::size_t k = 0; k < r.sources.size(); ++k) {
         const estimation::AnovaRow& row = r.sources[k];
-        if (row.name != sources[k]) {
-          throw CampaignFileError("Source " + std::to_string(k + 1) + " of the ANOVA of '" + r.response +
-                                  "' in campaign " + std::to_string(anova[c].campaign + 1) + " is '" + row.name +
-                                  "', elsewhere '" + sources[k] + "'; every ANOVA must have the same model terms.");
+        if (k >= ns || row.name != sources[k]) {
+          w.Refuse("source " + std::to_string(k + 1) + " of the ANOVA of '" + r.response + "' in campaign " +
+                   std::to_string(anova[c].campaign + 1) + " is '" + row.name + "', elsewhere '" +
+                   (k < ns ? sources[k] : std::string("none")) + "'; every ANOVA must have the same model terms.");
         }
         const std::size_t at = (c * nj + j) * ns + k;
         ss[at] = row.ss;
@@ -837,26 +848,24 @@ void WriteAnova(const Writer& w, hid_t parent, const std::string& group, const s
       lambda.push_back(r.lambda);
     }
   }
-  w.Ints(g.get(), "campaign", {nc}, campaign);
-  w.Strings(g.get(), "response_names", {nj}, responses);
-  w.Strings(g.get(), "source_names", {ns}, sources);
-  w.Flags(g.get(), "ok", {nc, nj}, ok);
-  w.Strings(g.get(), "error", {nc, nj}, error);
-  w.Ints(g.get(), "source_count", {nc, nj}, source_count);
-  w.Doubles(g.get(), "ss", {nc, nj, ns}, ss);
-  w.Doubles(g.get(), "df", {nc, nj, ns}, df);
-  w.Doubles(g.get(), "ms", {nc, nj, ns}, ms);
-  w.Doubles(g.get(), "f", {nc, nj, ns}, f);
-  w.Doubles(g.get(), "p", {nc, nj, ns}, p);
-  w.Strings(g.get(), "residual_name", {nc, nj}, residual_name);
-  w.Doubles(g.get(), "residual_ss", {nc, nj}, rss);
-  w.Doubles(g.get(), "residual_df", {nc, nj}, rdf);
-  w.Doubles(g.get(), "residual_ms", {nc, nj}, rms);
-  w.Doubles(g.get(), "residual_f", {nc, nj}, rf);
-  w.Doubles(g.get(), "residual_p", {nc, nj}, rp);
-  w.Doubles(g.get(), "total_ss", {nc, nj}, tss);
-  w.Doubles(g.get(), "total_df", {nc, nj}, tdf);
-  w.Doubles(g.get(), "lambda", {nc, nj}, lambda);
+  w.Ints(g, "campaign", {nc}, campaign);
+  w.Flags(g, "ok", {nc, nj}, ok);
+  w.Strings(g, "error", {nc, nj}, error);
+  w.Ints(g, "source_count", {nc, nj}, source_count);
+  w.Doubles(g, "ss", {nc, nj, ns}, ss);
+  w.Doubles(g, "df", {nc, nj, ns}, df);
+  w.Doubles(g, "ms", {nc, nj, ns}, ms);
+  w.Doubles(g, "f", {nc, nj, ns}, f);
+  w.Doubles(g, "p", {nc, nj, ns}, p);
+  w.Strings(g, "residual_name", {nc, nj}, residual_name);
+  w.Doubles(g, "residual_ss", {nc, nj}, rss);
+  w.Doubles(g, "residual_df", {nc, nj}, rdf);
+  w.Doubles(g, "residual_ms", {nc, nj}, rms);
+  w.Doubles(g, "residual_f", {nc, nj}, rf);
+  w.Doubles(g, "residual_p", {nc, nj}, rp);
+  w.Doubles(g, "total_ss", {nc, nj}, tss);
+  w.Doubles(g, "total_df", {nc, nj}, tdf);
+  w.Doubles(g, "lambda", {nc, nj}, lambda);
 }
 
 void WriteRootAttributes(const Writer& w, hid_t root, const doe::CampaignResults& r, std::size_t flights) {
@@ -875,27 +884,6 @@ void WriteRootAttributes(const Writer& w, hid_t root, const doe::CampaignResults
   w.AttrInt(root, "flight_reuse_block", r.flight_reuse_block);
   w.AttrInt(root, "flights", static_cast<long long>(flights));
 }
-
-void WriteAnovas(const Writer& w, hid_t root, const std::vector<doe::CampaignAnova>& anova, const std::string& transform,
-                 const std::vector<doe::TransformedAnova>& transforms) {
-  WriteAnova(w, root, "anova", anova);
-  {
-    Handle a(H5Gopen2(root, "anova", H5P_DEFAULT), H5Gclose, "Cannot reopen /anova of '" + w.path() + "'.");
-    w.AttrString(a.get(), "transform", transform);
-  }
-  if (transforms.empty()) return;
-  Handle g = w.Group(root, "anova_transforms");
-  std::string names;
-  for (const doe::TransformedAnova& t : transforms) {
-    if (t.transform.empty() || t.transform.find('/') != std::string::npos) {
-      throw CampaignFileError("The transform name '" + t.transform + "' cannot name an HDF5 group.");
-    }
-    names += (names.empty() ? "" : ",") + t.transform;
-    WriteAnova(w, g.get(), t.transform, t.anova);
-  }
-  w.AttrString(g.get(), "transforms", names);
-}
-
 
 // ---- reading ---------------------------------------------------------------------------------
 
@@ -1640,6 +1628,10 @@ struct CampaignFileWriter::State {
   bool flights_created = false;
   bool finished = false;
   std::optional<std::pair<int, int>> last;  // (campaign, run) of the last flight written
+  std::optional<CampaignAnovaLayout> anova_layout;  // set by BeginAnovas
+  std::vector<hsize_t> anovas_written;  // per group: /anova, then each transform
+  bool anovas_created = false;
+  std::map<std::string, hsize_t> no_flat_values;  // the ANOVA groups have no ragged arrays
 };
 
 CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::CampaignResults& header,
@@ -1688,16 +1680,90 @@ void CampaignFileWriter::AddFlights(const std::vector<doe::FlightResult>& flight
   s.Flush(false);
 }
 
-void CampaignFileWriter::Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,
-                                const std::vector<doe::TransformedAnova>& anova_transforms) {
+void CampaignFileWriter::BeginAnovas(const CampaignAnovaLayout& layout) {
+  const QuietHdf5 quiet;
   State& s = *state_;
+  if (s.anova_layout) throw CampaignFileError("The ANOVAs of the campaign file '" + s.target + "' were begun twice.");
+  const Writer& w = s.w;
+  Handle anova = w.Group(s.file->get(), "anova");
+  w.AttrString(anova.get(), "transform", layout.transform);
+  if (!layout.transforms.empty()) {
+    Handle g = w.Group(s.file->get(), "anova_transforms");
+    std::string names;
+    for (const auto& [name, group] : layout.transforms) {
+      if (name.empty() || name.find('/') != std::string::npos) {
+        throw CampaignFileError("The transform name '" + name + "' cannot name an HDF5 group.");
+      }
+      names += (names.empty() ? "" : ",") + name;
+      w.Group(g.get(), name);
+    }
+    w.AttrString(g.get(), "transforms", names);
+  }
+  s.anova_layout = layout;
+  s.anovas_written.assign(1 + layout.transforms.size(), 0);
+}
+
+void CampaignFileWriter::AddAnovas(const std::vector<doe::CampaignAnova>& anova,
+                                   const std::vector<doe::TransformedAnova>& transforms) {
+  const QuietHdf5 quiet;
+  State& s = *state_;
+  if (!s.anova_layout) throw CampaignFileError("The ANOVAs of the campaign file '" + s.target + "' were not begun.");
+  const CampaignAnovaLayout& layout = *s.anova_layout;
+  if (transforms.size() != layout.transforms.size()) {
+    throw CampaignFileError("Cannot write the campaign file '" + s.target + "': ANOVAs under " +
+                            std::to_string(transforms.size()) + " transforms for a layout of " +
+                            std::to_string(layout.transforms.size()) + ".");
+  }
+  const bool first = !s.anovas_created;
+  // Group 0 is /anova, group 1 + t the transform t of /anova_transforms.
+  const auto write = [&](std::size_t group, const std::string& at, const std::vector<doe::CampaignAnova>& rows,
+                         const AnovaGroupLayout& shape) {
+    hsize_t& written = s.anovas_written[group];
+    if (written + rows.size() > shape.campaigns) {
+      throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " +
+                              std::to_string(written + rows.size()) + " campaign ANOVAs in " + at + " for a layout of " +
+                              std::to_string(shape.campaigns) + ".");
+    }
+    if (rows.empty() && !first) return;
+    Handle g(H5Gopen2(s.file->get(), at.c_str(), H5P_DEFAULT), H5Gclose, "Cannot reopen " + at + " of '" + s.target + "'.");
+    WriteAnovaRows(RowWriter(s.w, first, shape.campaigns, written, s.no_flat_values), g.get(), rows, shape);
+    written += rows.size();
+  };
+  write(0, "/anova", anova, layout.anova);
+  for (std::size_t t = 0; t < transforms.size(); ++t) {
+    const auto& [name, shape] = layout.transforms[t];
+    if (transforms[t].transform != name) {
+      throw CampaignFileError("Cannot write the campaign file '" + s.target + "': ANOVAs under '" +
+                              transforms[t].transform + "' where the layout has '" + name + "'.");
+    }
+    write(1 + t, "/anova_transforms/" + name, transforms[t].anova, shape);
+  }
+  s.anovas_created = true;
+  s.Flush(false);
+}
+
+void CampaignFileWriter::Finish() {
+  State& s = *state_;
+  if (!s.anova_layout) throw CampaignFileError("The ANOVAs of the campaign file '" + s.target + "' were not begun.");
   AddFlights({});  // a file of no flights still has every dataset of /flights
+  if (!s.anovas_created) {
+    std::vector<doe::TransformedAnova> none;
+    for (const auto& [name, group] : s.anova_layout->transforms) none.push_back({.transform = name, .anova = {}});
+    AddAnovas({}, none);
+  }
   const QuietHdf5 quiet;
   if (s.written != s.layout.flights) {
     throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " + std::to_string(s.written) +
                             " of the layout's " + std::to_string(s.layout.flights) + " flights were added.");
   }
-  WriteAnovas(s.w, s.file->get(), anova, anova_transform, anova_transforms);
+  for (std::size_t group = 0; group < s.anovas_written.size(); ++group) {
+    const AnovaGroupLayout& shape = group == 0 ? s.anova_layout->anova : s.anova_layout->transforms[group - 1].second;
+    if (s.anovas_written[group] != shape.campaigns) {
+      throw CampaignFileError("Cannot write the campaign file '" + s.target + "': " +
+                              std::to_string(s.anovas_written[group]) + " of the layout's " +
+                              std::to_string(shape.campaigns) + " campaign ANOVAs were added.");
+    }
+  }
   s.Flush(true);
   errno = 0;
   const hid_t id = s.file->release();
@@ -1710,6 +1776,15 @@ void CampaignFileWriter::Finish(const std::vector<doe::CampaignAnova>& anova, co
   std::filesystem::rename(s.partial, s.target, ec);
   if (ec) throw CampaignFileError("Cannot rename '" + s.partial + "' to '" + s.target + "' (" + ec.message() + ").");
   s.finished = true;
+}
+
+void CampaignFileWriter::Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,
+                                const std::vector<doe::TransformedAnova>& anova_transforms) {
+  CampaignAnovaLayout layout{.anova = AnovaLayoutOf(anova), .transform = anova_transform, .transforms = {}};
+  for (const doe::TransformedAnova& t : anova_transforms) layout.transforms.emplace_back(t.transform, AnovaLayoutOf(t.anova));
+  BeginAnovas(layout);
+  AddAnovas(anova, anova_transforms);
+  Finish();
 }
 
 void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& results) {

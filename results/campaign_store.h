@@ -141,11 +141,25 @@ struct CampaignFileLayout {
   std::uint64_t singular_values = 0;            // Σ over flights
 };
 
+// The shape of the ANOVA datasets of one group (/anova, /anova_transforms/T) when they are
+// streamed: a row per analysed campaign, the responses in order, the source names (the longest
+// list of any response; every other is a prefix of it). WriteCampaignHdf5 takes it from the data.
+struct AnovaGroupLayout {
+  std::size_t campaigns = 0;
+  std::vector<std::string> responses, sources;
+};
+struct CampaignAnovaLayout {
+  AnovaGroupLayout anova;                                       // /anova
+  std::string transform;                                        // its attr (none|log|boxcox)
+  std::vector<std::pair<std::string, AnovaGroupLayout>> transforms;  // /anova_transforms, in order
+};
+
 // The results file written flight batch by flight batch (see the header). The constructor
 // creates PATH.partial with the root attributes and the design of `header` (its flights and
-// ANOVAs are not read); AddFlights writes the next flights of the file's order; Finish writes
-// the ANOVAs, checks that every flight of the layout came, closes and renames PATH.partial to
-// PATH. Until Finish succeeds PATH is untouched; a writer destroyed before (an exception, a full
+// ANOVAs are not read); AddFlights writes the next flights of the file's order; the ANOVAs are
+// streamed the same way (BeginAnovas once, then AddAnovas for the next campaigns) or given all at
+// once to Finish; Finish checks that every flight and campaign of the layouts came, closes and
+// renames PATH.partial to PATH. Until Finish succeeds PATH is untouched; a writer destroyed before (an exception, a full
 // disk) removes PATH.partial. Every failure is a CampaignFileError naming PATH and what failed
 // ("writing 'PATH.partial' failed (No space left on device)").
 class CampaignFileWriter {
@@ -158,6 +172,13 @@ class CampaignFileWriter {
   // Throws CampaignFileError for flights out of (campaign, run) order, more flights than the
   // layout holds, or a flight whose shapes the layout did not see.
   void AddFlights(const std::vector<doe::FlightResult>& flights);
+  // Streamed ANOVAs: `transforms` holds the layout's transforms in order, each with the same
+  // campaigns as `anova`. Throws CampaignFileError for responses or sources that differ from the
+  // layout, or more campaigns than it holds.
+  void BeginAnovas(const CampaignAnovaLayout& layout);
+  void AddAnovas(const std::vector<doe::CampaignAnova>& anova, const std::vector<doe::TransformedAnova>& transforms);
+  void Finish();  // after BeginAnovas
+  // Every ANOVA at once (BeginAnovas with their layout, AddAnovas, Finish()).
   void Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,
               const std::vector<doe::TransformedAnova>& anova_transforms);
 

@@ -437,6 +437,11 @@ doe::FlightResult FlightResultFromJsonLine(const std::string& line) {
 }
 
 FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& header, bool resume) {
+  return Open(path, header, resume, nullptr);
+}
+
+FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& header, bool resume,
+                                  const FlightVisitor& visit) {
   namespace fs = std::filesystem;
   FlightJournal journal;
   journal.path_ = path;
@@ -508,8 +513,13 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
                              " is listed twice (first on line " + std::to_string(it->second) +
                              "); remove one of the two lines.");
         }
-        journal.finished_.push_back(std::move(flight));
+        if (visit) {
+          visit(flight, lines[i].first);
+        } else {
+          journal.finished_.push_back(std::move(flight));
+        }
       }
+      journal.size_ = good_end;
       if (good_end < text.size()) {
         fs::resize_file(path, good_end, ec);
         if (ec) {
@@ -525,11 +535,12 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
   if (fresh) {
     journal.out_ << header_line << std::flush;
     if (!journal.out_) throw JournalError("Writing the header of the journal '" + path + "' failed.");
+    journal.size_ = header_line.size();
   }
   return journal;
 }
 
-void FlightJournal::Append(const doe::FlightResult& flight) {
+std::uint64_t FlightJournal::Append(const doe::FlightResult& flight) {
   std::string line = FlightResultToJsonLine(flight);
   line += '\n';
   std::lock_guard<std::mutex> lock(*mutex_);
@@ -538,6 +549,26 @@ void FlightJournal::Append(const doe::FlightResult& flight) {
   if (!out_) {
     throw JournalError("Appending the flight of campaign " + std::to_string(flight.campaign + 1) + ", run " +
                        std::to_string(flight.run) + " to the journal '" + path_ + "' failed (is the disk full?).");
+  }
+  const std::uint64_t at = size_;
+  size_ += line.size();
+  return at;
+}
+
+FlightJournalReader::FlightJournalReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+  if (!in_) throw JournalError("Cannot open the journal '" + path + "' for reading.");
+}
+
+doe::FlightResult FlightJournalReader::ReadAt(std::uint64_t offset) {
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(offset));
+  if (!in_ || !std::getline(in_, line_)) {
+    throw JournalError("Cannot read the flight at byte " + std::to_string(offset) + " of the journal '" + path_ + "'.");
+  }
+  try {
+    return FlightResultFromJsonLine(line_);
+  } catch (const JournalError& e) {
+    throw JournalError(path_ + ": the line at byte " + std::to_string(offset) + ": " + e.what());
   }
 }
 

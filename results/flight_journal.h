@@ -32,6 +32,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -71,13 +72,19 @@ class FlightJournal {
   // header (naming the field and both values), a damaged line ("FILE:LINE: …") or a flight
   // listed twice.
   static FlightJournal Open(const std::string& path, const JournalHeader& header, bool resume);
+  // The same, but each flight read back on resume goes to `visit` with the byte offset of its
+  // line (for FlightJournalReader) instead of into Finished(): what a run that streams its
+  // results uses, so that resuming does not hold every finished flight.
+  using FlightVisitor = std::function<void(const doe::FlightResult& flight, std::uint64_t offset)>;
+  static FlightJournal Open(const std::string& path, const JournalHeader& header, bool resume,
+                            const FlightVisitor& visit);
 
-  // The flights read back on resume, in file order (empty for a new journal).
+  // The flights read back on resume, in file order (empty for a new journal or with a visitor).
   const std::vector<doe::FlightResult>& Finished() const { return finished_; }
   // Appends one line and flushes it to the OS; safe to call from several threads (the JSON is
-  // built outside the lock, only the write is serialised). Throws JournalError when the write
-  // fails (disk full).
-  void Append(const doe::FlightResult& flight);
+  // built outside the lock, only the write is serialised). Returns the byte offset of the line.
+  // Throws JournalError when the write fails (disk full).
+  std::uint64_t Append(const doe::FlightResult& flight);
 
   const std::string& path() const { return path_; }
 
@@ -89,7 +96,23 @@ class FlightJournal {
   std::string path_;
   std::vector<doe::FlightResult> finished_;
   std::ofstream out_;
+  std::uint64_t size_ = 0;  // bytes in the file: the offset of the next line
   std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
+};
+
+// Reads single flights of a journal back by the byte offsets of their lines (FlightJournal::
+// Append's result or Open's visitor): how `vodoe run` writes its results file in (campaign, run)
+// order from a journal in the order the flights finished, one batch at a time.
+class FlightJournalReader {
+ public:
+  explicit FlightJournalReader(const std::string& path);  // throws JournalError
+  // Throws JournalError naming the journal and the offset when the line is not a flight.
+  doe::FlightResult ReadAt(std::uint64_t offset);
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::string line_;
 };
 
 // FlightResult <-> one JSON line, without the trailing newline (also used by tests and tools).

@@ -1,6 +1,8 @@
 // An HDF5 file built in memory and written to disk in one plain write(2): the way vodoe writes
-// its results and flight files, so that a full disk or an I/O error is a failed write that the
-// caller reports in one line, never a failure inside HDF5's own flush.
+// its flight files, so that a full disk or an I/O error is a failed write that the caller
+// reports in one line, never a failure inside HDF5's own flush. (The campaign results file is
+// streamed to disk instead, since it grows with the campaigns: results/campaign_store.h, with
+// results/hdf5_exit.h for the failed flush.)
 //
 //   Handle file(CreateInMemoryHdf5(), H5Fclose, "cannot create the file in memory");
 //   ... H5Gcreate2 / H5Dwrite into file.get() ...
@@ -12,8 +14,7 @@
 // (H5_term_library, registered with atexit) closes it again, flushes into the same full disk,
 // and crashes — the segmentation fault after the right error line of issue 14. A core-driver
 // file without backing store never touches the disk, so its close cannot fail that way.
-// Cost: the whole file is held in memory once (~3 kB per thesis flight; 1600 flights 4.7 MB),
-// which doe/resource_limits.h counts.
+// Cost: the whole file is held in memory once.
 #pragma once
 
 #include <string>

@@ -4,6 +4,7 @@
 // journal flies nothing and gives the same results; --resume after a kill (a journal cut short
 // with a torn last line) flies only the missing flights and ends equal to the uninterrupted run;
 // shards write their own files and hold every flight once; bad options are usage errors.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -16,6 +17,7 @@
 
 #include "cli_test_support.h"
 #include "doe/small_campaign.h"
+#include "doe/anova_transforms.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
@@ -97,6 +99,39 @@ TEST_F(RunCli, WritesResultsReportAndJournalWithTheRunnersFlights) {
   EXPECT_EQ(FlightLines(r), FlightLines(expected));
   expected.anova = doe::AnalyzeCampaigns(s, d, expected.flights);
   EXPECT_EQ(PValues(r), PValues(expected));
+}
+
+// The results file is streamed: flights read back from the journal 128 at a time (whole
+// campaigns), each batch's campaign ANOVAs computed as it passes. 40 campaigns of 4 runs make two
+// batches (128 + 32 flights); the file equals what the runner computes in-process over all.
+TEST_F(RunCli, StreamedResultsFileEqualsTheInProcessAnalysisAcrossBatches) {
+  const auto run = Run("out", "--replicates 40 --no-report --threads 2");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const doe::CampaignResults r = results::ReadCampaignHdf5(dir_ + "/out/results.h5");
+  const doe::Scenario s = doe::LoadScenarioText(testing::kSmallCampaignYaml, "small.yaml");
+  const doe::Design d = doe::BuildScenarioDesign(s);
+  doe::CampaignResults expected;
+  expected.flights = doe::RunFlights(s, d, {.campaigns = 40, .threads = 1}, {}, nullptr);
+  ASSERT_EQ(r.flights.size(), 160u);
+  EXPECT_EQ(FlightLines(r), FlightLines(expected));
+  expected.anova = doe::AnalyzeCampaigns(s, d, expected.flights);
+  ASSERT_EQ(r.anova.size(), 40u);
+  EXPECT_EQ(PValues(r), PValues(expected));
+  const std::vector<doe::TransformedAnova> transforms = doe::AnalyzeEveryTransform(s, d, expected.flights);
+  ASSERT_EQ(r.anova_transforms.size(), transforms.size());
+  for (std::size_t t = 0; t < transforms.size(); ++t) {
+    doe::CampaignResults a, b;
+    a.anova = r.anova_transforms[t].anova;
+    b.anova = transforms[t].anova;
+    EXPECT_EQ(r.anova_transforms[t].transform, transforms[t].transform);
+    EXPECT_EQ(PValues(a), PValues(b)) << transforms[t].transform;
+    for (std::size_t c = 0; c < a.anova.size(); ++c) {
+      for (std::size_t j = 0; j < a.anova[c].responses.size(); ++j) {
+        const double x = a.anova[c].responses[j].lambda, y = b.anova[c].responses[j].lambda;
+        EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << transforms[t].transform << " lambda " << x << " " << y;
+      }
+    }
+  }
 }
 
 TEST_F(RunCli, SecondRunWithoutResumeFailsWithOneLineAndTouchesNothing) {
