@@ -454,48 +454,44 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
   }
   bool fresh = !resume;
   if (resume) {
+    // Read line by line (a journal of a long run is hundreds of MB; nothing but the flight being
+    // parsed is held). Complete lines end in '\n'; what follows the last one was being written
+    // when the process died.
     std::ifstream in(path, std::ios::binary);
     if (!in) throw JournalError("Cannot open the journal '" + path + "' for reading.");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
-    if (header_line.compare(0, text.size(), text) == 0 && text.size() < header_line.size()) {
+    std::string line;
+    std::getline(in, line);
+    if (in.eof()) {  // no '\n' in the whole file
+      if (header_line.compare(0, line.size(), line) != 0) {
+        throw JournalError(path + ":1: the journal has no complete header line; use another --out, or run without "
+                           "--resume to start over.");
+      }
       // Killed between creating the file and finishing its header line (this run's header,
       // torn): nothing was recorded, start the file again.
       fresh = true;
     } else {
-      // Complete lines end in '\n'; what follows the last one was being written when the
-      // process died.
-      std::vector<std::pair<std::size_t, std::size_t>> lines;  // [begin, end) without the '\n'
-      std::size_t begin = 0;
-      for (std::size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', begin)) {
-        lines.emplace_back(begin, nl);
-        begin = nl + 1;
-      }
-      std::size_t good_end = begin;  // bytes to keep
-      if (lines.empty()) {
-        throw JournalError(path + ":1: the journal has no complete header line; use another --out, or run without "
-                           "--resume to start over.");
-      }
       json head;
       try {
-        head = json::parse(text.substr(lines[0].first, lines[0].second - lines[0].first));
+        head = json::parse(line);
       } catch (const json::exception&) {  // parse_error, and out_of_range for a number like 1e999
         throw JournalError(path + ":1: the first line is not a vodoe journal header (not JSON); use another --out, or "
                            "run without --resume to start over.");
       }
       CheckHeader(path, head, header);
+      std::uint64_t offset = line.size() + 1;  // of the next line
+      std::uint64_t good_end = offset;         // bytes to keep
       std::map<std::pair<int, int>, std::size_t> seen;  // (campaign, run) -> line number
-      for (std::size_t i = 1; i < lines.size(); ++i) {
-        const std::size_t number = i + 1;
+      for (std::size_t number = 2; std::getline(in, line); ++number) {
+        const std::uint64_t begin = offset;
+        if (in.eof()) break;  // the torn last line: dropped
+        offset += line.size() + 1;
         doe::FlightResult flight;
         try {
-          flight = FlightResultFromJsonLine(text.substr(lines[i].first, lines[i].second - lines[i].first));
+          flight = FlightResultFromJsonLine(line);
         } catch (const JournalError& e) {
-          if (i + 1 == lines.size() && begin == text.size()) {
+          if (in.peek() == std::char_traits<char>::eof()) {
             // The last line is complete but damaged: the write was torn after its newline
             // reached the file before the rest did (possible after a power loss). Drop it too.
-            good_end = lines[i].first;
             break;
           }
           throw JournalError(path + ":" + std::to_string(number) + ": " + e.what() +
@@ -514,13 +510,15 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
                              "); remove one of the two lines.");
         }
         if (visit) {
-          visit(flight, lines[i].first);
+          visit(flight, begin);
         } else {
           journal.finished_.push_back(std::move(flight));
         }
+        good_end = offset;
       }
+      in.close();
       journal.size_ = good_end;
-      if (good_end < text.size()) {
+      if (good_end < fs::file_size(path, ec) && !ec) {
         fs::resize_file(path, good_end, ec);
         if (ec) {
           throw JournalError("Cannot truncate the torn last line of the journal '" + path + "' (" + ec.message() + ").");
