@@ -79,20 +79,25 @@
 // the variable-length strings as bytes: f['flights/status'].asstr()[:] gives str.
 // Not stored: the bias-instability terms b, f0 of NoiseTerms (neither the generator nor the fit
 // has them; read back as 0).
-// Size (thesis scenario: ~10 τ per axis, order 3, 30 singular values): about 2.9 kB per flight
-// plus ~50 kB of structure; 1600 flights (100 campaigns) make a 4.7 MB file. Contiguous,
+// Size (thesis scenario: ~10 τ per axis, order 3, 30 singular values, two identification
+// variants, the ANOVAs under four transforms): about 5.6 kB per flight; 16 000 flights
+// (1 000 campaigns) make a 90 MB file. Contiguous,
 // uncompressed datasets: at these sizes chunking and gzip would cost more time than they save.
 //
 // Streaming (what `vodoe run` does, so that its memory does not grow with the campaigns): the
 // shapes of every per-flight dataset are gathered first (CampaignFileLayout::Add per flight, as
 // the flights finish), then CampaignFileWriter writes the flights in their file order batch by
 // batch — each batch a hyperslab of rows of datasets created at their full size — and the
-// ANOVAs at the end. WriteCampaignHdf5 is the same writer with every flight at once.
+// campaign ANOVAs the same way, a row per campaign. WriteCampaignHdf5 is the same writer with
+// every flight and ANOVA at once. The file is written on disk as it goes (HDF5's sec2 driver),
+// not built in memory: a full disk is a failed flush reported by name (see results/hdf5_exit.h
+// for why the executable turns HDF5's exit cleanup off).
 //
 //   CampaignFileLayout layout;  for (f : flights) layout.Add(f);
 //   CampaignFileWriter file("out/results.h5", header, layout);   // header: no flights needed
-//   file.AddFlights(batch_1); file.AddFlights(batch_2); …         // sorted by (campaign, run)
-//   file.Finish(anova, transform, anova_transforms);              // renames the .partial
+//   file.BeginAnovas(anova_layout);
+//   file.AddFlights(batch_1); file.AddAnovas(anova_1, transforms_1); …  // in (campaign, run) order
+//   file.Finish();                                                // renames the .partial
 #pragma once
 
 #include <cstdint>
@@ -159,8 +164,8 @@ struct CampaignAnovaLayout {
 // ANOVAs are not read); AddFlights writes the next flights of the file's order; the ANOVAs are
 // streamed the same way (BeginAnovas once, then AddAnovas for the next campaigns) or given all at
 // once to Finish; Finish checks that every flight and campaign of the layouts came, closes and
-// renames PATH.partial to PATH. Until Finish succeeds PATH is untouched; a writer destroyed before (an exception, a full
-// disk) removes PATH.partial. Every failure is a CampaignFileError naming PATH and what failed
+// renames PATH.partial to PATH. Until Finish succeeds PATH is untouched; a writer destroyed
+// before (an exception, a full disk) removes PATH.partial. Every failure is a CampaignFileError naming PATH and what failed
 // ("writing 'PATH.partial' failed (No space left on device)").
 class CampaignFileWriter {
  public:
