@@ -9,6 +9,8 @@
 
 #include <omp.h>
 
+#include "estimation/allan/scratch_table.h"
+
 namespace vodoe::estimation {
 
 namespace {
@@ -44,54 +46,101 @@ DiscreteTerms Discretise(const NoiseTerms& t, double rate_hz) {
   return d;
 }
 
-// K_S(h), h ≥ 0, the generalised covariance of the header (long double: the parts cancel).
-long double GeneralisedCovariance(const DiscreteTerms& d, long double h) {
-  long double v = -0.5L * d.s2 * h + d.q * (h * h * h - h) / 12.0L;
-  if (d.gm) {
-    const long double one_minus = 1.0L - d.phi;
-    v += -d.gm_var * h * (1.0L + d.phi) / (2.0L * one_minus) -
-         d.gm_var * d.phi * std::expm1(h * d.log_phi) / (one_minus * one_minus);
+// The table T(h) = K_S(h), h = 0 … length − 1 (every |h| < 2(m_i + m_j) inside an overlap). Its
+// Gauss–Markov part needs e^{h ln φ} − 1 at every h, and expm1l costs ~20 ns: with h = B a + b,
+//   expm1((Ba + b) ln φ) = expm1(Ba ln φ) + expm1(b ln φ) · e^{Ba ln φ},
+// a sum of two terms of one sign (both ≤ 0), so it is accurate to a few long-double ulps
+// from length/B + B calls of expm1l (the 4·2^18-entry table of a 10^6-sample series took ~20 ms).
+// Threads share the blocks when `threads` (each entry is computed alone either way).
+void GeneralisedCovarianceTable(const DiscreteTerms& d, std::size_t length, bool threads, ScratchTable& table) {
+  table.Reserve(length);
+  const auto white_and_walk = [&](long double x) { return -0.5L * d.s2 * x + d.q * (x * x * x - x) / 12.0L; };
+  if (!d.gm) {
+    for (std::size_t h = 0; h < length; ++h) table[h] = white_and_walk(static_cast<long double>(h));
+    return;
   }
-  return v;
+  constexpr std::size_t kBlock = 64;
+  const long double one_minus = 1.0L - d.phi;
+  long double low[kBlock];
+  for (std::size_t b = 0; b < kBlock; ++b) low[b] = std::expm1(static_cast<long double>(b) * d.log_phi);
+  const std::int64_t blocks = static_cast<std::int64_t>((length + kBlock - 1) / kBlock);
+#pragma omp parallel for schedule(static) if (threads)
+  for (std::int64_t block = 0; block < blocks; ++block) {
+    const std::size_t a = static_cast<std::size_t>(block);
+    const long double high = std::expm1(static_cast<long double>(a * kBlock) * d.log_phi);
+    const std::size_t end = std::min(length, (a + 1) * kBlock);
+    for (std::size_t h = a * kBlock; h < end; ++h) {
+      const long double x = static_cast<long double>(h);
+      const long double em = high + low[h - a * kBlock] * (1.0L + high);
+      // The two Gauss–Markov terms cancel to O(h²) for h(1 − φ) ≪ 1; they are rounded in the
+      // order they always were, so the table moves only by the few ulps of em.
+      table[h] = white_and_walk(x) + (-d.gm_var * x * (1.0L + d.phi) / (2.0L * one_minus) -
+                                      d.gm_var * d.phi * em / (one_minus * one_minus));
+    }
+  }
 }
 
-constexpr long double kW[3] = {1.0L, -2.0L, 1.0L};
+// V_M(t) = Σ_q W_q K_S(|t + (q − 1) M|) = T(|t − M|) − 2 T(t) + T(t + M), t = 0 … length − 1:
+// the second difference at step M, shared by every pair whose larger factor is M. It is even in
+// t (W is symmetric), so |t| indexes it. Then for a pair of factors M ≥ μ,
+//   m_i m_j c(λ) = Σ_{p,q} W_p W_q K_S(|λ + q M − p μ|) = Σ_p W_p V_M(|λ + M − p μ|),
+// three lookups a lag instead of nine; λ = lag when M = m_j and −lag when M = m_i (c_ij(d) =
+// c_ji(−d)). The same long-double sums in another order, so no digit is lost to the regrouping.
+// Each entry is stored as two doubles, hi = V rounded and lo = V − hi (exact: lo has at most the
+// 11 bits of the 64-bit mantissa below hi's 53), and hi + lo gives V back exactly: an x87 load
+// of a 10-byte long double costs several times a load and an add of two doubles, and the three
+// lookups were most of the lag sums.
+void SecondDifferenceTable(const ScratchTable& t, std::int64_t big, std::int64_t length, ScratchArray<double>& v) {
+  v.Reserve(2 * static_cast<std::size_t>(length));
+  for (std::int64_t x = 0; x < length; ++x) {
+    const std::int64_t left = x - big < 0 ? big - x : x - big;
+    const long double value = t[static_cast<std::size_t>(left)] - 2.0L * t[static_cast<std::size_t>(x)] +
+                              t[static_cast<std::size_t>(x + big)];
+    const double hi = static_cast<double>(value);
+    v[2 * static_cast<std::size_t>(x)] = hi;
+    v[2 * static_cast<std::size_t>(x) + 1] = static_cast<double>(value - hi);
+  }
+}
 
-class PairSums {
+// The closed-form Gauss–Markov tail of c outside the overlap: c(d) = tail · φ^k,
+// tail = −b (1 − φ^{m_i})² (1 − φ^{m_j})² / (m_i m_j), b = σ² φ / (1 − φ)².
+long double GaussMarkovTail(const DiscreteTerms& d, std::int64_t mi, std::int64_t mj) {
+  if (!d.gm) return 0.0L;
+  const long double scale = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
+  const long double b = d.gm_var * d.phi / ((1.0L - d.phi) * (1.0L - d.phi));
+  const long double fi = 1.0L - std::pow(d.phi, static_cast<long double>(mi));
+  const long double fj = 1.0L - std::pow(d.phi, static_cast<long double>(mj));
+  return -b * fi * fi * fj * fj * scale;
+}
+
+// c_ij(d) at any lag for the non-overlapping estimator (its O(n_i n_j) double loop), from T.
+class PairCovariance {
  public:
-  PairSums(const DiscreteTerms& d, const std::vector<long double>& table, std::int64_t mi, std::int64_t mj)
+  PairCovariance(const DiscreteTerms& d, const ScratchTable& table, std::int64_t mi, std::int64_t mj)
       : d_(d), table_(table), mi_(mi), mj_(mj) {
     scale_ = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
-    if (d.gm) {
-      const long double b = d.gm_var * d.phi / ((1.0L - d.phi) * (1.0L - d.phi));
-      const long double fi = 1.0L - std::pow(d.phi, static_cast<long double>(mi));
-      const long double fj = 1.0L - std::pow(d.phi, static_cast<long double>(mj));
-      tail_ = -b * fi * fi * fj * fj * scale_;
-    }
+    tail_ = GaussMarkovTail(d, mi, mj);
   }
-  // c_ij(d) where the windows overlap: −2 m_j < d < 2 m_i.
-  long double Inside(std::int64_t lag) const {
-    long double c = 0.0L;
-    for (int p = 0; p < 3; ++p) {
-      for (int q = 0; q < 3; ++q) {
-        const std::int64_t h = lag + q * mj_ - p * mi_;
-        c += kW[p] * kW[q] * table_[static_cast<std::size_t>(h < 0 ? -h : h)];
+  long double operator()(std::int64_t lag) const {
+    if (lag > -2 * mj_ && lag < 2 * mi_) {
+      constexpr long double kW[3] = {1.0L, -2.0L, 1.0L};
+      long double c = 0.0L;
+      for (int p = 0; p < 3; ++p) {
+        for (int q = 0; q < 3; ++q) {
+          const std::int64_t h = lag + q * mj_ - p * mi_;
+          c += kW[p] * kW[q] * table_[static_cast<std::size_t>(h < 0 ? -h : h)];
+        }
       }
+      return c * scale_;
     }
-    return c * scale_;
-  }
-  // c_ij(d) outside the overlap: only the Gauss–Markov exponential survives.
-  long double Outside(std::int64_t lag) const {
-    if (!d_.gm) return 0.0L;
+    if (!d_.gm) return 0.0L;  // outside the overlap only the Gauss–Markov exponential survives
     const std::int64_t e = lag >= 2 * mi_ ? lag - 2 * mi_ : -lag - 2 * mj_;
     return tail_ * std::pow(d_.phi, static_cast<long double>(e));
   }
-  long double c(std::int64_t lag) const { return (lag > -2 * mj_ && lag < 2 * mi_) ? Inside(lag) : Outside(lag); }
-  long double tail() const { return tail_; }
 
  private:
   const DiscreteTerms& d_;
-  const std::vector<long double>& table_;
+  const ScratchTable& table_;
   std::int64_t mi_, mj_;
   long double scale_ = 1.0L, tail_ = 0.0L;
 };
@@ -131,23 +180,66 @@ GeometricSums ArithmeticGeometricSums(long double r, std::int64_t count) {
 }
 
 // Σ_{k,l} c(d_kl)² and Σ_{k,l} c(d_kl) for the overlapping estimator: the pairs grouped by lag
-// d = l − k, count(d) = min(n_i, n_j − d) − max(0, −d).
-void OverlappingSums(const PairSums& s, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni, std::int64_t mj,
-                     std::int64_t nj, long double& s2, long double& s1) {
+// d = l − k, count(d) = min(n_i, n_j − d) − max(0, −d). Inside the overlap c comes from V_M of
+// the larger factor (SecondDifferenceTable); `linear` is false when no ramp needs Σ c.
+template <bool linear>
+void OverlappingSums(const ScratchArray<double>& v, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni,
+                     std::int64_t mj, std::int64_t nj, long double& s2, long double& s1) {
   auto count = [&](std::int64_t lag) -> long double {
     return static_cast<long double>(std::min(ni, nj - lag) - std::max<std::int64_t>(0, -lag));
   };
   const std::int64_t lo = -(ni - 1), hi = nj - 1;
   const std::int64_t in_lo = std::max(lo, -2 * mj + 1), in_hi = std::min(hi, 2 * mi - 1);
-  for (std::int64_t lag = in_lo; lag <= in_hi; ++lag) {
-    const long double c = s.Inside(lag), n = count(lag);
-    s2 += n * c * c;
-    s1 += n * c;
+  const std::int64_t big = std::max(mi, mj), small = std::min(mi, mj), sign = mi > mj ? -1 : 1;
+  const long double scale = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
+  const double* table = v.data();
+  const auto value = [table](std::int64_t t) {
+    const double* entry = table + 2 * std::abs(t);
+    return static_cast<long double>(entry[0]) + entry[1];
+  };
+  // u(d) = m_i m_j c(d); the factor 1/(m_i m_j) is applied to the sums once.
+  const auto u_at = [&](std::int64_t lag) {
+    const std::int64_t t0 = sign * lag + big, t1 = t0 - small, t2 = t1 - small;
+    return value(t0) - 2.0L * value(t1) + value(t2);
+  };
+  // Σ count·u² and Σ count·u over the lags first … last, the even and odd lags in separate
+  // accumulators (two chains of long-double additions instead of one; same sums to rounding).
+  const auto add_lags = [&](std::int64_t first, std::int64_t last, long double& q2, long double& q1) {
+    long double even2 = 0.0L, odd2 = 0.0L, even1 = 0.0L, odd1 = 0.0L;
+    std::int64_t lag = first;
+    for (; lag < last; lag += 2) {
+      const long double u = u_at(lag), w = u_at(lag + 1), nu = count(lag), nw = count(lag + 1);
+      even2 += nu * u * u;
+      odd2 += nw * w * w;
+      if constexpr (linear) {
+        even1 += nu * u;
+        odd1 += nw * w;
+      }
+    }
+    if (lag == last) {
+      const long double u = u_at(lag), nu = count(lag);
+      even2 += nu * u * u;
+      if constexpr (linear) even1 += nu * u;
+    }
+    q2 += even2 + odd2;
+    if constexpr (linear) q1 += even1 + odd1;
+  };
+  long double q2 = 0.0L, q1 = 0.0L;
+  if (mi == mj) {
+    // c(−d) = c(d) and count(−d) = count(d) (n_i = n_j, in_lo = −in_hi): the lags d > 0 twice.
+    const long double u0 = u_at(0), n0 = count(0);
+    add_lags(1, in_hi, q2, q1);
+    q2 = n0 * u0 * u0 + 2.0L * q2;
+    if constexpr (linear) q1 = n0 * u0 + 2.0L * q1;
+  } else {
+    add_lags(in_lo, in_hi, q2, q1);
   }
+  s2 += scale * scale * q2;
+  if constexpr (linear) s1 += scale * q1;
   if (!d.gm) return;
   // Geometric tails: c(d) = tail · φ^k at k = d − 2m_i to the right and k = −d − 2m_j to the left,
   // over the rest of the ~N lags; the pair count is constant, then falls by one a lag.
-  const long double tail = s.tail();
+  const long double tail = GaussMarkovTail(d, mi, mj);
   const auto add_piece = [&](std::int64_t k0, std::int64_t terms, long double n0, long double slope) {
     if (terms <= 0) return;
     // Σ_{k<terms} (n0 + slope·k) · c(k0 + k)² and · c(k0 + k), c(k) = tail · φ^k.
@@ -214,43 +306,92 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
   }
   const DiscreteTerms d = Discretise(terms, rate_hz);
   // |h| < 2(m_i + m_j) inside the overlap.
-  std::vector<long double> table(static_cast<std::size_t>(4 * largest + 1));
-  for (std::size_t h = 0; h < table.size(); ++h) table[h] = GeneralisedCovariance(d, static_cast<long double>(h));
+  const bool threads = !omp_in_parallel() && largest > 4096;
+  ScratchTable table;
+  GeneralisedCovarianceTable(d, static_cast<std::size_t>(4 * largest + 1), threads, table);
 
   const Eigen::Index count = static_cast<Eigen::Index>(m.size());
   Eigen::MatrixXd cov(count, count);
-  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
-  for (Eigen::Index i = 0; i < count; ++i) {
-    for (Eigen::Index j = i; j < count; ++j) pairs.emplace_back(i, j);
-  }
-  // The pairs are independent, and a pair of long τ costs O(m_i + m_j) exact long double sums
-  // (most of `vodoe allan --fit` on 10^6 samples): threads share them when nothing outside runs
-  // in parallel (a campaign's flights already do). Each entry is computed alone, so the matrix
-  // does not depend on the thread count.
-  const std::int64_t pair_count = static_cast<std::int64_t>(pairs.size());
-#pragma omp parallel for schedule(dynamic) if (!omp_in_parallel() && largest > 4096)
-  for (std::int64_t pair = 0; pair < pair_count; ++pair) {
-    const auto [i, j] = pairs[static_cast<std::size_t>(pair)];
-    const std::int64_t mi = m[static_cast<std::size_t>(i)], mj = m[static_cast<std::size_t>(j)];
+  const auto factor = [&](Eigen::Index i) { return m[static_cast<std::size_t>(i)]; };
+  // Entry (i, j), i ≤ j, from the sums over its pairs of terms.
+  const auto store = [&](Eigen::Index i, Eigen::Index j, long double s2, long double s1) {
+    const std::int64_t mi = factor(i), mj = factor(j);
     const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
-    const PairSums sums(d, table, mi, mj);
-    long double s2 = 0.0L, s1 = 0.0L;
-    if (estimator == AllanEstimator::kOverlapping) {
-      OverlappingSums(sums, d, mi, ni, mj, nj, s2, s1);
-    } else {
-      for (std::int64_t k = 0; k < ni; ++k) {
-        for (std::int64_t l = 0; l < nj; ++l) {
-          const long double c = sums.c(l * mj - k * mi);
-          s2 += c * c;
-          s1 += c;
-        }
-      }
-    }
     const long double mu_i = d.ramp * static_cast<double>(mi) / rate_hz;  // R τ_i
     const long double mu_j = d.ramp * static_cast<double>(mj) / rate_hz;
     const long double v = (2.0L * s2 + 4.0L * mu_i * mu_j * s1) /
                           (4.0L * static_cast<long double>(ni) * static_cast<long double>(nj));
     cov(i, j) = cov(j, i) = static_cast<double>(v);
+  };
+  // The pairs are independent, and a pair of long τ costs O(m_i + m_j) exact long double sums
+  // (most of `vodoe allan --fit` on 10^6 samples): threads share them when nothing outside runs
+  // in parallel (a campaign's flights already do). Each entry is computed alone, so the matrix
+  // does not depend on the thread count.
+  if (estimator == AllanEstimator::kNonOverlapping) {
+    std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
+    for (Eigen::Index i = 0; i < count; ++i) {
+      for (Eigen::Index j = i; j < count; ++j) pairs.emplace_back(i, j);
+    }
+    const std::int64_t pair_count = static_cast<std::int64_t>(pairs.size());
+#pragma omp parallel for schedule(dynamic) if (threads)
+    for (std::int64_t pair = 0; pair < pair_count; ++pair) {
+      const auto [i, j] = pairs[static_cast<std::size_t>(pair)];
+      const std::int64_t mi = factor(i), mj = factor(j);
+      const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
+      const PairCovariance c(d, table, mi, mj);
+      long double s2 = 0.0L, s1 = 0.0L;
+      for (std::int64_t k = 0; k < ni; ++k) {
+        for (std::int64_t l = 0; l < nj; ++l) {
+          const long double x = c(l * mj - k * mi);
+          s2 += x * x;
+          s1 += x;
+        }
+      }
+      store(i, j, s2, s1);
+    }
+    return cov;
+  }
+  // Overlapping: the pairs grouped by the entry of their larger factor, which owns the table V_M
+  // they read (SecondDifferenceTable); the groups of the largest factors, most of the work, first.
+  std::vector<std::vector<Eigen::Index>> partners(static_cast<std::size_t>(count));
+  for (Eigen::Index i = 0; i < count; ++i) {
+    for (Eigen::Index j = i; j < count; ++j) {
+      const bool j_owns = factor(j) >= factor(i);
+      partners[static_cast<std::size_t>(j_owns ? j : i)].push_back(j_owns ? i : j);
+    }
+  }
+  std::vector<Eigen::Index> owners;
+  for (Eigen::Index o = 0; o < count; ++o) {
+    if (!partners[static_cast<std::size_t>(o)].empty()) owners.push_back(o);
+  }
+  std::stable_sort(owners.begin(), owners.end(), [&](Eigen::Index a, Eigen::Index b) { return factor(a) > factor(b); });
+  const bool linear = d.ramp != 0.0;
+  const std::int64_t owner_count = static_cast<std::int64_t>(owners.size());
+#pragma omp parallel if (threads)
+  {
+    ScratchArray<double> v;  // one buffer a thread: V_M of its current owner
+#pragma omp for schedule(dynamic)
+    for (std::int64_t k = 0; k < owner_count; ++k) {
+      const Eigen::Index o = owners[static_cast<std::size_t>(k)];
+      const std::vector<Eigen::Index>& group = partners[static_cast<std::size_t>(o)];
+      const std::int64_t big = factor(o);
+      std::int64_t small = 0;
+      for (Eigen::Index i : group) small = std::max(small, factor(i));
+      // |t| < M + 2μ at every lag of the overlap (−2M < λ < 2μ).
+      SecondDifferenceTable(table, big, big + 2 * small, v);
+      for (Eigen::Index other : group) {
+        const Eigen::Index i = std::min(o, other), j = std::max(o, other);
+        const std::int64_t mi = factor(i), mj = factor(j);
+        const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
+        long double s2 = 0.0L, s1 = 0.0L;
+        if (linear) {
+          OverlappingSums<true>(v, d, mi, ni, mj, nj, s2, s1);
+        } else {
+          OverlappingSums<false>(v, d, mi, ni, mj, nj, s2, s1);
+        }
+        store(i, j, s2, s1);
+      }
+    }
   }
   return cov;
 }
