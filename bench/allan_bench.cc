@@ -1,17 +1,22 @@
 // Benchmarks of the Allan-variance engine (estimation/allan/): the overlapping estimator on the
 // octave grid over 10^6 and 10^8 samples (samples per second single-threaded), the other
-// estimators and the streaming form at 10^6, and the fit.
+// estimators and the streaming form at 10^6, and the fit; BM_AllanCovarianceNkgm the exact
+// covariance of the estimates that `vodoe allan --fit nkgm` computes once on 10^6 samples (the
+// terms fitted to bench/peers/allan_whole_process.sh's white series, octave grid m = 1 … 2^18).
 //
 // BM_OadevOctaveSharedSeries times the series written by bench/peers/allan_numpy.py (raw
 // float64, path in VODOE_ALLAN_SERIES), so that the NumPy peer and this engine run on the same
 // 10^6 samples in one session; the script prints the ratio (bench/RESULTS.md, "Allan variance").
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "estimation/allan/allan_confidence.h"
+#include "estimation/allan/allan_covariance.h"
 #include "estimation/allan/allan_variance.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/allan/streaming_allan.h"
@@ -67,6 +72,20 @@ void BM_IntervalsAndFit(benchmark::State& state) {
   }
 }
 
+void BM_AllanCovarianceNkgm(benchmark::State& state) {
+  const std::int64_t length = state.range(0);
+  std::vector<std::int64_t> m;
+  for (std::int64_t v = 1; v <= vodoe::estimation::MaxAveragingFactor(AllanEstimator::kOverlapping, length); v *= 2) {
+    m.push_back(v);
+  }
+  const vodoe::estimation::NoiseTerms terms{.n = 0.1000390851515209, .k = 2.802658075003032e-05,
+                                            .t_b = 213.11934025098103, .q_b = 4.5251479957208346e-08};
+  for (auto _ : state) {
+    const Eigen::MatrixXd c = vodoe::estimation::AllanCovariance(terms, 100.0, length, m, AllanEstimator::kOverlapping);
+    benchmark::DoNotOptimize(c(0, 0));
+  }
+}
+
 void BM_OadevOctaveSharedSeries(benchmark::State& state) {
   const char* path = std::getenv("VODOE_ALLAN_SERIES");
   if (path == nullptr) {
@@ -91,6 +110,7 @@ BENCHMARK(BM_AdevOctave)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdevOctave)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StreamingOadevOctave)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IntervalsAndFit)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AllanCovarianceNkgm)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OadevOctaveSharedSeries)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -9,7 +9,8 @@
 
 #include <omp.h>
 
-#include "estimation/allan/scratch_table.h"
+#include "estimation/allan/scratch_array.h"
+#include "estimation/allan/second_difference_lags.h"
 
 namespace vodoe::estimation {
 
@@ -46,60 +47,112 @@ DiscreteTerms Discretise(const NoiseTerms& t, double rate_hz) {
   return d;
 }
 
-// The table T(h) = K_S(h), h = 0 … length − 1 (every |h| < 2(m_i + m_j) inside an overlap). Its
-// Gauss–Markov part needs e^{h ln φ} − 1 at every h, and expm1l costs ~20 ns: with h = B a + b,
+// e^{h ln φ} − 1 for h = 0 … length − 1 without an expm1l call each (~20 ns): with h = B a + b,
 //   expm1((Ba + b) ln φ) = expm1(Ba ln φ) + expm1(b ln φ) · e^{Ba ln φ},
-// a sum of two terms of one sign (both ≤ 0), so it is accurate to a few long-double ulps
-// from length/B + B calls of expm1l (the 4·2^18-entry table of a 10^6-sample series took ~20 ms).
-// Threads share the blocks when `threads` (each entry is computed alone either way).
-void GeneralisedCovarianceTable(const DiscreteTerms& d, std::size_t length, bool threads, ScratchTable& table) {
-  table.Reserve(length);
-  const auto white_and_walk = [&](long double x) { return -0.5L * d.s2 * x + d.q * (x * x * x - x) / 12.0L; };
-  if (!d.gm) {
-    for (std::size_t h = 0; h < length; ++h) table[h] = white_and_walk(static_cast<long double>(h));
-    return;
-  }
-  constexpr std::size_t kBlock = 64;
-  const long double one_minus = 1.0L - d.phi;
-  long double low[kBlock];
-  for (std::size_t b = 0; b < kBlock; ++b) low[b] = std::expm1(static_cast<long double>(b) * d.log_phi);
-  const std::int64_t blocks = static_cast<std::int64_t>((length + kBlock - 1) / kBlock);
-#pragma omp parallel for schedule(static) if (threads)
-  for (std::int64_t block = 0; block < blocks; ++block) {
-    const std::size_t a = static_cast<std::size_t>(block);
-    const long double high = std::expm1(static_cast<long double>(a * kBlock) * d.log_phi);
-    const std::size_t end = std::min(length, (a + 1) * kBlock);
-    for (std::size_t h = a * kBlock; h < end; ++h) {
-      const long double x = static_cast<long double>(h);
-      const long double em = high + low[h - a * kBlock] * (1.0L + high);
-      // The two Gauss–Markov terms cancel to O(h²) for h(1 − φ) ≪ 1; they are rounded in the
-      // order they always were, so the table moves only by the few ulps of em.
-      table[h] = white_and_walk(x) + (-d.gm_var * x * (1.0L + d.phi) / (2.0L * one_minus) -
-                                      d.gm_var * d.phi * em / (one_minus * one_minus));
+// a sum of two terms of one sign (both ≤ 0), so it is accurate to a few long-double ulps from
+// length/B + B calls of expm1l (the 4·2^18 lags of a 10^6-sample series took ~20 ms).
+class GaussMarkovExpm1 {
+ public:
+  GaussMarkovExpm1(const DiscreteTerms& d, std::size_t length) {
+    if (!d.gm) return;
+    for (std::size_t b = 0; b < kBlock; ++b) low_[b] = std::expm1(static_cast<long double>(b) * d.log_phi);
+    const std::size_t blocks = length / kBlock + 1;
+    high_.resize(blocks);
+    high_plus_one_.resize(blocks);
+    for (std::size_t a = 0; a < blocks; ++a) {
+      high_[a] = std::expm1(static_cast<long double>(a * kBlock) * d.log_phi);
+      high_plus_one_[a] = 1.0L + high_[a];
     }
   }
+  long double operator()(std::size_t h) const {
+    const std::size_t a = h / kBlock;
+    return high_[a] + low_[h % kBlock] * high_plus_one_[a];
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 64;
+  long double low_[kBlock] = {};
+  std::vector<long double> high_, high_plus_one_;
+};
+
+// The table T(h) = K_S(h), h = 0 … length − 1, for the non-overlapping estimator's pairs.
+std::vector<long double> GeneralisedCovarianceTable(const DiscreteTerms& d, std::size_t length) {
+  std::vector<long double> table(length);
+  const GaussMarkovExpm1 em(d, length);
+  for (std::size_t h = 0; h < length; ++h) {
+    const long double x = static_cast<long double>(h);
+    table[h] = -0.5L * d.s2 * x + d.q * (x * x * x - x) / 12.0L;
+    if (d.gm) {
+      const long double one_minus = 1.0L - d.phi;
+      table[h] += -d.gm_var * x * (1.0L + d.phi) / (2.0L * one_minus) -
+                  d.gm_var * d.phi * em(h) / (one_minus * one_minus);
+    }
+  }
+  return table;
 }
 
-// V_M(t) = Σ_q W_q K_S(|t + (q − 1) M|) = T(|t − M|) − 2 T(t) + T(t + M), t = 0 … length − 1:
-// the second difference at step M, shared by every pair whose larger factor is M. It is even in
-// t (W is symmetric), so |t| indexes it. Then for a pair of factors M ≥ μ,
+// V_M(t) = Σ_q W_q K_S(|t + (q − 1) M|) = K_S(|t − M|) − 2 K_S(t) + K_S(t + M), t ≥ 0: the second
+// difference at step M, shared by every pair whose larger factor is M. It is even in t (W is
+// symmetric), so |t| indexes it. Then for a pair of factors M ≥ μ,
 //   m_i m_j c(λ) = Σ_{p,q} W_p W_q K_S(|λ + q M − p μ|) = Σ_p W_p V_M(|λ + M − p μ|),
 // three lookups a lag instead of nine; λ = lag when M = m_j and −lag when M = m_i (c_ij(d) =
-// c_ji(−d)). The same long-double sums in another order, so no digit is lost to the regrouping.
+// c_ji(−d)). With the K_S of the header,
+//   V_M(t) = −(s²/2 + σ²(1+φ)/(2(1−φ))) A(t) + q (B(t) − A(t))/12 − σ²φ/(1−φ)² E(t),
+//   A(t) = Σ_q W_q |t + (q−1)M| = 2(M − t) for t < M, 0 beyond,
+//   B(t) = Σ_q W_q |t + (q−1)M|³ = 2M³ + 6Mt² − 2t³ for t < M, 6tM² beyond,
+//   E(t) = Σ_q W_q expm1(|t + (q−1)M| ln φ),
+// where A and B are integers, exact in long double while 18M³ < 2^64 (M < 2^19; rounded once to
+// 64 bits beyond): the white and random-walk parts, which cancelled in the sum of three table
+// entries of K_S, now come out exact to rounding,
+// and no 16-byte-a-lag table of K_S over 4·max m is written (it was ~17 MB of fresh memory,
+// zeroed page by page, for a 10^6-sample series). The Gauss–Markov parts still cancel against
+// each other for M(1 − φ) ≪ 1, as they did in K_S, hence long double.
 // Each entry is stored as two doubles, hi = V rounded and lo = V − hi (exact: lo has at most the
-// 11 bits of the 64-bit mantissa below hi's 53), and hi + lo gives V back exactly: an x87 load
-// of a 10-byte long double costs several times a load and an add of two doubles, and the three
-// lookups were most of the lag sums.
-void SecondDifferenceTable(const ScratchTable& t, std::int64_t big, std::int64_t length, ScratchArray<double>& v) {
+// 11 bits of the 64-bit mantissa below hi's 53), and hi + lo gives V back exactly: the lag sums
+// read them as vectors (second_difference_lags.h).
+struct SecondDifferences {
+  const double* hi;
+  const double* lo;
+};
+
+SecondDifferences SecondDifferenceTable(const DiscreteTerms& d, const GaussMarkovExpm1& em, std::int64_t big,
+                                        std::int64_t length, ScratchArray<double>& v) {
   v.Reserve(2 * static_cast<std::size_t>(length));
-  for (std::int64_t x = 0; x < length; ++x) {
-    const std::int64_t left = x - big < 0 ? big - x : x - big;
-    const long double value = t[static_cast<std::size_t>(left)] - 2.0L * t[static_cast<std::size_t>(x)] +
-                              t[static_cast<std::size_t>(x + big)];
-    const double hi = static_cast<double>(value);
-    v[2 * static_cast<std::size_t>(x)] = hi;
-    v[2 * static_cast<std::size_t>(x) + 1] = static_cast<double>(value - hi);
+  double* hi = v.data();
+  double* lo = v.data() + length;
+  const long double m = static_cast<long double>(big);
+  long double linear = -0.5L * d.s2, curved = 0.0L;
+  if (d.gm) {
+    const long double one_minus = 1.0L - d.phi;
+    linear -= d.gm_var * (1.0L + d.phi) / (2.0L * one_minus);
+    curved = -d.gm_var * d.phi / (one_minus * one_minus);
   }
+  const long double walk = d.q / 12.0L;
+  const auto store = [&](std::int64_t x, long double value) {
+    hi[x] = static_cast<double>(value);
+    lo[x] = static_cast<double>(value - hi[x]);
+  };
+  const std::int64_t inner_end = std::min(big, length);
+  for (std::int64_t x = 0; x < inner_end; ++x) {
+    const long double t = static_cast<long double>(x);
+    const long double a = 2.0L * (m - t);
+    const long double b = 2.0L * m * m * m + 6.0L * m * t * t - 2.0L * t * t * t;
+    long double value = linear * a + walk * (b - a);
+    if (d.gm) {
+      value += curved * (em(static_cast<std::size_t>(big - x)) - 2.0L * em(static_cast<std::size_t>(x)) +
+                         em(static_cast<std::size_t>(x + big)));
+    }
+    store(x, value);
+  }
+  // t ≥ M: every |t + (q−1)M| = t + (q−1)M, so A = 0 and E(t) = φ^{t−M} (1 − φ^M)² = (1 + expm1((t−M) ln φ))
+  // expm1(M ln φ)², a product of one sign instead of three cancelling terms (one lookup, not three).
+  const long double edge = d.gm ? curved * em(static_cast<std::size_t>(big)) * em(static_cast<std::size_t>(big)) : 0.0L;
+  for (std::int64_t x = inner_end; x < length; ++x) {
+    long double value = walk * (6.0L * static_cast<long double>(x) * m * m);
+    if (d.gm) value += edge * (1.0L + em(static_cast<std::size_t>(x - big)));
+    store(x, value);
+  }
+  return {hi, lo};
 }
 
 // The closed-form Gauss–Markov tail of c outside the overlap: c(d) = tail · φ^k,
@@ -116,7 +169,7 @@ long double GaussMarkovTail(const DiscreteTerms& d, std::int64_t mi, std::int64_
 // c_ij(d) at any lag for the non-overlapping estimator (its O(n_i n_j) double loop), from T.
 class PairCovariance {
  public:
-  PairCovariance(const DiscreteTerms& d, const ScratchTable& table, std::int64_t mi, std::int64_t mj)
+  PairCovariance(const DiscreteTerms& d, const std::vector<long double>& table, std::int64_t mi, std::int64_t mj)
       : d_(d), table_(table), mi_(mi), mj_(mj) {
     scale_ = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
     tail_ = GaussMarkovTail(d, mi, mj);
@@ -140,7 +193,7 @@ class PairCovariance {
 
  private:
   const DiscreteTerms& d_;
-  const ScratchTable& table_;
+  const std::vector<long double>& table_;
   std::int64_t mi_, mj_;
   long double scale_ = 1.0L, tail_ = 0.0L;
 };
@@ -183,7 +236,7 @@ GeometricSums ArithmeticGeometricSums(long double r, std::int64_t count) {
 // d = l − k, count(d) = min(n_i, n_j − d) − max(0, −d). Inside the overlap c comes from V_M of
 // the larger factor (SecondDifferenceTable); `linear` is false when no ramp needs Σ c.
 template <bool linear>
-void OverlappingSums(const ScratchArray<double>& v, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni,
+void OverlappingSums(const SecondDifferences& v, const DiscreteTerms& d, std::int64_t mi, std::int64_t ni,
                      std::int64_t mj, std::int64_t nj, long double& s2, long double& s1) {
   auto count = [&](std::int64_t lag) -> long double {
     return static_cast<long double>(std::min(ni, nj - lag) - std::max<std::int64_t>(0, -lag));
@@ -192,10 +245,9 @@ void OverlappingSums(const ScratchArray<double>& v, const DiscreteTerms& d, std:
   const std::int64_t in_lo = std::max(lo, -2 * mj + 1), in_hi = std::min(hi, 2 * mi - 1);
   const std::int64_t big = std::max(mi, mj), small = std::min(mi, mj), sign = mi > mj ? -1 : 1;
   const long double scale = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
-  const double* table = v.data();
-  const auto value = [table](std::int64_t t) {
-    const double* entry = table + 2 * std::abs(t);
-    return static_cast<long double>(entry[0]) + entry[1];
+  const auto value = [&v](std::int64_t t) {
+    const std::int64_t x = std::abs(t);
+    return static_cast<long double>(v.hi[x]) + v.lo[x];
   };
   // u(d) = m_i m_j c(d); the factor 1/(m_i m_j) is applied to the sums once.
   const auto u_at = [&](std::int64_t lag) {
@@ -224,15 +276,45 @@ void OverlappingSums(const ScratchArray<double>& v, const DiscreteTerms& d, std:
     q2 += even2 + odd2;
     if constexpr (linear) q1 += even1 + odd1;
   };
+  // Σ count·u² alone (no ramp): runs of λ = sign·lag, ascending, cut where some t_p = λ + M − pμ
+  // changes sign (a negative t reads V backwards) or the count's slope changes (lag = 0 and
+  // lag = n_j − n_i), summed by CountWeightedSquares.
+  const auto add_squares = [&](std::int64_t first, std::int64_t last, long double& q2) {
+    const std::int64_t a = sign > 0 ? first : -last, b = sign > 0 ? last : -first;
+    std::int64_t cuts[5] = {-big, small - big, 2 * small - big, 0, sign * (nj - ni)};
+    std::sort(cuts, cuts + 5);
+    std::int64_t start = a;
+    for (int c = 0; c <= 5; ++c) {
+      const std::int64_t end = c < 5 ? std::min(b, cuts[c] - 1) : b;
+      if (end < start) continue;
+      SecondDifferenceRun run;
+      for (int p = 0; p < 3; ++p) {
+        const std::int64_t t = start + big - p * small;
+        run.start[p] = t < 0 ? -t : t;
+        run.direction[p] = t < 0 ? -1 : 1;
+      }
+      run.count = end - start + 1;
+      run.n0 = static_cast<double>(count(sign * start));
+      run.slope = run.count > 1 ? static_cast<double>(count(sign * (start + 1))) - run.n0 : 0.0;
+      q2 += CountWeightedSquares(v.hi, v.lo, run);
+      start = end + 1;
+    }
+  };
   long double q2 = 0.0L, q1 = 0.0L;
   if (mi == mj) {
     // c(−d) = c(d) and count(−d) = count(d) (n_i = n_j, in_lo = −in_hi): the lags d > 0 twice.
     const long double u0 = u_at(0), n0 = count(0);
-    add_lags(1, in_hi, q2, q1);
+    if constexpr (linear) {
+      add_lags(1, in_hi, q2, q1);
+    } else {
+      add_squares(1, in_hi, q2);
+    }
     q2 = n0 * u0 * u0 + 2.0L * q2;
     if constexpr (linear) q1 = n0 * u0 + 2.0L * q1;
-  } else {
+  } else if constexpr (linear) {
     add_lags(in_lo, in_hi, q2, q1);
+  } else {
+    add_squares(in_lo, in_hi, q2);
   }
   s2 += scale * scale * q2;
   if constexpr (linear) s1 += scale * q1;
@@ -305,10 +387,7 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
     largest = std::max(largest, m[i]);
   }
   const DiscreteTerms d = Discretise(terms, rate_hz);
-  // |h| < 2(m_i + m_j) inside the overlap.
   const bool threads = !omp_in_parallel() && largest > 4096;
-  ScratchTable table;
-  GeneralisedCovarianceTable(d, static_cast<std::size_t>(4 * largest + 1), threads, table);
 
   const Eigen::Index count = static_cast<Eigen::Index>(m.size());
   Eigen::MatrixXd cov(count, count);
@@ -328,6 +407,8 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
   // in parallel (a campaign's flights already do). Each entry is computed alone, so the matrix
   // does not depend on the thread count.
   if (estimator == AllanEstimator::kNonOverlapping) {
+    // |h| < 2(m_i + m_j) inside the overlap.
+    const std::vector<long double> table = GeneralisedCovarianceTable(d, static_cast<std::size_t>(4 * largest + 1));
     std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
     for (Eigen::Index i = 0; i < count; ++i) {
       for (Eigen::Index j = i; j < count; ++j) pairs.emplace_back(i, j);
@@ -366,6 +447,8 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
   }
   std::stable_sort(owners.begin(), owners.end(), [&](Eigen::Index a, Eigen::Index b) { return factor(a) > factor(b); });
   const bool linear = d.ramp != 0.0;
+  // |t ± M| < 4 max m at every lookup of every V_M.
+  const GaussMarkovExpm1 em(d, static_cast<std::size_t>(4 * largest + 1));
   const std::int64_t owner_count = static_cast<std::int64_t>(owners.size());
 #pragma omp parallel if (threads)
   {
@@ -378,16 +461,16 @@ Eigen::MatrixXd AllanCovariance(const NoiseTerms& terms, double rate_hz, std::in
       std::int64_t small = 0;
       for (Eigen::Index i : group) small = std::max(small, factor(i));
       // |t| < M + 2μ at every lag of the overlap (−2M < λ < 2μ).
-      SecondDifferenceTable(table, big, big + 2 * small, v);
+      const SecondDifferences v_m = SecondDifferenceTable(d, em, big, big + 2 * small, v);
       for (Eigen::Index other : group) {
         const Eigen::Index i = std::min(o, other), j = std::max(o, other);
         const std::int64_t mi = factor(i), mj = factor(j);
         const std::int64_t ni = TermCount(estimator, length, mi), nj = TermCount(estimator, length, mj);
         long double s2 = 0.0L, s1 = 0.0L;
         if (linear) {
-          OverlappingSums<true>(v, d, mi, ni, mj, nj, s2, s1);
+          OverlappingSums<true>(v_m, d, mi, ni, mj, nj, s2, s1);
         } else {
-          OverlappingSums<false>(v, d, mi, ni, mj, nj, s2, s1);
+          OverlappingSums<false>(v_m, d, mi, ni, mj, nj, s2, s1);
         }
         store(i, j, s2, s1);
       }

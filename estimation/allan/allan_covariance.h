@@ -31,10 +31,12 @@
 // from the data, here it is computed from the fitted model (a parametric plug-in), which needs
 // no resampling and no choice of block length.
 //
-// Cost: with a table of K_S and the closed-form geometric tail of the Gauss–Markov term outside
-// the overlap of two terms' windows (where the white and random-walk parts vanish exactly), the
-// overlapping estimator costs O(N) per pair of τ — about 4 ms for N = 3000 samples on an octave
-// grid; the non-overlapping one costs O(n_i n_j) per pair.
+// Cost: inside the overlap of two terms' windows c comes from a table of the second difference
+// of K_S at the larger factor (three lookups a lag, summed four lags at a time in double-double,
+// second_difference_lags.h); outside it from the closed-form geometric tail of the Gauss–Markov
+// term (the white and random-walk parts vanish exactly). The overlapping estimator costs
+// O(m_i + m_j) per pair of τ — ~30 ms of one core for the 19 τ of a 10^6-sample octave grid
+// (bench/allan_bench.cc, BM_AllanCovarianceNkgm); the non-overlapping one costs O(n_i n_j).
 //
 //   Eigen::MatrixXd c = AllanCovariance(fit.terms, r);   // r: the AllanResult that was fitted
 //   double se_avar_0 = std::sqrt(c(0, 0));

@@ -1,19 +1,18 @@
-// An uninitialised array for the Allan covariance's lag tables (K_S and its second differences:
-// 16 bytes a lag, up to ~30 MB for a 10^6-sample series), every entry written
-// before it is read. std::vector would zero it first (a memset of the whole table), and a fresh
-// table is first touched page by page: on the virtual machines the benchmarks run on a 4 KiB page
-// fault costs ~8 µs, so 30 MB of tables took ~60 ms, more than the sums over them. The storage is
-// aligned to 2 MiB and advised MADV_HUGEPAGE (Linux transparent huge pages in "madvise" mode; a
-// no-op where they are off), which makes the first touch ~10× cheaper.
+// An uninitialised array for the Allan covariance's lag tables (the second differences V_M of
+// allan_covariance.cc: 16 bytes a lag, 12.6 MB for the largest τ of a 10^6-sample series), every
+// entry written before it is read. std::vector would zero it first (a memset of the whole
+// table), and a fresh table is first touched page by page: on the virtual machines the
+// benchmarks run on, a 4 KiB page fault costs ~8 µs, so 30 MB of tables took ~60 ms, more than
+// the sums over them. The storage is aligned to 2 MiB and advised to transparent huge pages
+// (estimation/huge_pages.h), which made the first touch of 30 MB ~10× cheaper there (6.6 ms
+// instead of 61 ms).
 #pragma once
 
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "estimation/huge_pages.h"
 
 namespace vodoe::estimation {
 
@@ -35,9 +34,7 @@ class ScratchArray {
     const std::size_t bytes = (size * sizeof(T) + kAlignment - 1) / kAlignment * kAlignment;
     data_ = static_cast<T*>(std::aligned_alloc(kAlignment, bytes));
     if (data_ == nullptr) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes >= kAlignment) madvise(data_, bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
-#endif
+    AdviseHugePages(data_, bytes);  // the whole range: it starts on a huge page
     capacity_ = size;
   }
   T* data() { return data_; }
@@ -50,7 +47,5 @@ class ScratchArray {
   T* data_ = nullptr;
   std::size_t capacity_ = 0;
 };
-
-using ScratchTable = ScratchArray<long double>;
 
 }  // namespace vodoe::estimation
