@@ -22,6 +22,7 @@ struct DiscreteTerms {
   long double q = 0.0;       // random walk, step variance K² / fs
   long double gm_var = 0.0;  // Gauss–Markov stationary variance Q_B T_B / 2
   long double phi = 0.0;     // its lag-1 correlation e^{−1/(fs T_B)}
+  long double one_minus_phi = 0.0;  // 1 − φ = −expm1(ln φ), consistent with the expm1 of K_S
   long double log_phi = 0.0; // ln φ = −1/(fs T_B)
   bool gm = false;
   double ramp = 0.0;         // R, rate units per second
@@ -42,6 +43,10 @@ DiscreteTerms Discretise(const NoiseTerms& t, double rate_hz) {
     d.gm_var = static_cast<long double>(t.q_b) * t.t_b / 2.0L;
     d.log_phi = -1.0L / (static_cast<long double>(rate_hz) * t.t_b);
     d.phi = std::exp(d.log_phi);
+    // Not 1 − φ: rounded φ makes 1 − φ off by ε/(1 − φ) relative, and K_S's two Gauss–Markov
+    // terms ∝ 1/(1 − φ) and 1/(1 − φ)² cancel to O(1) at small h — for fs T_B = 10^6 that
+    // inconsistency alone made the m = 1 variance of a pure Gauss–Markov series 9 % wrong.
+    d.one_minus_phi = -std::expm1(d.log_phi);
   }
   d.ramp = t.r;
   return d;
@@ -83,7 +88,7 @@ std::vector<long double> GeneralisedCovarianceTable(const DiscreteTerms& d, std:
     const long double x = static_cast<long double>(h);
     table[h] = -0.5L * d.s2 * x + d.q * (x * x * x - x) / 12.0L;
     if (d.gm) {
-      const long double one_minus = 1.0L - d.phi;
+      const long double one_minus = d.one_minus_phi;
       table[h] += -d.gm_var * x * (1.0L + d.phi) / (2.0L * one_minus) -
                   d.gm_var * d.phi * em(h) / (one_minus * one_minus);
     }
@@ -123,7 +128,7 @@ SecondDifferences SecondDifferenceTable(const DiscreteTerms& d, const GaussMarko
   const long double m = static_cast<long double>(big);
   long double linear = -0.5L * d.s2, curved = 0.0L;
   if (d.gm) {
-    const long double one_minus = 1.0L - d.phi;
+    const long double one_minus = d.one_minus_phi;
     linear -= d.gm_var * (1.0L + d.phi) / (2.0L * one_minus);
     curved = -d.gm_var * d.phi / (one_minus * one_minus);
   }
@@ -160,9 +165,9 @@ SecondDifferences SecondDifferenceTable(const DiscreteTerms& d, const GaussMarko
 long double GaussMarkovTail(const DiscreteTerms& d, std::int64_t mi, std::int64_t mj) {
   if (!d.gm) return 0.0L;
   const long double scale = 1.0L / (static_cast<long double>(mi) * static_cast<long double>(mj));
-  const long double b = d.gm_var * d.phi / ((1.0L - d.phi) * (1.0L - d.phi));
-  const long double fi = 1.0L - std::pow(d.phi, static_cast<long double>(mi));
-  const long double fj = 1.0L - std::pow(d.phi, static_cast<long double>(mj));
+  const long double b = d.gm_var * d.phi / (d.one_minus_phi * d.one_minus_phi);
+  const long double fi = -std::expm1(static_cast<long double>(mi) * d.log_phi);  // 1 − φ^{m_i}
+  const long double fj = -std::expm1(static_cast<long double>(mj) * d.log_phi);
   return -b * fi * fi * fj * fj * scale;
 }
 
