@@ -3,7 +3,7 @@
 // entry written before it is read. std::vector would zero it first (a memset of the whole
 // table), and a fresh table is first touched page by page: on the virtual machines the
 // benchmarks run on, a 4 KiB page fault costs ~8 µs, so 30 MB of tables took ~60 ms, more than
-// the sums over them. The storage is aligned to 2 MiB and advised to transparent huge pages
+// the sums over them. Large tables are aligned to 2 MiB and advised to transparent huge pages
 // (estimation/huge_pages.h), which made the first touch of 30 MB ~10× cheaper there (6.6 ms
 // instead of 61 ms).
 #pragma once
@@ -31,8 +31,11 @@ class ScratchArray {
     std::free(data_);
     data_ = nullptr;
     capacity_ = 0;
-    const std::size_t bytes = (size * sizeof(T) + kAlignment - 1) / kAlignment * kAlignment;
-    data_ = static_cast<T*>(std::aligned_alloc(kAlignment, bytes));
+    // Huge-page alignment only where AdviseHugePages acts (≥ 4 MiB): the many small tables of a
+    // campaign's short flights stay ordinary heap blocks.
+    const std::size_t alignment = size * sizeof(T) >= 2 * kHugePage ? kHugePage : kLine;
+    const std::size_t bytes = (size * sizeof(T) + alignment - 1) / alignment * alignment;
+    data_ = static_cast<T*>(std::aligned_alloc(alignment, bytes));
     if (data_ == nullptr) throw std::bad_alloc();
     AdviseHugePages(data_, bytes);  // the whole range: it starts on a huge page
     capacity_ = size;
@@ -43,7 +46,8 @@ class ScratchArray {
   const T& operator[](std::size_t i) const { return data_[i]; }
 
  private:
-  static constexpr std::size_t kAlignment = std::size_t{2} << 20;  // one x86-64 huge page
+  static constexpr std::size_t kHugePage = std::size_t{2} << 20;  // one x86-64 huge page
+  static constexpr std::size_t kLine = 64;
   T* data_ = nullptr;
   std::size_t capacity_ = 0;
 };
