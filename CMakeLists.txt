@@ -32,7 +32,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(HDF5 REQUIRED COMPONENTS C CXX)
+# The C API only: the C++ wrapper library, once linked, calls H5close from its own exit handler,
+# which crashes on a file whose flush failed on a full disk (results/hdf5_exit.h).
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Double-precision Bullet, see DESIGN.md "Platform notes": the config's BULLET_LIBRARIES names a
