@@ -228,7 +228,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (limits.max_memory_mb < 0 || limits.max_disk_mb < 0) throw UsageError("--max-memory and --max-disk must be >= 0 (MB)");
   const bool report = !vm["no-report"].as<bool>() && shard.count == 1;
   doe::CheckCampaignNeeds(doe::EstimateCampaignNeeds(static_cast<std::int64_t>(design.runs.size()), campaigns,
-                                                     shard.count, threads, report),
+                                                     shard.count, threads, report, /*streamed=*/true),
                           limits, dir.string());
   try {
     doe::CheckCampaignInputs(scenario, design, options);

@@ -47,7 +47,7 @@ double DefaultMemoryLimitMb() {
 }
 
 CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, int shard_count, int threads,
-                                    bool report) {
+                                    bool report, bool streamed) {
   CampaignNeeds n;
   n.runs = runs;
   n.campaigns = campaigns;
@@ -57,7 +57,8 @@ CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, i
   n.flights = shard_flights > 9e18 ? INT64_MAX : static_cast<std::int64_t>(shard_flights);
   const int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const double concurrent = std::min<double>(workers, std::max(1.0, shard_flights));
-  n.memory_bytes = kMemoryBaseBytes + concurrent * kMemoryPerThreadBytes + shard_flights * kMemoryPerFlightBytes;
+  const double per_flight = streamed && !report ? kMemoryPerStreamedFlightBytes : kMemoryPerFlightBytes;
+  n.memory_bytes = kMemoryBaseBytes + concurrent * kMemoryPerThreadBytes + shard_flights * per_flight;
   n.disk_bytes = (report ? kDiskReportBytes : 0.0) + shard_flights * kDiskPerFlightBytes;
   return n;
 }

@@ -53,14 +53,19 @@ struct CampaignNeeds {
 
 // Per flight and per thread figures of the estimate (thesis scenario, measured ×2).
 inline constexpr double kMemoryPerFlightBytes = 16e3;   // the FlightResult, its journal copy, HDF5 staging and image
+// A run that streams its results (`vodoe run` without a report) keeps a journal offset and the
+// Box–Cox responses of each flight: 0.7 kB a flight measured from 100 to 1 000 thesis campaigns.
+inline constexpr double kMemoryPerStreamedFlightBytes = 1.5e3;
 inline constexpr double kMemoryPerThreadBytes = 32e6;   // one flight being simulated and analysed
 inline constexpr double kMemoryBaseBytes = 64e6;        // the program, the scenario, the report
 inline constexpr double kDiskPerFlightBytes = 18e3;     // journal line (~6 kB) + results.h5 row (~3 kB)
 inline constexpr double kDiskReportBytes = 4e6;         // report.html and its figures
 
-// `threads` 0: the machine's cores; `report`: report.html and its figures are written too.
+// `threads` 0: the machine's cores; `report`: report.html and its figures are written too (the
+// report reads every flight back); `streamed`: the run streams its results to the file, so without
+// a report it holds kMemoryPerStreamedFlightBytes a flight, not kMemoryPerFlightBytes.
 CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, int shard_count, int threads,
-                                    bool report = true);
+                                    bool report = true, bool streamed = false);
 
 // Throws ResourceLimitError naming what is exceeded, the estimate, the limit and where the limit
 // is set. `out_dir` (which need not exist yet) is where the free space is measured when

@@ -28,6 +28,11 @@ TEST(ResourceLimits, EstimateIsLinearInTheShardsFlights) {
   EXPECT_EQ(one.flights, 1600);
   EXPECT_DOUBLE_EQ(two.disk_bytes - one.disk_bytes, 1600 * kDiskPerFlightBytes);
   EXPECT_DOUBLE_EQ(two.memory_bytes - one.memory_bytes, 1600 * kMemoryPerFlightBytes);
+  // `vodoe run` streams its results: without a report only an offset and the responses a flight.
+  const CampaignNeeds one_streamed = EstimateCampaignNeeds(16, 100, 1, 2, false, true),
+                      two_streamed = EstimateCampaignNeeds(16, 200, 1, 2, false, true);
+  EXPECT_DOUBLE_EQ(two_streamed.memory_bytes - one_streamed.memory_bytes, 1600 * kMemoryPerStreamedFlightBytes);
+  EXPECT_DOUBLE_EQ(EstimateCampaignNeeds(16, 100, 1, 2, true, true).memory_bytes, one.memory_bytes);
   EXPECT_EQ(EstimateCampaignNeeds(16, 100, 3, 2).flights, 534);  // ceil(1600 / 3)
   // A billion campaigns of a million runs does not overflow.
   EXPECT_GT(EstimateCampaignNeeds(1000000, 1000000000, 1, 2).flights, 1000000);
