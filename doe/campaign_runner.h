@@ -116,12 +116,6 @@ std::string ResolveAnovaModel(const Scenario& scenario, const Design& design);
 // std::invalid_argument (from estimation::AnovaModel) when the model cannot be fitted.
 estimation::AnovaModel CampaignAnovaModel(const Scenario& scenario, const Design& design, const std::string& terms);
 
-// The ANOVA of every response (ResponseNames) over the runs of each campaign whose flights are
-// all present, with the terms of ResolveAnovaModel and the scenario's sums-of-squares type; one
-// AnovaModel serves every campaign. The factors enter as categorical factors with the run
-// sheet's level labels. A response with a missing value (a failed identification or Allan
-// analysis), a constant response, or a model that cannot be fitted to the design gives
-// ok = false with the reason. Campaigns in increasing order; incomplete ones are skipped.
 // The Box–Cox λ of every response (ResponseNames order) pooled over the complete campaigns, NaN
 // with the reason where none can be taken (a value that is not positive or finite).
 struct BoxCoxLambdas {
@@ -152,6 +146,12 @@ class PooledBoxCox {
   std::map<int, Campaign> campaigns_;
 };
 
+// The ANOVA of every response (ResponseNames) over the runs of each campaign whose flights are
+// all present, with the terms of ResolveAnovaModel and the scenario's sums-of-squares type; one
+// AnovaModel serves every campaign. The factors enter as categorical factors with the run
+// sheet's level labels. A response with a missing value (a failed identification or Allan
+// analysis), a constant response, or a model that cannot be fitted to the design gives
+// ok = false with the reason. Campaigns in increasing order; incomplete ones are skipped.
 // `lambdas` (may be null): the Box–Cox λ to transform with under boxcox; null pools them over
 // the complete campaigns of `flights` (PooledBoxCox).
 std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Design& design,
