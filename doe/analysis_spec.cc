@@ -174,10 +174,10 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
         try {
           s.ident.methods.push_back(estimation::ParseSubspaceMethod(method));
         } catch (const std::invalid_argument&) {
-          ident->Fail("methods", "expected moesp or po-moesp, found '" + method + "'");
+          ident->Fail("methods", "expected moesp, po-moesp or indirect-po-moesp, found '" + method + "'");
         }
       }
-      if (s.ident.methods.empty()) ident->Fail("methods", "must list at least one of po-moesp, moesp");
+      if (s.ident.methods.empty()) ident->Fail("methods", "must list at least one of po-moesp, moesp, indirect-po-moesp");
       s.ident.method = s.ident.methods.front();
     }
     if (ident->Has("inputs")) {
@@ -196,7 +196,7 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
         s.ident.method = estimation::ParseSubspaceMethod(method);
         s.ident.methods = {s.ident.method};
       } catch (const std::invalid_argument&) {
-        ident->Fail("method", "expected moesp or po-moesp, found '" + method + "'");
+        ident->Fail("method", "expected moesp, po-moesp or indirect-po-moesp, found '" + method + "'");
       }
     }
     if (ident->Has("order")) {

@@ -76,6 +76,13 @@ struct IdentResult {
   // eq. 3.70 on the flight itself: mean and standard deviation of |y − ŷ| of the steady-state
   // complete predictor, per output.
   std::array<double, kAxes> predictor_abs_mean{}, predictor_abs_std{};
+  // The noise model's checks on the flight (estimation/subspace/subspace_identification.h), per
+  // output: Σe_ii over the power of the predictor's own residuals (the invariant: 1 to rounding),
+  // the Ljung–Box p-value of the residuals' whiteness and the p-value of their correlation with
+  // past inputs (residual_tests.h); NaN where not computed. noise_consistent: every ratio within
+  // 5 % of 1.
+  std::array<double, kAxes> innovation_cov_ratio{}, ljung_box_p{}, input_correlation_p{};
+  bool noise_consistent = false;
 };
 
 // The trajectory error of a logged flight's aligned VO against its MOCAP, as the VO community
@@ -97,6 +104,10 @@ struct StateSpaceTruth {
   double tav = 0.0;          // the factor value the matrices were evaluated at
   std::string generator_input = "vo_position";  // "vo_position" | "true_position"
   Eigen::MatrixXd A, B, C, K, innovation_cov;
+  // The minimum-phase innovations form of the same noise (estimation/subspace/minimum_phase_form.h):
+  // the K and Σe that a method fitted to data can reach (equal to K, Σe when A − K C is stable; the
+  // thesis' TAV 0.2 model has ρ(A − K C) = 1.009). The noise channel is scored against it.
+  Eigen::MatrixXd K_min_phase, innovation_cov_min_phase;
 };
 
 // One identification of a flight (one method × input of analysis.ident) and, when the truth is
@@ -108,7 +119,9 @@ struct IdentVariant {
   IdentResult ident;
   bool truth_known = false;  // the comparison below was computed (NaN otherwise)
   std::vector<double> eig_abs, eig_abs_true;  // |eig A| sorted decreasing
-  double rel_h2_error = 0.0, rel_h2_noise_error = 0.0, rel_freq_error = 0.0;
+  // rel_h2_noise_error: the noise channel against the reachable (minimum-phase) truth;
+  // rel_h2_noise_error_generator: against the generator's own K and Σe.
+  double rel_h2_error = 0.0, rel_h2_noise_error = 0.0, rel_h2_noise_error_generator = 0.0, rel_freq_error = 0.0;
   double dsigma_B_true = 0.0;
   std::array<double, kAxes> sigma_G_max_true{};
   double e_max_true = 0.0;   // of the flight's y, as e_max (the same samples)

@@ -2,12 +2,14 @@
 
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "estimation/allan/allan_confidence.h"
 #include "estimation/subspace/kalman_predictor.h"
+#include "estimation/subspace/minimum_phase_form.h"
 #include "estimation/subspace/model_characteristics.h"
 #include "estimation/subspace/model_comparison.h"
 #include "estimation/subspace/model_invariants.h"
@@ -41,15 +43,35 @@ StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& e) {
   t.C = e.state_space.C;
   t.K = e.state_space.K;
   t.innovation_cov = e.state_space.innovation_covariance;
+  SetMinimumPhaseTruth(t);
   return t;
+}
+
+void SetMinimumPhaseTruth(StateSpaceTruth& t) {
+  t.K_min_phase = t.K;
+  t.innovation_cov_min_phase = t.innovation_cov;
+  if (!t.present || t.innovation_cov.size() == 0) return;
+  try {
+    const estimation::InnovationForm mp =
+        estimation::MinimumPhaseInnovationForm(estimation::MakeInnovationForm(t.A, t.B, t.C, t.K, t.innovation_cov));
+    t.K_min_phase = mp.K;
+    t.innovation_cov_min_phase = mp.innovation_cov;
+  } catch (const std::exception&) {
+    // Σe singular (a noise-free generator) or a noise zero on the unit circle: the generator's
+    // form is the only one there is.
+  }
 }
 
 estimation::InnovationForm InnovationFormOf(const IdentResult& ident) {
   return estimation::MakeInnovationForm(ident.A, ident.B, ident.C, ident.K, ident.innovation_cov);
 }
 
-estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& t, IdentInput input) {
-  estimation::InnovationForm f = estimation::MakeInnovationForm(t.A, t.B, t.C, t.K, t.innovation_cov);
+namespace {
+
+// (A, B, C, K, Σe) of the generator's input, seen from `input`.
+estimation::InnovationForm SeenFrom(const StateSpaceTruth& t, const Eigen::MatrixXd& k, const Eigen::MatrixXd& sigma,
+                                    IdentInput input) {
+  estimation::InnovationForm f = estimation::MakeInnovationForm(t.A, t.B, t.C, k, sigma);
   const bool generator_truth = t.generator_input == "true_position";
   const bool input_truth = input == IdentInput::kTruePosition;
   if (generator_truth == input_truth) return f;
@@ -57,13 +79,24 @@ estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& t, IdentInpu
     // The generator is driven by u = p + y (VO position): with y = C x + e,
     // x' = A x + B (p + C x + e) + K e = (A + BC) x + B p + (B + K) e.
     f.model.A = t.A + t.B * t.C;
-    f.K = t.K + t.B;
+    f.K = k + t.B;
   } else {
     // The generator is driven by p; in terms of u = p + y: x' = (A − BC) x + B u + (K − B) e.
     f.model.A = t.A - t.B * t.C;
-    f.K = t.K - t.B;
+    f.K = k - t.B;
   }
   return f;
+}
+
+}  // namespace
+
+estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& t, IdentInput input) {
+  return SeenFrom(t, t.K, t.innovation_cov, input);
+}
+
+estimation::InnovationForm ReachableModelForInput(const StateSpaceTruth& t, IdentInput input) {
+  if (t.K_min_phase.size() == 0) return TrueModelForInput(t, input);
+  return SeenFrom(t, t.K_min_phase, t.innovation_cov_min_phase, input);
 }
 
 AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error, double rate_hz,
@@ -95,46 +128,99 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
   return r;
 }
 
-IdentResult IdentifyFlightModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const AnalysisSpec& spec) {
+namespace {
+
+// The subspace options of analysis.ident for one method.
+estimation::SubspaceOptions SubspaceOptionsOf(const AnalysisSpec& spec) {
+  estimation::SubspaceOptions options;
+  options.method = spec.ident.method;
+  options.block_rows = spec.ident.block_rows;
+  options.order = spec.ident.order;
+  options.feedthrough = spec.ident.feedthrough;
+  options.noise_model = true;
+  return options;
+}
+
+// The flight's IdentResult of an identified model from u to y: the matrices, characteristics,
+// the noise model's checks and the complete predictor's E_abs (eq. 3.70). Throws when the noise
+// model is unavailable or the predictor is unstable.
+IdentResult DescribeIdentification(const estimation::SubspaceResult& s, const Eigen::MatrixXd& u,
+                                   const Eigen::MatrixXd& y) {
+  if (!s.noise_model_available) throw std::runtime_error(s.noise_model_note);
   IdentResult r;
-  try {
-    estimation::SubspaceOptions options;
-    options.method = spec.ident.method;
-    options.block_rows = spec.ident.block_rows;
-    options.order = spec.ident.order;
-    options.feedthrough = spec.ident.feedthrough;
-    options.noise_model = true;
-    const estimation::SubspaceResult s = estimation::IdentifySubspace(u, y, options);
-    r.order = static_cast<int>(s.order);
-    r.A = s.model.A;
-    r.B = s.model.B;
-    r.C = s.model.C;
-    r.K = s.K;
-    r.innovation_cov = s.innovation_cov;
-    r.singular_values = s.singular_values;
-    const Eigen::VectorXcd eig = estimation::SortedEigenvalues(s.model.A);
-    r.eig_A.assign(eig.data(), eig.data() + eig.size());
+  r.order = static_cast<int>(s.order);
+  r.A = s.model.A;
+  r.B = s.model.B;
+  r.C = s.model.C;
+  r.K = s.K;
+  r.innovation_cov = s.innovation_cov;
+  r.singular_values = s.singular_values;
+  const Eigen::VectorXcd eig = estimation::SortedEigenvalues(s.model.A);
+  r.eig_A.assign(eig.data(), eig.data() + eig.size());
 
-    const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(s.model, y, {});
-    r.dsigma_B = mc.dsigma_B;
-    for (int k = 0; k < kAxes && k < mc.sigma_G_max.size(); ++k) r.sigma_G_max[k] = mc.sigma_G_max[k];
-    r.e_max = mc.e_max;
+  const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(s.model, y, {});
+  r.dsigma_B = mc.dsigma_B;
+  for (int k = 0; k < kAxes && k < mc.sigma_G_max.size(); ++k) r.sigma_G_max[k] = mc.sigma_G_max[k];
+  r.e_max = mc.e_max;
 
-    // The thesis' complete one-step predictor (eq. 3.59–3.63) from the estimated initial state;
-    // CompletePredictor throws std::domain_error when A − K C is not stable.
-    const estimation::PredictorSystem predictor = estimation::CompletePredictor(s.model, s.K);
-    const Eigen::MatrixXd y_hat = estimation::PredictOneStep(predictor, u, y, s.x0);
-    for (int k = 0; k < kAxes && k < y.cols(); ++k) {
-      const estimation::AbsoluteErrorStats stats = estimation::AbsoluteErrorStatistics(y.col(k), y_hat.col(k));
-      r.predictor_abs_mean[k] = stats.mean;
-      r.predictor_abs_std[k] = stats.sd;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  r.innovation_cov_ratio.fill(kNaN);
+  r.ljung_box_p.fill(kNaN);
+  r.input_correlation_p.fill(kNaN);
+  for (int k = 0; k < kAxes && k < s.innovation_cov_ratio.size(); ++k) r.innovation_cov_ratio[k] = s.innovation_cov_ratio[k];
+  if (s.residual_tests.lags > 0) {
+    for (int k = 0; k < kAxes && k < s.residual_tests.ljung_box_p.size(); ++k) {
+      r.ljung_box_p[k] = s.residual_tests.ljung_box_p[k];
+      r.input_correlation_p[k] = s.residual_tests.cross_p[k];
     }
-    r.ok = true;
-  } catch (const std::exception& e) {
-    r.ok = false;
-    r.error = e.what();
   }
+  r.noise_consistent = s.noise_model_consistent;
+
+  // The thesis' complete one-step predictor (eq. 3.59–3.63) from the predictor's own x̂(0) (the
+  // one whose residuals Σe is the covariance of); CompletePredictor throws std::domain_error
+  // when A − K C is not stable.
+  const estimation::PredictorSystem predictor = estimation::CompletePredictor(s.model, s.K);
+  const Eigen::MatrixXd y_hat = estimation::PredictOneStep(predictor, u, y, s.predictor_x0);
+  for (int k = 0; k < kAxes && k < y.cols(); ++k) {
+    const estimation::AbsoluteErrorStats stats = estimation::AbsoluteErrorStatistics(y.col(k), y_hat.col(k));
+    r.predictor_abs_mean[k] = stats.mean;
+    r.predictor_abs_std[k] = stats.sd;
+  }
+  r.ok = true;
   return r;
+}
+
+IdentResult Failed(const std::exception& e) {
+  IdentResult r;
+  r.ok = false;
+  r.error = e.what();
+  return r;
+}
+
+}  // namespace
+
+IdentResult IdentifyFlightModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const AnalysisSpec& spec) {
+  try {
+    estimation::SubspaceOptions options = SubspaceOptionsOf(spec);
+    // indirect-po-moesp from an input that is not in a loop with y is PO-MOESP itself.
+    if (options.method == estimation::SubspaceMethod::kIndirectPoMoesp) options.method = estimation::SubspaceMethod::kPoMoesp;
+    return DescribeIdentification(estimation::IdentifySubspace(u, y, options), u, y);
+  } catch (const std::exception& e) {
+    return Failed(e);
+  }
+}
+
+IdentResult IdentifyFlightModelThroughReference(const Eigen::MatrixXd& reference, const Eigen::MatrixXd& y,
+                                                const AnalysisSpec& spec) {
+  try {
+    // The VO position is the true position plus the VO error: u = r + y, F = I.
+    const Eigen::MatrixXd feedback = Eigen::MatrixXd::Identity(reference.cols(), y.cols());
+    const estimation::SubspaceResult s =
+        estimation::IdentifyThroughReference(reference, y, feedback, SubspaceOptionsOf(spec));
+    return DescribeIdentification(s, reference + y * feedback.transpose(), y);
+  } catch (const std::exception& e) {
+    return Failed(e);
+  }
 }
 
 void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput input, const Eigen::MatrixXd& y) {
@@ -142,16 +228,20 @@ void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput 
   v.truth_known = false;
   v.eig_abs.clear();
   v.eig_abs_true.clear();
-  v.rel_h2_error = v.rel_h2_noise_error = v.rel_freq_error = v.dsigma_B_true = v.e_max_true = kNaN;
+  v.rel_h2_error = v.rel_h2_noise_error = v.rel_h2_noise_error_generator = v.rel_freq_error = v.dsigma_B_true =
+      v.e_max_true = kNaN;
   v.sigma_G_max_true.fill(kNaN);
   if (!v.ident.ok) return;
   try {
     const estimation::InnovationForm true_model = TrueModelForInput(truth, input);
-    const estimation::ModelComparison c = estimation::CompareInnovationModels(InnovationFormOf(v.ident), true_model);
+    const estimation::InnovationForm identified = InnovationFormOf(v.ident);
+    const estimation::ModelComparison c = estimation::CompareInnovationModels(identified, true_model);
     v.eig_abs = ToVector(c.eig_abs);
     v.eig_abs_true = ToVector(c.eig_abs_true);
     v.rel_h2_error = c.rel_h2_error;
-    v.rel_h2_noise_error = c.rel_h2_noise_error;
+    v.rel_h2_noise_error_generator = c.rel_h2_noise_error;
+    v.rel_h2_noise_error =
+        estimation::CompareInnovationModels(identified, ReachableModelForInput(truth, input)).rel_h2_noise_error;
     v.rel_freq_error = c.rel_freq_error;
     const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(true_model.model, y, {});
     v.dsigma_B_true = mc.dsigma_B;
@@ -197,9 +287,14 @@ FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& 
       IdentVariant v;
       v.method = estimation::ToString(method);
       v.input = IdentInputName(input);
-      const Eigen::MatrixXd u = input == IdentInput::kTruePosition ? Eigen::MatrixXd(record.vo_truth)
-                                                                   : Eigen::MatrixXd(record.vo_position);
-      v.ident = IdentifyFlightModel(u, record.vo_error, one);
+      if (method == estimation::SubspaceMethod::kIndirectPoMoesp && input == IdentInput::kVoPosition) {
+        // Closed loop: identified from the true position, seen from the VO position.
+        v.ident = IdentifyFlightModelThroughReference(record.vo_truth, record.vo_error, one);
+      } else {
+        const Eigen::MatrixXd u = input == IdentInput::kTruePosition ? Eigen::MatrixXd(record.vo_truth)
+                                                                     : Eigen::MatrixXd(record.vo_position);
+        v.ident = IdentifyFlightModel(u, record.vo_error, one);
+      }
       if (f.state_space_truth.alone && v.ident.ok) CompareWithTruth(v, f.state_space_truth, input, record.vo_error);
       f.ident_variants.push_back(std::move(v));
     }

@@ -22,8 +22,10 @@
 //    component is the only error component, each is compared with TrueModelForInput
 //    (estimation/subspace/model_comparison.h) and the true model's characteristics.
 //  - Identification: u = VO position, y = VO error (both T × 3), the spec's method, order,
-//    block rows and feedthrough, noise model (K, innovation covariance) estimated. Predictor
-//    from the estimated x(0); |y_k − ŷ_k| statistics per output (eq. 3.70 taken per axis).
+//    block rows and feedthrough, noise model (K, innovation covariance by prediction error, with
+//    its invariant and residual tests). Predictor from its own x̂(0); |y_k − ŷ_k| statistics per
+//    output (eq. 3.70 taken per axis). indirect-po-moesp with u = VO position identifies from the
+//    true position and converts (the loop u = p + y is known), consistent in closed loop.
 //
 // Nothing is thrown for a flight that cannot be analysed: an identification that fails (too
 // few samples, an input that is not persistently exciting, an unstable predictor A − K C) gives
@@ -56,6 +58,9 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
 // The generator's state-space truth of a flight (FlightResult::state_space_truth).
 StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& error);
 
+// Fills t.K_min_phase and t.innovation_cov_min_phase from t's matrices (the generator's form when
+// there is no stable-predictor factor, e.g. Σe = 0). Never throws.
+void SetMinimumPhaseTruth(StateSpaceTruth& t);
 // An identified model (A, B, C, K, Σe of `ident`, D = 0) as an innovation form.
 estimation::InnovationForm InnovationFormOf(const IdentResult& ident);
 
@@ -65,12 +70,20 @@ estimation::InnovationForm InnovationFormOf(const IdentResult& ident);
 // u = p + y: (A − BC, B, C, K − B). Σe is the same.
 estimation::InnovationForm TrueModelForInput(const StateSpaceTruth& truth, IdentInput input);
 
+// TrueModelForInput with the minimum-phase K and Σe: the truth a consistent method converges to.
+estimation::InnovationForm ReachableModelForInput(const StateSpaceTruth& truth, IdentInput input);
 // Fills the comparison fields of `v` (identified with `input` on outputs y) against the truth;
 // NaN and truth_known = false when the identification failed. Never throws.
 void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput input, const Eigen::MatrixXd& y);
 
-// The identification part alone; never throws (failures are in ok / error).
+// The identification part alone; never throws (failures are in ok / error). The method
+// indirect-po-moesp on an input that is not the loop's is PO-MOESP.
 IdentResult IdentifyFlightModel(const Eigen::MatrixXd& vo_position, const Eigen::MatrixXd& vo_error,
                                 const AnalysisSpec& spec);
+// The closed-loop identification of the model from u = VO position = reference + y (the
+// indirect route, estimation::IdentifyThroughReference with F = I) from the true position
+// `reference`; never throws.
+IdentResult IdentifyFlightModelThroughReference(const Eigen::MatrixXd& reference, const Eigen::MatrixXd& vo_error,
+                                                const AnalysisSpec& spec);
 
 }  // namespace vodoe::doe

@@ -20,6 +20,7 @@
 
 #include <hdf5.h>
 
+#include "doe/flight_analysis.h"
 #include "doe/fractional_factorial.h"
 #include "results/hdf5_handle.h"
 
@@ -495,6 +496,25 @@ void WriteVectorStack(const RowWriter& w, hid_t g, const std::string& name, cons
   w.Doubles(g, name, {vs.size(), cols}, values);
 }
 
+// The noise model's checks of the identifications of a batch (doe::IdentResult): Σe against the
+// residual power, the Ljung–Box and past-input p-values per output, and the consistency flag.
+struct NoiseChecks {
+  std::vector<double> ratio, ljung_box, input_correlation;
+  std::vector<signed char> consistent;
+  void Add(const doe::IdentResult& id) {
+    ratio.insert(ratio.end(), id.innovation_cov_ratio.begin(), id.innovation_cov_ratio.end());
+    ljung_box.insert(ljung_box.end(), id.ljung_box_p.begin(), id.ljung_box_p.end());
+    input_correlation.insert(input_correlation.end(), id.input_correlation_p.begin(), id.input_correlation_p.end());
+    consistent.push_back(id.noise_consistent ? 1 : 0);
+  }
+  void Write(const RowWriter& w, hid_t g, hsize_t n) const {
+    w.Doubles(g, "innovation_cov_ratio", {n, doe::kAxes}, ratio);
+    w.Doubles(g, "ljung_box_p", {n, doe::kAxes}, ljung_box);
+    w.Doubles(g, "input_correlation_p", {n, doe::kAxes}, input_correlation);
+    w.Flags(g, "noise_consistent", {n}, consistent);
+  }
+};
+
 // /flights/state_space_truth, written when some flight has a state-space component.
 void WriteStateSpaceTruth(const RowWriter& w, hid_t flights_group, const std::vector<doe::FlightResult>& flights,
                           const std::vector<Shape>& shapes) {
@@ -503,7 +523,7 @@ void WriteStateSpaceTruth(const RowWriter& w, hid_t flights_group, const std::ve
   std::vector<signed char> present, alone;
   std::vector<double> tav;
   std::vector<std::string> input;
-  std::array<std::vector<const Eigen::MatrixXd*>, 5> ms;
+  std::array<std::vector<const Eigen::MatrixXd*>, 7> ms;
   for (const doe::FlightResult& f : flights) {
     const doe::StateSpaceTruth& t = f.state_space_truth;
     present.push_back(t.present ? 1 : 0);
@@ -515,6 +535,8 @@ void WriteStateSpaceTruth(const RowWriter& w, hid_t flights_group, const std::ve
     ms[2].push_back(&t.C);
     ms[3].push_back(&t.K);
     ms[4].push_back(&t.innovation_cov);
+    ms[5].push_back(&t.K_min_phase);
+    ms[6].push_back(&t.innovation_cov_min_phase);
   }
   w.Flags(g.get(), "present", {n}, present);
   w.Flags(g.get(), "alone", {n}, alone);
@@ -522,6 +544,9 @@ void WriteStateSpaceTruth(const RowWriter& w, hid_t flights_group, const std::ve
   w.Strings(g.get(), "generator_input", {n}, input);
   static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
   for (int i = 0; i < 5; ++i) WriteMatrixStack(w, g.get(), kNames[i], ms[i], shapes[i]);
+  // The minimum-phase form of the same noise (the truth the noise channel is scored against).
+  WriteMatrixStack(w, g.get(), "K_min_phase", ms[5], shapes[3]);
+  WriteMatrixStack(w, g.get(), "innovation_cov_min_phase", ms[6], shapes[4]);
 }
 
 // /flights/ident_variants/METHOD.INPUT: every identification of analysis.ident.methods × inputs
@@ -541,7 +566,8 @@ void WriteIdentVariants(const RowWriter& w, hid_t flights_group, const std::vect
     std::vector<signed char> ok, known, has;
     std::vector<std::string> error;
     std::vector<int> order;
-    std::vector<double> dsigma, emax, h2, h2n, freq, dsigma_t, emax_t, sigma_g, sigma_g_t, pmean, pstd;
+    std::vector<double> dsigma, emax, h2, h2n, h2n_g, freq, dsigma_t, emax_t, sigma_g, sigma_g_t, pmean, pstd;
+    NoiseChecks checks;
     std::array<std::vector<const Eigen::MatrixXd*>, 5> ms;
     std::vector<const std::vector<double>*> eig, eig_t;
     for (const doe::FlightResult& f : flights) {
@@ -559,7 +585,9 @@ void WriteIdentVariants(const RowWriter& w, hid_t flights_group, const std::vect
       emax.push_back(v.ident.e_max);
       h2.push_back(v.rel_h2_error);
       h2n.push_back(v.rel_h2_noise_error);
+      h2n_g.push_back(v.rel_h2_noise_error_generator);
       freq.push_back(v.rel_freq_error);
+      checks.Add(v.ident);
       dsigma_t.push_back(v.dsigma_B_true);
       emax_t.push_back(v.e_max_true);
       for (int a = 0; a < doe::kAxes; ++a) {
@@ -588,7 +616,9 @@ void WriteIdentVariants(const RowWriter& w, hid_t flights_group, const std::vect
     w.Doubles(g.get(), "predictor_abs_std", {n, doe::kAxes}, pstd);
     w.Doubles(g.get(), "rel_h2_error", {n}, h2);
     w.Doubles(g.get(), "rel_h2_noise_error", {n}, h2n);
+    w.Doubles(g.get(), "rel_h2_noise_error_generator", {n}, h2n_g);
     w.Doubles(g.get(), "rel_freq_error", {n}, freq);
+    checks.Write(w, g.get(), n);
     w.Doubles(g.get(), "dsigma_B_true", {n}, dsigma_t);
     w.Doubles(g.get(), "e_max_true", {n}, emax_t);
     w.Doubles(g.get(), "sigma_G_max_true", {n, doe::kAxes}, sigma_g_t);
@@ -692,9 +722,11 @@ void WriteFlights(const RowWriter& w, hid_t file, const std::vector<doe::FlightR
     std::vector<std::string> error;
     std::vector<int> order;
     std::vector<double> dsigma, emax, sigma_g, pmean, pstd;
+    NoiseChecks checks;
     Ragged sv;
     for (const doe::FlightResult& f : flights) {
       const doe::IdentResult& id = f.ident;
+      checks.Add(id);
       ok.push_back(id.ok ? 1 : 0);
       error.push_back(id.error);
       order.push_back(id.order);
@@ -715,6 +747,7 @@ void WriteFlights(const RowWriter& w, hid_t file, const std::vector<doe::FlightR
     w.Doubles(ident.get(), "sigma_G_max", {n, doe::kAxes}, sigma_g);
     w.Doubles(ident.get(), "predictor_abs_mean", {n, doe::kAxes}, pmean);
     w.Doubles(ident.get(), "predictor_abs_std", {n, doe::kAxes}, pstd);
+    checks.Write(w, ident.get(), n);
     {
       Handle s = w.Group(ident.get(), "singular_values");
       const hsize_t base = w.Flat(s.get(), "values", "ident/singular_values", layout.singular_values, sv.values);
@@ -1218,15 +1251,47 @@ std::pair<std::vector<double>, Dims> ReadStack(const Reader& r, const std::strin
   return {r.Doubles(name, dims), dims};
 }
 
+// The noise checks of the identifications under `group` (NoiseChecks); files of vodoe before them
+// have none: NaN and not consistent.
+template <typename IdentOf>
+void ReadNoiseChecks(const Reader& r, const std::string& group, hsize_t n, IdentOf ident_of) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (!r.Exists(group + "innovation_cov_ratio")) {
+    for (std::size_t i = 0; i < n; ++i) {
+      doe::IdentResult& id = ident_of(i);
+      id.innovation_cov_ratio.fill(kNaN);
+      id.ljung_box_p.fill(kNaN);
+      id.input_correlation_p.fill(kNaN);
+      id.noise_consistent = false;
+    }
+    return;
+  }
+  const Dims axes = {n, doe::kAxes};
+  const std::vector<double> ratio = r.Doubles(group + "innovation_cov_ratio", axes),
+                            ljung_box = r.Doubles(group + "ljung_box_p", axes),
+                            input_correlation = r.Doubles(group + "input_correlation_p", axes);
+  const std::vector<signed char> consistent = r.Flags(group + "noise_consistent", {n});
+  for (std::size_t i = 0; i < n; ++i) {
+    doe::IdentResult& id = ident_of(i);
+    for (int a = 0; a < doe::kAxes; ++a) {
+      id.innovation_cov_ratio[a] = ratio[i * doe::kAxes + a];
+      id.ljung_box_p[a] = ljung_box[i * doe::kAxes + a];
+      id.input_correlation_p[a] = input_correlation[i * doe::kAxes + a];
+    }
+    id.noise_consistent = consistent[i] != 0;
+  }
+}
+
 void ReadStateSpaceTruth(const Reader& r, hsize_t n, std::vector<doe::FlightResult>& flights) {
   const std::string g = "/flights/state_space_truth/";
   if (!r.Exists("/flights/state_space_truth")) return;
   const std::vector<signed char> present = r.Flags(g + "present", {n}), alone = r.Flags(g + "alone", {n});
   const std::vector<double> tav = r.Doubles(g + "tav", {n});
   const std::vector<std::string> input = r.Strings(g + "generator_input", {n});
-  static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
-  std::array<std::pair<std::vector<double>, Dims>, 5> stacks;
-  for (int k = 0; k < 5; ++k) stacks[k] = ReadStack(r, g + kNames[k], n);
+  static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov", "K_min_phase", "innovation_cov_min_phase"};
+  const bool min_phase = r.Exists(g + "K_min_phase");
+  std::array<std::pair<std::vector<double>, Dims>, 7> stacks;
+  for (int k = 0; k < (min_phase ? 7 : 5); ++k) stacks[k] = ReadStack(r, g + kNames[k], n);
   for (std::size_t i = 0; i < n; ++i) {
     doe::StateSpaceTruth& t = flights[i].state_space_truth;
     t.present = present[i] != 0;
@@ -1234,11 +1299,13 @@ void ReadStateSpaceTruth(const Reader& r, hsize_t n, std::vector<doe::FlightResu
     t.generator_input = input[i];
     if (!t.present) continue;
     t.tav = tav[i];
-    std::array<Eigen::MatrixXd*, 5> out = {&t.A, &t.B, &t.C, &t.K, &t.innovation_cov};
-    for (int k = 0; k < 5; ++k) {
+    std::array<Eigen::MatrixXd*, 7> out = {&t.A, &t.B, &t.C, &t.K, &t.innovation_cov, &t.K_min_phase,
+                                           &t.innovation_cov_min_phase};
+    for (int k = 0; k < (min_phase ? 7 : 5); ++k) {
       const Dims& d = stacks[k].second;
       *out[k] = Unstack(stacks[k].first, d, i, static_cast<Eigen::Index>(d[1]), static_cast<Eigen::Index>(d[2]));
     }
+    if (!min_phase) doe::SetMinimumPhaseTruth(t);  // a file of vodoe before it was stored
   }
 }
 
@@ -1276,6 +1343,10 @@ void ReadIdentVariants(const Reader& r, hsize_t n, std::vector<doe::FlightResult
                               sigma_g_t = r.Doubles(g + "sigma_G_max_true", axes),
                               pmean = r.Doubles(g + "predictor_abs_mean", axes),
                               pstd = r.Doubles(g + "predictor_abs_std", axes);
+    const bool generator_noise = r.Exists(g + "rel_h2_noise_error_generator");
+    const std::vector<double> h2n_g =
+        generator_noise ? r.Doubles(g + "rel_h2_noise_error_generator", {n}) : std::vector<double>(n, kNaN);
+    ReadNoiseChecks(r, g, n, [&](std::size_t i) -> doe::IdentResult& { return flights[i].ident_variants[k].ident; });
     static const char* const kNames[] = {"A", "B", "C", "K", "innovation_cov"};
     std::array<std::pair<std::vector<double>, Dims>, 5> stacks;
     for (int m = 0; m < 5; ++m) stacks[m] = ReadStack(r, g + kNames[m], n);
@@ -1302,6 +1373,7 @@ void ReadIdentVariants(const Reader& r, hsize_t n, std::vector<doe::FlightResult
       v.truth_known = known[i] != 0;
       v.rel_h2_error = h2[i];
       v.rel_h2_noise_error = h2n[i];
+      v.rel_h2_noise_error_generator = h2n_g[i];
       v.rel_freq_error = freq[i];
       v.dsigma_B_true = dsigma_t[i];
       v.e_max_true = emax_t[i];
@@ -1419,6 +1491,7 @@ std::vector<doe::FlightResult> ReadFlights(const Reader& r, hsize_t n) {
     }
     m.singular_values = Eigen::Map<const Eigen::VectorXd>(sv[i].data(), static_cast<Eigen::Index>(sv[i].size()));
   }
+  ReadNoiseChecks(r, id, n, [&](std::size_t i) -> doe::IdentResult& { return flights[i].ident; });
 
   static const char* const kMatrices[] = {"A", "B", "C", "K", "innovation_cov", "eig_A"};
   auto assign = [](doe::IdentResult& m, int which, const double* v, hsize_t rows, hsize_t cols) {

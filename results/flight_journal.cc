@@ -17,7 +17,9 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "vodoe-journal";
-constexpr int kVersion = 1;
+// 2: K and Σe by prediction error, their checks and the minimum-phase truth (a journal of version
+// 1 holds flights of another identification, which a resume must not mix in).
+constexpr int kVersion = 2;
 
 // JSON has no NaN or infinity (nlohmann would write null and lose which); they become strings.
 json Num(double v) {
@@ -175,7 +177,11 @@ json IdentJson(const doe::IdentResult& id) {
                 {"sigma_G_max", Arr(id.sigma_G_max)},
                 {"e_max", Num(id.e_max)},
                 {"predictor_abs_mean", Arr(id.predictor_abs_mean)},
-                {"predictor_abs_std", Arr(id.predictor_abs_std)}};
+                {"predictor_abs_std", Arr(id.predictor_abs_std)},
+                {"innovation_cov_ratio", Arr(id.innovation_cov_ratio)},
+                {"ljung_box_p", Arr(id.ljung_box_p)},
+                {"input_correlation_p", Arr(id.input_correlation_p)},
+                {"noise_consistent", id.noise_consistent}};
 }
 
 doe::IdentResult GetIdent(const json& id, const std::string& w) {
@@ -201,13 +207,18 @@ doe::IdentResult GetIdent(const json& id, const std::string& w) {
   r.e_max = D(id, "e_max", w);
   r.predictor_abs_mean = GetArr<doe::kAxes>(id, "predictor_abs_mean", w);
   r.predictor_abs_std = GetArr<doe::kAxes>(id, "predictor_abs_std", w);
+  r.innovation_cov_ratio = GetArr<doe::kAxes>(id, "innovation_cov_ratio", w);
+  r.ljung_box_p = GetArr<doe::kAxes>(id, "ljung_box_p", w);
+  r.input_correlation_p = GetArr<doe::kAxes>(id, "input_correlation_p", w);
+  r.noise_consistent = B(id, "noise_consistent", w);
   return r;
 }
 
 json TruthJson(const doe::StateSpaceTruth& t) {
   return {{"present", t.present}, {"alone", t.alone}, {"tav", Num(t.tav)}, {"generator_input", t.generator_input},
           {"A", Matrix(t.A)}, {"B", Matrix(t.B)}, {"C", Matrix(t.C)}, {"K", Matrix(t.K)},
-          {"innovation_cov", Matrix(t.innovation_cov)}};
+          {"innovation_cov", Matrix(t.innovation_cov)}, {"K_min_phase", Matrix(t.K_min_phase)},
+          {"innovation_cov_min_phase", Matrix(t.innovation_cov_min_phase)}};
 }
 
 doe::StateSpaceTruth GetTruth(const json& j, const std::string& w) {
@@ -221,13 +232,16 @@ doe::StateSpaceTruth GetTruth(const json& j, const std::string& w) {
   t.C = GetMatrix(j, "C", w);
   t.K = GetMatrix(j, "K", w);
   t.innovation_cov = GetMatrix(j, "innovation_cov", w);
+  t.K_min_phase = GetMatrix(j, "K_min_phase", w);
+  t.innovation_cov_min_phase = GetMatrix(j, "innovation_cov_min_phase", w);
   return t;
 }
 
 json VariantJson(const doe::IdentVariant& v) {
   return {{"method", v.method}, {"input", v.input}, {"ident", IdentJson(v.ident)}, {"truth_known", v.truth_known},
           {"eig_abs", Vec(v.eig_abs)}, {"eig_abs_true", Vec(v.eig_abs_true)}, {"rel_h2_error", Num(v.rel_h2_error)},
-          {"rel_h2_noise_error", Num(v.rel_h2_noise_error)}, {"rel_freq_error", Num(v.rel_freq_error)},
+          {"rel_h2_noise_error", Num(v.rel_h2_noise_error)},
+          {"rel_h2_noise_error_generator", Num(v.rel_h2_noise_error_generator)}, {"rel_freq_error", Num(v.rel_freq_error)},
           {"dsigma_B_true", Num(v.dsigma_B_true)}, {"sigma_G_max_true", Arr(v.sigma_G_max_true)},
           {"e_max_true", Num(v.e_max_true)}};
 }
@@ -242,6 +256,7 @@ doe::IdentVariant GetVariant(const json& j, const std::string& w) {
   v.eig_abs_true = GetVec(j, "eig_abs_true", w);
   v.rel_h2_error = D(j, "rel_h2_error", w);
   v.rel_h2_noise_error = D(j, "rel_h2_noise_error", w);
+  v.rel_h2_noise_error_generator = D(j, "rel_h2_noise_error_generator", w);
   v.rel_freq_error = D(j, "rel_freq_error", w);
   v.dsigma_B_true = D(j, "dsigma_B_true", w);
   v.sigma_G_max_true = GetArr<doe::kAxes>(j, "sigma_G_max_true", w);

@@ -1,7 +1,10 @@
 #include "estimation/subspace/subspace_identification.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <vector>
 #include <stdexcept>
 
 #include "estimation/subspace/innovation_model.h"
@@ -26,14 +29,93 @@ void CheckFinite(const Eigen::MatrixXd& data, const char* what) {
   }
 }
 
+// K and Σe (SubspaceOptions::noise_route): the Riccati equation of the PO-MOESP state residuals
+// (read off the RQ factor, no pass over the data), then, on the prediction-error route, the
+// refinement from that gain (and others) with A, B, C, D fixed. A Riccati step that fails leaves
+// the refinement its other starting gains; when nothing works the deterministic part stands.
+void EstimateNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const ColumnSpaceEstimate& po,
+                        const SubspaceOptions& options, SubspaceResult& result) {
+  const Eigen::Index m = u.cols();
+  const Eigen::Index l = y.cols();
+  const Eigen::Index s = options.block_rows;
+  std::vector<Eigen::MatrixXd> starts;
+  std::string riccati_failure;
+  try {
+    const Eigen::MatrixXd gamma = ExtendedObservability(result.model.A, result.model.C, s);
+    const Eigen::MatrixXd state_map = PoMoespStateMap(po, m, gamma);
+    const double mean_output_power = PoMoespOutputEnergy(po, m, l) / static_cast<double>(po.columns * l);
+    const InnovationModel im = InnovationModelFromResidualFactor(
+        result.model, PoMoespResidualFactor(result.model, po, state_map), po.columns, mean_output_power);
+    if (im.deterministic) {
+      result.deterministic = true;
+      result.innovation_cov = im.innovation_cov;
+      return;
+    }
+    result.K = im.K;
+    result.innovation_cov = im.innovation_cov;
+    starts.push_back(im.K);
+  } catch (const std::exception& e) {
+    riccati_failure = e.what();
+  }
+  if (options.noise_route == NoiseModelRoute::kRiccati) {
+    if (!riccati_failure.empty()) {
+      result.noise_model_available = false;
+      result.noise_model_note = "K is unavailable: " + riccati_failure;
+      result.K.setZero();
+      result.innovation_cov.setZero();
+    }
+    return;
+  }
+  try {
+    const PredictionErrorNoiseModel pe =
+        FitNoiseModelByPredictionError(result.model, u, y, starts, result.x0, options.prediction_error);
+    result.K = pe.K;
+    result.innovation_cov = pe.innovation_cov;
+    result.predictor_x0 = pe.x0;
+    if (!riccati_failure.empty()) result.noise_model_note = "the Riccati step failed (" + riccati_failure + "); K fitted by prediction error alone";
+  } catch (const std::exception& e) {
+    result.noise_model_available = false;
+    result.noise_model_note = "K is unavailable: " + std::string(e.what()) +
+                              (riccati_failure.empty() ? "" : "; the Riccati step failed too: " + riccati_failure);
+    result.K.setZero();
+    result.innovation_cov.setZero();
+  }
+}
+
+// The invariant (Σe against the covariance of the predictor's own residuals) and the residual
+// tests, on the identification data.
+void CheckNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const SubspaceOptions& options,
+                     SubspaceResult& result) {
+  if (!result.noise_model_available) {
+    result.noise_model_consistent = false;
+    return;
+  }
+  if (result.deterministic) return;
+  const Eigen::MatrixXd e = OneStepPredictionErrors(result.model, result.K, u, y, result.predictor_x0);
+  const Eigen::VectorXd residual_power = e.colwise().squaredNorm().transpose() / static_cast<double>(e.rows());
+  result.innovation_cov_ratio = result.innovation_cov.diagonal().cwiseQuotient(residual_power);
+  result.noise_model_consistent =
+      ((result.innovation_cov_ratio.array() - 1.0).abs() <= options.consistency_tolerance).all();
+  const int lags = std::min<int>(options.residual_test_lags, static_cast<int>(e.rows() / 4));
+  if (lags >= 1) result.residual_tests = TestResiduals(e, u, lags);
+}
+
 }  // namespace
 
-std::string ToString(SubspaceMethod method) { return method == SubspaceMethod::kMoesp ? "moesp" : "po-moesp"; }
+std::string ToString(SubspaceMethod method) {
+  switch (method) {
+    case SubspaceMethod::kMoesp: return "moesp";
+    case SubspaceMethod::kPoMoesp: return "po-moesp";
+    case SubspaceMethod::kIndirectPoMoesp: return "indirect-po-moesp";
+  }
+  return "po-moesp";
+}
 
 SubspaceMethod ParseSubspaceMethod(const std::string& text) {
   if (text == "moesp") return SubspaceMethod::kMoesp;
   if (text == "po-moesp") return SubspaceMethod::kPoMoesp;
-  throw std::invalid_argument("subspace method '" + text + "' is not known; use moesp or po-moesp");
+  if (text == "indirect-po-moesp") return SubspaceMethod::kIndirectPoMoesp;
+  throw std::invalid_argument("subspace method '" + text + "' is not known; use moesp, po-moesp or indirect-po-moesp");
 }
 
 Eigen::MatrixXd ExtendedObservability(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, Eigen::Index block_rows) {
@@ -48,6 +130,11 @@ Eigen::MatrixXd ExtendedObservability(const Eigen::MatrixXd& A, const Eigen::Mat
 }
 
 SubspaceResult IdentifySubspace(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const SubspaceOptions& options) {
+  if (options.method == SubspaceMethod::kIndirectPoMoesp) {
+    throw std::invalid_argument(
+        "subspace identification: indirect-po-moesp identifies from the reference of the feedback loop; call "
+        "IdentifyThroughReference with the reference signal");
+  }
   if (u.rows() != y.rows()) {
     std::ostringstream msg;
     msg << "subspace identification: the inputs have " << u.rows() << " samples and the outputs " << y.rows()
@@ -128,17 +215,44 @@ SubspaceResult IdentifySubspace(const Eigen::MatrixXd& u, const Eigen::MatrixXd&
   result.x0 = bd.x0;
   result.K = Eigen::MatrixXd::Zero(n, l);
   result.innovation_cov = Eigen::MatrixXd::Zero(l, l);
+  result.predictor_x0 = result.x0;
+  result.innovation_cov_ratio = Eigen::VectorXd::Constant(l, std::numeric_limits<double>::quiet_NaN());
+  result.noise_route = options.noise_route;
   if (options.noise_model) {
-    // The residual covariances from the RQ factor (PoMoespResidualFactor): no pass over the data.
-    const Eigen::MatrixXd gamma = ExtendedObservability(ac.A, ac.C, s);
-    const Eigen::MatrixXd state_map = PoMoespStateMap(po, m, gamma);
-    const double mean_output_power =
-        PoMoespOutputEnergy(po, m, l) / static_cast<double>(po.columns * l);
-    const InnovationModel im = InnovationModelFromResidualFactor(
-        result.model, PoMoespResidualFactor(result.model, po, state_map), po.columns, mean_output_power);
-    result.K = im.K;
-    result.innovation_cov = im.innovation_cov;
-    result.deterministic = im.deterministic;
+    EstimateNoiseModel(u, y, po, options, result);
+    CheckNoiseModel(u, y, options, result);
+  }
+  return result;
+}
+
+SubspaceResult IdentifyThroughReference(const Eigen::MatrixXd& r, const Eigen::MatrixXd& y, const Eigen::MatrixXd& F,
+                                        const SubspaceOptions& options) {
+  if (options.feedthrough) {
+    throw std::invalid_argument(
+        "indirect closed-loop identification: the loop u = r + F y with a feedthrough D would be algebraic; "
+        "identify with D = 0 (--no-feedthrough, ident.feedthrough: false)");
+  }
+  if (F.rows() != r.cols() || F.cols() != y.cols()) {
+    std::ostringstream msg;
+    msg << "indirect closed-loop identification: the feedback F is " << F.rows() << " x " << F.cols() << "; it must be "
+        << r.cols() << " x " << y.cols() << " (inputs x outputs)";
+    throw std::invalid_argument(msg.str());
+  }
+  SubspaceOptions open_loop = options;
+  open_loop.method = SubspaceMethod::kPoMoesp;
+  SubspaceResult result = IdentifySubspace(r, y, open_loop);
+  // Seen from u = r + F y: A = A' − B F C, K = K' − B F (the predictor is the same filter).
+  const Eigen::MatrixXd bf = result.model.B * F;
+  result.model.A -= bf * result.model.C;
+  // (Also on noise-free data, where K' = 0: K = −B F keeps the predictor the filter of r's model.)
+  if (result.noise_model_available) result.K -= bf;
+  // The deterministic x(0) belongs to the model from r; the predictor's x̂(0) is shared.
+  result.x0 = result.predictor_x0;
+  // The residual tests against the input the model now takes (u), not r.
+  if (result.residual_tests.lags > 0) {
+    const Eigen::MatrixXd u = r + y * F.transpose();
+    const Eigen::MatrixXd e = OneStepPredictionErrors(result.model, result.K, u, y, result.predictor_x0);
+    result.residual_tests = TestResiduals(e, u, result.residual_tests.lags);
   }
   return result;
 }

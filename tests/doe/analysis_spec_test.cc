@@ -176,7 +176,7 @@ TEST(AnalysisSpecIdentVariants, BadListsAreNamedErrors) {
   EXPECT_NE(ErrorOf("analysis:\n  ident: {method: moesp, methods: [moesp]}\n")
                 .find("give method (one) or methods (a list), not both"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [n4sid]}\n").find("expected moesp or po-moesp, found 'n4sid'"),
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [n4sid]}\n").find("expected moesp, po-moesp or indirect-po-moesp, found 'n4sid'"),
             std::string::npos);
   EXPECT_NE(ErrorOf("analysis:\n  ident: {inputs: [gps]}\n").find("expected vo_position or true_position, found 'gps'"),
             std::string::npos);

@@ -92,7 +92,11 @@ void ExpectSameFlight(const FlightResult& a, const FlightResult& b) {
     ExpectSame(p.sigma_G_max[k], q.sigma_G_max[k], "sigma_G_max");
     ExpectSame(p.predictor_abs_mean[k], q.predictor_abs_mean[k], "predictor_abs_mean");
     ExpectSame(p.predictor_abs_std[k], q.predictor_abs_std[k], "predictor_abs_std");
+    ExpectSame(p.innovation_cov_ratio[k], q.innovation_cov_ratio[k], "innovation_cov_ratio");
+    ExpectSame(p.ljung_box_p[k], q.ljung_box_p[k], "ljung_box_p");
+    ExpectSame(p.input_correlation_p[k], q.input_correlation_p[k], "input_correlation_p");
   }
+  EXPECT_EQ(p.noise_consistent, q.noise_consistent);
 }
 
 void ExpectSameFlights(const std::vector<FlightResult>& a, const std::vector<FlightResult>& b) {

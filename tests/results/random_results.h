@@ -111,7 +111,11 @@ inline doe::FlightResult RandomFlight(std::mt19937_64& rng, int campaign, int ru
     id.sigma_G_max[a] = AnyDouble(rng);
     id.predictor_abs_mean[a] = AnyDouble(rng);
     id.predictor_abs_std[a] = AnyDouble(rng);
+    id.innovation_cov_ratio[a] = AnyDouble(rng);
+    id.ljung_box_p[a] = AnyDouble(rng);
+    id.input_correlation_p[a] = AnyDouble(rng);
   }
+  id.noise_consistent = rng() % 2 == 0;
   id.e_max = AnyDouble(rng);
   // The state-space truth on some flights, and two identification variants: the primary (the
   // flight's own ident) and one of another order, without the singular values and complex
@@ -127,6 +131,8 @@ inline doe::FlightResult RandomFlight(std::mt19937_64& rng, int campaign, int ru
     t.C = AnyMatrix(rng, 3, 3);
     t.K = AnyMatrix(rng, 3, 3);
     t.innovation_cov = AnyMatrix(rng, 3, 3);
+    t.K_min_phase = AnyMatrix(rng, 3, 3);
+    t.innovation_cov_min_phase = AnyMatrix(rng, 3, 3);
   }
   for (int k = 0; k < 2; ++k) {
     doe::IdentVariant v;
@@ -152,7 +158,11 @@ inline doe::FlightResult RandomFlight(std::mt19937_64& rng, int campaign, int ru
         v.ident.sigma_G_max[a] = AnyDouble(rng);
         v.ident.predictor_abs_mean[a] = AnyDouble(rng);
         v.ident.predictor_abs_std[a] = AnyDouble(rng);
+        v.ident.innovation_cov_ratio[a] = AnyDouble(rng);
+        v.ident.ljung_box_p[a] = AnyDouble(rng);
+        v.ident.input_correlation_p[a] = AnyDouble(rng);
       }
+      v.ident.noise_consistent = rng() % 2 == 0;
     }
     v.truth_known = t.alone && v.ident.ok;
     if (v.truth_known) {
@@ -161,6 +171,7 @@ inline doe::FlightResult RandomFlight(std::mt19937_64& rng, int campaign, int ru
     }
     v.rel_h2_error = AnyDouble(rng);
     v.rel_h2_noise_error = AnyDouble(rng);
+    v.rel_h2_noise_error_generator = AnyDouble(rng);
     v.rel_freq_error = AnyDouble(rng);
     v.dsigma_B_true = AnyDouble(rng);
     v.e_max_true = AnyDouble(rng);
@@ -249,7 +260,11 @@ inline void ExpectSameFlight(const doe::FlightResult& a, const doe::FlightResult
     VODOE_EXPECT_SAME_DOUBLE(p.sigma_G_max[i], q.sigma_G_max[i], w + " sigma_G_max");
     VODOE_EXPECT_SAME_DOUBLE(p.predictor_abs_mean[i], q.predictor_abs_mean[i], w + " predictor_abs_mean");
     VODOE_EXPECT_SAME_DOUBLE(p.predictor_abs_std[i], q.predictor_abs_std[i], w + " predictor_abs_std");
+    VODOE_EXPECT_SAME_DOUBLE(p.innovation_cov_ratio[i], q.innovation_cov_ratio[i], w + " innovation_cov_ratio");
+    VODOE_EXPECT_SAME_DOUBLE(p.ljung_box_p[i], q.ljung_box_p[i], w + " ljung_box_p");
+    VODOE_EXPECT_SAME_DOUBLE(p.input_correlation_p[i], q.input_correlation_p[i], w + " input_correlation_p");
   }
+  EXPECT_EQ(p.noise_consistent, q.noise_consistent) << w;
   const doe::StateSpaceTruth &s = a.state_space_truth, &t = b.state_space_truth;
   EXPECT_EQ(s.present, t.present) << w;
   EXPECT_EQ(s.alone, t.alone) << w;
@@ -262,6 +277,8 @@ inline void ExpectSameFlight(const doe::FlightResult& a, const doe::FlightResult
   ExpectSameMatrix(s.C, t.C, w + " truth C");
   ExpectSameMatrix(s.K, t.K, w + " truth K");
   ExpectSameMatrix(s.innovation_cov, t.innovation_cov, w + " truth innovation_cov");
+  ExpectSameMatrix(s.K_min_phase, t.K_min_phase, w + " truth K_min_phase");
+  ExpectSameMatrix(s.innovation_cov_min_phase, t.innovation_cov_min_phase, w + " truth innovation_cov_min_phase");
   ASSERT_EQ(a.ident_variants.size(), b.ident_variants.size()) << w;
   for (std::size_t k = 0; k < a.ident_variants.size(); ++k) {
     const doe::IdentVariant &u = a.ident_variants[k], &v = b.ident_variants[k];
@@ -282,7 +299,12 @@ inline void ExpectSameFlight(const doe::FlightResult& a, const doe::FlightResult
       VODOE_EXPECT_SAME_DOUBLE(u.ident.sigma_G_max[i], v.ident.sigma_G_max[i], x + " sigma_G_max");
       VODOE_EXPECT_SAME_DOUBLE(u.ident.predictor_abs_mean[i], v.ident.predictor_abs_mean[i], x + " predictor_abs_mean");
       VODOE_EXPECT_SAME_DOUBLE(u.sigma_G_max_true[i], v.sigma_G_max_true[i], x + " sigma_G_max_true");
+      VODOE_EXPECT_SAME_DOUBLE(u.ident.innovation_cov_ratio[i], v.ident.innovation_cov_ratio[i], x + " ratio");
+      VODOE_EXPECT_SAME_DOUBLE(u.ident.ljung_box_p[i], v.ident.ljung_box_p[i], x + " ljung_box_p");
+      VODOE_EXPECT_SAME_DOUBLE(u.ident.input_correlation_p[i], v.ident.input_correlation_p[i], x + " input_correlation_p");
     }
+    EXPECT_EQ(u.ident.noise_consistent, v.ident.noise_consistent) << x;
+    VODOE_EXPECT_SAME_DOUBLE(u.rel_h2_noise_error_generator, v.rel_h2_noise_error_generator, x + " rel_h2_noise_error_generator");
     EXPECT_EQ(u.truth_known, v.truth_known) << x;
     ExpectSameVector(u.eig_abs, v.eig_abs, x + " eig_abs");
     ExpectSameVector(u.eig_abs_true, v.eig_abs_true, x + " eig_abs_true");
