@@ -5,7 +5,8 @@
 //   ./build/release/subspace_bench --benchmark_min_time=1
 //
 // Pairs: "ABCD" = A, B, C, D only (vodoe noise_model = false, SLICOT JOBCK = 'N'); "ABCDK" = also
-// the covariances and the Kalman gain (vodoe noise_model = true, SLICOT JOBCK = 'K').
+// the covariances and the Kalman gain (vodoe noise_model = true, SLICOT JOBCK = 'K'); vodoe's
+// "ABCDK_riccati" is its Riccati step alone, "ABCDK" with the prediction-error refinement.
 #include <random>
 #include <vector>
 
@@ -60,20 +61,28 @@ const Data& MakeData(int samples) {
   return cache.back().second;
 }
 
-void BM_VodoePoMoesp(benchmark::State& state, bool noise_model) {
+// What the noise model costs: none (A, B, C, D only), the Riccati step of the state residuals
+// alone (what SLICOT's JOBCK = 'K' does), or that step refined by prediction error (the default:
+// K, x̂(0) and Σe of the predictor's own residuals, then the invariant and the residual tests).
+enum class Noise { kNone, kRiccati, kPredictionError };
+
+void BM_VodoePoMoesp(benchmark::State& state, Noise noise) {
   const Data& d = MakeData(static_cast<int>(state.range(0)));
   vodoe::estimation::SubspaceOptions opt;
   opt.block_rows = kBlockRows;
   opt.order = kOrder;
   opt.feedthrough = true;  // like SLICOT's JOB = 'A'
-  opt.noise_model = noise_model;
+  opt.noise_model = noise != Noise::kNone;
+  opt.noise_route = noise == Noise::kRiccati ? vodoe::estimation::NoiseModelRoute::kRiccati
+                                             : vodoe::estimation::NoiseModelRoute::kPredictionError;
   for (auto _ : state) {
     auto r = vodoe::estimation::IdentifySubspace(d.u, d.y, opt);
     benchmark::DoNotOptimize(r.model.A.data());
   }
 }
-BENCHMARK_CAPTURE(BM_VodoePoMoesp, ABCD, false)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_VodoePoMoesp, ABCDK, true)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VodoePoMoesp, ABCD, Noise::kNone)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VodoePoMoesp, ABCDK_riccati, Noise::kRiccati)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VodoePoMoesp, ABCDK, Noise::kPredictionError)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 #ifdef VODOE_HAVE_SLICOT
 void BM_SlicotMoesp(benchmark::State& state, bool kalman) {

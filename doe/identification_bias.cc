@@ -113,8 +113,11 @@ std::vector<BiasRow> IdentificationBias(const CampaignResults& results) {
       });
     }
     quantities.emplace_back("rel_h2_error", [](const IdentVariant& v) { return std::make_pair(v.rel_h2_error, 0.0); });
+    // The noise channel against the reachable (minimum-phase) truth, and against the generator's form.
     quantities.emplace_back("rel_h2_noise_error",
                             [](const IdentVariant& v) { return std::make_pair(v.rel_h2_noise_error, 0.0); });
+    quantities.emplace_back("rel_h2_noise_error_generator",
+                            [](const IdentVariant& v) { return std::make_pair(v.rel_h2_noise_error_generator, 0.0); });
     quantities.emplace_back("rel_freq_error", [](const IdentVariant& v) { return std::make_pair(v.rel_freq_error, 0.0); });
     quantities.emplace_back("dsigma_B", [](const IdentVariant& v) { return std::make_pair(v.ident.dsigma_B, v.dsigma_B_true); });
     for (int a = 0; a < kAxes; ++a) {

@@ -40,7 +40,8 @@ std::vector<BiasRow> NoiseTermBias(const CampaignResults& results);
 
 // Per variant (method × input, in the flights' order), per quantity: eig_abs_1 … eig_abs_n
 // (|eig A| sorted decreasing against the true model's, when the orders agree), rel_h2_error,
-// rel_h2_noise_error, rel_freq_error (truth 0: the "estimate" is the relative error itself, so
+// rel_h2_noise_error (against the minimum-phase truth), rel_h2_noise_error_generator (against the
+// generator's K and Σe), rel_freq_error (truth 0: the "estimate" is the relative error itself, so
 // bias = its mean and rmse its root mean square), dsigma_B, sigma_G1_max … sigma_G3_max (against
 // the same characteristics of the true matrices; dsigma_B = σmax(B) − σmin(B) is not a
 // state-basis invariant, so its "bias" mixes the identification's error with the basis the

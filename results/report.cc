@@ -499,6 +499,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   TrajectorySection(h, results);
   h << TransformSection(results, options.alpha);
   h << IdentificationTruthSection(results);
+  h << NoiseModelChecksSection(results, options.alpha);
   h << ModelBuildingSection(results);
   h << InterpolationSection(results);
   h << PredictorCrossValidationSection(results, 4, options.threads);

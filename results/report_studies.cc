@@ -8,6 +8,7 @@
 #include "doe/identification_bias.h"
 #include "doe/matrix_interpolation_study.h"
 #include "doe/model_building_study.h"
+#include "doe/noise_model_checks.h"
 #include "doe/predictor_cross_validation.h"
 #include "doe/scenario.h"
 #include "results/html_text.h"
@@ -84,6 +85,62 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results) {
     h << "</p>\n";
   }
   h << "</section>\n";
+  return h.str();
+}
+
+std::string NoiseModelChecksSection(const doe::CampaignResults& results, double alpha) {
+  std::ostringstream h;
+  h << "<section id=\"noise-checks\"><h2>Checks of the identified noise models</h2>\n";
+  const std::vector<doe::NoiseModelCheckSummary> rows = doe::SummarizeNoiseModelChecks(results, alpha);
+  int identified = 0;
+  for (const doe::NoiseModelCheckSummary& r : rows) identified += r.identified;
+  if (identified == 0) {
+    h << "<p>No flight was identified, so there are no noise models to check.</p></section>\n";
+    return h.str();
+  }
+  char a[32];
+  std::snprintf(a, sizeof a, "%g", alpha);
+  h << "<p class=\"note\">Every identification's K and Σe are fitted by prediction error; the invariant is that Σe "
+       "equals the covariance of the model's own one-step residuals on the flight (ratio 1 per axis; consistent "
+       "within 5 %). The residuals are then tested at α = " << a << ": for whiteness (Ljung–Box, 20 lags) and for "
+       "correlation with the past inputs (the χ² test of the residual regressed on 20 lagged inputs). For a true "
+       "model each test rejects on an axis in a share α of the flights, on some axis in about 1 − (1 − α)³. "
+       "Per-flight values: <code>/flights/ident/innovation_cov_ratio</code>, <code>ljung_box_p</code>, "
+       "<code>input_correlation_p</code> (and in every <code>/flights/ident_variants/*</code>).</p>\n"
+    << "<table><tr><th class=\"text\">method</th><th class=\"text\">input</th><th>identified</th>"
+       "<th>consistent</th><th>Σe / residual power (median, range)</th><th>whiteness rejected x, y, z (any)</th>"
+       "<th>past-input correlation rejected x, y, z (any)</th></tr>\n";
+  const doe::NoiseModelCheckSummary* worst = &rows.front();
+  for (const doe::NoiseModelCheckSummary& r : rows) {
+    h << "<tr>" << Td(r.method, true) << Td(r.input, true) << Td(std::to_string(r.identified) + " of " + std::to_string(r.flights))
+      << Td(Num(r.consistent_share)) << Td(Num(r.ratio_median) + " (" + Num(r.ratio_min) + "–" + Num(r.ratio_max) + ")")
+      << Td(Num(r.ljung_box_rejection[0]) + ", " + Num(r.ljung_box_rejection[1]) + ", " + Num(r.ljung_box_rejection[2]) +
+            " (" + Num(r.ljung_box_rejection_any) + ")")
+      << Td(Num(r.input_correlation_rejection[0]) + ", " + Num(r.input_correlation_rejection[1]) + ", " +
+            Num(r.input_correlation_rejection[2]) + " (" + Num(r.input_correlation_rejection_any) + ")")
+      << "</tr>\n";
+    if (r.identified > 0 && !(r.ljung_box_rejection_any + r.input_correlation_rejection_any <=
+                              worst->ljung_box_rejection_any + worst->input_correlation_rejection_any)) {
+      worst = &r;
+    }
+  }
+  h << "</table>\n<p><b>Finding.</b> ";
+  const double expected_any = 1.0 - std::pow(1.0 - alpha, 3);
+  bool any_inconsistent = false;
+  for (const doe::NoiseModelCheckSummary& r : rows) any_inconsistent = any_inconsistent || r.consistent_share < 1.0;
+  h << (any_inconsistent ? "Some noise models are not the covariance of their own residuals (see the consistent column). "
+                         : "Every noise model is the covariance of its own residuals. ");
+  h << HtmlEscape(worst->method) << (worst->input.empty() ? "" : " with u = " + HtmlEscape(worst->input))
+    << " leaves the most structure in its residuals: whiteness rejected on some axis in "
+    << Num(worst->ljung_box_rejection_any) << " of the flights and past-input correlation in "
+    << Num(worst->input_correlation_rejection_any) << ", against " << Num(expected_any)
+    << " for a true model.";
+  if (worst->ljung_box_rejection_any > 2.0 * expected_any) {
+    h << " Residuals this far from white say that the identified order or model class does not capture the "
+         "error's dynamics, or that the closed loop u = p + y biases the method (see the README's table of "
+         "methods by input).";
+  }
+  h << "</p>\n</section>\n";
   return h.str();
 }
 

@@ -18,6 +18,13 @@ namespace vodoe::results {
 // state-space truth (the error model must be `components: [state_space]` alone).
 std::string IdentificationTruthSection(const doe::CampaignResults& results);
 
+// The identified noise models' own checks over the flights (doe/noise_model_checks.h): per
+// method × input the share whose Σe is the covariance of their predictor's residuals and the range
+// of that ratio, and the rejection rates at `alpha` of the residuals' Ljung–Box whiteness test and
+// past-input correlation test, with the finding (which identification leaves structure in its
+// residuals). Says so when no flight identified.
+std::string NoiseModelChecksSection(const doe::CampaignResults& results, double alpha);
+
 // The rejection rates of every response and source under each transform the run computed
 // (CampaignResults::anova_transforms: none, log, Box–Cox side by side, with the pooled λ), each
 // rate marked as power or type-I error where the truth says which, and the finding: per

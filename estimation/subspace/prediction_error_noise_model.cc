@@ -27,10 +27,13 @@ Evaluation Evaluate(const StateSpaceModel& model, const Eigen::MatrixXd& K, cons
   Evaluation ev;
   ev.e = OneStepPredictionErrors(model, K, u, y, x0);
   ev.sigma = ev.e.transpose() * ev.e / static_cast<double>(ev.e.rows());
+  // Singular (an output the model predicts exactly, or two outputs that are one): a pivot of the
+  // Cholesky factor — the residual's standard deviation not explained by the outputs before it —
+  // below 1e-6 of the largest. Real outputs in one unit are not a million times apart.
   Eigen::LLT<Eigen::MatrixXd> llt(ev.sigma);
   if (llt.info() == Eigen::Success) {
     const Eigen::VectorXd d = Eigen::MatrixXd(llt.matrixL()).diagonal();
-    if ((d.array() > 0.0).all()) ev.log_det = 2.0 * d.array().log().sum();
+    if ((d.array() > 1e-6 * d.maxCoeff()).all()) ev.log_det = 2.0 * d.array().log().sum();
   }
   return ev;
 }
@@ -131,20 +134,22 @@ PredictionErrorNoiseModel FitNoiseModelByPredictionError(const StateSpaceModel& 
   }
   PredictionErrorNoiseModel best;
   Evaluation current;
+  bool stable_start = false;
   for (const Eigen::MatrixXd& k : starts) {
     if (!(SpectralRadius(model.A - k * model.C) < options.max_spectral_radius)) continue;
+    stable_start = true;
     Evaluation ev = Evaluate(model, k, u, y, x0);
     if (ev.log_det < current.log_det) {
       current = std::move(ev);
       best.K = k;
     }
   }
-  if (best.K.size() == 0) {
+  if (!stable_start) {
     throw std::runtime_error(
         "prediction-error noise model: no starting gain gives a stable predictor A - K C ((A, C) is not detectable), "
         "so no Kalman gain can be fitted");
   }
-  if (!std::isfinite(current.log_det)) {
+  if (best.K.size() == 0 || !std::isfinite(current.log_det)) {
     throw std::runtime_error(
         "prediction-error noise model: the one-step prediction errors have a singular covariance (the data are "
         "noise-free in some output direction), so there is no noise model to fit");

@@ -141,3 +141,88 @@ TEST(IdentCliTest, BadInputGivesOneClearLineAndNonZeroExit) {
 }
 
 }  // namespace
+
+namespace {
+
+// Two outputs of a one-input system that are one: y2 = y1, so the residuals of the model have a
+// singular covariance and there is no noise model to fit.
+std::string PartlyNoiseFreeCsv(int samples) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "u,y1,y2\n";
+  double x = 0.0;
+  for (int t = 0; t < samples; ++t) {
+    const double u = normal(rng);
+    const double y = x + 0.05 * normal(rng);
+    csv << u << "," << y << "," << y << "\n";
+    x = 0.8 * x + u;
+  }
+  return csv.str();
+}
+
+TEST(IdentCliTest, NoiseModelIsTheCovarianceOfTheResidualsAndItsChecksAreReported) {
+  const std::string csv = ScratchDir("ident_noise_checks") + "/data.csv";
+  WriteFile(csv, SyntheticCsv(2000));
+  const auto r = RunVodoe("ident --csv '" + csv + "' --inputs u1,u2,u3 --outputs y1,y2,y3 --order 3 --block-rows 8 "
+                          "--no-feedthrough --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& n = j.at("noise_model");
+  EXPECT_EQ(n.at("route"), "prediction-error");
+  EXPECT_TRUE(n.at("available").get<bool>());
+  EXPECT_TRUE(n.at("consistent").get<bool>());
+  for (const auto& ratio : n.at("innovation_cov_ratio")) EXPECT_NEAR(ratio.get<double>(), 1.0, 1e-8);
+  ASSERT_EQ(n.at("ljung_box_p").size(), 3u);
+  ASSERT_EQ(n.at("input_correlation_p").size(), 3u);
+  EXPECT_EQ(j.at("predictor_x0").size(), 3u);
+  // The table says the same in words.
+  const auto t = RunVodoe("ident --csv '" + csv + "' --inputs u1,u2,u3 --outputs y1,y2,y3 --order 3 --block-rows 8 "
+                          "--no-feedthrough");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("innovation covariance / residual power per output: 1 1 1 (consistent)"), std::string::npos)
+      << t.out;
+  EXPECT_NE(t.out.find("residual whiteness (Ljung-Box, 20 lags) p:"), std::string::npos) << t.out;
+}
+
+TEST(IdentCliTest, UnavailableNoiseModelKeepsTheDeterministicPartWithOneLine) {
+  // MOESP, whose noise model comes from the PO-MOESP instruments: the Riccati step fails (the
+  // residual covariance is singular) and so does the prediction-error fit; A, B, C stand.
+  const std::string csv = ScratchDir("ident_no_noise_model") + "/data.csv";
+  WriteFile(csv, PartlyNoiseFreeCsv(1500));
+  const auto r = RunVodoe("ident --csv '" + csv + "' --inputs u --outputs y1,y2 --order 2 --block-rows 6 "
+                          "--no-feedthrough --method moesp");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("A =\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("K =\n"), std::string::npos) << r.out;
+  std::size_t lines = 0;
+  for (std::size_t at = r.out.find("noise model: K is unavailable:"); at != std::string::npos;
+       at = r.out.find("noise model: K is unavailable:", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 1u) << r.out;
+  const auto j = RunVodoe("ident --csv '" + csv + "' --inputs u --outputs y1,y2 --order 2 --block-rows 6 "
+                          "--no-feedthrough --method moesp --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const nlohmann::json parsed = nlohmann::json::parse(j.out);
+  EXPECT_FALSE(parsed.at("noise_model").at("available").get<bool>());
+  EXPECT_TRUE(parsed.at("K").is_null());
+  EXPECT_EQ(parsed.at("A").size(), 2u);
+}
+
+TEST(IdentCliTest, IndirectMethodNeedsTheReferenceOfTheLoop) {
+  const std::string csv = ScratchDir("ident_indirect") + "/data.csv";
+  WriteFile(csv, SyntheticCsv(600));
+  const auto missing = RunVodoe("ident --csv '" + csv + "' --inputs u1,u2,u3 --outputs y1,y2,y3 --order 2 "
+                                "--no-feedthrough --method indirect-po-moesp");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("--method indirect-po-moesp needs --reference"), std::string::npos) << missing.err;
+  // u is not r + y here: refused with the size of the mismatch.
+  const auto not_a_loop = RunVodoe("ident --csv '" + csv + "' --inputs u1,u2,u3 --outputs y1,y2,y3 --order 2 "
+                                   "--no-feedthrough --method indirect-po-moesp --reference u1,u2,u3");
+  EXPECT_EQ(not_a_loop.status, 1);
+  EXPECT_NE(not_a_loop.err.find("the inputs are not the reference plus the outputs"), std::string::npos) << not_a_loop.err;
+}
+
+}  // namespace

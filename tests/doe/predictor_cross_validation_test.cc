@@ -18,8 +18,12 @@ namespace vodoe::doe {
 namespace {
 
 // Measured on the 16 (model, flight) pairs of the test below (seed 9, 4 test campaigns): held out /
-// in sample = 1.19 for E_abs (1.12–1.25 per axis); the test asks for a quarter of that excess.
-constexpr double kHeldOutMargin = 1.05;
+// in sample = 1.011 for E_abs (1.007–1.015 per axis) with K and Σe fitted by prediction error —
+// a flight's own predictor is fitted to its own data, so the held-out one is worse, but only
+// slightly: the models generalise within the cell. (With the subspace Riccati K of before,
+// whose Σe was 10³ times the residuals' covariance, the ratio was 1.19.)
+constexpr double kHeldOutAtLeast = 1.0;
+constexpr double kHeldOutAtMost = 1.05;
 
 std::string ScenarioYaml(const std::string& tav_levels, int replicates) {
   return "name: pcv\n"
@@ -79,7 +83,7 @@ TEST(PredictorCrossValidation, FlightsFlownAgainAreTheOnesTheModelsWereIdentifie
   EXPECT_EQ(analysed.ident.K, stored.ident.K);
 }
 
-TEST(PredictorCrossValidation, APredictorFromAnotherFlightOfTheCellPredictsWorseThanTheFlightsOwn) {
+TEST(PredictorCrossValidation, APredictorFromAnotherFlightOfTheCellPredictsSlightlyWorseThanTheFlightsOwn) {
   const int campaigns = 5;
   const CampaignRun r = Campaigns(ScenarioYaml("[0.2, 0.6]", 1), campaigns);
   const PredictorCrossValidation cv = RunPredictorCrossValidation(r.results, r.scenario, {.max_campaigns = 0, .threads = 2, .interpolation = {}});
@@ -102,7 +106,8 @@ TEST(PredictorCrossValidation, APredictorFromAnotherFlightOfTheCellPredictsWorse
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->pairs + e->unstable, (campaigns - 1) * 4);
   EXPECT_GT(e->pairs, 0);
-  EXPECT_GT(e->held_out, e->in_sample * kHeldOutMargin);
+  EXPECT_GT(e->held_out, e->in_sample * kHeldOutAtLeast);
+  EXPECT_LT(e->held_out, e->in_sample * kHeldOutAtMost);
   for (const std::string axis : {"E_abs_x", "E_abs_y", "E_abs_z"}) {
     const PredictorValidation* a = Find(cv, "flight", axis);
     ASSERT_NE(a, nullptr);
