@@ -160,14 +160,15 @@ MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& resu
   study.input = primary.input;
   const IdentInput input = ParseIdentInput(study.input);
 
-  // The truth at each TAV level, seen from the identification input.
+  // The truth at each TAV level, seen from the identification input: its minimum-phase form (the
+  // generator's own where its A − K C is stable), the model the identified ones can converge to.
   std::map<double, estimation::InnovationForm> truth;
   study.truth_known = true;
   for (const FlightResult* f : complete.front()) {
     if (!f->state_space_truth.alone) study.truth_known = false;
   }
   if (study.truth_known) {
-    for (const FlightResult* f : complete.front()) truth[tav_of(*f)] = TrueModelForInput(f->state_space_truth, input);
+    for (const FlightResult* f : complete.front()) truth[tav_of(*f)] = ReachableModelForInput(f->state_space_truth, input);
     for (double v : study.tav_levels) {
       if (!truth.count(v)) study.truth_known = false;
     }

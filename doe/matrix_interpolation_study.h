@@ -8,7 +8,8 @@
 // estimation::InterpolateMatrices (an entry is linear when its level means differ by more than
 // the threshold, else the mean of every flight), evaluated at every TAV level of the design, and
 // compared — when the state-space component is the only error component — with the true model
-// seen from the identification input (doe::TrueModelForInput) at that TAV, in state-basis-free
+// seen from the identification input in its minimum-phase form (doe::ReachableModelForInput: the
+// stable predictor of the same noise, which the identification converges to) at that TAV, in state-basis-free
 // terms (estimation/subspace/model_comparison.h): |eig A| sorted, relative H2 errors of the input
 // and noise channels, relative frequency-response error. Without that truth only the stability
 // is reported.
@@ -99,7 +100,9 @@ struct InterpolationLevel {
   double mean_predictor_radius = 0.0;  // mean of ρ(A − K C)
   double mean_linear_entries = 0.0;    // entries of A, B, C, K modelled linearly, mean
   bool truth_known = false;
-  double true_predictor_radius = 0.0;  // ρ(A − K C) of the true model (NaN without truth)
+  // ρ(A − K C) of the true model's minimum-phase form (NaN without truth; < 1 by construction:
+  // the generator's own ρ at the thesis' TAV 0.2 is 1.009).
+  double true_predictor_radius = 0.0;
   std::vector<double> eig_abs_true;    // |eig A| of the true model, sorted decreasing
   std::vector<double> eig_abs_mean, eig_abs_rmse;  // of the interpolated A, over the campaigns
   // Over the campaigns where defined (interpolated A stable): median relative errors.

@@ -155,7 +155,7 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
 
   const auto truth_errors = [&](const FlightResult& f, const Series& s) {
     if (!f.state_space_truth.alone) return std::vector<double>{};
-    return PredictorAbsoluteErrors(TrueModelForInput(f.state_space_truth, input), s.u, s.y);
+    return PredictorAbsoluteErrors(ReachableModelForInput(f.state_space_truth, input), s.u, s.y);
   };
 
   // "flight": the model of another flight of the cell on this flight.

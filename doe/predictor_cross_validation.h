@@ -12,8 +12,9 @@
 //     identified one) without the flights of one TAV level, evaluated at that level and run on its
 //     flights, beside the interpolation fitted on every level (in-sample).
 // Each with the error of the true model's predictor on the same flights when the truth is known
-// (the state-space component alone and its A − K C stable; the floor a perfect identification
-// reaches).
+// (the state-space component alone): the predictor of its minimum-phase innovations form
+// (doe::ReachableModelForInput — the generator's own K where its A − K C is stable, the stable
+// spectral factor where not, as at the thesis' TAV 0.2), the floor a perfect identification reaches.
 //
 // The error is E_abs of eq. 3.70 — E_abs(t) = ‖y(t) − ŷ(t)‖₂ — averaged over the flight (response
 // "E_abs"), and per output axis |y_k(t) − ŷ_k(t)| (responses "E_abs_x" … as IdentResult's

@@ -1,5 +1,6 @@
 #include "estimation/subspace/prediction_error_noise_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -41,30 +42,82 @@ Evaluation Evaluate(const StateSpaceModel& model, const Eigen::MatrixXd& K, cons
 // Gauss–Newton normal equations of Σ_t e(t)ᵀ W e(t) at (K, x0): H = Σ Jᵀ W J, g = Σ Jᵀ W e with
 // J(t) = ∂e(t)/∂θ, θ = [vec K (column-major); x̂(0)], from the sensitivity recursion
 // ∂x̂(t+1) = (A − K C) ∂x̂(t) + ∂K e(t) (∂x̂(0) = [0 I] for the x̂(0) part), ∂e(t) = −C ∂x̂(t).
+// With W = L Lᵀ, Jᵀ W J = (Lᵀ J)ᵀ (Lᵀ J) and Jᵀ W e = (Lᵀ J)ᵀ (Lᵀ e): the rows Lᵀ J(t) of a block
+// of samples are gathered and added to H by one symmetric product a block. N, L: the order and
+// the outputs at compile time (3 × 3, the thesis' models, runs on fixed-size matrices), or
+// Eigen::Dynamic. H and g cover θ with x̂(0) always (p = n l + n); its last n rows are 0 when
+// the initial state is not estimated.
+template <int N, int L>
 void NormalEquations(const StateSpaceModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& e,
                      const Eigen::MatrixXd& W, bool with_x0, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  constexpr int P = N == Eigen::Dynamic || L == Eigen::Dynamic ? Eigen::Dynamic : N * L + N;
   const Eigen::Index n = model.Order();
   const Eigen::Index l = model.Outputs();
-  const Eigen::Index p = n * l + (with_x0 ? n : 0);
-  const Eigen::MatrixXd a_bar = model.A - K * model.C;
-  Eigen::MatrixXd sens = Eigen::MatrixXd::Zero(n, p);
+  const Eigen::Index p = n * l + n;
+  const Eigen::Matrix<double, N, N> a_bar = model.A - K * model.C;
+  const Eigen::Matrix<double, L, N> c = model.C;
+  const Eigen::Matrix<double, L, L> lt = W.llt().matrixL().transpose();
+  Eigen::Matrix<double, N, P> sens = Eigen::Matrix<double, N, P>::Zero(n, p);
   if (with_x0) sens.rightCols(n).setIdentity();
-  // W = L Lᵀ: Jᵀ W J = (Jᵀ L)(Jᵀ L)ᵀ, a symmetric rank-l update a sample.
-  const Eigen::MatrixXd w_factor = W.llt().matrixL();
-  Eigen::MatrixXd next(n, p), jac(l, p), wj(l, p), jl(p, l);
+  Eigen::Matrix<double, N, P> next(n, p);
+  constexpr Eigen::Index kBlock = 64;  // samples a block
+  Eigen::MatrixXd rows(kBlock * l, p);  // Lᵀ J(t), l rows a sample
+  Eigen::VectorXd weighted(kBlock * l);  // Lᵀ e(t)
   H = Eigen::MatrixXd::Zero(p, p);
   g = Eigen::VectorXd::Zero(p);
-  for (Eigen::Index t = 0; t < e.rows(); ++t) {
-    jac.noalias() = -model.C * sens;
-    wj.noalias() = W * jac;
-    jl.noalias() = jac.transpose() * w_factor;
-    H.selfadjointView<Eigen::Lower>().rankUpdate(jl, 1.0);
-    g.noalias() += wj.transpose() * e.row(t).transpose();
-    next.noalias() = a_bar * sens;
-    for (Eigen::Index j = 0; j < l; ++j) next.block(0, j * n, n, n).diagonal().array() += e(t, j);
-    sens.swap(next);
+  const Eigen::Index T = e.rows();
+  for (Eigen::Index t0 = 0; t0 < T; t0 += kBlock) {
+    const Eigen::Index count = std::min(kBlock, T - t0);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const Eigen::Index t = t0 + k;
+      const Eigen::Matrix<double, L, 1> et = e.row(t).transpose();
+      rows.middleRows(k * l, l).noalias() = -(lt * c) * sens;
+      weighted.segment(k * l, l).noalias() = lt * et;
+      next.noalias() = a_bar * sens;
+      for (Eigen::Index j = 0; j < l; ++j) next.block(0, j * n, n, n).diagonal().array() += et[j];
+      sens = next;
+    }
+    const auto block = rows.topRows(count * l);
+    H.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose(), 1.0);
+    g.noalias() += block.transpose() * weighted.head(count * l);
   }
   H = H.selfadjointView<Eigen::Lower>();
+  if (!with_x0) {
+    H.conservativeResize(n * l, n * l);
+    g.conservativeResize(n * l);
+  }
+}
+
+template <int N, int L>
+Eigen::MatrixXd PredictionErrors(const StateSpaceModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& u,
+                                 const Eigen::MatrixXd& y, const Eigen::VectorXd& x0) {
+  const Eigen::Matrix<double, N, N> a = model.A;
+  const Eigen::Matrix<double, N, Eigen::Dynamic> b = model.B;
+  const Eigen::Matrix<double, L, N> c = model.C;
+  const Eigen::Matrix<double, L, Eigen::Dynamic> d = model.D;
+  const Eigen::Matrix<double, N, L> k = K;
+  const bool feedthrough = !model.D.isZero(0.0);
+  Eigen::MatrixXd e(y.rows(), y.cols());
+  Eigen::Matrix<double, N, 1> x = x0;
+  Eigen::Matrix<double, L, 1> et(y.cols());
+  for (Eigen::Index t = 0; t < y.rows(); ++t) {
+    et.noalias() = y.row(t).transpose() - c * x;
+    if (feedthrough) et.noalias() -= d * u.row(t).transpose();
+    e.row(t) = et.transpose();
+    x = a * x + b * u.row(t).transpose() + k * et;
+  }
+  return e;
+}
+
+bool ThesisSized(const StateSpaceModel& model) { return model.Order() == 3 && model.Outputs() == 3; }
+
+void NormalEquationsOf(const StateSpaceModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& e,
+                       const Eigen::MatrixXd& W, bool with_x0, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  if (ThesisSized(model)) {
+    NormalEquations<3, 3>(model, K, e, W, with_x0, H, g);
+  } else {
+    NormalEquations<Eigen::Dynamic, Eigen::Dynamic>(model, K, e, W, with_x0, H, g);
+  }
 }
 
 void Unpack(const Eigen::VectorXd& theta, Eigen::Index n, Eigen::Index l, bool with_x0, Eigen::MatrixXd& K,
@@ -87,15 +140,8 @@ Eigen::MatrixXd OneStepPredictionErrors(const StateSpaceModel& model, const Eige
         << ") do not fit a model of order " << n << " with " << model.Inputs() << " inputs and " << l << " outputs";
     throw std::invalid_argument(msg.str());
   }
-  Eigen::MatrixXd e(y.rows(), l);
-  Eigen::VectorXd x = x0;
-  Eigen::VectorXd et(l);
-  for (Eigen::Index t = 0; t < y.rows(); ++t) {
-    et.noalias() = y.row(t).transpose() - model.C * x - model.D * u.row(t).transpose();
-    e.row(t) = et.transpose();
-    x = model.A * x + model.B * u.row(t).transpose() + K * et;
-  }
-  return e;
+  return ThesisSized(model) ? PredictionErrors<3, 3>(model, K, u, y, x0)
+                            : PredictionErrors<Eigen::Dynamic, Eigen::Dynamic>(model, K, u, y, x0);
 }
 
 PredictionErrorNoiseModel FitNoiseModelByPredictionError(const StateSpaceModel& model, const Eigen::MatrixXd& u,
@@ -166,7 +212,7 @@ PredictionErrorNoiseModel FitNoiseModelByPredictionError(const StateSpaceModel& 
   for (int it = 0; it < options.max_iterations;) {
     if (refresh) {
       const Eigen::MatrixXd W = current.sigma.llt().solve(Eigen::MatrixXd::Identity(l, l));
-      NormalEquations(model, best.K, current.e, W, with_x0, H, g);
+      NormalEquationsOf(model, best.K, current.e, W, with_x0, H, g);
       refresh = false;
     }
     // Levenberg–Marquardt: (H + λ diag H) δ = −g, the diagonal floored so that a parameter the

@@ -1,12 +1,15 @@
 #include "estimation/subspace/residual_tests.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/QR>
+#include <Eigen/Eigenvalues>
 #include <boost/math/distributions/chi_squared.hpp>
+
+#include "estimation/subspace/block_hankel.h"
 
 namespace vodoe::estimation {
 
@@ -51,25 +54,46 @@ ResidualTests TestResiduals(const Eigen::MatrixXd& e, const Eigen::MatrixXd& u, 
   }
   if (m == 0) return rt;
 
-  // Rows t = h .. T-1: e(t) against [u(t-1) … u(t-h)], every column centred.
+  // Rows t = h .. T-1: e(t) against [u(t-1) … u(t-h)] and a constant (the columns' means), by
+  // the normal equations: the Gram matrix of the lagged inputs is that of their block-Hankel
+  // matrix (block row b holds u(b .. b+rows-1), i.e. lag h − b), which BlockHankelGram sums in
+  // O(h m² T) instead of the O(T (h m)²) of a QR of the regressors.
   const Eigen::Index rows = T - lags;
-  Eigen::MatrixXd phi(rows, m * lags);
-  for (int k = 1; k <= lags; ++k) phi.middleCols((k - 1) * m, m) = u.middleRows(lags - k, rows);
-  phi.rowwise() -= phi.colwise().mean();
+  const Eigen::Index p = m * lags;
+  const RowMajorMatrixXd signal = u;
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(p + 1, p + 1);
+  gram.topLeftCorner(p, p) = BlockHankelGram(signal, lags, rows);
+  Eigen::VectorXd sums(p);
+  for (Eigen::Index b = 0; b < lags; ++b) sums.segment(b * m, m) = u.middleRows(b, rows).colwise().sum().transpose();
+  gram.topRightCorner(p, 1) = sums;
+  gram.bottomLeftCorner(1, p) = sums.transpose();
+  gram(p, p) = static_cast<double>(rows);
+  // Unit diagonal, so that the rank threshold reads as a share of each regressor's own size.
+  const Eigen::VectorXd scale = gram.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * gram * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
   // Smooth inputs make the lagged columns nearly dependent (a sum of q sinusoids spans 2q
-  // dimensions whatever the lags): the rank is read off the pivoted QR with a threshold, and the
-  // fit is the projection onto the first `rank` Householder directions (ColPivHouseholderQR's
-  // solve would use every pivot above rounding, fitting noise directions).
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
-  qr.setThreshold(1e-10);
-  const Eigen::Index rank_cols = qr.rank();
-  const double rank = static_cast<double>(rank_cols);
-  const Eigen::MatrixXd basis = qr.householderQ() * Eigen::MatrixXd::Identity(rows, rank_cols);
+  // dimensions whatever the lags): directions of the scaled Gram matrix below 1e-10 of its
+  // largest eigenvalue are left out, and the degrees of freedom are the directions kept.
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  const double cutoff = 1e-10 * lambda.maxCoeff();
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i <= p; ++i) kept += lambda[i] > cutoff;
+  const double rank = static_cast<double>(kept - 1);  // less the constant
   for (Eigen::Index j = 0; j < l; ++j) {
     const Eigen::VectorXd target = e.col(j).tail(rows).array() - e.col(j).tail(rows).mean();
     const double total = target.squaredNorm();
-    if (!(total > 0.0) || rank == 0.0) continue;
-    const double r2 = (basis.transpose() * target).squaredNorm() / total;
+    if (!(total > 0.0) || rank <= 0.0) continue;
+    Eigen::VectorXd b(p + 1);
+    for (Eigen::Index k = 0; k < lags; ++k) b.segment(k * m, m) = u.middleRows(k, rows).transpose() * target;
+    b[p] = 0.0;  // the centred target against the constant
+    // ‖projection‖² = bᵀ G⁺ b over the kept directions.
+    const Eigen::VectorXd c = eig.eigenvectors().transpose() * scale.cwiseProduct(b);
+    double fitted = 0.0;
+    for (Eigen::Index i = 0; i <= p; ++i) {
+      if (lambda[i] > cutoff) fitted += c[i] * c[i] / lambda[i];
+    }
+    const double r2 = std::min(fitted / total, 1.0);
     rt.cross_statistic[j] = static_cast<double>(rows) * r2;
     rt.cross_df[j] = rank;
     rt.cross_p[j] = ChiSquaredUpperTail(rt.cross_statistic[j], rank);

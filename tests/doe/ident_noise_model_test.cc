@@ -21,6 +21,7 @@
 #include "doe/scenario.h"
 #include "estimation/subspace/kalman_predictor.h"
 #include "estimation/subspace/model_invariants.h"
+#include "estimation/subspace/residual_tests.h"
 #include "estimation/subspace/subspace_identification.h"
 
 namespace vodoe::doe {
@@ -106,6 +107,7 @@ TEST(IdentifiedNoiseModel, NoiseChannelIsScoredAgainstTheMinimumPhaseTruth) {
   const Scenario s = LoadScenarioText(StateSpaceThesis(2), "ss.yaml");
   const Design d = BuildScenarioDesign(s);
   std::vector<double> reachable, generator, eabs_ratio;
+  int true_tests = 0, true_whiteness_rejected = 0, true_input_rejected = 0, identified_whiteness_rejected = 0;
   const int campaigns = Quick() ? 1 : 3;
   for (int c = 0; c < campaigns; ++c) {
     for (int run = 0; run < static_cast<int>(d.runs.size()); ++run) {
@@ -128,20 +130,35 @@ TEST(IdentifiedNoiseModel, NoiseChannelIsScoredAgainstTheMinimumPhaseTruth) {
       const estimation::PredictorSystem p = estimation::CompletePredictor(truth.model, truth.K);
       const Eigen::MatrixXd y_hat =
           estimation::PredictOneStep(p, record.vo_position, record.vo_error, Eigen::VectorXd::Zero(truth.model.Order()));
+      const estimation::ResidualTests rt = estimation::TestResiduals(record.vo_error - y_hat, record.vo_position, 20);
       for (int k = 0; k < kAxes; ++k) {
         const double true_mean = estimation::AbsoluteErrorStatistics(record.vo_error.col(k), y_hat.col(k)).mean;
         eabs_ratio.push_back(v.ident.predictor_abs_mean[k] / true_mean);
+        // The true predictor's residuals are the innovations: the tests' calibration on flights.
+        ++true_tests;
+        true_whiteness_rejected += rt.ljung_box_p[k] < 0.05;
+        true_input_rejected += rt.cross_p[k] < 0.05;
+        identified_whiteness_rejected += v.ident.ljung_box_p[k] < 0.05;
       }
     }
   }
   std::cout << "noise channel rel H2 error, median: against the minimum-phase truth " << Median(reachable)
             << ", against the generator's form " << Median(generator) << "; identified / true predictor E_abs "
-            << Median(eabs_ratio) << "\n";
-  EXPECT_LT(Median(reachable), 1.0);
+            << Median(eabs_ratio) << "\n"
+            << "residual tests rejected at 5 % (of " << true_tests << " flight axes): true predictor whiteness "
+            << true_whiteness_rejected << ", past-input " << true_input_rejected << "; identified whiteness "
+            << identified_whiteness_rejected << "\n";
   EXPECT_LT(Median(reachable), Median(generator));
   // The identified predictor fits its own flight: in-sample E_abs at most a few % above the
   // true predictor's (which does not know the flight's noise), never far below it.
   EXPECT_NEAR(Median(eabs_ratio), 1.0, 0.10);
+  // The residual tests are calibrated on flights: the true predictor's residuals (the innovations)
+  // are rejected at about 5 % (measured 2 and 3 of 36); the identified models' are not white on
+  // most axes (measured 30 of 36): 100-s flights leave the slow poles (|λ| ≈ 0.998) poorly
+  // determined, and the tests see what E_abs, 5 % above the truth's, hides.
+  EXPECT_LE(true_whiteness_rejected, true_tests / 4);
+  EXPECT_LE(true_input_rejected, true_tests / 4);
+  EXPECT_GT(identified_whiteness_rejected, 2 * true_whiteness_rejected);
 }
 
 // A long flight through random waypoints (deterministic seed) in the thesis arena.

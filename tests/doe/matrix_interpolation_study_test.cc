@@ -141,10 +141,11 @@ TEST(MatrixInterpolationStudy, StabilityRateWithThesisNoiseEqualsADirectCount) {
     EXPECT_GE(l->predictor_stable_rate, 0.0);
     EXPECT_LE(l->predictor_stable_rate, 1.0);
     EXPECT_DOUBLE_EQ(l->predictor_stable_rate, static_cast<double>(stable[level]) / built[level]);
-    // The truth's own predictor: the thesis' A − K C is unstable at TAV 0.2 and stable at 0.6.
-    EXPECT_GT(l->true_predictor_radius, level == 0.2 ? 1.0 : 0.0);
-    if (level == 0.6) {
-      EXPECT_LT(l->true_predictor_radius, 1.0);
+    // The truth's predictor is that of its minimum-phase form: stable at both levels, although
+    // the generator's own A − K C is unstable at TAV 0.2 (ρ = 1.009, reflected to ≈ 1/1.009).
+    EXPECT_LT(l->true_predictor_radius, 1.0) << level;
+    if (level == 0.2) {
+      EXPECT_GT(l->true_predictor_radius, 0.98);
     }
     const InterpolationLevel* o = Find(s, "output", level, false);
     ASSERT_NE(o, nullptr);
