@@ -230,23 +230,79 @@ double QuasiAicc(double chi2, double c_hat, int k, double n) {
   return chi2 / c_hat + 2.0 * k + 2.0 * k * (k + 1.0) / denom;
 }
 
-NoiseFit FitFixed(const Problem& base, NoiseModelKind model, const NoiseFitOptions& options, const AllanResult* allan) {
-  RequireEnoughPoints(model, static_cast<std::size_t>(base.tau.size()));
+Problem ProblemFor(const Problem& base, NoiseModelKind model) {
   Problem p = base;
-  const Eigen::Index n = p.tau.size();
   p.use[kColQ] = model != NoiseModelKind::kNK;
   p.use[kColR] = model == NoiseModelKind::kNKGMR;
+  return p;
+}
 
-  // Iteratively reweighted: w = edf / (2 v²), v the measured values first, then the model's.
-  Eigen::VectorXd v = p.avar;
-  ProfilePoint fit;
-  Eigen::VectorXd sqrt_w(n);
+// The model one term smaller: nkgmr → nkgm → nk (nk has none).
+NoiseModelKind NestedModel(NoiseModelKind model) {
+  return model == NoiseModelKind::kNKGMR ? NoiseModelKind::kNKGM : NoiseModelKind::kNK;
+}
+
+// A reweighted fit: the solution at the last pass and the weights it was fitted with.
+struct WeightedFit {
+  ProfilePoint point;
+  Eigen::VectorXd sqrt_w;
+  double chi2 = std::numeric_limits<double>::infinity();  // Σ w_i (σ̂²_i − σ²(τ_i))², the reported χ²
+};
+
+// Iteratively reweighted: w = edf / (2 v²), v = `start` first (the measured values, or a smaller
+// model's), then the model's of the previous pass.
+WeightedFit Reweighted(const Problem& p, Eigen::VectorXd v, const NoiseFitOptions& options) {
+  WeightedFit f;
   for (int pass = 0; pass < std::max(1, options.reweight_passes); ++pass) {
-    sqrt_w = (p.edf.array() / 2.0).sqrt() / v.array();
-    fit = Profile(p, sqrt_w, options.t_b_grid_points);
-    const Eigen::VectorXd model_values = Basis(p, fit.t_b) * fit.solution.theta;
+    f.sqrt_w = (p.edf.array() / 2.0).sqrt() / v.array();
+    f.point = Profile(p, f.sqrt_w, options.t_b_grid_points);
+    const Eigen::VectorXd model_values = Basis(p, f.point.t_b) * f.point.solution.theta;
     v = model_values.cwiseMax(1e-3 * p.avar);  // guard: never a zero weight denominator
   }
+  f.chi2 = f.sqrt_w.cwiseProduct(p.avar - Basis(p, f.point.t_b) * f.point.solution.theta).squaredNorm();
+  return f;
+}
+
+// The fit of `model` that never fits worse than the model it contains: the reweighted fit from
+// the data; where its χ² is above the nested model's (`nested`, fitted the same way), the fit
+// started from the nested model's solution, and else the nested model's own fit (its extra term at
+// zero, so exactly its χ²). The reweighting makes each model's χ² a sum with its own weights, so a
+// larger model fitted from the data alone can end above the smaller one (T_B stuck at the edge of
+// the τ range, as on real VIO errors, issue 21). nk has no nested model (`nested` null).
+WeightedFit NestedFit(const Problem& base, NoiseModelKind model, const WeightedFit* nested,
+                      const NoiseFitOptions& options) {
+  const Problem p = ProblemFor(base, model);
+  WeightedFit best = Reweighted(p, p.avar, options);
+  if (nested == nullptr || !(best.chi2 > nested->chi2)) return best;
+  const Problem q = ProblemFor(base, NestedModel(model));
+  const Eigen::VectorXd nested_values = Basis(q, nested->point.t_b) * nested->point.solution.theta;
+  WeightedFit from_nested = Reweighted(p, nested_values.cwiseMax(1e-3 * p.avar), options);
+  if (from_nested.chi2 < best.chi2) best = std::move(from_nested);
+  if (nested->chi2 < best.chi2) {
+    best = *nested;
+    // nk inside nkgm: Q_B = 0, and T_B, which then has no meaning, at the edge of the τ range.
+    if (!q.use[kColQ]) best.point.t_b = p.tau.maxCoeff();
+  }
+  return best;
+}
+
+// The chain nk, nkgm, nkgmr up to `model`, each nested in the next.
+WeightedFit ChainedFit(const Problem& base, NoiseModelKind model, const NoiseFitOptions& options) {
+  WeightedFit fit = NestedFit(base, NoiseModelKind::kNK, nullptr, options);
+  for (NoiseModelKind m : {NoiseModelKind::kNKGM, NoiseModelKind::kNKGMR}) {
+    if (ParameterCount(m) > ParameterCount(model)) break;
+    fit = NestedFit(base, m, &fit, options);
+  }
+  return fit;
+}
+
+// The NoiseFit of `model` from its weighted fit: terms, bounds, standard errors, χ², misfit, AICc.
+NoiseFit Describe(const Problem& base, NoiseModelKind model, const WeightedFit& weighted, const NoiseFitOptions& options,
+                  const AllanResult* allan) {
+  const Problem p = ProblemFor(base, model);
+  const Eigen::Index n = p.tau.size();
+  const ProfilePoint& fit = weighted.point;
+  const Eigen::VectorXd& sqrt_w = weighted.sqrt_w;
 
   NoiseFit out;
   out.model = model;
@@ -350,12 +406,19 @@ NoiseFit FitFixed(const Problem& base, NoiseModelKind model, const NoiseFitOptio
   return out;
 }
 
+NoiseFit FitFixed(const Problem& base, NoiseModelKind model, const NoiseFitOptions& options, const AllanResult* allan) {
+  RequireEnoughPoints(model, static_cast<std::size_t>(base.tau.size()));
+  return Describe(base, model, ChainedFit(base, model, options), options, allan);
+}
+
 NoiseFit Fit(const Problem& p, const NoiseFitOptions& options, const AllanResult* allan) {
   if (options.model != NoiseModelKind::kAuto) return FitFixed(p, options.model, options, allan);
   RequireEnoughPoints(NoiseModelKind::kNK, static_cast<std::size_t>(p.tau.size()));
   std::vector<NoiseFit> fits;
   std::vector<NoiseModelScore> scores;
   std::size_t best = 0;
+  WeightedFit chain;  // the candidates fitted in order, each nested in the next
+  bool have_chain = false;
   for (NoiseModelKind m : {NoiseModelKind::kNK, NoiseModelKind::kNKGM, NoiseModelKind::kNKGMR}) {
     NoiseModelScore score;
     score.model = m;
@@ -365,7 +428,9 @@ NoiseFit Fit(const Problem& p, const NoiseFitOptions& options, const AllanResult
       scores.push_back(score);
       continue;
     }
-    NoiseFit f = FitFixed(p, m, options, allan);
+    chain = NestedFit(p, m, have_chain ? &chain : nullptr, options);
+    have_chain = true;
+    NoiseFit f = Describe(p, m, chain, options, allan);
     score.chi2 = f.chi2;
     score.dof = f.dof;
     score.reduced_chi2 = f.reduced_chi2;
@@ -385,8 +450,17 @@ NoiseFit Fit(const Problem& p, const NoiseFitOptions& options, const AllanResult
     const int k = ParameterCount(scores[i].model);
     scores[i].aicc = QuasiAicc(scores[i].chi2, c_hat, k, static_cast<double>(p.tau.size()));
     fits[f].aicc = scores[i].aicc;
-    if (fits[f].aicc < fits[best].aicc) best = f;
     ++f;
+  }
+  // The smallest AICc among the candidates that describe the data; among all only when none does
+  // (the chosen fit is then a misfit and says so). A misfit never wins on AICc alone: AICc ranks
+  // models by their evidence, the misfit test says whether a model can be the data's at all.
+  bool any_fits = false;
+  for (const NoiseFit& f : fits) any_fits = any_fits || !f.misfit;
+  best = fits.size();
+  for (std::size_t f = 0; f < fits.size(); ++f) {
+    if (any_fits && fits[f].misfit) continue;
+    if (best == fits.size() || fits[f].aicc < fits[best].aicc) best = f;
   }
   NoiseFit chosen = std::move(fits[best]);
   chosen.automatic = true;

@@ -39,8 +39,15 @@
 // flagged), while a model that misses the data by 2× over a decade of τ gives reduced χ² of
 // 40–700 there (173 on the EuRoC log of issue 13).
 //
+// Nesting. nk ⊂ nkgm ⊂ nkgmr, and a model never fits worse than the one it contains: where the
+// reweighted fit from the data ends with a higher χ² than the nested model's (each χ² weighs with
+// its own model, so this happens — T_B at the edge of the τ range on real VIO errors), the fit is
+// started again from the nested model's solution, and the nested solution itself (its extra term
+// at 0, at its bound) is kept when still better. So χ²(nkgmr) ≤ χ²(nkgm) ≤ χ²(nk) on every axis.
+//
 // Model choice (NoiseModelKind::kAuto). Every candidate nk, nkgm, nkgmr is fitted and the one of
-// smallest AICc kept. Why AICc: there are 10–20 τ for up to 5 parameters (n/k < 40, where AIC's
+// smallest AICc kept among those that are not a misfit (all of them when every one is, and the
+// chosen fit then says misfit). Why AICc: there are 10–20 τ for up to 5 parameters (n/k < 40, where AIC's
 // bias is not negligible; Hurvich & Tsai, Biometrika 76, 1989; Burnham & Anderson, Model
 // Selection and Multimodel Inference, 2002, §2.4); the candidates are nested, so a likelihood-
 // ratio test would need a chain of tests and a level; BIC's log n penalty is meant for n → ∞
