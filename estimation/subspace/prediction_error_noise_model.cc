@@ -55,13 +55,14 @@ void NormalEquations(const StateSpaceModel& model, const Eigen::MatrixXd& K, con
   const Eigen::Index l = model.Outputs();
   const Eigen::Index p = n * l + n;
   const Eigen::Matrix<double, N, N> a_bar = model.A - K * model.C;
-  const Eigen::Matrix<double, L, N> c = model.C;
   const Eigen::Matrix<double, L, L> lt = W.llt().matrixL().transpose();
+  const Eigen::Matrix<double, L, N> minus_lt_c = -(lt * model.C);  // Lᵀ J(t) = −Lᵀ C ∂x̂(t)
   Eigen::Matrix<double, N, P> sens = Eigen::Matrix<double, N, P>::Zero(n, p);
   if (with_x0) sens.rightCols(n).setIdentity();
   Eigen::Matrix<double, N, P> next(n, p);
   constexpr Eigen::Index kBlock = 64;  // samples a block
-  Eigen::MatrixXd rows(kBlock * l, p);  // Lᵀ J(t), l rows a sample
+  // Lᵀ J(t), l rows a sample, row-major so that a sample's rows are written contiguously.
+  Eigen::Matrix<double, Eigen::Dynamic, P, Eigen::RowMajor> rows(kBlock * l, p);
   Eigen::VectorXd weighted(kBlock * l);  // Lᵀ e(t)
   H = Eigen::MatrixXd::Zero(p, p);
   g = Eigen::VectorXd::Zero(p);
@@ -71,7 +72,7 @@ void NormalEquations(const StateSpaceModel& model, const Eigen::MatrixXd& K, con
     for (Eigen::Index k = 0; k < count; ++k) {
       const Eigen::Index t = t0 + k;
       const Eigen::Matrix<double, L, 1> et = e.row(t).transpose();
-      rows.middleRows(k * l, l).noalias() = -(lt * c) * sens;
+      rows.middleRows(k * l, l).noalias() = minus_lt_c * sens;
       weighted.segment(k * l, l).noalias() = lt * et;
       next.noalias() = a_bar * sens;
       for (Eigen::Index j = 0; j < l; ++j) next.block(0, j * n, n, n).diagonal().array() += et[j];
@@ -88,13 +89,13 @@ void NormalEquations(const StateSpaceModel& model, const Eigen::MatrixXd& K, con
   }
 }
 
-template <int N, int L>
+template <int N, int L, int M = Eigen::Dynamic>
 Eigen::MatrixXd PredictionErrors(const StateSpaceModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& u,
                                  const Eigen::MatrixXd& y, const Eigen::VectorXd& x0) {
   const Eigen::Matrix<double, N, N> a = model.A;
-  const Eigen::Matrix<double, N, Eigen::Dynamic> b = model.B;
+  const Eigen::Matrix<double, N, M> b = model.B;
   const Eigen::Matrix<double, L, N> c = model.C;
-  const Eigen::Matrix<double, L, Eigen::Dynamic> d = model.D;
+  const Eigen::Matrix<double, L, M> d = model.D;
   const Eigen::Matrix<double, N, L> k = K;
   const bool feedthrough = !model.D.isZero(0.0);
   Eigen::MatrixXd e(y.rows(), y.cols());
@@ -140,8 +141,10 @@ Eigen::MatrixXd OneStepPredictionErrors(const StateSpaceModel& model, const Eige
         << ") do not fit a model of order " << n << " with " << model.Inputs() << " inputs and " << l << " outputs";
     throw std::invalid_argument(msg.str());
   }
-  return ThesisSized(model) ? PredictionErrors<3, 3>(model, K, u, y, x0)
-                            : PredictionErrors<Eigen::Dynamic, Eigen::Dynamic>(model, K, u, y, x0);
+  if (ThesisSized(model)) {
+    return model.Inputs() == 3 ? PredictionErrors<3, 3, 3>(model, K, u, y, x0) : PredictionErrors<3, 3>(model, K, u, y, x0);
+  }
+  return PredictionErrors<Eigen::Dynamic, Eigen::Dynamic>(model, K, u, y, x0);
 }
 
 PredictionErrorNoiseModel FitNoiseModelByPredictionError(const StateSpaceModel& model, const Eigen::MatrixXd& u,

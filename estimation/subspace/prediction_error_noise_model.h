@@ -36,9 +36,9 @@ namespace vodoe::estimation {
 struct PredictionErrorOptions {
   // Gauss–Newton steps at most; each costs one pass over the data of O(T n² l (n + 1)).
   int max_iterations = 100;
-  // Stop when a step lowers log det Σ by less than this (log det is scale-free: 1e-10 is a
-  // relative change of the likelihood's determinant of 1e-10).
-  double log_det_tolerance = 1e-10;
+  // Stop when a step lowers log det Σ by less than this (log det is scale-free: 1e-9 is a
+  // relative change of det Σ of 1e-9; Σe then changes in its 9th digit).
+  double log_det_tolerance = 1e-9;
   // Largest ρ(A − K C) a step may reach: the predictor must stay stable, and a pole at 1 would
   // make the initial state's effect last for ever.
   double max_spectral_radius = 0.9999;
