@@ -103,7 +103,7 @@ def one_flight(job):
     try:
         a, c, _ = peer.po_moesp(u, y, ORDER, BLOCK_ROWS)
         b, x0 = peer.b_and_x0(a, c, u, y)
-        k, xh0, sigma, eps, _ = peer.fit_noise_model(a, b, c, u, y, x0)
+        k, xh0, sigma, eps, _ = peer.fit_noise_model_multistart(a, b, c, u, y, x0)
         row["trace_sigma_peer"] = float(np.trace(sigma))
         row["rel_h2_noise_mp_peer"] = peer.rel_h2((a, b, c, k, sigma), mp, "noise")
         row["e_abs_mm_peer"] = mean_abs_mm(eps)

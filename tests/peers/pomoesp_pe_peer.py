@@ -26,7 +26,10 @@ Model (innovation form, no feedthrough):
    W = V(theta_prev)^-1 (scipy.optimize.least_squares, trust-region reflective, analytic Jacobian
    from the sensitivity recursions d xh / d theta), then W updated, until V stops changing; at the
    fixed point the gradient of log det V vanishes (it equals that of the weighted trace with
-   W = V^-1). Started from K = 0 (the output-error predictor, stable when A is). Sigma_e = V at the
+   W = V^-1). Started from three gains — K = 0 (the output-error predictor, when A is stable),
+   K = A C^+ / 2 and K = A C^+ (A - K C = A (I - C^+ C) / 2 and 0 for an invertible C: stable) — and
+   the fit of smallest det V kept: from K = 0 alone, a pole of A near 1 (0.9994) can stall the fit
+   on the stability boundary rho(A - K C) -> 1 (2 of 208 study flights). Sigma_e = V at the
    optimum (the residuals' own covariance, divisor N).
 4. E_abs of the steady-state predictor (thesis eq. 3.70) run over the whole flight from xh0:
    per axis the mean and sd (divisor N-1) of |y_i - yh_i|, and of the norm ||y - yh||_2.
@@ -184,12 +187,13 @@ def unpack(theta, n, l):
     return k, theta[n * l:]
 
 
-def fit_noise_model(a, b, c, u, y, x0_init, max_outer=60, tol=1e-10):
+def fit_noise_model(a, b, c, u, y, x0_init, k_init=None, max_outer=60, tol=1e-10):
     n = a.shape[0]
     l = c.shape[0]
     N = u.shape[0]
-    theta = np.concatenate([np.zeros(n * l), x0_init])
-    eps, _ = predictor_residuals(a, b, c, np.zeros((n, l)), x0_init, u, y, False)
+    k_init = np.zeros((n, l)) if k_init is None else k_init
+    theta = np.concatenate([k_init.T.reshape(n * l), x0_init])
+    eps, _ = predictor_residuals(a, b, c, k_init, x0_init, u, y, False)
     v = eps.T @ eps / N
     history = []
     cache = {}
@@ -237,6 +241,24 @@ def fit_noise_model(a, b, c, u, y, x0_init, max_outer=60, tol=1e-10):
     grad = 2.0 / N * np.einsum("ti,ij,tjp->p", eps, np.linalg.inv(v), deps)
     return k, xh0, v, eps, {"outer_iterations": len(history), "log_det_history": history,
                             "gradient_norm": float(np.linalg.norm(grad))}
+
+
+def fit_noise_model_multistart(a, b, c, u, y, x0_init):
+    """fit_noise_model from K = 0 (when A is stable), A C^+ / 2 and A C^+; the smallest log det V."""
+    deadbeat = a @ np.linalg.pinv(c)
+    starts = [("zero", np.zeros_like(deadbeat)), ("half_deadbeat", 0.5 * deadbeat), ("deadbeat", deadbeat)]
+    best = None
+    for name, k0 in starts:
+        if np.max(np.abs(np.linalg.eigvals(a - k0 @ c))) >= 1.0:
+            continue
+        k, xh0, v, eps, info = fit_noise_model(a, b, c, u, y, x0_init, k_init=k0)
+        info["start"] = name
+        logdet = np.linalg.slogdet(v)[1]
+        if best is None or logdet < best[0]:
+            best = (logdet, (k, xh0, v, eps, info))
+    if best is None:
+        raise RuntimeError("no stable starting gain")
+    return best[1]
 
 
 # ----------------------------------------------------------------------------- truth and scores
@@ -332,7 +354,7 @@ def main():
 
     a, c, sv = po_moesp(u, y, n, s)
     b, x0 = b_and_x0(a, c, u, y)
-    k, xh0, sigma, eps, info = fit_noise_model(a, b, c, u, y, x0)
+    k, xh0, sigma, eps, info = fit_noise_model_multistart(a, b, c, u, y, x0)
     res_cov = eps.T @ eps / eps.shape[0]
     out = {
         "peer": "tests/peers/pomoesp_pe_peer.py (PO-MOESP, V&V 2007 section 9.6; K, xh0 by prediction error, det criterion)",
