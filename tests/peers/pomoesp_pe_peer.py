@@ -6,23 +6,23 @@ from the method in numpy/scipy, not from vodoe's C++.
 Model (innovation form, no feedthrough):
     x(t+1) = A x(t) + B u(t) + K e(t),   y(t) = C x(t) + e(t),   cov e = Sigma_e.
 
-1. PO-MOESP (Verhaegen & Verdult, Filtering and System Identification, 2007, section 9.6: the
-   innovation model, past inputs and outputs as instrumental variables). With s block rows,
-   the block-Hankel matrices of the past (U_p, Y_p: samples 0..s-1 ahead of each column) and of
+1. PO-MOESP (Verhaegen & Verdult, Filtering and System Identification, 2007, chapter 9: the
+   innovation model identified with past inputs and outputs as instrumental variables). With s
+   block rows, the block-Hankel matrices of the past (U_p, Y_p: samples 0..s-1 ahead of each column) and of
    the future (U_f, Y_f: s..2s-1), the RQ factorisation
         [U_f; Z; Y_f] = [R11 0 0; R21 R22 0; R31 R32 R33] Q,      Z = [U_p; Y_p],
    gives the column space of the extended observability matrix Gamma_s as that of R32 (as the
-   number of columns grows; V&V Lemma 9.7 / eq. 9.62): its first n left singular vectors U_n.
+   number of columns grows): its first n left singular vectors U_n.
    C = U_n(1:l, :), and A from the shift invariance U_n(1:(s-1)l, :) A = U_n(l+1:sl, :) in
-   least squares (V&V eq. 9.x, section 9.2.4.1).
+   least squares (V&V chapter 9).
 2. B and x(0) with D = 0 by linear least squares on the output equation
         y(t) = C A^t x0 + sum_{tau<t} C A^(t-1-tau) B u(tau) + v(t)
-   (V&V section 9.2.4.2), the regressors of vec(B) and x0 obtained by simulating the model with
-   unit parameters.
+   (V&V chapter 9, as for the deterministic model), the regressors of vec(B) and x0 obtained
+   by simulating the model with unit parameters.
 3. The noise model by prediction error with A, B, C fixed: the predictor
         xh(t+1) = (A - K C) xh(t) + B u(t) + K y(t),   eps(t) = y(t) - C xh(t),   xh(0) = xh0,
-   and theta = (vec K, xh0) minimising det((1/N) sum eps eps^T) (V&V section 8.3 / Ljung 1999
-   section 7.3). Solved as iteratively re-weighted Gauss-Newton: minimise sum eps^T W eps with
+   and theta = (vec K, xh0) minimising det((1/N) sum eps eps^T) (the prediction-error method:
+   V&V chapter 8, Ljung, System Identification, 1999, chapter 7). Solved as iteratively re-weighted Gauss-Newton: minimise sum eps^T W eps with
    W = V(theta_prev)^-1 (scipy.optimize.least_squares, trust-region reflective, analytic Jacobian
    from the sensitivity recursions d xh / d theta), then W updated, until V stops changing; at the
    fixed point the gradient of log det V vanishes (it equals that of the weighted trace with
@@ -85,7 +85,7 @@ def block_hankel(w, first, rows, cols):
 # ----------------------------------------------------------------------------- PO-MOESP
 
 def po_moesp(u, y, n, s):
-    """A, C, the singular values of R32 (V&V section 9.6)."""
+    """A, C, the singular values of R32 (PO-MOESP, V&V chapter 9)."""
     N, m = u.shape
     l = y.shape[1]
     cols = N - 2 * s + 1
@@ -141,7 +141,7 @@ class StateFilter:
 
 
 def b_and_x0(a, c, u, y):
-    """B and x(0) by least squares, D = 0 (V&V section 9.2.4.2): y(t) = C A^t x0 + sum C A^(t-1-tau) B u(tau)."""
+    """B and x(0) by least squares, D = 0 (V&V chapter 9): y(t) = C A^t x0 + sum C A^(t-1-tau) B u(tau)."""
     N, m = u.shape
     n = a.shape[0]
     l = c.shape[0]
@@ -357,7 +357,7 @@ def main():
     k, xh0, sigma, eps, info = fit_noise_model_multistart(a, b, c, u, y, x0)
     res_cov = eps.T @ eps / eps.shape[0]
     out = {
-        "peer": "tests/peers/pomoesp_pe_peer.py (PO-MOESP, V&V 2007 section 9.6; K, xh0 by prediction error, det criterion)",
+        "peer": "tests/peers/pomoesp_pe_peer.py (PO-MOESP, V&V 2007 ch. 9; K, xh0 by prediction error, det criterion)",
         "numpy": np.__version__, "scipy": scipy.__version__,
         "data": args.csv, "inputs": in_names, "outputs": out_names, "samples": int(u.shape[0]),
         "order": n, "block_rows": s, "feedthrough": False,
