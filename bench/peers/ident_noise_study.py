@@ -139,7 +139,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default="/tmp/ident_noise_study")
     ap.add_argument("--keep", action="store_true", help="keep every flight's files")
+    ap.add_argument("--summarize", metavar="FLIGHTS_CSV", help="only print the summary of an earlier run's flights.csv")
     args = ap.parse_args()
+    if args.summarize:
+        with open(args.summarize, newline="") as f:
+            rows = list(csv.DictReader(f))
+        print(f"{len(rows)} flights from {args.summarize}")
+        summarize(rows)
+        return
     os.makedirs(os.path.join(args.out, "flights"), exist_ok=True)
     args.slicot = os.path.join(args.out, "slicot_noise_model")
     subprocess.run(["g++", "-O2", "-std=c++17", os.path.join(ROOT, "tests", "peers", "slicot_noise_model.cc"), "-o",
@@ -159,26 +166,50 @@ def main():
         w.writerows(rows)
     print(f"{len(rows)} flights of {args.scenario} ({args.runs} runs x {args.replicates} replicates); "
           f"per-flight figures in {os.path.join(args.out, 'flights.csv')}")
+    summarize(rows)
+
+
+def number(x):
+    if isinstance(x, (int, float)):
+        return float(x)
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return None
+
+
+def summarize(rows):
     print(f"{'quantity':32s} {'n':>4s} {'q05':>11s} {'q25':>11s} {'median':>11s} {'q75':>11s} {'q95':>11s}")
     for col in COLUMNS:
-        vals = np.array([r[col] for r in rows if col in r and r[col] is not None and np.isfinite(r[col])], dtype=float)
-        nan_count = sum(1 for r in rows if col in r and not np.isfinite(r[col]))
+        present = [number(r.get(col)) for r in rows if number(r.get(col)) is not None]
+        vals = np.array([v for v in present if np.isfinite(v)], dtype=float)
+        nan_count = len(present) - vals.size
         if vals.size == 0:
             print(f"{col:32s} {0:4d}")
             continue
         q = np.quantile(vals, [0.05, 0.25, 0.5, 0.75, 0.95])
-        extra = f"  ({nan_count} NaN: unstable)" if nan_count else ""
+        extra = f"  (+{nan_count} NaN: identified A unstable, no H2 norm)" if nan_count else ""
         print(f"{col:32s} {vals.size:4d} " + " ".join(f"{x:11.4g}" for x in q) + extra)
-    for name in ("vodoe", "peer"):
-        a = np.array([r.get(f"rel_h2_noise_mp_{name}", np.nan) for r in rows])
-        print(f"flights without a {name} noise model or with NaN H2: {int(np.sum(~np.isfinite(a)))}")
-    print(f"vodoe noise models marked inconsistent: {sum(1 for r in rows if r.get('vodoe_consistent') is False)}")
-    ratio = np.array([r["trace_sigma_vodoe"] / r["trace_sigma_peer"] for r in rows
-                      if "trace_sigma_vodoe" in r and "trace_sigma_peer" in r])
-    print(f"trace Σe vodoe / peer: median {np.median(ratio):.6f}, range [{ratio.min():.6f}, {ratio.max():.6f}]")
-    ratio = np.array([r["trace_sigma_vodoe"] / r["trace_sigma_slicot_ib01bd"] for r in rows
-                      if "trace_sigma_vodoe" in r and "trace_sigma_slicot_ib01bd" in r])
-    print(f"trace Σe vodoe / SLICOT IB01BD: median {np.median(ratio):.4f}, range [{ratio.min():.4f}, {ratio.max():.4f}]")
+    print(f"flights the peer failed on: {sum(1 for r in rows if r.get('peer_error'))}; "
+          f"vodoe noise models marked inconsistent: {sum(1 for r in rows if str(r.get('vodoe_consistent')) == 'False')}")
+
+    def ratio(a, b):
+        out = []
+        for r in rows:
+            x, y = number(r.get(a)), number(r.get(b))
+            if x is not None and y is not None and np.isfinite(x) and np.isfinite(y) and y != 0:
+                out.append(x / y)
+        return np.array(out)
+
+    for a, b, tol in (("trace_sigma_vodoe", "trace_sigma_peer", 0.05),
+                      ("trace_sigma_vodoe", "trace_sigma_slicot_ib01bd", 0.05),
+                      ("trace_sigma_vodoe", "trace_sigma_slicot_predictor", 0.05),
+                      ("rel_h2_noise_mp_vodoe", "rel_h2_noise_mp_peer", 0.10),
+                      ("e_abs_mm_vodoe", "e_abs_mm_peer", 0.10)):
+        x = ratio(a, b)
+        within = np.mean(np.abs(x - 1.0) <= tol)
+        print(f"{a} / {b}: median {np.median(x):.6f}, range [{x.min():.6f}, {x.max():.6f}], "
+              f"within {100 * tol:.0f} % on {100 * within:.1f} % of {x.size} flights")
 
 
 if __name__ == "__main__":
