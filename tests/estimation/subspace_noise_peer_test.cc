@@ -16,7 +16,7 @@
 //    covariance on the flight (B of IB01CD, D = 0, x̂(0) by least squares) must not have a smaller
 //    determinant than vodoe's Σe (vodoe minimises it with A, B, C fixed, and its A, C are
 //    SLICOT's to rounding). IB01BD's own Σe = C P Cᵀ + Ry is printed, not asserted: on these
-//    flights it is 3–5 times below the generator's innovation variance and below the residual
+//    flights it is 2–5 times below the generator's innovation variance and below the residual
 //    variance of any predictor of the data (see the README), so it is no reference for Σe.
 #include <cmath>
 #include <fstream>
