@@ -7,6 +7,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "estimation/subspace/model_invariants.h"
+
 namespace vodoe::doe {
 namespace {
 
@@ -22,6 +24,66 @@ double TermOf(const estimation::NoiseTerms& t, int term) {
   }
 }
 
+// What one flight gives a row: a value, or the reason it has none.
+enum class Use { kValue, kUnstable, kFailed };
+
+// The (estimate, truth) pairs of one row and its dropped counts, per cell and pooled.
+struct Tally {
+  struct Cell {
+    std::vector<double> estimates, truths;
+    int unstable = 0, failed = 0;
+  };
+  std::map<int, Cell> cells;
+  Cell all;
+
+  void Add(int cell, Use use, double estimate = kNaN, double truth = kNaN) {
+    for (Cell* c : {&cells[cell], &all}) {
+      if (use == Use::kUnstable) {
+        ++c->unstable;
+      } else if (use == Use::kFailed || !std::isfinite(estimate) || !std::isfinite(truth)) {
+        ++c->failed;
+      } else {
+        c->estimates.push_back(estimate);
+        c->truths.push_back(truth);
+      }
+    }
+  }
+
+  // Per cell then pooled; nothing when no flight of known truth was added.
+  void Emit(const std::string& quantity, const std::string& method, const std::string& input,
+            std::vector<BiasRow>& out) const {
+    if (cells.empty()) return;
+    auto add = [&](const Cell& c, int cell) {
+      BiasRow r = SummarizeErrors(c.estimates, c.truths);
+      r.quantity = quantity;
+      r.method = method;
+      r.input = input;
+      r.cell = cell;
+      r.dropped_unstable = c.unstable;
+      r.dropped_failed = c.failed;
+      out.push_back(std::move(r));
+    };
+    for (const auto& [cell, c] : cells) add(c, cell);
+    add(all, -1);
+  }
+};
+
+// An identified model that is not stable, as an innovation form: its A has no H2 norm, and a
+// predictor A − K C that is not stable makes the identification fail (IdentifyFlightModel) —
+// either way no comparison with the truth means what it says. Decided on the matrices, which
+// the results file keeps for failed identifications too.
+bool Unstable(const IdentResult& ident) {
+  const Eigen::MatrixXd& a = ident.A;
+  if (a.rows() == 0 || a.rows() != a.cols() || !a.allFinite()) return false;
+  if (estimation::SpectralRadius(a) >= 1.0) return true;
+  const Eigen::MatrixXd& k = ident.K;
+  const Eigen::MatrixXd& c = ident.C;
+  if (k.rows() != a.rows() || c.cols() != a.rows() || k.cols() != c.rows() || !k.allFinite() || !c.allFinite()) {
+    return false;
+  }
+  return estimation::SpectralRadius(a - k * c) >= 1.0;
+}
+
 }  // namespace
 
 BiasRow SummarizeErrors(const std::vector<double>& estimates, const std::vector<double>& truths) {
@@ -31,17 +93,19 @@ BiasRow SummarizeErrors(const std::vector<double>& estimates, const std::vector<
   }
   BiasRow r;
   r.n = static_cast<int>(estimates.size());
+  std::vector<double> errors(estimates.size());
+  for (std::size_t i = 0; i < estimates.size(); ++i) errors[i] = estimates[i] - truths[i];
+  r.error_quantiles = ComputeSampleQuantiles(errors);
   if (r.n == 0) {
     r.truth = r.mean = r.bias = r.sd = r.rmse = kNaN;
     return r;
   }
   double sum_est = 0.0, sum_truth = 0.0, sum_e = 0.0, sum_e2 = 0.0;
   for (std::size_t i = 0; i < estimates.size(); ++i) {
-    const double e = estimates[i] - truths[i];
     sum_est += estimates[i];
     sum_truth += truths[i];
-    sum_e += e;
-    sum_e2 += e * e;
+    sum_e += errors[i];
+    sum_e2 += errors[i] * errors[i];
   }
   const double n = r.n;
   r.mean = sum_est / n;
@@ -52,10 +116,7 @@ BiasRow SummarizeErrors(const std::vector<double>& estimates, const std::vector<
     r.sd = kNaN;
   } else {
     double ss = 0.0;  // two-pass: the errors can be tiny against their mean
-    for (std::size_t i = 0; i < estimates.size(); ++i) {
-      const double d = estimates[i] - truths[i] - r.bias;
-      ss += d * d;
-    }
+    for (const double e : errors) ss += (e - r.bias) * (e - r.bias);
     r.sd = std::sqrt(ss / (n - 1.0));
   }
   return r;
@@ -67,29 +128,17 @@ std::vector<BiasRow> NoiseTermBias(const CampaignResults& results) {
   std::vector<BiasRow> out;
   for (std::size_t j = 0; j < noise_count; ++j) {
     const int term = static_cast<int>(j / kAxes), axis = static_cast<int>(j % kAxes);
-    std::map<int, std::pair<std::vector<double>, std::vector<double>>> cells;
-    std::vector<double> all_est, all_truth;
+    Tally tally;
     for (const FlightResult& f : results.flights) {
       const AxisNoiseResult& a = f.noise[static_cast<std::size_t>(axis)];
-      if (f.status != "completed" || a.tau.empty() || !a.truth_known) continue;
-      const double est = TermOf(a.fit, term), truth = TermOf(a.truth, term);
-      if (!std::isfinite(est) || !std::isfinite(truth)) continue;
-      auto& [e, t] = cells[f.design_point];
-      e.push_back(est);
-      t.push_back(truth);
-      all_est.push_back(est);
-      all_truth.push_back(truth);
+      if (!a.truth_known) continue;
+      if (f.status != "completed" || a.tau.empty()) {
+        tally.Add(f.design_point, Use::kFailed);
+      } else {
+        tally.Add(f.design_point, Use::kValue, TermOf(a.fit, term), TermOf(a.truth, term));
+      }
     }
-    if (all_est.empty()) continue;
-    auto add = [&](const std::vector<double>& e, const std::vector<double>& t, int cell) {
-      BiasRow r = SummarizeErrors(e, t);
-      r.quantity = names[j];
-      r.method = "allan-fit";
-      r.cell = cell;
-      out.push_back(std::move(r));
-    };
-    for (const auto& [cell, pair] : cells) add(pair.first, pair.second, cell);
-    add(all_est, all_truth, -1);
+    tally.Emit(names[j], "allan-fit", "", out);
   }
   return out;
 }
@@ -103,8 +152,12 @@ std::vector<BiasRow> IdentificationBias(const CampaignResults& results) {
     using Getter = std::function<std::pair<double, double>(const IdentVariant&)>;
     std::vector<std::pair<std::string, Getter>> quantities;
     std::size_t order = 0;
+    std::string method, input;
     for (const FlightResult& f : results.flights) {
-      if (k < f.ident_variants.size()) order = std::max(order, f.ident_variants[k].eig_abs_true.size());
+      if (k >= f.ident_variants.size()) continue;
+      order = std::max(order, f.ident_variants[k].eig_abs_true.size());
+      method = f.ident_variants[k].method;
+      input = f.ident_variants[k].input;
     }
     for (std::size_t i = 0; i < order; ++i) {
       quantities.emplace_back("eig_abs_" + std::to_string(i + 1), [i](const IdentVariant& v) {
@@ -122,34 +175,38 @@ std::vector<BiasRow> IdentificationBias(const CampaignResults& results) {
         return std::make_pair(v.ident.sigma_G_max[a], v.sigma_G_max_true[a]);
       });
     }
-    for (const auto& [name, get] : quantities) {
-      std::map<int, std::pair<std::vector<double>, std::vector<double>>> cells;
-      std::vector<double> all_est, all_truth;
-      std::string method, input;
-      for (const FlightResult& f : results.flights) {
-        if (k >= f.ident_variants.size() || f.status != "completed") continue;
-        const IdentVariant& v = f.ident_variants[k];
-        method = v.method;
-        input = v.input;
-        if (!v.truth_known) continue;
-        const auto [est, truth] = get(v);
-        if (!std::isfinite(est) || !std::isfinite(truth)) continue;
-        cells[f.design_point].first.push_back(est);
-        cells[f.design_point].second.push_back(truth);
-        all_est.push_back(est);
-        all_truth.push_back(truth);
+    // Each flight's use is decided once per variant: an unstable model is left out of every
+    // quantity alike.
+    std::vector<Use> use(results.flights.size(), Use::kFailed);
+    std::vector<bool> known(results.flights.size(), false);
+    for (std::size_t i = 0; i < results.flights.size(); ++i) {
+      const FlightResult& f = results.flights[i];
+      if (k >= f.ident_variants.size()) continue;
+      const IdentVariant& v = f.ident_variants[k];
+      // The truth is known when the state-space component is the whole error (a failed
+      // identification has no comparison, truth_known false, but its flight still counts).
+      if (!f.state_space_truth.alone && !v.truth_known) continue;
+      known[i] = true;
+      if (f.status != "completed") continue;
+      if (Unstable(v.ident)) {
+        use[i] = Use::kUnstable;
+      } else if (v.ident.ok && v.truth_known) {
+        use[i] = Use::kValue;
       }
-      if (all_est.empty()) continue;
-      auto add = [&](const std::vector<double>& e, const std::vector<double>& t, int cell) {
-        BiasRow r = SummarizeErrors(e, t);
-        r.quantity = name;
-        r.method = method;
-        r.input = input;
-        r.cell = cell;
-        out.push_back(std::move(r));
-      };
-      for (const auto& [cell, pair] : cells) add(pair.first, pair.second, cell);
-      add(all_est, all_truth, -1);
+    }
+    for (const auto& [name, get] : quantities) {
+      Tally tally;
+      for (std::size_t i = 0; i < results.flights.size(); ++i) {
+        if (!known[i]) continue;
+        const FlightResult& f = results.flights[i];
+        if (use[i] != Use::kValue) {
+          tally.Add(f.design_point, use[i]);
+          continue;
+        }
+        const auto [est, truth] = get(f.ident_variants[k]);
+        tally.Add(f.design_point, Use::kValue, est, truth);
+      }
+      tally.Emit(name, method, input, out);
     }
   }
   return out;

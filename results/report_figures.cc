@@ -1,6 +1,7 @@
 #include "results/report_figures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -952,11 +953,12 @@ void DrawIdentificationBias(const Context& ctx, ReportFigure& figure) {
   // Scale-free quantities of the pooled rows: the relative errors themselves (their mean and
   // RMSE over the flights), and |bias| / truth of every |eig A|.
   std::vector<std::string> quantities, variants;
-  std::map<std::pair<std::string, std::string>, std::pair<double, double>> value;  // (quantity, variant) → (mean, rmse)
+  // (quantity, variant) → (mean, RMSE, median); the median because the errors are heavy-tailed.
+  std::map<std::pair<std::string, std::string>, std::array<double, 3>> value;
   for (const doe::BiasRow& b : rows) {
     if (b.cell != -1) continue;
     const std::string variant = b.method + ", u = " + (b.input == "true_position" ? "true position" : "VO position");
-    double mean = 0.0, rmse = 0.0;
+    double mean = 0.0, rmse = 0.0, median = 0.0;
     std::string label;
     if (b.quantity == "rel_h2_error" || b.quantity == "rel_h2_noise_error" || b.quantity == "rel_freq_error") {
       label = b.quantity == "rel_h2_error"         ? "rel. H2 error, G"
@@ -964,16 +966,18 @@ void DrawIdentificationBias(const Context& ctx, ReportFigure& figure) {
                                                    : "rel. frequency-response error";
       mean = b.mean;
       rmse = b.rmse;
+      median = b.error_quantiles.median;  // truth 0: the error is the value
     } else if (b.quantity.rfind("eig_abs_", 0) == 0 && b.truth > 0.0) {
       label = "|eig A|_" + b.quantity.substr(8) + " |bias| / truth";
       mean = std::abs(b.bias) / b.truth;
       rmse = b.rmse / b.truth;
+      median = std::abs(b.error_quantiles.median) / b.truth;
     } else {
       continue;
     }
     if (std::find(quantities.begin(), quantities.end(), label) == quantities.end()) quantities.push_back(label);
     if (std::find(variants.begin(), variants.end(), variant) == variants.end()) variants.push_back(variant);
-    value[{label, variant}] = {mean, rmse};
+    value[{label, variant}] = {mean, rmse, median};
   }
   if (quantities.empty()) throw NothingToDraw("no pooled error of the identified models is defined");
   // One block per variant: x = quantity index + a small offset per variant, y = mean and RMSE.
@@ -983,10 +987,13 @@ void DrawIdentificationBias(const Context& ctx, ReportFigure& figure) {
     const double offset = (static_cast<double>(v) - 0.5 * static_cast<double>(variants.size() - 1)) * 0.12;
     for (std::size_t q = 0; q < quantities.size(); ++q) {
       const auto it = value.find({quantities[q], variants[v]});
-      if (it == value.end() || !(it->second.first > 0.0) || !(it->second.second > 0.0)) continue;
-      data << Num(static_cast<double>(q) + offset) << ' ' << Num(it->second.first) << ' ' << Num(it->second.second) << '\n';
-      lo = std::min({lo, it->second.first, it->second.second});
-      hi = std::max({hi, it->second.first, it->second.second});
+      if (it == value.end() || !(it->second[0] > 0.0) || !(it->second[1] > 0.0)) continue;
+      const auto& [mean, rmse, median] = it->second;
+      // A median of exactly 0 (or NaN) has no place on the log axis: "?" leaves that point out.
+      data << Num(static_cast<double>(q) + offset) << ' ' << Num(mean) << ' ' << Num(rmse) << ' '
+           << (median > 0.0 ? Num(median) : std::string("?")) << '\n';
+      lo = std::min({lo, mean, rmse, median > 0.0 ? median : mean});
+      hi = std::max({hi, mean, rmse, median > 0.0 ? median : mean});
     }
     data << "\n\n";
   }
@@ -1002,20 +1009,24 @@ void DrawIdentificationBias(const Context& ctx, ReportFigure& figure) {
              " using 1:2 with points pt 7 ps 1.6 lc rgb \"" + colour + "\" title " +
              GnuplotString(variants[v] + ": mean") + ", \\\n     " + GnuplotString(file) + " index " +
              std::to_string(v) + " using 1:3 with points pt 4 ps 1.6 lw 2 lc rgb \"" + colour + "\" title " +
-             GnuplotString(variants[v] + ": RMSE");
+             GnuplotString(variants[v] + ": RMSE") + ", \\\n     " + GnuplotString(file) + " index " +
+             std::to_string(v) + " using 1:4 with points pt 9 ps 1.6 lc rgb \"" + colour + "\" title " +
+             GnuplotString(variants[v] + ": median");
   }
   const std::string s =
       Preamble(PngPath(ctx, figure.name), std::max(900, 260 + 190 * static_cast<int>(quantities.size())), 560) +
       xtics + ") rotate by -20\nset xrange [-0.6:" + Num(quantities.size() - 0.4) + "]\nset logscale y\nset yrange [" +
       Num(lo / 3.0) + ":" + Num(hi * 3.0) + "]\n" + LogTics("y", lo / 3.0, hi * 3.0) +
-      "set ylabel \"relative error over the flights\"\nset grid ytics\nset key outside bottom center horizontal font \",9\"\n"
+      "set datafile missing \"?\"\nset ylabel \"relative error over the flights\"\nset grid ytics\n"
+      "set key outside bottom center horizontal font \",9\"\n"
       "set title " +
       GnuplotString("Identified models against the generator's dynamics, by method and input") +
       "\nplot " + plots + "\n";
   figure.caption = "Every identified model of the run against the generator's (A, B, C, K) at its flight's TAV, in "
                    "state-basis-free terms, pooled over the cells: the relative H2 norm of G − G_true (input → output) "
                    "and of the noise channel, the largest relative error of the frequency response up to Nyquist, and "
-                   "the relative bias of the sorted |eigenvalues| of A; filled: mean over the flights, open: RMSE. "
+                   "the relative bias of the sorted |eigenvalues| of A; filled circles: mean over the flights, open squares: "
+                   "RMSE, triangles: median (the errors are heavy-tailed; unstable models are left out and counted). "
                    "Per cell and absolute: vodoe export --table bias.";
   Draw(ctx, figure, s);
 }

@@ -45,17 +45,46 @@ std::string IdentificationTruthSection(const doe::CampaignResults& results) {
        "state-basis-free terms: |eig A| sorted decreasing, the relative H2 error of the input channel G and of the "
        "noise channel H = (C(zI−A)⁻¹K + I)Σe^½, the largest relative error of G(e^{jω}) up to Nyquist, and the "
        "characteristics against those of the true matrices. Pooled over cells; the per-cell rows are in "
-       "<code>vodoe export --table bias</code>. The relative errors have truth 0: their mean is the bias.</p>\n"
+       "<code>vodoe export --table bias</code>. The relative errors have truth 0: their mean is the bias. The "
+       "errors are heavy-tailed, so the quantiles of the error (estimate − truth; 5, 25, 50, 75, 95 %, "
+       "Hyndman–Fan type 7 as numpy.percentile) stand beside mean, sd and RMSE. Models dropped: flights whose "
+       "identified A or predictor A − KC is unstable (left out of every row of the method × input), and flights "
+       "that give no value (the flight, its identification or the comparison failed).</p>\n"
     << "<table><tr><th class=\"text\">method</th><th class=\"text\">input</th><th class=\"text\">quantity</th>"
-       "<th>flights</th><th>truth</th><th>mean</th><th>bias</th><th>sd</th><th>RMSE</th></tr>\n";
+       "<th>flights</th><th>truth</th><th>mean</th><th>bias</th><th>sd</th><th>RMSE</th><th>error 5 %</th>"
+       "<th>25 %</th><th>median</th><th>75 %</th><th>95 %</th><th>dropped: unstable</th><th>failed</th></tr>\n";
   std::map<std::pair<std::string, std::string>, double> h2;  // (method, input) -> mean rel_h2_error
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> dropped;  // (method, input) -> (unstable, failed)
   for (const doe::BiasRow& r : rows) {
     if (r.cell >= 0) continue;
+    const doe::SampleQuantiles& q = r.error_quantiles;
     h << "<tr>" << Td(r.method, true) << Td(r.input, true) << Td(r.quantity, true) << Td(std::to_string(r.n))
-      << Td(Num(r.truth)) << Td(Num(r.mean)) << Td(Num(r.bias)) << Td(Num(r.sd)) << Td(Num(r.rmse)) << "</tr>\n";
-    if (r.quantity == "rel_h2_error") h2[{r.method, r.input}] = r.mean;
+      << Td(Num(r.truth)) << Td(Num(r.mean)) << Td(Num(r.bias)) << Td(Num(r.sd)) << Td(Num(r.rmse)) << Td(Num(q.q05))
+      << Td(Num(q.q25)) << Td(Num(q.median)) << Td(Num(q.q75)) << Td(Num(q.q95))
+      << Td(std::to_string(r.dropped_unstable)) << Td(std::to_string(r.dropped_failed)) << "</tr>\n";
+    if (r.quantity == "rel_h2_error") {
+      h2[{r.method, r.input}] = r.mean;
+      dropped[{r.method, r.input}] = {r.dropped_unstable, r.dropped_failed};
+    }
   }
   h << "</table>\n";
+  // Per cell, the models each method × input lost (from its rel_h2_error rows: every quantity of
+  // a variant drops the same unstable models).
+  bool any_dropped = false;
+  for (const auto& [variant, d] : dropped) any_dropped = any_dropped || d.first > 0 || d.second > 0;
+  if (any_dropped) {
+    h << "<p class=\"note\">Models dropped per design cell (0-based), unstable / failed:</p>\n<table><tr>"
+         "<th class=\"text\">method</th><th class=\"text\">input</th><th>cell</th><th>flights used</th>"
+         "<th>unstable</th><th>failed</th></tr>\n";
+    for (const doe::BiasRow& r : rows) {
+      if (r.cell < 0 || r.quantity != "rel_h2_error") continue;
+      h << "<tr>" << Td(r.method, true) << Td(r.input, true) << Td(std::to_string(r.cell)) << Td(std::to_string(r.n))
+        << Td(std::to_string(r.dropped_unstable)) << Td(std::to_string(r.dropped_failed)) << "</tr>\n";
+    }
+    h << "</table>\n";
+  } else {
+    h << "<p class=\"note\">No model was dropped: every flight of known truth gave a stable model.</p>\n";
+  }
   if (!h2.empty()) {
     auto best = h2.begin(), worst = h2.begin();
     for (auto it = h2.begin(); it != h2.end(); ++it) {

@@ -316,15 +316,20 @@ ExportTable ExportAnovaTable(const doe::CampaignResults& results) {
 
 ExportTable ExportBiasTable(const doe::CampaignResults& results) {
   ExportTable t;
-  t.columns = {"quantity", "method", "input", "cell", "truth", "mean", "bias", "sd", "rmse", "n"};
+  t.columns = {"quantity", "method", "input", "cell", "truth", "mean", "bias", "sd", "rmse", "n",
+               "error_q05", "error_q25", "error_median", "error_q75", "error_q95", "dropped_unstable",
+               "dropped_failed"};
   std::vector<doe::BiasRow> rows = doe::NoiseTermBias(results);
   for (doe::BiasRow& b : doe::IdentificationBias(results)) rows.push_back(std::move(b));
   for (const doe::BiasRow& b : rows) {
+    const doe::SampleQuantiles& q = b.error_quantiles;
     t.rows.push_back({ExportCell(b.quantity), ExportCell(b.method),
                       b.input.empty() ? ExportCell(std::monostate{}) : ExportCell(b.input),
                       b.cell < 0 ? ExportCell(std::monostate{}) : ExportCell(static_cast<long long>(b.cell)),
                       Real(b.truth), Real(b.mean), Real(b.bias), Real(b.sd), Real(b.rmse),
-                      ExportCell(static_cast<long long>(b.n))});
+                      ExportCell(static_cast<long long>(b.n)), Real(q.q05), Real(q.q25), Real(q.median), Real(q.q75),
+                      Real(q.q95), ExportCell(static_cast<long long>(b.dropped_unstable)),
+                      ExportCell(static_cast<long long>(b.dropped_failed))});
   }
   return t;
 }

@@ -12,7 +12,11 @@
 //   anova  one row per campaign, response and ANOVA source, then its Error and Total rows:
 //          campaign, response, model ("1way" = main effects, "2way", "full"), transform, source,
 //          ss, df, ms, F, p; responses whose ANOVA could not be computed have no rows.
-//   bias   doe::NoiseTermBias: quantity, method, input, cell, truth, mean, bias, sd, rmse, n.
+//   bias   doe::NoiseTermBias and doe::IdentificationBias: quantity, method, input, cell, truth,
+//          mean, bias, sd, rmse, n, the quantiles of the error (estimate − truth; Hyndman–Fan type 7
+//          as numpy.percentile) error_q05, error_q25, error_median, error_q75, error_q95, and the
+//          flights of known truth left out: dropped_unstable (unstable identified model),
+//          dropped_failed (flight, analysis or identification failed, or no finite value).
 //   models doe::RunModelBuildingStudy (chapter 4 re-run on every campaign, against the
 //          generator's models): per response, yf level and term — truth, mean, bias, rmse,
 //          selected_rate, truth_in_model, mean_when_selected, campaigns; then per response and

@@ -184,6 +184,30 @@ for q in ("N_x", "K_y", "N_z"):
     rows_js = js[(js["quantity"] == q) & js["cell"].isna()]
     check(len(rows_js) == 1, f"bias: JSON pooled row of {q}")
 
+# bias quantiles and dropped counts: every allan-fit row (each cell and pooled) against
+# numpy.percentile (its default, linear = Hyndman-Fan type 7) of fit - truth over the same
+# flights, to the last bit; the flights left out counted from the file, so that
+# n + dropped_unstable + dropped_failed = the flights of the cell whose truth is known.
+design_point = f["flights/design_point"][:]
+quantile_rows = 0
+percent = {"error_q05": 5, "error_q25": 25, "error_median": 50, "error_q75": 75, "error_q95": 95}
+for _, row in csv[csv["method"] == "allan-fit"].iterrows():
+    term, axis = row["quantity"].rsplit("_", 1)
+    a, t = "xyz".index(axis), terms.index(term)
+    cell = None if pd.isna(row["cell"]) else int(row["cell"])
+    mine = [i for i in range(n) if known[i, a] and (cell is None or design_point[i] == cell)]
+    use = [i for i in mine if status[i] == "completed" and counts[i, a] > 0 and np.isfinite(fit[i, a, t])]
+    e = np.array([fit[i, a, t] - truth[i, a, t] for i in use])
+    label = f"bias: {row['quantity']} cell {cell}"
+    check(int(row["n"]) == len(use), f"{label}: n {row['n']}, h5py {len(use)}")
+    check(int(row["dropped_unstable"]) == 0, f"{label}: dropped_unstable of a noise term")
+    check(int(row["dropped_failed"]) == len(mine) - len(use), f"{label}: dropped_failed {row['dropped_failed']}, h5py {len(mine) - len(use)}")
+    for column, p in percent.items():
+        want = np.percentile(e, p) if len(e) else math.nan
+        check(same(row[column], want), f"{label}: {column} {row[column]!r}, numpy {want!r}")
+    quantile_rows += 1
+check(quantile_rows > 0, "bias: no allan-fit rows to compare quantiles on")
+
 # models and cv: the CSV and the JSON hold the same cells; every (prediction) row's truth is a
 # true value the flights of the file were generated with, and every such value has its row.
 for name in ("models", "cv", "interpolation"):
@@ -257,5 +281,5 @@ if failures:
         print(line)
     print(f"{len(failures)} checks failed")
     sys.exit(1)
-print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows, "
+print(f"ok: {n} flights, {compared} per-flight numeric columns, {expected_rows} ANOVA rows, {len(tables['bias'][0])} bias rows ({quantile_rows} quantile rows against numpy), "
       f"{len(models)} model rows, {len(cv)} cv rows, {len(interp)} interpolation rows")

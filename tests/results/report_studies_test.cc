@@ -51,6 +51,24 @@ TEST(IdentificationTruthSection, TabulatesEveryVariantAndNamesTheClosest) {
       << html;
   EXPECT_NE(html.find("4 times as large"), std::string::npos);
   EXPECT_NE(html.find("eig_abs_2"), std::string::npos);
+  EXPECT_NE(html.find("<th>error 5 %</th><th>25 %</th><th>median</th><th>75 %</th><th>95 %</th>"), std::string::npos) << html;
+  EXPECT_NE(html.find("No model was dropped"), std::string::npos) << html;
+}
+
+TEST(IdentificationTruthSection, CountsTheModelsDroppedPerCell) {
+  doe::CampaignResults r = Campaign(2);
+  for (doe::FlightResult& f : r.flights) f.state_space_truth.alone = true;
+  // One failed identification in the flight of the first run of campaign 0 (design point of that run).
+  doe::IdentVariant& v = r.flights[0].ident_variants[0];
+  v.ident.ok = false;
+  v.truth_known = false;
+  const std::string cell = std::to_string(r.flights[0].design_point);
+  const std::string html = IdentificationTruthSection(r);
+  EXPECT_NE(html.find("Models dropped per design cell"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"text\">po-moesp</td><td class=\"text\">vo_position</td><td>" + cell +
+                      "</td><td>1</td><td>0</td><td>1</td>"),
+            std::string::npos)
+      << html;
 }
 
 TEST(TransformSection, RatesUnderEachTransformSideBySide) {
