@@ -161,7 +161,7 @@ TEST_F(TableExportTest, TablesNotYetBuiltAreNamedErrors) {
   EXPECT_THROW(ExportNamedTable(path_, "models"), std::invalid_argument);
   EXPECT_THROW(ExportNamedTable(path_, "cv"), std::invalid_argument);
   EXPECT_THROW(ExportNamedTable(path_, "other"), std::invalid_argument);
-  EXPECT_EQ(ExportNamedTable(path_, "bias").columns.size(), 10u);
+  EXPECT_EQ(ExportNamedTable(path_, "bias").columns.size(), 17u);  // 10, the five error quantiles, the two dropped counts
 }
 
 }  // namespace
