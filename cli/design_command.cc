@@ -71,7 +71,7 @@ nlohmann::json DesignJson(const doe::Scenario& s, const doe::Design& d) {
     nlohmann::json levels = nlohmann::json::object();
     for (std::size_t i = 0; i < d.factors.size(); ++i) levels[d.factors[i].name] = LevelJson(d.factors[i], r.levels[i]);
     runs.push_back({{"run", r.run}, {"std_order", r.std_order}, {"order", r.order}, {"block", r.block},
-                    {"design_point", r.design_point + 1}, {"replicate", r.replicate + 1},
+                    {"design_point", r.design_point}, {"replicate", r.replicate},
                     {"center", r.center}, {"levels", levels}});
   }
   j["runs"] = runs;
@@ -145,8 +145,9 @@ void PrintCsv(const doe::Design& d, std::ostream& out) {
   for (const auto& f : d.factors) out << "," << f.name;
   out << "\n";
   for (const auto& r : d.runs) {
-    out << r.run << "," << r.std_order << "," << r.order << "," << r.block << "," << r.design_point + 1 << ","
-        << r.replicate + 1 << "," << (r.center ? 1 : 0);
+    // Run-sheet numbers 1-based, indices 0-based, as in the results file (README, "Files and indices").
+    out << r.run << "," << r.std_order << "," << r.order << "," << r.block << "," << r.design_point << ","
+        << r.replicate << "," << (r.center ? 1 : 0);
     for (const auto& l : r.levels) out << "," << l.label;
     out << "\n";
   }

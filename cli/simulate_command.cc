@@ -1,11 +1,14 @@
-// `vodoe simulate [SCENARIO] --run K [--replicate R] [--replicates N] [--out FILE.csv|FILE.h5]
-// [--tum DIR] [--threads T] [--format table|json]`: simulates one run of a scenario's design (or N
-// replicates of it) and prints one summary line per flight — duration, samples, tracking RMS,
-// status — plus every coefficient the scenario's non-positive policy changed for that cell.
+// `vodoe simulate [SCENARIO] --run K [--campaign C] [--replicates N] [--out FILE.csv|FILE.h5]
+// [--tum DIR] [--threads T] [--format table|json]`: simulates run K of a scenario's design in
+// campaigns C … C+N−1 — N Monte Carlo replicates, each the very flight `vodoe run` flies as that
+// (campaign, run) (doe::CampaignFlightSpec's stream key; with flight.reuse none) — and prints one
+// summary line per flight — duration, samples, tracking RMS, status — plus every coefficient the
+// scenario's non-positive policy changed for that cell. Run K is the run sheet's 1-based number,
+// the campaign 0-based, as in the results file (README, "Files and indices").
 // --tum DIR writes each flight as the logs a real campaign would have, in the TUM trajectory
 // format ("timestamp tx ty tz qx qy qz qw", what `vodoe analyze` and `vodoe fit` read):
-// DIR/runK_repR_vo.txt (VO position and yaw) and DIR/runK_repR_mocap.txt (MOCAP position and
-// attitude; only when the scenario records MOCAP, flight.record_mocap).
+// DIR/runK_campaignC_vo.txt (VO position and yaw) and DIR/runK_campaignC_mocap.txt (MOCAP position
+// and attitude; only when the scenario records MOCAP, flight.record_mocap).
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +24,7 @@
 #include "cli/progress_line.h"
 #include "doe/design.h"
 #include "doe/campaign_checks.h"
+#include "doe/campaign_runner.h"
 #include "doe/flight_setup.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
@@ -33,9 +37,9 @@ namespace po = boost::program_options;
 namespace vodoe::cli {
 namespace {
 
-std::string Summary(const sim::FlightRecord& r) {
+std::string Summary(const sim::FlightRecord& r, int campaign) {
   std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << r.spec.cell << " replicate " << r.spec.key.replicate + 1 << ": "
+  s << std::fixed << std::setprecision(1) << r.spec.cell << " campaign " << campaign << ": "
     << r.duration << " s, " << r.vo_t.size() << " VO samples, " << r.mocap_t.size() << " MOCAP samples, tracking RMS "
     << std::setprecision(4) << r.tracking_rms << " m (peak " << r.tracking_peak << " m), status "
     << sim::FlightStatusName(r.status);
@@ -43,14 +47,15 @@ std::string Summary(const sim::FlightRecord& r) {
   return s.str();
 }
 
-nlohmann::json SummaryJson(const sim::FlightRecord& r) {
+nlohmann::json SummaryJson(const sim::FlightRecord& r, int campaign) {
   nlohmann::json adjustments = nlohmann::json::array();
   for (const auto& a : r.spec.error.adjustments) {
     adjustments.push_back({{"cell", a.cell}, {"coefficient", a.coefficient}, {"axis", sim::kAxisNames[a.axis]},
                            {"value", a.value}, {"action", a.action}});
   }
   return {{"cell", r.spec.cell},
-          {"replicate", r.spec.key.replicate + 1},
+          {"campaign", campaign},
+          {"stream_replicate", r.spec.key.replicate},
           {"duration", r.duration},
           {"vo_samples", r.vo_t.size()},
           {"mocap_samples", r.mocap_t.size()},
@@ -76,13 +81,12 @@ void WriteTum(const std::string& path, const Eigen::VectorXd& t, const Eigen::Ma
   if (!out.flush()) throw std::runtime_error("Writing the " + what + " log '" + path + "' failed (disk full?).");
 }
 
-void WriteTumLogs(const std::string& dir, int run, const sim::FlightRecord& r) {
+void WriteTumLogs(const std::string& dir, int run, int campaign, const sim::FlightRecord& r) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("Cannot create the directory '" + dir + "' (" + ec.message() + ").");
-  const std::string stem = (std::filesystem::path(dir) / ("run" + std::to_string(run) + "_rep" +
-                                                          std::to_string(r.spec.key.replicate + 1)))
-                               .string();
+  const std::string stem =
+      (std::filesystem::path(dir) / ("run" + std::to_string(run) + "_campaign" + std::to_string(campaign))).string();
   Eigen::Matrix<double, Eigen::Dynamic, 4> yaw(r.vo_t.size(), 4);
   for (Eigen::Index i = 0; i < r.vo_t.size(); ++i) {
     const double half = 0.5 * (i < r.vo_yaw.size() ? r.vo_yaw[i] : 0.0);
@@ -136,8 +140,11 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
                                "campaign)");
   desc.add_options()("scenario", po::value<std::string>()->default_value(""), "scenario YAML file, or embedded:NAME")(
       "run", po::value<int>()->required(), "1-based run of the design (standard order, as 'vodoe design' lists)")(
-      "replicate", po::value<int>()->default_value(1), "1-based replicate of the first flight")(
-      "replicates", po::value<int>()->default_value(1), "number of replicate flights to simulate")(
+      "campaign", po::value<int>()->default_value(0),
+      "0-based campaign of the first flight: the flight vodoe run flies as (campaign, run)")(
+      "replicates", po::value<int>()->default_value(1),
+      "number of Monte Carlo replicates to simulate: campaigns C .. C+N-1, as vodoe run --replicates N")(
+      "replicate", po::value<int>(), "(removed: see --campaign)")(
       "out", po::value<std::string>(), "write the flights to FILE.csv or FILE.h5")(
       "tum", po::value<std::string>(), "also write each flight's VO and MOCAP logs in TUM form into this directory")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over replicates (0: all cores)")(
@@ -149,8 +156,15 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   po::variables_map vm;
   if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
   const OutputFormat format = ParseFormat(vm, formats);
-  const int run = vm["run"].as<int>(), replicate = vm["replicate"].as<int>(), replicates = vm["replicates"].as<int>();
-  if (replicate < 1) throw UsageError("--replicate must be at least 1, not " + std::to_string(replicate));
+  if (vm.count("replicate")) {
+    // Silently reinterpreting a 1-based --replicate as a 0-based campaign would fly another flight.
+    throw UsageError("--replicate R (1-based) is now --campaign C (0-based, the campaign of vodoe run's results): "
+                     "--replicate " + std::to_string(vm["replicate"].as<int>()) + " is --campaign " +
+                     std::to_string(vm["replicate"].as<int>() - 1));
+  }
+  const int run = vm["run"].as<int>(), first_campaign = vm["campaign"].as<int>(),
+            replicates = vm["replicates"].as<int>();
+  if (first_campaign < 0) throw UsageError("--campaign must be at least 0, not " + std::to_string(first_campaign));
   if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
   const int threads = ThreadsOption(vm);
 
@@ -163,26 +177,44 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   const doe::DesignRun& design_run = design.runs[static_cast<std::size_t>(run - 1)];
   const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
   CheckReplicatesFit(scenario, spec, replicates, vm);
+  // The stream keys `vodoe run` gives (campaign, run): campaign · stride + the run's replicate.
+  std::vector<int> campaigns;
+  std::vector<std::uint32_t> keys;
+  for (int c = first_campaign; c < first_campaign + replicates; ++c) {
+    campaigns.push_back(c);
+    keys.push_back(doe::CampaignFlightSpec(scenario, design, {.campaign = c, .run_index = run - 1}).key.replicate);
+  }
   ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =
-      sim::SimulateReplicates(spec, scenario.simulation.flight, replicates, threads, replicate - 1,
-                              [&progress] { progress.Advance(); });
+      sim::SimulateReplicates(spec, scenario.simulation.flight, keys, threads, [&progress] { progress.Advance(); });
   progress.Finish();
+  const std::string scenario_name = scenario.name.empty() ? scenario.source : scenario.name;
+  const results::FlightFileInfo info{.scenario_name = scenario_name,
+                                     .scenario_text = scenario.text,
+                                     .run = run,
+                                     .replicate = design_run.replicate,
+                                     .campaigns = campaigns,
+                                     .mocap_rate_hz = scenario.simulation.flight.mocap.rate,
+                                     .vo_rate_hz = scenario.simulation.flight.vo.rate};
   if (vm.count("out")) {
     const std::string path = vm["out"].as<std::string>();
-    results::WriteFlightFile(path, flights, {.scenario_name = scenario.name, .scenario_text = scenario.text, .run = run});
+    results::WriteFlightFile(path, flights, info);
     // The CSV has no room for the generator's truth: it goes beside it (F.truth.json).
-    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) results::WriteFlightTruthSidecar(path, flights);
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+      results::WriteFlightTruthSidecar(path, flights, info);
+    }
   }
   if (vm.count("tum")) {
-    for (const auto& f : flights) WriteTumLogs(vm["tum"].as<std::string>(), run, f);
+    for (std::size_t i = 0; i < flights.size(); ++i) WriteTumLogs(vm["tum"].as<std::string>(), run, campaigns[i], flights[i]);
   }
   if (format == OutputFormat::kJson) {
     nlohmann::json j;
-    j["scenario"] = scenario.name.empty() ? scenario.source : scenario.name;
+    j["scenario"] = scenario_name;
     j["run"] = run;
+    j["design_point"] = design_run.design_point;
+    j["replicate"] = design_run.replicate;
     j["flights"] = nlohmann::json::array();
-    for (const auto& f : flights) j["flights"].push_back(SummaryJson(f));
+    for (std::size_t i = 0; i < flights.size(); ++i) j["flights"].push_back(SummaryJson(flights[i], campaigns[i]));
     if (vm.count("out")) j["out"] = vm["out"].as<std::string>();
     out << j.dump(2) << "\n";
   } else {
@@ -190,7 +222,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
       out << "note: " << a.cell << ": " << a.coefficient << "_" << sim::kAxisNames[a.axis] << " = " << a.value << ", "
           << a.action << " (non-positive policy)\n";
     }
-    for (const auto& f : flights) out << Summary(f) << "\n";
+    for (std::size_t i = 0; i < flights.size(); ++i) out << Summary(flights[i], campaigns[i]) << "\n";
   }
   int failed = 0;
   for (const auto& f : flights) failed += f.status != sim::FlightStatus::kCompleted;

@@ -31,7 +31,7 @@ constexpr const char* kCharacteristicNames[] = {"dsigma_B", "sigma_G1_max", "sig
 
 std::string FlightName(const FlightResult& flight) {
   if (!flight.name.empty()) return flight.name;
-  return "c" + std::to_string(flight.campaign + 1) + "-r" + std::to_string(flight.run);
+  return "c" + std::to_string(flight.campaign) + "-r" + std::to_string(flight.run);
 }
 
 std::vector<std::string> ResponseNames(estimation::NoiseModelKind model) {

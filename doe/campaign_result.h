@@ -137,7 +137,8 @@ struct FlightResult {
   std::vector<IdentVariant> ident_variants;
 };
 
-// The flight's name, or for a simulated flight "c<campaign>-r<run>" (1-based), e.g. "c1-r3".
+// The flight's name, or for a simulated flight "c<campaign>-r<run>" (campaign 0-based, run the run
+// sheet's 1-based number, as everywhere: README, "Files and indices"), e.g. "c0-r3".
 std::string FlightName(const FlightResult& flight);
 
 // The names of the per-flight responses the campaign ANOVA analyses, in this order:

@@ -56,7 +56,7 @@ estimation::AnovaOptions AnovaOptionsOf(const AnalysisSpec& spec) {
 // Why response `name` is missing for this flight: the part of its analysis that did not run.
 std::string MissingReason(const FlightResult& f, const std::string& name, bool noise_term) {
   std::string why = "the response " + name + " is missing for run " + std::to_string(f.run) + " of campaign " +
-                    std::to_string(f.campaign + 1);
+                    std::to_string(f.campaign);
   if (noise_term) return why + " (" + f.status + ")";
   return why + " (the identification failed: " + f.ident.error + ")";
 }
@@ -102,7 +102,7 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
   const std::uint64_t replicate = static_cast<std::uint64_t>(unit.campaign) * CampaignReplicateStride(design) +
                                   static_cast<std::uint64_t>(run.replicate);
   if (replicate > UINT32_MAX) {
-    throw std::invalid_argument("Campaign " + std::to_string(unit.campaign + 1) +
+    throw std::invalid_argument("Campaign " + std::to_string(unit.campaign) +
                                 " needs a stream replicate beyond 2^32; run fewer campaigns.");
   }
   spec.key.replicate = static_cast<std::uint32_t>(replicate);
@@ -173,11 +173,11 @@ void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRu
       }
     } catch (const std::exception& e) {
       errors[k] = "Run " + std::to_string(design.runs[static_cast<std::size_t>(todo[k].run_index)].run) +
-                  " of campaign " + std::to_string(todo[k].campaign + 1) + ": " + e.what();
+                  " of campaign " + std::to_string(todo[k].campaign) + ": " + e.what();
       stop.store(true);
     } catch (...) {
       errors[k] = "Run " + std::to_string(design.runs[static_cast<std::size_t>(todo[k].run_index)].run) +
-                  " of campaign " + std::to_string(todo[k].campaign + 1) + " failed with an unknown exception.";
+                  " of campaign " + std::to_string(todo[k].campaign) + " failed with an unknown exception.";
       stop.store(true);
     }
   }
@@ -193,7 +193,7 @@ std::vector<FlightResult> RunFlights(const Scenario& scenario, const Design& des
   for (const FlightResult& f : done) {
     if (!have.insert({f.campaign, f.run}).second) {
       throw std::invalid_argument("The finished flights hold run " + std::to_string(f.run) + " of campaign " +
-                                  std::to_string(f.campaign + 1) + " twice.");
+                                  std::to_string(f.campaign) + " twice.");
     }
   }
   std::vector<FlightResult> all = done;
@@ -241,7 +241,7 @@ PooledBoxCox::PooledBoxCox(const Scenario& scenario, const Design& design)
 void PooledBoxCox::Add(const FlightResult& f) {
   const auto it = row_of_run_.find(f.run);
   if (it == row_of_run_.end()) {
-    throw std::invalid_argument("A flight of campaign " + std::to_string(f.campaign + 1) + " names run " +
+    throw std::invalid_argument("A flight of campaign " + std::to_string(f.campaign) + " names run " +
                                 std::to_string(f.run) + ", which the run sheet of " + std::to_string(cells_.size()) +
                                 " runs does not have.");
   }
@@ -285,7 +285,7 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
     rows.resize(design.runs.size(), nullptr);
     const auto it = row_of_run.find(f.run);
     if (it == row_of_run.end()) {
-      throw std::invalid_argument("A flight of campaign " + std::to_string(f.campaign + 1) + " names run " +
+      throw std::invalid_argument("A flight of campaign " + std::to_string(f.campaign) + " names run " +
                                   std::to_string(f.run) + ", which the run sheet of " +
                                   std::to_string(design.runs.size()) + " runs does not have.");
     }
@@ -355,14 +355,14 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
             ra.lambda = lambda[j];
           } catch (const std::invalid_argument& e) {
             ra.error = "no " + estimation::ResponseTransformName(transform) + " transform of " + names[j] +
-                       " in campaign " + std::to_string(campaign + 1) + ": " + e.what();
+                       " in campaign " + std::to_string(campaign) + ": " + e.what();
           }
         }
       }
       if (ra.error.empty() && y.maxCoeff() == y.minCoeff()) {
         // E.g. T_B held at the same bound in every run: F would be 0/0.
         ra.error = "the response " + names[j] + " has the same value in every run of campaign " +
-                   std::to_string(campaign + 1) + "; there is no variation to analyse";
+                   std::to_string(campaign) + "; there is no variation to analyse";
       }
       if (ra.error.empty()) {
         try {

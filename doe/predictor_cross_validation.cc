@@ -148,7 +148,7 @@ PredictorCrossValidation RunPredictorCrossValidation(const CampaignResults& resu
   for (std::size_t i = 0; i < units.size(); ++i) {
     if (!errors[i].empty()) {
       throw std::invalid_argument("The predictor cross-validation could not fly run " + std::to_string(units[i].run_index + 1) +
-                                  " of campaign " + std::to_string(units[i].campaign + 1) + " again: " + errors[i]);
+                                  " of campaign " + std::to_string(units[i].campaign) + " again: " + errors[i]);
     }
   }
   cv.flights_flown = static_cast<int>(units.size());

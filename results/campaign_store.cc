@@ -21,6 +21,7 @@
 #include <hdf5.h>
 
 #include "doe/fractional_factorial.h"
+#include "results/dataset_units.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -82,6 +83,28 @@ class Writer {
 
   const std::string& path() const { return path_; }
 
+  // The design's factors, whose units some datasets of /design carry (results/dataset_units.h).
+  void SetFactors(const doe::Design& d) {
+    factor_names_.clear();
+    factor_units_.clear();
+    for (const doe::Factor& f : d.factors) {
+      factor_names_.push_back(f.name);
+      factor_units_.push_back(f.unit);
+    }
+  }
+  // The units and frame attributes of a dataset just created, from the one schema
+  // (results/dataset_units.h); a dataset the schema does not know gets none, and
+  // tests/cli/file_conventions_check.py, which walks whole files, names it.
+  void Units(hid_t set) const {
+    char name[512];
+    const ssize_t length = H5Iget_name(set, name, sizeof name);
+    if (length <= 0 || static_cast<std::size_t>(length) >= sizeof name) return;
+    const std::optional<DatasetUnits> u = CampaignDatasetUnits(name, factor_names_, factor_units_);
+    if (!u) return;
+    AttrString(set, "units", u->units);
+    if (!u->frame.empty()) AttrString(set, "frame", u->frame);
+  }
+
   [[noreturn]] void Fail(const std::string& what) const {
     throw CampaignFileError("Cannot write the campaign file '" + path_ + "': HDF5 could not " + what + ".");
   }
@@ -107,6 +130,7 @@ class Writer {
                  "Cannot write the campaign file '" + path_ + "': HDF5 could not create the shape of '" + name + "'.");
     Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose, "Cannot write the campaign file '" + path_ + "': HDF5 could not create '" + name + "'.");
+    Units(set.get());
     errno = 0;
     if (Count(dims) > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
       FailWrite("write '" + name + "'");
@@ -148,6 +172,7 @@ class Writer {
 
  private:
   std::string path_;
+  std::vector<std::string> factor_names_, factor_units_;
 };
 
 const char* KindName(doe::FactorKind kind) {
@@ -322,6 +347,7 @@ class RowWriter {
                                             H5P_DEFAULT, H5P_DEFAULT),
                                  H5Dclose, prefix + "create '" + name + "'.")
                         : Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, prefix + "reopen '" + name + "'.");
+    if (first_) w_.Units(set.get());
     Dims count = full;
     count[0] = rows;
     if (Count(count) == 0) return;
@@ -409,7 +435,7 @@ std::array<double, 6> StatValues(const estimation::ErrorStatistics& s) {
 constexpr std::array<const char*, 6> kStatNames = {"rmse", "mean", "median", "std", "min", "max"};
 
 std::string FlightLabel(const doe::FlightResult& f) {
-  return "flight (campaign " + std::to_string(f.campaign + 1) + ", run " + std::to_string(f.run) + ")";
+  return "flight (campaign " + std::to_string(f.campaign) + ", run " + std::to_string(f.run) + ")";
 }
 
 // name, notes, ate_* (N) and the rpe group (N × L) of /flights.
@@ -809,7 +835,7 @@ void WriteAnovaRows(const RowWriter& w, hid_t g, const std::vector<doe::Campaign
   for (std::size_t c = 0; c < anova.size(); ++c) {
     campaign.push_back(anova[c].campaign);
     if (anova[c].responses.size() != nj) {
-      w.Refuse("the ANOVA of campaign " + std::to_string(anova[c].campaign + 1) + " has " +
+      w.Refuse("the ANOVA of campaign " + std::to_string(anova[c].campaign) + " has " +
                std::to_string(anova[c].responses.size()) + " responses, the first campaign " + std::to_string(nj) +
                "; every campaign must analyse the same responses.");
     }
@@ -817,7 +843,7 @@ void WriteAnovaRows(const RowWriter& w, hid_t g, const std::vector<doe::Campaign
       const doe::ResponseAnova& r = anova[c].responses[j];
       if (r.response != responses[j]) {
         w.Refuse("response " + std::to_string(j + 1) + " of the ANOVA of campaign " +
-                 std::to_string(anova[c].campaign + 1) + " is '" + r.response + "', of the first campaign '" +
+                 std::to_string(anova[c].campaign) + " is '" + r.response + "', of the first campaign '" +
                  responses[j] + "'; every campaign must analyse the same responses in the same order.");
       }
       ok.push_back(r.ok ? 1 : 0);
@@ -827,7 +853,7 @@ void WriteAnovaRows(const RowWriter& w, hid_t g, const std::vector<doe::Campaign
         const estimation::AnovaRow& row = r.sources[k];
         if (k >= ns || row.name != sources[k]) {
           w.Refuse("source " + std::to_string(k + 1) + " of the ANOVA of '" + r.response + "' in campaign " +
-                   std::to_string(anova[c].campaign + 1) + " is '" + row.name + "', elsewhere '" +
+                   std::to_string(anova[c].campaign) + " is '" + row.name + "', elsewhere '" +
                    (k < ns ? sources[k] : std::string("none")) + "'; every ANOVA must have the same model terms.");
         }
         const std::size_t at = (c * nj + j) * ns + k;
@@ -1523,9 +1549,9 @@ std::vector<doe::CampaignAnova> ReadAnova(const Reader& r, const std::string& gr
   return out;
 }
 
-// Campaigns are 1-based in every message, as the report and `vodoe run` number them.
+// Campaigns are 0-based in every message, as in the file (README, "Files and indices").
 std::string FlightName(int campaign, int run) {
-  return "(campaign " + std::to_string(campaign + 1) + ", run " + std::to_string(run) + ")";
+  return "(campaign " + std::to_string(campaign) + ", run " + std::to_string(run) + ")";
 }
 
 }  // namespace
@@ -1533,7 +1559,7 @@ std::string FlightName(int campaign, int run) {
 void CampaignFileLayout::Add(const doe::FlightResult& f) {
   for (const doe::AxisNoiseResult& a : f.noise) {
     if (a.adev.size() != a.tau.size() || a.ci_low.size() != a.tau.size() || a.ci_high.size() != a.tau.size()) {
-      throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign + 1) + ", run " +
+      throw CampaignFileError("The Allan deviation of flight (campaign " + std::to_string(f.campaign) + ", run " +
                               std::to_string(f.run) + ") has tau, adev, ci_low, ci_high of different lengths.");
     }
     allan_values += a.tau.size();
@@ -1647,6 +1673,7 @@ CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::Campa
                             (error ? std::strerror(error) : "HDF5 could not create it") + ").");
   }
   s.file.emplace(id, H5Fclose, "");
+  s.w.SetFactors(header.design);
   WriteRootAttributes(s.w, id, header, layout.flights);
   WriteDesign(s.w, id, header.design);
   s.Flush(false);

@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include <hdf5.h>
 
 #include "doe/flight_analysis.h"
+#include "results/dataset_units.h"
 #include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
@@ -32,12 +34,30 @@ Handle Group(hid_t parent, const std::string& name) {
                 "create the group '" + name + "'");
 }
 
+void AttrString(hid_t obj, const char* name, const std::string& v);
+
+// The units and frame attributes of a dataset just created (results/dataset_units.h), by its
+// path below the flight's group: "/campaign_0000/vo/position" → "vo/position".
+void Units(hid_t set) {
+  char path[512];
+  const ssize_t length = H5Iget_name(set, path, sizeof path);
+  if (length <= 0 || static_cast<std::size_t>(length) >= sizeof path) return;
+  const std::string full(path);
+  const std::size_t second = full.find('/', 1);
+  if (second == std::string::npos) return;
+  const std::optional<DatasetUnits> u = FlightFileDatasetUnits(full.substr(second + 1));
+  if (!u) return;
+  AttrString(set, "units", u->units);
+  if (!u->frame.empty()) AttrString(set, "frame", u->frame);
+}
+
 void WriteMatrix(hid_t parent, const std::string& name, const double* row_major, hsize_t rows, hsize_t cols) {
   const hsize_t dims[2] = {rows, cols};
   const int rank = cols == 0 ? 1 : 2;
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create a dataspace for '" + name + "'");
   Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
              H5Dclose, "create the dataset '" + name + "'");
+  Units(set.get());
   if (rows > 0) Check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major), "write '" + name + "'");
 }
 
@@ -90,9 +110,17 @@ void WriteStrings(hid_t parent, const std::string& name, const std::vector<std::
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace for '" + name + "'");
   Handle set(H5Dcreate2(parent, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
              H5Dclose, "create the dataset '" + name + "'");
+  Units(set.get());
   std::vector<const char*> ptrs;
   for (const auto& l : lines) ptrs.push_back(l.c_str());
   if (n > 0) Check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "write '" + name + "'");
+}
+
+void CheckCampaigns(const std::vector<sim::FlightRecord>& flights, const FlightFileInfo& info) {
+  if (info.campaigns.size() != flights.size()) {
+    throw std::invalid_argument("A flight file needs the campaign of every flight: " + std::to_string(flights.size()) +
+                                " flights, " + std::to_string(info.campaigns.size()) + " campaigns.");
+  }
 }
 
 std::string Components(const sim::VoErrorParameters& e) {
@@ -103,11 +131,16 @@ std::string Components(const sim::VoErrorParameters& e) {
   return s;
 }
 
-void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& name) {
+void WriteFlight(hid_t file, const sim::FlightRecord& r, const FlightFileInfo& info, int campaign,
+                 const std::string& name) {
   Handle g = Group(file, name);
+  // The labels of the results file (README, "Files and indices"): run 1-based, the rest 0-based.
+  AttrInt(g.get(), "campaign", campaign);
+  AttrInt(g.get(), "run", info.run);
+  AttrInt(g.get(), "design_point", r.spec.key.design_point);
+  AttrInt(g.get(), "replicate", info.replicate);
+  AttrInt(g.get(), "stream_replicate", r.spec.key.replicate);
   AttrString(g.get(), "cell", r.spec.cell);
-  AttrInt(g.get(), "design_point", r.spec.key.design_point + 1);
-  AttrInt(g.get(), "replicate", r.spec.key.replicate + 1);  // 1-based, as vodoe design lists
   AttrString(g.get(), "status", sim::FlightStatusName(r.status));
   AttrString(g.get(), "status_message", r.status_message);
   AttrDouble(g.get(), "duration", r.duration);
@@ -120,6 +153,7 @@ void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& n
   AttrInt(g.get(), "yaw_following", r.spec.yaw_following ? 1 : 0);
 
   Handle vo = Group(g.get(), "vo");
+  AttrDouble(vo.get(), "rate", info.vo_rate_hz);
   WriteEigen(vo.get(), "t", r.vo_t, true);
   WriteEigen(vo.get(), "reference", r.vo_reference, false);
   WriteEigen(vo.get(), "truth", r.vo_truth, false);
@@ -131,6 +165,7 @@ void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& n
   WriteEigen(vo.get(), "error_physical", r.vo_error_parts.physical, false);
 
   Handle mocap = Group(g.get(), "mocap");
+  AttrDouble(mocap.get(), "rate", info.mocap_rate_hz);
   WriteEigen(mocap.get(), "t", r.mocap_t, true);
   WriteEigen(mocap.get(), "position", r.mocap_position, false);
   WriteEigen(mocap.get(), "attitude", r.mocap_attitude, false);
@@ -171,6 +206,7 @@ void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& n
       WriteEigen(g.get(), "B", m.model.B, false);
       WriteEigen(g.get(), "C", m.model.C, false);
       WriteEigen(g.get(), "K", m.K, false);
+      WriteEigen(g.get(), "innovation_covariance", m.innovation_cov, false);
     }
   }
   Handle phys = Group(gen.get(), "physical");
@@ -182,14 +218,22 @@ void WriteReplicate(hid_t file, const sim::FlightRecord& r, const std::string& n
 
 }  // namespace
 
-void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord>& flights) {
+std::string FlightGroupName(int campaign) {
+  char name[32];
+  std::snprintf(name, sizeof name, "campaign_%04d", campaign);
+  return name;
+}
+
+void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord>& flights, const FlightFileInfo& info) {
+  CheckCampaigns(flights, info);
   std::ofstream out(path);
   if (!out) throw std::runtime_error("Cannot open '" + path + "' for writing.");
-  out << "replicate,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z\n";
+  out << "campaign,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z\n";
   out << std::setprecision(17);
-  for (const auto& r : flights) {
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const sim::FlightRecord& r = flights[i];
     for (Eigen::Index j = 0; j < r.vo_t.size(); ++j) {
-      out << r.spec.key.replicate + 1 << ',' << r.vo_t[j];
+      out << info.campaigns[i] << ',' << r.vo_t[j];
       for (int a = 0; a < 3; ++a) out << ',' << r.vo_reference(j, a);
       for (int a = 0; a < 3; ++a) out << ',' << r.vo_truth(j, a);
       out << ',' << r.vo_yaw[j];
@@ -203,20 +247,22 @@ void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord
 
 void WriteFlightHdf5(const std::string& path, const std::vector<sim::FlightRecord>& flights,
                      const FlightFileInfo& info) {
+  CheckCampaigns(flights, info);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
   // Built in memory and written in one checked write (results/hdf5_file_image.h).
   Handle file(CreateInMemoryHdf5(), H5Fclose, "create the file '" + path + "' in memory");
   AttrString(file.get(), "format", "vodoe-flight");
-  AttrInt(file.get(), "version", 1);
+  // Version 2: 0-based campaign groups and indices (version 1 had 1-based replicate_R groups).
+  AttrInt(file.get(), "version", 2);
   AttrString(file.get(), "scenario", info.scenario_name);
   AttrString(file.get(), "scenario_text", info.scenario_text);
-  AttrInt(file.get(), "run", info.run);
   AttrUInt64(file.get(), "seed", flights.empty() ? 0 : flights.front().spec.key.seed);
-  AttrInt(file.get(), "replicates", static_cast<long long>(flights.size()));
-  for (const auto& r : flights) {
-    char name[32];
-    std::snprintf(name, sizeof name, "replicate_%04u", r.spec.key.replicate + 1);
-    WriteReplicate(file.get(), r, name);
+  AttrInt(file.get(), "run", info.run);
+  AttrInt(file.get(), "design_point", flights.empty() ? 0 : flights.front().spec.key.design_point);
+  AttrInt(file.get(), "replicate", info.replicate);
+  AttrInt(file.get(), "flights", static_cast<long long>(flights.size()));
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    WriteFlight(file.get(), flights[i], info, info.campaigns[i], FlightGroupName(info.campaigns[i]));
   }
   const std::string error = WriteHdf5Image(file.get(), path);
   if (!error.empty()) throw std::runtime_error("Writing '" + path + "' failed (" + error + ").");
@@ -236,7 +282,7 @@ void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecor
   const std::string partial = path + ".partial";
   try {
     if (csv) {
-      WriteFlightCsv(partial, flights);
+      WriteFlightCsv(partial, flights, info);
     } else {
       WriteFlightHdf5(partial, flights, info);
     }

@@ -505,7 +505,7 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
         const auto [it, inserted] = seen.emplace(std::make_pair(flight.campaign, flight.run), number);
         if (!inserted) {
           throw JournalError(path + ":" + std::to_string(number) + ": the flight of campaign " +
-                             std::to_string(flight.campaign + 1) + ", run " + std::to_string(flight.run) +
+                             std::to_string(flight.campaign) + ", run " + std::to_string(flight.run) +
                              " is listed twice (first on line " + std::to_string(it->second) +
                              "); remove one of the two lines.");
         }
@@ -545,7 +545,7 @@ std::uint64_t FlightJournal::Append(const doe::FlightResult& flight) {
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
   out_.flush();
   if (!out_) {
-    throw JournalError("Appending the flight of campaign " + std::to_string(flight.campaign + 1) + ", run " +
+    throw JournalError("Appending the flight of campaign " + std::to_string(flight.campaign) + ", run " +
                        std::to_string(flight.run) + " to the journal '" + path_ + "' failed (is the disk full?).");
   }
   const std::uint64_t at = size_;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "doe/flight_analysis.h"
+#include "results/dataset_units.h"
 
 namespace vodoe::results {
 namespace {
@@ -19,14 +20,31 @@ nlohmann::json Rows(const Eigen::MatrixXd& m) {
 }
 
 nlohmann::json Model(const estimation::InnovationForm& f) {
-  return {{"A", Rows(f.model.A)}, {"B", Rows(f.model.B)}, {"C", Rows(f.model.C)}, {"K", Rows(f.K)}};
+  return {{"A", Rows(f.model.A)}, {"B", Rows(f.model.B)}, {"C", Rows(f.model.C)}, {"K", Rows(f.K)},
+          {"innovation_covariance", Rows(f.innovation_cov)}};
+}
+
+// "a,b,c" → ["a", "b", "c"].
+nlohmann::json Split(const std::string& list) {
+  nlohmann::json out = nlohmann::json::array();
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = list.find(',', start)) != std::string::npos; start = comma + 1) {
+    out.push_back(list.substr(start, comma - start));
+  }
+  out.push_back(list.substr(start));
+  return out;
 }
 
 }  // namespace
 
-nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights) {
+nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights, const FlightFileInfo& info) {
+  if (info.campaigns.size() != flights.size()) {
+    throw std::invalid_argument("The flight truth needs the campaign of every flight: " + std::to_string(flights.size()) +
+                                " flights, " + std::to_string(info.campaigns.size()) + " campaigns.");
+  }
   nlohmann::json list = nlohmann::json::array();
-  for (const sim::FlightRecord& r : flights) {
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const sim::FlightRecord& r = flights[i];
     const sim::VoErrorParameters& e = r.spec.error;
     nlohmann::json values = nlohmann::json::array();
     for (int a = 0; a < 3; ++a) values.push_back({e.noise[a].N, e.noise[a].K, e.noise[a].T_B, e.noise[a].Q_B, e.noise[a].R});
@@ -46,14 +64,39 @@ nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights) {
       ss["seen_from"] = {{"vo_position", Model(doe::TrueModelForInput(t, doe::IdentInput::kVoPosition))},
                          {"true_position", Model(doe::TrueModelForInput(t, doe::IdentInput::kTruePosition))}};
     }
-    list.push_back({{"replicate", r.spec.key.replicate + 1},
+    list.push_back({{"campaign", info.campaigns[i]},
+                    {"run", info.run},
                     {"design_point", r.spec.key.design_point},
+                    {"replicate", info.replicate},
+                    {"stream_replicate", r.spec.key.replicate},
+                    {"cell", r.spec.cell},
+                    {"tav", r.spec.tav},
                     {"rate", e.rate},
                     {"components", components},
-                    {"noise_coefficients", {{"axes", {"x", "y", "z"}}, {"terms", {"N", "K", "T_B", "Q_B", "R"}}, {"values", values}}},
+                    {"noise_coefficients",
+                     {{"axes", {"x", "y", "z"}},
+                      {"terms", {"N", "K", "T_B", "Q_B", "R"}},
+                      {"units", Split(kNoiseTermUnits)},
+                      {"values", values}}},
                     {"state_space", ss}});
   }
-  return {{"format", "vodoe-flight-truth"}, {"version", 1}, {"replicates", list}};
+  return {{"format", "vodoe-flight-truth"},
+          {"version", 2},
+          {"scenario", info.scenario_name},
+          {"seed", flights.empty() ? 0 : flights.front().spec.key.seed},
+          {"run", info.run},
+          {"design_point", flights.empty() ? 0 : flights.front().spec.key.design_point},
+          {"replicate", info.replicate},
+          {"units",
+           {{"rate", "Hz"},
+            {"tav", "rad/s"},
+            {"A", "1"},
+            {"B", "1"},
+            {"C", "1"},
+            {"K", "1"},
+            {"innovation_covariance", "m^2"},
+            {"frame", kWorldFrame}}},
+          {"flights", list}};
 }
 
 std::string TruthSidecarPath(const std::string& csv_path) {
@@ -64,11 +107,12 @@ std::string TruthSidecarPath(const std::string& csv_path) {
   return csv_path + ".truth.json";
 }
 
-void WriteFlightTruthSidecar(const std::string& csv_path, const std::vector<sim::FlightRecord>& flights) {
+void WriteFlightTruthSidecar(const std::string& csv_path, const std::vector<sim::FlightRecord>& flights,
+                             const FlightFileInfo& info) {
   const std::string path = TruthSidecarPath(csv_path);
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("Cannot open '" + path + "' for the flight truth; check that its directory exists.");
-  out << FlightTruthJson(flights).dump(1) << "\n";
+  out << FlightTruthJson(flights, info).dump(1) << "\n";
   if (!out.flush()) throw std::runtime_error("Writing the flight truth '" + path + "' failed (is the disk full?).");
 }
 

@@ -135,7 +135,7 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
                           " where the model does not describe the data (reduced χ² above its 99.9 % point)";
     if (worst != nullptr) {
       const doe::AxisNoiseResult& x = worst->noise[static_cast<std::size_t>(worst_axis)];
-      quality = "<strong>warning:</strong> " + Escape(quality) + "; worst: campaign " + std::to_string(worst->campaign + 1) +
+      quality = "<strong>warning:</strong> " + Escape(quality) + "; worst: campaign " + std::to_string(worst->campaign) +
                 ", run " + std::to_string(worst->run) + ", axis " + doe::kAxisNames[static_cast<std::size_t>(worst_axis)] + ": " +
                 Escape(estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold));
     } else {
@@ -238,7 +238,7 @@ void FiguresSection(std::ostringstream& h, const std::vector<ReportFigure>& figu
 }
 
 void AnovaSection(std::ostringstream& h, const doe::CampaignResults& r, double alpha) {
-  h << "<section id=\"anova\"><h2>ANOVA of campaign 1</h2>\n";
+  h << "<section id=\"anova\"><h2>ANOVA of campaign 0</h2>\n";
   if (r.anova.empty()) {
     h << "<p>No campaign has all its flights in this file, so no ANOVA was computed (a shard of a larger run: "
          "merge the shards first).</p></section>\n";
@@ -246,7 +246,7 @@ void AnovaSection(std::ostringstream& h, const doe::CampaignResults& r, double a
   }
   const doe::CampaignAnova& a = r.anova.front();
   const std::string sstype = SumOfSquaresLabel(r);
-  h << "<p class=\"note\">Campaign " << a.campaign + 1 << ": " << (sstype.empty() ? "" : sstype + " ")
+  h << "<p class=\"note\">Campaign " << a.campaign << ": " << (sstype.empty() ? "" : sstype + " ")
     << "ANOVA of each response over the "
     << r.design.runs.size() << " runs with the " << Escape(r.anova_model.empty() ? "2way" : r.anova_model)
     << " model. Rows with p &lt; " << Num(alpha) << " are marked (*).</p>\n<div class=\"grid\">\n";
@@ -415,8 +415,8 @@ void FailuresSection(std::ostringstream& h, const doe::CampaignResults& r) {
        "</tr>\n";
   for (std::size_t i = 0; i < failed.size() && i < kMaxFailedRows; ++i) {
     const doe::FlightResult& f = *failed[i];
-    h << "<tr>" << Cell(std::to_string(f.campaign + 1)) << Cell(std::to_string(f.run))
-      << Cell(std::to_string(f.design_point + 1)) << Cell(Escape(f.status), "text") << Cell(Num(f.duration))
+    h << "<tr>" << Cell(std::to_string(f.campaign)) << Cell(std::to_string(f.run))
+      << Cell(std::to_string(f.design_point)) << Cell(Escape(f.status), "text") << Cell(Num(f.duration))
       << Cell(f.ident.ok ? "ok" : Escape(f.ident.error.empty() ? "failed" : f.ident.error), "text") << "</tr>\n";
   }
   h << "</table>\n";

@@ -14,7 +14,7 @@
 // data: URIs (base64), so that report.html alone can be mailed or put on a wiki;
 // results/report_figures.h lists the figures, results/report_statistics.h computes the numbers.
 //
-// Tables: scenario and provenance with the run sheet; the ANOVA of campaign 1 per response
+// Tables: scenario and provenance with the run sheet; the ANOVA of campaign 0 per response
 // (significant sources marked); rejection rates per response and source over the campaigns with
 // Wilson intervals, labelled power or type-I error where the truth is known; the error of the
 // noise-term fits against the truth; the identified models' characteristics; failed flights.

@@ -239,10 +239,10 @@ void DrawAllan(const Context& ctx, ReportFigure& figure) {
   bool any = false;
   for (const auto& a : first->noise) any = any || a.tau.size() >= 2;
   if (!any) {
-    throw NothingToDraw("the flight of campaign " + std::to_string(first->campaign + 1) + ", run " +
+    throw NothingToDraw("the flight of campaign " + std::to_string(first->campaign) + ", run " +
                         std::to_string(first->run) + " has no Allan deviation (status " + first->status + ")");
   }
-  figure.caption = "Campaign " + std::to_string(first->campaign + 1) + ", run " + std::to_string(first->run) +
+  figure.caption = "Campaign " + std::to_string(first->campaign) + ", run " + std::to_string(first->run) +
                    " (status " + first->status + "): the overlapping Allan deviation of the VO error per axis with "
                    "its 68 % confidence interval (points and bars), the fitted noise model (solid), each fitted "
                    "term on its own (dashed: N²/τ, K²τ/3, the Gauss–Markov form of eq. 2.17, R²τ²/2), and the "
@@ -250,7 +250,7 @@ void DrawAllan(const Context& ctx, ReportFigure& figure) {
                    "whose fitted model does not describe the data (reduced χ² above the 99.9 % point of its "
                    "distribution under the model, estimation/allan/noise_fit.h) is titled MISFIT in red.";
   std::string s = Preamble(PngPath(ctx, figure.name), 1800, 760) + "set multiplot layout 1,3 title " +
-                  GnuplotString("Allan deviation of the VO error, campaign " + std::to_string(first->campaign + 1) +
+                  GnuplotString("Allan deviation of the VO error, campaign " + std::to_string(first->campaign) +
                                 ", run " + std::to_string(first->run) + ": data, fitted terms and truth") +
                   "\n";
   // The key below each panel grows with the terms drawn: the tallest sets every panel's margin
@@ -524,14 +524,14 @@ void DrawDaniel(const Context& ctx, ReportFigure& figure) {
   }
   if (!drawn_any) throw NothingToDraw("no effects could be estimated (" + reasons + ")");
   figure.caption = "The effect estimates (contrast/(n/2), first level −1, second +1) of every term of the ANOVA "
-                   "model in campaign " + std::to_string(ctx.first_campaign + 1) +
+                   "model in campaign " + std::to_string(ctx.first_campaign) +
                    ", against their Blom normal scores. Inactive effects fall on the dashed line through the origin "
                    "of slope 1/PSE (Lenth's pseudo standard error); effects beyond the vertical dashed lines (ME, "
                    "α = " + Short(ctx.alpha) + ") or dotted lines (SME, simultaneous) stand out. The three largest "
                    "effects and all beyond ME are labelled.";
   Draw(ctx, figure,
        Preamble(PngPath(ctx, figure.name), 1300, 1000) + "set multiplot layout 2,2 title " +
-           GnuplotString("Normal probability plots of the effects, campaign " + std::to_string(ctx.first_campaign + 1)) +
+           GnuplotString("Normal probability plots of the effects, campaign " + std::to_string(ctx.first_campaign)) +
            "\n" + panels + "unset multiplot\n");
 }
 

@@ -27,7 +27,7 @@ constexpr double kTruthShareActive = 1e-12;
 const doe::DesignRun& RunOf(const doe::CampaignResults& results, const doe::FlightResult& flight) {
   const auto& runs = results.design.runs;
   if (flight.run < 1 || flight.run > static_cast<int>(runs.size())) {
-    throw std::out_of_range("Flight (campaign " + std::to_string(flight.campaign + 1) + ", run " +
+    throw std::out_of_range("Flight (campaign " + std::to_string(flight.campaign) + ", run " +
                             std::to_string(flight.run) + ") names a run outside the run sheet of " +
                             std::to_string(runs.size()) + " runs; the results file does not match its design.");
   }
@@ -201,7 +201,7 @@ EffectEstimates EstimateEffects(const doe::CampaignResults& results, int campaig
     ++used;
   }
   if (used != design_runs || used == 0) {
-    out.error = "campaign " + std::to_string(campaign + 1) + " has " + std::to_string(used) + " of the " +
+    out.error = "campaign " + std::to_string(campaign) + " has " + std::to_string(used) + " of the " +
                 std::to_string(design_runs) + " runs of the design";
     return out;
   }

@@ -13,8 +13,8 @@
 //   std::vector<BiasSummary> b = NoiseTermBias(r);            // fit/truth − 1 per term and axis
 //
 // Conventions: a "response" is an index into doe::ResponseNames(results.noise_model) and its
-// value is doe::ResponseValue (NaN when missing); campaigns are 0-based here and printed 1-based
-// by the report; centre runs (level_index −1) take no part in main effects or effects.
+// value is doe::ResponseValue (NaN when missing); campaigns are 0-based here and in the
+// report's text; centre runs (level_index −1) take no part in main effects or effects.
 #pragma once
 
 #include <cstddef>

@@ -45,7 +45,7 @@
 //
 // Numbers are written in their shortest round-trip form (what is read back equals the stored
 // double); NaN and missing cells are empty CSV fields and JSON null. Campaigns and design points
-// are 0-based, as stored in the file (the report prints campaigns 1-based); a pooled bias row has
+// are 0-based, as stored in the file and printed in the report; a pooled bias row has
 // cell null.
 #pragma once
 

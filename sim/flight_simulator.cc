@@ -304,15 +304,25 @@ std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const Fligh
                                              int threads, int first_replicate,
                                              const std::function<void()>& on_flight_done) {
   if (replicates < 1) throw std::invalid_argument("The number of replicates must be at least 1.");
+  std::vector<std::uint32_t> keys(static_cast<std::size_t>(replicates));
+  for (int r = 0; r < replicates; ++r) keys[static_cast<std::size_t>(r)] = static_cast<std::uint32_t>(first_replicate + r);
+  return SimulateReplicates(spec, options, keys, threads, on_flight_done);
+}
+
+std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options,
+                                             const std::vector<std::uint32_t>& stream_replicates, int threads,
+                                             const std::function<void()>& on_flight_done) {
+  if (stream_replicates.empty()) throw std::invalid_argument("The number of replicates must be at least 1.");
   BuildFlightTrajectory(spec, options);  // throws on bad input before any thread starts
-  std::vector<FlightRecord> records(replicates);
-  std::vector<std::string> errors(replicates);
+  const int replicates = static_cast<int>(stream_replicates.size());
+  std::vector<FlightRecord> records(stream_replicates.size());
+  std::vector<std::string> errors(stream_replicates.size());
   if (threads <= 0) threads = 0;
 #pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (int r = 0; r < replicates; ++r) {
     try {
       FlightSpec s = spec;
-      s.key.replicate = static_cast<std::uint32_t>(first_replicate + r);
+      s.key.replicate = stream_replicates[static_cast<std::size_t>(r)];
       records[r] = SimulateFlight(s, options);
       if (on_flight_done) on_flight_done();
     } catch (const std::exception& e) {

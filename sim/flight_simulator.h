@@ -17,6 +17,7 @@
 // The same key gives bit-identical records whatever thread runs the flight.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 
 #include <string>
@@ -138,6 +139,12 @@ Trajectory BuildFlightTrajectory(const FlightSpec& spec, const FlightOptions& op
 // flew it (for a progress display; it must be thread-safe).
 std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options,
                                              int replicates, int threads, int first_replicate = 0,
+                                             const std::function<void()>& on_flight_done = {});
+// The same for any stream replicates: flight i keyed spec.key.replicate = stream_replicates[i]
+// (`vodoe simulate` flies the campaigns of one run, whose stream replicates are
+// campaign × stride + the run's replicate, as doe::CampaignFlightSpec keys them).
+std::vector<FlightRecord> SimulateReplicates(const FlightSpec& spec, const FlightOptions& options,
+                                             const std::vector<std::uint32_t>& stream_replicates, int threads,
                                              const std::function<void()>& on_flight_done = {});
 
 }  // namespace vodoe::sim

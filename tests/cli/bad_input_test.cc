@@ -239,7 +239,7 @@ TEST_F(BadInput, MissingShardIsNamedOneBased) {
   const CliResult shard = Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("out") + " --shard 1/2");
   ASSERT_EQ(shard.status, 0) << shard.err;
   ExpectOneLine(Vodoe("merge " + Quoted("out/results.shard-1-of-2.h5") + " --out " + Quoted("merged.h5")), 1,
-                {"2 of 4 flights are missing: (campaign 1, run 2) of shard 2/2"});
+                {"2 of 4 flights are missing: (campaign 0, run 2) of shard 2/2"});
   EXPECT_FALSE(fs::exists(Path("merged.h5")));
 }
 

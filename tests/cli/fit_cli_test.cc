@@ -83,7 +83,7 @@ TEST(FitCli, RecoversTheGeneratingModelsFromSimulatedLogsAndWritesARunnableScena
     ASSERT_EQ(r.status, 0) << r.err;
     const int k = run - 1;
     for (int rep = 1; rep <= replicates; ++rep) {
-      const std::string stem = "logs/run" + std::to_string(run) + "_rep" + std::to_string(rep);
+      const std::string stem = "logs/run" + std::to_string(run) + "_campaign" + std::to_string(rep - 1);
       ASSERT_TRUE(std::filesystem::exists(dir + "/" + stem + "_vo.txt")) << stem;
       manifest += "  - {name: r" + std::to_string(run) + "_" + std::to_string(rep) + ", vo: " + stem + "_vo.txt, mocap: " +
                   stem + "_mocap.txt, levels: {height: " + ((k & 1) ? "2" : "1") + ", tav: " + ((k & 2) ? "0.6" : "0.2") +

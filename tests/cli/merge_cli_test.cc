@@ -63,7 +63,7 @@ TEST_F(MergeCliTest, MergedFileHoldsEveryFlightAndTheRecomputedAnova) {
 TEST_F(MergeCliTest, MissingShardIsAnErrorNamingTheFlights) {
   const CliResult r = RunVodoe("merge '" + shards_[0] + "' --out '" + dir_ + "/merged.h5' --no-report");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("16 of 32 flights are missing: (campaign 1, run 2) of shard 2/2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("16 of 32 flights are missing: (campaign 0, run 2) of shard 2/2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/merged.h5"));
 }
 
@@ -81,7 +81,7 @@ TEST_F(MergeCliTest, ShardsOfTwoRunsHoldingTheSameFlightAreAnError) {
   const CliResult r = RunVodoe("merge '" + shards_[0] + "' '" + shards_[1] + "' '" + copy + "' --out '" + dir_ +
                                "/merged.h5' --no-report");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("(campaign 1, run 1) is in both '" + shards_[0] + "' and '" + copy + "'"), std::string::npos)
+  EXPECT_NE(r.err.find("(campaign 0, run 1) is in both '" + shards_[0] + "' and '" + copy + "'"), std::string::npos)
       << r.err;
 }
 

@@ -48,7 +48,7 @@ TEST(ReportCli, WritesThePageBesideTheResultsAndSaysWhatIsMissing) {
   ASSERT_EQ(j["missing_figures"].size(), 11u);
   EXPECT_NE(j["missing_figures"][0].get<std::string>().find("no gnuplot executable was given"), std::string::npos);
   const std::string html = vodoe::testing::ReadWholeFile(dir + "/report.html");
-  EXPECT_NE(html.find("ANOVA of campaign 1"), std::string::npos);
+  EXPECT_NE(html.find("ANOVA of campaign 0"), std::string::npos);
   EXPECT_NE(html.find("Share of the 2 campaigns"), std::string::npos);
 }
 

@@ -35,7 +35,7 @@ std::vector<std::string> Split(const std::string& line) {
 TEST(SimulateCli, PrintsOneSummaryLinePerFlight) {
   const auto r = RunVodoe("simulate --run 3");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("run 3 (height=1, tav=0.6, yf=no, light=100) replicate 1: 53.9 s, 810 VO samples"),
+  EXPECT_NE(r.out.find("run 3 (height=1, tav=0.6, yf=no, light=100) campaign 0: 53.9 s, 810 VO samples"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("tracking RMS"), std::string::npos);
@@ -49,7 +49,7 @@ TEST(SimulateCli, CsvHasTheIssueColumnsAndErrIsVoMinusTrue) {
   std::stringstream in(ReadWholeFile(dir + "/f.csv"));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "replicate,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z");
+  EXPECT_EQ(line, "campaign,t,ref_x,ref_y,ref_z,true_x,true_y,true_z,yaw,vo_x,vo_y,vo_z,err_x,err_y,err_z");
   int rows = 0;
   while (std::getline(in, line)) {
     const auto c = Split(line);
@@ -68,7 +68,8 @@ TEST(SimulateCli, Hdf5HoldsVoMocapAndTheTrueGeneratorParameters) {
   const std::string path = dir + "/f.h5";
   const auto r = RunVodoe("simulate --run 5 --replicates 2 --out '" + path + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* rep : {"/replicate_0001", "/replicate_0002"}) {
+  EXPECT_EQ(results::FlightGroupName(1), "campaign_0001");
+  for (const char* rep : {"/campaign_0000", "/campaign_0001"}) {
     const std::string g = rep;
     const auto t = results::ReadHdf5Dataset(path, g + "/vo/t");
     const auto err = results::ReadHdf5Dataset(path, g + "/vo/error");
@@ -83,7 +84,7 @@ TEST(SimulateCli, Hdf5HoldsVoMocapAndTheTrueGeneratorParameters) {
   const doe::Scenario s = doe::LoadEmbeddedScenario("thesis");
   const doe::Design d = doe::BuildDesign(s.factors, s.design, s.seed);
   const sim::FlightSpec spec = doe::MakeFlightSpec(s, d, d.runs[4]);
-  const auto c = results::ReadHdf5Dataset(path, "/replicate_0001/generator/noise_coefficients");
+  const auto c = results::ReadHdf5Dataset(path, "/campaign_0000/generator/noise_coefficients");
   ASSERT_EQ(c.values.size(), 15u);
   for (int a = 0; a < 3; ++a) {
     EXPECT_EQ(c.values[a * 5 + 0], spec.error.noise[a].N);
@@ -92,8 +93,12 @@ TEST(SimulateCli, Hdf5HoldsVoMocapAndTheTrueGeneratorParameters) {
     EXPECT_EQ(c.values[a * 5 + 3], spec.error.noise[a].Q_B);
   }
   // Replicates differ.
-  EXPECT_NE(results::ReadHdf5Dataset(path, "/replicate_0001/vo/error").values,
-            results::ReadHdf5Dataset(path, "/replicate_0002/vo/error").values);
+  EXPECT_NE(results::ReadHdf5Dataset(path, "/campaign_0000/vo/error").values,
+            results::ReadHdf5Dataset(path, "/campaign_0001/vo/error").values);
+  // Units on the datasets (every one: tests/cli/file_conventions_check.py).
+  EXPECT_EQ(results::ReadHdf5StringAttribute(path, "/campaign_0000/vo/position", "units"), "m");
+  EXPECT_EQ(results::ReadHdf5StringAttribute(path, "/campaign_0000/vo/position", "frame"), "world");
+  EXPECT_EQ(results::ReadHdf5StringAttribute(path, "/campaign_0000/mocap/t", "units"), "s");
 }
 
 TEST(SimulateCli, OneAndTwoThreadsWriteIdenticalFiles) {

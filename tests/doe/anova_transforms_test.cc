@@ -120,7 +120,7 @@ TEST(AnovaTransforms, ZerosAreNotAnalysedUnderLogOrBoxCox) {
   const std::size_t k_x = 3;  // N_x, N_y, N_z, K_x
   ASSERT_EQ(names[k_x], "K_x");
   EXPECT_FALSE(t[1].anova[0].responses[k_x].ok);
-  EXPECT_NE(t[1].anova[0].responses[k_x].error.find("no log transform of K_x in campaign 1"), std::string::npos)
+  EXPECT_NE(t[1].anova[0].responses[k_x].error.find("no log transform of K_x in campaign 0"), std::string::npos)
       << t[1].anova[0].responses[k_x].error;
   EXPECT_FALSE(t[2].anova[0].responses[k_x].ok);
   EXPECT_NE(t[2].anova[0].responses[k_x].error.find("no Box-Cox transform of K_x"), std::string::npos)

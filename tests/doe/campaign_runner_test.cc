@@ -291,7 +291,7 @@ TEST(SmallCampaign, FailingCallbackStopsTheRunAndIsRethrown) {
     });
     FAIL() << "the callback's exception was swallowed";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("Run 1 of campaign 1: disk full"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Run 1 of campaign 0: disk full"), std::string::npos) << e.what();
   }
   EXPECT_EQ(calls, 1);  // one thread: nothing is flown after the failure
 }
@@ -430,7 +430,7 @@ TEST_F(ThesisAnova, MissingOrConstantResponsesAreRefusedWithTheReason) {
     const ResponseAnova& r = anova[0].responses[j];
     if (j >= dsigma) {
       EXPECT_FALSE(r.ok) << r.response;
-      EXPECT_NE(r.error.find("missing for run 4 of campaign 1 (the identification failed: the predictor A - K C is unstable)"),
+      EXPECT_NE(r.error.find("missing for run 4 of campaign 0 (the identification failed: the predictor A - K C is unstable)"),
                 std::string::npos)
           << r.error;
       EXPECT_TRUE(r.sources.empty());
@@ -445,11 +445,11 @@ TEST_F(ThesisAnova, MissingOrConstantResponsesAreRefusedWithTheReason) {
     return ResponseAnova{};
   };
   EXPECT_FALSE(response(1, "N_y").ok);
-  EXPECT_NE(response(1, "N_y").error.find("missing for run 6 of campaign 2 (wall collision: not analysed"), std::string::npos)
+  EXPECT_NE(response(1, "N_y").error.find("missing for run 6 of campaign 1 (wall collision: not analysed"), std::string::npos)
       << response(1, "N_y").error;
   EXPECT_TRUE(response(1, "N_x").ok);
   EXPECT_FALSE(response(1, "T_B_z").ok);
-  EXPECT_NE(response(1, "T_B_z").error.find("same value in every run of campaign 2"), std::string::npos);
+  EXPECT_NE(response(1, "T_B_z").error.find("same value in every run of campaign 1"), std::string::npos);
   EXPECT_TRUE(response(1, "dsigma_B").ok);
 }
 

@@ -256,7 +256,7 @@ TEST_F(CampaignStoreTest, RoundTripKeepsNamesNotesAndTrajectoryErrors) {
     }
   }
   EXPECT_EQ(results.flights[1].name, "");
-  EXPECT_EQ(back.flights[1].name, "c1-r" + std::to_string(results.flights[1].run));
+  EXPECT_EQ(back.flights[1].name, "c" + std::to_string(results.flights[1].campaign) + "-r" + std::to_string(results.flights[1].run));
   // The per-flight datasets h5py reads beside /flights/name.
   const Hdf5Dataset rmse = ReadHdf5Dataset(path_, "/flights/ate_rmse");
   ASSERT_EQ(rmse.dims, (std::vector<unsigned long long>{results.flights.size()}));
@@ -302,7 +302,10 @@ TEST_F(CampaignStoreTest, FileThatIsNotHdf5IsAnError) {
 }
 
 TEST_F(CampaignStoreTest, FlightFileIsRefusedByItsFormat) {
-  WriteFlightHdf5(path_, {}, {.scenario_name = "thesis", .scenario_text = "", .run = 1});
+  FlightFileInfo info;
+  info.scenario_name = "thesis";
+  info.run = 1;
+  WriteFlightHdf5(path_, {}, info);
   const std::string error = ReadError(path_);
   EXPECT_NE(error.find("has the format 'vodoe-flight', not 'vodoe-campaign'"), std::string::npos) << error;
 }
@@ -372,7 +375,7 @@ TEST_F(CampaignStoreTest, MergeRefusesAFlightHeldTwice) {
   shards[1].flights.push_back(shards[0].flights[3]);
   const doe::FlightResult& f = shards[0].flights[3];
   const std::string error = MergeError(shards);
-  EXPECT_NE(error.find("(campaign " + std::to_string(f.campaign + 1) + ", run " + std::to_string(f.run) +
+  EXPECT_NE(error.find("(campaign " + std::to_string(f.campaign) + ", run " + std::to_string(f.run) +
                        ") is in both 'a.h5' and 'b.h5'"),
             std::string::npos)
       << error;
@@ -386,7 +389,7 @@ TEST_F(CampaignStoreTest, MergeNamesTheMissingFlightsAndTheirShard) {
   // Flight 2 in (campaign, run) order is campaign 1, run sheet index 2: shard 3 of 3.
   const std::size_t flights = 2 * design_.runs.size(), missing = flights / 3;  // i % 3 == 2
   EXPECT_NE(error.find(std::to_string(missing) + " of " + std::to_string(flights) +
-                       " flights are missing: (campaign 1, run " + std::to_string(design_.runs[2].run) + ") of shard 3/3"),
+                       " flights are missing: (campaign 0, run " + std::to_string(design_.runs[2].run) + ") of shard 3/3"),
             std::string::npos)
       << error;
 }

@@ -125,7 +125,7 @@ TEST_F(ReportTest, PageHoldsTheTablesWithEscapedText) {
   EXPECT_NE(html.find("<title>vodoe campaign: synthetic &amp; co</title>"), std::string::npos);
   EXPECT_NE(html.find("# &lt;b&gt;not bold&lt;/b&gt;"), std::string::npos);  // the scenario file, escaped
   EXPECT_EQ(html.find("<b>not bold</b>"), std::string::npos);
-  for (const char* section : {"Scenario and provenance", "Run sheet", "ANOVA of campaign 1",
+  for (const char* section : {"Scenario and provenance", "Run sheet", "ANOVA of campaign 0",
                               "Rejection rates over the campaigns", "Noise-term fits against the truth",
                               "Identified models", "Failed flights"}) {
     EXPECT_NE(html.find(section), std::string::npos) << section;
@@ -223,7 +223,7 @@ TEST_F(ReportTest, WithoutGnuplotThePageListsTheMissingFigures) {
   }
   EXPECT_NE(html.find("the gnuplot executable &#39;no-such-gnuplot&#39; was not found on PATH"), std::string::npos);
   EXPECT_EQ(html.find("<img"), std::string::npos);
-  EXPECT_NE(html.find("ANOVA of campaign 1"), std::string::npos);  // the tables are still there
+  EXPECT_NE(html.find("ANOVA of campaign 0"), std::string::npos);  // the tables are still there
 }
 
 TEST_F(ReportTest, OneCampaignSaysRejectionRatesNeedMore) {
