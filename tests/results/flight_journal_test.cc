@@ -230,7 +230,7 @@ TEST_F(FlightJournalTest, FlightListedTwiceIsAnError) {
   }
   const std::string error = ErrorOfOpen(header_, true);
   EXPECT_NE(error.find(path_ + ":4: "), std::string::npos) << error;
-  EXPECT_NE(error.find("campaign 3, run 5 is listed twice (first on line 2)"), std::string::npos) << error;
+  EXPECT_NE(error.find("campaign 2, run 5 is listed twice (first on line 2)"), std::string::npos) << error;
 }
 
 TEST_F(FlightJournalTest, HeaderMismatchNamesTheFieldAndBothValues) {
