@@ -79,10 +79,14 @@ struct IdentResult {
   // The noise model's checks on the flight (estimation/subspace/subspace_identification.h), per
   // output: Σe_ii over the power of the predictor's own residuals (the invariant: 1 to rounding),
   // the Ljung–Box p-value of the residuals' whiteness and the p-value of their correlation with
-  // past inputs (residual_tests.h); NaN where not computed. noise_consistent: every ratio within
-  // 5 % of 1.
-  std::array<double, kAxes> innovation_cov_ratio{}, ljung_box_p{}, input_correlation_p{};
-  bool noise_consistent = false;
+  // past inputs (residual_tests.h); NaN where not computed. noise_consistent: false when a ratio
+  // is more than 5 % from 1 (the model is marked, and the bias study leaves it out); true where the
+  // check passed or was not made (a noise-free model, a file of vodoe before the check).
+  static constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, kAxes> innovation_cov_ratio{kNotComputed, kNotComputed, kNotComputed};
+  std::array<double, kAxes> ljung_box_p{kNotComputed, kNotComputed, kNotComputed};
+  std::array<double, kAxes> input_correlation_p{kNotComputed, kNotComputed, kNotComputed};
+  bool noise_consistent = true;
 };
 
 // The trajectory error of a logged flight's aligned VO against its MOCAP, as the VO community

@@ -193,9 +193,9 @@ std::vector<BiasRow> IdentificationBias(const CampaignResults& results) {
       if (f.status != "completed") continue;
       if (Unstable(v.ident)) {
         use[i] = Use::kUnstable;
-      } else if (v.ident.ok && v.truth_known) {
+      } else if (v.ident.ok && v.truth_known && v.ident.noise_consistent) {
         use[i] = Use::kValue;
-      }
+      }  // else failed — a noise model whose Σe is not its residuals' covariance included
     }
     for (const auto& [name, get] : quantities) {
       Tally tally;

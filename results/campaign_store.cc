@@ -1278,7 +1278,7 @@ std::pair<std::vector<double>, Dims> ReadStack(const Reader& r, const std::strin
 }
 
 // The noise checks of the identifications under `group` (NoiseChecks); files of vodoe before them
-// have none: NaN and not consistent.
+// have none: NaN, and not marked inconsistent (never checked).
 template <typename IdentOf>
 void ReadNoiseChecks(const Reader& r, const std::string& group, hsize_t n, IdentOf ident_of) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -1288,7 +1288,7 @@ void ReadNoiseChecks(const Reader& r, const std::string& group, hsize_t n, Ident
       id.innovation_cov_ratio.fill(kNaN);
       id.ljung_box_p.fill(kNaN);
       id.input_correlation_p.fill(kNaN);
-      id.noise_consistent = false;
+      id.noise_consistent = true;
     }
     return;
   }

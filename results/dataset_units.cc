@@ -38,7 +38,13 @@ std::optional<DatasetUnits> IdentUnits(const std::string& name) {
       {"eig_abs_true", kOne},
       {"rel_h2_error", kOne},
       {"rel_h2_noise_error", kOne},
+      {"rel_h2_noise_error_generator", kOne},
       {"rel_freq_error", kOne},
+      // The noise model's checks: Σe over the residual power and two p-values, per output axis.
+      {"innovation_cov_ratio", {"1", kWorldFrame}},
+      {"ljung_box_p", {"1", kWorldFrame}},
+      {"input_correlation_p", {"1", kWorldFrame}},
+      {"noise_consistent", kOne},
   };
   const auto it = units.find(name);
   if (it == units.end()) return std::nullopt;
@@ -133,8 +139,8 @@ std::optional<DatasetUnits> CampaignDatasetUnits(const std::string& path, const 
     if (name == "present" || name == "alone") return kOne;
     if (name == "tav") return DatasetUnits{"rad/s", ""};
     if (name == "generator_input") return kText;
-    if (name == "A" || name == "B" || name == "C" || name == "K") return kOne;
-    if (name == "innovation_cov") return DatasetUnits{"m^2", kWorldFrame};
+    if (name == "A" || name == "B" || name == "C" || name == "K" || name == "K_min_phase") return kOne;
+    if (name == "innovation_cov" || name == "innovation_cov_min_phase") return DatasetUnits{"m^2", kWorldFrame};
     return std::nullopt;
   }
   if (group == "/anova" || StartsWith(group, "/anova_transforms/")) {
@@ -174,8 +180,10 @@ std::optional<DatasetUnits> FlightFileDatasetUnits(const std::string& path) {
                                    "generator/state_space/seen_from_true_position/"}) {
     if (!StartsWith(path, prefix)) continue;
     const std::string name = path.substr(prefix.size());
-    if (name == "A" || name == "B" || name == "C" || name == "K") return kOne;
-    if (name == "innovation_covariance") return DatasetUnits{"m^2", kWorldFrame};
+    if (name == "A" || name == "B" || name == "C" || name == "K" || name == "K_min_phase") return kOne;
+    if (name == "innovation_covariance" || name == "innovation_covariance_min_phase") {
+      return DatasetUnits{"m^2", kWorldFrame};
+    }
   }
   return std::nullopt;
 }

@@ -207,6 +207,10 @@ void WriteFlight(hid_t file, const sim::FlightRecord& r, const FlightFileInfo& i
       WriteEigen(g.get(), "C", m.model.C, false);
       WriteEigen(g.get(), "K", m.K, false);
       WriteEigen(g.get(), "innovation_covariance", m.innovation_cov, false);
+      // The minimum-phase form of the same noise: the K and Σe a fitted predictor can reach.
+      const estimation::InnovationForm reachable = doe::ReachableModelForInput(truth, input);
+      WriteEigen(g.get(), "K_min_phase", reachable.K, false);
+      WriteEigen(g.get(), "innovation_covariance_min_phase", reachable.innovation_cov, false);
     }
   }
   Handle phys = Group(gen.get(), "physical");

@@ -25,7 +25,9 @@
 //                             used, input (the generator's: vo_position | true_position);
 //                             state_space/seen_from_vo_position/, seen_from_true_position/ A B C K
 //                             innovation_covariance: the true innovation model from that
-//                             identification input (Σe is the generator's);
+//                             identification input (Σe is the generator's), and K_min_phase,
+//                             innovation_covariance_min_phase: its minimum-phase form (the noise
+//                             a fitted predictor can reach; the same where A − K C is stable);
 //                             physical attrs distance_drift, yaw_drift, depth_coefficient
 // Every dataset has an attribute units, and frame where it holds positions or per-axis values
 // (results/dataset_units.h: "m", "s", "rad", "m^2", "1", frame "world" or "body->world").

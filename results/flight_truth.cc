@@ -19,9 +19,19 @@ nlohmann::json Rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-nlohmann::json Model(const estimation::InnovationForm& f) {
-  return {{"A", Rows(f.model.A)}, {"B", Rows(f.model.B)}, {"C", Rows(f.model.C)}, {"K", Rows(f.K)},
-          {"innovation_covariance", Rows(f.innovation_cov)}};
+// The model seen from one input, with the minimum-phase form of its noise beside it.
+nlohmann::json Model(const estimation::InnovationForm& f, const estimation::InnovationForm& reachable) {
+  return {{"A", Rows(f.model.A)},
+          {"B", Rows(f.model.B)},
+          {"C", Rows(f.model.C)},
+          {"K", Rows(f.K)},
+          {"innovation_covariance", Rows(f.innovation_cov)},
+          {"K_min_phase", Rows(reachable.K)},
+          {"innovation_covariance_min_phase", Rows(reachable.innovation_cov)}};
+}
+
+nlohmann::json SeenFrom(const doe::StateSpaceTruth& t, doe::IdentInput input) {
+  return Model(doe::TrueModelForInput(t, input), doe::ReachableModelForInput(t, input));
 }
 
 // "a,b,c" → ["a", "b", "c"].
@@ -61,8 +71,10 @@ nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights, co
       ss["C"] = Rows(t.C);
       ss["K"] = Rows(t.K);
       ss["innovation_covariance"] = Rows(t.innovation_cov);
-      ss["seen_from"] = {{"vo_position", Model(doe::TrueModelForInput(t, doe::IdentInput::kVoPosition))},
-                         {"true_position", Model(doe::TrueModelForInput(t, doe::IdentInput::kTruePosition))}};
+      ss["K_min_phase"] = Rows(t.K_min_phase);
+      ss["innovation_covariance_min_phase"] = Rows(t.innovation_cov_min_phase);
+      ss["seen_from"] = {{"vo_position", SeenFrom(t, doe::IdentInput::kVoPosition)},
+                         {"true_position", SeenFrom(t, doe::IdentInput::kTruePosition)}};
     }
     list.push_back({{"campaign", info.campaigns[i]},
                     {"run", info.run},

@@ -27,7 +27,9 @@ namespace vodoe::results {
 // "design_point", "replicate", "stream_replicate", "cell", "tav", "rate" (Hz), "components",
 // "noise_coefficients": {"axes": ["x","y","z"], "terms": ["N","K","T_B","Q_B","R"], "units",
 // "values": 3 × 5}, "state_space": {"used", "alone", "generator_input", "A", "B", "C", "K",
-// "innovation_covariance", "seen_from": {"vo_position": {"A","B","C","K","innovation_covariance"},
+// "innovation_covariance", "K_min_phase", "innovation_covariance_min_phase" (the minimum-phase
+// form of the same noise, the K and Σe a fitted predictor can reach), "seen_from": {"vo_position":
+// {"A","B","C","K","innovation_covariance","K_min_phase","innovation_covariance_min_phase"},
 // "true_position": {…}}}}]}; matrices as arrays of rows. Throws std::invalid_argument when
 // info.campaigns does not hold one campaign per record.
 nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights, const FlightFileInfo& info);
