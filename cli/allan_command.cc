@@ -30,11 +30,13 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "estimation/allan/allan_confidence.h"
 #include "estimation/allan/allan_variance.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/allan/noise_model_export.h"
 #include "estimation/allan/streaming_allan.h"
+#include "results/atomic_file.h"
 #include "results/csv_table.h"
 
 namespace po = boost::program_options;
@@ -53,11 +55,6 @@ std::string ShortNumber(double v) {
   return text;
 }
 
-void WriteFile(const std::string& path, const std::string& text, const std::string& what) {
-  std::ofstream file(path);
-  file << text;
-  if (!file) throw std::runtime_error("Cannot write the " + what + " to '" + path + "'.");
-}
 
 }  // namespace
 
@@ -108,6 +105,15 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   const std::string path = vm["csv"].as<std::string>();
   const std::string column = vm["column"].as<std::string>();
+  // Checked before the (possibly long) computation, so a wrong path costs nothing.
+  for (const char* option : {"noise-model-out", "kalibr-out"}) {
+    if (vm.count(option)) RefuseOutputOverInputs(std::string("--") + option, vm[option].as<std::string>(), {{"--csv file", path}});
+  }
+  if (vm.count("noise-model-out") && vm.count("kalibr-out") &&
+      vm["noise-model-out"].as<std::string>() == vm["kalibr-out"].as<std::string>()) {
+    throw UsageError("--noise-model-out and --kalibr-out are the same file '" + vm["kalibr-out"].as<std::string>() +
+                     "'; give each its own path");
+  }
   estimation::AllanConfidenceOptions ci_options;
   ci_options.confidence = vm["confidence"].as<double>();
   if (!(ci_options.confidence > 0.0 && ci_options.confidence < 1.0)) {
@@ -156,10 +162,12 @@ int RunAllanCommand(const std::vector<std::string>& args, std::ostream& out) {
     fit = estimation::FitNoiseModel(r, ci, fit_options);
     const std::vector<estimation::AxisNoiseModel> axes = {{column, *fit}};
     if (vm.count("noise-model-out")) {
-      WriteFile(vm["noise-model-out"].as<std::string>(), estimation::NoiseModelYaml(axes, rate), "noise model");
+      results::WriteFileAtomically(vm["noise-model-out"].as<std::string>(), estimation::NoiseModelYaml(axes, rate),
+                                   "the noise model");
     }
     if (vm.count("kalibr-out")) {
-      WriteFile(vm["kalibr-out"].as<std::string>(), estimation::KalibrImuYaml(axes, rate), "Kalibr summary");
+      results::WriteFileAtomically(vm["kalibr-out"].as<std::string>(), estimation::KalibrImuYaml(axes, rate),
+                                   "the Kalibr summary");
     }
   }
   const estimation::SlopeReadouts slopes = estimation::ReadSlopes(r);

@@ -98,6 +98,7 @@ int RunAnovaCommand(const std::vector<std::string>& args, std::ostream& out) {
   const estimation::ModelTerms terms = estimation::ModelTerms::Parse(vm["model"].as<std::string>(), data.Names());
   const estimation::AnovaModel model(data, terms, {.type = static_cast<estimation::SumOfSquares>(sstype)});
   const estimation::AnovaTable t = model.Analyze(y);
+  if (t.error.df > 0) CheckNotExactFit(table.SourceName(), "", response, t.error.ss, t.total.ss);
   const bool diagnostics = vm["diagnostics"].as<bool>();
   estimation::NormalityTest normality;
   std::vector<estimation::NormalPlotPoint> plot;

@@ -92,4 +92,12 @@ std::vector<std::string> CheckedLevels(const results::CsvTable& table, const std
   return labels;
 }
 
+void CheckNotExactFit(const std::string& source, const std::string& group, const std::string& response,
+                      double residual_ss, double total_ss) {
+  if (!(total_ss > 0.0) || residual_ss > kExactFitRelativeSs * total_ss) return;
+  throw std::invalid_argument(source + group + ": residual variance is zero (exact fit): no tests; the model reproduces '" +
+                              response + "' to round-off (residual sum of squares " + Text(residual_ss) + " of " +
+                              Text(total_ss) + "), so standard errors, t and F are not defined; add runs or remove terms");
+}
+
 }  // namespace vodoe::cli

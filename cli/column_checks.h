@@ -32,6 +32,18 @@ void CheckMagnitude(const results::CsvTable& table, const std::string& what, con
 Eigen::VectorXd CheckedResponse(const results::CsvTable& table, const std::string& name,
                                 const std::vector<std::size_t>& rows = {}, const std::string& group = "");
 
+// The residual sum of squares below which a fit is exact to round-off: a residual standard
+// deviation under 1e-9 of the response's spread, far below any measured response's resolution
+// (a perfect fit in double precision leaves residuals near 1e-16 of it, and F ≈ 1e32).
+inline constexpr double kExactFitRelativeSs = 1e-18;
+
+// Throws std::invalid_argument "SOURCE[ for g = v]: residual variance is zero (exact fit): no
+// tests; …" when `residual_ss` is at most kExactFitRelativeSs of `total_ss` (the corrected total,
+// or the raw one without an intercept): the standard errors would be 0, t and F infinite or
+// round-off noise. `vodoe anova` and `vodoe regress` refuse such data rather than print them.
+void CheckNotExactFit(const std::string& source, const std::string& group, const std::string& response,
+                      double residual_ss, double total_ss);
+
 // A factor column as level labels: none empty, none a NaN or an infinity ("nan", "inf", "-Inf"),
 // which would silently become a level of its own.
 std::vector<std::string> CheckedLevels(const results::CsvTable& table, const std::string& name);

@@ -1,5 +1,10 @@
+#include <cerrno>
+#include <cstring>
 #include <exception>
+#include <new>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/command.h"
 #include "cli/commands.h"
@@ -30,6 +35,23 @@ const std::vector<Command>& Commands() {
 
 namespace {
 
+// An error message as one line of reasonable length: line breaks (a quoted file's content) become
+// spaces, and a message past 2000 characters (one that quotes a whole 5 MB line) is cut, saying so.
+std::string OneLine(const std::string& message) {
+  constexpr std::size_t kMaxCharacters = 2000;
+  std::string line = message.substr(0, kMaxCharacters);
+  for (char& ch : line) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  if (message.size() > kMaxCharacters) {
+    // Do not cut a UTF-8 sequence in two.
+    while (!line.empty() && (static_cast<unsigned char>(line.back()) & 0xC0) == 0x80) line.pop_back();
+    if (!line.empty() && (static_cast<unsigned char>(line.back()) & 0x80) != 0) line.pop_back();
+    line += " … (" + std::to_string(message.size() - line.size()) + " more characters left out)";
+  }
+  return line;
+}
+
 void PrintHelp(std::ostream& out) {
   out << "vodoe — Monte Carlo simulation and design of experiments for visual-odometry errors\n\n"
          "usage: vodoe COMMAND [options]   (vodoe COMMAND --help for its options)\n\ncommands:\n";
@@ -54,12 +76,34 @@ int RunVodoe(const std::vector<std::string>& args, std::ostream& out, std::ostre
     if (args[0] != c.name) continue;
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     try {
-      return c.run(rest, out);
+      const int status = c.run(rest, out);
+      // The result on standard output is the command's product: a full disk or closed pipe there
+      // (`vodoe export … > /dev/full`) must not end in exit 0 with the output lost.
+      errno = 0;
+      out.flush();
+      if (!out) {
+        const int error = errno;
+        err << "vodoe " << c.name << ": error: writing the output to standard output failed ("
+            << (error != 0 ? std::strerror(error) : "the device is full or was closed") << "); it is incomplete\n";
+        return 1;
+      }
+      return status;
     } catch (const UsageError& e) {
-      err << "vodoe " << c.name << ": " << e.what() << " (see 'vodoe " << c.name << " --help')\n";
+      err << "vodoe " << c.name << ": " << OneLine(e.what()) << " (see 'vodoe " << c.name << " --help')\n";
       return 2;
+    } catch (const std::bad_alloc&) {
+      err << "vodoe " << c.name << ": error: out of memory: the command needs more memory than this machine gives it; "
+          << "run fewer campaigns or replicates, or split the run with --shard I/N\n";
+      return 1;
+    } catch (const nlohmann::json::exception& e) {
+      // nlohmann's messages start "[json.exception.type_error.316] …": keep the sentence only.
+      std::string what = e.what();
+      const std::size_t close = what.find("] ");
+      if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
+      err << "vodoe " << c.name << ": error: the JSON text cannot be read or written: " << OneLine(what) << "\n";
+      return 1;
     } catch (const std::exception& e) {
-      err << "vodoe " << c.name << ": error: " << e.what() << "\n";
+      err << "vodoe " << c.name << ": error: " << OneLine(e.what()) << "\n";
       return 1;
     }
   }

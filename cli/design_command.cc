@@ -9,6 +9,7 @@
 #include "cli/options.h"
 #include "doe/design.h"
 #include "doe/scenario.h"
+#include "results/table_export.h"
 
 namespace po = boost::program_options;
 
@@ -140,16 +141,21 @@ void PrintTable(const doe::Scenario& s, const doe::Design& d, std::ostream& out)
   }
 }
 
+// Through export's CSV writer (RFC 4180), so that a level holding a comma, quote or line break
+// ("n,o\"x") stays one field.
 void PrintCsv(const doe::Design& d, std::ostream& out) {
-  out << "run,std_order,order,block,design_point,replicate,center";
-  for (const auto& f : d.factors) out << "," << f.name;
-  out << "\n";
+  results::ExportTable t;
+  t.columns = {"run", "std_order", "order", "block", "design_point", "replicate", "center"};
+  for (const auto& f : d.factors) t.columns.push_back(f.name);
   for (const auto& r : d.runs) {
-    out << r.run << "," << r.std_order << "," << r.order << "," << r.block << "," << r.design_point + 1 << ","
-        << r.replicate + 1 << "," << (r.center ? 1 : 0);
-    for (const auto& l : r.levels) out << "," << l.label;
-    out << "\n";
+    std::vector<results::ExportCell> row = {static_cast<long long>(r.run), static_cast<long long>(r.std_order),
+                                            static_cast<long long>(r.order), static_cast<long long>(r.block),
+                                            static_cast<long long>(r.design_point + 1),
+                                            static_cast<long long>(r.replicate + 1), static_cast<long long>(r.center ? 1 : 0)};
+    for (const auto& l : r.levels) row.emplace_back(l.label);
+    t.rows.push_back(std::move(row));
   }
+  results::WriteTableCsv(t, out);
 }
 
 }  // namespace
@@ -163,7 +169,7 @@ int RunDesignCommand(const std::vector<std::string>& args, std::ostream& out) {
   po::variables_map vm;
   if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
   const OutputFormat format = ParseFormat(vm, formats);
-  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
   const doe::Design design = doe::BuildScenarioDesign(scenario);
   switch (format) {
     case OutputFormat::kJson: out << DesignJson(scenario, design).dump(2) << "\n"; break;

@@ -3,7 +3,6 @@
 // pandas, R or MATLAB (results/table_export.h says what each table holds); CSV with a header line
 // or JSON as an array of objects, on standard output or into FILE. --select, --split and --folds
 // set the chapter-4 model building of the models and cv tables.
-#include <fstream>
 #include <sstream>
 
 #include <boost/program_options.hpp>
@@ -11,6 +10,8 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
+#include "results/atomic_file.h"
 #include "results/table_export.h"
 
 namespace po = boost::program_options;
@@ -66,6 +67,7 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!(predictor.interpolation.mean_difference_threshold >= 0.0)) {
     throw UsageError("--threshold must be >= 0, not " + std::to_string(predictor.interpolation.mean_difference_threshold));
   }
+  if (vm.count("out")) RefuseOutputOverInputs("--out", vm["out"].as<std::string>(), {{"results file", vm["results"].as<std::string>()}});
   const results::ExportTable table =
       results::ExportNamedTable(vm["results"].as<std::string>(), table_name, model_building, predictor);
   std::ostringstream text;
@@ -75,11 +77,8 @@ int RunExportCommand(const std::vector<std::string>& args, std::ostream& out) {
     results::WriteTableCsv(table, text);
   }
   if (vm.count("out")) {
-    const std::string path = vm["out"].as<std::string>();
-    std::ofstream file(path, std::ios::binary);
-    if (!file) throw std::runtime_error("Cannot write the export file '" + path + "'; check that its directory exists.");
-    file << text.str();
-    if (!file.flush()) throw std::runtime_error("Writing the export file '" + path + "' failed (is the disk full?).");
+    // Beside the target and renamed: an earlier export survives a full disk.
+    results::WriteFileAtomically(vm["out"].as<std::string>(), text.str(), "the " + table_name + " table");
   } else {
     out << text.str();
   }

@@ -24,9 +24,11 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
 #include "doe/noise_term_models.h"
+#include "results/atomic_file.h"
 
 namespace po = boost::program_options;
 
@@ -38,16 +40,7 @@ nlohmann::ordered_json Finite(double v) {
 }
 
 void WriteText(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write the scenario '" + partial + "'; check that its directory exists.");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("Writing the scenario '" + partial + "' failed (disk full?).");
-  }
-  std::error_code ec;
-  std::filesystem::rename(partial, path, ec);
-  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
+  results::WriteFileAtomically(path, text, "the fitted scenario");
 }
 
 }  // namespace
@@ -71,7 +64,20 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
   const auto rule = ParseSelectionRule(vm["select"].as<std::string>());
   if (!rule) throw UsageError("--select needs a rule, p<ALPHA or topK");
 
+  // Before the analysis: --out must not be the manifest or one of the logs it names.
+  const std::string out_path = vm["out"].as<std::string>();
+  RefuseOutputOverInputs("--out", out_path, {{"manifest", vm["manifest"].as<std::string>()}});
   const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
+  {
+    std::vector<InputFile> logs;
+    for (const doe::ManifestFlight& f : manifest.flights) {
+      for (const doe::LogSpec* log : {&f.vo, &f.mocap}) {
+        logs.push_back({"log of flight '" + f.name + "'", log->path});
+        if (!log->times_path.empty()) logs.push_back({"times file of flight '" + f.name + "'", log->times_path});
+      }
+    }
+    RefuseOutputOverInputs("--out", out_path, logs);
+  }
   const doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
   doe::NoiseTermModelOptions options;
   options.rule = *rule;

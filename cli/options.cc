@@ -116,6 +116,16 @@ OutputFormat ParseFormat(const po::variables_map& vm, const std::vector<std::str
   return OutputFormat::kTable;
 }
 
+std::string ScenarioArgument(const po::variables_map& vm) {
+  if (vm.count("scenario") == 0 || vm["scenario"].defaulted()) return "embedded:thesis";
+  const std::string path = vm["scenario"].as<std::string>();
+  if (path.empty()) {
+    throw UsageError("the scenario path is empty (''); give a YAML file or embedded:NAME, or leave the argument out "
+                     "for the embedded thesis scenario");
+  }
+  return path;
+}
+
 std::optional<estimation::TermSelectionRule> ParseSelectionRule(const std::string& text) {
   if (text.empty()) return std::nullopt;
   estimation::TermSelectionRule rule;

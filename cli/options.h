@@ -36,6 +36,11 @@ void AddFormatOption(boost::program_options::options_description& desc,
 OutputFormat ParseFormat(const boost::program_options::variables_map& vm,
                          const std::vector<std::string>& choices);
 
+// The scenario a command flies or prints: the positional `scenario` option (declared with
+// default_value("")), or "embedded:thesis" when it was not given at all. A word that was given
+// but is empty (`vodoe run ''`, a script's unset variable) is a UsageError, never the default.
+std::string ScenarioArgument(const boost::program_options::variables_map& vm);
+
 // The --select rule of `vodoe regress` and `vodoe fit`: "p<ALPHA" (keep terms with p < ALPHA) or
 // "topK" (the K terms of largest F); "" = none. Throws UsageError naming the text.
 std::optional<estimation::TermSelectionRule> ParseSelectionRule(const std::string& text);

@@ -29,9 +29,13 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "cli/progress_line.h"
+#include "doe/campaign_checks.h"
 #include "doe/plan.h"
+#include "doe/resource_limits.h"
 #include "doe/scenario.h"
+#include "results/atomic_file.h"
 #include "results/plan_report.h"
 
 namespace po = boost::program_options;
@@ -65,14 +69,7 @@ std::string Fixed(double x, int digits) {
 }
 
 void WriteText(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the --out directory is writable.");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
-  }
-  std::filesystem::rename(partial, path);
+  results::WriteFileAtomically(path, text, "the plan");
 }
 
 nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, double seconds) {
@@ -151,7 +148,7 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!ParseCommandLine(args, desc, {"scenario"}, vm, out)) return 0;
   const OutputFormat format = ParseFormat(vm, formats);
 
-  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
   doe::PlanSpec spec = doe::ParsePlan(scenario);  // every candidate built and checked before any flight
   if (vm.count("campaigns")) spec.campaigns = vm["campaigns"].as<int>();
   if (spec.campaigns < 1) throw UsageError("--campaigns must be at least 1, not " + std::to_string(spec.campaigns));
@@ -164,7 +161,22 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   const std::string name = doe::DisplayName(scenario);
   namespace fs = std::filesystem;
-  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (name + "-plan");
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-plan");
+  // Bounded before anything exists: a billion campaigns used to grow to 7.5 GB.
+  {
+    const doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
+    doe::CheckFlightWork(scenario, doe::BuildScenarioDesign(scenario), limits);
+    double bound = 0.0;  // flights shared between candidates counted once each
+    for (const doe::PlanCandidateSpec& c : spec.candidates) {
+      bound += static_cast<double>(spec.campaigns) * static_cast<double>(c.design.runs.size());
+    }
+    doe::CheckStudyFlights(bound, limits,
+                           "--campaigns " + std::to_string(spec.campaigns) +
+                               " (or studies.plan.campaigns) of every candidate");
+  }
+  for (const char* written : {"plan.json", "plan.csv", "report.html"}) {
+    RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});
+  }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");

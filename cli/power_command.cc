@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -33,10 +34,14 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
+#include "doe/campaign_checks.h"
 #include "doe/power_study.h"
+#include "doe/resource_limits.h"
 #include "doe/scenario.h"
+#include "results/atomic_file.h"
 #include "results/gnuplot_figure.h"
 
 namespace po = boost::program_options;
@@ -142,10 +147,8 @@ nlohmann::ordered_json StudyJson(const doe::PowerStudy& study, std::uint64_t see
 }
 
 void WriteCsv(const doe::PowerStudy& study, const std::string& path) {
-  const std::string partial = path + ".partial";
   {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the --out directory is writable.");
+    std::ostringstream out;
     out << "response,source,true_effect,true_ss_share,replicates,model,df1,df2,analysed,rejected,mc_power,mc_low,"
            "mc_high,lambda,power,lambda_true,power_true,mc_needed,analytic_needed,analytic_true_needed,note\n";
     for (const doe::ResponsePower& r : study.responses) {
@@ -161,20 +164,12 @@ void WriteCsv(const doe::PowerStudy& study, const std::string& path) {
         }
       }
     }
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
+    results::WriteFileAtomically(path, out.str(), "the power table");
   }
-  std::filesystem::rename(partial, path);
 }
 
 void WriteText(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the --out directory is writable.");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
-  }
-  std::filesystem::rename(partial, path);
+  results::WriteFileAtomically(path, text, "the power study");
 }
 
 // Twelve distinguishable colours (a 2-way model of 4 factors has 10 sources; gnuplot's default
@@ -267,7 +262,7 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   // The scenario's studies.power settings, where it has them; an option given on the command
   // line overrides its key.
-  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
   doe::PowerStudyOptions options = scenario.studies.power.value_or(doe::PowerStudyOptions{});
   auto given = [&](const char* key) { return vm.count(key) && !vm[key].defaulted(); };
   if (given("replicates") || !scenario.studies.power) options.replicates = ParseReplicates(vm["replicates"].as<std::string>());
@@ -282,7 +277,24 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   const std::string name = doe::DisplayName(scenario);
   namespace fs = std::filesystem;
-  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (name + "-power");
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-power");
+  // Bounded before anything exists: a billion campaigns used to end in std::bad_alloc at 4 GB.
+  {
+    const doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
+    doe::CheckFlightWork(scenario, doe::BuildScenarioDesign(scenario), limits);
+    // An upper bound (flights shared between replicate counts counted once each): the exact
+    // count, PowerStudyFlightCount, holds a set of every flight's key.
+    double bound = 0.0;
+    for (int r : std::set<int>(options.replicates.begin(), options.replicates.end())) {
+      bound += static_cast<double>(options.campaigns) * static_cast<double>(doe::ReplicatedDesign(scenario, r).runs.size());
+    }
+    doe::CheckStudyFlights(bound, limits,
+                           "--campaigns " + std::to_string(options.campaigns) +
+                               " (or studies.power.campaigns) of each replicate count");
+  }
+  for (const char* written : {"power.csv", "power.json", "power_curves.png"}) {
+    RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});
+  }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");

@@ -189,6 +189,7 @@ int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(table.SourceName() + where + ": " + e.what());
     }
+    CheckNotExactFit(table.SourceName(), where, response, fit.ss_residual, fit.ss_residual + fit.ss_regression);
     if (format == OutputFormat::kJson) {
       nlohmann::ordered_json j = FitJson(fit);
       if (rule) j["selected"] = selected;

@@ -13,6 +13,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
@@ -68,6 +69,7 @@ int RunReportCommand(const std::vector<std::string>& args, std::ostream& out) {
     dir = std::filesystem::path(path).parent_path().string();
     if (dir.empty()) dir = ".";
   }
+  RefuseOutputOverInputs("--out", (std::filesystem::path(dir) / "report.html").string(), {{"results file", path}});
   results::ReportOptions options;
   options.title = vm["title"].as<std::string>();
   options.gnuplot = vm["gnuplot"].as<std::string>();

@@ -37,6 +37,7 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/analysis_spec.h"
@@ -44,6 +45,7 @@
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
 #include "doe/scenario.h"
+#include "results/atomic_file.h"
 #include "results/campaign_store.h"
 #include "results/flight_journal.h"
 #include "results/report.h"
@@ -200,17 +202,20 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   const Shard shard = vm.count("shard") ? ParseShard(vm["shard"].as<std::string>()) : Shard{};
   const bool resume = vm["resume"].as<bool>();
 
-  doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
   if (vm.count("seed")) scenario.seed = vm["seed"].as<std::uint64_t>();
   const doe::Design design = doe::BuildScenarioDesign(scenario);
   const std::string name = doe::DisplayName(scenario);
 
   namespace fs = std::filesystem;
-  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / name;
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / doe::OutputFolderName(scenario);
   const std::string stem = shard.count == 1 ? "results" : "results.shard-" + std::to_string(shard.index) + "-of-" +
                                                                std::to_string(shard.count);
   const std::string journal_path = (dir / (stem + ".journal")).string();
   const std::string results_path = (dir / (stem + ".h5")).string();
+  for (const std::string& written : {journal_path, results_path, (dir / "report.html").string()}) {
+    RefuseOutputOverInputs("--out", written, {{"scenario file", scenario.source}});
+  }
 
   doe::CampaignRunOptions options;
   options.campaigns = campaigns;
@@ -227,8 +232,9 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (limits.max_flights < 1) throw UsageError("--max-flights must be at least 1");
   if (limits.max_memory_mb < 0 || limits.max_disk_mb < 0) throw UsageError("--max-memory and --max-disk must be >= 0 (MB)");
   const bool report = !vm["no-report"].as<bool>() && shard.count == 1;
+  const doe::FlightWork work = doe::CheckFlightWork(scenario, design, limits);
   doe::CheckCampaignNeeds(doe::EstimateCampaignNeeds(static_cast<std::int64_t>(design.runs.size()), campaigns,
-                                                     shard.count, threads, report, /*streamed=*/true),
+                                                     shard.count, threads, report, /*streamed=*/true, work),
                           limits, dir.string());
   try {
     doe::CheckCampaignInputs(scenario, design, options);
@@ -288,6 +294,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
     not_completed += f.status != "completed";
     ident_failed += !f.ident.ok;
   };
+  results::RefuseSymbolicLink(journal_path, "the run's journal");  // it is appended in place, not renamed
   results::FlightJournal journal = results::FlightJournal::Open(journal_path, header, resume, note);
   const std::size_t from_journal = lines.size();
   std::set<std::pair<int, int>> done;

@@ -17,10 +17,11 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
-#include "doe/design.h"
 #include "doe/campaign_checks.h"
+#include "doe/design.h"
 #include "doe/flight_setup.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
@@ -154,7 +155,14 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
   const int threads = ThreadsOption(vm);
 
-  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  if (vm.count("out")) {
+    const std::string path = vm["out"].as<std::string>();
+    RefuseOutputOverInputs("--out", path, {{"scenario file", scenario.source}});
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+      RefuseOutputOverInputs("--out's truth file", results::TruthSidecarPath(path), {{"scenario file", scenario.source}});
+    }
+  }
   const doe::Design design = doe::BuildScenarioDesign(scenario);
   if (run < 1 || run > static_cast<int>(design.runs.size())) {
     throw UsageError("--run must lie in 1.." + std::to_string(design.runs.size()) + " for the design of " +
@@ -162,6 +170,11 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   }
   const doe::DesignRun& design_run = design.runs[static_cast<std::size_t>(run - 1)];
   const sim::FlightSpec spec = doe::MakeFlightSpec(scenario, design, design_run);
+  {
+    doe::Design one = design;  // the work of this run's flight only
+    one.runs = {design_run};
+    doe::CheckFlightWork(scenario, one, doe::ScenarioLimits(scenario));
+  }
   CheckReplicatesFit(scenario, spec, replicates, vm);
   ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =

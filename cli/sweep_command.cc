@@ -39,6 +39,7 @@
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
 #include "doe/sweep.h"
+#include "results/atomic_file.h"
 #include "results/campaign_store.h"
 #include "results/flight_journal.h"
 #include "results/run_directory_lock.h"
@@ -136,15 +137,15 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
   const Shard shard = vm.count("shard") ? ParseSweepShard(vm["shard"].as<std::string>()) : Shard{};
   const bool resume = vm["resume"].as<bool>();
   const bool report = !vm["no-report"].as<bool>();
-  if (vm["scenario"].as<std::string>().empty()) {
+  if (vm["scenario"].defaulted()) {
     throw UsageError("give the scenario file whose sweep: section to run (vodoe sweep SCENARIO --out DIR)");
   }
 
-  const doe::Scenario scenario = doe::LoadScenario(vm["scenario"].as<std::string>());
+  const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
   const doe::Sweep sweep = doe::ExpandSweep(scenario);  // every variant checked before anything runs
   if (vm["list"].as<bool>()) return List(sweep, format, out);
 
-  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (sweep.name + "-sweep");
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-sweep");
   const std::string stem = SweepResultsStem(shard.index, shard.count);
   std::vector<VariantRun> runs(sweep.variants.size());
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
@@ -166,35 +167,43 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
   // Which flights of each variant are this shard's, and how many there are in all.
   const std::vector<std::int64_t> offsets = doe::VariantFlightOffsets(sweep, campaigns);
   std::vector<doe::CampaignRunOptions> options(sweep.variants.size());
-  std::size_t units = 0;
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
     options[v].campaigns = campaigns;
     options[v].threads = threads;
     options[v].shard_count = shard.count;
     options[v].shard_index = doe::VariantShardIndex(offsets[v], shard.index - 1, shard.count);
-    units += doe::CampaignUnits(sweep.variants[v].design, options[v]).size();
   }
 
   // As vodoe run: every variant's flights and error models checked, and what the whole sweep
   // needs (its flights and disk summed; memory that of the largest variant, they run one after
   // the other) held against the base scenario's limits, before any directory or journal exists.
   doe::CampaignNeeds needs;
+  const doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
     const doe::SweepVariant& variant = sweep.variants[v];
+    doe::FlightWork work;
+    try {
+      work = doe::CheckFlightWork(variant.scenario, variant.design, limits);
+    } catch (const doe::ResourceLimitError& e) {
+      throw doe::ResourceLimitError("sweep variant " + variant.name + ": " + e.what());
+    }
     try {
       doe::CheckCampaignInputs(variant.scenario, variant.design, options[v]);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("sweep variant " + variant.name + ": " + doe::LocateInScenario(scenario, e.what()));
     }
     const doe::CampaignNeeds n = doe::EstimateCampaignNeeds(static_cast<std::int64_t>(variant.design.runs.size()),
-                                                            campaigns, shard.count, threads, report);
+                                                            campaigns, shard.count, threads, report, false, work);
     needs.runs += n.runs;
     needs.campaigns = n.campaigns;
     needs.flights += n.flights;
     needs.disk_bytes += n.disk_bytes;
     needs.memory_bytes = std::max(needs.memory_bytes, n.memory_bytes);
   }
-  doe::CheckCampaignNeeds(needs, doe::ScenarioLimits(scenario), dir.string());
+  doe::CheckCampaignNeeds(needs, limits, dir.string());
+  // Only now the flights' list: a billion campaigns would not fit in memory (issue 25).
+  std::size_t units = 0;
+  for (std::size_t v = 0; v < sweep.variants.size(); ++v) units += doe::CampaignUnits(sweep.variants[v].design, options[v]).size();
 
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -226,6 +235,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     header.shard_count = options[v].shard_count;
     header.analysis = doe::DescribeAnalysis(variant.scenario.analysis);
     const bool continue_journal = resume && fs::exists(runs[v].journal_path, ec);
+    results::RefuseSymbolicLink(runs[v].journal_path, "the variant's journal");  // appended in place, not renamed
     journals.push_back(results::FlightJournal::Open(runs[v].journal_path, header, continue_journal));
     runs[v].from_journal = journals.back().Finished().size();
     from_journal += runs[v].from_journal;

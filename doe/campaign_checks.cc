@@ -1,13 +1,28 @@
 #include "doe/campaign_checks.h"
 
+#include <algorithm>
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "doe/yaml_reader.h"
 #include "sim/flight_simulator.h"
+#include "sim/trajectory/thesis_trajectory.h"
+#include "sim/trajectory/waypoint_trajectory.h"
 
 namespace vodoe::doe {
+namespace {
+
+std::string Short(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
 
 void CheckCampaignInputs(const Scenario& scenario, const Design& design, const CampaignRunOptions& options) {
   if (design.runs.empty()) throw std::invalid_argument("The design has no runs to fly.");
@@ -19,6 +34,58 @@ void CheckCampaignInputs(const Scenario& scenario, const Design& design, const C
     sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, first), scenario.simulation.flight);
     CampaignFlightSpec(scenario, design, last);
   }
+}
+
+FlightWork CheckFlightWork(const Scenario& scenario, const Design& design, const ResourceLimits& limits) {
+  const sim::FlightOptions& o = scenario.simulation.flight;
+  FlightWork work;
+  for (std::size_t r = 0; r < design.runs.size(); ++r) {
+    sim::FlightSpec spec;
+    double seconds = 0.0;
+    try {
+      spec = CampaignFlightSpec(scenario, design, FlightUnit{0, static_cast<int>(r)});
+      seconds = o.use_waypoints ? sim::BuildWaypointTrajectory(o.waypoints).Duration()
+                                : sim::BuildThesisTrajectory(spec.height, spec.tav, spec.yaw_following, o.trajectory).Duration();
+    } catch (const std::invalid_argument&) {
+      continue;  // CheckCampaignInputs reports it, naming the run
+    }
+    if (!(seconds <= limits.max_flight_seconds)) {
+      // The key behind most of the duration, for the message and its line in the file.
+      const sim::ThesisTrajectoryOptions& t = o.trajectory;
+      std::string key = "flight.trajectory", why;
+      if (!o.use_waypoints) {
+        const double turn = spec.tav > 0.0 ? t.laps * 2.0 * 3.141592653589793 / spec.tav : 0.0;
+        const std::vector<std::pair<double, std::pair<std::string, std::string>>> parts = {
+            {turn, {"flight.trajectory.laps", "laps " + Short(t.laps) + " at TAV " + Short(spec.tav) + " rad/s"}},
+            {6.0 * t.hover_time, {"flight.trajectory.hover_time", "hover_time " + Short(t.hover_time) + " s"}},
+            {2.0 * t.ground_time, {"flight.trajectory.ground_time", "ground_time " + Short(t.ground_time) + " s"}},
+            {2.0 * t.ramp_time, {"flight.trajectory.ramp_time", "ramp_time " + Short(t.ramp_time) + " s"}},
+            {t.climb_speed > 0 ? 4.0 * spec.height / t.climb_speed : 0.0,
+             {"flight.trajectory.climb_speed", "climb_speed " + Short(t.climb_speed) + " m/s"}},
+            {t.cruise_speed > 0 ? 4.0 * t.line_length / t.cruise_speed : 0.0,
+             {"flight.trajectory.line_length", "line_length " + Short(t.line_length) + " m at cruise_speed " +
+                                                   Short(t.cruise_speed) + " m/s"}}};
+        double largest = -1.0;
+        for (const auto& [value, named] : parts) {
+          if (value > largest) {
+            largest = value;
+            key = named.first;
+            why = named.second;
+          }
+        }
+      }
+      throw ResourceLimitError(LocateInScenario(
+          scenario, key + ": the flight of run " + std::to_string(design.runs[r].run) + " would last " + Short(seconds) +
+                        " s" + (why.empty() ? std::string() : " (mostly from " + why + ")") + ", beyond the limit of " +
+                        Short(limits.max_flight_seconds) +
+                        " s (limits.max_flight_seconds); shorten the flight, or raise the limit"));
+    }
+    work.seconds = std::max(work.seconds, seconds);
+  }
+  work.physics_steps = work.seconds * o.physics_rate;
+  work.vo_samples = work.seconds * o.vo.rate;
+  work.mocap_samples = o.record_mocap ? work.seconds * o.mocap.rate : 0.0;
+  return work;
 }
 
 ResourceLimits ScenarioLimits(const Scenario& scenario) {

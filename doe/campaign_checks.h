@@ -21,6 +21,13 @@ namespace vodoe::doe {
 // naming the run and what is wrong (as RunFlights would, after its journal exists).
 void CheckCampaignInputs(const Scenario& scenario, const Design& design, const CampaignRunOptions& options);
 
+// The work of the design's longest flight (doe/resource_limits.h FlightWork), from each run's
+// planned trajectory — built, but not yet checked, since the checks step through the whole
+// flight. Throws ResourceLimitError "file:line:column: flight.trajectory.laps: …" naming the key
+// that makes the flight longest when it plans more than limits.max_flight_seconds; call it
+// before CheckCampaignInputs, which would otherwise spend that time.
+FlightWork CheckFlightWork(const Scenario& scenario, const Design& design, const ResourceLimits& limits);
+
 // The scenario's `limits:` section (doe/resource_limits.h), or the defaults without one.
 ResourceLimits ScenarioLimits(const Scenario& scenario);
 

@@ -4,7 +4,7 @@
 // coefficients evaluated at the run's levels under the scenario's non-positive policy, the
 // state-space matrices at the run's TAV.
 //
-//   Scenario s = LoadScenario("");                    // the embedded thesis scenario
+//   Scenario s = LoadScenario("embedded:thesis");     // the embedded thesis scenario
 //   Design d = BuildDesign(s.factors, s.design, s.seed);
 //   sim::FlightSpec spec = MakeFlightSpec(s, d, d.runs[3]);
 //   sim::FlightRecord r = sim::SimulateFlight(spec, s.simulation.flight);

@@ -47,7 +47,7 @@ double DefaultMemoryLimitMb() {
 }
 
 CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, int shard_count, int threads,
-                                    bool report, bool streamed) {
+                                    bool report, bool streamed, const FlightWork& work) {
   CampaignNeeds n;
   n.runs = runs;
   n.campaigns = campaigns;
@@ -58,7 +58,9 @@ CampaignNeeds EstimateCampaignNeeds(std::int64_t runs, std::int64_t campaigns, i
   const int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const double concurrent = std::min<double>(workers, std::max(1.0, shard_flights));
   const double per_flight = streamed && !report ? kMemoryPerStreamedFlightBytes : kMemoryPerFlightBytes;
-  n.memory_bytes = kMemoryBaseBytes + concurrent * kMemoryPerThreadBytes + shard_flights * per_flight;
+  const double per_thread = kMemoryPerThreadBytes + work.vo_samples * kMemoryPerVoSampleBytes +
+                            work.mocap_samples * kMemoryPerMocapSampleBytes;
+  n.memory_bytes = kMemoryBaseBytes + concurrent * per_thread + shard_flights * per_flight;
   n.disk_bytes = (report ? kDiskReportBytes : 0.0) + shard_flights * kDiskPerFlightBytes;
   return n;
 }
@@ -96,8 +98,28 @@ void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits
   }
 }
 
+void CheckStudyFlights(double flights, const ResourceLimits& limits, const std::string& what) {
+  std::ostringstream count;
+  count.precision(4);
+  count << flights;
+  if (flights > static_cast<double>(limits.max_flights)) {
+    throw ResourceLimitError("The study would fly " + count.str() + " flights (" + what + "), beyond the limit of " +
+                             std::to_string(limits.max_flights) +
+                             " (limits.max_flights in the scenario); give fewer campaigns or replicates.");
+  }
+  const bool memory_default = limits.max_memory_mb <= 0.0;
+  const double memory_mb = memory_default ? DefaultMemoryLimitMb() : limits.max_memory_mb;
+  const double needed = kMemoryBaseBytes + flights * kMemoryPerFlightBytes;
+  if (memory_mb > 0.0 && needed > memory_mb * 1e6) {
+    throw ResourceLimitError("The study of " + count.str() + " flights (" + what + ") keeps every flight's results: an " +
+                             "estimated " + Megabytes(needed) + " of memory, beyond the limit of " +
+                             Megabytes(memory_mb * 1e6) + (memory_default ? " (80 % of this machine's memory)" : "") +
+                             "; give fewer campaigns, or raise limits.max_memory_mb.");
+  }
+}
+
 ResourceLimits ParseResourceLimits(const YamlReader& r) {
-  r.AllowKeys({"max_flights", "max_memory_mb", "max_disk_mb"});
+  r.AllowKeys({"max_flights", "max_memory_mb", "max_disk_mb", "max_flight_seconds"});
   ResourceLimits l;
   l.max_flights = r.Get<std::int64_t>("max_flights", l.max_flights);
   if (l.max_flights < 1) r.Fail("max_flights", "must be 1 or more, found " + std::to_string(l.max_flights));
@@ -108,6 +130,10 @@ ResourceLimits ParseResourceLimits(const YamlReader& r) {
   l.max_disk_mb = r.Get<double>("max_disk_mb", l.max_disk_mb);
   if (!std::isfinite(l.max_disk_mb) || l.max_disk_mb < 0.0) {
     r.Fail("max_disk_mb", "must be a number of MB >= 0 (0: the free space of the output directory)");
+  }
+  l.max_flight_seconds = r.Get<double>("max_flight_seconds", l.max_flight_seconds);
+  if (!std::isfinite(l.max_flight_seconds) || l.max_flight_seconds <= 0.0) {
+    r.Fail("max_flight_seconds", "must be a number of seconds > 0");
   }
   return l;
 }

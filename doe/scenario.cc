@@ -1,5 +1,6 @@
 #include "doe/scenario.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "doe/design.h"
+#include "doe/level_word.h"
 #include "doe/resource_limits.h"
 #include "doe/yaml_reader.h"
 #include "embedded_scenarios.h"
@@ -14,26 +16,11 @@
 namespace vodoe::doe {
 namespace {
 
-// A level written as a YAML number is quantitative; a quoted or non-numeric one is a name.
-bool IsNumericScalar(const YAML::Node& node) {
-  if (!node.IsScalar() || node.Tag() == "!") return false;  // "!" marks a quoted scalar
-  try {
-    const double v = node.as<double>();
-    return std::isfinite(v);
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-}
-
-// A plain (unquoted) YAML number that is NaN or infinite (.nan, .inf, -.Inf, 1e999): neither a
-// usable level value nor meant as a name.
-bool IsNonFiniteNumber(const YAML::Node& node) {
-  if (!node.IsScalar() || node.Tag() == "!") return false;
-  try {
-    return !std::isfinite(node.as<double>());
-  } catch (const YAML::Exception&) {
-    return false;
-  }
+// How one level of a factor's list reads: a quoted scalar is a name whatever it holds; a plain
+// one is classified by doe/level_word.h.
+LevelWord ReadLevel(const YAML::Node& node) {
+  if (node.Tag() == "!") return LevelWord{LevelWordKind::kName, 0.0};  // "!" marks a quoted scalar
+  return ClassifyLevelWord(node.Scalar());
 }
 
 Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
@@ -56,24 +43,51 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
     r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) +
                          " level; a factor needs two or more");
   }
-  bool all_numeric = true;
+  // Each level is a finite decimal number or a name; a word that reads as a number but is not a
+  // usable one is refused (quoting makes it a name), and a list mixing numbers and names must say
+  // with `kind:` which it means — a silent qualitative factor with a level "NaN" or "100" flies
+  // the wrong campaign.
+  const bool kind_given = r.Has("kind");
+  const std::string kind = kind_given ? r.Require<std::string>("kind") : "";
+  if (kind_given && kind != "quantitative" && kind != "qualitative") {
+    r.Fail("kind", "expected 'quantitative' or 'qualitative', found '" + kind + "'");
+  }
+  std::vector<LevelWord> words;
+  std::string first_number, first_name;
   for (const auto& level : levels) {
     if (!level.IsScalar()) r.Fail("levels", "every level must be a number or a name, not a list or mapping");
-    if (IsNonFiniteNumber(level)) {
-      r.Fail("levels", "the level '" + level.Scalar() + "' of factor '" + f.name +
+    LevelWord w = ReadLevel(level);
+    const std::string quoted = "'" + level.Scalar() + "'";
+    if (w.kind == LevelWordKind::kNonFinite) {
+      r.Fail("levels", "the level " + quoted + " of factor '" + f.name +
                            "' is not a finite number; give finite numbers (or quote a name)");
     }
-    all_numeric = all_numeric && IsNumericScalar(level);
+    if (w.kind == LevelWordKind::kOutOfRange) {
+      r.Fail("levels", "the level " + quoted + " of factor '" + f.name + "' " + DescribeLevelWordKind(w.kind) +
+                           "; give a number from -1.8e308 to 1.8e308 (or quote a name)");
+    }
+    if (w.kind == LevelWordKind::kOtherNotation) {
+      if (kind != "qualitative") {
+        r.Fail("levels", "the level " + quoted + " of factor '" + f.name + "' " + DescribeLevelWordKind(w.kind) +
+                             "; write it in decimal, or quote it (or set kind: qualitative) if it is a name");
+      }
+      w.kind = LevelWordKind::kName;
+    }
+    if (w.kind == LevelWordKind::kNumber && first_number.empty()) first_number = level.Scalar();
+    if (w.kind == LevelWordKind::kName && first_name.empty()) first_name = quoted;
+    words.push_back(w);
   }
-  const std::string kind = r.Get<std::string>("kind", all_numeric ? "quantitative" : "qualitative");
-  if (kind == "quantitative") {
+  const bool all_numeric = first_name.empty();
+  if (!kind_given && !first_number.empty() && !first_name.empty()) {
+    r.Fail("levels", "the levels of factor '" + f.name + "' mix numbers (" + first_number + ") and names (" + first_name +
+                         "); set kind: qualitative to take them all as names, or give numbers only");
+  }
+  if (kind == "quantitative" || (!kind_given && all_numeric)) {
     if (!all_numeric) r.Fail("levels", "a quantitative factor needs numeric levels (or set kind: qualitative)");
     f.kind = FactorKind::kQuantitative;
-  } else if (kind == "qualitative") {
+  } else {
     f.kind = FactorKind::kQualitative;
     if (!f.unit.empty()) r.Fail("unit", "a qualitative factor has no unit");
-  } else {
-    r.Fail("kind", "expected 'quantitative' or 'qualitative', found '" + kind + "'");
   }
   std::set<std::string> labels;
   for (std::size_t i = 0; i < levels.size(); ++i) {
@@ -82,7 +96,7 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
       r.Fail("levels", "the level '" + label + "' of factor '" + f.name + "' is listed twice");
     }
     f.labels.push_back(label);
-    f.values.push_back(f.IsQuantitative() ? levels[i].as<double>() : std::nan(""));
+    f.values.push_back(f.IsQuantitative() ? words[i].value : std::nan(""));
   }
   return f;
 }
@@ -209,6 +223,33 @@ std::string DisplayName(const Scenario& scenario) {
   return stem.empty() ? "scenario" : stem;
 }
 
+std::string OutputFolderName(const Scenario& scenario) {
+  const std::string name = DisplayName(scenario);
+  bool safe = name != "." && name != "..";
+  for (char c : name) {
+    safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+  }
+  if (safe) return name;
+  if (scenario.name.empty()) {
+    throw ScenarioError(scenario.source + ": the file name stem '" + name +
+                        "' names the output directory (vodoe-out/" + name +
+                        ") but may contain only letters, digits, '_', '-' and '.'; set name: in the scenario or give --out DIR");
+  }
+  std::string where = scenario.source;
+  try {
+    for (const auto& item : YAML::Load(scenario.text)) {
+      if (item.first.Scalar() == "name" && item.first.Mark().line >= 0) {
+        where += ":" + std::to_string(item.first.Mark().line + 1) + ":" + std::to_string(item.first.Mark().column + 1);
+        break;
+      }
+    }
+  } catch (const YAML::Exception&) {
+  }
+  throw ScenarioError(where + ": name: the scenario name '" + name +
+                      "' names the output directory (vodoe-out/NAME) and may contain only letters, digits, '_', '-' and "
+                      "'.'; rename it or give --out DIR");
+}
+
 Design BuildScenarioDesign(const Scenario& scenario) {
   try {
     return BuildDesign(scenario.factors, scenario.design, scenario.seed);
@@ -218,7 +259,12 @@ Design BuildScenarioDesign(const Scenario& scenario) {
 }
 
 Scenario LoadScenario(const std::string& path_or_name) {
-  if (path_or_name.empty()) return LoadEmbeddedScenario("thesis");
+  // An empty word is a script's unset variable (`vodoe run "$SCENARIO"`), not a request for the
+  // default: flying the thesis campaign in its place would be a silent wrong answer.
+  if (path_or_name.empty()) {
+    throw ScenarioError("the scenario path is empty (''); give a YAML file or embedded:NAME, or leave the argument out "
+                        "for the embedded thesis scenario");
+  }
   const std::string prefix = "embedded:";
   if (path_or_name.rfind(prefix, 0) == 0) return LoadEmbeddedScenario(path_or_name.substr(prefix.size()));
   return LoadScenarioFile(path_or_name);

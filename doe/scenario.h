@@ -38,7 +38,8 @@ Scenario LoadScenarioFile(const std::string& path);
 Scenario LoadScenarioText(const std::string& text, const std::string& source);
 // A scenario of scenarios/ embedded in the binary, by stem ("thesis").
 Scenario LoadEmbeddedScenario(const std::string& name = "thesis");
-// A path to a file, or "embedded:NAME"; empty means the embedded thesis scenario.
+// A path to a file, or "embedded:NAME"; an empty path is a ScenarioError (a command given no
+// scenario at all passes "embedded:thesis", cli::ScenarioArgument).
 Scenario LoadScenario(const std::string& path_or_name);
 
 class YamlReader;
@@ -50,6 +51,13 @@ std::vector<Factor> ParseFactorList(const YamlReader& parent);
 // The name results and output directories use: the scenario's `name`, else its file's stem,
 // else "scenario".
 std::string DisplayName(const Scenario& scenario);
+
+// DisplayName(scenario) checked for use as a folder name (`vodoe-out/NAME` when a command is
+// given no --out): one path component of letters, digits, '_', '-' and '.', not "." or "..", as
+// a manifest's campaign name must be. Throws ScenarioError at the file, line and column of
+// `name:` (or naming the file's stem) otherwise, so `name: ../../etc/evil` cannot write outside
+// vodoe-out/.
+std::string OutputFolderName(const Scenario& scenario);
 
 // The run sheet of the scenario's design (BuildDesign on its factors, design and seed); a
 // design that cannot be built is a ScenarioError naming the scenario's source.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <sstream>
 #include <string>
 
 #include "doe/yaml_reader.h"
@@ -181,6 +182,20 @@ void ParseFlight(const YamlReader& r, SimulationSections& s) {
     Check(d, [&] { f.disturbance.Validate(); });
   }
   Check(r, [&] { f.Validate(); });
+  // Rates beyond any quadrotor simulation or sensor, which would only make every flight hang for
+  // hours (issue 25: physics_rate 1e9 ran on after the journal existed). The work of rates below
+  // the bound is estimated against the run's limits (doe/resource_limits.h) before it starts.
+  constexpr double kMaxRate = 1e5;
+  auto bounded = [&](const YamlReader& at, const char* key, double rate) {
+    if (rate > kMaxRate) {
+      std::ostringstream msg;
+      msg << rate << " Hz is beyond the " << kMaxRate << " Hz that vodoe simulates; give a rate of at most 100 kHz";
+      at.Fail(key, msg.str());
+    }
+  };
+  bounded(r, "physics_rate", f.physics_rate);
+  if (r.Has("vo")) bounded(r.Child("vo"), "rate", f.vo.rate);
+  if (r.Has("mocap")) bounded(r.Child("mocap"), "rate", f.mocap.rate);
 }
 
 sim::LinearCoefficientModel ParseLinearModel(const YamlReader& r) {

@@ -32,11 +32,11 @@ cmake -DOUTPUT="$out/generated/embedded_scenarios.cc" "-DINPUTS=$(ls "$root"/sce
 
 # The reader sources each harness instruments (relative to the root).
 yaml_sources=(doe/yaml_reader.cc doe/scenario.cc doe/scenario_sections.cc doe/analysis_spec.cc
-              doe/study_spec.cc doe/resource_limits.cc doe/design.cc doe/blocking.cc doe/factor.cc
+              doe/study_spec.cc doe/resource_limits.cc doe/level_word.cc doe/design.cc doe/blocking.cc doe/factor.cc
               doe/fractional_factorial.cc doe/generator_parser.cc)
 manifest_sources=("${yaml_sources[@]}" doe/manifest.cc)
 table_sources=(doe/delimited_text.cc results/csv_table.cc doe/flight_log.cc)
-journal_sources=(results/flight_journal.cc doe/campaign_result.cc)
+journal_sources=(results/flight_journal.cc results/journal_line.cc doe/campaign_result.cc)
 
 compile() {  # source (relative) -> object path on stdout
   local src="$1" obj="$out/obj/$(echo "$1" | tr '/' '_').o"

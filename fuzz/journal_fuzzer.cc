@@ -1,17 +1,22 @@
 // libFuzzer harness of the journal reader (results/flight_journal.h): every line of the input
-// through FlightResultFromJsonLine, and the whole input as a journal file reopened with
-// --resume (FlightJournal::Open) against the header of the seed journals. Any input must either
-// read or be refused with a JournalError; anything else is a finding. See fuzz/README.md.
+// through the checksum frame (results/journal_line.h) and FlightResultFromJsonLine, and the whole
+// input as a journal file reopened with --resume (FlightJournal::Open) against the header of the
+// seed journals (version 1 without checksums, version 2 with). Any input must either read or be
+// refused with a JournalError; anything else is a finding, and so is a frame that reads back
+// other than it was written (FrameJournalLine then UnframeJournalLine of each line). See
+// fuzz/README.md.
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "results/flight_journal.h"
+#include "results/journal_line.h"
 
 namespace {
 
@@ -46,9 +51,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   while (begin < text.size()) {
     std::size_t end = text.find('\n', begin);
     if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    const vodoe::results::JournalLineFrame frame = vodoe::results::UnframeJournalLine(line);
     try {
-      (void)vodoe::results::FlightResultFromJsonLine(text.substr(begin, end - begin));
+      (void)vodoe::results::FlightResultFromJsonLine(std::string(frame.payload));
     } catch (const vodoe::results::JournalError&) {
+    }
+    if (line.find('\t') == std::string::npos) {
+      const vodoe::results::JournalLineFrame again =
+          vodoe::results::UnframeJournalLine(vodoe::results::FrameJournalLine(line));
+      if (again.state != vodoe::results::JournalLineState::kVerified || again.payload != line) std::abort();
     }
     begin = end + 1;
   }

@@ -21,6 +21,7 @@
 #include <hdf5.h>
 
 #include "doe/fractional_factorial.h"
+#include "results/atomic_file.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -1639,8 +1640,15 @@ CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::Campa
     : state_(std::make_unique<State>(path, layout)) {
   const QuietHdf5 quiet;
   State& s = *state_;
+  // A regular file left by a killed run is removed and a symbolic link refused, then the file is
+  // created exclusively (O_EXCL): HDF5 would otherwise follow a planted link and overwrite its target.
+  try {
+    PreparePartialPath(s.partial);
+  } catch (const std::runtime_error& e) {
+    throw CampaignFileError("Cannot write the campaign file '" + path + "': " + e.what());
+  }
   errno = 0;
-  const hid_t id = H5Fcreate(s.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t id = H5Fcreate(s.partial.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0) {
     const int error = errno;
     throw CampaignFileError("Cannot write the campaign file '" + path + "': creating '" + s.partial + "' failed (" +

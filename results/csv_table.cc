@@ -68,6 +68,13 @@ std::size_t HeaderIndex(const HeaderLine& h, const std::string& source, const st
     throw std::runtime_error(Where(source, h.line) + ": no column named '" + name +
                              "' (columns: " + KnownColumns(h.names) + ")");
   }
+  // A name given twice would silently mean its first column; which one the user meant is unknown.
+  const auto again = std::find(it + 1, h.names.end(), name);
+  if (again != h.names.end()) {
+    throw std::runtime_error(Where(source, h.line) + ": header columns " + std::to_string(it - h.names.begin() + 1) +
+                             " and " + std::to_string(again - h.names.begin() + 1) + " are both named '" + name +
+                             "'; rename one of them");
+  }
   return static_cast<std::size_t>(it - h.names.begin());
 }
 
@@ -133,7 +140,16 @@ class CsvTable::Builder {
           c.numbers.push_back(v);
         }
         if (c.text) {
-          c.chars.append(field);
+          // RFC 4180: a quote inside a quoted field is written twice ("n,o""x" is n,o"x), as
+          // WriteTableCsv writes it.
+          if (field.find("\"\"") == std::string_view::npos) {
+            c.chars.append(field);
+          } else {
+            for (std::size_t k = 0; k < field.size(); ++k) {
+              c.chars += field[k];
+              if (field[k] == '"' && k + 1 < field.size() && field[k + 1] == '"') ++k;
+            }
+          }
           c.ends.push_back(c.chars.size());
         }
       }

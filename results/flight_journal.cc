@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "results/journal_line.h"
+
 namespace vodoe::results {
 
 namespace {
@@ -17,7 +19,9 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "vodoe-journal";
-constexpr int kVersion = 1;
+// Version 2 frames every line with its CRC-32 (results/journal_line.h); version 1 journals, of
+// bare JSON lines, are still resumed (their old lines unchecked, the lines appended framed).
+constexpr int kVersion = 2;
 
 // JSON has no NaN or infinity (nlohmann would write null and lose which); they become strings.
 json Num(double v) {
@@ -282,8 +286,8 @@ void CheckHeader(const std::string& path, const json& j, const JournalHeader& wa
   }
   try {
     const long long version = I(j, "version", "");
-    if (version != kVersion) {
-      throw JournalError("the journal version is " + std::to_string(version) + ", this vodoe reads version " +
+    if (version < 1 || version > kVersion) {
+      throw JournalError("the journal version is " + std::to_string(version) + ", this vodoe reads versions 1 to " +
                          std::to_string(kVersion) + "; run without --resume to start over.");
     }
     const std::string name = S(j, "scenario_name", "");
@@ -445,7 +449,8 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
   namespace fs = std::filesystem;
   FlightJournal journal;
   journal.path_ = path;
-  const std::string header_line = HeaderJson(header).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  const std::string header_line =
+      FrameJournalLine(HeaderJson(header).dump(-1, ' ', false, json::error_handler_t::replace)) + "\n";
 
   std::error_code ec;
   const bool exists = fs::exists(path, ec);
@@ -470,14 +475,25 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
       // torn): nothing was recorded, start the file again.
       fresh = true;
     } else {
+      const JournalLineFrame head_frame = UnframeJournalLine(line);
+      if (head_frame.state == JournalLineState::kMismatch || head_frame.state == JournalLineState::kMalformed) {
+        throw JournalError(path + ":1: " + DescribeJournalLineDamage(head_frame) +
+                           "; use another --out, or run without --resume to start over.");
+      }
       json head;
       try {
-        head = json::parse(line);
+        head = json::parse(head_frame.payload);
       } catch (const json::exception&) {  // parse_error, and out_of_range for a number like 1e999
         throw JournalError(path + ":1: the first line is not a vodoe journal header (not JSON); use another --out, or "
                            "run without --resume to start over.");
       }
       CheckHeader(path, head, header);
+      // From version 2 on every line carries its checksum; a line without one is damage there.
+      const bool framed = head.at("version").get<long long>() >= 2;
+      if (framed && head_frame.state == JournalLineState::kUnframed) {
+        throw JournalError(path + ":1: " + DescribeJournalLineDamage(head_frame) +
+                           "; use another --out, or run without --resume to start over.");
+      }
       std::uint64_t offset = line.size() + 1;  // of the next line
       std::uint64_t good_end = offset;         // bytes to keep
       std::map<std::pair<int, int>, std::size_t> seen;  // (campaign, run) -> line number
@@ -487,7 +503,11 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
         offset += line.size() + 1;
         doe::FlightResult flight;
         try {
-          flight = FlightResultFromJsonLine(line);
+          const JournalLineFrame frame = UnframeJournalLine(line);
+          if (frame.state != JournalLineState::kVerified && (framed || frame.state != JournalLineState::kUnframed)) {
+            throw JournalError(DescribeJournalLineDamage(frame) + ".");
+          }
+          flight = FlightResultFromJsonLine(std::string(frame.payload));
         } catch (const JournalError& e) {
           if (in.peek() == std::char_traits<char>::eof()) {
             // The last line is complete but damaged: the write was torn after its newline
@@ -539,7 +559,7 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
 }
 
 std::uint64_t FlightJournal::Append(const doe::FlightResult& flight) {
-  std::string line = FlightResultToJsonLine(flight);
+  std::string line = FrameJournalLine(FlightResultToJsonLine(flight));
   line += '\n';
   std::lock_guard<std::mutex> lock(*mutex_);
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
@@ -564,7 +584,13 @@ doe::FlightResult FlightJournalReader::ReadAt(std::uint64_t offset) {
     throw JournalError("Cannot read the flight at byte " + std::to_string(offset) + " of the journal '" + path_ + "'.");
   }
   try {
-    return FlightResultFromJsonLine(line_);
+    // Open verified the lines it read back and Append framed the rest; a line that fails here
+    // changed on disk since.
+    const JournalLineFrame frame = UnframeJournalLine(line_);
+    if (frame.state == JournalLineState::kMismatch || frame.state == JournalLineState::kMalformed) {
+      throw JournalError(DescribeJournalLineDamage(frame) + ".");
+    }
+    return FlightResultFromJsonLine(std::string(frame.payload));
   } catch (const JournalError& e) {
     throw JournalError(path_ + ": the line at byte " + std::to_string(offset) + ": " + e.what());
   }

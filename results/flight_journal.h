@@ -9,8 +9,9 @@
 //   for (const doe::FlightResult& f : journal.Finished()) ...;       // already done
 //   journal.Append(result);                                          // thread-safe
 //
-// File format (JSON Lines, UTF-8, one object per '\n'-terminated line):
-//   line 1   {"format":"vodoe-journal","version":1,"scenario_name":…,"scenario_hash":…,"seed":…,
+// File format (UTF-8, one '\n'-terminated line each; every line is its JSON object, a tab and
+// "crc32:" with the CRC-32 of the JSON in 8 hex digits — results/journal_line.h):
+//   line 1   {"format":"vodoe-journal","version":2,"scenario_name":…,"scenario_hash":…,"seed":…,
 //             "campaigns":…,"shard_index":…,"shard_count":…,"analysis":…}
 //   line 2…  one FlightResult each (FlightResultToJsonLine), in the order the flights finished;
 //            "state_space_truth" (when the flight has a state-space component) and
@@ -22,6 +23,12 @@
 // and payload are not kept). Eigen matrices are arrays of rows (a matrix with no rows reads
 // back as 0×0), complex numbers [re, im], the noise terms objects keyed n, k, t_b, q_b, r, b, f0.
 // A thesis flight takes about 6 kB (twice its share of the HDF5 file: decimal text).
+//
+// Checksums: on resume every line's CRC-32 is checked. A line in the middle whose checksum does
+// not match (a changed digit) is refused, naming the file and line, so that no changed result is
+// taken for a flown one; a damaged last line is dropped and its flight flown again, as a torn one
+// is. A version-1 journal (bare JSON lines, before the checksums) is still resumed: its lines are
+// read unchecked and the flights appended to it carry checksums.
 //
 // Durability: each line is flushed to the operating system as it is appended, which is enough
 // for the case resume exists for — the process killed (Ctrl-C, a batch system's time limit, a

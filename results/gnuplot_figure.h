@@ -39,11 +39,23 @@ class GnuplotWorkspace {
 struct GnuplotRun {
   bool ok = false;
   std::string error;  // one sentence: not found, exit status with gnuplot's first error line, no output
+  // The image could not be written where it belongs (an incomplete PNG, or gnuplot failed on a
+  // file system with no space left): not gnuplot's fault, and fatal for a report that must not
+  // replace an earlier one with less.
+  bool write_failed = false;
+  bool timed_out = false;  // gnuplot did not finish within the timeout and was killed
 };
 
+// How long one gnuplot run may take before it is killed: 120 s, or the whole seconds in the
+// environment variable VODOE_GNUPLOT_TIMEOUT (for slow machines, and for tests). A figure that
+// takes longer is a hung gnuplot (a wrapper waiting for input, a network file system), not work.
+double GnuplotTimeoutSeconds();
+
 // Runs `gnuplot` (a name looked up on PATH, or a path) on `script` (saved as DIR/name.gp, its
-// messages in DIR/name.log), then renames PartialPath(png) to `png`. Never throws for a gnuplot
-// that is missing or fails: the reason is returned.
+// messages in DIR/name.log) in its own process group, then checks that PartialPath(png) is a
+// complete PNG and renames it to `png`. A run longer than GnuplotTimeoutSeconds() is killed (the
+// whole group) and reported naming the figure. Never throws for a gnuplot that is missing, fails
+// or hangs: the reason is returned, and the earlier `png`, if any, is left as it was.
 GnuplotRun RunGnuplot(const std::string& gnuplot, const GnuplotWorkspace& workspace, const std::string& name,
                       const std::string& script, const std::string& png);
 

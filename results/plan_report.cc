@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "results/atomic_file.h"
 #include "results/gnuplot_figure.h"
 #include "results/html_text.h"
 
@@ -174,15 +175,7 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
   }
   h << "</body></html>\n";
   const fs::path html = dir / "report.html";
-  const std::string partial = html.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the directory is writable.");
-    out << h.str();
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
-  }
-  fs::rename(partial, html, ec);
-  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + html.string() + "' (" + ec.message() + ").");
+  WriteFileAtomically(html.string(), h.str(), "the report");
   return html.string();
 }
 

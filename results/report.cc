@@ -13,6 +13,7 @@
 
 #include "doe/scenario.h"
 #include "estimation/allan/noise_fit.h"
+#include "results/atomic_file.h"
 #include "results/base64.h"
 #include "results/gnuplot_figure.h"
 #include "results/html_text.h"
@@ -426,31 +427,6 @@ void FailuresSection(std::ostringstream& h, const doe::CampaignResults& r) {
   h << "</section>\n";
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  const fs::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) {
-      throw std::runtime_error("Cannot open '" + partial.string() +
-                               "' for writing the report; choose a directory you can write (--out).");
-    }
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(partial, ignored);
-      throw std::runtime_error("Writing the report to '" + partial.string() + "' failed (disk full?).");
-    }
-  }
-  std::error_code ec;
-  fs::rename(partial, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(partial, ignored);
-    throw std::runtime_error("Cannot rename '" + partial.string() + "' to '" + path.string() + "': " + ec.message() + ".");
-  }
-}
-
 }  // namespace
 
 ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::string& out_dir,
@@ -507,7 +483,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
 
   ReportFiles files;
   files.html = (dir / "report.html").string();
-  WriteText(dir / "report.html", h.str());
+  WriteFileAtomically((dir / "report.html").string(), h.str(), "the report");
   for (const auto& f : figures) {
     if (f.drawn) {
       files.figures.push_back(options.self_contained ? files.html + "#fig-" + f.name

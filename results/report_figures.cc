@@ -104,6 +104,7 @@ void Draw(const Context& ctx, ReportFigure& figure, const std::string& script) {
   const GnuplotRun run = RunGnuplot(ctx.gnuplot, ctx.workspace, figure.name, script, PngPath(ctx, figure.name));
   figure.drawn = run.ok;
   figure.missing = run.error;
+  figure.fatal = run.write_failed || run.timed_out;
 }
 
 std::size_t ResponseIndex(const doe::CampaignResults& results, const std::string& name) {
@@ -1159,12 +1160,14 @@ std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results,
         figure.missing = std::string("the figure's data could not be prepared: ") + e.what();
       }
     }
-    if (!figure.drawn) {
-      // A PNG of an earlier report would otherwise sit beside a page that says it is missing.
-      std::error_code ignored;
-      fs::remove(fs::path(figures_dir) / (figure.name + ".png"), ignored);
-    }
+    if (figure.fatal) throw std::runtime_error(figure.missing + "; report.html was not written (an earlier one is kept).");
     out.push_back(std::move(figure));
+  }
+  for (const ReportFigure& figure : out) {
+    if (figure.drawn) continue;
+    // A PNG of an earlier report would otherwise sit beside a page that says it is missing.
+    std::error_code ignored;
+    fs::remove(fs::path(figures_dir) / (figure.name + ".png"), ignored);
   }
   return out;
 }

@@ -17,7 +17,10 @@
 //   cross_validation            LOO, k-fold and in-sample prediction RMSE of the re-fitted models
 //                               over the actual RMSE on the next campaign (1 = the estimate is right)
 // A figure that cannot be drawn (no gnuplot, gnuplot failed, nothing to draw) is returned with
-// `drawn` false and the reason, and any stale PNG of that name is removed.
+// `drawn` false and the reason, and any stale PNG of that name is removed once every figure is
+// done. A figure that could not be written (a full disk) or whose gnuplot hung past
+// GnuplotTimeoutSeconds() (results/gnuplot_figure.h) is an error: the report would otherwise
+// replace an earlier one with less, and blame gnuplot for the disk.
 //
 //   std::vector<ReportFigure> f = DrawReportFigures(results, "out/figures", "gnuplot", 0.05);
 #pragma once
@@ -36,11 +39,13 @@ struct ReportFigure {
   std::string caption;  // what is drawn and how to read it
   bool drawn = false;
   std::string missing;  // why it was not drawn (empty when drawn)
+  bool fatal = false;   // not drawn because the disk is full or gnuplot hung (see above)
 };
 
 // Draws every figure into `figures_dir` (which must exist) with the gnuplot executable `gnuplot`
-// (empty: none is drawn). Never throws for gnuplot's failures; std::runtime_error only when the
-// temporary directory cannot be created.
+// (empty: none is drawn). Never throws for gnuplot's own failures; std::runtime_error, naming the
+// figure, when the temporary directory cannot be created, a figure cannot be written (disk
+// full) or gnuplot hangs — then no stale PNG has been removed.
 std::vector<ReportFigure> DrawReportFigures(const doe::CampaignResults& results, const std::string& figures_dir,
                                             const std::string& gnuplot, double alpha);
 

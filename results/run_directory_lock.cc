@@ -27,9 +27,17 @@ std::string ReadHolder(int fd) {
 RunDirectoryLock RunDirectoryLock::Acquire(const std::string& directory, const std::string& name,
                                            const std::string& command) {
   const std::string path = (directory.empty() ? std::string(".") : directory) + "/" + name + ".lock";
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // O_NOFOLLOW: a symbolic link planted at the lock's name would otherwise have its target
+  // truncated and overwritten with our PID line.
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
-    throw RunDirectoryLockError("Cannot create the lock file '" + path + "' (" + std::strerror(errno) + ").");
+    const int error = errno;
+    if (error == ELOOP) {
+      throw RunDirectoryLockError("The lock file '" + path +
+                                  "' is a symbolic link; vodoe does not follow links there. Remove it, or choose another "
+                                  "output directory.");
+    }
+    throw RunDirectoryLockError("Cannot create the lock file '" + path + "' (" + std::strerror(error) + ").");
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;

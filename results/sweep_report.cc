@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "results/atomic_file.h"
 #include "results/gnuplot_figure.h"
 #include "results/html_text.h"
 
@@ -291,15 +292,7 @@ std::string WriteSweepReport(const SweepSummary& s, const std::string& out_dir, 
   h << "</table>\n</body></html>\n";
 
   const fs::path html = dir / "report.html";
-  const std::string partial = html.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the directory is writable.");
-    out << h.str();
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
-  }
-  fs::rename(partial, html, ec);
-  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + html.string() + "' (" + ec.message() + ").");
+  WriteFileAtomically(html.string(), h.str(), "the report");
   return html.string();
 }
 

@@ -14,6 +14,7 @@
 
 #include "doe/flight_setup.h"
 #include "estimation/subspace/model_characteristics.h"
+#include "results/atomic_file.h"
 #include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 #include "results/report_statistics.h"
@@ -102,19 +103,6 @@ std::string CsvText(const std::string& text) {
   std::string q = "\"";
   for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
-}
-
-void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out) throw std::runtime_error("Cannot write '" + partial + "'; check that the directory exists and is writable.");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("Writing '" + partial + "' failed; check the free space.");
-  }
-  std::error_code ec;
-  std::filesystem::rename(partial, path, ec);
-  if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
 }
 
 // ---- HDF5 --------------------------------------------------------------------------------
@@ -260,7 +248,7 @@ std::string SweepSummaryCsv(const SweepSummary& s) {
 }
 
 void WriteSweepSummaryCsv(const std::string& path, const SweepSummary& summary) {
-  WriteAtomically(path, SweepSummaryCsv(summary));
+  WriteFileAtomically(path, SweepSummaryCsv(summary), "the sweep summary");
 }
 
 void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {

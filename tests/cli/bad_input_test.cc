@@ -9,12 +9,17 @@
 // a stale lock that must not block), merge's 1-based missing-shard message, and a full disk
 // during `vodoe run`, `--resume` and `vodoe merge` (a 2 MB tmpfs) without a crash.
 #include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +27,8 @@
 
 #include "cli_test_support.h"
 #include "doe/small_campaign.h"
+#include "results/csv_table.h"
+#include "results/journal_line.h"
 #include "results/run_directory_lock.h"
 
 namespace vodoe {
@@ -42,6 +49,24 @@ class BadInput : public ::testing::Test {
   std::string Path(const std::string& name) const { return dir_ + "/" + name; }
   std::string Quoted(const std::string& name) const { return "'" + Path(name) + "'"; }
   CliResult Vodoe(const std::string& args) const { return RunVodoe(args, dir_); }
+  // `vodoe <args>` run in `cwd` with standard output going to `stdout_target` (e.g. /dev/full).
+  CliResult VodoeIn(const std::string& cwd, const std::string& args, const std::string& stdout_target = "") const {
+    const std::string err = dir_ + "/in.err", out = stdout_target.empty() ? dir_ + "/in.out" : stdout_target;
+    const std::string cmd = "cd '" + cwd + "' && '" + std::string(testing::VodoeBinary()) + "' " + args + " >'" + out +
+                            "' 2>'" + err + "'";
+    const int raw = std::system(cmd.c_str());
+    CliResult r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    if (stdout_target.empty()) r.out = ReadWholeFile(out);
+    r.err = ReadWholeFile(err);
+    return r;
+  }
+  // A finished run of the small campaign in DIR/name (results.h5, journal, no report).
+  void SmallRun(const std::string& name) const {
+    WriteFile(Path("small.yaml"), testing::kSmallCampaignYaml);
+    const CliResult r = Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted(name) + " --no-report");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
 
   // The command failed with `status`, one line on stderr holding every piece of `parts`.
   static void ExpectOneLine(const CliResult& r, int status, const std::vector<std::string>& parts) {
@@ -102,6 +127,66 @@ TEST_F(BadInput, NonUtf8ByteInAScenarioNameIsRefusedWithItsPlace) {
   // Also inside a quoted string and as an overlong form of '/'.
   WriteFile(Path("q.yaml"), "description: \"a \xc0\xaf b\"\nfactors:\n  - {name: a, levels: [1, 2]}\n");
   ExpectOneLine(Vodoe("design " + Quoted("q.yaml")), 1, {":1:17: the byte 0xC0 is not UTF-8"});
+}
+
+// ---- issue 25: an empty scenario path ----------------------------------------------------------
+
+// An empty word (a script's unset $SCENARIO) is not the default scenario: every command that
+// takes a scenario refuses it as a usage error and creates nothing.
+TEST_F(BadInput, EmptyScenarioPathIsRefusedByEveryCommandThatTakesOne) {
+  WriteFile(Path("keep.txt"), "earlier\n");
+  for (const std::string command : {"run", "design", "simulate --run 1", "power", "plan", "sweep"}) {
+    const std::string out = command == "design" ? "" : " --out " + Quoted("out");
+    ExpectOneLine(Vodoe(command + " ''" + out), 2,
+                  {"the scenario path is empty (''); give a YAML file or embedded:NAME"});
+    EXPECT_FALSE(fs::exists(Path("out"))) << command;
+  }
+  EXPECT_EQ(ReadWholeFile(Path("keep.txt")), "earlier\n");
+  // Left out, the embedded thesis scenario is still the default.
+  const CliResult d = Vodoe("design");
+  EXPECT_EQ(d.status, 0) << d.err;
+}
+
+// ---- issue 25: level words that are numbers ----------------------------------------------------
+
+// A level that reads as a number must be a finite one, whatever its spelling, and `vodoe run`
+// must refuse it before anything exists (it used to fly light "NaN" as a qualitative level).
+TEST_F(BadInput, NonFiniteAndOutOfRangeLevelWordsAreRefusedInEverySpelling) {
+  for (const std::string word : {"NaN", "nan", "inf", "-inf", "Infinity"}) {
+    WriteFile(Path("s.yaml"), "factors:\n  - {name: light, levels: [100, " + word + "]}\n");
+    ExpectOneLine(Vodoe("run " + Quoted("s.yaml") + " --out " + Quoted("out")), 1,
+                  {Path("s.yaml") + ":2:27: factors[0].levels: the level '" + word +
+                   "' of factor 'light' is not a finite number"});
+    EXPECT_FALSE(fs::exists(Path("out"))) << word;
+  }
+  WriteFile(Path("big.yaml"), "factors:\n  - {name: light, levels: [100, 1e400]}\n");
+  ExpectOneLine(Vodoe("design " + Quoted("big.yaml")), 1,
+                {":2:27: factors[0].levels: the level '1e400' of factor 'light' reads as a number beyond the range of a "
+                 "double"});
+  // Quoted, such a word is a name.
+  WriteFile(Path("q.yaml"), "factors:\n  - {name: light, levels: [\"low\", \"NaN\"]}\n");
+  const CliResult quoted = Vodoe("design " + Quoted("q.yaml"));
+  EXPECT_EQ(quoted.status, 0) << quoted.err;
+}
+
+TEST_F(BadInput, LevelsMixingNumbersAndNamesNeedAKind) {
+  for (const std::string word : {"0o17", "0x1p3", "1_000"}) {
+    WriteFile(Path("s.yaml"), "factors:\n  - {name: h, levels: [1, " + word + "]}\n");
+    ExpectOneLine(Vodoe("design " + Quoted("s.yaml")), 1,
+                  {":2:23: factors[0].levels: the level '" + word + "' of factor 'h' reads as a number in hex, octal or "
+                   "binary or with digit separators"});
+  }
+  WriteFile(Path("m.yaml"), "factors:\n  - {name: h, levels: [1, low]}\n");
+  ExpectOneLine(Vodoe("design " + Quoted("m.yaml")), 1,
+                {":2:23: factors[0].levels: the levels of factor 'h' mix numbers (1) and names ('low'); set kind: "
+                 "qualitative"});
+  // Saying so makes them names; a quantitative kind still needs numbers.
+  WriteFile(Path("k.yaml"), "factors:\n  - {name: h, kind: qualitative, levels: [1, low, 0x1F]}\n");
+  const CliResult named = Vodoe("design " + Quoted("k.yaml") + " --format json");
+  EXPECT_EQ(named.status, 0) << named.err;
+  EXPECT_NE(named.out.find("0x1F"), std::string::npos) << named.out;
+  WriteFile(Path("n.yaml"), "factors:\n  - {name: h, kind: quantitative, levels: [1, low]}\n");
+  ExpectOneLine(Vodoe("design " + Quoted("n.yaml")), 1, {"a quantitative factor needs numeric levels"});
 }
 
 // ---- numeric options ---------------------------------------------------------------------------
@@ -206,6 +291,28 @@ TEST_F(BadInput, HugeValuesAreRefusedNamingTheColumn) {
   ExpectOneLine(Vodoe("anova --csv " + Quoted("d.csv") + " --response y --factors a"), 1, {"column 'y' is 1e+308"});
 }
 
+// Issue 25: an exact fit has no residual variance, so no standard errors, t or F; it is refused
+// in one line instead of printing SE 0, t = inf and F ≈ 3e32 from round-off.
+TEST_F(BadInput, ExactFitsAreRefusedByRegressAndAnova) {
+  WriteFile(Path("line.csv"), "a,y\n1,5\n2,8\n3,11\n4,14\n5,17\n");
+  ExpectOneLine(Vodoe("regress --csv " + Quoted("line.csv") + " --response y --terms a"), 1,
+                {Path("line.csv") + ": residual variance is zero (exact fit): no tests"});
+  // An additive two-factor response with round-off in its decimals.
+  WriteFile(Path("add.csv"), "a,b,y\n1,1,0.3\n2,1,0.4\n1,2,1.0\n2,2,1.1\n1,1,0.3\n2,1,0.4\n1,2,1.0\n2,2,1.1\n");
+  ExpectOneLine(Vodoe("anova --csv " + Quoted("add.csv") + " --response y --factors a,b"), 1,
+                {Path("add.csv") + ": residual variance is zero (exact fit): no tests"});
+  ExpectOneLine(Vodoe("anova --csv " + Quoted("add.csv") + " --response y --factors a,b --format json"), 1,
+                {"residual variance is zero (exact fit)"});
+  // One group of --by exact, the other not: the group is named.
+  WriteFile(Path("g.csv"), "a,g,y\n1,u,5\n2,u,7\n3,u,9\n1,v,1\n2,v,3.5\n3,v,4\n");
+  ExpectOneLine(Vodoe("regress --csv " + Quoted("g.csv") + " --response y --terms a --by g"), 1,
+                {Path("g.csv") + " for g = u: residual variance is zero (exact fit)"});
+  // Noise well above round-off still gives the tests.
+  WriteFile(Path("noisy.csv"), "a,y\n1,5\n2,8.01\n3,11\n4,13.99\n5,17\n");
+  const CliResult noisy = Vodoe("regress --csv " + Quoted("noisy.csv") + " --response y --terms a");
+  EXPECT_EQ(noisy.status, 0) << noisy.err;
+}
+
 // ---- the lock on the output ---------------------------------------------------------------------
 
 TEST_F(BadInput, ARunIntoALockedDirectoryIsRefusedNamingTheHolder) {
@@ -241,6 +348,233 @@ TEST_F(BadInput, MissingShardIsNamedOneBased) {
   ExpectOneLine(Vodoe("merge " + Quoted("out/results.shard-1-of-2.h5") + " --out " + Quoted("merged.h5")), 1,
                 {"2 of 4 flights are missing: (campaign 1, run 2) of shard 2/2"});
   EXPECT_FALSE(fs::exists(Path("merged.h5")));
+}
+
+// ---- issue 25: work bounded up front -----------------------------------------------------------------
+
+// The flight's duration times its rates, and the campaigns, are estimated for every command that
+// flies, and refused in one line naming the key before anything exists on disk.
+TEST_F(BadInput, FlightDurationAndRatesAreBoundedBeforeAnythingExists) {
+  const std::string base = testing::kSmallCampaignYaml;
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string yaml = base;
+    const std::size_t at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return yaml.replace(at, from.size(), to);
+  };
+  WriteFile(Path("laps.yaml"), with("laps: 1,", "laps: 1e9,"));
+  ExpectOneLine(Vodoe("run " + Quoted("laps.yaml") + " --out " + Quoted("out")), 1,
+                {Path("laps.yaml") + ":9:16: flight.trajectory.laps: the flight of run 1 would last",
+                 "(mostly from laps 1e+09 at TAV 0.4 rad/s), beyond the limit of 8.64e+04 s (limits.max_flight_seconds)"});
+  ExpectOneLine(Vodoe("simulate " + Quoted("laps.yaml") + " --run 2 --out " + Quoted("f.h5")), 1,
+                {"flight.trajectory.laps: the flight of run 2 would last"});
+  ExpectOneLine(Vodoe("power " + Quoted("laps.yaml") + " --out " + Quoted("out")), 1, {"flight.trajectory.laps"});
+  WriteFile(Path("hover.yaml"), with("hover_time: 0.5", "hover_time: 1e9"));
+  ExpectOneLine(Vodoe("run " + Quoted("hover.yaml") + " --out " + Quoted("out")), 1,
+                {":9:25: flight.trajectory.hover_time: the flight of run 1 would last"});
+  WriteFile(Path("physics.yaml"), with("physics_rate: 250", "physics_rate: 1e9"));
+  ExpectOneLine(Vodoe("run " + Quoted("physics.yaml") + " --out " + Quoted("out")), 1,
+                {":8:17: flight.physics_rate: 1e+09 Hz is beyond the 100000 Hz that vodoe simulates"});
+  WriteFile(Path("vo.yaml"), with("  physics_rate: 250\n", "  physics_rate: 250\n  vo: {rate: 1e9}\n"));
+  ExpectOneLine(Vodoe("run " + Quoted("vo.yaml") + " --out " + Quoted("out")), 1, {":9:14: flight.vo.rate: 1e+09 Hz is beyond"});
+  // Below the bound, the VO samples count in the memory estimate.
+  WriteFile(Path("fast.yaml"), with("  physics_rate: 250\n", "  physics_rate: 90000\n  vo: {rate: 90000}\n"));
+  ExpectOneLine(Vodoe("run " + Quoted("fast.yaml") + " --threads 1 --max-memory 500 --out " + Quoted("out")), 1,
+                {"needs an estimated", "of memory, beyond the limit of 500 MB"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+  EXPECT_FALSE(fs::exists(Path("f.h5")));
+}
+
+TEST_F(BadInput, StudiesAndSweepsOfABillionCampaignsAreRefusedAtOnce) {
+  WriteFile(Path("small.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                    "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  ExpectOneLine(Vodoe("power " + Quoted("small.yaml") + " --campaigns 1000000000 --out " + Quoted("out")), 1,
+                {"The study would fly 4e+10 flights (--campaigns 1000000000 (or studies.power.campaigns)",
+                 "beyond the limit of 1000000 (limits.max_flights in the scenario)"});
+  ExpectOneLine(Vodoe("plan " + Quoted("small.yaml") + " --campaigns 1000000000 --out " + Quoted("out")), 1,
+                {"The study would fly", "(--campaigns 1000000000 (or studies.plan.campaigns) of every candidate)"});
+  ExpectOneLine(Vodoe("sweep " + Quoted("small.yaml") + " --replicates 1000000000 --out " + Quoted("out")), 1,
+                {"The run would fly 12000000000 flights"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+}
+
+TEST_F(BadInput, ACsvColumnNamedTwiceIsRefusedWhenItIsUsed) {
+  WriteFile(Path("d.csv"), "a,y,y\n1,2,3\n2,3,4\n1,2,2\n2,5,1\n");
+  ExpectOneLine(Vodoe("anova --csv " + Quoted("d.csv") + " --response y --factors a"), 1,
+                {Path("d.csv") + ":1: header columns 2 and 3 are both named 'y'; rename one of them"});
+}
+
+// ---- issue 25: outputs that are inputs -----------------------------------------------------------
+
+// No output option may name (or link to) a file the command reads: it is refused as a usage
+// error before anything is computed, and the input is byte-identical afterwards.
+TEST_F(BadInput, OutputsThatAreInputsOrLinksToThemAreRefused) {
+  const std::string csv = "y\n0.1\n0.3\n-0.2\n0.05\n0.4\n-0.1\n0.2\n0.0\n";
+  WriteFile(Path("d.csv"), csv);
+  const std::string allan = "allan --csv " + Quoted("d.csv") + " --column y --rate 10 --fit nk";
+  ExpectOneLine(Vodoe(allan + " --kalibr-out " + Quoted("d.csv")), 2,
+                {"--kalibr-out '" + Path("d.csv") + "' is the --csv file this command reads; writing there would destroy it"});
+  fs::create_symlink(Path("d.csv"), Path("link.yaml"));
+  ExpectOneLine(Vodoe(allan + " --noise-model-out " + Quoted("link.yaml")), 2,
+                {"--noise-model-out '" + Path("link.yaml") + "' is the --csv file this command reads (the same file as '" +
+                 Path("d.csv") + "')"});
+  ::link(Path("d.csv").c_str(), Path("hard.csv").c_str());
+  ExpectOneLine(Vodoe(allan + " --noise-model-out " + Quoted("hard.csv")), 2, {"is the --csv file this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("d.csv")), csv);
+
+  const std::string manifest = "name: m\nfactors: []\n";
+  WriteFile(Path("m.yaml"), manifest);
+  ExpectOneLine(Vodoe("fit " + Quoted("m.yaml") + " --out " + Quoted("m.yaml")), 2,
+                {"--out '" + Path("m.yaml") + "' is the manifest this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("m.yaml")), manifest);
+
+  WriteFile(Path("small.yaml"), testing::kSmallCampaignYaml);
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("small.yaml")), 2,
+                {"is the scenario file this command reads"});
+  fs::create_directories(Path("o"));
+  fs::create_symlink(Path("small.yaml"), Path("o/power.json"));
+  ExpectOneLine(Vodoe("power " + Quoted("small.yaml") + " --out " + Quoted("o")), 2,
+                {"--out '" + Path("o/power.json") + "' is the scenario file this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("small.yaml")), testing::kSmallCampaignYaml);
+}
+
+TEST_F(BadInput, ExportAndReportNeverWriteOverTheResultsFileTheyRead) {
+  SmallRun("run");
+  const std::string h5 = ReadWholeFile(Path("run/results.h5"));
+  ExpectOneLine(Vodoe("export " + Quoted("run/results.h5") + " --table anova --out " + Quoted("run/results.h5")), 2,
+                {"--out '" + Path("run/results.h5") + "' is the results file this command reads"});
+  fs::create_symlink(Path("run/results.h5"), Path("alias.csv"));
+  ExpectOneLine(Vodoe("export " + Quoted("run/results.h5") + " --table runs --out " + Quoted("alias.csv")), 2,
+                {"is the results file this command reads (the same file as"});
+  fs::create_directories(Path("rep"));
+  fs::create_symlink(Path("run/results.h5"), Path("rep/report.html"));
+  ExpectOneLine(Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot ''"), 2,
+                {"--out '" + Path("rep/report.html") + "' is the results file this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("run/results.h5")), h5);
+}
+
+// ---- issue 25: standard output that cannot be written --------------------------------------------
+
+TEST_F(BadInput, AFullStandardOutputIsOneLineAndANonZeroExit) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  SmallRun("run");
+  WriteFile(Path("d.csv"), "a,b,y\n1,1,3.1\n1,2,2.9\n2,1,4.2\n2,2,4.0\n1,1,3.0\n2,1,4.1\n");
+  for (const std::string& args : {std::string("design"), std::string("design --format csv"),
+                                 std::string("anova --csv " + Quoted("d.csv") + " --response y --factors a,b"),
+                                 std::string("export " + Quoted("run/results.h5") + " --table runs"),
+                                 std::string("run " + Quoted("small.yaml") + " --out " + Quoted("again") +
+                                             " --no-report --format json")}) {
+    const CliResult r = VodoeIn(dir_, args, "/dev/full");
+    ExpectOneLine(r, 1, {"error: writing the output to standard output failed ("});
+  }
+  // The run's files are complete all the same: only its summary on stdout was lost.
+  EXPECT_TRUE(fs::exists(Path("again/results.h5")));
+}
+
+// ---- issue 25: names used as folders, planted links ------------------------------------------------
+
+TEST_F(BadInput, AScenarioNameThatLeavesTheOutputFolderIsRefused) {
+  std::string yaml = testing::kSmallCampaignYaml;
+  yaml.replace(yaml.find("name: small"), 11, "name: ../../etc/evil");
+  WriteFile(Path("evil.yaml"), yaml + "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  fs::create_directories(Path("cwd"));
+  for (const std::string command : {"run", "power", "plan", "sweep"}) {
+    ExpectOneLine(VodoeIn(Path("cwd"), command + " " + Quoted("evil.yaml")), 1,
+                  {Path("evil.yaml") + ":1:1: name: the scenario name '../../etc/evil' names the output directory"});
+  }
+  EXPECT_TRUE(fs::is_empty(Path("cwd")));
+  EXPECT_FALSE(fs::exists(Path("etc")));
+  // With --out the name is only a label.
+  const CliResult r = Vodoe("run " + Quoted("evil.yaml") + " --out " + Quoted("out") + " --no-report");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST_F(BadInput, PlantedLinksAtTheLockAndPartialFilesAreRefusedNotFollowed) {
+  WriteFile(Path("small.yaml"), testing::kSmallCampaignYaml);
+  WriteFile(Path("victim"), "precious\n");
+  fs::create_directories(Path("a"));
+  fs::create_symlink(Path("victim"), Path("a/results.lock"));
+  ExpectOneLine(Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("a") + " --no-report"), 1,
+                {"The lock file '" + Path("a/results.lock") + "' is a symbolic link; vodoe does not follow links there"});
+  EXPECT_FALSE(fs::exists(Path("a/results.journal")));
+  fs::create_directories(Path("b"));
+  fs::create_symlink(Path("victim"), Path("b/results.h5.partial"));
+  ExpectOneLine(Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("b") + " --no-report"), 1,
+                {"'" + Path("b/results.h5.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("b/results.h5")));
+  SmallRun("run");
+  fs::create_directories(Path("c"));
+  fs::create_symlink(Path("victim"), Path("c/report.html.partial"));
+  ExpectOneLine(Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("c") + " --gnuplot ''"), 1,
+                {"'" + Path("c/report.html.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("c/report.html")));
+  EXPECT_EQ(ReadWholeFile(Path("victim")), "precious\n");
+  // A regular partial file left by a killed run is replaced, not refused.
+  fs::create_directories(Path("d"));
+  WriteFile(Path("d/report.html.partial"), "half");
+  const CliResult r = Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("d") + " --gnuplot ''");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(Path("d/report.html.partial")));
+}
+
+// ---- issue 25: a hung gnuplot ------------------------------------------------------------------------
+
+TEST_F(BadInput, AGnuplotThatNeverExitsIsStoppedNamingTheFigure) {
+  SmallRun("run");
+  const CliResult first = Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot ''");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::string earlier = ReadWholeFile(Path("rep/report.html"));
+  WriteFile(Path("hang.sh"), "#!/bin/sh\nsleep 300\n");
+  fs::permissions(Path("hang.sh"), fs::perms::owner_all);
+  ::setenv("VODOE_GNUPLOT_TIMEOUT", "1", 1);
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot " + Quoted("hang.sh"));
+  ::unsetenv("VODOE_GNUPLOT_TIMEOUT");
+  ExpectOneLine(r, 1, {"gnuplot did not finish the figure 'allan_first_flight' within 1 s and was stopped"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  EXPECT_EQ(ReadWholeFile(Path("rep/report.html")), earlier);
+}
+
+// ---- issue 25: design --format csv through the one CSV writer -----------------------------------------
+
+TEST_F(BadInput, DesignCsvQuotesLevelsWithCommasAndQuotes) {
+  WriteFile(Path("s.yaml"), "factors:\n  - {name: a, levels: [\"n,o\\\"x\", plain]}\n  - {name: b, levels: [1, 2]}\n");
+  const CliResult r = Vodoe("design " + Quoted("s.yaml") + " --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(",\"n,o\"\"x\","), std::string::npos) << r.out;
+  const results::CsvTable t = results::CsvTable::Parse(r.out, "design.csv", {.numeric = {"run"}, .text = {"a", "b"}});
+  ASSERT_EQ(t.Rows(), 4u);
+  EXPECT_EQ(t.Text("a")[0], "n,o\"x");
+  EXPECT_EQ(t.Text("b")[3], "2");
+}
+
+// ---- issue 25: a journal line changed after it was written -----------------------------------------------
+
+TEST_F(BadInput, AChangedDigitInTheJournalIsRefusedOnResumeNamingFileAndLine) {
+  SmallRun("full");
+  fs::create_directories(Path("cut"));
+  // A killed run's journal: the header and three flights, the second with a changed digit.
+  std::istringstream full(ReadWholeFile(Path("full/results.journal")));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(full, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);
+  std::string& damaged = lines[2];
+  const std::size_t at = damaged.find("\"tracking_rms\":") + 15;
+  const std::size_t digit = damaged.find_first_of("123456789", at);
+  damaged[digit] = damaged[digit] == '9' ? '8' : static_cast<char>(damaged[digit] + 1);
+  const std::string journal = lines[0] + "\n" + lines[1] + "\n" + lines[2] + "\n" + lines[3] + "\n";
+  WriteFile(Path("cut/results.journal"), journal);
+  ExpectOneLine(Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("cut") + " --resume --no-report"), 1,
+                {Path("cut/results.journal") + ":3: the line's checksum (crc32 ", "does not match its content"});
+  EXPECT_EQ(ReadWholeFile(Path("cut/results.journal")), journal);
+  EXPECT_FALSE(fs::exists(Path("cut/results.h5")));
+  // The same change on the last line is a torn line: dropped and flown again, to the same results.
+  WriteFile(Path("cut/results.journal"), lines[0] + "\n" + lines[1] + "\n" + lines[2] + "\n");
+  const CliResult resumed = Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("cut") + " --resume --no-report");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  const CliResult a = Vodoe("export " + Quoted("cut/results.h5") + " --table runs");
+  const CliResult b = Vodoe("export " + Quoted("full/results.h5") + " --table runs");
+  EXPECT_EQ(a.out, b.out);
 }
 
 // ---- a full disk --------------------------------------------------------------------------------

@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "results/journal_line.h"
 #include "results/random_results.h"
 
 namespace vodoe::results {
@@ -294,6 +296,125 @@ TEST_F(FlightJournalTest, NotAJournalIsRefusedOnResume) {
   WriteAll("replicate,t,ref_x\n1,0,0\n");
   const std::string error = ErrorOfOpen(header_, true);
   EXPECT_EQ(error.rfind(path_ + ":1: ", 0), 0u) << error;
+}
+
+// ---- the per-line checksum (issue 25) -------------------------------------------------------------
+
+// The lines of the journal as text, each without its newline.
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string Joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& l : lines) text += l + "\n";
+  return text;
+}
+
+// Changes one digit of the value of `key` on `line` (a digit of "tracking_rms": 0.0123… → 0.0124…).
+std::string ChangeADigit(std::string line, const std::string& key) {
+  const std::size_t at = line.find("\"" + key + "\":");
+  EXPECT_NE(at, std::string::npos) << key;
+  const std::size_t digit = line.find_first_of("123456789", at + key.size() + 3);
+  line[digit] = line[digit] == '9' ? '8' : static_cast<char>(line[digit] + 1);
+  return line;
+}
+
+TEST_F(FlightJournalTest, EveryLineCarriesItsChecksum) {
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, false);
+    journal.Append(RandomFlight(rng_, 0, 1, 3));
+  }
+  const std::vector<std::string> lines = Lines(ReadAll());
+  ASSERT_EQ(lines.size(), 2u);
+  for (const std::string& line : lines) EXPECT_EQ(UnframeJournalLine(line).state, JournalLineState::kVerified) << line;
+  EXPECT_NE(lines[0].find("\"version\":2"), std::string::npos) << lines[0];
+}
+
+TEST_F(FlightJournalTest, AChangedDigitInAFinishedFlightIsRefusedNamingTheLine) {
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, false);
+    for (int run = 1; run <= 3; ++run) journal.Append(RandomFlight(rng_, 0, run, 3));
+  }
+  const std::vector<std::string> lines = Lines(ReadAll());
+  for (const std::string key : {"tracking_rms", "vo_samples", "duration"}) {
+    std::vector<std::string> damaged = lines;
+    damaged[2] = ChangeADigit(damaged[2], key);  // the second flight: a middle line
+    const std::string text = Joined(damaged);
+    WriteAll(text);
+    const std::string error = ErrorOfOpen(header_, true);
+    EXPECT_EQ(error.rfind(path_ + ":3: the line's checksum (crc32 ", 0), 0u) << error;
+    EXPECT_NE(error.find("does not match its content"), std::string::npos) << error;
+    EXPECT_NE(error.find("remove that line to fly the flight again"), std::string::npos) << error;
+    EXPECT_EQ(ReadAll(), text) << "a refused resume leaves the journal as it was";
+  }
+  // A changed status word too.
+  std::vector<std::string> damaged = lines;
+  const std::size_t status = damaged[1].find("\"status\":\"") + 10;
+  damaged[1][status] = damaged[1][status] == 'x' ? 'y' : 'x';
+  WriteAll(Joined(damaged));
+  EXPECT_EQ(ErrorOfOpen(header_, true).rfind(path_ + ":2: the line's checksum", 0), 0u);
+}
+
+TEST_F(FlightJournalTest, AChangedDigitInTheLastLineIsFlownAgainLikeATornLine) {
+  const doe::FlightResult f1 = RandomFlight(rng_, 0, 1, 3), f2 = RandomFlight(rng_, 0, 2, 3);
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, false);
+    journal.Append(f1);
+    journal.Append(f2);
+  }
+  std::vector<std::string> lines = Lines(ReadAll());
+  const std::size_t good = lines[0].size() + lines[1].size() + 2;
+  lines[2] = ChangeADigit(lines[2], "tracking_rms");
+  WriteAll(Joined(lines));
+  FlightJournal journal = FlightJournal::Open(path_, header_, true);
+  ASSERT_EQ(journal.Finished().size(), 1u);
+  ExpectSameFlight(f1, journal.Finished()[0]);
+  EXPECT_EQ(fs::file_size(path_), good);
+}
+
+TEST_F(FlightJournalTest, ALineWithoutChecksumInAVersionTwoJournalIsRefused) {
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, false);
+    for (int run = 1; run <= 3; ++run) journal.Append(RandomFlight(rng_, 0, run, 3));
+  }
+  std::vector<std::string> lines = Lines(ReadAll());
+  lines[1] = std::string(UnframeJournalLine(lines[1]).payload);
+  WriteAll(Joined(lines));
+  const std::string error = ErrorOfOpen(header_, true);
+  EXPECT_EQ(error.rfind(path_ + ":2: the line has no checksum", 0), 0u) << error;
+}
+
+// Journals written before the checksums (version 1, bare JSON lines) keep resuming: their lines
+// are read as they are, and the flights appended to them carry checksums.
+TEST_F(FlightJournalTest, AVersionOneJournalWithoutChecksumsStillResumes) {
+  const doe::FlightResult f1 = RandomFlight(rng_, 0, 1, 3), f2 = RandomFlight(rng_, 1, 2, 3),
+                          f3 = RandomFlight(rng_, 2, 3, 3);
+  const nlohmann::json head = {{"format", "vodoe-journal"}, {"version", 1},
+                               {"scenario_name", header_.scenario_name}, {"scenario_hash", header_.scenario_hash},
+                               {"seed", header_.seed}, {"campaigns", header_.campaigns},
+                               {"shard_index", header_.shard_index}, {"shard_count", header_.shard_count},
+                               {"analysis", header_.analysis}};
+  const std::string old = head.dump() + "\n" + FlightResultToJsonLine(f1) + "\n" + FlightResultToJsonLine(f2) + "\n";
+  WriteAll(old);
+  {
+    FlightJournal journal = FlightJournal::Open(path_, header_, true);
+    ASSERT_EQ(journal.Finished().size(), 2u);
+    ExpectSameFlight(f2, journal.Finished()[1]);
+    journal.Append(f3);
+  }
+  const std::string text = ReadAll();
+  EXPECT_EQ(text.rfind(old, 0), 0u) << "the old lines are kept as they were";
+  EXPECT_EQ(UnframeJournalLine(Lines(text).back()).state, JournalLineState::kVerified);
+  FlightJournal journal = FlightJournal::Open(path_, header_, true);
+  ASSERT_EQ(journal.Finished().size(), 3u);
+  ExpectSameFlight(f3, journal.Finished()[2]);
+  // The streamed reader reads both kinds of line by offset.
+  FlightJournalReader reader(path_);
+  ExpectSameFlight(f1, reader.ReadAt(Lines(text)[0].size() + 1));
 }
 
 TEST_F(FlightJournalTest, HashTextIsFnv1a64) {
