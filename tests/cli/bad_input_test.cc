@@ -7,7 +7,11 @@
 // check that fails before the output directory exists, NaN factor levels and constant or
 // out-of-range responses in `anova` / `regress`, a run directory locked by another process (and
 // a stale lock that must not block), merge's 1-based missing-shard message, and a full disk
-// during `vodoe run`, `--resume` and `vodoe merge` (a 2 MB tmpfs) without a crash.
+// during `vodoe run`, `--resume` and `vodoe merge` (a 2 MB tmpfs) without a crash. And the wrong
+// behaviours of issue 25: work bounded up front (flight duration × rates, study campaigns),
+// number-like level words, an empty scenario path, exact fits, outputs that are inputs, a full
+// standard output, scenario names as folders, planted links, a hung gnuplot, design CSV quoting,
+// journal checksums, duplicate CSV header names, and failed writes that keep the earlier file.
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -15,6 +19,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -634,6 +639,40 @@ TEST_F(FullDisk, RunResumeAndMergeReportTheFullDiskWithoutACrash) {
   ExpectOneLine(merge, 1, {"merged.h5"});
   EXPECT_FALSE(fs::exists(disk_ + "/merged.h5"));
   EXPECT_FALSE(fs::exists(disk_ + "/merged.h5.partial"));
+}
+
+
+// Issue 25: on a full disk a rewritten output keeps its earlier version (export --out over an
+// earlier export, allan's model files) and leaves neither an empty file nor a partial one.
+TEST_F(FullDisk, AFailedWriteKeepsTheEarlierFileAndLeavesNoPartial) {
+  if (disk_.empty()) GTEST_SKIP() << reason_;
+  SmallRun("run");
+  const std::string out = disk_ + "/anova.csv";
+  const CliResult first = Vodoe("export " + Quoted("run/results.h5") + " --table anova --out '" + out + "'");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::string earlier = ReadWholeFile(out);
+  Fill(1024);
+  ExpectOneLine(Vodoe("export " + Quoted("run/results.h5") + " --table runs --out '" + out + "'"), 1,
+                {"Writing the runs table to '" + out + "' failed", "No space left on device", "is unchanged"});
+  EXPECT_EQ(ReadWholeFile(out), earlier);
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  {  // every last page taken
+    std::FILE* f = std::fopen((disk_ + "/filler2").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    const std::string block(512, 'x');
+    while (std::fwrite(block.data(), 1, block.size(), f) == block.size() && std::fflush(f) == 0) {
+    }
+    std::fclose(f);
+  }
+  std::string csv = "y\n";
+  for (int i = 0; i < 400; ++i) csv += std::to_string((i * 7919 % 1000) / 1000.0 - 0.5) + "\n";
+  WriteFile(Path("d.csv"), csv);
+  const std::string kalibr = disk_ + "/imu.yaml";
+  const CliResult r = Vodoe("allan --csv " + Quoted("d.csv") + " --column y --rate 100 --fit nk --kalibr-out '" + kalibr + "'");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(kalibr));
+  EXPECT_FALSE(fs::exists(kalibr + ".partial"));
 }
 
 }  // namespace
