@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "results/journal_line.h"
+
 namespace vodoe::results {
 
 namespace {
@@ -17,9 +19,11 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "vodoe-journal";
-// 2: K and Σe by prediction error, their checks and the minimum-phase truth (a journal of version
-// 1 holds flights of another identification, which a resume must not mix in).
-constexpr int kVersion = 2;
+// Version 3: every line framed with its CRC-32 (results/journal_line.h), and the flights'
+// identifications with K and Σe fitted by prediction error, their checks and the minimum-phase
+// truth. Journals of versions 1 and 2 hold flights identified otherwise, which a resume must not
+// mix with new ones: they are refused (version 2, the checksums alone, was never released).
+constexpr int kVersion = 3;
 
 // JSON has no NaN or infinity (nlohmann would write null and lose which); they become strings.
 json Num(double v) {
@@ -299,7 +303,9 @@ void CheckHeader(const std::string& path, const json& j, const JournalHeader& wa
     const long long version = I(j, "version", "");
     if (version != kVersion) {
       throw JournalError("the journal version is " + std::to_string(version) + ", this vodoe reads version " +
-                         std::to_string(kVersion) + "; run without --resume to start over.");
+                         std::to_string(kVersion) +
+                         (version < kVersion ? " (an older vodoe identified its flights with another noise model)" : "") +
+                         "; run without --resume to start over.");
     }
     const std::string name = S(j, "scenario_name", "");
     if (name != want.scenario_name) fail("scenario_name", "'" + name + "'", "'" + want.scenario_name + "'");
@@ -460,7 +466,8 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
   namespace fs = std::filesystem;
   FlightJournal journal;
   journal.path_ = path;
-  const std::string header_line = HeaderJson(header).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  const std::string header_line =
+      FrameJournalLine(HeaderJson(header).dump(-1, ' ', false, json::error_handler_t::replace)) + "\n";
 
   std::error_code ec;
   const bool exists = fs::exists(path, ec);
@@ -485,14 +492,24 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
       // torn): nothing was recorded, start the file again.
       fresh = true;
     } else {
+      const JournalLineFrame head_frame = UnframeJournalLine(line);
+      if (head_frame.state == JournalLineState::kMismatch || head_frame.state == JournalLineState::kMalformed) {
+        throw JournalError(path + ":1: " + DescribeJournalLineDamage(head_frame) +
+                           "; use another --out, or run without --resume to start over.");
+      }
       json head;
       try {
-        head = json::parse(line);
+        head = json::parse(head_frame.payload);
       } catch (const json::exception&) {  // parse_error, and out_of_range for a number like 1e999
         throw JournalError(path + ":1: the first line is not a vodoe journal header (not JSON); use another --out, or "
                            "run without --resume to start over.");
       }
       CheckHeader(path, head, header);
+      // Every line carries its checksum; a line without one is damage.
+      if (head_frame.state == JournalLineState::kUnframed) {
+        throw JournalError(path + ":1: " + DescribeJournalLineDamage(head_frame) +
+                           "; use another --out, or run without --resume to start over.");
+      }
       std::uint64_t offset = line.size() + 1;  // of the next line
       std::uint64_t good_end = offset;         // bytes to keep
       std::map<std::pair<int, int>, std::size_t> seen;  // (campaign, run) -> line number
@@ -502,7 +519,11 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
         offset += line.size() + 1;
         doe::FlightResult flight;
         try {
-          flight = FlightResultFromJsonLine(line);
+          const JournalLineFrame frame = UnframeJournalLine(line);
+          if (frame.state != JournalLineState::kVerified) {
+            throw JournalError(DescribeJournalLineDamage(frame) + ".");
+          }
+          flight = FlightResultFromJsonLine(std::string(frame.payload));
         } catch (const JournalError& e) {
           if (in.peek() == std::char_traits<char>::eof()) {
             // The last line is complete but damaged: the write was torn after its newline
@@ -554,7 +575,7 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
 }
 
 std::uint64_t FlightJournal::Append(const doe::FlightResult& flight) {
-  std::string line = FlightResultToJsonLine(flight);
+  std::string line = FrameJournalLine(FlightResultToJsonLine(flight));
   line += '\n';
   std::lock_guard<std::mutex> lock(*mutex_);
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
@@ -579,7 +600,13 @@ doe::FlightResult FlightJournalReader::ReadAt(std::uint64_t offset) {
     throw JournalError("Cannot read the flight at byte " + std::to_string(offset) + " of the journal '" + path_ + "'.");
   }
   try {
-    return FlightResultFromJsonLine(line_);
+    // Open verified the lines it read back and Append framed the rest; a line that fails here
+    // changed on disk since.
+    const JournalLineFrame frame = UnframeJournalLine(line_);
+    if (frame.state == JournalLineState::kMismatch || frame.state == JournalLineState::kMalformed) {
+      throw JournalError(DescribeJournalLineDamage(frame) + ".");
+    }
+    return FlightResultFromJsonLine(std::string(frame.payload));
   } catch (const JournalError& e) {
     throw JournalError(path_ + ": the line at byte " + std::to_string(offset) + ": " + e.what());
   }
