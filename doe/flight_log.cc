@@ -15,6 +15,9 @@ struct Sample {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   int line = 0;
+  // kitti: the rotation block as read (`raw_rotation`); other formats derive it from q.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  bool raw_rotation = false;
 };
 
 struct Samples {
@@ -116,7 +119,12 @@ Samples ParseTum(const std::vector<std::string>& lines, const std::string& sourc
     }
     double v[8];
     for (int k = 0; k < 8; ++k) v[k] = ParseNumber(fields[static_cast<std::size_t>(k)], source, number, std::string("value ") + kNames[k]);
-    s.rows.push_back({v[0], {v[1], v[2], v[3]}, CheckedQuaternion(v[7], v[4], v[5], v[6], source, number), number});
+    Sample r;
+    r.t = v[0];
+    r.p = {v[1], v[2], v[3]};
+    r.q = CheckedQuaternion(v[7], v[4], v[5], v[6], source, number);
+    r.line = number;
+    s.rows.push_back(r);
   }
   return s;
 }
@@ -236,7 +244,7 @@ Samples ParseKitti(const std::vector<std::string>& lines, const std::string& sou
     }
     Eigen::Quaterniond q(Eigen::Matrix3d(m.leftCols<3>()));
     q.normalize();
-    s.rows.push_back({t[k].first, m.col(3), q, number});
+    s.rows.push_back({t[k].first, m.col(3), q, number, Eigen::Matrix3d(m.leftCols<3>()), true});
   }
   if (s.rows.size() < t.size()) {
     Fail(times_source, t[s.rows.size()].second,
@@ -288,7 +296,10 @@ Samples ParseCsv(const std::vector<std::string>& lines, const std::string& sourc
       }
       v[k] = ParseNumber(fields[index], source, number, std::string("value of column '") + kRoles[k] + "'");
     }
-    Sample r{v[0], {v[1], v[2], v[3]}, Eigen::Quaterniond::Identity(), number};
+    Sample r;
+    r.t = v[0];
+    r.p = {v[1], v[2], v[3]};
+    r.line = number;
     if (s.has_orientation) r.q = CheckedQuaternion(v[4], v[5], v[6], v[7], source, number);
     s.rows.push_back(r);
   }
@@ -336,8 +347,17 @@ PoseLog Finish(Samples s, const std::string& source, const PoseLogOptions& optio
         }
         ++log.duplicates;
         if (log.duplicate_lines.size() < 10) log.duplicate_lines.push_back(r.line);
+        if (options.duplicate_times == DuplicateTimes::kKeepAll) {
+          kept.push_back(r);
+          continue;
+        }
+        if (options.duplicate_times == DuplicateTimes::kKeepLast) {
+          kept.back() = r;
+          continue;
+        }
         if (options.duplicate_times == DuplicateTimes::kAverage) {
           Sample& first = kept[run_start];
+          first.raw_rotation = false;  // the mean orientation's matrix comes from its quaternion
           first.p += r.p;
           // Sum of quaternions on the first's hemisphere (q and −q are one rotation).
           first.q.coeffs() += (first.q.coeffs().dot(r.q.coeffs()) < 0.0 ? -1.0 : 1.0) * r.q.coeffs();
@@ -359,12 +379,18 @@ PoseLog Finish(Samples s, const std::string& source, const PoseLogOptions& optio
   const auto n = static_cast<Eigen::Index>(kept.size());
   log.t.resize(n);
   log.position.resize(n, 3);
-  if (s.has_orientation) log.orientation.reserve(kept.size());
+  if (s.has_orientation) {
+    log.orientation.reserve(kept.size());
+    log.rotation.reserve(kept.size());
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const Sample& r = kept[static_cast<std::size_t>(i)];
     log.t[i] = r.t;
     log.position.row(i) = r.p.transpose();
-    if (s.has_orientation) log.orientation.push_back(r.q);
+    if (s.has_orientation) {
+      log.orientation.push_back(r.q);
+      log.rotation.push_back(r.raw_rotation ? r.rotation : r.q.toRotationMatrix());
+    }
     log.line.push_back(r.line);
   }
   return log;
@@ -410,6 +436,8 @@ LogFormat ParseLogFormat(const std::string& name) {
 const char* DuplicateTimesName(DuplicateTimes policy) {
   switch (policy) {
     case DuplicateTimes::kKeepFirst: return "keep_first";
+    case DuplicateTimes::kKeepLast: return "keep_last";
+    case DuplicateTimes::kKeepAll: return "keep_all";
     case DuplicateTimes::kAverage: return "average";
     case DuplicateTimes::kError: return "error";
   }
@@ -417,10 +445,12 @@ const char* DuplicateTimesName(DuplicateTimes policy) {
 }
 
 DuplicateTimes ParseDuplicateTimes(const std::string& name) {
-  for (DuplicateTimes d : {DuplicateTimes::kKeepFirst, DuplicateTimes::kAverage, DuplicateTimes::kError}) {
+  for (DuplicateTimes d : {DuplicateTimes::kKeepFirst, DuplicateTimes::kKeepLast, DuplicateTimes::kKeepAll,
+                           DuplicateTimes::kAverage, DuplicateTimes::kError}) {
     if (name == DuplicateTimesName(d)) return d;
   }
-  throw std::invalid_argument("Unknown duplicate_times policy '" + name + "'; expected keep_first, average or error.");
+  throw std::invalid_argument("Unknown duplicate_times policy '" + name +
+                              "'; expected keep_first, keep_last, keep_all, average or error.");
 }
 
 namespace {

@@ -28,11 +28,19 @@
 //   vo.t; vo.position; vo.orientation;   // n, n × 3, n (or empty: the log has no orientation)
 //   vo.duplicates;                        // repeated timestamps resolved by duplicate_times
 //
-// Repeated timestamps (duplicate_times): a public TUM ground truth may hold two poses with the
-// same time, which evo and the TUM tools accept; keep_first (default) keeps the first line of
-// each run of equal times, average replaces the run by its mean position (and normalised mean
-// orientation), error refuses the file naming both lines. Every line dropped or merged is counted
-// in `duplicates` (and the lines in duplicate_lines), which `vodoe analyze` prints and stores.
+// Repeated timestamps (duplicate_times): a public log may hold two poses with the same time (evo's
+// V102.txt has 4), and the peer tools treat them differently, so each rule is available:
+//   keep_first (default)  the first line of each run of equal times;
+//   keep_last             the last line, what the TUM RGB-D tools get (associate.py reads a file
+//                         into a dictionary keyed by time, so a later line overwrites an earlier);
+//   keep_all              every line, as evo (its readers keep every row, and its association has
+//                         no uniqueness rule, so each repeat is a pair of its own) and
+//                         rpg_trajectory_evaluation (np.loadtxt) do; the times are then only
+//                         non-decreasing, which the evo and nearest associations accept;
+//   average               the run replaced by its mean position (and normalised mean orientation);
+//   error                 the file refused, naming both lines.
+// Every line dropped or merged (keep_all: every repeated line kept) is counted in `duplicates`
+// (and the lines in duplicate_lines), which `vodoe analyze` prints and stores.
 // A time smaller than the one before is always an error naming both lines: a log that goes
 // backwards is two logs concatenated or a clock reset, which sorting (as the TUM tools do) would
 // hide.
@@ -64,9 +72,10 @@ enum class LogFormat { kTum, kEuroc, kKitti, kCsv };
 const char* LogFormatName(LogFormat format);
 LogFormat ParseLogFormat(const std::string& name);
 
-enum class DuplicateTimes { kKeepFirst, kAverage, kError };
+enum class DuplicateTimes { kKeepFirst, kKeepLast, kKeepAll, kAverage, kError };
 
-// "keep_first" / "average" / "error" and back; the parser throws std::invalid_argument.
+// "keep_first" / "keep_last" / "keep_all" / "average" / "error" and back; the parser throws
+// std::invalid_argument.
 const char* DuplicateTimesName(DuplicateTimes policy);
 DuplicateTimes ParseDuplicateTimes(const std::string& name);
 
@@ -91,9 +100,13 @@ struct PoseLogOptions {
 
 struct PoseLog {
   std::string source;                            // the file name, for messages
-  Eigen::VectorXd t;                             // s, strictly increasing
+  Eigen::VectorXd t;                             // s, strictly increasing (keep_all: non-decreasing)
   Eigen::MatrixX3d position;                     // m, one row per time
   std::vector<Eigen::Quaterniond> orientation;   // unit quaternions, one per time; empty: none logged
+  // The same orientations as rotation matrices, as evo builds its poses: from the normalised
+  // quaternion, or for kitti the 3 × 3 block as the file prints it (orthonormal only to its
+  // digits), so that rotation errors are evo's to the last digits.
+  std::vector<Eigen::Matrix3d> rotation;
   std::vector<int> line;                         // the 1-based file line of each sample, for messages
   // Lines removed by duplicate_times (dropped or merged into the first of their run), and the
   // first few of them (at most 10), for the notes.

@@ -93,8 +93,15 @@ UniformSeries ResampleUniform(const Eigen::VectorXd& t, const Eigen::MatrixXd& v
     const double w = std::clamp((g - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
     u.t[k] = g;
     u.values.row(k) = (1.0 - w) * values.row(j) + w * values.row(j + 1);
+    u.interpolated.push_back(std::min(w, 1.0 - w) > kInterpolatedWeight);
   }
   return u;
+}
+
+double UniformSeries::InterpolatedFraction() const {
+  if (interpolated.empty()) return 0.0;
+  return static_cast<double>(std::count(interpolated.begin(), interpolated.end(), true)) /
+         static_cast<double>(interpolated.size());
 }
 
 const char* ResamplePolicyName(ResamplePolicy policy) {

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -54,10 +55,18 @@ enum class ResamplePolicy {
 
 bool ShouldResample(const SampleTiming& timing, ResamplePolicy policy, double tolerance = 0.5);
 
+// A grid value counts as interpolated when both samples around it weigh more than this in it
+// (min(w, 1 − w) > 0.05): it is then not a logged sample but a blend, which keeps less than 90.5 %
+// of a white-noise sample's variance (w² + (1 − w)²) — the smoothing that biases the Allan
+// variance at short τ. On a steady grid between dropped frames the weights are 0 or 1.
+inline constexpr double kInterpolatedWeight = 0.05;
+
 struct UniformSeries {
   double rate_hz = 0.0;
   Eigen::VectorXd t;       // t_0 + k / rate_hz, k = 0 … while ≤ t_last
   Eigen::MatrixXd values;  // one row per grid time, columns as the input
+  std::vector<bool> interpolated;  // per grid time: a blend of two samples (kInterpolatedWeight), not a sample
+  double InterpolatedFraction() const;
 };
 
 // The columns of `values` (one row per t) linearly interpolated onto the grid t_0 + k / rate_hz

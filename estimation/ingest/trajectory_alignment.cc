@@ -100,19 +100,30 @@ Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d&
       break;
     }
     case AlignmentKind::kPosYaw: {
-      const Eigen::MatrixX3d x = source.rowwise() - mu_x.transpose();
-      const Eigen::MatrixX3d y = target.rowwise() - mu_y.transpose();
+      const int v = options.vertical_axis;
+      if (v < 0 || v > 2) {
+        throw std::invalid_argument("AlignmentOptions::vertical_axis must be 0, 1 or 2 (x, y, z), not " +
+                                    std::to_string(v) + ".");
+      }
+      // Columns in the cyclic order (v + 1, v + 2, v): a proper rotation of the axes, so that the
+      // yaw about the last column is the rotation about axis v of the original frame.
+      const Eigen::Index order[3] = {(v + 1) % 3, (v + 2) % 3, v};
+      Eigen::MatrixX3d x(source.rows(), 3), y(target.rows(), 3);
+      for (int c = 0; c < 3; ++c) {
+        x.col(c) = source.col(order[c]).array() - mu_x[order[c]];
+        y.col(c) = target.col(order[c]).array() - mu_y[order[c]];
+      }
       const Eigen::Matrix3d h = x.transpose() * y;  // Σ x_i y_iᵀ (rpg's rot_C)
       const double sin_part = h(0, 1) - h(1, 0);
       const double cos_part = h(0, 0) + h(1, 1);
       const double spread = std::sqrt(x.leftCols(2).squaredNorm() * y.leftCols(2).squaredNorm());
       if (!(std::hypot(sin_part, cos_part) > 1e-12 * spread) || !(spread > 0.0)) {
         throw std::invalid_argument(
-            "The points of the posyaw alignment have no horizontal spread (x, y constant), so the yaw is not "
+            "The points of the posyaw alignment have no horizontal spread (no motion across the vertical axis), so the yaw is not "
             "determined; align a trajectory that moves horizontally, or use alignment 'translation' or 'none'.");
       }
       const double theta = std::atan2(sin_part, cos_part);
-      a.rotation = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.rotation = Eigen::AngleAxisd(theta, Eigen::Vector3d::Unit(v)).toRotationMatrix();
       a.translation = mu_y - a.rotation * mu_x;
       break;
     }

@@ -31,7 +31,8 @@
 // Position + yaw (posyaw, 4 DoF: R = R_z(θ), t; c = 1), the alignment VIO evaluations use since
 // gravity makes roll and pitch observable (Zhang & Scaramuzza, "A Tutorial on Quantitative
 // Trajectory Evaluation for Visual(-Inertial) Odometry", IROS 2018, section IV-A): both frames
-// must have z along gravity. With the centred sums H = Σ (x_i − μ_x)(y_i − μ_y)ᵀ,
+// must have z along gravity (or the AlignmentOptions::vertical_axis, the axes then taken in the
+// cyclic order that puts it last, so the same formula yaws about it). With the centred sums H = Σ (x_i − μ_x)(y_i − μ_y)ᵀ,
 //   maximise Σ (y_i − μ_y)ᵀ R_z(θ) (x_i − μ_x) = tr(R_z(θ) H) = cos θ (H₀₀ + H₁₁) + sin θ (H₀₁ − H₁₀) + H₂₂
 //   θ = atan2(H₀₁ − H₁₀, H₀₀ + H₁₁),   t = μ_y − R_z(θ) μ_x,
 // the closed form of rpg_trajectory_evaluation's align_trajectory.get_best_yaw (which writes θ
@@ -64,6 +65,9 @@ struct AlignmentOptions {
   // thousandth of the first (1 mm across a 1 m line), where the rotation about the line would
   // be fitted to the noise.
   double min_singular_ratio = 1e-6;
+  // posyaw: the axis (0, 1, 2 = x, y, z) of both frames that gravity is along, about which the
+  // yaw is fitted. z is the VIO convention (and rpg's); a KITTI camera frame has gravity along y.
+  int vertical_axis = 2;
 };
 
 // The transform y ≈ c R x + t and its residual.

@@ -100,6 +100,49 @@ std::vector<Eigen::Index> SubtrajectoryEnds(const Eigen::VectorXd& distances, do
   return ends;
 }
 
+double RotationAngle(const Eigen::Matrix3d& r) {
+  // scipy.spatial.transform.Rotation.from_matrix (Shepperd): the largest of the diagonal and the
+  // trace decides which quaternion component is computed from it; the others from the
+  // off-diagonal sums and differences. Then as_rotvec's angle of the normalised quaternion.
+  const double trace = r(0, 0) + r(1, 1) + r(2, 2);
+  const double decision[4] = {r(0, 0), r(1, 1), r(2, 2), trace};
+  int choice = 0;
+  for (int c = 1; c < 4; ++c) {
+    if (decision[c] > decision[choice]) choice = c;  // numpy argmax: the first of equals
+  }
+  double q[4];  // x, y, z, w
+  if (choice != 3) {
+    const int i = choice, j = (i + 1) % 3, k = (j + 1) % 3;
+    q[i] = 1.0 - decision[3] + 2.0 * r(i, i);
+    q[j] = r(j, i) + r(i, j);
+    q[k] = r(k, i) + r(i, k);
+    q[3] = r(k, j) - r(j, k);
+  } else {
+    q[0] = r(2, 1) - r(1, 2);
+    q[1] = r(0, 2) - r(2, 0);
+    q[2] = r(1, 0) - r(0, 1);
+    q[3] = 1.0 + decision[3];
+  }
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& c : q) c /= norm;
+  const double xyz = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  return 2.0 * std::atan2(xyz, std::abs(q[3]));
+}
+
+Eigen::VectorXd RotationErrorDegrees(const std::vector<Eigen::Matrix3d>& estimate, const Eigen::Matrix3d& alignment,
+                                     const std::vector<Eigen::Matrix3d>& ground_truth) {
+  if (estimate.size() != ground_truth.size()) {
+    throw std::invalid_argument("The rotation error needs as many estimate as ground-truth orientations; found " +
+                                std::to_string(estimate.size()) + " and " + std::to_string(ground_truth.size()) + ".");
+  }
+  Eigen::VectorXd deg(static_cast<Eigen::Index>(estimate.size()));
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    const Eigen::Matrix3d aligned = alignment * estimate[i];
+    deg[static_cast<Eigen::Index>(i)] = RotationAngle(aligned.transpose() * ground_truth[i]) * (180.0 / std::numbers::pi);
+  }
+  return deg;
+}
+
 RelativeError RelativeTrajectoryError(const Eigen::MatrixX3d& estimate, const std::vector<Eigen::Quaterniond>& estimate_q,
                                       const Eigen::MatrixX3d& ground_truth,
                                       const std::vector<Eigen::Quaterniond>& ground_truth_q, double length,

@@ -30,6 +30,13 @@
 // unless the ground truth jumps by more than 2·max_length_difference·L between two samples. A
 // length with fewer than 2 pairs has no statistics (count 0, NaN), as rpg computes none.
 //
+// Rotation APE (evo's APE with pose_relation=rotation_angle_deg): per pair the angle of the error
+// pose's rotation R_E = (R_a R_es,i)ᵀ R_gt,i (evo: E = se3_inverse(x_est) · x_ref, the inverse
+// as the transpose), in degrees, its angle taken as evo takes it through scipy:
+// Rotation.from_matrix (Shepperd's method on the largest of tr R, R₀₀, R₁₁, R₂₂, then the
+// quaternion normalised — so a matrix that is orthonormal only to the digits a file prints, as
+// KITTI's are, gives evo's number) and as_rotvec's 2·atan2(‖q_xyz‖, |q_w|). Statistics as the ATE's.
+//
 // Orientations are unit quaternions (Hamilton, as TUM and EuRoC files store them), normalised
 // before use as rpg's transformations.quaternion_matrix does.
 #pragma once
@@ -82,6 +89,15 @@ RelativeError RelativeTrajectoryError(const Eigen::MatrixX3d& estimate, const st
                                       const Eigen::MatrixX3d& ground_truth,
                                       const std::vector<Eigen::Quaterniond>& ground_truth_q, double length,
                                       const RelativeErrorOptions& options = {});
+
+// The rotation angle (rad, in [0, π]) of a 3 × 3 matrix as scipy's Rotation.from_matrix(r).magnitude()
+// gives it (see above); r need only be close to a rotation.
+double RotationAngle(const Eigen::Matrix3d& r);
+
+// evo's rotation APE angles in degrees, one per pair: the angle of ((R_a R_es,i)ᵀ R_gt,i).
+// Throws std::invalid_argument when the lists differ in length.
+Eigen::VectorXd RotationErrorDegrees(const std::vector<Eigen::Matrix3d>& estimate, const Eigen::Matrix3d& alignment,
+                                     const std::vector<Eigen::Matrix3d>& ground_truth);
 
 // The end index rpg pairs with each start (see above): ends[k] for the k-th pair; exposed for tests.
 std::vector<Eigen::Index> SubtrajectoryEnds(const Eigen::VectorXd& distances, double length, double max_difference);

@@ -201,3 +201,74 @@ TEST(SampleTiming, ResamplingKeepsSamplesOnTheGridAndFillsTheDroppedFrame) {
 
 }  // namespace
 }  // namespace vodoe::estimation
+
+namespace vodoe::estimation {
+namespace {
+
+// evo's matching_time_indices, written out for the example: the shorter log walked, numpy's
+// argmin over the longer one (the first of equal differences), |Δt| ≤ max_diff inclusive.
+TEST(TimeAssociation, EvoWalksTheShorterLogWithoutUniquenessAndAnInclusiveBound) {
+  // The VO log is the shorter: both VO samples find MOCAP sample 0 (no uniqueness), where TUM's
+  // nearest rule would give the second VO sample MOCAP sample 1.
+  Eigen::VectorXd vo(2), mocap(3);
+  vo << 10.0, 10.25;
+  mocap << 10.0, 10.75, 12.0;
+  const Eigen::MatrixX3d p = Circle(mocap, 1.0, 1.0);
+  const Association evo = AssociateTimes(vo, mocap, p, {.method = AssociationMethod::kEvo, .max_difference = 0.5});
+  ASSERT_EQ(evo.Kept(), 2);
+  EXPECT_EQ(evo.mocap_row[0], 0);
+  EXPECT_EQ(evo.mocap_row[1], 0);
+  EXPECT_EQ(evo.mocap.row(1), p.row(0));
+  const Association tum = AssociateTimes(vo, mocap, p, {.method = AssociationMethod::kNearest, .max_difference = 0.55});
+  ASSERT_EQ(tum.Kept(), 2);
+  EXPECT_EQ(tum.mocap_row[1], 1);
+  // |Δt| = max_difference exactly (binary fractions): kept by evo's ≤, dropped by TUM's <.
+  Eigen::VectorXd one(1);
+  one << 10.5;
+  EXPECT_EQ(AssociateTimes(one, mocap, p, {.method = AssociationMethod::kEvo, .max_difference = 0.25}).Kept(), 1);
+  EXPECT_EQ(AssociateTimes(one, mocap, p, {.method = AssociationMethod::kNearest, .max_difference = 0.25}).Kept(), 0);
+  // Equidistant partners: argmin takes the first.
+  Eigen::VectorXd mid(1);
+  mid << 10.375;
+  const Association tie = AssociateTimes(mid, mocap, p, {.method = AssociationMethod::kEvo, .max_difference = 0.5});
+  ASSERT_EQ(tie.Kept(), 1);
+  EXPECT_EQ(tie.mocap_row[0], 0);
+}
+
+TEST(TimeAssociation, EvoWalksTheMocapLogWhenTheVoLogIsLongerAndKeepsRepeatedTimes) {
+  // VO (4 samples, one time repeated) longer than MOCAP (2): each MOCAP sample picks its VO
+  // partner, the first of the repeated pair; the other VO samples are unmatched.
+  Eigen::VectorXd vo(4), mocap(2);
+  vo << 0.0, 0.5, 0.5, 1.0;
+  mocap << 0.5, 1.0;
+  const Eigen::MatrixX3d p = Circle(mocap, 1.0, 1.0);
+  EXPECT_THROW(AssociateTimes(vo, mocap, p, {.method = AssociationMethod::kEvo}), std::invalid_argument);
+  const Association a = AssociateTimes(vo, mocap, p,
+                                       {.method = AssociationMethod::kEvo, .max_difference = 0.01, .allow_repeated_times = true});
+  ASSERT_EQ(a.Kept(), 2);
+  EXPECT_EQ(a.vo_index[0], 1);
+  EXPECT_EQ(a.vo_index[1], 3);
+  EXPECT_EQ(a.dropped_unmatched, 2);
+  // The offset goes where evo puts it: onto the VO times when VO is the longer log.
+  const Association shifted = AssociateTimes(
+      vo, mocap, p, {.method = AssociationMethod::kEvo, .time_offset = 0.5, .max_difference = 0.01, .allow_repeated_times = true});
+  ASSERT_EQ(shifted.Kept(), 2);
+  EXPECT_EQ(shifted.vo_index[0], 0);
+  EXPECT_EQ(shifted.vo_index[1], 1);
+  EXPECT_EQ(ParseAssociationMethod("evo"), AssociationMethod::kEvo);
+}
+
+TEST(SampleTiming, ResamplingMarksTheGridPointsThatFillADroppedFrame) {
+  // 10 Hz with the frame at 0.3 s missing: the grid point 0.3 lies half-way (interpolated), the
+  // others on samples.
+  Eigen::VectorXd t(5);
+  t << 0.0, 0.1, 0.2, 0.4, 0.5;
+  const UniformSeries u = ResampleUniform(t, Eigen::MatrixXd::Ones(5, 1), 10.0);
+  ASSERT_EQ(u.t.size(), 6);
+  ASSERT_EQ(u.interpolated.size(), 6u);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(u.interpolated[static_cast<std::size_t>(k)], k == 3) << k;
+  EXPECT_DOUBLE_EQ(u.InterpolatedFraction(), 1.0 / 6.0);
+}
+
+}  // namespace
+}  // namespace vodoe::estimation

@@ -196,3 +196,26 @@ TEST(TrajectoryAlignment, PosYawIsTheLeastSquaresYawAndKeepsGravity) {
 
 }  // namespace
 }  // namespace vodoe::estimation
+
+namespace vodoe::estimation {
+namespace {
+
+TEST(TrajectoryAlignment, PosYawAboutAnotherVerticalAxisRecoversARotationAboutIt) {
+  // KITTI's camera frames have gravity along y: with vertical_axis = 1 posyaw fits a rotation
+  // about y (and leaves y alone), exactly as it fits a yaw about z by default.
+  std::mt19937_64 rng(11);
+  const Eigen::MatrixX3d x = RandomPoints(40, rng);
+  for (int axis : {0, 1}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(1.1, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+    const Eigen::Vector3d t(0.4, -1.2, 2.5);
+    const Alignment a = AlignPointSets(x, Transform(x, 1.0, r, t), AlignmentKind::kPosYaw, {.vertical_axis = axis});
+    EXPECT_LT((a.rotation - r).norm(), kExact) << axis;
+    EXPECT_LT(a.rms, 1e-12) << axis;
+    // About z it cannot follow a rotation about another axis.
+    EXPECT_GT(AlignPointSets(x, Transform(x, 1.0, r, t), AlignmentKind::kPosYaw).rms, 0.1) << axis;
+  }
+  EXPECT_THROW(AlignPointSets(x, x, AlignmentKind::kPosYaw, {.vertical_axis = 3}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vodoe::estimation

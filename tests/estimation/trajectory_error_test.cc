@@ -5,6 +5,7 @@
 // a hand-computed case. The comparison with rpg itself on public logs is in
 // tests/doe/trajectory_peers_test.cc.
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -129,6 +130,35 @@ TEST(TrajectoryError, ConstantScaleErrorGivesItsShareOfTheLength) {
   // Too short a path for the length: no pairs, no statistics.
   EXPECT_EQ(RelativeTrajectoryError(es, q, gt, q, 50.0).translation.count, 0);
   EXPECT_THROW(RelativeTrajectoryError(es, q, gt, q, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vodoe::estimation
+
+namespace vodoe::estimation {
+namespace {
+
+TEST(TrajectoryError, RotationAngleIsTheAngleOfTheAxisAngleAtEverySize) {
+  // From 1e-9 rad (where arccos((tr R − 1)/2) has lost every digit) to near π, about axes that
+  // make each branch of Shepperd's method the chosen one.
+  for (double angle : {1e-9, 1e-6, 1e-3, 0.3, 1.5, 3.0, 3.14}) {
+    for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                        Eigen::Vector3d(1, 2, -3).normalized()}) {
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+      EXPECT_NEAR(RotationAngle(r), angle, 1e-12 * angle + 1e-15) << angle;
+    }
+  }
+}
+
+TEST(TrajectoryError, RotationErrorIsTheAngleLeftAfterTheAlignment) {
+  const Eigen::Matrix3d a = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 0, 1)).toRotationMatrix();
+  const Eigen::Matrix3d est = Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+  const Eigen::Matrix3d extra = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
+  // ground truth = alignment · estimate · a further 0.05 rad: the error is that 0.05 rad.
+  const Eigen::VectorXd deg = RotationErrorDegrees({est, est}, a, {a * est * extra, a * est});
+  EXPECT_NEAR(deg[0], 0.05 * 180.0 / std::numbers::pi, 1e-12);
+  EXPECT_NEAR(deg[1], 0.0, 1e-12);
+  EXPECT_THROW(RotationErrorDegrees({est}, a, {}), std::invalid_argument);
 }
 
 }  // namespace
