@@ -8,11 +8,16 @@
 // beside it. DIR defaults to vodoe-out/<manifest name>. The analysis is a pure function of the
 // manifest and the logs, so an existing results file in DIR is replaced (fix a log, run again).
 //
-// --write-errors writes DIR/errors/<flight>.csv with one row per associated VO sample —
-// t (s, MOCAP clock), vo_x, vo_y, vo_z (the VO position after the alignment, m), mocap_x …
-// (the MOCAP position at that time), err_x … (VO − MOCAP) — so that the ingest can be checked
-// (plotted against the raw logs) before its numbers are trusted. They are the samples before any
-// resampling onto a uniform grid.
+// --write-errors writes two files per flight, so that the ingest can be checked (plotted against
+// the raw logs) before its numbers are trusted:
+//  - DIR/errors/<flight>.at_vo_times.csv, the raw errors: one row per associated pair — t (s,
+//    MOCAP clock), vo_row (0-based row of the VO log as read), vo_x, vo_y, vo_z (the VO position
+//    after the alignment, m), mocap_x … (the MOCAP position at that time), err_x … (VO − MOCAP);
+//    the pairs of the ATE, RPE and rotation error;
+//  - DIR/errors/<flight>.analysed.csv, the series the noise analysis used (Allan variance, fit,
+//    identification): t, vo_x …, err_x …, interpolated (1 where the sample lies between VO
+//    samples — resampling across missing frames —, 0 on a logged sample); the same pairs as above
+//    (first of each repeated time) when the VO times were regular enough not to be resampled.
 //
 // Output: per flight the samples read and analysed, the analysis rate, what the association
 // dropped, the alignment and its RMS, the ATE RMSE and the fitted N per axis; then per flight the
@@ -22,8 +27,11 @@
 // "warning:" line for every axis whose model does not describe the data (reduced χ² above its
 // 99.9 % point, estimation/allan/noise_fit.h). JSON (besides the keys below, per flight
 // "vo_format", "mocap_format", "duplicates":{"vo","mocap"}, "aligned_on", "ate":{"rmse","mean",
-// "median","std","min","max","pairs"}, "rpe":[{"length","pairs","trans":{…},"trans_perc":{…},
-// "rot_deg":{…}}], "notes":[…]):
+// "median","std","min","max","pairs"}, "rotation_ape_deg":{the same}, "sim3_scale",
+// "interpolated_fraction", "repeated_times_left_out", "rpe":[{"length","pairs","trans":{…},
+// "trans_perc":{…}, "rot_deg":{…}}], "notes":[…]; at the top "pooled":[{"quantity","unit",
+// "flights","mean","sd","min","max"}] (doe/pooled_flights.h) and "anova" null when the manifest
+// has no design — no factor with two levels: one flight, or trials of one condition):
 // {"manifest","flights":[{"name","run","design_point","replicate","levels":{factor: label},
 //  "vo_path","mocap_path","vo_rows","mocap_rows","time_offset","associated","dropped":{"outside",
 //  "in_gap","unmatched"},"largest_mocap_interval","timing":{"median_rate_hz","mean_rate_hz",
@@ -50,6 +58,7 @@
 #include "cli/threads_option.h"
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
+#include "doe/pooled_flights.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
 
@@ -67,24 +76,45 @@ nlohmann::ordered_json Stats(const estimation::ErrorStatistics& s) {
           {"std", Finite(s.std)},   {"min", Finite(s.min)},   {"max", Finite(s.max)}};
 }
 
-void WriteErrorsCsv(const std::string& path, const doe::IngestedFlight& f) {
+// Writes `path` through a partial file renamed into place; `body` writes the rows.
+template <typename Body>
+void WriteCsvAtomically(const std::string& path, const char* header, Body body) {
   const std::string partial = path + ".partial";
   {
     std::ofstream out(partial, std::ios::binary);
     if (!out) throw std::runtime_error("Cannot write the error file '" + partial + "'; check the --out directory.");
-    out << "t,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z\n";
-    for (Eigen::Index i = 0; i < f.t.size(); ++i) {
-      out << std::setprecision(17) << f.t[i] << std::setprecision(12);
-      for (const Eigen::MatrixX3d* m : {&f.vo, &f.mocap, &f.error}) {
-        for (int a = 0; a < 3; ++a) out << ',' << (*m)(i, a);
-      }
-      out << '\n';
-    }
+    out << header << '\n';
+    body(out);
     if (!out.flush()) throw std::runtime_error("Writing the error file '" + partial + "' failed (disk full?).");
   }
   std::error_code ec;
   std::filesystem::rename(partial, path, ec);
   if (ec) throw std::runtime_error("Cannot rename '" + partial + "' to '" + path + "' (" + ec.message() + ").");
+}
+
+// The two error files of a flight (see the top of this file).
+void WriteErrorFiles(const std::filesystem::path& dir, const doe::IngestedFlight& f) {
+  WriteCsvAtomically((dir / (f.name + ".at_vo_times.csv")).string(),
+                     "t,vo_row,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z", [&](std::ofstream& out) {
+                       for (Eigen::Index i = 0; i < f.t.size(); ++i) {
+                         out << std::setprecision(17) << f.t[i] << ',' << f.vo_index[static_cast<std::size_t>(i)]
+                             << std::setprecision(12);
+                         for (const Eigen::MatrixX3d* m : {&f.vo, &f.mocap, &f.error}) {
+                           for (int a = 0; a < 3; ++a) out << ',' << (*m)(i, a);
+                         }
+                         out << '\n';
+                       }
+                     });
+  WriteCsvAtomically((dir / (f.name + ".analysed.csv")).string(), "t,vo_x,vo_y,vo_z,err_x,err_y,err_z,interpolated",
+                     [&](std::ofstream& out) {
+                       for (Eigen::Index i = 0; i < f.analysed_t.size(); ++i) {
+                         out << std::setprecision(17) << f.analysed_t[i] << std::setprecision(12);
+                         for (const Eigen::MatrixX3d* m : {&f.analysed_vo, &f.analysed_error}) {
+                           for (int a = 0; a < 3; ++a) out << ',' << (*m)(i, a);
+                         }
+                         out << ',' << (f.analysed_interpolated[static_cast<std::size_t>(i)] ? 1 : 0) << '\n';
+                       }
+                     });
 }
 
 std::string Levels(const doe::Design& design, const doe::DesignRun& run) {
@@ -119,7 +149,9 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
   desc.add_options()("manifest", po::value<std::string>()->required(), "campaign manifest (YAML)")(
       "out", po::value<std::string>(), "output directory (default: vodoe-out/<manifest name>)")(
       "no-report", po::bool_switch(), "do not write report.html")(
-      "write-errors", po::bool_switch(), "also write DIR/errors/<flight>.csv: t, VO, MOCAP and VO − MOCAP per sample")(
+      "write-errors", po::bool_switch(),
+      "also write DIR/errors/<flight>.at_vo_times.csv (t, VO, MOCAP, VO − MOCAP per pair) and "
+      "<flight>.analysed.csv (the series the noise analysis used, with a column marking interpolated samples)")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
@@ -153,11 +185,13 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
     errors_dir = (dir / "errors").string();
     fs::create_directories(errors_dir, ec);
     if (ec) throw std::runtime_error("Cannot create the directory '" + errors_dir + "' (" + ec.message() + ").");
-    for (const doe::IngestedFlight& f : campaign.flights) WriteErrorsCsv((fs::path(errors_dir) / (f.name + ".csv")).string(), f);
+    for (const doe::IngestedFlight& f : campaign.flights) WriteErrorFiles(fs::path(errors_dir), f);
   }
 
   const double alpha = manifest.analysis.anova.alpha;
   const doe::Design& design = results.design;
+  const bool has_design = doe::HasDesign(manifest);
+  const std::vector<doe::PooledStatistic> pooled_statistics = doe::PoolFlights(results.flights, results.noise_model);
   if (format == OutputFormat::kJson) {
     nlohmann::ordered_json j;
     j["manifest"] = manifest.name;
@@ -174,6 +208,8 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
       }
       nlohmann::ordered_json ate = Stats(f.trajectory.ate);
       ate["pairs"] = f.trajectory.ate.count;
+      nlohmann::ordered_json rot = Stats(f.trajectory.rotation_deg);
+      rot["pairs"] = f.trajectory.rotation_deg.count;
       nlohmann::ordered_json rpe = nlohmann::ordered_json::array();
       for (const estimation::RelativeError& e : f.trajectory.rpe) {
         rpe.push_back({{"length", e.length},
@@ -238,6 +274,10 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                          {"duplicates", {{"vo", f.vo_duplicates}, {"mocap", f.mocap_duplicates}}},
                          {"aligned_on", f.aligned_on},
                          {"ate", ate},
+                         {"rotation_ape_deg", rot},
+                         {"sim3_scale", Finite(f.trajectory.sim3_scale)},
+                         {"interpolated_fraction", f.trajectory.interpolated_fraction},
+                         {"repeated_times_left_out", f.repeated_times_left_out},
                          {"rpe", rpe},
                          {"notes", f.notes},
                          {"N", n},
@@ -257,10 +297,25 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
         responses.push_back({{"response", a.response}, {"ok", a.ok}, {"error", a.error}, {"significant", significant}});
       }
     }
-    j["anova"] = {{"model", results.anova_model},
-                  {"sstype", manifest.analysis.anova.sstype},
-                  {"alpha", alpha},
-                  {"responses", responses}};
+    nlohmann::ordered_json pooled = nlohmann::ordered_json::array();
+    for (const doe::PooledStatistic& p : pooled_statistics) {
+      pooled.push_back({{"quantity", p.name},
+                        {"unit", p.unit},
+                        {"flights", p.flights},
+                        {"mean", Finite(p.mean)},
+                        {"sd", Finite(p.sd)},
+                        {"min", Finite(p.min)},
+                        {"max", Finite(p.max)}});
+    }
+    j["pooled"] = pooled;
+    if (has_design) {
+      j["anova"] = {{"model", results.anova_model},
+                    {"sstype", manifest.analysis.anova.sstype},
+                    {"alpha", alpha},
+                    {"responses", responses}};
+    } else {
+      j["anova"] = nullptr;  // trials of one condition: no design, no ANOVA
+    }
     j["paths"] = {{"out", dir.string()},
                   {"results", results_path},
                   {"report", report_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(report_path)},
@@ -270,9 +325,14 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
   }
 
   out << "vodoe analyze: " << manifest.name << ", " << campaign.flights.size() << " logged flight"
-      << (campaign.flights.size() == 1 ? "" : "s") << ", alignment "
+      << (campaign.flights.size() == 1 ? "" : "s") << (has_design ? "" : " without a design (one condition)")
+      << ", preset " << doe::IngestPresetName(manifest.ingest.preset) << ": alignment "
       << estimation::AlignmentKindName(manifest.ingest.alignment) << ", association "
-      << estimation::AssociationMethodName(manifest.ingest.association.method) << "\n\n";
+      << estimation::AssociationMethodName(manifest.ingest.association.method);
+  if (manifest.ingest.association.method != estimation::AssociationMethod::kInterpolate) {
+    out << " (max difference " << manifest.ingest.association.max_difference << " s)";
+  }
+  out << ", duplicate times " << doe::DuplicateTimesName(manifest.ingest.duplicate_times) << "\n\n";
   std::size_t name_width = 6, level_width = 6;
   for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
     name_width = std::max(name_width, campaign.flights[k].name.size());
@@ -302,16 +362,23 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
          "every pair; dropped = VO samples outside the MOCAP span, in MOCAP gaps or unmatched\n";
   out << "\nTrajectory error (" << estimation::AlignmentKindName(manifest.ingest.alignment) << " alignment"
       << (manifest.ingest.align_seconds > 0.0 ? " on the first " + Fixed(manifest.ingest.align_seconds, 1) + " s" : std::string())
-      << "): ATE in m as evo's APE statistics; RPE over sub-trajectories of length L as rpg_trajectory_evaluation, "
+      << "): ATE in m as evo's APE statistics; rotation APE in deg (evo's angle_deg); scale = the Sim(3) "
+         "alignment's scale on the same pairs (evo's scale correction); interp = share of the analysed series "
+         "interpolated between VO samples; RPE over sub-trajectories of length L as rpg_trajectory_evaluation, "
          "mean translation error (m and % of L) and mean rotation error (deg)\n";
   out << std::left << std::setw(static_cast<int>(name_width)) << "flight" << std::right << "  " << std::setw(6) << "pairs"
       << "  " << std::setw(9) << "ATE rmse" << "  " << std::setw(9) << "mean" << "  " << std::setw(9) << "median" << "  "
-      << std::setw(9) << "std" << "  " << std::setw(9) << "max" << "  RPE (L m: trans m, %, rot deg)\n";
+      << std::setw(9) << "std" << "  " << std::setw(9) << "max" << "  " << std::setw(9) << "rot rmse" << "  "
+      << std::setw(9) << "rot max" << "  " << std::setw(9) << "scale" << "  " << std::setw(6) << "interp"
+      << "  RPE (L m: trans m, %, rot deg)\n";
   for (const doe::IngestedFlight& f : campaign.flights) {
     const estimation::ErrorStatistics& a = f.trajectory.ate;
     out << std::left << std::setw(static_cast<int>(name_width)) << f.name << std::right << "  " << std::setw(6) << a.count
         << "  " << std::setw(9) << Fixed(a.rmse, 5) << "  " << std::setw(9) << Fixed(a.mean, 5) << "  " << std::setw(9)
-        << Fixed(a.median, 5) << "  " << std::setw(9) << Fixed(a.std, 5) << "  " << std::setw(9) << Fixed(a.max, 5) << "  ";
+        << Fixed(a.median, 5) << "  " << std::setw(9) << Fixed(a.std, 5) << "  " << std::setw(9) << Fixed(a.max, 5) << "  "
+        << std::setw(9) << Fixed(f.trajectory.rotation_deg.rmse, 4) << "  " << std::setw(9)
+        << Fixed(f.trajectory.rotation_deg.max, 4) << "  " << std::setw(9) << Fixed(f.trajectory.sim3_scale, 5) << "  "
+        << std::setw(5) << Fixed(100.0 * f.trajectory.interpolated_fraction, 0) << "%  ";
     if (f.trajectory.rpe.empty()) out << "-";
     for (std::size_t j = 0; j < f.trajectory.rpe.size(); ++j) {
       const estimation::RelativeError& e = f.trajectory.rpe[j];
@@ -345,10 +412,24 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
     if (!results.flights[k].ident.ok) out << "note: " << f.name << ": identification failed: " << results.flights[k].ident.error << "\n";
   }
+  out << "\nPooled over the " << results.flights.size() << " flight" << (results.flights.size() == 1 ? "" : "s")
+      << (has_design ? "" : " (one condition)") << ": mean, sample sd, min, max\n";
+  for (const doe::PooledStatistic& p : pooled_statistics) {
+    out << "  " << std::left << std::setw(22) << (p.name + (p.unit.empty() ? "" : " [" + p.unit + "]")) << std::right
+        << "  n " << std::setw(3) << p.flights << "  " << std::setw(10) << Scientific(p.mean) << "  " << std::setw(10)
+        << Scientific(p.sd) << "  " << std::setw(10) << Scientific(p.min) << "  " << std::setw(10) << Scientific(p.max)
+        << "\n";
+  }
   static const char* const kTypes[] = {"", "I", "II", "III"};
-  out << "\nANOVA over the flights: " << results.anova_model << " model, Type " << kTypes[manifest.analysis.anova.sstype]
-      << " sums of squares, significance level " << alpha << "\n";
-  if (!results.anova.empty()) {
+  if (!has_design) {
+    out << "\nNo ANOVA: the flights are trials of one condition (no factor with two or more levels); list factors "
+           "with their levels in the manifest to compare conditions\n";
+  } else {
+    out << "\nANOVA over the flights: " << results.anova_model << " model, Type " << kTypes[manifest.analysis.anova.sstype]
+        << " sums of squares, significance level " << alpha << "\n";
+  }
+  bool no_error_df = false;
+  if (has_design && !results.anova.empty()) {
     for (const doe::ResponseAnova& a : results.anova[0].responses) {
       std::string significant;
       for (const auto& row : a.sources) {
@@ -356,7 +437,12 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
       }
       out << "  " << std::left << std::setw(14) << a.response << std::right << "  "
           << (a.ok ? (significant.empty() ? "-" : significant) : "not analysed: " + a.error) << "\n";
+      no_error_df = no_error_df || (!a.ok && a.error.find("no degrees of freedom") != std::string::npos);
     }
+  }
+  if (no_error_df) {
+    out << "hint: the manifest's analysis.anova.model chooses the model (auto, main, 2way or full); "
+           "more flights per cell leave degrees of freedom for the error\n";
   }
   out << "\nwrote " << results_path;
   if (!report_path.empty()) out << " and " << report_path;

@@ -84,6 +84,17 @@ struct IdentResult {
 struct TrajectoryErrorResult {
   bool computed = false;
   estimation::ErrorStatistics ate;                // m: ‖VO − MOCAP‖ after the alignment
+  // deg: evo's rotation APE (angle of (R_a R_vo)ᵀ R_mocap per pair, estimation/ingest/trajectory_error.h)
+  // after the alignment; count 0 (NaN statistics) when a log has no orientation.
+  estimation::ErrorStatistics rotation_deg;
+  // The scale c of a Sim(3) (Umeyama) alignment of the VO onto the MOCAP positions on the pairs the
+  // flight's alignment was fitted on, whatever that alignment is — evo's "Scale correction" of
+  // `evo_ape -as`: c < 1 means the VO overestimates distances. NaN when it cannot be fitted
+  // (fewer than 3 pairs, collinear).
+  double sim3_scale = std::numeric_limits<double>::quiet_NaN();
+  // The fraction of the analysed series' samples that lie between VO samples (resampling across
+  // missing frames, estimation::kInterpolatedWeight) rather than on one; 0 when not resampled.
+  double interpolated_fraction = 0.0;
   std::vector<estimation::RelativeError> rpe;     // per sub-trajectory length; empty: no orientations
 };
 

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <omp.h>
 
 #include "doe/campaign_runner.h"
@@ -63,8 +64,16 @@ std::string DuplicateNote(const std::string& which, const PoseLog& log, Duplicat
   if (log.duplicates > static_cast<Eigen::Index>(log.duplicate_lines.size())) lines += ", …";
   return "the " + which + " log " + log.source + " repeats " + std::to_string(log.duplicates) + " timestamp" +
          (log.duplicates == 1 ? "" : "s") + " (line" + (log.duplicates == 1 ? " " : "s ") + lines + "): " +
-         (policy == DuplicateTimes::kAverage ? "averaged into the first line of each repeat"
-                                             : "kept the first line of each, dropped " + std::to_string(log.duplicates)) +
+         [&]() -> std::string {
+           switch (policy) {
+             case DuplicateTimes::kAverage: return "averaged into the first line of each repeat";
+             case DuplicateTimes::kKeepLast: return "kept the last line of each, dropped " + std::to_string(log.duplicates);
+             case DuplicateTimes::kKeepAll:
+               return "kept every line (" + std::to_string(log.duplicates) +
+                      " more than distinct times), each its own pair as evo pairs them";
+             default: return "kept the first line of each, dropped " + std::to_string(log.duplicates);
+           }
+         }() +
          " (ingest.duplicate_times: " + DuplicateTimesName(policy) + ")";
 }
 
@@ -78,6 +87,104 @@ std::vector<Eigen::Quaterniond> AssociatedOrientations(const PoseLog& mocap, con
     q.push_back(w == 0.0 ? mocap.orientation[j] : mocap.orientation[j].slerp(w, mocap.orientation[j + 1]));
   }
   return q;
+}
+
+// The same as rotation matrices: a sample's own matrix (as the log gave it, PoseLog::rotation)
+// where the pair is on a sample, the slerped quaternion's otherwise.
+std::vector<Eigen::Matrix3d> AssociatedRotations(const PoseLog& mocap, const estimation::Association& a,
+                                                 const std::vector<Eigen::Quaterniond>& q) {
+  std::vector<Eigen::Matrix3d> r;
+  r.reserve(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const auto j = static_cast<std::size_t>(a.mocap_row[k]);
+    r.push_back(a.mocap_weight[k] == 0.0 ? mocap.rotation[j] : q[k].toRotationMatrix());
+  }
+  return r;
+}
+
+const char* const kAxisLetters[] = {"x", "y", "z"};
+
+// The motion of a trajectory is "planar" — its least spread at most half its middle one — when
+// it is flown or driven mostly horizontally, as a quadrotor's, a handheld camera's at a desk or
+// a car's is; the normal of that plane is then where gravity is. 30° from the posyaw axis is far
+// beyond a tilted floor or a climb, and 10° of tilt between the VO and the MOCAP frames is more
+// than a VIO's gravity estimate is ever off by (their roll and pitch are observable).
+constexpr double kPlanarSpreadRatio = 0.5;
+constexpr double kGravityAngleWarningDeg = 30.0;
+constexpr double kVerticalTiltWarningDeg = 10.0;
+
+double Degrees(double rad) { return rad * 180.0 / 3.14159265358979323846; }
+
+// The notes of the posyaw check (doe/logged_campaign.h, "Gravity and posyaw").
+void CheckPosYawGravity(const IngestSpec& spec, const ManifestFlight& flight, const Eigen::MatrixX3d& vo,
+                        const Eigen::MatrixX3d& mocap, const estimation::Alignment& posyaw,
+                        std::vector<std::string>& notes) {
+  const int axis = spec.gravity_axis >= 0 ? spec.gravity_axis : 2;
+  const std::string about = std::string("posyaw yaws about ") + kAxisLetters[axis];
+  if (spec.gravity_axis < 0) {
+    if (flight.mocap.format == LogFormat::kKitti || flight.vo.format == LogFormat::kKitti) {
+      notes.push_back("warning: " + about + " (gravity along z), but the " +
+                      (flight.mocap.format == LogFormat::kKitti ? "MOCAP" : "VO") +
+                      " log is a KITTI pose file, whose camera frame has gravity along y (x right, y down, z "
+                      "forward): set ingest.gravity: y to yaw about y, or use alignment rigid");
+    } else if (mocap.rows() >= 3) {
+      const Eigen::RowVector3d mean = mocap.colwise().mean();
+      const Eigen::Matrix3d cov = (mocap.rowwise() - mean).transpose() * (mocap.rowwise() - mean) /
+                                  static_cast<double>(mocap.rows());
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+      const Eigen::Vector3d spread = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+      if (spread[1] > 0.0 && spread[0] <= kPlanarSpreadRatio * spread[1]) {
+        const Eigen::Vector3d normal = eig.eigenvectors().col(0);
+        const double angle = Degrees(std::acos(std::min(1.0, std::abs(normal[axis]))));
+        if (angle > kGravityAngleWarningDeg) {
+          std::ostringstream m;
+          m.precision(3);
+          m << "warning: " << about << " (gravity along z), but the MOCAP trajectory moves least along ["
+            << normal[0] << ", " << normal[1] << ", " << normal[2] << "] (spread " << spread[0] << " m against "
+            << spread[1] << " and " << spread[2] << " m), " << angle
+            << "° from z: gravity is probably not along z in these logs; set ingest.gravity to its axis, or use "
+               "alignment rigid";
+          notes.push_back(m.str());
+        }
+      }
+    }
+  }
+  // The VO frame: a rigid alignment that tilts the vertical axis means the VO's vertical is not
+  // the MOCAP's, which a yaw cannot remove.
+  try {
+    const estimation::Alignment rigid = estimation::AlignPointSets(vo, mocap, estimation::AlignmentKind::kRigid);
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+    const double tilt = Degrees(std::acos(std::min(1.0, std::abs(e.dot(rigid.rotation * e)))));
+    if (tilt > kVerticalTiltWarningDeg) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "warning: " << about << ", but the rigid alignment of these logs tilts the VO frame's " << kAxisLetters[axis]
+        << " axis by " << tilt << "°: the VO frame's vertical is not the MOCAP's, and a yaw cannot remove a tilt "
+        << "(alignment RMS " << posyaw.rms << " m with posyaw against " << rigid.rms
+        << " m rigid); use alignment rigid, or state ingest.gravity";
+      notes.push_back(m.str());
+    }
+  } catch (const std::invalid_argument&) {
+    // Collinear or too few points: no rigid rotation to judge by; the posyaw alignment stands.
+  }
+}
+
+// The rows of a series whose time repeats the one before (keep_all) left out, for the noise
+// analysis, which needs strictly increasing times; returns how many were left out.
+Eigen::Index DropRepeatedTimes(Eigen::VectorXd& t, Eigen::MatrixX3d& a, Eigen::MatrixX3d& b) {
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    if (kept > 0 && t[i] == t[kept - 1]) continue;
+    t[kept] = t[i];
+    a.row(kept) = a.row(i);
+    b.row(kept) = b.row(i);
+    ++kept;
+  }
+  const Eigen::Index dropped = t.size() - kept;
+  t.conservativeResize(kept);
+  a.conservativeResize(kept, 3);
+  b.conservativeResize(kept, 3);
+  return dropped;
 }
 
 }  // namespace
@@ -118,6 +225,7 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
 
   estimation::AssociationOptions association = spec.association;
   association.time_offset = flight.time_offset;
+  association.allow_repeated_times = spec.duplicate_times == DuplicateTimes::kKeepAll;
   estimation::Association a;
   try {
     a = estimation::AssociateTimes(vo.t, mocap.t, mocap.position, association);
@@ -162,8 +270,11 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
     while (fit_rows < a.Kept() && a.t[fit_rows] - a.t[0] <= spec.align_seconds) ++fit_rows;
   }
   f.aligned_on = fit_rows;
+  estimation::AlignmentOptions alignment_options;
+  if (spec.gravity_axis >= 0) alignment_options.vertical_axis = spec.gravity_axis;
   try {
-    f.alignment = estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), spec.alignment);
+    f.alignment = estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), spec.alignment,
+                                             alignment_options);
   } catch (const std::invalid_argument& e) {
     throw LoggedFlightError(FlightLabel(flight) + ": the " + estimation::AlignmentKindName(spec.alignment) +
                             " alignment of " + f.vo_path + " onto " + f.mocap_path +
@@ -178,8 +289,22 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   f.mocap = a.mocap;
   f.error = f.vo - f.mocap;
 
+  if (spec.alignment == estimation::AlignmentKind::kPosYaw) {
+    CheckPosYawGravity(spec, flight, vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), f.alignment, f.notes);
+  }
+
   f.trajectory.computed = true;
   f.trajectory.ate = estimation::ComputeErrorStatistics(f.error.rowwise().norm());
+  f.trajectory.rotation_deg = estimation::ComputeErrorStatistics(Eigen::VectorXd());
+  try {
+    f.trajectory.sim3_scale = f.alignment.kind == estimation::AlignmentKind::kSimilarity
+                                  ? f.alignment.scale
+                                  : estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows),
+                                                               estimation::AlignmentKind::kSimilarity)
+                                        .scale;
+  } catch (const std::invalid_argument&) {
+    f.trajectory.sim3_scale = std::nan("");  // degenerate pairs: no scale (the alignment itself may need none)
+  }
   if (!vo.HasOrientation() || !mocap.HasOrientation()) {
     f.notes.push_back(std::string("RPE not computed: the ") + (vo.HasOrientation() ? "MOCAP" : "VO") +
                       " log has no orientation (csv: add the qx, qy, qz, qw columns)");
@@ -188,6 +313,11 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
     vo_q.reserve(a.vo_index.size());
     for (Eigen::Index i : a.vo_index) vo_q.push_back(vo.orientation[static_cast<std::size_t>(i)]);
     const std::vector<Eigen::Quaterniond> mocap_q = AssociatedOrientations(mocap, a);
+    std::vector<Eigen::Matrix3d> vo_r;
+    vo_r.reserve(a.vo_index.size());
+    for (Eigen::Index i : a.vo_index) vo_r.push_back(vo.rotation[static_cast<std::size_t>(i)]);
+    f.trajectory.rotation_deg = estimation::ComputeErrorStatistics(
+        estimation::RotationErrorDegrees(vo_r, f.alignment.rotation, AssociatedRotations(mocap, a, mocap_q)));
     const std::vector<double> lengths =
         spec.rpe_lengths.empty() ? estimation::DefaultSubtrajectoryLengths(mocap.position) : spec.rpe_lengths;
     estimation::RelativeErrorOptions ro;
@@ -205,25 +335,48 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
     }
   }
 
+  // The noise analysis needs one sample per time: the pairs of repeated times (keep_all, evo's
+  // rule) count in the trajectory errors above, the first of each in the series analysed here.
+  Eigen::VectorXd unique_t = f.t;
+  Eigen::MatrixX3d unique_vo = f.vo, unique_error = f.error;
+  f.repeated_times_left_out = DropRepeatedTimes(unique_t, unique_vo, unique_error);
+  if (f.repeated_times_left_out > 0) {
+    f.notes.push_back(std::to_string(f.repeated_times_left_out) + " of the " + std::to_string(f.t.size()) +
+                      " pairs repeat the time of the pair before (duplicate_times: keep_all); they count in the ATE, "
+                      "RPE and rotation error, the first of each time in the noise analysis");
+  }
   try {
-    f.timing = estimation::MeasureSampleTiming(f.t);
+    f.timing = estimation::MeasureSampleTiming(unique_t);
   } catch (const std::invalid_argument& e) {
     throw LoggedFlightError(FlightLabel(flight) + ": the VO times of " + f.vo_path + ": " + e.what());
   }
   f.resampled = estimation::ShouldResample(f.timing, spec.resample, spec.resample_tolerance);
   if (f.resampled) {
-    Eigen::MatrixXd both(f.t.size(), 6);
-    both << f.vo, f.error;
-    const estimation::UniformSeries u = estimation::ResampleUniform(f.t, both, f.timing.median_rate_hz);
+    Eigen::MatrixXd both(unique_t.size(), 6);
+    both << unique_vo, unique_error;
+    const estimation::UniformSeries u = estimation::ResampleUniform(unique_t, both, f.timing.median_rate_hz);
     f.rate_hz = u.rate_hz;
     f.analysed_t = u.t;
     f.analysed_vo = u.values.leftCols(3);
     f.analysed_error = u.values.rightCols(3);
+    f.analysed_interpolated = u.interpolated;
+    f.trajectory.interpolated_fraction = u.InterpolatedFraction();
   } else {
     f.rate_hz = f.timing.mean_rate_hz;  // thesis eq. 1.3
-    f.analysed_t = f.t;
-    f.analysed_vo = f.vo;
-    f.analysed_error = f.error;
+    f.analysed_t = unique_t;
+    f.analysed_vo = unique_vo;
+    f.analysed_error = unique_error;
+    f.analysed_interpolated.assign(static_cast<std::size_t>(unique_t.size()), false);
+    f.trajectory.interpolated_fraction = 0.0;
+  }
+  if (f.trajectory.interpolated_fraction > spec.max_interpolated_fraction) {
+    const auto interpolated = std::count(f.analysed_interpolated.begin(), f.analysed_interpolated.end(), true);
+    f.notes.push_back("warning: " + Number(std::round(1000.0 * f.trajectory.interpolated_fraction) / 10.0) + " % of the " +
+                      std::to_string(f.analysed_t.size()) + " analysed samples (" + std::to_string(interpolated) +
+                      ") are interpolated between VO samples, not logged ones (resampled at " + Number(f.rate_hz) +
+                      " Hz across intervals up to " + Number(f.timing.largest_interval) +
+                      " s): the Allan variance at short τ is that of the resampler's straight lines; "
+                      "ingest.max_interpolated_fraction is " + Number(spec.max_interpolated_fraction));
   }
   return f;
 }
@@ -306,6 +459,39 @@ FlightResult AnalyzeLoggedFlight(const Manifest& manifest, const Design& design,
 
 }  // namespace
 
+bool HasDesign(const Manifest& manifest) {
+  for (const Factor& factor : manifest.factors) {
+    if (factor.LevelCount() >= 2) return true;
+  }
+  return false;
+}
+
+namespace {
+
+// The design and scenario the ANOVA sees: the factors with two or more levels only (a factor
+// with one level is constant over the flights, a column of zeros in a sum-to-zero coding).
+std::pair<Design, Scenario> AnovaDesignOf(const Design& design, const Scenario& scenario) {
+  Design d = design;
+  Scenario s = scenario;
+  d.factors.clear();
+  s.factors.clear();
+  std::vector<std::size_t> kept;
+  for (std::size_t j = 0; j < design.factors.size(); ++j) {
+    if (design.factors[j].LevelCount() < 2) continue;
+    kept.push_back(j);
+    d.factors.push_back(design.factors[j]);
+    s.factors.push_back(design.factors[j]);
+  }
+  for (DesignRun& run : d.runs) {
+    std::vector<FactorSetting> levels;
+    for (std::size_t j : kept) levels.push_back(run.levels[j]);
+    run.levels = levels;
+  }
+  return {d, s};
+}
+
+}  // namespace
+
 LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest, int threads) {
   const Design design = LoggedDesign(manifest);
   const Scenario scenario = LoggedScenario(manifest);
@@ -334,10 +520,15 @@ LoggedCampaign AnalyzeLoggedCampaignDetailed(const Manifest& manifest, int threa
   res.design = design;
   res.campaigns = 1;
   res.noise_model = manifest.analysis.noise_model;
-  res.anova_model = ResolveAnovaModel(scenario, design);
   res.shard_index = 0;
   res.shard_count = 1;
-  res.anova = AnalyzeCampaigns(scenario, design, res.flights);
+  if (HasDesign(manifest)) {
+    const auto [anova_design, anova_scenario] = AnovaDesignOf(design, scenario);
+    res.anova_model = ResolveAnovaModel(anova_scenario, anova_design);
+    res.anova = AnalyzeCampaigns(anova_scenario, anova_design, res.flights);
+  } else {
+    res.anova_model = "none";  // trials of one condition: nothing to compare, no ANOVA
+  }
   return c;
 }
 

@@ -22,13 +22,17 @@
 //     (estimation/ingest/trajectory_alignment.h) — one transform for the whole flight, fitted on
 //     every pair or on those of the first ingest.align_seconds;
 //  4. error = aligned VO − MOCAP at each kept VO time; its norms give the ATE statistics, and the
-//     VO and MOCAP poses (MOCAP orientation slerped as its position is interpolated) the RPE at
-//     the manifest's sub-trajectory lengths (estimation/ingest/trajectory_error.h) when both logs
-//     carry orientations;
-//  5. timing of the kept VO times (estimation/ingest/sample_timing.h): when resampling applies,
-//     the error and the aligned VO position are interpolated onto the grid at the median rate,
-//     and that is the analysis rate; otherwise the samples are taken as they are at the mean
-//     rate F_s = (n_s − 1)/T (thesis eq. 1.3);
+//     VO and MOCAP poses (MOCAP orientation slerped as its position is interpolated) the rotation
+//     APE (evo's angle) and the RPE at the manifest's sub-trajectory lengths
+//     (estimation/ingest/trajectory_error.h) when both logs carry orientations; a Sim(3)
+//     alignment on the alignment's pairs gives the scale (TrajectoryErrorResult::sim3_scale);
+//  5. timing of the kept VO times (estimation/ingest/sample_timing.h) — one pair per time: with
+//     duplicate_times keep_all the pairs of a repeated time count in step 4, the first of them
+//     here —: when resampling applies, the error and the aligned VO position are interpolated
+//     onto the grid at the median rate, and that is the analysis rate; otherwise the samples are
+//     taken as they are at the mean rate F_s = (n_s − 1)/T (thesis eq. 1.3). The share of grid
+//     samples that lie between VO samples is the flight's interpolated_fraction, warned about
+//     above ingest.max_interpolated_fraction;
 //  6. AnalyzeAxisNoise per axis at that rate and IdentifyFlightModel(u = aligned VO position,
 //     y = error), as doe/flight_analysis.h does for a simulated flight.
 //
@@ -49,6 +53,18 @@
 // the IMU rate (200–400 Hz), so rate alone is not proof, and the analysis goes on. Also noted:
 // repeated timestamps resolved by duplicate_times, VO samples the MOCAP could not cover, a
 // MOCAP log that spans less than the VO log, and why the RPE was not computed.
+//
+// Gravity and posyaw: posyaw fits a yaw about one axis (z, or ingest.gravity's), which is right
+// only when both frames have gravity along it. With gravity auto a warning note is added when a
+// log is a KITTI pose file (camera frame: gravity along y), or when the MOCAP trajectory's motion
+// is planar (least spread ≤ half the middle one, as a flight, a handheld camera at a desk or a car
+// is) with its normal more than 30° from z; and with any setting when the rigid alignment of the
+// same pairs tilts the vertical axis by more than 10° — the VO frame's vertical is then not the
+// MOCAP's, which no yaw removes (TUM fr2/desk with ORB-SLAM: 62°, posyaw 1.96 m against rigid
+// 8 mm). The checks fire on KITTI 00 and fr2/desk and not on EuRoC V1_02 or rpg's V1_02.
+//
+// A manifest without a design (HasDesign false) is analysed flight by flight as any other, with
+// no ANOVA: a single flight, or trials of one condition.
 //
 // Why a bad flight is an error here and not a recorded status as in `vodoe run`: a simulated
 // campaign of thousands of flights must not end because one replicate crashed, and the crash is
@@ -106,9 +122,13 @@ struct IngestedFlight {
   std::vector<Eigen::Index> vo_index;
   Eigen::VectorXd t;
   Eigen::MatrixX3d vo, mocap, error;
-  // The series analysed: the rows above, or their resampling onto the uniform grid.
+  // The series analysed: the rows above (the first of each repeated time), or their resampling
+  // onto the uniform grid; analysed_interpolated says which of its samples lie between VO
+  // samples (estimation::kInterpolatedWeight), their share is trajectory.interpolated_fraction.
   Eigen::VectorXd analysed_t;
   Eigen::MatrixX3d analysed_vo, analysed_error;
+  std::vector<bool> analysed_interpolated;
+  Eigen::Index repeated_times_left_out = 0;  // pairs at a time equal to the one before, not analysed
 };
 
 // Steps 1–5 for one flight of the manifest. Throws LoggedFlightError naming the flight and file.
@@ -124,7 +144,13 @@ struct LoggedCampaign {
   std::vector<IngestedFlight> flights;  // in manifest order (results.flights[k] is flights[k])
 };
 
-// Every flight ingested and analysed, then the campaign ANOVA. The flights are read and analysed
+// True when some factor of the manifest has two or more levels, so that the flights form a design
+// and get an ANOVA (over those factors; one-level factors are constant and left out). Without one
+// — no factors, or one level each: trials of one condition, or a single flight — every flight is
+// analysed all the same, the results carry no ANOVA (anova_model "none") and the report none.
+bool HasDesign(const Manifest& manifest);
+
+// Every flight ingested and analysed, then the campaign ANOVA (when HasDesign). The flights are read and analysed
 // on `threads` OpenMP threads (0: the OpenMP default); each is a pure function of its logs, so no
 // result depends on the count. Throws LoggedFlightError for the first flight of the manifest that
 // cannot be analysed (the same one on any thread count).

@@ -20,11 +20,62 @@ bool IsFileNameSafe(const std::string& s) {
   return true;
 }
 
+// The preset's values of the keys it sets (IngestPreset in doe/manifest.h).
+void ApplyPreset(IngestSpec& s) {
+  switch (s.preset) {
+    case IngestPreset::kThesis:
+      break;  // the member defaults
+    case IngestPreset::kEvo:
+      s.association.method = estimation::AssociationMethod::kEvo;
+      s.association.max_difference = 0.01;
+      s.duplicate_times = DuplicateTimes::kKeepAll;
+      s.alignment = estimation::AlignmentKind::kRigid;
+      break;
+    case IngestPreset::kRpg:
+      s.association.method = estimation::AssociationMethod::kNearest;
+      s.association.max_difference = 0.02;
+      s.duplicate_times = DuplicateTimes::kKeepAll;
+      s.alignment = estimation::AlignmentKind::kSimilarity;
+      break;
+  }
+}
+
+IngestPreset ParsePreset(const std::string& name) {
+  for (IngestPreset p : {IngestPreset::kThesis, IngestPreset::kEvo, IngestPreset::kRpg}) {
+    if (name == IngestPresetName(p)) return p;
+  }
+  throw std::invalid_argument("unknown preset '" + name + "'; expected thesis, evo or rpg");
+}
+
+int ParseGravity(const std::string& name) {
+  static const char* const kAxes[] = {"x", "y", "z"};
+  if (name == "auto") return -1;
+  for (int a = 0; a < 3; ++a) {
+    if (name == kAxes[a] || name == std::string("-") + kAxes[a] || name == std::string("+") + kAxes[a]) return a;
+  }
+  throw std::invalid_argument("unknown gravity axis '" + name + "'; expected auto, x, y, z, -x, -y or -z");
+}
+
 IngestSpec ParseIngest(const YamlReader& r) {
-  r.AllowKeys({"format", "columns", "duplicate_times", "time_offset", "alignment", "align_seconds", "association",
-               "max_difference", "max_gap", "resample", "resample_tolerance", "rpe_lengths",
-               "rpe_max_length_difference"});
+  r.AllowKeys({"preset", "format", "columns", "duplicate_times", "time_offset", "alignment", "align_seconds",
+               "association", "max_difference", "max_gap", "gravity", "resample", "resample_tolerance",
+               "max_interpolated_fraction", "rpe_lengths", "rpe_max_length_difference"});
   IngestSpec s;
+  try {
+    s.preset = ParsePreset(r.Get<std::string>("preset", "thesis"));
+  } catch (const std::invalid_argument& e) {
+    r.Fail("preset", e.what());
+  }
+  ApplyPreset(s);
+  try {
+    s.gravity_axis = ParseGravity(r.Get<std::string>("gravity", "auto"));
+  } catch (const std::invalid_argument& e) {
+    r.Fail("gravity", e.what());
+  }
+  s.max_interpolated_fraction = r.Get<double>("max_interpolated_fraction", s.max_interpolated_fraction);
+  if (!(s.max_interpolated_fraction >= 0.0 && s.max_interpolated_fraction <= 1.0)) {
+    r.Fail("max_interpolated_fraction", "expected a fraction in [0, 1] of the analysed samples, e.g. 0.25");
+  }
   try {
     s.format = ParseLogFormat(r.Get<std::string>("format", "tum"));
   } catch (const std::invalid_argument& e) {
@@ -46,7 +97,7 @@ IngestSpec ParseIngest(const YamlReader& r) {
     s.columns.qw = c.Get<std::string>("qw", s.columns.qw);
   }
   try {
-    s.duplicate_times = ParseDuplicateTimes(r.Get<std::string>("duplicate_times", "keep_first"));
+    s.duplicate_times = ParseDuplicateTimes(r.Get<std::string>("duplicate_times", DuplicateTimesName(s.duplicate_times)));
   } catch (const std::invalid_argument& e) {
     r.Fail("duplicate_times", e.what());
   }
@@ -70,12 +121,13 @@ IngestSpec ParseIngest(const YamlReader& r) {
   }
   s.association.time_offset = r.Get<double>("time_offset", 0.0);
   try {
-    s.alignment = estimation::ParseAlignmentKind(r.Get<std::string>("alignment", "none"));
+    s.alignment = estimation::ParseAlignmentKind(r.Get<std::string>("alignment", estimation::AlignmentKindName(s.alignment)));
   } catch (const std::invalid_argument& e) {
     r.Fail("alignment", e.what());
   }
   try {
-    s.association.method = estimation::ParseAssociationMethod(r.Get<std::string>("association", "interpolate"));
+    s.association.method = estimation::ParseAssociationMethod(
+        r.Get<std::string>("association", estimation::AssociationMethodName(s.association.method)));
   } catch (const std::invalid_argument& e) {
     r.Fail("association", e.what());
   }
@@ -191,6 +243,18 @@ ManifestFlight ParseFlight(const YamlReader& r, const std::vector<Factor>& facto
   f.mocap_path = f.mocap.path;
   f.time_offset = r.Get<double>("time_offset", ingest.association.time_offset);
   if (!std::isfinite(f.time_offset)) r.Fail("time_offset", "expected a finite number of seconds");
+  if (factors.empty()) {
+    // Trials of one condition: a level names a factor the manifest does not have.
+    if (r.Has("levels")) {
+      const YamlReader levels = r.Child("levels");
+      for (const auto& item : levels.Node()) {
+        levels.Fail(item.first.Scalar(), "flight '" + f.name + "' names a level of factor '" + item.first.Scalar() +
+                                             "', but the manifest has no factors; list the factor under factors: "
+                                             "or remove the flight's levels");
+      }
+    }
+    return f;
+  }
   if (!r.Has("levels")) {
     r.Fail("", "flight '" + f.name + "' has no 'levels' mapping; name the level of every factor");
   }
@@ -230,8 +294,12 @@ Manifest LoadManifestText(const std::string& text, const std::string& source, co
                           "' may contain only letters, digits, '_', '-' and '.' (it names the output directory)");
   }
   m.description = root.Get<std::string>("description", "");
-  if (!root.Has("factors")) root.Fail("", "the required key 'factors' is missing (the factors of the campaign)");
-  m.factors = ParseFactorList(root);  // the scenario's syntax and checks
+  // Without factors (or `factors: []`) the flights are trials of one condition; a factor may
+  // have a single level for the same reason (the scenario's syntax and checks otherwise).
+  if (root.Has("factors")) {
+    const YAML::Node factors = root.Node()["factors"];
+    if (!(factors.IsSequence() && factors.size() == 0)) m.factors = ParseFactorList(root, 1);
+  }
   if (root.Has("ingest")) m.ingest = ParseIngest(root.Child("ingest"));
   if (root.Has("analysis")) m.analysis = ParseAnalysisSpec(root.Child("analysis"));
   const std::vector<YamlReader> flights = root.Sequence("flights");
@@ -239,6 +307,15 @@ Manifest LoadManifestText(const std::string& text, const std::string& source, co
   std::set<std::string> names;
   for (const YamlReader& f : flights) m.flights.push_back(ParseFlight(f, m.factors, m.ingest, directory, names));
   return m;
+}
+
+const char* IngestPresetName(IngestPreset preset) {
+  switch (preset) {
+    case IngestPreset::kThesis: return "thesis";
+    case IngestPreset::kEvo: return "evo";
+    case IngestPreset::kRpg: return "rpg";
+  }
+  return "thesis";
 }
 
 Manifest LoadManifestFile(const std::string& path) {

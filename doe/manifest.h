@@ -5,21 +5,24 @@
 // simulated campaign.
 //
 //   name: my-campaign                     # default: the file's stem
-//   factors:                              # the syntax of a scenario's factors
-//     - {name: height, unit: m, levels: [1, 2]}
-//     - {name: yf, levels: ["no", "yes"]}
-//   ingest:                               # every key optional; these are the defaults
+//   factors:                              # the syntax of a scenario's factors; optional: without
+//     - {name: height, unit: m, levels: [1, 2]}   # factors (or with one level each) the flights are
+//     - {name: yf, levels: ["no", "yes"]}         # trials of one condition and get no ANOVA
+//   ingest:                               # every key optional; these are the defaults (preset thesis)
+//     preset: thesis                      # thesis | evo | rpg: the defaults of the keys below (see IngestPreset)
 //     format: tum                         # tum | euroc | kitti | csv: of every log without its own
 //     columns: {t: t, x: x, y: y, z: z}   # csv: header names (also qx, qy, qz, qw: the orientation)
-//     duplicate_times: keep_first         # keep_first | average | error (doe/flight_log.h)
+//     duplicate_times: keep_first         # keep_first | keep_last | keep_all | average | error (doe/flight_log.h)
 //     time_offset: 0.0                    # s, added to the VO times (VO clock → MOCAP clock)
 //     alignment: none                     # none | translation | rigid (se3) | similarity (sim3) | posyaw
 //     align_seconds: 0                    # s: fit the alignment on the first N s only; 0 = whole flight
-//     association: interpolate            # interpolate | nearest (TUM associate.py)
-//     max_difference: 0.02                # s, nearest: largest time difference of a pair
+//     association: interpolate            # interpolate | nearest (TUM associate.py, rpg) | evo (evo's sync)
+//     max_difference: 0.02                # s, nearest and evo: largest time difference of a pair
 //     max_gap: 0.1                        # s, interpolate: longest MOCAP interval bridged
+//     gravity: auto                       # auto | x | y | z | -x | -y | -z: the axis gravity is along
 //     resample: auto                      # auto | always | never (estimation/ingest/sample_timing.h)
 //     resample_tolerance: 0.5             # auto: largest relative interval deviation kept as is
+//     max_interpolated_fraction: 0.25     # warn when more of the analysed series is interpolated
 //     rpe_lengths: auto                   # m: sub-trajectory lengths of the RPE; auto = 10 … 50 % of the path
 //     rpe_max_length_difference: 0.2      # fraction of a length (rpg's max_dist_diff)
 //   analysis: {...}                       # as a scenario's (doe/analysis_spec.h)
@@ -41,7 +44,7 @@
 // really differ. The printed alignment RMS shows when they do.
 //
 // Errors are ScenarioErrors "file:line:column: key: message"; unknown keys are errors. Every
-// flight names every factor with one of its levels; flight names are unique and usable as file
+// flight names every factor with one of its levels (no levels: mapping without factors); flight names are unique and usable as file
 // names (letters, digits, '_', '-', '.').
 #pragma once
 
@@ -57,8 +60,25 @@
 
 namespace vodoe::doe {
 
+// The defaults of the association, its tolerance, the duplicate rule and the alignment, set
+// together so that the trajectory errors are those of a peer tool; any of these keys given in
+// the manifest overrides its preset value.
+//   thesis (default)  interpolate, max_gap 0.1 s, keep_first, alignment none — the thesis' setup
+//                     (one frame, MOCAP interpolated to the VO times), right for the noise analysis;
+//   evo               association evo, max_difference 0.01 s, keep_all, alignment rigid — what
+//                     `evo_ape REF EST -a` computes (evo v1.36.5: sync.associate_trajectories with
+//                     its default t_max_diff, readers that keep every row, Umeyama SE(3)); add
+//                     `alignment: similarity` for `-as`, `none` for no -a;
+//   rpg               association nearest, max_difference 0.02 s, keep_all, alignment similarity
+//                     — rpg_trajectory_evaluation's defaults (associate_timestamps.py with
+//                     max_diff 0.02 and uniqueness, np.loadtxt keeps every row, align_type sim3);
+//                     its eval_cfg.yaml align_type se3 / posyaw is `alignment: rigid` / `posyaw`.
+enum class IngestPreset { kThesis, kEvo, kRpg };
+const char* IngestPresetName(IngestPreset preset);
+
 // The `ingest:` section: how the logs of every flight are read and turned into a VO error.
 struct IngestSpec {
+  IngestPreset preset = IngestPreset::kThesis;
   LogFormat format = LogFormat::kTum;  // of every log that does not name its own
   LogColumns columns;                  // csv: the header names of t, x, y, z (and qx, qy, qz, qw)
   // Repeated timestamps in a log: keep_first (evo and the TUM tools accept such files; every
@@ -86,6 +106,15 @@ struct IngestSpec {
   // left alone, since interpolation would smooth white noise (estimation/ingest/sample_timing.h).
   estimation::ResamplePolicy resample = estimation::ResamplePolicy::kAuto;
   double resample_tolerance = 0.5;
+  // A warning when more than this fraction of the analysed (resampled) series lies between VO
+  // samples rather than on one (doe/logged_campaign.h, interpolated_fraction): such a series is
+  // mostly the resampler's straight lines, whose Allan variance at short τ is not the VO's.
+  double max_interpolated_fraction = 0.25;
+  // The axis of the logs' frames that gravity is along: 0, 1, 2 for x, y, z (the sign does not
+  // matter here), or −1 (`auto`): stated by a KITTI log's format (its camera frame has y down),
+  // else estimated from the MOCAP trajectory's motion. posyaw yaws about this axis when it is
+  // stated, and is warned about when gravity is not along its axis (doe/logged_campaign.h).
+  int gravity_axis = -1;
 };
 
 // One log of a flight: `vo: PATH` or `vo: {path: PATH, format: F, times: PATH}`.

@@ -36,7 +36,7 @@ bool IsNonFiniteNumber(const YAML::Node& node) {
   }
 }
 
-Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
+Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen, int min_levels) {
   r.AllowKeys({"name", "unit", "levels", "kind", "description"});
   Factor f;
   f.name = r.Require<std::string>("name");
@@ -51,10 +51,13 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
   f.unit = r.Get<std::string>("unit", "");
   if (!r.Has("levels")) r.Fail("", "the factor '" + f.name + "' has no 'levels' list");
   const YAML::Node levels = r.Node()["levels"];
-  if (!levels.IsSequence()) r.Fail("levels", "expected a list of two or more levels");
-  if (levels.size() < 2) {
-    r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) +
-                         " level; a factor needs two or more");
+  if (!levels.IsSequence()) {
+    r.Fail("levels", min_levels >= 2 ? "expected a list of two or more levels" : "expected a list of one or more levels");
+  }
+  if (levels.size() < static_cast<std::size_t>(min_levels)) {
+    r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) + " level" +
+                         (levels.size() == 1 ? "" : "s") + "; a factor needs " +
+                         (min_levels >= 2 ? "two or more" : "one or more"));
   }
   bool all_numeric = true;
   for (const auto& level : levels) {
@@ -132,12 +135,12 @@ DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
 
 }  // namespace
 
-std::vector<Factor> ParseFactorList(const YamlReader& parent) {
+std::vector<Factor> ParseFactorList(const YamlReader& parent, int min_levels) {
   const std::vector<YamlReader> items = parent.Sequence("factors");
   if (items.empty()) parent.Fail("factors", "a list of one or more factors is needed");
   std::set<std::string> seen;
   std::vector<Factor> factors;
-  for (const auto& f : items) factors.push_back(ParseFactor(f, seen));
+  for (const auto& f : items) factors.push_back(ParseFactor(f, seen, min_levels));
   if (factors.size() > 52) parent.Fail("factors", "at most 52 factors are supported");
   return factors;
 }

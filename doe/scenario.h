@@ -44,8 +44,10 @@ Scenario LoadScenario(const std::string& path_or_name);
 class YamlReader;
 
 // The `factors:` list of a scenario (or of a manifest, doe/manifest.h), with every check of the
-// scenario loader; errors are ScenarioErrors at the file, line and column of the list.
-std::vector<Factor> ParseFactorList(const YamlReader& parent);
+// scenario loader; errors are ScenarioErrors at the file, line and column of the list. A
+// scenario's factors need two levels each (a design varies them); a manifest's may have one
+// (trials of one condition: every flight at that level) — min_levels says which.
+std::vector<Factor> ParseFactorList(const YamlReader& parent, int min_levels = 2);
 
 // The name results and output directories use: the scenario's `name`, else its file's stem,
 // else "scenario".

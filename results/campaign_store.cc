@@ -412,13 +412,15 @@ std::string FlightLabel(const doe::FlightResult& f) {
   return "flight (campaign " + std::to_string(f.campaign + 1) + ", run " + std::to_string(f.run) + ")";
 }
 
-// name, notes, ate_* (N) and the rpe group (N × L) of /flights.
+// name, notes, ate_*, rot_ape_deg_* and rot_ape_pairs, sim3_scale, interpolated_fraction (N)
+// and the rpe group (N × L) of /flights.
 void WriteTrajectoryErrors(const RowWriter& w, hid_t g, const std::vector<doe::FlightResult>& flights,
                            std::size_t lengths) {
   const hsize_t n = flights.size();
   std::vector<std::string> names, notes;
-  std::vector<int> ate_pairs;
-  std::array<std::vector<double>, 6> ate;
+  std::vector<int> ate_pairs, rot_pairs;
+  std::array<std::vector<double>, 6> ate, rot;
+  std::vector<double> sim3_scale, interpolated;
   for (const doe::FlightResult& f : flights) {
     names.push_back(doe::FlightName(f));
     notes.push_back(f.notes);
@@ -426,11 +428,21 @@ void WriteTrajectoryErrors(const RowWriter& w, hid_t g, const std::vector<doe::F
     ate_pairs.push_back(have ? static_cast<int>(f.trajectory.ate.count) : 0);
     const std::array<double, 6> v = StatValues(f.trajectory.ate);
     for (std::size_t k = 0; k < 6; ++k) ate[k].push_back(have ? v[k] : kNaN);
+    const bool have_rot = have && f.trajectory.rotation_deg.count > 0;
+    rot_pairs.push_back(have_rot ? static_cast<int>(f.trajectory.rotation_deg.count) : 0);
+    const std::array<double, 6> r = StatValues(f.trajectory.rotation_deg);
+    for (std::size_t k = 0; k < 6; ++k) rot[k].push_back(have_rot ? r[k] : kNaN);
+    sim3_scale.push_back(have ? f.trajectory.sim3_scale : kNaN);
+    interpolated.push_back(have ? f.trajectory.interpolated_fraction : kNaN);
   }
   w.Strings(g, "name", {n}, names);
   w.Strings(g, "notes", {n}, notes);
   w.Ints(g, "ate_pairs", {n}, ate_pairs);
   for (std::size_t k = 0; k < 6; ++k) w.Doubles(g, (std::string("ate_") + kStatNames[k]).c_str(), {n}, ate[k]);
+  w.Ints(g, "rot_ape_pairs", {n}, rot_pairs);
+  for (std::size_t k = 0; k < 6; ++k) w.Doubles(g, (std::string("rot_ape_deg_") + kStatNames[k]).c_str(), {n}, rot[k]);
+  w.Doubles(g, "sim3_scale", {n}, sim3_scale);
+  w.Doubles(g, "interpolated_fraction", {n}, interpolated);
   if (lengths == 0) return;
   Handle rpe = w.Group(g, "rpe");
   const hsize_t l = lengths;
@@ -1172,6 +1184,22 @@ void ReadTrajectoryErrors(const Reader& r, hsize_t n, std::vector<doe::FlightRes
     f.notes = notes[i];
     f.trajectory.computed = ate_pairs[i] > 0;
     if (f.trajectory.computed) set(f.trajectory.ate, {ate[0][i], ate[1][i], ate[2][i], ate[3][i], ate[4][i], ate[5][i]}, ate_pairs[i]);
+  }
+  // Files written before the rotation APE, the Sim(3) scale and the interpolated fraction
+  // existed have none of them (the flights keep count 0 / NaN / 0).
+  if (r.Exists("/flights/rot_ape_pairs")) {
+    const std::vector<int> rot_pairs = r.Ints("/flights/rot_ape_pairs", {n});
+    std::array<std::vector<double>, 6> rot;
+    for (std::size_t k = 0; k < 6; ++k) rot[k] = r.Doubles(std::string("/flights/rot_ape_deg_") + kStatNames[k], {n});
+    const std::vector<double> scale = r.Doubles("/flights/sim3_scale", {n});
+    const std::vector<double> interpolated = r.Doubles("/flights/interpolated_fraction", {n});
+    for (std::size_t i = 0; i < n; ++i) {
+      doe::TrajectoryErrorResult& t = flights[i].trajectory;
+      t.rotation_deg = estimation::ComputeErrorStatistics(Eigen::VectorXd());
+      if (rot_pairs[i] > 0) set(t.rotation_deg, {rot[0][i], rot[1][i], rot[2][i], rot[3][i], rot[4][i], rot[5][i]}, rot_pairs[i]);
+      t.sim3_scale = scale[i];
+      t.interpolated_fraction = t.computed ? interpolated[i] : 0.0;
+    }
   }
   if (!r.Exists("/flights/rpe")) return;
   const Dims dims = r.ShapeOf("/flights/rpe/length");

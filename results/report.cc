@@ -87,22 +87,52 @@ int CountDistinctCampaigns(const doe::CampaignResults& r) {
   return static_cast<int>(c.size());
 }
 
+// A results file of `vodoe analyze`: every flight a logged one (status "logged"), no generator.
+bool IsLoggedCampaign(const doe::CampaignResults& r) {
+  if (r.flights.empty()) return false;
+  for (const auto& f : r.flights) {
+    if (!FlightLogged(f)) return false;
+  }
+  return true;
+}
+
+// The flights of a logged campaign without a design (no factor with two levels: trials of one
+// condition, or one flight) have no ANOVA; the report then has no ANOVA section.
+bool HasNoDesign(const doe::CampaignResults& r) {
+  for (const auto& factor : r.design.factors) {
+    if (factor.LevelCount() >= 2) return false;
+  }
+  return true;
+}
+
 void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
-  int completed = 0, identified = 0;
+  int completed = 0, logged = 0, identified = 0;
   for (const auto& f : r.flights) {
     completed += FlightCompleted(f) ? 1 : 0;
+    logged += FlightLogged(f) ? 1 : 0;
     identified += f.ident.ok ? 1 : 0;
   }
+  const bool logged_campaign = IsLoggedCampaign(r);
   h << "<section id=\"scenario\"><h2>Scenario and provenance</h2>\n<table class=\"kv\">\n";
   auto row = [&h](const std::string& key, const std::string& value) {
     h << "<tr><td>" << Escape(key) << "</td><td>" << value << "</td></tr>\n";
   };
   row("scenario", Escape(r.scenario_name.empty() ? "(unnamed)" : r.scenario_name));
-  row("seed", std::to_string(r.seed));
-  row("Monte Carlo campaigns", std::to_string(r.campaigns) + " asked, " + std::to_string(CountDistinctCampaigns(r)) +
-                                   " with flights in this file, " + std::to_string(r.anova.size()) + " analysed");
-  row("flights", std::to_string(r.flights.size()) + " (" + std::to_string(completed) + " completed, " +
-                     std::to_string(identified) + " with an identified model)");
+  if (logged_campaign) {
+    row("source", "logged flights (vodoe analyze of the manifest below): no simulation, no random stream");
+    row("campaign", HasNoDesign(r) ? std::string("one condition without a design (no factor with two levels): "
+                                                 "per-flight analyses and pooled statistics, no ANOVA")
+                                   : "one logged campaign, " + std::to_string(r.anova.size()) + " ANOVA");
+  } else {
+    row("seed", std::to_string(r.seed));
+    row("Monte Carlo campaigns", std::to_string(r.campaigns) + " asked, " + std::to_string(CountDistinctCampaigns(r)) +
+                                     " with flights in this file, " + std::to_string(r.anova.size()) + " analysed");
+  }
+  std::string counts;
+  if (completed > 0 || logged == 0) counts = std::to_string(completed) + " completed, ";
+  if (logged > 0) counts += std::to_string(logged) + " logged, ";
+  row("flights", std::to_string(r.flights.size()) + " (" + counts + std::to_string(identified) +
+                     " with an identified model)");
   row("noise model fitted", Escape(estimation::NoiseModelName(r.noise_model)) + " (terms " +
                                 [&] {
                                   std::string t;
@@ -370,9 +400,13 @@ void TrajectorySection(std::ostringstream& h, const doe::CampaignResults& r) {
     << "<p class=\"note\">ATE: ‖VO − MOCAP‖ after the manifest's alignment, in m, with evo's APE statistics "
        "(std with ddof = 0). RPE: over sub-trajectories of length L along the MOCAP path, as "
        "rpg_trajectory_evaluation computes it: mean translation error (m and % of L) and mean rotation error (deg), "
-       "with the number of sub-trajectories.</p>\n"
+       "with the number of sub-trajectories. Rotation APE: evo's angle of (R_a R_vo)ᵀ R_mocap per pair, in deg. "
+       "Sim(3) scale: the scale of a similarity alignment on the same pairs (evo's scale correction; < 1: the VO "
+       "overestimates distances). Interpolated: the share of the analysed series lying between VO samples "
+       "(resampling across missing frames).</p>\n"
     << "<table><tr><th class=\"text\">flight</th><th>pairs</th><th>ATE rmse</th><th>mean</th><th>median</th><th>std</th>"
-       "<th>max</th><th class=\"text\">RPE L [m]: trans [m], [%], rot [deg] (n)</th></tr>\n";
+       "<th>max</th><th>rot APE rmse [deg]</th><th>rot mean</th><th>rot max</th><th>Sim(3) scale</th>"
+       "<th>interpolated</th><th class=\"text\">RPE L [m]: trans [m], [%], rot [deg] (n)</th></tr>\n";
   for (const doe::FlightResult* f : logged) {
     const estimation::ErrorStatistics& a = f->trajectory.ate;
     std::string rpe;
@@ -382,7 +416,15 @@ void TrajectorySection(std::ostringstream& h, const doe::CampaignResults& r) {
              std::to_string(e.translation.count) + ")";
     }
     h << "<tr>" << Cell(Escape(doe::FlightName(*f)), "text") << Cell(std::to_string(a.count)) << Cell(Num(a.rmse))
-      << Cell(Num(a.mean)) << Cell(Num(a.median)) << Cell(Num(a.std)) << Cell(Num(a.max))
+      << Cell(Num(a.mean)) << Cell(Num(a.median)) << Cell(Num(a.std)) << Cell(Num(a.max));
+    const estimation::ErrorStatistics& rot = f->trajectory.rotation_deg;
+    if (rot.count > 0) {
+      h << Cell(Num(rot.rmse)) << Cell(Num(rot.mean)) << Cell(Num(rot.max));
+    } else {
+      h << Cell("—") << Cell("—") << Cell("—");
+    }
+    h << Cell(std::isfinite(f->trajectory.sim3_scale) ? Num(f->trajectory.sim3_scale, 6) : "—")
+      << Cell(Num(100.0 * f->trajectory.interpolated_fraction, 3) + " %")
       << Cell(rpe.empty() ? "—" : Escape(rpe), "text") << "</tr>\n";
   }
   h << "</table>\n";
@@ -403,14 +445,17 @@ void FailuresSection(std::ostringstream& h, const doe::CampaignResults& r) {
   h << "<section id=\"failures\"><h2>Failed flights</h2>\n";
   std::vector<const doe::FlightResult*> failed;
   for (const auto& f : r.flights) {
-    if (!FlightCompleted(f) || !f.ident.ok) failed.push_back(&f);
+    if (!(FlightCompleted(f) || FlightLogged(f)) || !f.ident.ok) failed.push_back(&f);
   }
+  const bool logged = IsLoggedCampaign(r);
   if (failed.empty()) {
-    h << "<p>All " << r.flights.size() << " flights completed and were identified.</p></section>\n";
+    h << "<p>All " << r.flights.size() << (logged ? " logged flights were analysed" : " flights completed")
+      << " and were identified.</p></section>\n";
     return;
   }
   h << "<p class=\"note\">" << failed.size() << " of " << r.flights.size()
-    << " flights did not complete or their identification failed.</p>\n<table><tr><th>campaign</th><th>run</th>"
+    << (logged ? " logged flights: their identification failed." : " flights did not complete or their identification failed.")
+    << "</p>\n<table><tr><th>campaign</th><th>run</th>"
        "<th>design point</th><th class=\"text\">status</th><th>duration [s]</th><th class=\"text\">identification</th>"
        "</tr>\n";
   for (std::size_t i = 0; i < failed.size() && i < kMaxFailedRows; ++i) {
@@ -478,21 +523,31 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
       options.title.empty() ? "vodoe campaign: " + (results.scenario_name.empty() ? std::string("(unnamed)")
                                                                                    : results.scenario_name)
                             : options.title;
+  const bool logged_campaign = IsLoggedCampaign(results);
+  const bool no_design = logged_campaign && HasNoDesign(results);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << Escape(title)
     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>" << Escape(title) << "</h1>\n"
-    << "<p class=\"meta\">Report of a vodoe campaign run: " << results.flights.size() << " simulated flights, "
-    << results.campaigns << " Monte Carlo campaign(s) of " << results.design.runs.size()
-    << " runs; written by vodoe " << Escape(results.vodoe_version.empty() ? "" : results.vodoe_version) << ".</p>\n"
-    << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a><a href=\"#anova\">ANOVA</a>"
-       "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
+    << "<p class=\"meta\">"
+    << (logged_campaign
+            ? "Report of a vodoe logged campaign (vodoe analyze): " + std::to_string(results.flights.size()) +
+                  " logged flight" + (results.flights.size() == 1 ? "" : "s") +
+                  (no_design ? ", trials of one condition without a design (no ANOVA)"
+                             : ", one campaign of " + std::to_string(results.design.runs.size()) + " runs")
+            : "Report of a vodoe campaign run: " + std::to_string(results.flights.size()) + " simulated flights, " +
+                  std::to_string(results.campaigns) + " Monte Carlo campaign(s) of " +
+                  std::to_string(results.design.runs.size()) + " runs")
+    << "; written by vodoe " << Escape(results.vodoe_version.empty() ? "" : results.vodoe_version) << ".</p>\n"
+    << "<nav><a href=\"#scenario\">scenario</a><a href=\"#figures\">figures</a>"
+    << (no_design ? "" : "<a href=\"#anova\">ANOVA</a>")
+    << "<a href=\"#rejection\">rejection rates</a><a href=\"#bias\">fits vs truth</a>"
        "<a href=\"#characteristics\">identified models</a><a href=\"#transforms\">transforms</a><a href=\"#ident-truth\">models vs truth</a>"
        "<a href=\"#model-building\">model building</a><a href=\"#interpolation\">interpolation</a>"
        "<a href=\"#predictor-cv\">predictor CV</a>"
        "<a href=\"#failures\">failed flights</a></nav>\n";
   ProvenanceSection(h, results);
   FiguresSection(h, figures, figures_dir, options.self_contained);
-  AnovaSection(h, results, options.alpha);
+  if (!no_design) AnovaSection(h, results, options.alpha);
   RejectionSection(h, results, options.alpha);
   BiasSection(h, results);
   CharacteristicsSection(h, results);

@@ -87,6 +87,8 @@ Moments SummarizeValues(std::vector<double> values) {
 
 bool FlightCompleted(const doe::FlightResult& flight) { return flight.status == "completed"; }
 
+bool FlightLogged(const doe::FlightResult& flight) { return flight.status == "logged"; }
+
 // ---- Main effects --------------------------------------------------------------------------
 
 MainEffects ComputeMainEffects(const doe::CampaignResults& results, std::size_t response) {

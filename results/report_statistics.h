@@ -213,5 +213,8 @@ Moments SummarizeValues(std::vector<double> values);
 
 // True for a flight the simulator completed (status "completed", sim::FlightStatusName).
 bool FlightCompleted(const doe::FlightResult& flight);
+// True for a logged flight analysed by `vodoe analyze` (status "logged", doe/logged_campaign.h):
+// it is complete as logged, neither simulated nor failed.
+bool FlightLogged(const doe::FlightResult& flight);
 
 }  // namespace vodoe::results

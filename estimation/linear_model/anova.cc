@@ -62,7 +62,7 @@ AnovaModel::AnovaModel(const FactorialData& data, const ModelTerms& terms, Anova
   if (n <= p) {
     throw std::invalid_argument("The model has " + std::to_string(p) + " parameters for " + std::to_string(n) +
                                 " runs, so no degrees of freedom are left for the error; use a model "
-                                "with fewer terms (e.g. --model 2way) or replicate runs.");
+                                "with fewer terms (main effects, or two-factor interactions only) or replicate runs.");
   }
   // One Householder QR of X = Q R, columns in model order (no pivoting). |R_ii| is the norm of
   // column i once made orthogonal to every column before it, so a term whose columns are not

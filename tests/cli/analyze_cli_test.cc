@@ -96,7 +96,8 @@ TEST_F(AnalyzeCli, TableRunWritesResultsReportAndErrorFiles) {
   const testing::CliResult r = RunVodoe("analyze '" + *dir_ + "/campaign.yaml' --out '" + out + "' --write-errors", *dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const Cell& c : kCells) EXPECT_NE(r.out.find(c.name), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("vodoe analyze: example-campaign, 4 logged flights, alignment rigid"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vodoe analyze: example-campaign, 4 logged flights, preset thesis: alignment rigid"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("wrote " + out + "/results.h5"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
   const doe::CampaignResults back = results::ReadCampaignHdf5(out + "/results.h5");
@@ -112,10 +113,18 @@ TEST_F(AnalyzeCli, TableRunWritesResultsReportAndErrorFiles) {
   }
   EXPECT_NE(r.out.find("Trajectory error (rigid alignment)"), std::string::npos) << r.out;
   EXPECT_NE(ReadWholeFile(out + "/report.html").find("Trajectory error of the logged flights"), std::string::npos);
-  // The error file: a header and one row per associated VO sample (all 901 lie in the MOCAP span).
-  const std::string csv = ReadWholeFile(out + "/errors/run02.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z");
+  // The raw errors: a header and one row per associated VO sample (all 901 lie in the MOCAP span).
+  const std::string csv = ReadWholeFile(out + "/errors/run02.at_vo_times.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,vo_row,vo_x,vo_y,vo_z,mocap_x,mocap_y,mocap_z,err_x,err_y,err_z");
   EXPECT_EQ(testing::CountLines(csv), 1 + 901);
+  // The analysed series: regular 15 Hz frames are not resampled, so the same 901 samples, none
+  // interpolated (last column 0), and the results file says so.
+  const std::string analysed = ReadWholeFile(out + "/errors/run02.analysed.csv");
+  EXPECT_EQ(analysed.substr(0, analysed.find('\n')), "t,vo_x,vo_y,vo_z,err_x,err_y,err_z,interpolated");
+  EXPECT_EQ(testing::CountLines(analysed), 1 + back.flights[1].vo_samples);
+  EXPECT_EQ(analysed.find(",1\n"), std::string::npos);
+  EXPECT_EQ(back.flights[1].trajectory.interpolated_fraction, 0.0);
+  EXPECT_FALSE(std::filesystem::exists(out + "/errors/run02.csv"));
 }
 
 TEST_F(AnalyzeCli, JsonGivesTheKnownNoiseAndFrameBack) {
@@ -178,6 +187,35 @@ TEST_F(AnalyzeCli, MissingLogAndManifestAreOneLineErrors) {
   EXPECT_EQ(none.status, 1);
   EXPECT_NE(none.err.find("cannot open manifest file"), std::string::npos) << none.err;
   EXPECT_EQ(RunVodoe("analyze", *dir_).status, 2);
+}
+
+TEST_F(AnalyzeCli, OnePublicPairWithoutFactorsIsAnalysedWithoutAnAnova) {
+  // evo's fr1/xyz pair, no factors: exit 0, every per-flight figure, pooled statistics, no ANOVA,
+  // and no hint naming an option analyze lacks.
+  const std::string fixtures = std::string(vodoe::testing::SourceDir()) + "/tests/fixtures/ingest/";
+  testing::WriteFile(*dir_ + "/one.yaml", "name: one\ningest: {preset: evo}\nflights:\n  - {name: fr1_xyz, vo: " + fixtures +
+                                              "fr1_xyz_rgbdslam.txt, mocap: " + fixtures + "fr1_xyz_groundtruth.txt}\n");
+  const testing::CliResult r = RunVodoe("analyze '" + *dir_ + "/one.yaml' --out '" + *dir_ + "/out-one'", *dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 logged flight without a design (one condition), preset evo: alignment rigid, association evo"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("No ANOVA: the flights are trials of one condition"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Pooled over the 1 flight (one condition)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("--model"), std::string::npos) << r.out;
+  EXPECT_EQ(ReadWholeFile(*dir_ + "/out-one/report.html").find("ANOVA of campaign"), std::string::npos);
+  const testing::CliResult j = RunVodoe("analyze '" + *dir_ + "/one.yaml' --out '" + *dir_ + "/out-one' --no-report --format json", *dir_);
+  ASSERT_EQ(j.status, 0) << j.err;
+  const nlohmann::json v = nlohmann::json::parse(j.out);
+  EXPECT_TRUE(v["anova"].is_null());
+  ASSERT_EQ(v["flights"].size(), 1u);
+  EXPECT_EQ(v["flights"][0]["ate"]["pairs"], 785);  // evo_ape -a on this pair (peer_evo_ape.csv)
+  EXPECT_NEAR(v["flights"][0]["ate"]["rmse"].get<double>(), 0.013470088849733684, 1e-12);
+  EXPECT_NEAR(v["flights"][0]["rotation_ape_deg"]["rmse"].get<double>(), 2.0576996020154494, 1e-9);
+  EXPECT_TRUE(v["flights"][0]["sim3_scale"].is_number());
+  bool ate_pooled = false;
+  for (const auto& p : v["pooled"]) ate_pooled = ate_pooled || (p["quantity"] == "ate_rmse" && p["flights"] == 1);
+  EXPECT_TRUE(ate_pooled) << v["pooled"].dump();
 }
 
 }  // namespace

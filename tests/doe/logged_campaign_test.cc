@@ -388,6 +388,23 @@ TEST_F(LoggedCampaignTest, DroppedFramesAndMocapGapsAreCountedAndResampled) {
   }
   EXPECT_EQ(c.results.flights[0].vo_samples, in.analysed_t.size());
   EXPECT_GE(in.analysed_t.size(), f.record.vo_t.size() - 1);  // the grid fills the holes
+  // The grid points in the two holes (3 dropped frames; the 4–5 VO times in the occlusion) are
+  // the interpolated ones; every other lies on a VO sample. Their share is stored per flight.
+  const auto interpolated = std::count(in.analysed_interpolated.begin(), in.analysed_interpolated.end(), true);
+  EXPECT_GE(interpolated, 7);
+  EXPECT_LE(interpolated, 8);
+  EXPECT_DOUBLE_EQ(in.trajectory.interpolated_fraction,
+                   static_cast<double>(interpolated) / static_cast<double>(in.analysed_t.size()));
+  EXPECT_EQ(c.results.flights[0].trajectory.interpolated_fraction, in.trajectory.interpolated_fraction);
+  EXPECT_EQ(c.results.flights[1].trajectory.interpolated_fraction, 0.0);  // not resampled
+  // Below the default threshold (0.25): no warning; with a threshold of 0.1 % one.
+  for (const std::string& n : in.notes) EXPECT_EQ(n.find("are interpolated between VO samples"), std::string::npos) << n;
+  text.replace(text.find("alignment: none"), 15, "alignment: none, max_interpolated_fraction: 0.001");
+  const IngestedFlight strict = IngestFlight(LoadManifestText(text, "campaign.yaml", dir_->string()),
+                                             LoadManifestText(text, "campaign.yaml", dir_->string()).flights[0]);
+  bool warned = false;
+  for (const std::string& n : strict.notes) warned = warned || n.find("are interpolated between VO samples") != std::string::npos;
+  EXPECT_TRUE(warned);
   // The few interpolated samples leave the well-resolved white noise (y axis) unchanged.
   const double own = f.own.noise[1].fit.n;
   ASSERT_GT(own, 10.0 * f.own.noise[1].se.n);
@@ -499,6 +516,43 @@ TEST_F(LoggedCampaignTest, RepeatedMocapTimestampsAreKeptFirstAndNoted) {
   const std::string e = ErrorOf(LoadManifestText(text, "campaign.yaml", dir_->string()));
   EXPECT_NE(e.find(doubled.string() + ":8: the time"), std::string::npos) << e;
   EXPECT_NE(e.find("repeats the time of line 7"), std::string::npos) << e;
+}
+
+TEST_F(LoggedCampaignTest, TrialsOfOneConditionAreAnalysedWithoutAnAnova) {
+  // No factors: every flight a trial of one condition; every per-flight analysis, no ANOVA.
+  std::string text = "name: trials\ningest: {format: tum, time_offset: " + std::to_string(kClockOffset) + "}\nflights:\n";
+  for (int k = 0; k < 2; ++k) {
+    const std::string n = "run0" + std::to_string(k + 1);
+    text += "  - {name: " + n + ", vo: " + n + "_vo.txt, mocap: " + n + "_mocap.txt}\n";
+  }
+  const Manifest m = LoadManifestText(text, "trials.yaml", dir_->string());
+  EXPECT_FALSE(HasDesign(m));
+  const LoggedCampaign c = AnalyzeLoggedCampaignDetailed(m);
+  ASSERT_EQ(c.results.flights.size(), 2u);
+  EXPECT_TRUE(c.results.anova.empty());
+  EXPECT_EQ(c.results.anova_model, "none");
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(c.results.flights[static_cast<std::size_t>(k)].noise[1].fit.n,
+              same_frame_->results.flights[static_cast<std::size_t>(k)].noise[1].fit.n);
+    EXPECT_TRUE(c.results.flights[static_cast<std::size_t>(k)].ident.ok);
+  }
+  // One flight alone, and a factor with one level, are the same kind of campaign.
+  const std::string one = "name: one\nfactors:\n  - {name: height, unit: m, levels: [1]}\n"
+                          "ingest: {time_offset: " + std::to_string(kClockOffset) + "}\n"
+                          "flights:\n  - {name: run01, vo: run01_vo.txt, mocap: run01_mocap.txt, levels: {height: 1}}\n";
+  const Manifest single = LoadManifestText(one, "one.yaml", dir_->string());
+  EXPECT_FALSE(HasDesign(single));
+  EXPECT_TRUE(AnalyzeLoggedCampaignDetailed(single).results.anova.empty());
+  // A one-level factor beside a two-level one is left out of the ANOVA, which analyses the other.
+  std::string mixed = ManifestText("none", "");
+  mixed.replace(mixed.find("factors:\n"), 9, "factors:\n  - {name: site, levels: [lab]}\n");
+  for (std::size_t at = mixed.find("levels: {height"); at != std::string::npos; at = mixed.find("levels: {height", at + 1)) {
+    mixed.replace(at, 9, "levels: {site: lab, ");
+  }
+  const LoggedCampaign m2 = AnalyzeLoggedCampaignDetailed(LoadManifestText(mixed, "mixed.yaml", dir_->string()));
+  ASSERT_EQ(m2.results.anova.size(), 1u);
+  EXPECT_EQ(m2.results.anova[0].responses[0].sources.size(), same_frame_->results.anova[0].responses[0].sources.size());
+  EXPECT_EQ(m2.results.anova[0].responses[0].sources[0].p, same_frame_->results.anova[0].responses[0].sources[0].p);
 }
 
 }  // namespace

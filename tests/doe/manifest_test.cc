@@ -168,12 +168,16 @@ TEST(Manifest, FactorErrorsKeepTheManifestsLineNumbers) {
       "ingest: {format: tum}\n"
       "factors:\n"
       "  - {name: height, unit: m, levels: [1, 2]}\n"
-      "  - {name: yf, levels: [\"no\"]}\n" +
+      "  - {name: yf, levels: []}\n" +
       std::string(kFlights);
   EXPECT_NE(ErrorOf(text).find("campaign.yaml:5:"), std::string::npos) << ErrorOf(text);
-  EXPECT_NE(ErrorOf(text).find("a factor needs two or more"), std::string::npos) << ErrorOf(text);
-  EXPECT_NE(ErrorOf("name: x\n" + std::string(kFlights)).find("the required key 'factors' is missing"),
-            std::string::npos);
+  // A manifest's factor may have one level (trials of one condition), not none.
+  EXPECT_NE(ErrorOf(text).find("a factor needs one or more"), std::string::npos) << ErrorOf(text);
+  // Without factors, a flight that names levels is told the manifest has none.
+  const std::string none = ErrorOf("name: x\n" + std::string(kFlights));
+  EXPECT_NE(none.find("campaign.yaml:3:"), std::string::npos) << none;
+  EXPECT_NE(none.find("flight 'run01' names a level of factor 'height', but the manifest has no factors"), std::string::npos)
+      << none;
 }
 
 TEST(Manifest, MissingAndUnknownLevelsNameTheFlightAndFactor) {
