@@ -57,3 +57,8 @@ add_test(NAME report_in_chromium
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/report_in_chromium.sh" "$<TARGET_FILE:vodoe>"
                  "${CMAKE_CURRENT_BINARY_DIR}/browser")
 set_tests_properties(report_in_chromium PROPERTIES TIMEOUT 600)
+# A logged campaign's report (vodoe analyze of public pairs) in headless Chromium: its counts.
+add_test(NAME logged_report_in_chromium
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/logged_report_in_chromium.sh" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/browser/logged")
+set_tests_properties(logged_report_in_chromium PROPERTIES TIMEOUT 600)

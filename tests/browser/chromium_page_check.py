@@ -9,6 +9,10 @@ that it holds at least --min-images images; it saves a screenshot of the whole p
 
   chromium_page_check.py PAGE.html --screenshot OUT.png [--min-images N] [--json OUT.json]
                          [--width 1400] [--chromium chromium] [--timeout 90]
+                         [--expect-text TEXT]... [--reject-text TEXT]...
+
+--expect-text / --reject-text check the text the reader sees (document.body.innerText, after
+layout): each expected text must be on the page, each rejected one must not.
 
 Prints one line per problem and a summary line; exit status 0 when the page passed, 1 when a
 check failed, 2 when Chromium could not be run.
@@ -150,7 +154,7 @@ def problems_of_events(events):
     return out
 
 
-def check_page(page, screenshot, min_images, width, chromium, timeout):
+def check_page(page, screenshot, min_images, width, chromium, timeout, expect_text=(), reject_text=()):
     profile = tempfile.mkdtemp(prefix="vodoe-chromium-")
     browser = Browser(chromium, profile, timeout)
     try:
@@ -170,6 +174,8 @@ def check_page(page, screenshot, min_images, width, chromium, timeout):
         images = json.loads(result["result"]["value"])
         title = browser.send("Runtime.evaluate", {"expression": "document.title", "returnByValue": True},
                              session)["result"].get("value", "")
+        text = browser.send("Runtime.evaluate", {"expression": "document.body.innerText", "returnByValue": True},
+                            session)["result"].get("value", "")
         # The whole page in one picture: the viewport as tall as the content.
         metrics = browser.send("Page.getLayoutMetrics", session=session)
         height = int(min(metrics["cssContentSize"]["height"], 30000))
@@ -189,6 +195,12 @@ def check_page(page, screenshot, min_images, width, chromium, timeout):
             problems.append(f"figure not shown: {i['src']} (drawn 0 px wide)")
     if len(images) < min_images:
         problems.append(f"the page has {len(images)} images, expected at least {min_images}")
+    for t in expect_text:
+        if t not in text:
+            problems.append(f"the page does not show the text \"{t}\"")
+    for t in reject_text:
+        if t in text:
+            problems.append(f"the page shows the text \"{t}\", which it must not")
     return {"page": str(page), "title": title, "images": images, "problems": problems,
             "screenshot": str(screenshot), "page_height": height}
 
@@ -202,6 +214,8 @@ def main():
     parser.add_argument("--width", type=int, default=1400)
     parser.add_argument("--chromium", default=os.environ.get("VODOE_CHROMIUM", "chromium"))
     parser.add_argument("--timeout", type=float, default=90.0)
+    parser.add_argument("--expect-text", action="append", default=[], help="text the page must show")
+    parser.add_argument("--reject-text", action="append", default=[], help="text the page must not show")
     a = parser.parse_args()
     if not pathlib.Path(a.page).is_file():
         print(f"chromium_page_check: {a.page}: no such page.", file=sys.stderr)
@@ -211,7 +225,8 @@ def main():
               "scripts/install-deps.sh installs Debian's chromium.", file=sys.stderr)
         return 2
     try:
-        r = check_page(a.page, a.screenshot, a.min_images, a.width, a.chromium, a.timeout)
+        r = check_page(a.page, a.screenshot, a.min_images, a.width, a.chromium, a.timeout, a.expect_text,
+                       a.reject_text)
     except (RuntimeError, TimeoutError, OSError) as e:
         print(f"chromium_page_check: {a.page}: {e}", file=sys.stderr)
         return 2
