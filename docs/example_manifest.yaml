@@ -10,22 +10,32 @@ name: example-campaign
 description: >-
   2^2 factorial on the VO error of a quadrotor: height and TAV, one flight per cell; the ZED
   VO logged on the onboard clock in its own odometry frame, OptiTrack at 240 Hz.
-factors:                         # the syntax of a scenario's factors
+factors:                         # the syntax of a scenario's factors; optional: without factors (or
+                                 # with one level each) the flights are trials of one condition —
+                                 # per-flight analyses and pooled statistics, no ANOVA
   - {name: height, unit: m, levels: [1, 2]}
   - {name: tav, unit: rad/s, levels: [0.2, 0.6]}
 ingest:                          # every key is optional; the defaults are in doe/manifest.h
+  preset: thesis                 # thesis | evo | rpg: defaults of association, max_difference,
+                                 # duplicate_times and alignment that reproduce the thesis' setup,
+                                 # evo_ape -a or rpg_trajectory_evaluation; the keys below override
   format: tum                    # tum | euroc | kitti | csv: of every log without its own format
   columns: {t: t, x: x, y: y, z: z}   # csv: the header names (add qx, qy, qz, qw for orientations)
-  duplicate_times: keep_first    # repeated timestamps: keep_first | average | error (counted in the notes)
+  duplicate_times: keep_first    # repeated timestamps: keep_first | keep_last (TUM tools) | keep_all
+                                 # (evo, rpg) | average | error (counted in the notes)
   time_offset: 0.05              # s added to every VO time to put it on the MOCAP clock
   alignment: rigid               # none (same frame, as the thesis) | translation | rigid (se3)
                                  # | similarity (sim3) | posyaw (4 DoF: translation + yaw, for VIO)
   align_seconds: 0               # s: fit the alignment on the first N s only; 0 = the whole flight
-  association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py)
-  max_difference: 0.02           # s, nearest only
+  association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py, rpg)
+                                 # | evo (evo's sync: shorter log walked, no uniqueness, |dt| <= max)
+  max_difference: 0.02           # s, nearest and evo only
   max_gap: 0.1                   # s, VO times in a longer MOCAP gap are dropped
   resample: auto                 # auto (only when frames are missing) | always | never
   resample_tolerance: 0.5
+  max_interpolated_fraction: 0.25  # warn when more of the analysed series is interpolated
+  gravity: auto                  # auto | x | y | z | -x | -y | -z: posyaw yaws about it; auto warns
+                                 # when the logs' gravity is not along z (KITTI, planar motion)
   rpe_lengths: auto              # m, e.g. [1, 2, 5]; auto = 10 … 50 % of the MOCAP path (rpg's default)
   rpe_max_length_difference: 0.2 # a sub-trajectory's length may differ from L by 0.2 L
 analysis:                        # as a scenario's analysis section; these are the defaults
