@@ -102,7 +102,9 @@ TEST(FlightLog, MissingFileNamesThePath) {
   EXPECT_EQ(ParseLogFormat("euroc"), LogFormat::kEuroc);
   EXPECT_THROW(ParseLogFormat("rosbag"), std::invalid_argument);
   EXPECT_EQ(ParseDuplicateTimes("average"), DuplicateTimes::kAverage);
-  EXPECT_THROW(ParseDuplicateTimes("keep_last"), std::invalid_argument);
+  EXPECT_THROW(ParseDuplicateTimes("keep_middle"), std::invalid_argument);
+  EXPECT_EQ(ParseDuplicateTimes("keep_last"), DuplicateTimes::kKeepLast);
+  EXPECT_EQ(ParseDuplicateTimes("keep_all"), DuplicateTimes::kKeepAll);
 }
 
 TEST(FlightLog, RepeatedTimestampsAreKeptFirstOrAveragedAndCounted) {

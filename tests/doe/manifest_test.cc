@@ -127,10 +127,10 @@ TEST(Manifest, BadLogEntriesAreErrorsNamingTheKey) {
   EXPECT_NE(ErrorOf(f + "{path: v.txt, times: t.txt}}\n").find("a times file belongs to a kitti log only"), std::string::npos);
   EXPECT_NE(ErrorOf(f + "{path: v.txt, fmt: tum}}\n").find("unknown key 'fmt'"), std::string::npos);
   EXPECT_NE(ErrorOf(f + "m.txt}\n").find("names the same file for its VO and its MOCAP log"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights)
-                .find("campaign.yaml:5:27: ingest.duplicate_times: Unknown duplicate_times policy 'keep_last'"),
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_middle}\n" + kFlights)
+                .find("campaign.yaml:5:27: ingest.duplicate_times: Unknown duplicate_times policy 'keep_middle'"),
             std::string::npos)
-      << ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights);
+      << ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_middle}\n" + kFlights);
   EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {rpe_lengths: [1, -2]}\n" + kFlights).find("ingest.rpe_lengths: expected positive"),
             std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {align_seconds: -1}\n" + kFlights).find("ingest.align_seconds"),
