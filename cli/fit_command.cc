@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,12 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!rule) throw UsageError("--select needs a rule, p<ALPHA or topK");
 
   const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
+  // Models over the factors need factors that vary; trials of one condition have none to model.
+  if (!doe::HasDesign(manifest)) {
+    throw std::runtime_error("The noise-term models are fitted over the campaign's factors, but " + manifest.source +
+                             " has no factor with two or more levels (trials of one condition); list the factors and "
+                             "each flight's levels, or use vodoe analyze for the per-flight and pooled figures.");
+  }
   const doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
   doe::NoiseTermModelOptions options;
   options.rule = *rule;

@@ -213,6 +213,10 @@ TEST_F(AnalyzeCli, OnePublicPairWithoutFactorsIsAnalysedWithoutAnAnova) {
   EXPECT_NEAR(v["flights"][0]["ate"]["rmse"].get<double>(), 0.013470088849733684, 1e-12);
   EXPECT_NEAR(v["flights"][0]["rotation_ape_deg"]["rmse"].get<double>(), 2.0576996020154494, 1e-9);
   EXPECT_TRUE(v["flights"][0]["sim3_scale"].is_number());
+  // vodoe fit needs factors to model over: one clear line, exit 1.
+  const testing::CliResult fit = RunVodoe("fit '" + *dir_ + "/one.yaml' --out '" + *dir_ + "/one_fit.yaml'", *dir_);
+  EXPECT_EQ(fit.status, 1);
+  EXPECT_NE(fit.err.find("has no factor with two or more levels (trials of one condition)"), std::string::npos) << fit.err;
   bool ate_pooled = false;
   for (const auto& p : v["pooled"]) ate_pooled = ate_pooled || (p["quantity"] == "ate_rmse" && p["flights"] == 1);
   EXPECT_TRUE(ate_pooled) << v["pooled"].dump();
