@@ -402,7 +402,11 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
           << Fixed(100.0 * f.timing.max_relative_deviation, 0) << " % (largest " << Fixed(f.timing.largest_interval, 3)
           << " s): the error was resampled at " << Fixed(f.rate_hz, 3) << " Hz\n";
     }
-    for (const std::string& note : f.notes) out << "note: " << f.name << ": " << note << "\n";
+    for (const std::string& note : f.notes) {
+      // A note that is a warning is printed as one, with the flight's name after the word.
+      const bool warning = note.rfind("warning: ", 0) == 0;
+      out << (warning ? "warning: " : "note: ") << f.name << ": " << (warning ? note.substr(9) : note) << "\n";
+    }
     for (int a = 0; a < doe::kAxes; ++a) {
       const doe::AxisNoiseResult& x = results.flights[k].noise[a];
       if (x.misfit) {

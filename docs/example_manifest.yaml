@@ -26,6 +26,7 @@ ingest:                          # every key is optional; the defaults are in do
   time_offset: 0.05              # s added to every VO time to put it on the MOCAP clock
   alignment: rigid               # none (same frame, as the thesis) | translation | rigid (se3)
                                  # | similarity (sim3) | posyaw (4 DoF: translation + yaw, for VIO)
+                                 # | origin (first pose onto first pose, evo's --align_origin)
   align_seconds: 0               # s: fit the alignment on the first N s only; 0 = the whole flight
   association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py, rpg)
                                  # | evo (evo's sync: shorter log walked, no uniqueness, |dt| <= max)

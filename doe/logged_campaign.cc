@@ -272,9 +272,32 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   f.aligned_on = fit_rows;
   estimation::AlignmentOptions alignment_options;
   if (spec.gravity_axis >= 0) alignment_options.vertical_axis = spec.gravity_axis;
+  const bool oriented = vo.HasOrientation() && mocap.HasOrientation();
+  // The MOCAP orientation at each pair (slerped as its position is interpolated), and the VO's.
+  std::vector<Eigen::Quaterniond> vo_q, mocap_q;
+  std::vector<Eigen::Matrix3d> vo_r, mocap_r;
+  if (oriented) {
+    for (Eigen::Index i : a.vo_index) {
+      vo_q.push_back(vo.orientation[static_cast<std::size_t>(i)]);
+      vo_r.push_back(vo.rotation[static_cast<std::size_t>(i)]);
+    }
+    mocap_q = AssociatedOrientations(mocap, a);
+    mocap_r = AssociatedRotations(mocap, a, mocap_q);
+  }
+  if (spec.alignment == estimation::AlignmentKind::kOrigin && !oriented) {
+    throw LoggedFlightError(FlightLabel(flight) + ": the origin alignment puts the first VO pose onto the first MOCAP pose, "
+                            "but the " + (vo.HasOrientation() ? f.mocap_path : f.vo_path) +
+                            " log has no orientation; use alignment rigid, or a log with orientations.");
+  }
   try {
-    f.alignment = estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), spec.alignment,
-                                             alignment_options);
+    if (spec.alignment == estimation::AlignmentKind::kOrigin) {
+      f.aligned_on = 1;
+      f.alignment = estimation::AlignOrigins(vo_kept.row(0).transpose(), vo_r[0], a.mocap.row(0).transpose(), mocap_r[0]);
+      f.alignment.rms = std::sqrt((a.mocap - f.alignment.Apply(vo_kept)).squaredNorm() / static_cast<double>(a.Kept()));
+    } else {
+      f.alignment = estimation::AlignPointSets(vo_kept.topRows(fit_rows), a.mocap.topRows(fit_rows), spec.alignment,
+                                               alignment_options);
+    }
   } catch (const std::invalid_argument& e) {
     throw LoggedFlightError(FlightLabel(flight) + ": the " + estimation::AlignmentKindName(spec.alignment) +
                             " alignment of " + f.vo_path + " onto " + f.mocap_path +
@@ -305,19 +328,12 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   } catch (const std::invalid_argument&) {
     f.trajectory.sim3_scale = std::nan("");  // degenerate pairs: no scale (the alignment itself may need none)
   }
-  if (!vo.HasOrientation() || !mocap.HasOrientation()) {
+  if (!oriented) {
     f.notes.push_back(std::string("RPE not computed: the ") + (vo.HasOrientation() ? "MOCAP" : "VO") +
                       " log has no orientation (csv: add the qx, qy, qz, qw columns)");
   } else {
-    std::vector<Eigen::Quaterniond> vo_q;
-    vo_q.reserve(a.vo_index.size());
-    for (Eigen::Index i : a.vo_index) vo_q.push_back(vo.orientation[static_cast<std::size_t>(i)]);
-    const std::vector<Eigen::Quaterniond> mocap_q = AssociatedOrientations(mocap, a);
-    std::vector<Eigen::Matrix3d> vo_r;
-    vo_r.reserve(a.vo_index.size());
-    for (Eigen::Index i : a.vo_index) vo_r.push_back(vo.rotation[static_cast<std::size_t>(i)]);
-    f.trajectory.rotation_deg = estimation::ComputeErrorStatistics(
-        estimation::RotationErrorDegrees(vo_r, f.alignment.rotation, AssociatedRotations(mocap, a, mocap_q)));
+    f.trajectory.rotation_deg =
+        estimation::ComputeErrorStatistics(estimation::RotationErrorDegrees(vo_r, f.alignment.rotation, mocap_r));
     const std::vector<double> lengths =
         spec.rpe_lengths.empty() ? estimation::DefaultSubtrajectoryLengths(mocap.position) : spec.rpe_lengths;
     estimation::RelativeErrorOptions ro;

@@ -20,7 +20,8 @@
 //     the MOCAP cannot cover are dropped and counted;
 //  3. align the associated VO positions onto the MOCAP positions with the manifest's alignment
 //     (estimation/ingest/trajectory_alignment.h) — one transform for the whole flight, fitted on
-//     every pair or on those of the first ingest.align_seconds;
+//     every pair or on those of the first ingest.align_seconds (origin: the first VO pose put
+//     onto the first MOCAP pose, evo's align_origin, which needs both logs' orientations);
 //  4. error = aligned VO − MOCAP at each kept VO time; its norms give the ATE statistics, and the
 //     VO and MOCAP poses (MOCAP orientation slerped as its position is interpolated) the rotation
 //     APE (evo's angle) and the RPE at the manifest's sub-trajectory lengths

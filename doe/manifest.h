@@ -14,7 +14,7 @@
 //     columns: {t: t, x: x, y: y, z: z}   # csv: header names (also qx, qy, qz, qw: the orientation)
 //     duplicate_times: keep_first         # keep_first | keep_last | keep_all | average | error (doe/flight_log.h)
 //     time_offset: 0.0                    # s, added to the VO times (VO clock → MOCAP clock)
-//     alignment: none                     # none | translation | rigid (se3) | similarity (sim3) | posyaw
+//     alignment: none                     # none | translation | rigid (se3) | similarity (sim3) | posyaw | origin
 //     align_seconds: 0                    # s: fit the alignment on the first N s only; 0 = whole flight
 //     association: interpolate            # interpolate | nearest (TUM associate.py, rpg) | evo (evo's sync)
 //     max_difference: 0.02                # s, nearest and evo: largest time difference of a pair

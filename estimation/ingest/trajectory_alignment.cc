@@ -99,6 +99,10 @@ Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d&
       a.translation = mu_y - a.scale * a.rotation * mu_x;                       // eq. 41
       break;
     }
+    case AlignmentKind::kOrigin:
+      throw std::invalid_argument(
+          "The origin alignment aligns the first poses, not point sets: it needs both logs' orientations "
+          "(estimation::AlignOrigins).");
     case AlignmentKind::kPosYaw: {
       const int v = options.vertical_axis;
       if (v < 0 || v > 2) {
@@ -132,6 +136,21 @@ Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d&
   return a;
 }
 
+Alignment AlignOrigins(const Eigen::Vector3d& source_position, const Eigen::Matrix3d& source_rotation,
+                       const Eigen::Vector3d& target_position, const Eigen::Matrix3d& target_rotation) {
+  if (!source_position.allFinite() || !source_rotation.allFinite() || !target_position.allFinite() ||
+      !target_rotation.allFinite()) {
+    throw std::invalid_argument("The first poses of the origin alignment are not finite.");
+  }
+  Alignment a;
+  a.kind = AlignmentKind::kOrigin;
+  a.points = 1;
+  // evo: T_ref,0 · se3_inverse(T_est,0), the inverse as (Rᵀ, −Rᵀ p).
+  a.rotation = target_rotation * source_rotation.transpose();
+  a.translation = target_rotation * (-(source_rotation.transpose() * source_position)) + target_position;
+  return a;
+}
+
 const char* AlignmentKindName(AlignmentKind kind) {
   switch (kind) {
     case AlignmentKind::kNone: return "none";
@@ -139,19 +158,20 @@ const char* AlignmentKindName(AlignmentKind kind) {
     case AlignmentKind::kRigid: return "rigid";
     case AlignmentKind::kSimilarity: return "similarity";
     case AlignmentKind::kPosYaw: return "posyaw";
+    case AlignmentKind::kOrigin: return "origin";
   }
   return "none";
 }
 
 AlignmentKind ParseAlignmentKind(const std::string& name) {
   for (AlignmentKind k : {AlignmentKind::kNone, AlignmentKind::kTranslation, AlignmentKind::kRigid,
-                          AlignmentKind::kSimilarity, AlignmentKind::kPosYaw}) {
+                          AlignmentKind::kSimilarity, AlignmentKind::kPosYaw, AlignmentKind::kOrigin}) {
     if (name == AlignmentKindName(k)) return k;
   }
   if (name == "se3") return AlignmentKind::kRigid;
   if (name == "sim3") return AlignmentKind::kSimilarity;
   throw std::invalid_argument("Unknown alignment '" + name +
-                              "'; expected none, translation, rigid (se3), similarity (sim3) or posyaw.");
+                              "'; expected none, translation, rigid (se3), similarity (sim3), posyaw or origin.");
 }
 
 }  // namespace vodoe::estimation

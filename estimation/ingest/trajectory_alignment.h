@@ -56,6 +56,7 @@ enum class AlignmentKind {
   kRigid,        // R, t (SE(3)): VO and MOCAP frames differ by a rigid transform
   kSimilarity,   // c, R, t (Sim(3)): also an unknown scale (monocular VO)
   kPosYaw,       // R_z(θ), t (4 DoF): VIO, whose roll and pitch are observable through gravity
+  kOrigin,       // the first pose onto the first pose (evo's --align_origin): AlignOrigins, needs orientations
 };
 
 struct AlignmentOptions {
@@ -92,7 +93,14 @@ struct Alignment {
 Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target, AlignmentKind kind,
                          const AlignmentOptions& options = {});
 
-// "none" / "translation" / "rigid" / "similarity" / "posyaw" and back; the parser also takes
+// The origin alignment of evo's align_origin: the transform T = T_y,0 T_x,0⁻¹ that carries the
+// first source pose onto the first target pose (R = R_y,0 R_x,0ᵀ, t = p_y,0 − R p_x,0, c = 1), so
+// that the error grows from zero at the start as the VO drifts — the view of odometry without
+// any fitted alignment. `rms` is left 0 (no points were fitted); the caller computes the error.
+Alignment AlignOrigins(const Eigen::Vector3d& source_position, const Eigen::Matrix3d& source_rotation,
+                       const Eigen::Vector3d& target_position, const Eigen::Matrix3d& target_rotation);
+
+// "none" / "translation" / "rigid" / "similarity" / "posyaw" / "origin" and back; the parser also takes
 // the names of evo and rpg_trajectory_evaluation ("se3" = rigid, "sim3" = similarity) and throws
 // std::invalid_argument naming the word and the choices.
 const char* AlignmentKindName(AlignmentKind kind);

@@ -9,6 +9,7 @@
 // closest to d_i + L), so equal counts show the same pairs were formed, and the errors on them are
 // then the same closed forms; a one-ulp difference in the cumulative distance could in principle
 // flip one pair, which would show as a count mismatch rather than a silent bias.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -197,9 +198,13 @@ IngestedFlight IngestWith(const std::string& name, const std::string& ingest) {
   return IngestFlight(m, m.flights[0]);
 }
 
+// The origin alignment's first pair has zero error up to rounding (evo: 6e-16 m, 4e-25 m, 0):
+// no relative figure exists there, so an absolute floor far below any real error applies.
+constexpr double kZeroFloor = 1e-12;  // m or deg
+
 void ExpectClose(double ours, const std::string& peer, const std::string& what) {
   const double p = std::stod(peer);
-  EXPECT_NEAR(ours, p, kEvoTolerance * std::abs(p)) << what;
+  EXPECT_NEAR(ours, p, std::max(kEvoTolerance * std::abs(p), kZeroFloor)) << what;
 }
 
 void ExpectEvoStatistics(const estimation::ErrorStatistics& s, const std::map<std::string, std::string>& row,
@@ -214,7 +219,7 @@ void ExpectEvoStatistics(const estimation::ErrorStatistics& s, const std::map<st
 
 TEST(EvoPreset, TranslationAndRotationApeAndScaleEqualEvoApeOnEveryPublicPair) {
   const auto rows = ReadPeerCsv("peer_evo_ape.csv");
-  ASSERT_EQ(rows.size(), 15u) << "peer_evo_ape.csv should hold 5 cases × none, rigid, similarity";
+  ASSERT_EQ(rows.size(), 20u) << "peer_evo_ape.csv should hold 5 cases × none, rigid, similarity, origin";
   for (const auto& row : rows) {
     const std::string what = row.at("case") + " evo_ape " + row.at("alignment");
     const IngestedFlight f = IngestWith(row.at("case"), "preset: evo, alignment: " + row.at("alignment"));

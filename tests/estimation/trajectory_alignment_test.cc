@@ -219,3 +219,23 @@ TEST(TrajectoryAlignment, PosYawAboutAnotherVerticalAxisRecoversARotationAboutIt
 
 }  // namespace
 }  // namespace vodoe::estimation
+
+namespace vodoe::estimation {
+namespace {
+
+TEST(TrajectoryAlignment, OriginAlignmentCarriesTheFirstPoseOntoTheFirstPose) {
+  std::mt19937_64 rng(5);
+  const Eigen::Matrix3d r_source = RandomRotation(rng), r_target = RandomRotation(rng);
+  const Eigen::Vector3d p_source(1.0, -2.0, 0.5), p_target(-0.3, 4.0, 1.2);
+  const Alignment a = AlignOrigins(p_source, r_source, p_target, r_target);
+  EXPECT_EQ(a.kind, AlignmentKind::kOrigin);
+  EXPECT_LT((a.Apply(p_source) - p_target).norm(), kExact);
+  EXPECT_LT((a.rotation * r_source - r_target).norm(), kExact);
+  EXPECT_EQ(a.scale, 1.0);
+  EXPECT_EQ(ParseAlignmentKind("origin"), AlignmentKind::kOrigin);
+  EXPECT_NE(ErrorOf(p_source.transpose(), p_target.transpose(), AlignmentKind::kOrigin).find("needs both logs' orientations"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace vodoe::estimation

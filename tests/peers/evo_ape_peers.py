@@ -14,6 +14,7 @@ and main_ape.ape(ref, est, pose_relation, align, correct_scale) with
   alignment none:        align = False, correct_scale = False   (evo_ape … )
   alignment rigid:       align = True,  correct_scale = False   (evo_ape … -a)
   alignment similarity:  align = True,  correct_scale = True    (evo_ape … -as)
+  alignment origin:      align_origin = True                    (evo_ape … --align_origin)
 once with PoseRelation.translation_part and once with rotation_angle_deg, each on fresh copies
 of the associated trajectories; the statistics are Result.stats (get_all_statistics). sim3_scale
 is the s of PoseTrajectory3D.align(ref, correct_scale=True) on the associated pairs (evo's
@@ -78,11 +79,12 @@ def main():
             ref, est = sync.associate_trajectories(ref, est, 0.01, 0.0)
         scaled = copy.deepcopy(est)
         sim3_scale = scaled.align(copy.deepcopy(ref), correct_scale=True)[2]
-        for alignment, align, correct_scale in [("none", False, False), ("rigid", True, False),
-                                                ("similarity", True, True)]:
+        for alignment, align, correct_scale, origin in [("none", False, False, False), ("rigid", True, False, False),
+                                                        ("similarity", True, True, False), ("origin", False, False, True)]:
             out = []
             for relation in [metrics.PoseRelation.translation_part, metrics.PoseRelation.rotation_angle_deg]:
-                r = ape(copy.deepcopy(ref), copy.deepcopy(est), relation, align=align, correct_scale=correct_scale)
+                r = ape(copy.deepcopy(ref), copy.deepcopy(est), relation, align=align, correct_scale=correct_scale,
+                        align_origin=origin)
                 out.append((len(r.np_arrays["error_array"]), [r.stats[s] for s in STATS]))
             rows.append([name, alignment, out[0][0]] + out[0][1] + out[1][1] + [sim3_scale])
     with open(os.path.join(fixtures, "peer_evo_ape.csv"), "w", newline="") as f:
