@@ -23,7 +23,7 @@ LevelWord ReadLevel(const YAML::Node& node) {
   return ClassifyLevelWord(node.Scalar());
 }
 
-Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
+Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen, int min_levels) {
   r.AllowKeys({"name", "unit", "levels", "kind", "description"});
   Factor f;
   f.name = r.Require<std::string>("name");
@@ -38,10 +38,13 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen) {
   f.unit = r.Get<std::string>("unit", "");
   if (!r.Has("levels")) r.Fail("", "the factor '" + f.name + "' has no 'levels' list");
   const YAML::Node levels = r.Node()["levels"];
-  if (!levels.IsSequence()) r.Fail("levels", "expected a list of two or more levels");
-  if (levels.size() < 2) {
-    r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) +
-                         " level; a factor needs two or more");
+  if (!levels.IsSequence()) {
+    r.Fail("levels", min_levels >= 2 ? "expected a list of two or more levels" : "expected a list of one or more levels");
+  }
+  if (levels.size() < static_cast<std::size_t>(min_levels)) {
+    r.Fail("levels", "the factor '" + f.name + "' has " + std::to_string(levels.size()) + " level" +
+                         (levels.size() == 1 ? "" : "s") + "; a factor needs " +
+                         (min_levels >= 2 ? "two or more" : "one or more"));
   }
   // Each level is a finite decimal number or a name; a word that reads as a number but is not a
   // usable one is refused (quoting makes it a name), and a list mixing numbers and names must say
@@ -146,12 +149,12 @@ DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
 
 }  // namespace
 
-std::vector<Factor> ParseFactorList(const YamlReader& parent) {
+std::vector<Factor> ParseFactorList(const YamlReader& parent, int min_levels) {
   const std::vector<YamlReader> items = parent.Sequence("factors");
   if (items.empty()) parent.Fail("factors", "a list of one or more factors is needed");
   std::set<std::string> seen;
   std::vector<Factor> factors;
-  for (const auto& f : items) factors.push_back(ParseFactor(f, seen));
+  for (const auto& f : items) factors.push_back(ParseFactor(f, seen, min_levels));
   if (factors.size() > 52) parent.Fail("factors", "at most 52 factors are supported");
   return factors;
 }

@@ -93,9 +93,10 @@ std::optional<DatasetUnits> CampaignDatasetUnits(const std::string& path, const 
   }
   if (group == "/flights") {
     if (name == "campaign" || name == "run" || name == "design_point" || name == "replicate" || name == "vo_samples" ||
-        name == "ate_pairs") {
+        name == "ate_pairs" || name == "rot_ape_pairs" || name == "sim3_scale" || name == "interpolated_fraction") {
       return kOne;
     }
+    if (StartsWith(name, "rot_ape_deg_")) return DatasetUnits{"deg", ""};  // rotation APE statistics
     if (name == "name" || name == "status" || name == "notes") return kText;
     if (name == "duration") return DatasetUnits{"s", ""};
     if (name == "tracking_rms") return DatasetUnits{"m", ""};

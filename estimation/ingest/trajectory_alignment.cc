@@ -99,25 +99,55 @@ Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d&
       a.translation = mu_y - a.scale * a.rotation * mu_x;                       // eq. 41
       break;
     }
+    case AlignmentKind::kOrigin:
+      throw std::invalid_argument(
+          "The origin alignment aligns the first poses, not point sets: it needs both logs' orientations "
+          "(estimation::AlignOrigins).");
     case AlignmentKind::kPosYaw: {
-      const Eigen::MatrixX3d x = source.rowwise() - mu_x.transpose();
-      const Eigen::MatrixX3d y = target.rowwise() - mu_y.transpose();
+      const int v = options.vertical_axis;
+      if (v < 0 || v > 2) {
+        throw std::invalid_argument("AlignmentOptions::vertical_axis must be 0, 1 or 2 (x, y, z), not " +
+                                    std::to_string(v) + ".");
+      }
+      // Columns in the cyclic order (v + 1, v + 2, v): a proper rotation of the axes, so that the
+      // yaw about the last column is the rotation about axis v of the original frame.
+      const Eigen::Index order[3] = {(v + 1) % 3, (v + 2) % 3, v};
+      Eigen::MatrixX3d x(source.rows(), 3), y(target.rows(), 3);
+      for (int c = 0; c < 3; ++c) {
+        x.col(c) = source.col(order[c]).array() - mu_x[order[c]];
+        y.col(c) = target.col(order[c]).array() - mu_y[order[c]];
+      }
       const Eigen::Matrix3d h = x.transpose() * y;  // Σ x_i y_iᵀ (rpg's rot_C)
       const double sin_part = h(0, 1) - h(1, 0);
       const double cos_part = h(0, 0) + h(1, 1);
       const double spread = std::sqrt(x.leftCols(2).squaredNorm() * y.leftCols(2).squaredNorm());
       if (!(std::hypot(sin_part, cos_part) > 1e-12 * spread) || !(spread > 0.0)) {
         throw std::invalid_argument(
-            "The points of the posyaw alignment have no horizontal spread (x, y constant), so the yaw is not "
+            "The points of the posyaw alignment have no horizontal spread (no motion across the vertical axis), so the yaw is not "
             "determined; align a trajectory that moves horizontally, or use alignment 'translation' or 'none'.");
       }
       const double theta = std::atan2(sin_part, cos_part);
-      a.rotation = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.rotation = Eigen::AngleAxisd(theta, Eigen::Vector3d::Unit(v)).toRotationMatrix();
       a.translation = mu_y - a.rotation * mu_x;
       break;
     }
   }
   a.rms = std::sqrt((target - a.Apply(source)).squaredNorm() / n);
+  return a;
+}
+
+Alignment AlignOrigins(const Eigen::Vector3d& source_position, const Eigen::Matrix3d& source_rotation,
+                       const Eigen::Vector3d& target_position, const Eigen::Matrix3d& target_rotation) {
+  if (!source_position.allFinite() || !source_rotation.allFinite() || !target_position.allFinite() ||
+      !target_rotation.allFinite()) {
+    throw std::invalid_argument("The first poses of the origin alignment are not finite.");
+  }
+  Alignment a;
+  a.kind = AlignmentKind::kOrigin;
+  a.points = 1;
+  // evo: T_ref,0 · se3_inverse(T_est,0), the inverse as (Rᵀ, −Rᵀ p).
+  a.rotation = target_rotation * source_rotation.transpose();
+  a.translation = target_rotation * (-(source_rotation.transpose() * source_position)) + target_position;
   return a;
 }
 
@@ -128,19 +158,20 @@ const char* AlignmentKindName(AlignmentKind kind) {
     case AlignmentKind::kRigid: return "rigid";
     case AlignmentKind::kSimilarity: return "similarity";
     case AlignmentKind::kPosYaw: return "posyaw";
+    case AlignmentKind::kOrigin: return "origin";
   }
   return "none";
 }
 
 AlignmentKind ParseAlignmentKind(const std::string& name) {
   for (AlignmentKind k : {AlignmentKind::kNone, AlignmentKind::kTranslation, AlignmentKind::kRigid,
-                          AlignmentKind::kSimilarity, AlignmentKind::kPosYaw}) {
+                          AlignmentKind::kSimilarity, AlignmentKind::kPosYaw, AlignmentKind::kOrigin}) {
     if (name == AlignmentKindName(k)) return k;
   }
   if (name == "se3") return AlignmentKind::kRigid;
   if (name == "sim3") return AlignmentKind::kSimilarity;
   throw std::invalid_argument("Unknown alignment '" + name +
-                              "'; expected none, translation, rigid (se3), similarity (sim3) or posyaw.");
+                              "'; expected none, translation, rigid (se3), similarity (sim3), posyaw or origin.");
 }
 
 }  // namespace vodoe::estimation

@@ -31,7 +31,8 @@
 // Position + yaw (posyaw, 4 DoF: R = R_z(θ), t; c = 1), the alignment VIO evaluations use since
 // gravity makes roll and pitch observable (Zhang & Scaramuzza, "A Tutorial on Quantitative
 // Trajectory Evaluation for Visual(-Inertial) Odometry", IROS 2018, section IV-A): both frames
-// must have z along gravity. With the centred sums H = Σ (x_i − μ_x)(y_i − μ_y)ᵀ,
+// must have z along gravity (or the AlignmentOptions::vertical_axis, the axes then taken in the
+// cyclic order that puts it last, so the same formula yaws about it). With the centred sums H = Σ (x_i − μ_x)(y_i − μ_y)ᵀ,
 //   maximise Σ (y_i − μ_y)ᵀ R_z(θ) (x_i − μ_x) = tr(R_z(θ) H) = cos θ (H₀₀ + H₁₁) + sin θ (H₀₁ − H₁₀) + H₂₂
 //   θ = atan2(H₀₁ − H₁₀, H₀₀ + H₁₁),   t = μ_y − R_z(θ) μ_x,
 // the closed form of rpg_trajectory_evaluation's align_trajectory.get_best_yaw (which writes θ
@@ -55,6 +56,7 @@ enum class AlignmentKind {
   kRigid,        // R, t (SE(3)): VO and MOCAP frames differ by a rigid transform
   kSimilarity,   // c, R, t (Sim(3)): also an unknown scale (monocular VO)
   kPosYaw,       // R_z(θ), t (4 DoF): VIO, whose roll and pitch are observable through gravity
+  kOrigin,       // the first pose onto the first pose (evo's --align_origin): AlignOrigins, needs orientations
 };
 
 struct AlignmentOptions {
@@ -64,6 +66,9 @@ struct AlignmentOptions {
   // thousandth of the first (1 mm across a 1 m line), where the rotation about the line would
   // be fitted to the noise.
   double min_singular_ratio = 1e-6;
+  // posyaw: the axis (0, 1, 2 = x, y, z) of both frames that gravity is along, about which the
+  // yaw is fitted. z is the VIO convention (and rpg's); a KITTI camera frame has gravity along y.
+  int vertical_axis = 2;
 };
 
 // The transform y ≈ c R x + t and its residual.
@@ -88,7 +93,14 @@ struct Alignment {
 Alignment AlignPointSets(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target, AlignmentKind kind,
                          const AlignmentOptions& options = {});
 
-// "none" / "translation" / "rigid" / "similarity" / "posyaw" and back; the parser also takes
+// The origin alignment of evo's align_origin: the transform T = T_y,0 T_x,0⁻¹ that carries the
+// first source pose onto the first target pose (R = R_y,0 R_x,0ᵀ, t = p_y,0 − R p_x,0, c = 1), so
+// that the error grows from zero at the start as the VO drifts — the view of odometry without
+// any fitted alignment. `rms` is left 0 (no points were fitted); the caller computes the error.
+Alignment AlignOrigins(const Eigen::Vector3d& source_position, const Eigen::Matrix3d& source_rotation,
+                       const Eigen::Vector3d& target_position, const Eigen::Matrix3d& target_rotation);
+
+// "none" / "translation" / "rigid" / "similarity" / "posyaw" / "origin" and back; the parser also takes
 // the names of evo and rpg_trajectory_evaluation ("se3" = rigid, "sim3" = similarity) and throws
 // std::invalid_argument naming the word and the choices.
 const char* AlignmentKindName(AlignmentKind kind);

@@ -127,10 +127,10 @@ TEST(Manifest, BadLogEntriesAreErrorsNamingTheKey) {
   EXPECT_NE(ErrorOf(f + "{path: v.txt, times: t.txt}}\n").find("a times file belongs to a kitti log only"), std::string::npos);
   EXPECT_NE(ErrorOf(f + "{path: v.txt, fmt: tum}}\n").find("unknown key 'fmt'"), std::string::npos);
   EXPECT_NE(ErrorOf(f + "m.txt}\n").find("names the same file for its VO and its MOCAP log"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights)
-                .find("campaign.yaml:5:27: ingest.duplicate_times: Unknown duplicate_times policy 'keep_last'"),
+  EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_middle}\n" + kFlights)
+                .find("campaign.yaml:5:27: ingest.duplicate_times: Unknown duplicate_times policy 'keep_middle'"),
             std::string::npos)
-      << ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_last}\n" + kFlights);
+      << ErrorOf(std::string(kFactors) + "ingest: {duplicate_times: keep_middle}\n" + kFlights);
   EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {rpe_lengths: [1, -2]}\n" + kFlights).find("ingest.rpe_lengths: expected positive"),
             std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kFactors) + "ingest: {align_seconds: -1}\n" + kFlights).find("ingest.align_seconds"),
@@ -168,12 +168,16 @@ TEST(Manifest, FactorErrorsKeepTheManifestsLineNumbers) {
       "ingest: {format: tum}\n"
       "factors:\n"
       "  - {name: height, unit: m, levels: [1, 2]}\n"
-      "  - {name: yf, levels: [\"no\"]}\n" +
+      "  - {name: yf, levels: []}\n" +
       std::string(kFlights);
   EXPECT_NE(ErrorOf(text).find("campaign.yaml:5:"), std::string::npos) << ErrorOf(text);
-  EXPECT_NE(ErrorOf(text).find("a factor needs two or more"), std::string::npos) << ErrorOf(text);
-  EXPECT_NE(ErrorOf("name: x\n" + std::string(kFlights)).find("the required key 'factors' is missing"),
-            std::string::npos);
+  // A manifest's factor may have one level (trials of one condition), not none.
+  EXPECT_NE(ErrorOf(text).find("a factor needs one or more"), std::string::npos) << ErrorOf(text);
+  // Without factors, a flight that names levels is told the manifest has none.
+  const std::string none = ErrorOf("name: x\n" + std::string(kFlights));
+  EXPECT_NE(none.find("campaign.yaml:3:"), std::string::npos) << none;
+  EXPECT_NE(none.find("flight 'run01' names a level of factor 'height', but the manifest has no factors"), std::string::npos)
+      << none;
 }
 
 TEST(Manifest, MissingAndUnknownLevelsNameTheFlightAndFactor) {
