@@ -1,7 +1,7 @@
 // libFuzzer harness of the journal reader (results/flight_journal.h): every line of the input
 // through the checksum frame (results/journal_line.h) and FlightResultFromJsonLine, and the whole
 // input as a journal file reopened with --resume (FlightJournal::Open) against the header of the
-// seed journals (version 1 without checksums, version 2 with). Any input must either read or be
+// seed journal (version 3, every line with its checksum). Any input must either read or be
 // refused with a JournalError; anything else is a finding, and so is a frame that reads back
 // other than it was written (FrameJournalLine then UnframeJournalLine of each line). See
 // fuzz/README.md.
