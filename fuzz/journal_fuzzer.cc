@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   std::ifstream in(VODOE_FUZZ_JOURNAL_SEED);
   std::string line;
   std::getline(in, line);
-  const nlohmann::json j = nlohmann::json::parse(line);
+  const nlohmann::json j = nlohmann::json::parse(vodoe::results::UnframeJournalLine(line).payload);  // JSON\tcrc32:…
   vodoe::results::JournalHeader& h = SeedHeader();
   h.scenario_name = j.at("scenario_name").get<std::string>();
   h.scenario_hash = j.at("scenario_hash").get<std::uint64_t>();
@@ -58,8 +58,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const vodoe::results::JournalError&) {
     }
     if (line.find('\t') == std::string::npos) {
-      const vodoe::results::JournalLineFrame again =
-          vodoe::results::UnframeJournalLine(vodoe::results::FrameJournalLine(line));
+      const std::string framed = vodoe::results::FrameJournalLine(line);  // the frame views into it
+      const vodoe::results::JournalLineFrame again = vodoe::results::UnframeJournalLine(framed);
       if (again.state != vodoe::results::JournalLineState::kVerified || again.payload != line) std::abort();
     }
     begin = end + 1;
