@@ -240,6 +240,7 @@ SubspaceResult IdentifyThroughReference(const Eigen::MatrixXd& r, const Eigen::M
   }
   SubspaceOptions open_loop = options;
   open_loop.method = SubspaceMethod::kPoMoesp;
+  open_loop.residual_test_lags = 0;  // tested below, against u, not r
   SubspaceResult result = IdentifySubspace(r, y, open_loop);
   // Seen from u = r + F y: A = A' − B F C, K = K' − B F (the predictor is the same filter).
   const Eigen::MatrixXd bf = result.model.B * F;
@@ -248,11 +249,12 @@ SubspaceResult IdentifyThroughReference(const Eigen::MatrixXd& r, const Eigen::M
   if (result.noise_model_available) result.K -= bf;
   // The deterministic x(0) belongs to the model from r; the predictor's x̂(0) is shared.
   result.x0 = result.predictor_x0;
-  // The residual tests against the input the model now takes (u), not r.
-  if (result.residual_tests.lags > 0) {
+  // The residual tests against the input the model now takes (u), not r, as CheckNoiseModel runs them.
+  const int lags = std::min<int>(options.residual_test_lags, static_cast<int>(y.rows() / 4));
+  if (result.noise_model_available && !result.deterministic && lags >= 1) {
     const Eigen::MatrixXd u = r + y * F.transpose();
     const Eigen::MatrixXd e = OneStepPredictionErrors(result.model, result.K, u, y, result.predictor_x0);
-    result.residual_tests = TestResiduals(e, u, result.residual_tests.lags);
+    result.residual_tests = TestResiduals(e, u, lags);
   }
   return result;
 }
