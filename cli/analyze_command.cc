@@ -226,7 +226,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
       nlohmann::ordered_json fits = nlohmann::ordered_json::array();
       for (int a = 0; a < doe::kAxes; ++a) {
         const doe::AxisNoiseResult& x = r.noise[a];
-        const std::string warning = estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold);
+        const std::string warning = estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold, x.point_misfit, x.worst_point_ratio, x.worst_point_tau);
         nlohmann::ordered_json bound = {{"N", (x.at_bound & estimation::kBoundN) != 0},
                                         {"K", (x.at_bound & estimation::kBoundK) != 0},
                                         {"T_B", (x.at_bound & estimation::kBoundTB) != 0},
@@ -411,7 +411,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
       const doe::AxisNoiseResult& x = results.flights[k].noise[a];
       if (x.misfit) {
         out << "warning: " << f.name << ": axis " << doe::kAxisNames[a] << ": "
-            << estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold) << "\n";
+            << estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold, x.point_misfit, x.worst_point_ratio, x.worst_point_tau) << "\n";
       }
     }
     if (!results.flights[k].ident.ok) out << "note: " << f.name << ": identification failed: " << results.flights[k].ident.error << "\n";

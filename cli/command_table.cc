@@ -26,6 +26,7 @@ const std::vector<Command>& Commands() {
       {"analyze", "analyse real flight logs (VO + MOCAP, TUM or CSV) listed in a manifest as vodoe run does", &RunAnalyzeCommand},
       {"power", "power of every ANOVA source against the replicates per cell: Monte Carlo and noncentral F, replicates needed", &RunPowerCommand},
       {"fit", "model the noise terms of a logged campaign per factor (thesis ch. 4) and write the scenario that simulates them", &RunFitCommand},
+      {"check", "posterior predictive check: do flights simulated from a scenario look like the logged ones? (Allan band coverage)", &RunCheckCommand},
       {"sweep", "run every variant of a scenario's sweep: section (grid or zip of key paths), summary of power and errors", &RunSweepCommand},
       {"plan", "which campaign to fly next: candidate designs' power, type-I error, fit errors, flight minutes, verdict", &RunPlanCommand},
       {"export", "one table of a results file (runs, anova, bias) as CSV or JSON rows for pandas, R, MATLAB", &RunExportCommand},

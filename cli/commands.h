@@ -19,6 +19,7 @@ int RunReportCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunFitCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunCheckCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunExportCommand(const std::vector<std::string>& args, std::ostream& out);

@@ -1,5 +1,11 @@
-// `vodoe fit MANIFEST --out SCENARIO.yaml [--split FACTOR] [--select p<0.05|topK]
-// [--format table|json]`: the loop from real logs to the simulator. The logged campaign of the
+// `vodoe fit MANIFEST --out SCENARIO.yaml [--generator spectral|terms] [--split FACTOR]
+// [--select p<0.05|topK] [--format table|json]`: the loop from real logs to the simulator.
+//
+// --generator spectral (the default): per logged condition (cell) the pooled PSD of the VO error
+// per axis and the spread of its level between the cell's trials (doe/spectral_scenario.h) — the
+// generator that reproduces real VIO errors, whose Allan deviations rise at short τ and turn over
+// at a few seconds, which the noise terms cannot describe (issue 21); `vodoe check MANIFEST
+// SCENARIO.yaml` measures how well. --generator terms: the thesis' route below. The logged campaign of the
 // manifest is analysed as `vodoe analyze` analyses it (doe/logged_campaign.h: per flight the
 // VO error, its Allan variance and noise-term fit per axis), then every noise coefficient of the
 // analysis' model on every axis is modelled over the flights as the thesis did (chapter 4:
@@ -15,6 +21,7 @@
 //  "misfits": number of flight axes whose noise model did not describe the data}.
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -29,6 +36,8 @@
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
 #include "doe/noise_term_models.h"
+#include "doe/predictive_check.h"
+#include "doe/spectral_scenario.h"
 #include "results/atomic_file.h"
 
 namespace po = boost::program_options;
@@ -54,6 +63,9 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
       "error model reproduces them");
   desc.add_options()("manifest", po::value<std::string>()->required(), "campaign manifest (YAML), as for vodoe analyze")(
       "out", po::value<std::string>()->required(), "the scenario file to write")(
+      "generator", po::value<std::string>()->default_value("spectral"),
+      "spectral (per-cell PSD and flight-to-flight spread: reproduces the logged errors) or terms (the thesis' "
+      "per-factor models of the noise terms)")(
       "split", po::value<std::string>(), "a two-level factor to model separately by level (the thesis' yaw following)")(
       "select", po::value<std::string>()->default_value("p<0.05"),
       "term selection: p<ALPHA (terms with p < ALPHA in the ANOVA of the main effects) or topK (the K largest F)");
@@ -85,15 +97,92 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
                              " has no factor with two or more levels (trials of one condition); list the factors and "
                              "each flight's levels, or use vodoe analyze for the per-flight and pooled figures.");
   }
+  const std::string generator = vm["generator"].as<std::string>();
+  if (generator != "spectral" && generator != "terms") {
+    throw UsageError("--generator must be spectral or terms, found '" + generator + "'");
+  }
+  if (generator == "spectral" && (vm.count("split") || !vm["select"].defaulted())) {
+    throw UsageError("--split and --select choose the noise-term models: they need --generator terms");
+  }
   const doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest);
+  if (generator == "spectral") {
+    const doe::SpectralScenario fitted = doe::FitSpectralScenario(manifest, campaign, doe::AllFlights(campaign));
+    WriteText(out_path, fitted.yaml);
+    if (format == OutputFormat::kJson) {
+      nlohmann::ordered_json cells = nlohmann::ordered_json::array();
+      for (const doe::SpectralCell& c : fitted.cells) {
+        cells.push_back({{"levels", c.levels},
+                         {"flights", c.logged_flights},
+                         {"duration", c.logged_duration},
+                         {"rate", c.logged_rate},
+                         {"frequencies", c.model.frequencies.size()},
+                         {"flight_to_flight", {{"frequencies", c.model.variation_frequencies},
+                                               {"sd", {{"x", c.model.variation_sd[0]}, {"y", c.model.variation_sd[1]},
+                                                       {"z", c.model.variation_sd[2]}}}}}});
+      }
+      out << nlohmann::ordered_json{{"manifest", manifest.name}, {"scenario", out_path}, {"generator", "spectral"},
+                                    {"duration", fitted.duration}, {"rate", fitted.rate}, {"laps", fitted.laps},
+                                    {"cells", cells}}
+                 .dump(2)
+          << "\n";
+      return 0;
+    }
+    out << "vodoe fit: " << manifest.name << ", " << campaign.flights.size()
+        << " logged flights, spectral error model per cell (pooled PSD per axis, flight-to-flight spread)\n";
+    for (const doe::SpectralCell& c : fitted.cells) {
+      std::string levels;
+      for (const auto& [name, level] : c.levels) levels += (levels.empty() ? "" : ", ") + name + "=" + level;
+      out << "  " << std::left << std::setw(28) << levels << std::right << c.logged_flights << " flights, "
+          << std::setprecision(4) << c.logged_duration << " s at " << c.logged_rate << " Hz, "
+          << c.model.frequencies.size() << " PSD bins, flight-to-flight log-amplitude sd (x, y, z at τ short…long)";
+      for (int a = 0; a < 3; ++a) {
+        out << (a ? "; " : " ");
+        const std::vector<double>& sd = c.model.variation_sd[static_cast<std::size_t>(a)];
+        for (std::size_t i = sd.size(); i-- > 0;) out << std::setprecision(2) << sd[i] << (i ? " " : "");
+      }
+      out << "\n";
+    }
+    out << "wrote " << out_path << " (error_model.components: [spectral]; vodoe run " << out_path
+        << " simulates it, vodoe check " << vm["manifest"].as<std::string>() << " " << out_path << " checks it)\n";
+    return 0;
+  }
+  // One model family for every flight: with analysis.noise_model auto each axis keeps the model
+  // of smallest AICc, and averaging coefficients over flights fitted with different models —
+  // a missing term counted as 0 — would give a hybrid no flight has (T_B with Q_B = 0). The
+  // family chosen most often is refitted on every flight (ties: the smaller model).
+  std::string refit_note;
+  doe::LoggedCampaign refitted;
+  const doe::LoggedCampaign* terms_campaign = &campaign;
+  if (manifest.analysis.noise_model == estimation::NoiseModelKind::kAuto) {
+    std::map<estimation::NoiseModelKind, int> chosen;
+    for (const doe::FlightResult& f : campaign.results.flights) {
+      for (const doe::AxisNoiseResult& a : f.noise) ++chosen[a.model];
+    }
+    estimation::NoiseModelKind family = estimation::NoiseModelKind::kNK;
+    int most = -1;
+    std::string counts;
+    for (const auto& [kind, count] : chosen) {  // map order nk < nkgm < nkgmr: ties keep the smaller
+      counts += (counts.empty() ? "" : ", ") + estimation::NoiseModelName(kind) + " on " + std::to_string(count);
+      if (count > most) {
+        most = count;
+        family = kind;
+      }
+    }
+    doe::Manifest one_family = manifest;
+    one_family.analysis.noise_model = family;
+    refitted = doe::AnalyzeLoggedCampaignDetailed(one_family);
+    terms_campaign = &refitted;
+    refit_note = "noise model auto chose " + counts + " axes: every flight refitted with " +
+                 estimation::NoiseModelName(family) + ", so that each coefficient is modelled over one model's terms";
+  }
   doe::NoiseTermModelOptions options;
   options.rule = *rule;
   if (vm.count("split")) options.split_by = vm["split"].as<std::string>();
-  const doe::NoiseTermModels models = doe::FitNoiseTermModels(campaign.results, options);
+  const doe::NoiseTermModels models = doe::FitNoiseTermModels(terms_campaign->results, options);
   const std::string path = vm["out"].as<std::string>();
-  WriteText(path, doe::FittedScenarioYaml(manifest, campaign, models));
+  WriteText(path, doe::FittedScenarioYaml(manifest, *terms_campaign, models));
   int misfits = 0;
-  for (const doe::FlightResult& f : campaign.results.flights) {
+  for (const doe::FlightResult& f : terms_campaign->results.flights) {
     for (const doe::AxisNoiseResult& a : f.noise) misfits += a.misfit ? 1 : 0;
   }
 
@@ -116,6 +205,7 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
     out << nlohmann::ordered_json{{"manifest", manifest.name},
                                   {"scenario", path},
                                   {"split", models.split_factor},
+                                  {"refit", refit_note},
                                   {"models", list},
                                   {"misfits", misfits}}
                .dump(2)
@@ -138,6 +228,7 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
     line << "  R² " << std::setprecision(3) << m.model.fit.r_squared;
     out << line.str() << "\n";
   }
+  if (!refit_note.empty()) out << "note: " << refit_note << "\n";
   if (misfits > 0) {
     out << "warning: on " << misfits << " flight axes the noise model does not describe the data (vodoe analyze lists "
            "them); the models above are fitted to those terms all the same\n";

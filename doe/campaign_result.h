@@ -55,6 +55,11 @@ struct AxisNoiseResult {
   int dof = 0;
   double misfit_threshold = std::numeric_limits<double>::quiet_NaN();
   bool misfit = false;
+  // The fitted curve leaves the data's pointwise 99.9 % envelope (estimation/allan/noise_fit.h);
+  // where, and σ_fit/σ̂ there. Not stored in results files (misfit is).
+  bool point_misfit = false;
+  double worst_point_tau = std::numeric_limits<double>::quiet_NaN();
+  double worst_point_ratio = std::numeric_limits<double>::quiet_NaN();
   bool se_correlated = false;
   std::array<double, 3> aicc = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
                                 std::numeric_limits<double>::quiet_NaN()};

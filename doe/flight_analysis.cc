@@ -34,7 +34,7 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) { return std::vector<doub
 StateSpaceTruth StateSpaceTruthOf(const sim::VoErrorParameters& e) {
   StateSpaceTruth t;
   t.present = e.use_state_space;
-  t.alone = e.use_state_space && !e.use_noise && !e.use_physical;
+  t.alone = e.use_state_space && !e.use_noise && !e.use_physical && !e.use_spectral;
   t.generator_input = e.state_space_input_is_truth ? "true_position" : "vo_position";
   if (!t.present) return t;
   t.tav = e.state_space.variable_value;
@@ -119,6 +119,9 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
   r.dof = fit.dof;
   r.misfit_threshold = fit.misfit_threshold;
   r.misfit = fit.misfit;
+  r.point_misfit = fit.point_misfit;
+  r.worst_point_tau = fit.worst_point_tau;
+  r.worst_point_ratio = fit.worst_point_ratio;
   r.se_correlated = fit.se_method == "correlated";
   for (std::size_t c = 0; c < fit.candidates.size() && c < r.aicc.size(); ++c) r.aicc[c] = fit.candidates[c].aicc;
   r.tau = allan.tau;
@@ -263,7 +266,7 @@ FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& 
   f.vo_samples = static_cast<int>(record.vo_error.rows());
 
   const sim::VoErrorParameters& truth = record.spec.error;
-  const bool truth_known = truth.use_noise && !truth.use_state_space && !truth.use_physical;
+  const bool truth_known = truth.use_noise && !truth.use_state_space && !truth.use_physical && !truth.use_spectral;
   std::string not_analysed;
   for (int a = 0; a < kAxes; ++a) {
     try {

@@ -28,7 +28,41 @@ double NumericLevel(const Design& d, const DesignRun& run, int index, const char
   return s.value;
 }
 
+// Whether the run has every level the spectral cell names (a quantitative factor by value).
+bool CellMatches(const Design& d, const DesignRun& run, const SpectralCell& cell, const std::string& where) {
+  for (const auto& [name, level] : cell.levels) {
+    const int i = FindFactor(d, name);
+    if (i < 0) {
+      throw std::invalid_argument("error_model.spectral: a cell names the factor '" + name + "', which " + where +
+                                  " does not have.");
+    }
+    const Factor& f = d.factors[static_cast<std::size_t>(i)];
+    const FactorSetting& s = run.levels[static_cast<std::size_t>(i)];
+    if (f.IsQuantitative()) {
+      char* end = nullptr;
+      const double v = std::strtod(level.c_str(), &end);
+      if (end == level.c_str() || *end != '\0') {
+        throw std::invalid_argument("error_model.spectral: the level '" + level + "' of the quantitative factor '" + name +
+                                    "' is not a number.");
+      }
+      if (v != s.value) return false;
+    } else if (s.label != level) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+const SpectralCell& SpectralCellOf(const Scenario& scenario, const Design& d, const DesignRun& run) {
+  const std::vector<SpectralCell>& cells = scenario.simulation.error_model.spectral_cells;
+  for (const SpectralCell& c : cells) {
+    if (CellMatches(d, run, c, "the scenario")) return c;
+  }
+  throw std::invalid_argument("error_model.spectral has no cell for " + CellLabel(d, run) + " (" +
+                              std::to_string(cells.size()) + " cells; each names the levels it applies to).");
+}
 
 std::string CellLabel(const Design& d, const DesignRun& run) {
   std::ostringstream s;
@@ -96,6 +130,10 @@ sim::FlightSpec MakeFlightSpec(const Scenario& scenario, const Design& d, const 
     }
     e.noise = noise.coefficients;
     e.adjustments = noise.adjustments;
+  }
+  if (em.use_spectral) {
+    e.use_spectral = true;
+    e.spectral = SpectralCellOf(scenario, d, run).model;
   }
   if (em.use_state_space) {
     double v = spec.tav;

@@ -33,6 +33,10 @@ std::map<std::string, double> FactorValues(const Design& design, const DesignRun
 // non-positive without a policy, or when a named factor does not exist.
 sim::FlightSpec MakeFlightSpec(const Scenario& scenario, const Design& design, const DesignRun& run);
 
+// The cell of error_model.spectral whose levels the run has. Throws std::invalid_argument when
+// none does or a cell names a factor the design lacks.
+const SpectralCell& SpectralCellOf(const Scenario& scenario, const Design& design, const DesignRun& run);
+
 // Every value the non-positive policy changes over the distinct design points of a design,
 // for the run log and the results (one entry per coefficient, axis and cell).
 std::vector<sim::CoefficientAdjustment> ListPolicyAdjustments(const Scenario& scenario, const Design& design);

@@ -189,6 +189,52 @@ Eigen::Index DropRepeatedTimes(Eigen::VectorXd& t, Eigen::MatrixX3d& a, Eigen::M
 
 }  // namespace
 
+void FormAnalysedSeries(const IngestSpec& spec, const std::string& label, IngestedFlight& f) {
+  // The noise analysis needs one sample per time: the pairs of repeated times (keep_all, evo's
+  // rule) count in the trajectory errors above, the first of each in the series analysed here.
+  Eigen::VectorXd unique_t = f.t;
+  Eigen::MatrixX3d unique_vo = f.vo, unique_error = f.error;
+  f.repeated_times_left_out = DropRepeatedTimes(unique_t, unique_vo, unique_error);
+  if (f.repeated_times_left_out > 0) {
+    f.notes.push_back(std::to_string(f.repeated_times_left_out) + " of the " + std::to_string(f.t.size()) +
+                      " pairs repeat the time of the pair before (duplicate_times: keep_all); they count in the ATE, "
+                      "RPE and rotation error, the first of each time in the noise analysis");
+  }
+  try {
+    f.timing = estimation::MeasureSampleTiming(unique_t);
+  } catch (const std::invalid_argument& e) {
+    throw LoggedFlightError(label + ": the VO times of " + f.vo_path + ": " + e.what());
+  }
+  f.resampled = estimation::ShouldResample(f.timing, spec.resample, spec.resample_tolerance);
+  if (f.resampled) {
+    Eigen::MatrixXd both(unique_t.size(), 6);
+    both << unique_vo, unique_error;
+    const estimation::UniformSeries u = estimation::ResampleUniform(unique_t, both, f.timing.median_rate_hz);
+    f.rate_hz = u.rate_hz;
+    f.analysed_t = u.t;
+    f.analysed_vo = u.values.leftCols(3);
+    f.analysed_error = u.values.rightCols(3);
+    f.analysed_interpolated = u.interpolated;
+    f.trajectory.interpolated_fraction = u.InterpolatedFraction();
+  } else {
+    f.rate_hz = f.timing.mean_rate_hz;  // thesis eq. 1.3
+    f.analysed_t = unique_t;
+    f.analysed_vo = unique_vo;
+    f.analysed_error = unique_error;
+    f.analysed_interpolated.assign(static_cast<std::size_t>(unique_t.size()), false);
+    f.trajectory.interpolated_fraction = 0.0;
+  }
+  if (f.trajectory.interpolated_fraction > spec.max_interpolated_fraction) {
+    const auto interpolated = std::count(f.analysed_interpolated.begin(), f.analysed_interpolated.end(), true);
+    f.notes.push_back("warning: " + Number(std::round(1000.0 * f.trajectory.interpolated_fraction) / 10.0) + " % of the " +
+                      std::to_string(f.analysed_t.size()) + " analysed samples (" + std::to_string(interpolated) +
+                      ") are interpolated between VO samples, not logged ones (resampled at " + Number(f.rate_hz) +
+                      " Hz across intervals up to " + Number(f.timing.largest_interval) +
+                      " s): the Allan variance at short τ is that of the resampler's straight lines; "
+                      "ingest.max_interpolated_fraction is " + Number(spec.max_interpolated_fraction));
+  }
+}
+
 IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flight) {
   const IngestSpec& spec = manifest.ingest;
   IngestedFlight f;
@@ -351,49 +397,7 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
     }
   }
 
-  // The noise analysis needs one sample per time: the pairs of repeated times (keep_all, evo's
-  // rule) count in the trajectory errors above, the first of each in the series analysed here.
-  Eigen::VectorXd unique_t = f.t;
-  Eigen::MatrixX3d unique_vo = f.vo, unique_error = f.error;
-  f.repeated_times_left_out = DropRepeatedTimes(unique_t, unique_vo, unique_error);
-  if (f.repeated_times_left_out > 0) {
-    f.notes.push_back(std::to_string(f.repeated_times_left_out) + " of the " + std::to_string(f.t.size()) +
-                      " pairs repeat the time of the pair before (duplicate_times: keep_all); they count in the ATE, "
-                      "RPE and rotation error, the first of each time in the noise analysis");
-  }
-  try {
-    f.timing = estimation::MeasureSampleTiming(unique_t);
-  } catch (const std::invalid_argument& e) {
-    throw LoggedFlightError(FlightLabel(flight) + ": the VO times of " + f.vo_path + ": " + e.what());
-  }
-  f.resampled = estimation::ShouldResample(f.timing, spec.resample, spec.resample_tolerance);
-  if (f.resampled) {
-    Eigen::MatrixXd both(unique_t.size(), 6);
-    both << unique_vo, unique_error;
-    const estimation::UniformSeries u = estimation::ResampleUniform(unique_t, both, f.timing.median_rate_hz);
-    f.rate_hz = u.rate_hz;
-    f.analysed_t = u.t;
-    f.analysed_vo = u.values.leftCols(3);
-    f.analysed_error = u.values.rightCols(3);
-    f.analysed_interpolated = u.interpolated;
-    f.trajectory.interpolated_fraction = u.InterpolatedFraction();
-  } else {
-    f.rate_hz = f.timing.mean_rate_hz;  // thesis eq. 1.3
-    f.analysed_t = unique_t;
-    f.analysed_vo = unique_vo;
-    f.analysed_error = unique_error;
-    f.analysed_interpolated.assign(static_cast<std::size_t>(unique_t.size()), false);
-    f.trajectory.interpolated_fraction = 0.0;
-  }
-  if (f.trajectory.interpolated_fraction > spec.max_interpolated_fraction) {
-    const auto interpolated = std::count(f.analysed_interpolated.begin(), f.analysed_interpolated.end(), true);
-    f.notes.push_back("warning: " + Number(std::round(1000.0 * f.trajectory.interpolated_fraction) / 10.0) + " % of the " +
-                      std::to_string(f.analysed_t.size()) + " analysed samples (" + std::to_string(interpolated) +
-                      ") are interpolated between VO samples, not logged ones (resampled at " + Number(f.rate_hz) +
-                      " Hz across intervals up to " + Number(f.timing.largest_interval) +
-                      " s): the Allan variance at short τ is that of the resampler's straight lines; "
-                      "ingest.max_interpolated_fraction is " + Number(spec.max_interpolated_fraction));
-  }
+  FormAnalysedSeries(spec, FlightLabel(flight), f);
   return f;
 }
 

@@ -135,6 +135,12 @@ struct IngestedFlight {
 // Steps 1–5 for one flight of the manifest. Throws LoggedFlightError naming the flight and file.
 IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flight);
 
+// Step 5 alone, on the pairs f.t, f.vo, f.error already formed: the repeated times left out,
+// the timing measured, the resampling and the analysed_* series, with their notes — so that
+// vodoe check analyses a simulated error on a logged flight's pairs as the logged one was.
+// Throws LoggedFlightError starting with `label`.
+void FormAnalysedSeries(const IngestSpec& spec, const std::string& label, IngestedFlight& f);
+
 // The run sheet of the manifest's flights (see above) and a Scenario carrying the manifest's
 // name, text, factors and analysis — what AnalyzeCampaigns and ResolveAnovaModel read.
 Design LoggedDesign(const Manifest& manifest);

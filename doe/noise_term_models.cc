@@ -1,13 +1,13 @@
 #include "doe/noise_term_models.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "doe/analysis_spec.h"
+#include "doe/fitted_scenario_text.h"
 #include "estimation/linear_model/factorial_data.h"
 #include "estimation/linear_model/model_terms.h"
 #include "sim/vo_error/noise_coefficients.h"
@@ -26,32 +26,6 @@ int CoefficientCount(estimation::NoiseModelKind model) {
     case estimation::NoiseModelKind::kAuto: return 5;
   }
   return 5;
-}
-
-std::string Number(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-// A YAML scalar that reads back as this exact text (double-quoted, escaped).
-std::string Quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string TauGridName(estimation::TauGrid grid) {
-  switch (grid) {
-    case estimation::TauGrid::kOctave: return "octave";
-    case estimation::TauGrid::kDecade: return "decade";
-    case estimation::TauGrid::kAll: return "all";
-    case estimation::TauGrid::kExplicit: break;
-  }
-  return "octave";
 }
 
 }  // namespace
@@ -160,19 +134,10 @@ std::string FittedScenarioYaml(const Manifest& manifest, const LoggedCampaign& c
        "# (ANOVA-driven terms, least squares in natural units";
   if (!models.split_factor.empty()) y << ", split by " << models.split_factor;
   y << "), so that `vodoe run` simulates campaigns with the same noise.\n";
-  y << "name: " << Quoted(manifest.name + "-fitted") << "\n";
-  y << "description: " << Quoted("noise-term models fitted by vodoe fit to the logged campaign " + manifest.name) << "\n";
+  y << "name: " << YamlQuoted(manifest.name + "-fitted") << "\n";
+  y << "description: " << YamlQuoted("noise-term models fitted by vodoe fit to the logged campaign " + manifest.name) << "\n";
   y << "seed: 1\n";
-  y << "factors:\n";
-  for (const Factor& f : manifest.factors) {
-    y << "  - {name: " << Quoted(f.name);
-    if (!f.unit.empty()) y << ", unit: " << Quoted(f.unit);
-    y << ", levels: [";
-    for (std::size_t i = 0; i < f.labels.size(); ++i) {
-      y << (i ? ", " : "") << (f.IsQuantitative() ? Number(f.values[i]) : Quoted(f.labels[i]));
-    }
-    y << "]" << (f.IsQuantitative() ? "" : ", kind: qualitative") << "}\n";
-  }
+  y << FactorsYaml(manifest);
   // Replicates: flights per cell of the full factorial (the largest count when unbalanced).
   std::map<int, int> per_cell;
   for (const DesignRun& run : design.runs) ++per_cell[run.design_point];
@@ -210,11 +175,11 @@ std::string FittedScenarioYaml(const Manifest& manifest, const LoggedCampaign& c
   }
   y << sep << (has("tav", true) ? "tav: tav" : "tav: \"\"");
   if (!models.split_factor.empty()) {
-    y << ", yaw_following: " << Quoted(models.split_factor) << ", yaw_following_on: " << Quoted(models.split_levels[1]);
+    y << ", yaw_following: " << YamlQuoted(models.split_factor) << ", yaw_following_on: " << YamlQuoted(models.split_levels[1]);
   } else {
     y << ", yaw_following: \"\"";
   }
-  y << "}\n  vo: {rate: " << Number(rate) << "}\n";
+  y << "}\n  vo: {rate: " << YamlNumber(rate) << "}\n";
   y << "error_model:\n  components: [noise]\n  noise:\n    source: models\n    non_positive_policy: thesis\n"
        "    models:\n";
   auto write_set = [&](const char* key, const sim::CoefficientModels& set) {
@@ -228,22 +193,16 @@ std::string FittedScenarioYaml(const Manifest& manifest, const LoggedCampaign& c
         const sim::LinearCoefficientModel& m = set[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)];
         if (!m.present) continue;
         y << "          " << kAxisNames[static_cast<std::size_t>(a)] << ": {terms: [";
-        for (std::size_t i = 0; i < m.terms.size(); ++i) y << (i ? ", " : "") << Quoted(m.terms[i]);
+        for (std::size_t i = 0; i < m.terms.size(); ++i) y << (i ? ", " : "") << YamlQuoted(m.terms[i]);
         y << "], coef: [";
-        for (std::size_t i = 0; i < m.coef.size(); ++i) y << (i ? ", " : "") << Number(m.coef[i]);
+        for (std::size_t i = 0; i < m.coef.size(); ++i) y << (i ? ", " : "") << YamlNumber(m.coef[i]);
         y << "]}\n";
       }
     }
   };
   write_set("without_yf", models.models.without_yf);
   if (!models.split_factor.empty()) write_set("with_yf", models.models.with_yf);
-  const AnalysisSpec& a = manifest.analysis;
-  y << "analysis:\n  noise_model: " << estimation::NoiseModelName(a.noise_model) << "\n  taus: " << TauGridName(a.taus)
-    << "\n  estimator: " << (a.estimator == estimation::AllanEstimator::kNonOverlapping ? "non_overlapping" : "overlapping")
-    << "\n  ident: {method: " << estimation::ToString(a.ident.method) << ", order: " << a.ident.order
-    << ", block_rows: " << a.ident.block_rows << ", feedthrough: " << (a.ident.feedthrough ? "true" : "false")
-    << "}\n  anova: {model: " << AnovaModelChoiceName(a.anova.model) << ", sstype: " << a.anova.sstype
-    << ", alpha: " << Number(a.anova.alpha) << "}\n";
+  y << AnalysisYaml(manifest.analysis);
   return y.str();
 }
 

@@ -166,7 +166,12 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   }
   const YamlReader root(root_node, "", source);
   root.AllowKeys({"name", "description", "seed", "factors", "design", "flight", "error_model",
-                  "analysis", "studies", "limits", "sweep"});
+                  "analysis", "studies", "limits", "sweep", "provenance"});
+  // provenance: what a written scenario was made from (vodoe fit: the logs, the model, its fit),
+  // free-form for the reader; it travels with the scenario text into every results file.
+  if (root.Has("provenance") && !root_node["provenance"].IsMap()) {
+    root.Fail("provenance", "expected a mapping (what the scenario was made from)");
+  }
   Scenario s;
   s.source = source;
   s.text = text;

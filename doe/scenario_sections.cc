@@ -367,12 +367,65 @@ void ParseStateSpace(const YamlReader& r, ErrorModelSection& e) {
   if (r.Has("innovation_covariance")) m.innovation_covariance = Matrix3(r, "innovation_covariance");
 }
 
+// A list of positive numbers under `key` of r.
+std::vector<double> PositiveList(const YamlReader& r, const std::string& key) {
+  if (!r.Has(key)) r.Fail("", "the key '" + key + "' is required");
+  const std::vector<double> v = r.List<double>(key);
+  if (v.empty()) r.Fail(key, "expected a list of numbers");
+  return v;
+}
+
+void ParseSpectral(const YamlReader& r, ErrorModelSection& e) {
+  r.AllowKeys({"cells"});
+  const auto cells = r.Sequence("cells");
+  if (cells.empty()) r.Fail("cells", "the spectral model needs a list of cells (vodoe fit writes them)");
+  for (const YamlReader& c : cells) {
+    c.AllowKeys({"levels", "frequencies", "psd", "flight_to_flight", "logged"});
+    SpectralCell cell;
+    if (c.Has("levels")) {
+      const YamlReader levels = c.Child("levels");
+      for (const auto& item : levels.Node()) {
+        const std::string name = item.first.as<std::string>();
+        if (!item.second.IsScalar()) levels.Fail(name, "expected the level of factor '" + name + "'");
+        cell.levels[name] = item.second.Scalar();
+      }
+    }
+    cell.model.frequencies = PositiveList(c, "frequencies");
+    const YamlReader psd = c.Child("psd");
+    psd.AllowKeys({"x", "y", "z"});
+    for (int a = 0; a < 3; ++a) cell.model.psd[static_cast<std::size_t>(a)] = PositiveList(psd, sim::kAxisNames[static_cast<std::size_t>(a)]);
+    if (c.Has("flight_to_flight")) {
+      const YamlReader v = c.Child("flight_to_flight");
+      v.AllowKeys({"frequencies", "sd", "dof"});
+      Read(v, "dof", cell.model.variation_dof);
+      cell.model.variation_frequencies = PositiveList(v, "frequencies");
+      const YamlReader sd = v.Child("sd");
+      sd.AllowKeys({"x", "y", "z"});
+      for (int a = 0; a < 3; ++a) {
+        cell.model.variation_sd[static_cast<std::size_t>(a)] = sd.List<double>(sim::kAxisNames[static_cast<std::size_t>(a)]);
+      }
+    }
+    Check(c, [&] { cell.model.Validate(); });
+    if (c.Has("logged")) {
+      const YamlReader logged = c.Child("logged");
+      logged.AllowKeys({"flights", "duration", "rate"});
+      Read(logged, "flights", cell.logged_flights);
+      Read(logged, "duration", cell.logged_duration);
+      Read(logged, "rate", cell.logged_rate);
+    }
+    for (const SpectralCell& other : e.spectral_cells) {
+      if (other.levels == cell.levels) c.Fail("levels", "two cells of the spectral model have the same levels");
+    }
+    e.spectral_cells.push_back(std::move(cell));
+  }
+}
+
 void ParseErrorModel(const YamlReader& r, ErrorModelSection& e) {
-  r.AllowKeys({"components", "noise", "state_space", "physical"});
+  r.AllowKeys({"components", "noise", "state_space", "spectral", "physical"});
   if (r.Has("components")) {
     const std::vector<std::string> parts = r.List<std::string>("components");
-    if (parts.empty()) r.Fail("components", "expected at least one of noise, state_space, physical");
-    e.use_noise = e.use_state_space = e.use_physical = false;
+    if (parts.empty()) r.Fail("components", "expected at least one of noise, state_space, spectral, physical");
+    e.use_noise = e.use_state_space = e.use_physical = e.use_spectral = false;
     for (const auto& p : parts) {
       if (p == "noise") {
         e.use_noise = true;
@@ -380,10 +433,16 @@ void ParseErrorModel(const YamlReader& r, ErrorModelSection& e) {
         e.use_state_space = true;
       } else if (p == "physical") {
         e.use_physical = true;
+      } else if (p == "spectral") {
+        e.use_spectral = true;
       } else {
-        r.Fail("components", "unknown component '" + p + "'; expected noise, state_space or physical");
+        r.Fail("components", "unknown component '" + p + "'; expected noise, state_space, spectral or physical");
       }
     }
+  }
+  if (r.Has("spectral")) ParseSpectral(r.Child("spectral"), e);
+  if (e.use_spectral && e.spectral_cells.empty()) {
+    r.Fail("components", "the spectral component needs error_model.spectral with its cells");
   }
   if (r.Has("noise")) ParseNoise(r.Child("noise"), e);
   if (r.Has("state_space")) ParseStateSpace(r.Child("state_space"), e);

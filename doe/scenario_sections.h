@@ -10,8 +10,13 @@
 //     trajectory: {circle_radius: 1.0, laps: 2, hover_time: 3}
 //     vo: {rate: 15, jitter: 0}
 //   error_model:
-//     components: [noise]                 # any of noise, state_space, physical: their sum
+//     components: [noise]                 # any of noise, state_space, spectral, physical: their sum
 //     noise: {source: thesis, non_positive_policy: thesis}
+//     spectral:                           # the PSD model `vodoe fit` writes (sim/vo_error/spectral_error.h)
+//       cells:                            # one per logged condition; levels: the factors it applies to
+//         - {levels: {sequence: MH_04}, frequencies: [...], psd: {x: [...], y: [...], z: [...]},
+//            flight_to_flight: {frequencies: [0.01, 0.3, 7.4], sd: {x: [...], y: [...], z: [...]}},
+//            logged: {flights: 5, duration: 67.4, rate: 20}}
 //
 // Every key and its default is listed in scenarios/thesis.yaml. Without a `noise:` policy a
 // model that evaluates to a non-positive value is an error naming the cell.
@@ -24,6 +29,7 @@
 #include "sim/flight_simulator.h"
 #include "sim/vo_error/coefficient_model.h"
 #include "sim/vo_error/physical_error.h"
+#include "sim/vo_error/spectral_error.h"
 #include "sim/vo_error/state_space_error.h"
 
 namespace vodoe::doe {
@@ -48,10 +54,22 @@ struct CellNoiseCoefficients {
   sim::AxisNoiseCoefficients coefficients{};
 };
 
+// One cell of error_model.spectral: the factor levels it applies to (a run matches when every
+// factor named has the level given; no levels: every run) and its PSD model. `logged` is what it
+// was fitted to (flights, median duration in s, median rate in Hz), for the reader and vodoe check.
+struct SpectralCell {
+  std::map<std::string, std::string> levels;
+  sim::SpectralErrorModel model;
+  int logged_flights = 0;
+  double logged_duration = 0.0, logged_rate = 0.0;
+};
+
 struct ErrorModelSection {
   bool use_noise = true;
   bool use_state_space = false;
   bool use_physical = false;
+  bool use_spectral = false;
+  std::vector<SpectralCell> spectral_cells;
   enum class NoiseSource { kThesis, kModels, kCells };
   NoiseSource noise_source = NoiseSource::kThesis;
   sim::NoiseModelSet noise_models;  // thesis models unless `models:` is given

@@ -128,6 +128,7 @@ std::string Components(const sim::VoErrorParameters& e) {
   if (e.use_noise) s += "noise";
   if (e.use_state_space) s += std::string(s.empty() ? "" : ",") + "state_space";
   if (e.use_physical) s += std::string(s.empty() ? "" : ",") + "physical";
+  if (e.use_spectral) s += std::string(s.empty() ? "" : ",") + "spectral";
   return s;
 }
 

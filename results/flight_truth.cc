@@ -62,6 +62,7 @@ nlohmann::json FlightTruthJson(const std::vector<sim::FlightRecord>& flights, co
     if (e.use_noise) components.push_back("noise");
     if (e.use_state_space) components.push_back("state_space");
     if (e.use_physical) components.push_back("physical");
+    if (e.use_spectral) components.push_back("spectral");
     const doe::StateSpaceTruth t = doe::StateSpaceTruthOf(e);
     nlohmann::json ss = {{"used", t.present}, {"alone", t.alone}, {"generator_input", t.generator_input}};
     if (t.present) {

@@ -163,12 +163,16 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
       }
     }
     std::string quality = std::to_string(fitted) + " axis fits; " + std::to_string(misfits) +
-                          " where the model does not describe the data (reduced χ² above its 99.9 % point)";
+                          " where the model does not describe the data (reduced χ² above its 99.9 % point, or the curve outside an estimate's 99.9 % interval)";
     if (worst != nullptr) {
       const doe::AxisNoiseResult& x = worst->noise[static_cast<std::size_t>(worst_axis)];
       quality = "<strong>warning:</strong> " + Escape(quality) + "; worst: campaign " + std::to_string(worst->campaign) +
                 ", run " + std::to_string(worst->run) + ", axis " + doe::kAxisNames[static_cast<std::size_t>(worst_axis)] + ": " +
-                Escape(estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold));
+                Escape(x.reduced_chi2 > x.misfit_threshold
+                           ? estimation::NoiseFitWarning(x.model, x.reduced_chi2, x.misfit_threshold)
+                           : estimation::NoiseModelName(x.model) +
+                                 " leaves the pointwise 99.9 % envelope of the data (the fitted curve is outside an "
+                                 "estimate's interval at some τ)");
     } else {
       quality = Escape(quality);
     }
@@ -179,6 +183,40 @@ void ProvenanceSection(std::ostringstream& h, const doe::CampaignResults& r) {
       quality += "; models chosen by AICc: " + Escape(choice);
     }
     row("noise-term fits", quality);
+    // Smooth errors (issue 21): the local log-log slope of the Allan deviation over the first
+    // octaves of τ, median over the fitted axes. White noise falls with slope −½; a VIO estimate
+    // smoothed by its filter rises (+½ … +1), which N, K, Gauss–Markov and R do not describe.
+    std::vector<double> slopes;
+    double tau_low = 0.0, tau_high = 0.0;
+    int n_bound = 0;
+    for (const auto& f : r.flights) {
+      for (const doe::AxisNoiseResult& x : f.noise) {
+        if (x.tau.size() < 3 || !(x.adev[0] > 0.0) || !(x.adev[2] > 0.0)) continue;
+        slopes.push_back(std::log(x.adev[2] / x.adev[0]) / std::log(x.tau[2] / x.tau[0]));
+        tau_low = x.tau[0];
+        tau_high = x.tau[2];
+        n_bound += (x.at_bound & estimation::kBoundN) != 0 ? 1 : 0;
+      }
+    }
+    if (!slopes.empty()) {
+      std::sort(slopes.begin(), slopes.end());
+      const double slope = slopes[slopes.size() / 2];
+      char text[512];
+      if (slope > 0.0) {
+        std::snprintf(text, sizeof text,
+                      "smooth: the Allan deviation rises with slope %+.2f at τ %.3g–%.3g s (median over %zu axes; white "
+                      "noise falls with slope −½), as a filtered estimate's error does; N is at its bound on %d of them. "
+                      "The noise terms cannot follow such an error: vodoe fit's spectral model can, and vodoe check "
+                      "measures how well",
+                      slope, tau_low, tau_high, slopes.size(), n_bound);
+      } else {
+        std::snprintf(text, sizeof text,
+                      "not smooth: the Allan deviation falls with slope %+.2f at τ %.3g–%.3g s (median over %zu axes; "
+                      "white noise: −½)",
+                      slope, tau_low, tau_high, slopes.size());
+      }
+      row("error at short τ", Escape(text));
+    }
   }
   const std::string sstype = SumOfSquaresLabel(r);
   row("ANOVA model", Escape(r.anova_model.empty() ? "2way" : r.anova_model) +

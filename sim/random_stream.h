@@ -41,6 +41,7 @@ enum class StreamId : std::uint32_t {
   kTimestampJitter = 5, // VO timestamp jitter
   kPhysicalError = 6,   // the physically-motivated VO error model (sim/vo_error/physical_error.h)
   kGyroNoise = 7,       // rate-gyro noise seen by the flight controller
+  kSpectralError = 8,   // the spectral VO error model (sim/vo_error/spectral_error.h)
   kUser = 100,          // first id free for extensions
 };
 

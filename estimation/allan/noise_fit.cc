@@ -400,6 +400,28 @@ NoiseFit Describe(const Problem& base, NoiseModelKind model, const WeightedFit& 
   }
   out.misfit_threshold = out.dof > 0 ? point / out.dof : kNaN;
   out.misfit = out.dof > 0 && std::isfinite(point) && out.chi2 > point;
+  // The pointwise envelope: at each τ, ν σ̂²/σ²(τ) ~ χ²_ν under the fitted curve (ν the estimate's
+  // own EDF); the curve is a misfit where some τ lies outside the two-sided 1 − α/n interval
+  // (Bonferroni over the n points). It reads the data's EDF only, so an extra term cannot loosen
+  // it — the χ² test above weighs with the fitted model's covariance, which a rate ramp inflates
+  // (reduced χ² of 30 passed for an nkgmr curve 8× off the data at long τ, issue 21).
+  double worst_p = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double ratio = model_values[i] > 0.0 ? p.avar[i] / model_values[i] : kNaN;
+    double pv = 0.0;
+    if (std::isfinite(ratio)) {
+      const boost::math::chi_squared_distribution<double> law(p.edf[i]);
+      const double x = p.edf[i] * ratio;
+      pv = 2.0 * std::min(boost::math::cdf(law, x), boost::math::cdf(boost::math::complement(law, x)));
+    }
+    if (pv < worst_p) {
+      worst_p = pv;
+      out.worst_point_tau = p.tau[i];
+      out.worst_point_ratio = std::isfinite(ratio) && ratio > 0.0 ? std::sqrt(1.0 / ratio) : kNaN;
+    }
+  }
+  out.point_misfit = worst_p < options.misfit_probability / static_cast<double>(n);
+  out.misfit = out.misfit || out.point_misfit;
   out.effective_points = covariance.size() > 0 ? EffectiveCount(covariance) : static_cast<double>(n);
   out.aicc = QuasiAicc(out.chi2, std::max(1.0, static_cast<double>(n) / out.effective_points), ParameterCount(model),
                        static_cast<double>(n));
@@ -490,8 +512,21 @@ std::string NoiseFitWarning(NoiseModelKind model, double reduced_chi2, double th
   return text;
 }
 
+std::string NoiseFitWarning(NoiseModelKind model, double reduced_chi2, double threshold, bool point_misfit,
+                            double worst_ratio, double worst_tau) {
+  std::string chi2 = NoiseFitWarning(model, reduced_chi2, threshold);
+  if (!point_misfit) return chi2;
+  char text[200];
+  std::snprintf(text, sizeof text, "%s: the fitted curve is %.3g× the data at tau %.3g s, outside its 99.9 %% interval",
+                chi2.empty() ? (NoiseModelName(model) + " does not describe the data").c_str() : chi2.c_str(),
+                worst_ratio, worst_tau);
+  return text;
+}
+
 std::string NoiseFitWarning(const NoiseFit& fit) {
-  return fit.misfit ? NoiseFitWarning(fit.model, fit.reduced_chi2, fit.misfit_threshold) : "";
+  return fit.misfit ? NoiseFitWarning(fit.model, fit.reduced_chi2, fit.misfit_threshold, fit.point_misfit,
+                                      fit.worst_point_ratio, fit.worst_point_tau)
+                    : "";
 }
 
 NoiseFit FitNoiseModel(const std::vector<double>& tau, const std::vector<double>& avar,

@@ -30,7 +30,11 @@
 // Satterthwaite's scaled g·χ²_h with the exact mean tr(PΣ̃) and variance 2tr((PΣ̃)²)
 // (Σ̃ = W^{1/2} C W^{1/2}, P the residual projection of the weighted fit; independent τ give
 // g = 1, h = dof). The fit is a misfit (`misfit`, the one-line warning of the tools) when chi2
-// exceeds the 99.9 % point of that distribution: `misfit_threshold` is that point divided by
+// exceeds the 99.9 % point of that distribution, or when the fitted curve leaves the pointwise
+// envelope of the data: at some τ, ν σ̂²/σ²(τ) outside the two-sided 1 − 0.001/n interval of
+// χ²_ν (ν the estimate's EDF, Bonferroni over the n τ) — a test against the data alone that no
+// extra term loosens, where the χ² test weighs with the fitted model's covariance (a rate ramp's
+// inflates it: an nkgmr curve 8× off at long τ passed with reduced χ² 30, issue 21). `misfit_threshold` is that point divided by
 // dof, on the scale of reduced_chi2. Why 99.9 %: a campaign fits thousands of axes, and a 1 %
 // or 5 % level would flag tens of correctly modelled flights; the estimates at long τ have few
 // degrees of freedom and heavier tails than the Gaussian approximation, which costs a further
@@ -128,7 +132,11 @@ struct NoiseFit {
   int dof = 0;                  // number of τ minus free parameters
   double reduced_chi2 = 0.0;    // chi2 / dof (NaN when dof ≤ 0)
   double misfit_threshold = 0.0;  // reduced χ² above which the model does not describe the data
-  bool misfit = false;          // reduced_chi2 > misfit_threshold
+  // The pointwise envelope (see the header): true when the fitted curve leaves some estimate's
+  // two-sided 99.9 %/n interval; worst_point_* the τ of the smallest p and σ_fit/σ̂ there.
+  bool point_misfit = false;
+  double worst_point_tau = 0.0, worst_point_ratio = 0.0;
+  bool misfit = false;          // reduced_chi2 > misfit_threshold, or point_misfit
   double effective_points = 0.0;  // n_eff of the τ estimates (n when C is not known)
   double aicc = 0.0;
   std::vector<NoiseModelScore> candidates;  // kAuto: nk, nkgm, nkgmr in this order; else empty
@@ -142,6 +150,8 @@ struct NoiseFit {
 std::string NoiseFitWarning(const NoiseFit& fit);
 // The same from stored numbers (doe::AxisNoiseResult keeps these, not the NoiseFit).
 std::string NoiseFitWarning(NoiseModelKind model, double reduced_chi2, double threshold);
+std::string NoiseFitWarning(NoiseModelKind model, double reduced_chi2, double threshold, bool point_misfit,
+                            double worst_ratio, double worst_tau);
 
 // Fits `avar` (at `tau`, each with `edf` degrees of freedom). Throws std::invalid_argument when
 // the sizes differ, fewer τ than parameters are given, or a value is not positive and finite.

@@ -91,7 +91,7 @@ TEST(FitCli, RecoversTheGeneratingModelsFromSimulatedLogsAndWritesARunnableScena
     }
   }
   testing::WriteFile(dir + "/manifest.yaml", manifest);
-  const auto fit = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/fitted.yaml --split yf --select 'p<0.01' --format json");
+  const auto fit = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/fitted.yaml --generator terms --split yf --select 'p<0.01' --format json");
   ASSERT_EQ(fit.status, 0) << fit.err;
   const nlohmann::json j = nlohmann::json::parse(fit.out);
   ASSERT_EQ(j["split"], "yf");
@@ -128,7 +128,7 @@ TEST(FitCli, RecoversTheGeneratingModelsFromSimulatedLogsAndWritesARunnableScena
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/run/results.h5"));
 
-  const auto bad = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/x.yaml --split speed");
+  const auto bad = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/x.yaml --generator terms --split speed");
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("The split factor 'speed' is not a factor of the campaign"), std::string::npos) << bad.err;
 }
