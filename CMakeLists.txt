@@ -11,6 +11,9 @@ option(VODOE_WITH_MPI "Build the MPI campaign runner (vodoe run across ranks)" O
 option(VODOE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VODOE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VODOE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# An install() rule that names no COMPONENT belongs to the tool's Debian package (vodoe); the
+# library's rules say COMPONENT dev (vodoe-dev). cmake/install.cmake has the packaging.
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -37,18 +40,11 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# Double-precision Bullet, see DESIGN.md "Platform notes": the config's BULLET_LIBRARIES names a
-# BulletInverseDynamics-float64 that Debian does not ship, so the libraries are linked by name.
+# Double-precision Bullet and Random123 (header-only): cmake/vodoe_imported_targets.cmake makes
+# vodoe::bullet and vodoe::random123 of them, for this build and for the installed package alike.
 find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
-add_library(vodoe_bullet INTERFACE)
-target_include_directories(vodoe_bullet SYSTEM INTERFACE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
-target_compile_definitions(vodoe_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
-target_link_directories(vodoe_bullet INTERFACE "${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS}")
-target_link_libraries(vodoe_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
-# Random123 is header-only (librandom123-dev).
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
-add_library(vodoe_random123 INTERFACE)
-target_include_directories(vodoe_random123 SYSTEM INTERFACE "${RANDOM123_INCLUDE_DIR}")
+include(cmake/vodoe_imported_targets.cmake)
 if(VODOE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
@@ -59,12 +55,14 @@ endif()
 function(vodoe_add_module name dir)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc")
   add_library(${name} STATIC ${sources})
-  target_include_directories(${name} PUBLIC "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}/generated")
+  # Installed, the same paths are relative to include/vodoe (cmake/install.cmake).
+  target_include_directories(${name} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>"
+                             "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>")
   target_link_libraries(${name} ${ARGN})
 endfunction()
 
 vodoe_add_module(vodoe_estimation estimation PUBLIC Eigen3::Eigen Boost::headers PRIVATE OpenMP::OpenMP_CXX)
-vodoe_add_module(vodoe_sim sim PUBLIC Eigen3::Eigen vodoe_random123 vodoe_bullet Boost::headers PRIVATE OpenMP::OpenMP_CXX)
+vodoe_add_module(vodoe_sim sim PUBLIC Eigen3::Eigen vodoe::random123 vodoe::bullet Boost::headers PRIVATE OpenMP::OpenMP_CXX)
 vodoe_add_module(vodoe_doe doe PUBLIC vodoe_sim vodoe_estimation PRIVATE yaml-cpp OpenMP::OpenMP_CXX)
 add_subdirectory(scenarios)
 target_link_libraries(vodoe_doe PUBLIC vodoe_scenarios)

@@ -13,4 +13,4 @@ add_custom_command(
   COMMENT "Embedding scenario files"
   VERBATIM)
 add_library(vodoe_scenarios STATIC "${generated}")
-target_include_directories(vodoe_scenarios PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(vodoe_scenarios PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
