@@ -56,8 +56,11 @@ if [ -z "$installed" ]; then
 else
   prefix=$installed
 fi
-package_dir=$(dirname "$(find "$prefix"/lib* "$prefix"/share -path '*/cmake/vodoe/vodoeConfig.cmake' 2>/dev/null | head -1)")
-[ -f "$package_dir/vodoeConfig.cmake" ] || fail "no vodoeConfig.cmake below $prefix"
+package_dir=
+for d in "$prefix"/lib/cmake/vodoe "$prefix"/lib/*/cmake/vodoe "$prefix"/lib64/cmake/vodoe "$prefix"/share/cmake/vodoe; do
+  if [ -f "$d/vodoeConfig.cmake" ]; then package_dir=$d; break; fi
+done
+[ -n "$package_dir" ] || fail "no vodoeConfig.cmake in $prefix/lib/cmake/vodoe (nor lib/*/, lib64/, share/)"
 
 # configure SOURCE BUILD: against the prefix only. No package registry (a build tree could have
 # registered itself there); CMAKE_PREFIX_PATH is searched before the system's folders.
