@@ -87,8 +87,9 @@ install(FILES "${PROJECT_BINARY_DIR}/vodoeConfig.cmake" "${PROJECT_BINARY_DIR}/v
 set(CPACK_PACKAGE_NAME "vodoe")
 set(CPACK_PACKAGE_VENDOR "vodoe")
 set(CPACK_PACKAGE_CONTACT "vodoe maintainers <vodoe@localhost>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "Monte Carlo and design-of-experiments framework for visual-odometry errors")
+# Each package's Description is its component's: the first line is the synopsis. No
+# CPACK_PACKAGE_DESCRIPTION_SUMMARY, which CPack would put above both as one shared synopsis.
+set(VODOE_PACKAGE_SUMMARY "Monte Carlo and design-of-experiments framework for visual-odometry errors")
 set(CPACK_PACKAGE_DESCRIPTION
     "vodoe simulates quadrotor flights with visual-odometry errors from fitted noise models, runs
 factorial campaigns of them and analyses each flight and campaign: Allan variances and noise-term
@@ -103,7 +104,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION "science")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)     # Depends from the libraries the tool links (dpkg-shlibdeps)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME "vodoe")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "gnuplot-nox | gnuplot")  # merged with the shlibdeps
-set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}
+set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${VODOE_PACKAGE_SUMMARY}
 ${CPACK_PACKAGE_DESCRIPTION}")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME "vodoe-dev")
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION "libdevel")
@@ -112,7 +113,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_SECTION "libdevel")
 # the compiler (g++ pulls libgomp's development files).
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "libeigen3-dev (>= 3.4), libboost-dev (>= 1.74), libhdf5-dev, libbullet-dev, libyaml-cpp-dev, librandom123-dev, nlohmann-json3-dev (>= 3)")
-set(CPACK_COMPONENT_DEV_DESCRIPTION "vodoe as a C++ library: headers, static libraries, CMake package
+set(CPACK_COMPONENT_DEV_DESCRIPTION "vodoe's C++ library: headers, static libraries and CMake package
 The estimation, simulation, design-of-experiments and results modules of vodoe as static
 libraries with their headers and a CMake package: find_package(vodoe) gives the targets
 vodoe::estimation, vodoe::sim, vodoe::doe, vodoe::results and vodoe::vodoe.")
