@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -14,6 +15,9 @@
 #include <boost/math/distributions/non_central_f.hpp>
 
 #include "doe/campaign_runner.h"
+#include "doe/null_source_checks.h"
+#include "doe/yaml_reader.h"
+#include "estimation/linear_model/response_transform.h"
 #include "estimation/linear_model/anova.h"
 #include "estimation/linear_model/factorial_data.h"
 #include "estimation/linear_model/model_terms.h"
@@ -151,6 +155,7 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
     const double v = ResponseValue(f, noise_model, index);
     if (std::isfinite(v)) {
       values[c].push_back(v);
+      if (v <= 0.0) ++r.pilot_non_positive;
     } else {
       ++r.pilot_missing;
     }
@@ -163,6 +168,8 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
     }
   }
   r.cell_means.assign(cells, kNaN);
+  r.cell_variances.assign(cells, kNaN);
+  r.cell_counts.assign(cells, 0);
   inverse_n.assign(cells, kNaN);
   double pooled = 0.0, df = 0.0, smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   for (std::size_t c = 0; c < cells; ++c) {
@@ -179,11 +186,13 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
     double ss = 0.0;
     for (double x : v) ss += (x - mean) * (x - mean);
     r.cell_means[c] = mean;
+    r.cell_counts[c] = static_cast<int>(v.size());
     inverse_n[c] = 1.0 / static_cast<double>(v.size());
     pooled += ss;
     df += static_cast<double>(v.size()) - 1.0;
     if (v.size() >= 2) {
       const double var = ss / (static_cast<double>(v.size()) - 1.0);
+      r.cell_variances[c] = var;
       smallest = std::min(smallest, var);
       largest = std::max(largest, var);
     }
@@ -199,6 +208,90 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
   }
   if (r.truth_known) r.true_values = truth;
   return r;
+}
+
+// For every null source (TrueEffect::kNo) of response r at every replicate count: the F test's
+// rejection rate on the cell-centred campaigns of that count and the pilot's fitted-mean contrast
+// against the truth (doe/null_source_checks.h).
+void CheckNullSources(const Scenario& scenario, const std::vector<Design>& designs,
+                      const std::vector<std::vector<FlightResult>>& flights, const std::vector<ModelAt>& models,
+                      std::size_t response, ResponsePower& r, double alpha) {
+  bool any = false;
+  for (const SourcePower& sp : r.sources) any = any || sp.truth == TrueEffect::kNo;
+  if (!any || !r.error.empty()) return;
+  CellSummary cells{.means = r.cell_means, .variances = r.cell_variances, .counts = r.cell_counts,
+                    .true_values = r.true_values};
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const ModelAt& m = models[i];
+    if (!m.model) continue;
+    const Eigen::MatrixXd analysed = AnalysedResponseMatrix(scenario, designs[i], flights[i], response);
+    const std::vector<RejectionCount> centred = CellCentredRejections(*m.model, m.cell_of_run, analysed, alpha);
+    const auto& terms = m.model->TermNames();
+    for (SourcePower& sp : r.sources) {
+      PowerPoint& p = sp.points[i];
+      if (sp.truth != TrueEffect::kNo || !p.in_model) continue;
+      const auto t = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), sp.source) - terms.begin());
+      const FittedContrast artefact = FittedMeanContrast(*m.model, t, m.cell_of_run, cells);
+      p.null_check = DiagnoseNullSource(r.response + ": " + sp.source, p.analysed, p.rejected, centred[t], artefact, alpha);
+    }
+  }
+}
+
+// The campaigns of replicate count i in which a null source of some studied response is
+// significant, among those in which every studied response was analysed.
+RejectionCount AnyNullRejected(const PowerStudy& study, std::size_t i, const std::vector<CampaignAnova>& anova,
+                               const std::vector<std::size_t>& selected) {
+  RejectionCount count;
+  bool has_null = false;
+  for (const ResponsePower& r : study.responses) {
+    for (const SourcePower& sp : r.sources) has_null = has_null || (sp.truth == TrueEffect::kNo && sp.points[i].in_model);
+  }
+  if (!has_null) return count;
+  for (const CampaignAnova& ca : anova) {
+    bool all = true, rejected = false;
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      const ResponseAnova& ra = ca.responses[selected[s]];
+      if (!ra.ok) {
+        all = false;
+        break;
+      }
+      for (const SourcePower& sp : study.responses[s].sources) {
+        if (sp.truth != TrueEffect::kNo) continue;
+        for (const estimation::AnovaRow& row : ra.sources) rejected = rejected || (row.name == sp.source && row.p < study.alpha);
+      }
+    }
+    if (!all) continue;
+    ++count.analysed;
+    count.rejected += rejected ? 1 : 0;
+  }
+  return count;
+}
+
+// analysis.anova.transform log or boxcox on a response that has values ≤ 0 (a noise term the fit
+// holds at its bound 0) cannot be applied: every campaign with such a value would go unanalysed
+// and its power read as 0. Refused with one line naming the key, the response and the share.
+void RefuseInapplicableTransform(const Scenario& scenario, const std::vector<ResponsePower>& responses) {
+  const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
+  if (transform == estimation::ResponseTransform::kNone) return;
+  for (const ResponsePower& r : responses) {
+    if (r.pilot_non_positive == 0) continue;
+    std::string where = scenario.source;
+    try {
+      const YAML::Node node = ParseYaml(scenario.text, scenario.source)["analysis"]["anova"]["transform"];
+      if (node.IsDefined()) {
+        where += ":" + std::to_string(node.Mark().line + 1) + ":" + std::to_string(node.Mark().column + 1);
+      }
+    } catch (const std::exception&) {
+    }
+    char share[32];
+    std::snprintf(share, sizeof share, "%.1f", 100.0 * r.pilot_non_positive / std::max(1, r.pilot_values));
+    throw std::invalid_argument(
+        where + ": analysis.anova.transform: " + estimation::ResponseTransformName(transform) + " cannot be applied to " +
+        r.response + ": " + std::to_string(r.pilot_non_positive) + " of its " + std::to_string(r.pilot_values) +
+        " simulated values (" + share + " %) are 0 or below (a fitted term at its bound 0), so every campaign holding one " +
+        "would go unanalysed; use transform: none (or analysis.anova.test: permutation) for this study, or leave " +
+        r.response + " out of the responses.");
+  }
 }
 
 // The indices (into ResponseNames) of the responses to study.
@@ -378,6 +471,8 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
                                             noise_responses, inverse_n[s]));
   }
 
+  RefuseInapplicableTransform(scenario, study.responses);
+
   // The models of the listed replicate counts, and the Monte Carlo ANOVAs.
   std::vector<ModelAt> models;
   std::vector<std::vector<CampaignAnova>> anova;
@@ -466,7 +561,9 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
       for (const PowerPoint& p : sp.points) mc.push_back(p.mc_power);
       sp.mc_needed = SmallestReplicates(reps, mc, options.target);
     }
+    CheckNullSources(scenario, designs, flights, models, j, r, study.alpha);
   }
+  for (std::size_t i = 0; i < reps.size(); ++i) study.any_null.push_back(AnyNullRejected(study, i, anova[i], selected));
 
   // The analytic needed replicates: r = 1, 2, … up to the search limit, stopping once every
   // source of every response has reached the target (both variants) or the limit is reached.

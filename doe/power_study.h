@@ -63,6 +63,7 @@
 
 #include "doe/campaign_result.h"
 #include "doe/design.h"
+#include "doe/null_source_checks.h"
 #include "doe/scenario.h"
 #include "doe/study_spec.h"
 
@@ -84,6 +85,10 @@ struct PowerPoint {
   double df1 = 0.0, df2 = 0.0;
   double lambda = 0.0, power = 0.0;
   double lambda_true = 0.0, power_true = 0.0;  // NaN when the truth is unknown
+  // For a source without a true effect (TrueEffect::kNo): what its rejection rate means — the
+  // test's calibration on cell-centred data against the estimator's artefact in the fitted
+  // means (doe/null_source_checks.h); computed = false otherwise.
+  NullSourceCheck null_check;
 };
 
 struct SourcePower {
@@ -104,11 +109,14 @@ struct ResponsePower {
   bool truth_known = false;
   // The pilot (the r_max flights): finite values used and missing ones.
   int pilot_values = 0, pilot_missing = 0;
+  int pilot_non_positive = 0;          // finite values ≤ 0 (a fitted term at its bound)
   double sigma2 = 0.0;                 // pooled within-cell variance
   double sigma2_df = 0.0;
   double cell_variance_ratio = 0.0;    // largest / smallest within-cell variance
   double lambda_error = 0.0;           // SS_E(cell means)/σ² of the r_max design: lack of fit
   std::vector<double> cell_means;      // per design point of the r_max design
+  std::vector<double> cell_variances;  // within-cell variance per design point (NaN below 2 values)
+  std::vector<int> cell_counts;        // finite values per design point
   std::vector<double> true_values;     // per design point; empty when the truth is unknown
   std::vector<SourcePower> sources;    // union of the sources of every r's model, in model order
   std::string error;                   // non-empty: the pilot could not estimate σ² (why)
@@ -125,6 +133,10 @@ struct PowerStudy {
   int pilot_replicates = 0;            // r of the pilot
   std::size_t flights = 0;             // flights simulated
   std::vector<ResponsePower> responses;
+  // Per replicate count: the campaigns in which at least one null source (TrueEffect::kNo) of
+  // any studied response is significant, among those where every studied response was analysed
+  // — the chance that a campaign of that design reports a spurious effect.
+  std::vector<RejectionCount> any_null;
 };
 
 // The scenario's design with `replicates` per cell (a design blocked by replicate, blocks =
