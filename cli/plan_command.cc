@@ -12,8 +12,9 @@
 // JSON: {"scenario","seed","alpha","target","campaigns","flights_flown","seconds","verdict",
 //  "chosen" (the verdict's candidate name, null when none reaches the target),"candidates":[
 //  {"name","flights","flight_minutes","replicates","anova_model","group","reaches_target",
-//   "worst_source","worst_power","sources":[{"response","source","named","truth","true_share","power","mc_se",
-//   "mc_low","mc_high","analysed","rejected","analytic_power","analytic_power_true","note"}],
+//   "worst_source","worst_power","any_null_significant":{"analysed","rejected","rate","low","high"},
+//   "sources":[{"response","source","named","truth","true_share","power","mc_se",
+//   "mc_low","mc_high","analysed","rejected","analytic_power","analytic_power_true","note","null_check"}],
 //   "terms":[{"response","flights","bias","rmse","rel_bias","rel_rmse"}]}],"paths":{…}};
 // unknown numbers are null; truth is "yes", "no" or "unknown".
 #include <chrono>
@@ -28,6 +29,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/null_check_json.h"
 #include "cli/options.h"
 #include "cli/output_checks.h"
 #include "cli/progress_line.h"
@@ -92,7 +94,8 @@ nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, 
                          {"truth", doe::TrueEffectName(s.truth)}, {"true_share", Number(s.true_share)}, {"power", Number(s.mc_power)}, {"mc_se", Number(s.mc_se)},
                          {"mc_low", Number(s.mc_low)}, {"mc_high", Number(s.mc_high)}, {"analysed", s.analysed},
                          {"rejected", s.rejected}, {"analytic_power", Number(s.analytic_power)},
-                         {"analytic_power_true", Number(s.analytic_power_true)}, {"note", s.note}});
+                         {"analytic_power_true", Number(s.analytic_power_true)}, {"note", s.note},
+                         {"null_check", NullCheckJson(s.null_check)}});
     }
     for (const doe::PlanTermResult& t : c.terms) {
       terms.push_back({{"response", t.response}, {"flights", t.flights}, {"bias", Number(t.bias)}, {"rmse", Number(t.rmse)},
@@ -101,7 +104,11 @@ nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, 
     candidates.push_back({{"name", c.name}, {"flights", c.flights}, {"flight_minutes", Number(c.flight_minutes)},
                           {"replicates", c.replicates}, {"anova_model", c.anova_model}, {"group", c.group},
                           {"reaches_target", c.reaches_target}, {"worst_source", c.worst_source},
-                          {"worst_power", Number(c.worst_power)}, {"sources", sources}, {"terms", terms}});
+                          {"worst_power", Number(c.worst_power)},
+                          {"any_null_significant", {{"analysed", c.any_null.analysed}, {"rejected", c.any_null.rejected},
+                                                    {"rate", Number(c.any_null_rate)}, {"low", Number(c.any_null_low)},
+                                                    {"high", Number(c.any_null_high)}}},
+                          {"sources", sources}, {"terms", terms}});
   }
   j["candidates"] = candidates;
   return j;
@@ -110,7 +117,8 @@ nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, 
 std::string PlanCsv(const doe::PlanStudy& plan) {
   std::ostringstream out;
   out << "candidate,flights,flight_minutes,response,source,named,truth,power,mc_se,mc_low,mc_high,analysed,rejected,"
-         "analytic_power,analytic_power_true,bias,rmse,rel_bias,rel_rmse\n";
+         "analytic_power,analytic_power_true,bias,rmse,rel_bias,rel_rmse"
+      << NullCheckCsvHeader() << "\n";
   for (const doe::PlanCandidateResult& c : plan.candidates) {
     for (const doe::PlanSourceResult& s : c.sources) {
       const doe::PlanTermResult* term = nullptr;
@@ -123,7 +131,7 @@ std::string PlanCsv(const doe::PlanStudy& plan) {
           << "," << Csv(s.mc_se) << "," << Csv(s.mc_low) << "," << Csv(s.mc_high) << "," << s.analysed << ","
           << s.rejected << "," << Csv(s.analytic_power) << "," << Csv(s.analytic_power_true) << ","
           << Csv(term ? term->bias : nan) << "," << Csv(term ? term->rmse : nan) << "," << Csv(term ? term->rel_bias : nan)
-          << "," << Csv(term ? term->rel_rmse : nan) << "\n";
+          << "," << Csv(term ? term->rel_rmse : nan) << NullCheckCsv(s.null_check) << "\n";
     }
   }
   return out.str();
@@ -220,6 +228,15 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
     out << std::setw(static_cast<int>(width) + 2) << (c.name + (static_cast<int>(i) == plan.chosen ? " *" : ""))
         << std::setw(9) << c.flights << std::setw(9) << Fixed(c.flight_minutes, 1) << named.str()
         << (null.tellp() > 0 ? "; type-I: " + null.str() : std::string()) << "\n";
+    if (std::isfinite(c.any_null_rate)) {
+      out << std::setw(static_cast<int>(width) + 20) << "" << "P(at least one null source significant) "
+          << Fixed(c.any_null_rate, 2) << " [" << Fixed(c.any_null_low, 2) << "," << Fixed(c.any_null_high, 2) << "]\n";
+    }
+    for (const doe::PlanSourceResult& s : c.sources) {
+      if (s.null_check.computed && s.null_check.flagged) {
+        out << std::setw(static_cast<int>(width) + 20) << "" << "flag: " << s.null_check.explanation << "\n";
+      }
+    }
     for (const doe::PlanTermResult& t : c.terms) {
       out << std::setw(static_cast<int>(width) + 20) << "" << t.response << " fit: rel. bias " << Fixed(t.rel_bias, 3)
           << ", rel. RMSE " << Fixed(t.rel_rmse, 3) << " (" << t.flights << " flights)\n";

@@ -17,8 +17,13 @@
 //  "cell_means":[…],"true_values":[…]},"sources":[{"source","true_effect","true_ss_share",
 //  "needed":{"mc","analytic","analytic_true"},"points":[{"replicates","in_model","note","df1",
 //  "df2","analysed","rejected","mc_power","mc_low","mc_high","lambda","power","lambda_true",
-//  "power_true"}]}]}],"paths":{"csv","json","figure"}}; unknown numbers are null; a needed count
+//  "power_true","null_check"}]}]}],"any_null_significant":[{"replicates","analysed","rejected",
+//  "rate","low","high"}],"paths":{"csv","json","figure"}}; unknown numbers are null; a needed count
 // of 0 means the target is not reached (within the list, or up to r = 64 analytically).
+// null_check (null unless the source has no true effect): {"flagged","cause","calibration":
+//  {"analysed","rejected","rate","low","high"},"artefact":{"df","contrast","true_contrast","se","z",
+//  "p"},"explanation"} — doe/null_source_checks.h: the rejection rate on cell-centred data (the
+//  test's calibration) and the fitted-mean contrast against the truth (the estimator's artefact).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,6 +38,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/null_check_json.h"
 #include "cli/options.h"
 #include "cli/output_checks.h"
 #include "cli/threads_option.h"
@@ -100,6 +106,18 @@ std::string Dat(double x) { return std::isfinite(x) ? Csv(x) : "NaN"; }
 
 std::string Needed(int r) { return r > 0 ? std::to_string(r) : ">"; }
 
+nlohmann::ordered_json AnyNullJson(const doe::PowerStudy& study) {
+  nlohmann::ordered_json any = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < study.any_null.size(); ++i) {
+    const doe::RejectionCount& c = study.any_null[i];
+    const doe::Interval w = doe::WilsonInterval(c.rejected, c.analysed);
+    any.push_back({{"replicates", study.replicates[i]}, {"analysed", c.analysed}, {"rejected", c.rejected},
+                   {"rate", Number(c.analysed ? static_cast<double>(c.rejected) / c.analysed : std::nan(""))},
+                   {"low", Number(w.low)}, {"high", Number(w.high)}});
+  }
+  return any;
+}
+
 nlohmann::ordered_json StudyJson(const doe::PowerStudy& study, std::uint64_t seed, double seconds) {
   nlohmann::ordered_json j;
   j["scenario"] = study.scenario;
@@ -126,7 +144,8 @@ nlohmann::ordered_json StudyJson(const doe::PowerStudy& study, std::uint64_t see
                           {"df1", Number(p.df1)}, {"df2", Number(p.df2)}, {"analysed", p.analysed},
                           {"rejected", p.rejected}, {"mc_power", Number(p.mc_power)}, {"mc_low", Number(p.mc_low)},
                           {"mc_high", Number(p.mc_high)}, {"lambda", Number(p.lambda)}, {"power", Number(p.power)},
-                          {"lambda_true", Number(p.lambda_true)}, {"power_true", Number(p.power_true)}});
+                          {"lambda_true", Number(p.lambda_true)}, {"power_true", Number(p.power_true)},
+                          {"null_check", NullCheckJson(p.null_check)}});
       }
       sources.push_back({{"source", s.source},
                          {"true_effect", doe::TrueEffectName(s.truth)},
@@ -143,6 +162,7 @@ nlohmann::ordered_json StudyJson(const doe::PowerStudy& study, std::uint64_t see
                          {"sources", sources}});
   }
   j["responses"] = responses;
+  j["any_null_significant"] = AnyNullJson(study);
   return j;
 }
 
@@ -150,7 +170,8 @@ void WriteCsv(const doe::PowerStudy& study, const std::string& path) {
   {
     std::ostringstream out;
     out << "response,source,true_effect,true_ss_share,replicates,model,df1,df2,analysed,rejected,mc_power,mc_low,"
-           "mc_high,lambda,power,lambda_true,power_true,mc_needed,analytic_needed,analytic_true_needed,note\n";
+           "mc_high,lambda,power,lambda_true,power_true,mc_needed,analytic_needed,analytic_true_needed,note"
+        << NullCheckCsvHeader() << "\n";
     for (const doe::ResponsePower& r : study.responses) {
       for (const doe::SourcePower& s : r.sources) {
         for (std::size_t i = 0; i < s.points.size(); ++i) {
@@ -160,7 +181,8 @@ void WriteCsv(const doe::PowerStudy& study, const std::string& path) {
               << Csv(p.df2) << "," << p.analysed << "," << p.rejected << "," << Csv(p.mc_power) << ","
               << Csv(p.mc_low) << "," << Csv(p.mc_high) << "," << Csv(p.lambda) << "," << Csv(p.power) << ","
               << Csv(p.lambda_true) << "," << Csv(p.power_true) << "," << s.mc_needed << "," << s.analytic_needed
-              << "," << s.analytic_true_needed << "," << CsvText(p.note.empty() ? r.error : p.note) << "\n";
+              << "," << s.analytic_true_needed << "," << CsvText(p.note.empty() ? r.error : p.note)
+              << NullCheckCsv(p.null_check) << "\n";
         }
       }
     }
@@ -357,6 +379,13 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
       out << Needed(s.mc_needed) << "/" << Needed(s.analytic_needed) << "/"
           << (r.true_values.empty() ? std::string("-") : Needed(s.analytic_true_needed)) << "\n";
     }
+    for (const doe::SourcePower& s : r.sources) {
+      for (const doe::PowerPoint& p : s.points) {
+        if (p.null_check.computed && p.null_check.flagged) {
+          out << "  flag r=" << p.replicates << ": " << p.null_check.explanation << "\n";
+        }
+      }
+    }
     if (r.error.empty()) {
       out << "  " << r.response << " pilot: sigma^2 " << std::setprecision(4) << r.sigma2 << " (" << r.sigma2_df
           << " df), cell variance ratio " << Fixed(r.cell_variance_ratio, 1) << ", lack of fit lambda_E "
@@ -364,6 +393,15 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
           << "\n";
     }
   }
+  out << "\nP(at least one null source significant in a campaign):";
+  for (std::size_t i = 0; i < study.any_null.size(); ++i) {
+    const doe::RejectionCount& c = study.any_null[i];
+    const doe::Interval w = doe::WilsonInterval(c.rejected, c.analysed);
+    out << " r=" << study.replicates[i] << " "
+        << (c.analysed ? Fixed(static_cast<double>(c.rejected) / c.analysed, 2) + " [" + Fixed(w.low, 2) + "," + Fixed(w.high, 2) + "]"
+                       : std::string("-"));
+  }
+  out << "\n";
   out << "\nwrote " << csv_path << ", " << json_path;
   if (figure_error.empty()) {
     out << " and " << png_path << "\n";

@@ -259,7 +259,8 @@ NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int 
     default:
       c.explanation = head + "unexplained — " + calibration + " and the fitted means show no artefact (|z| " +
                       Number("%.1f", std::abs(artefact.z)) + "); with many null sources one interval in twenty "
-                      "excludes alpha by chance.";
+                      "excludes alpha by chance" +
+                      (c.rate_high < alpha ? ", and a rate below alpha costs power but invents no effect." : ".");
       break;
   }
   return c;

@@ -135,6 +135,23 @@ std::string Percent(double p) {
 
 }  // namespace
 
+std::string SpuriousRisk(const PlanCandidateResult& c, double alpha) {
+  std::string flagged;
+  for (const PlanSourceResult& s : c.sources) {
+    if (!s.null_check.computed || !s.null_check.flagged) continue;
+    flagged += std::string(flagged.empty() ? "" : ", ") + s.response + ": " + s.source + " " + Percent(s.mc_power) + " (" +
+               NullSourceCauseName(s.null_check.cause) + ")";
+  }
+  std::string out;
+  if (std::isfinite(c.any_null_rate)) {
+    out = " Its spurious-effect risk: P(at least one null source significant) = " + Percent(c.any_null_rate) + " [" +
+          Percent(c.any_null_low) + ", " + Percent(c.any_null_high) + "]";
+    out += flagged.empty() ? "; every null source is rejected within Monte Carlo error of alpha " + Percent(alpha) + "."
+                           : "; null sources rejected more (or less) often than alpha " + Percent(alpha) + ": " + flagged + ".";
+  }
+  return out;
+}
+
 std::vector<PlanCandidateSpec> DefaultPlanCandidates(const Scenario& scenario) {
   const YAML::Node base = BaseTree(scenario);
   std::vector<PlanCandidateSpec> out;
@@ -329,6 +346,7 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
           r.analytic_power = p.power;
           r.analytic_power_true = p.power_true;
           r.note = p.note.empty() ? rp.error : p.note;
+          r.null_check = p.null_check;
           if (!p.in_model) continue;
           r.true_share = sp.true_ss_share;
           r.named = spec.sources.empty() ? IsDefaultNamed(sp)
@@ -344,6 +362,11 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
         out.sources.insert(out.sources.end(), null.begin(), null.end());
         if (rp.index < noise_responses) out.terms.push_back(TermError(flown, s.analysis.noise_model, rp.index, rp.response));
       }
+      out.any_null = study.any_null[point];
+      const Interval spurious = WilsonInterval(out.any_null.rejected, out.any_null.analysed);
+      out.any_null_rate = out.any_null.analysed ? static_cast<double>(out.any_null.rejected) / out.any_null.analysed : kNaN;
+      out.any_null_low = spurious.low;
+      out.any_null_high = spurious.high;
       // Whether every named source with a true effect reaches the target.
       out.worst_power = kNaN;
       bool any = false;
@@ -391,7 +414,8 @@ void DecidePlan(PlanStudy& plan) {
     std::snprintf(minutes, sizeof minutes, "%.1f", c.flight_minutes);
     plan.verdict = "Fly '" + c.name + "': the cheapest candidate (" + std::to_string(c.flights) + " flights, " + minutes +
                    " flight minutes) whose Monte Carlo power reaches " + Percent(plan.target) +
-                   " for every named source (the weakest, " + c.worst_source + ", has " + Percent(c.worst_power) + ").";
+                   " for every named source (the weakest, " + c.worst_source + ", has " + Percent(c.worst_power) + ")." +
+                   SpuriousRisk(c, plan.alpha);
     return;
   }
   // None reaches it: the candidate whose weakest named source comes closest.
@@ -409,7 +433,7 @@ void DecidePlan(PlanStudy& plan) {
   const PlanCandidateResult& c = plan.candidates[static_cast<std::size_t>(closest)];
   plan.verdict = "No candidate reaches " + Percent(plan.target) + " for every named source; the closest is '" + c.name +
                  "', where " + c.worst_source + " has power " + Percent(c.worst_power) + ", short by " +
-                 Percent(plan.target - c.worst_power) + ".";
+                 Percent(plan.target - c.worst_power) + "." + SpuriousRisk(c, plan.alpha);
 }
 
 }  // namespace vodoe::doe

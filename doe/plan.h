@@ -6,7 +6,9 @@
 // of the named fitted terms, the flying cost (flights, and flight minutes from the simulated
 // durations), and a verdict: the cheapest candidate whose Monte Carlo power reaches the target for
 // every named source, or, when none does, the one that comes closest and which source falls short
-// by how much.
+// by how much — and, for the chosen design, its spurious-effect risk: each null source's rejection
+// rate with what it means (a miscalibrated test or an estimator artefact, doe/null_source_checks.h)
+// and the probability that a campaign shows at least one significant null source.
 //
 //   studies:
 //     plan:
@@ -40,6 +42,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -89,6 +92,9 @@ struct PlanSourceResult {
   double analytic_power = 0.0;           // noncentral F from the candidate's pilot (NaN when none)
   double analytic_power_true = 0.0;      // with the true cell means (NaN when the truth is unknown)
   std::string note;
+  // A null source (truth kNo): whether its rejection rate is off alpha and why — the test's
+  // calibration or the estimator's artefact (doe/null_source_checks.h).
+  NullSourceCheck null_check;
 };
 
 struct PlanTermResult {
@@ -109,6 +115,11 @@ struct PlanCandidateResult {
   bool reaches_target = false;           // every named source with a true effect ≥ target (MC)
   double worst_power = 0.0;              // the smallest MC power of those sources (NaN if none)
   std::string worst_source;              // "response: source" of it
+  // The spurious-effect risk: the campaigns in which at least one null source of the named
+  // responses is significant (PowerStudy::any_null), its rate and Wilson 95 % interval (NaN if none).
+  RejectionCount any_null;
+  double any_null_rate = std::numeric_limits<double>::quiet_NaN();
+  double any_null_low = std::numeric_limits<double>::quiet_NaN(), any_null_high = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PlanStudy {
@@ -130,6 +141,11 @@ std::size_t PlanFlightCount(const PlanSpec& spec);
 // named source that is no candidate's ANOVA term.
 PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
                        const std::function<void(const FlightResult&)>& on_flight_done);
+
+// " Its spurious-effect risk: P(at least one null source significant) = 0.66 [0.56, 0.75]; null
+// sources rejected more (or less) often than alpha 0.05: N_x: tav 0.19 (estimator artefact), …"
+// — the sentence the verdict ends with; empty when the candidate has no null source.
+std::string SpuriousRisk(const PlanCandidateResult& candidate, double alpha);
 
 // The verdict of candidates whose results are filled in (reaches_target, worst_*): sets chosen
 // and verdict. Public for tests.

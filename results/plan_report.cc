@@ -114,6 +114,7 @@ td.text, th.text { text-align: left; }
 tr.chosen td { background: #e3f1e3; font-weight: bold; }
 p.verdict { font-size: 1.15em; background: #fff3cd; padding: 0.6em; }
 .missing { color: #a00; }
+p.flag { background: #fdecea; padding: 0.3em 0.6em; font-size: 0.9em; }
 img { max-width: 100%; border: 1px solid #ddd; }
 )css";
 
@@ -136,13 +137,14 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
     << ". Candidates that differ only in their replicates per cell share their flights.</p>\n"
     << "<h2>Candidates</h2>\n<table><tr><th class=\"text\">candidate</th><th>flights</th><th>flight minutes</th>"
     << "<th>replicates</th><th class=\"text\">ANOVA model</th><th class=\"text\">weakest named source</th><th>its power</th>"
-    << "<th class=\"text\">reaches the target</th></tr>\n";
+    << "<th class=\"text\">reaches the target</th><th>P(≥ 1 null source significant)</th></tr>\n";
   for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
     const doe::PlanCandidateResult& c = plan.candidates[i];
     h << "<tr" << (static_cast<int>(i) == plan.chosen ? " class=\"chosen\"" : "") << "><td class=\"text\">" << HtmlEscape(c.name)
       << "</td><td>" << c.flights << "</td><td>" << Num(c.flight_minutes) << "</td><td>" << c.replicates
       << "</td><td class=\"text\">" << c.anova_model << "</td><td class=\"text\">" << HtmlEscape(c.worst_source) << "</td><td>"
-      << Num(c.worst_power) << "</td><td class=\"text\">" << (c.reaches_target ? "yes" : "no") << "</td></tr>\n";
+      << Num(c.worst_power) << "</td><td class=\"text\">" << (c.reaches_target ? "yes" : "no") << "</td><td>"
+      << Num(c.any_null_rate, 2) << " [" << Num(c.any_null_low, 2) << ", " << Num(c.any_null_high, 2) << "]</td></tr>\n";
   }
   h << "</table>\n<h2>Power against cost</h2>\n";
   if (missing.empty()) {
@@ -151,18 +153,36 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
     h << "<p class=\"missing\">Not drawn: " << HtmlEscape(missing) << ".</p>\n";
   }
   h << "<p>Filled points with Wilson 95 % bars: the Monte Carlo power of each named source; open circles: the analytic "
-       "(noncentral F) power from the candidate's own flights; dashed: the target.</p>\n";
+       "(noncentral F) power from the candidate's own flights; dashed: the target.</p>\n"
+    << "<p>Null sources (no effect in the generator's truth): their Monte Carlo rejection rate is the type-I error. A rate "
+       "whose Wilson interval excludes alpha is flagged with its cause: <i>test miscalibrated</i> when the F test also "
+       "rejects too often (or too rarely) on cell-centred data, where every cell keeps its spread and loses its mean; "
+       "<i>estimator artefact</i> when the fitted cell means differ along the source although the true ones do not "
+       "(the artefact z: that contrast over its standard error) — a valid test then finds a difference of the estimator, "
+       "not an effect on the VO noise.</p>\n";
   for (const doe::PlanCandidateResult& c : plan.candidates) {
     h << "<h2>" << HtmlEscape(c.name) << "</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">source</th>"
       << "<th class=\"text\">role</th><th class=\"text\">true effect</th><th>MC power</th><th>± se</th><th>analytic</th>"
-      << "<th>analytic (true means)</th><th>campaigns</th></tr>\n";
+      << "<th>analytic (true means)</th><th>campaigns</th><th>cell-centred rate</th><th>artefact z</th>"
+      << "<th class=\"text\">what a rejection means</th></tr>\n";
     for (const doe::PlanSourceResult& s : c.sources) {
       h << "<tr><td class=\"text\">" << HtmlEscape(s.response) << "</td><td class=\"text\">" << HtmlEscape(s.source)
         << "</td><td class=\"text\">" << (s.named ? "named: power" : "null: type-I error") << "</td><td class=\"text\">"
         << doe::TrueEffectName(s.truth) << "</td><td>" << Num(s.mc_power) << "</td><td>" << Num(s.mc_se, 2) << "</td><td>"
-        << Num(s.analytic_power) << "</td><td>" << Num(s.analytic_power_true) << "</td><td>" << s.analysed << "</td></tr>\n";
+        << Num(s.analytic_power) << "</td><td>" << Num(s.analytic_power_true) << "</td><td>" << s.analysed << "</td>";
+      const doe::NullSourceCheck& n = s.null_check;
+      if (n.computed) {
+        h << "<td>" << Num(n.calibration, 2) << "</td><td>" << Num(n.artefact.z, 2) << "</td><td class=\"text\">"
+          << (n.flagged ? "<b>" + HtmlEscape(doe::NullSourceCauseName(n.cause)) + "</b>" : std::string("nominal")) << "</td>";
+      } else {
+        h << "<td></td><td></td><td></td>";
+      }
+      h << "</tr>\n";
     }
     h << "</table>\n";
+    for (const doe::PlanSourceResult& s : c.sources) {
+      if (s.null_check.computed && s.null_check.flagged) h << "<p class=\"flag\">" << HtmlEscape(s.null_check.explanation) << "</p>\n";
+    }
     if (!c.terms.empty()) {
       h << "<table><tr><th class=\"text\">fitted term</th><th>flights</th><th>bias</th><th>RMSE</th><th>rel. bias</th>"
            "<th>rel. RMSE</th></tr>\n";

@@ -69,6 +69,18 @@ TEST_F(PowerCli, WritesTheTableTheCsvTheJsonAndTheFigure) {
   EXPECT_EQ(height["points"][1]["analysed"], 2);
   EXPECT_GT(height["points"][1]["lambda_true"].get<double>(), 0.0);
   EXPECT_TRUE(j["responses"][2]["pilot"]["true_values"].empty());  // e_max: no truth
+  // What a null source's rate means: checked for tav (no true effect), not for height or e_max.
+  EXPECT_TRUE(height["points"][1]["null_check"].is_null());
+  const nlohmann::json& tav = j["responses"][0]["sources"][1]["points"][1]["null_check"];
+  ASSERT_TRUE(tav.is_object()) << tav;
+  EXPECT_EQ(tav["calibration"]["analysed"], 2);
+  EXPECT_TRUE(tav["artefact"]["z"].is_number()) << tav;
+  EXPECT_FALSE(tav["explanation"].get<std::string>().empty());
+  EXPECT_TRUE(j["responses"][2]["sources"][1]["points"][1]["null_check"].is_null());
+  ASSERT_EQ(j["any_null_significant"].size(), 2u);
+  EXPECT_EQ(j["any_null_significant"][1]["analysed"], 2);
+  EXPECT_NE(csv.find(",null_flagged,null_cause,calibration,"), std::string::npos);
+  EXPECT_NE(r.out.find("P(at least one null source significant in a campaign): r=1 "), std::string::npos) << r.out;
   if (!j["paths"]["figure"].is_null()) {
     EXPECT_GT(ReadWholeFile(dir_ + "/out/power_curves.png").size(), 1000u);
   }

@@ -149,6 +149,36 @@ TEST(Plan, VerdictIsTheCheapestCandidateReachingTheTargetElseTheClosest) {
                           "power 0.70, short by 0.10.");
 }
 
+TEST(Plan, TheVerdictStatesTheChosenDesignsSpuriousEffectRisk) {
+  PlanStudy plan;
+  plan.target = 0.8;
+  plan.candidates = {Candidate("a", 30, 0.9, true)};
+  PlanCandidateResult& c = plan.candidates[0];
+  c.any_null = {.analysed = 100, .rejected = 41};
+  c.any_null_rate = 0.41;
+  c.any_null_low = 0.32;
+  c.any_null_high = 0.51;
+  PlanSourceResult tav;
+  tav.response = "N_x";
+  tav.source = "tav";
+  tav.mc_power = 0.27;
+  tav.null_check.computed = true;
+  tav.null_check.flagged = true;
+  tav.null_check.cause = NullSourceCause::kArtefact;
+  PlanSourceResult cam = tav;
+  cam.source = "cam";
+  cam.mc_power = 0.05;
+  cam.null_check.flagged = false;
+  cam.null_check.cause = NullSourceCause::kNone;
+  c.sources = {tav, cam};
+  DecidePlan(plan);
+  EXPECT_NE(plan.verdict.find("Its spurious-effect risk: P(at least one null source significant) = 0.41 [0.32, 0.51]; "
+                              "null sources rejected more (or less) often than alpha 0.05: N_x: tav 0.27 (estimator artefact)."),
+            std::string::npos)
+      << plan.verdict;
+  EXPECT_EQ(plan.verdict.find("cam"), std::string::npos) << plan.verdict;  // within MC error: not listed
+}
+
 TEST(Plan, SyntheticScenarioNeedsTwoReplicatesAndThePlanSaysSo) {
   const Scenario s = LoadScenarioText(SyntheticPlanYaml(kReplicateCandidates), "synthetic.yaml");
   PlanSpec spec = ParsePlan(s);
