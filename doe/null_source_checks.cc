@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <limits>
 #include <stdexcept>
 
@@ -22,6 +24,18 @@ std::string Number(const char* format, double x) {
   char b[64];
   std::snprintf(b, sizeof b, format, x);
   return b;
+}
+
+// The generator's value of noise-term response `index` (ResponseNames order: terms outer, axes inner).
+double TrueResponseValue(const FlightResult& f, std::size_t index) {
+  const estimation::NoiseTerms& t = f.noise[index % kAxes].truth;
+  switch (index / kAxes) {
+    case 0: return t.n;
+    case 1: return t.k;
+    case 2: return t.t_b;
+    case 3: return t.q_b;
+    default: return t.r;
+  }
 }
 
 // The two-sided normal quantile z_{1−α/2}.
@@ -264,6 +278,67 @@ NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int 
       break;
   }
   return c;
+}
+
+std::vector<NullSourceCheck> CheckNullSourcesOfRun(const Scenario& scenario, const Design& design,
+                                                   const std::vector<FlightResult>& flights, std::size_t response,
+                                                   const std::vector<std::string>& sources,
+                                                   const std::vector<RejectionCount>& observed, double alpha) {
+  std::vector<NullSourceCheck> checks(sources.size());
+  const estimation::NoiseModelKind noise_model = scenario.analysis.noise_model;
+  const std::size_t noise_responses = ResponseNames(noise_model).size() - 5;
+  if (sources.empty() || response >= noise_responses || flights.empty()) return checks;
+  std::map<int, std::size_t> cell_index;
+  for (const DesignRun& run : design.runs) cell_index.emplace(run.design_point, 0);
+  std::size_t next = 0;
+  for (auto& [point, index] : cell_index) index = next++;
+  std::vector<std::size_t> cell_of_run;
+  for (const DesignRun& run : design.runs) cell_of_run.push_back(cell_index.at(run.design_point));
+  // The cells' fitted values and truth over every flight of the run.
+  const std::size_t cells = cell_index.size();
+  std::vector<double> sum(cells, 0.0), sum2(cells, 0.0);
+  CellSummary summary;
+  summary.counts.assign(cells, 0);
+  summary.true_values.assign(cells, kNaN);
+  for (const FlightResult& f : flights) {
+    const auto it = cell_index.find(f.design_point);
+    if (it == cell_index.end()) continue;
+    const AxisNoiseResult& axis = f.noise[response % kAxes];
+    if (!axis.truth_known) return checks;  // the truth is not the generator's coefficients alone
+    const double v = ResponseValue(f, noise_model, response);
+    if (!std::isfinite(v)) continue;
+    const std::size_t c = it->second;
+    sum[c] += v;
+    sum2[c] += v * v;
+    ++summary.counts[c];
+    if (std::isnan(summary.true_values[c])) summary.true_values[c] = TrueResponseValue(f, response);
+  }
+  summary.means.assign(cells, kNaN);
+  summary.variances.assign(cells, kNaN);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double n = summary.counts[c];
+    if (n < 1) return checks;
+    summary.means[c] = sum[c] / n;
+    if (n >= 2) summary.variances[c] = std::max(0.0, (sum2[c] - sum[c] * sum[c] / n) / (n - 1.0));
+  }
+  std::optional<estimation::AnovaModel> model;
+  try {
+    model.emplace(CampaignAnovaModel(scenario, design, ResolveAnovaModel(scenario, design)));
+  } catch (const std::invalid_argument&) {
+    return checks;  // the run's own ANOVAs failed the same way; nothing to explain
+  }
+  const Eigen::MatrixXd analysed = AnalysedResponseMatrix(scenario, design, flights, response);
+  const std::vector<RejectionCount> centred = CellCentredRejections(*model, cell_of_run, analysed, alpha);
+  const std::vector<std::string>& terms = model->TermNames();
+  const std::string name = ResponseNames(noise_model)[response];
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    const auto t = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), sources[k]) - terms.begin());
+    if (t >= terms.size()) continue;
+    const FittedContrast artefact = FittedMeanContrast(*model, t, cell_of_run, summary);
+    const RejectionCount seen = k < observed.size() ? observed[k] : RejectionCount{};
+    checks[k] = DiagnoseNullSource(name + ": " + sources[k], seen.analysed, seen.rejected, centred[t], artefact, alpha);
+  }
+  return checks;
 }
 
 }  // namespace vodoe::doe

@@ -105,4 +105,15 @@ struct NullSourceCheck {
 NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int rejected, const RejectionCount& centred,
                                    const FittedContrast& artefact, double alpha);
 
+// The checks of the null sources `sources` of response `response` (of ResponseNames) over the
+// complete campaigns of one campaign run — the report of `vodoe run`, a variant of `vodoe sweep`:
+// observed[k] the campaigns analysed and rejected for sources[k] (the run's own ANOVAs), the
+// calibration on the run's cell-centred campaigns with the run's ANOVA model, the artefact from
+// every flight of each cell against the generator's truth. One check per source; computed = false
+// for a source the model lacks or when the response's truth is not known in every flight.
+std::vector<NullSourceCheck> CheckNullSourcesOfRun(const Scenario& scenario, const Design& design,
+                                                   const std::vector<FlightResult>& flights, std::size_t response,
+                                                   const std::vector<std::string>& sources,
+                                                   const std::vector<RejectionCount>& observed, double alpha);
+
 }  // namespace vodoe::doe

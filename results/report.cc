@@ -307,7 +307,8 @@ void RejectionSection(std::ostringstream& h, const doe::CampaignResults& r, doub
          "</section>\n";
     return;
   }
-  const RejectionTable t = RejectionRates(r, alpha);
+  RejectionTable t = RejectionRates(r, alpha);
+  AddNullSourceChecks(r, t);
   h << "<p class=\"note\">Share of the " << r.anova.size() << " campaigns in which the source was significant (p &lt; "
     << Num(alpha) << "), with its 95 % Wilson interval. Green: the true coefficients depend on the source, so the "
        "share is the empirical power, against an effect that makes up η² of the true values' variation; red: they "
@@ -327,11 +328,27 @@ void RejectionSection(std::ostringstream& h, const doe::CampaignResults& r, doub
                                    Num(c.rejected.high, 2) + "]</small>";
       if (c.truth == TruthEffect::kActive) text += "<br><small>truth η² " + Num(100.0 * c.truth_share, 2) + " %</small>";
       if (c.not_analysed > 0) text += "<br><small>" + std::to_string(c.not_analysed) + " not analysed</small>";
+      if (c.null_check.computed && c.null_check.flagged) {
+        text += "<br><small><b>" + Escape(doe::NullSourceCauseName(c.null_check.cause)) + "</b></small>";
+      }
       h << Cell(text, cls);
     }
     h << "</tr>\n";
   }
-  h << "</table></section>\n";
+  h << "</table>\n";
+  // What a rejection of a flagged null source means, one sentence each.
+  std::string flagged;
+  for (const RejectionRate& c : t.cells) {
+    if (c.null_check.computed && c.null_check.flagged) flagged += "<li>" + Escape(c.null_check.explanation) + "</li>\n";
+  }
+  if (!flagged.empty()) {
+    h << "<p class=\"note\">Null sources whose type-I error's interval excludes α, and why: <i>test miscalibrated</i> "
+         "when the F test also rejects off α on cell-centred data (each cell keeps its spread, loses its mean); "
+         "<i>estimator artefact</i> when the fitted cell means differ along the source although the true ones do "
+         "not.</p>\n<ul class=\"flags\">\n"
+      << flagged << "</ul>\n";
+  }
+  h << "</section>\n";
 }
 
 void BiasSection(std::ostringstream& h, const doe::CampaignResults& r) {

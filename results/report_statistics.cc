@@ -1,6 +1,7 @@
 #include "results/report_statistics.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -10,6 +11,7 @@
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
+#include "doe/scenario.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/linear_model/anova.h"
 #include "estimation/linear_model/diagnostics.h"
@@ -424,6 +426,36 @@ RejectionTable RejectionRates(const doe::CampaignResults& results, double alpha,
     }
   }
   return table;
+}
+
+void AddNullSourceChecks(const doe::CampaignResults& results, RejectionTable& table, const doe::Scenario* scenario) {
+  std::optional<doe::Scenario> own;
+  for (std::size_t i = 0; i < table.responses.size(); ++i) {
+    std::vector<std::string> sources;
+    std::vector<doe::RejectionCount> observed;
+    std::vector<std::size_t> columns;
+    for (std::size_t s = 0; s < table.sources.size(); ++s) {
+      const RejectionRate& c = table.At(i, s);
+      if (c.truth != TruthEffect::kNull || c.rejected.trials == 0) continue;
+      sources.push_back(c.source);
+      observed.push_back({c.rejected.trials, c.rejected.successes});
+      columns.push_back(s);
+    }
+    if (sources.empty()) continue;
+    if (scenario == nullptr) {
+      if (!own) {
+        try {
+          own.emplace(doe::LoadScenarioText(results.scenario_text, results.scenario_name));
+        } catch (const std::exception&) {
+          return;  // a results file whose scenario no longer loads: the rates stand unexplained
+        }
+      }
+      scenario = &*own;
+    }
+    const std::vector<doe::NullSourceCheck> checks =
+        doe::CheckNullSourcesOfRun(*scenario, results.design, results.flights, i, sources, observed, table.alpha);
+    for (std::size_t k = 0; k < columns.size(); ++k) table.cells[i * table.sources.size() + columns[k]].null_check = checks[k];
+  }
 }
 
 // ---- Noise terms against the truth ---------------------------------------------------------

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "doe/campaign_result.h"
+#include "doe/null_source_checks.h"
 #include "estimation/allan/noise_terms.h"
 #include "estimation/linear_model/model_terms.h"
 
@@ -139,6 +140,9 @@ struct RejectionRate {
   // The source's share of the truth's variation, SS_source / SS_total of the true values (η²):
   // how large an effect the power is the power against. NaN when the truth is unknown.
   double truth_share = std::numeric_limits<double>::quiet_NaN();
+  // For a null source: what its rate means (doe/null_source_checks.h), filled by
+  // AddNullSourceChecks; computed = false otherwise.
+  doe::NullSourceCheck null_check;
 };
 
 struct RejectionTable {
@@ -152,6 +156,13 @@ struct RejectionTable {
 // Counts over results.anova (one entry per complete campaign). Throws std::invalid_argument for
 // alpha outside (0, 1).
 RejectionTable RejectionRates(const doe::CampaignResults& results, double alpha, double confidence = 0.95);
+
+// Fills RejectionRate::null_check of every null source of `table` (made by RejectionRates from
+// `results`): the F test on the run's cell-centred campaigns and the fitted-mean contrast against
+// the truth, from the run's scenario (its text in the results, or `scenario` when given, as a sweep
+// variant has it). Leaves the checks empty when the scenario cannot be read back.
+void AddNullSourceChecks(const doe::CampaignResults& results, RejectionTable& table,
+                         const doe::Scenario* scenario = nullptr);
 
 // The truth's effect for a noise-term response (kUnknown for the characteristics, or when some
 // flight of the first complete campaign lacks a known truth): the Type III sums of squares of

@@ -196,7 +196,8 @@ SweepSummary SummarizeSweep(const doe::Sweep& sweep, const std::vector<doe::Camp
       info.ident_failed += !f.ident.ok;
     }
     s.variants.push_back(info);
-    const RejectionTable table = RejectionRates(r, info.alpha);
+    RejectionTable table = RejectionRates(r, info.alpha);
+    AddNullSourceChecks(r, table, &variant.scenario);
     const std::map<int, std::array<double, 4>> model_truth = TrueCharacteristics(variant);
     for (std::size_t j = 0; j < table.responses.size(); ++j) {
       SweepRow base;
@@ -216,6 +217,11 @@ SweepSummary SummarizeSweep(const doe::Sweep& sweep, const std::vector<doe::Camp
         row.mc_se = cell.rejected.se;
         row.power_low = cell.rejected.low;
         row.power_high = cell.rejected.high;
+        if (cell.null_check.computed) {
+          row.null_cause = doe::NullSourceCauseName(cell.null_check.cause);
+          row.calibration = cell.null_check.calibration;
+          row.artefact_z = cell.null_check.artefact.z;
+        }
         s.rows.push_back(row);
         any = true;
       }
@@ -234,7 +240,7 @@ std::string SweepSummaryCsv(const SweepSummary& s) {
   out << "variant";
   for (const doe::SweepAxis& a : s.axes) out << "," << CsvText(a.label);
   out << ",response,source,truth,analysed,rejected,power,mc_se,power_low,power_high,flights,mean,sd,bias,rmse,"
-         "rel_bias,rel_rmse\n";
+         "rel_bias,rel_rmse,null_cause,calibration,artefact_z\n";
   for (const SweepRow& r : s.rows) {
     const SweepVariantInfo& v = s.variants[static_cast<std::size_t>(r.variant)];
     out << CsvText(v.name);
@@ -242,7 +248,8 @@ std::string SweepSummaryCsv(const SweepSummary& s) {
     out << "," << r.response << "," << CsvText(r.source) << "," << r.truth << "," << r.analysed << "," << r.rejected
         << "," << Csv(r.power) << "," << Csv(r.mc_se) << "," << Csv(r.power_low) << "," << Csv(r.power_high) << ","
         << r.flights << "," << Csv(r.mean) << "," << Csv(r.sd) << "," << Csv(r.bias) << "," << Csv(r.rmse) << ","
-        << Csv(r.rel_bias) << "," << Csv(r.rel_rmse) << "\n";
+        << Csv(r.rel_bias) << "," << Csv(r.rel_rmse) << "," << CsvText(r.null_cause) << "," << Csv(r.calibration) << ","
+        << Csv(r.artefact_z) << "\n";
   }
   return out.str();
 }
@@ -300,8 +307,8 @@ void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
     {
       Handle g = w.Group(f, "rows");
       std::vector<int> variant, analysed, rejected, flights;
-      std::vector<std::string> response, source, truth;
-      std::vector<double> power, mc_se, low, high, mean, sd, bias, rmse, rel_bias, rel_rmse;
+      std::vector<std::string> response, source, truth, null_cause;
+      std::vector<double> power, mc_se, low, high, mean, sd, bias, rmse, rel_bias, rel_rmse, calibration, artefact_z;
       for (const SweepRow& r : s.rows) {
         variant.push_back(r.variant);
         response.push_back(r.response);
@@ -320,6 +327,9 @@ void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
         rmse.push_back(r.rmse);
         rel_bias.push_back(r.rel_bias);
         rel_rmse.push_back(r.rel_rmse);
+        null_cause.push_back(r.null_cause);
+        calibration.push_back(r.calibration);
+        artefact_z.push_back(r.artefact_z);
       }
       const hsize_t n = s.rows.size();
       w.Ints(g.get(), "variant", variant);
@@ -339,6 +349,9 @@ void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
       w.Doubles(g.get(), "rmse", rmse);
       w.Doubles(g.get(), "rel_bias", rel_bias);
       w.Doubles(g.get(), "rel_rmse", rel_rmse);
+      w.Strings(g.get(), "null_cause", {n}, null_cause);
+      w.Doubles(g.get(), "calibration", calibration);
+      w.Doubles(g.get(), "artefact_z", artefact_z);
     }
     const std::string error = WriteHdf5Image(f, partial);
     if (!error.empty()) {

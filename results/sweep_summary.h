@@ -22,16 +22,18 @@
 // summary.csv: one row per variant × response × source (a response with no analysable ANOVA has
 // one row with an empty source), columns
 //   variant, <one per axis, its label>, response, source, truth, analysed, rejected, power, mc_se,
-//   power_low, power_high, flights, mean, sd, bias, rmse, rel_bias, rel_rmse
+//   power_low, power_high, flights, mean, sd, bias, rmse, rel_bias, rel_rmse, null_cause, calibration,
+//   artefact_z
 // numbers with 17 significant digits (they read back to the same doubles), unknown ones empty.
 // summary.h5: attrs format="vodoe-sweep-summary", version=1, scenario_name, zip (0/1), campaigns;
 //   /axes key, label (A strings); /variants name (V strings), values (V × A strings), seed (V
 //   uint64), alpha, flights, not_completed, ident_failed (V); /rows the CSV's columns, one dataset
-//   each (R): variant (int, 0-based), response, source, truth (strings), analysed, rejected,
+//   each (R): variant (int, 0-based), response, source, truth, null_cause (strings), analysed, rejected,
 //   flights (int), the rest float64 with NaN.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,13 @@ struct SweepRow {
   int flights = 0;            // flights with a finite value of the response
   double mean = 0.0, sd = 0.0;
   double bias = 0.0, rmse = 0.0, rel_bias = 0.0, rel_rmse = 0.0;  // NaN when the truth is unknown
+  // A null source (truth "null"): "none" when its rate is within Monte Carlo error of alpha, else
+  // the cause (doe::NullSourceCauseName); empty for other rows. calibration: its rejection rate on
+  // cell-centred data; artefact_z: the fitted-mean contrast against the truth over its SE (NaN
+  // where not computed). doe/null_source_checks.h.
+  std::string null_cause;
+  double calibration = std::numeric_limits<double>::quiet_NaN();
+  double artefact_z = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SweepVariantInfo {

@@ -114,8 +114,24 @@ TEST_F(SweepCli, WritesEveryVariantTheSummaryAndTheReportPage) {
   const results::CsvTable csv = results::CsvTable::Read(out + "/summary.csv");
   const std::vector<std::string> want = {"variant", "laps", "replicates", "response", "source", "truth", "analysed",
                                          "rejected", "power", "mc_se", "power_low", "power_high", "flights", "mean",
-                                         "sd", "bias", "rmse", "rel_bias", "rel_rmse"};
+                                         "sd", "bias", "rmse", "rel_bias", "rel_rmse", "null_cause", "calibration",
+                                         "artefact_z"};
   EXPECT_EQ(csv.Header(), want);
+  // A null source's row says what its rate means ("none" when within Monte Carlo error of alpha);
+  // other rows leave the cause empty.
+  {
+    const std::vector<std::string> cause = csv.Text("null_cause"), row_truth = csv.Text("truth");
+    bool any_null = false;
+    for (std::size_t i = 0; i < cause.size(); ++i) {
+      if (row_truth[i] == "null") {
+        any_null = true;
+        EXPECT_FALSE(cause[i].empty()) << "row " << i;
+      } else {
+        EXPECT_TRUE(cause[i].empty()) << "row " << i;
+      }
+    }
+    EXPECT_TRUE(any_null);
+  }
   const std::vector<std::string> variant = csv.Text("variant"), response = csv.Text("response"), source = csv.Text("source");
   const std::vector<std::string> truth = csv.Text("truth"), laps = csv.Text("laps");
   std::size_t expected_rows = 0, checked = 0;
