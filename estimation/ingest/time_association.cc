@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -73,33 +75,98 @@ Association Interpolate(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& moca
   return a;
 }
 
+// The unused MOCAP rows, as two "next unused" forests over the row indices (path halving):
+// Right(j) is the first unused row ≥ j (m if none), Left(j) the last unused row ≤ j (−1 if none).
+// Marking a row used links it to its neighbour, so each query costs near-constant time.
+class UnusedRows {
+ public:
+  explicit UnusedRows(Eigen::Index m) : right_(static_cast<std::size_t>(m) + 1), left_(static_cast<std::size_t>(m) + 1) {
+    for (std::size_t j = 0; j < right_.size(); ++j) right_[j] = left_[j] = static_cast<Eigen::Index>(j);
+  }
+  Eigen::Index Right(Eigen::Index j) { return Find(right_, j); }
+  // left_ is shifted by one so that "none" (−1) has a slot: left_[j + 1] stands for row j.
+  Eigen::Index Left(Eigen::Index j) { return Find(left_, j + 1) - 1; }
+  void Use(Eigen::Index j) {
+    right_[static_cast<std::size_t>(j)] = j + 1;
+    left_[static_cast<std::size_t>(j) + 1] = j;
+  }
+
+ private:
+  static Eigen::Index Find(std::vector<Eigen::Index>& parent, Eigen::Index j) {
+    while (parent[static_cast<std::size_t>(j)] != j) {
+      parent[static_cast<std::size_t>(j)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(j)])];
+      j = parent[static_cast<std::size_t>(j)];
+    }
+    return j;
+  }
+  std::vector<Eigen::Index> right_, left_;
+};
+
 Association Nearest(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& mocap_t, const Eigen::MatrixX3d& mocap,
                     const AssociationOptions& o, Association a) {
-  // Every candidate pair, as associate.py builds them (|difference| < max_difference, strict),
-  // found with a sliding window since both time lists increase; sorted as its tuples
-  // (difference, first-file time, second-file time) with MOCAP the first file, as in
-  // evaluate_ate.py (ground truth first).
-  std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> candidates;
-  const Eigen::Index m = mocap_t.size();
-  Eigen::Index first = 0;
-  for (Eigen::Index i = 0; i < vo_t.size(); ++i) {
+  // associate.py's rule: every candidate pair (|difference| < max_difference, strict), taken in
+  // the order of its tuples (difference, first-file time, second-file time) with MOCAP the first
+  // file, as in evaluate_ate.py (ground truth first), each sample used once. Listing every
+  // candidate costs memory in proportion to max_difference (2.4 GB at 1e9 s on 13 MB of logs),
+  // so the same greedy order is followed with one entry per VO sample instead: a heap of each
+  // unmatched VO sample's best candidate among the unused MOCAP rows. An entry whose MOCAP row
+  // was taken meanwhile is replaced by that sample's next best when it surfaces; since a
+  // sample's best can only get worse as rows are taken, the heap's top, once current, is the
+  // smallest candidate left — the pair associate.py takes next.
+  const Eigen::Index n = vo_t.size(), m = mocap_t.size();
+  const std::vector<double> mocap_times(mocap_t.data(), mocap_t.data() + m);
+  // The candidate test of the sliding window the full listing used: monotone in the MOCAP time on
+  // either side of t, so the nearest unused row on a side is the only one to try there.
+  auto candidate = [&](double t, Eigen::Index j) {
+    return !(mocap_t[j] <= t - o.max_difference) && mocap_t[j] < t + o.max_difference &&
+           std::abs(mocap_t[j] - t) < o.max_difference;
+  };
+  UnusedRows unused(m);
+  using Entry = std::tuple<double, Eigen::Index, Eigen::Index>;  // (difference, MOCAP row, VO row)
+  // The best candidate of VO row i among the unused MOCAP rows: the nearest unused time at or
+  // before t (the first row of that time: ties go to the smaller row) against the nearest after.
+  auto best = [&](Eigen::Index i, Entry& entry) {
     const double t = vo_t[i] + o.time_offset;
-    while (first < m && mocap_t[first] <= t - o.max_difference) ++first;
-    for (Eigen::Index j = first; j < m && mocap_t[j] < t + o.max_difference; ++j) {
-      const double d = std::abs(mocap_t[j] - t);
-      if (d < o.max_difference) candidates.emplace_back(d, j, i);
+    const auto after = static_cast<Eigen::Index>(std::upper_bound(mocap_times.begin(), mocap_times.end(), t) -
+                                                 mocap_times.begin());
+    bool found = false;
+    Eigen::Index before = unused.Left(after - 1);
+    if (before >= 0 && candidate(t, before)) {
+      const auto first_of_time = static_cast<Eigen::Index>(
+          std::lower_bound(mocap_times.begin(), mocap_times.end(), mocap_t[before]) - mocap_times.begin());
+      before = unused.Right(first_of_time);
+      entry = {std::abs(mocap_t[before] - t), before, i};
+      found = true;
     }
+    const Eigen::Index next = unused.Right(after);
+    if (next < m && candidate(t, next)) {
+      const Entry right{std::abs(mocap_t[next] - t), next, i};
+      if (!found || right < entry) entry = right;
+      found = true;
+    }
+    return found;
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Entry e;
+    if (best(i, e)) heap.push(e);
   }
-  std::sort(candidates.begin(), candidates.end());
-  std::vector<Eigen::Index> partner(static_cast<std::size_t>(vo_t.size()), -1);
+  std::vector<Eigen::Index> partner(static_cast<std::size_t>(n), -1);
   std::vector<bool> mocap_used(static_cast<std::size_t>(m), false);
-  for (const auto& [d, j, i] : candidates) {
-    if (partner[static_cast<std::size_t>(i)] >= 0 || mocap_used[static_cast<std::size_t>(j)]) continue;
+  while (!heap.empty()) {
+    const auto [d, j, i] = heap.top();
+    heap.pop();
+    if (mocap_used[static_cast<std::size_t>(j)]) {
+      Entry e;
+      if (best(i, e)) heap.push(e);
+      continue;
+    }
     partner[static_cast<std::size_t>(i)] = j;
     mocap_used[static_cast<std::size_t>(j)] = true;
+    unused.Use(j);
   }
   std::vector<Eigen::Index> kept_mocap;
-  for (Eigen::Index i = 0; i < vo_t.size(); ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     if (partner[static_cast<std::size_t>(i)] < 0) {
       ++a.dropped_unmatched;
       continue;
@@ -109,10 +176,10 @@ Association Nearest(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& mocap_t,
     a.mocap_row.push_back(partner[static_cast<std::size_t>(i)]);
     a.mocap_weight.push_back(0.0);
   }
-  const auto n = static_cast<Eigen::Index>(a.vo_index.size());
-  a.t.resize(n);
-  a.mocap.resize(n, 3);
-  for (Eigen::Index k = 0; k < n; ++k) {
+  const auto kept = static_cast<Eigen::Index>(a.vo_index.size());
+  a.t.resize(kept);
+  a.mocap.resize(kept, 3);
+  for (Eigen::Index k = 0; k < kept; ++k) {
     a.t[k] = vo_t[a.vo_index[static_cast<std::size_t>(k)]] + o.time_offset;
     a.mocap.row(k) = mocap.row(kept_mocap[static_cast<std::size_t>(k)]);
   }

@@ -4,9 +4,13 @@
 // MOCAP gap are dropped and counted; nearest association follows TUM associate.py (greedy,
 // strict max_difference, each sample used once); the timing check finds a dropped frame, and
 // resampling onto a uniform grid keeps samples that lie on it.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -133,6 +137,64 @@ TEST(TimeAssociation, NearestFollowsTumAssociateSemantics) {
   bool found = false;
   for (std::size_t k = 0; k < shifted.vo_index.size(); ++k) found = found || shifted.vo_index[k] == 2;
   EXPECT_TRUE(found);
+}
+
+// associate.py's rule as it is written: every candidate listed, sorted, taken greedily. The
+// association keeps one candidate per VO sample instead (issue 25, item 9); it must pick the
+// very same pairs, ties and repeated times included.
+std::vector<std::pair<Eigen::Index, Eigen::Index>> ListedNearest(const Eigen::VectorXd& vo_t, const Eigen::VectorXd& mocap_t,
+                                                                 double offset, double max_difference) {
+  std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> candidates;
+  for (Eigen::Index i = 0; i < vo_t.size(); ++i) {
+    const double t = vo_t[i] + offset;
+    for (Eigen::Index j = 0; j < mocap_t.size(); ++j) {
+      if (mocap_t[j] <= t - max_difference || !(mocap_t[j] < t + max_difference)) continue;
+      const double d = std::abs(mocap_t[j] - t);
+      if (d < max_difference) candidates.emplace_back(d, j, i);
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<Eigen::Index> partner(static_cast<std::size_t>(vo_t.size()), -1);
+  std::vector<bool> used(static_cast<std::size_t>(mocap_t.size()), false);
+  for (const auto& [d, j, i] : candidates) {
+    if (partner[static_cast<std::size_t>(i)] >= 0 || used[static_cast<std::size_t>(j)]) continue;
+    partner[static_cast<std::size_t>(i)] = j;
+    used[static_cast<std::size_t>(j)] = true;
+  }
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
+  for (Eigen::Index i = 0; i < vo_t.size(); ++i) {
+    if (partner[static_cast<std::size_t>(i)] >= 0) pairs.emplace_back(i, partner[static_cast<std::size_t>(i)]);
+  }
+  return pairs;
+}
+
+TEST(TimeAssociation, NearestPicksTheListedGreedyPairsWithoutListingThem) {
+  std::mt19937 rng(25);
+  for (int trial = 0; trial < 400; ++trial) {
+    // Times on a coarse grid (many exact ties in the difference, repeated times in both logs),
+    // VO as dense as or denser than MOCAP in some trials, tolerances from tiny to the whole log.
+    std::uniform_int_distribution<int> count(1, 60), tick(0, 3);
+    auto times = [&](int n) {
+      Eigen::VectorXd t(n);
+      double at = 0.0;
+      for (int k = 0; k < n; ++k) t[k] = at += 0.25 * tick(rng);
+      return t;
+    };
+    const Eigen::VectorXd vo_t = times(count(rng)), mocap_t = times(count(rng));
+    const double max_difference = std::vector<double>{0.1, 0.25, 0.3, 0.5, 1.0, 1e9}[trial % 6];
+    const double offset = std::vector<double>{0.0, 0.125, -0.5}[trial % 3];
+    const Eigen::MatrixX3d mocap = Circle(mocap_t, 1.0, 0.5);
+    const Association a = AssociateTimes(vo_t, mocap_t, mocap,
+                                         {.method = AssociationMethod::kNearest, .time_offset = offset,
+                                          .max_difference = max_difference, .allow_repeated_times = true});
+    const auto expected = ListedNearest(vo_t, mocap_t, offset, max_difference);
+    ASSERT_EQ(a.Kept(), static_cast<Eigen::Index>(expected.size())) << "trial " << trial;
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+      EXPECT_EQ(a.vo_index[k], expected[k].first) << "trial " << trial;
+      EXPECT_EQ(a.mocap_row[k], expected[k].second) << "trial " << trial;
+    }
+    EXPECT_EQ(a.dropped_unmatched, vo_t.size() - a.Kept());
+  }
 }
 
 TEST(TimeAssociation, BadInputNamesTheProblem) {
