@@ -29,6 +29,7 @@
 #include "doe/flight_setup.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
+#include "results/atomic_file.h"
 #include "results/flight_file.h"
 #include "results/flight_truth.h"
 #include "sim/flight_simulator.h"
@@ -71,15 +72,15 @@ nlohmann::json SummaryJson(const sim::FlightRecord& r, int campaign) {
 // One TUM trajectory file: t x y z qx qy qz qw per row, full precision.
 void WriteTum(const std::string& path, const Eigen::VectorXd& t, const Eigen::MatrixX3d& p,
               const Eigen::Matrix<double, Eigen::Dynamic, 4>& q_wxyz, const std::string& what) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("Cannot write the " + what + " log '" + path + "'; check the --tum directory.");
+  std::ostringstream out;
   out << "# " << what << " of a flight simulated by vodoe simulate: timestamp tx ty tz qx qy qz qw\n"
       << std::setprecision(17);
   for (Eigen::Index i = 0; i < t.size(); ++i) {
     out << t[i] << ' ' << p(i, 0) << ' ' << p(i, 1) << ' ' << p(i, 2) << ' ' << q_wxyz(i, 1) << ' ' << q_wxyz(i, 2) << ' '
         << q_wxyz(i, 3) << ' ' << q_wxyz(i, 0) << '\n';
   }
-  if (!out.flush()) throw std::runtime_error("Writing the " + what + " log '" + path + "' failed (disk full?).");
+  // Beside the log and renamed into place: a full disk keeps an earlier log, a planted link is refused.
+  results::WriteFileAtomically(path, out.str(), "the " + what + " log");
 }
 
 void WriteTumLogs(const std::string& dir, int run, int campaign, const sim::FlightRecord& r) {
@@ -173,8 +174,10 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   if (vm.count("out")) {
     const std::string path = vm["out"].as<std::string>();
     RefuseOutputOverInputs("--out", path, {{"scenario file", scenario.source}});
+    results::PreparePartialPath(path + ".partial");  // a planted link is refused before anything is flown
     if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
       RefuseOutputOverInputs("--out's truth file", results::TruthSidecarPath(path), {{"scenario file", scenario.source}});
+      results::PreparePartialPath(results::TruthSidecarPath(path) + ".partial");
     }
   }
   const doe::Design design = doe::BuildScenarioDesign(scenario);

@@ -24,6 +24,7 @@
 #include "doe/fractional_factorial.h"
 #include "results/atomic_file.h"
 #include "results/dataset_units.h"
+#include "results/hdf5_checksum.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -130,7 +131,9 @@ class Writer {
             const void* values) const {
     Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                  "Cannot write the campaign file '" + path_ + "': HDF5 could not create the shape of '" + name + "'.");
-    Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    Handle creation(ChecksummedDatasetCreation(file_type, dims), H5Pclose,
+                    "Cannot write the campaign file '" + path_ + "': HDF5 could not lay out '" + name + "'.");
+    Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, creation.get(), H5P_DEFAULT),
                H5Dclose, "Cannot write the campaign file '" + path_ + "': HDF5 could not create '" + name + "'.");
     Units(set.get());
     errno = 0;
@@ -345,9 +348,12 @@ class RowWriter {
     const std::string prefix = "Cannot write the campaign file '" + w_.path() + "': HDF5 could not ";
     Handle file_space(H5Screate_simple(static_cast<int>(full.size()), full.data(), nullptr), H5Sclose,
                       prefix + "create the shape of '" + name + "'.");
-    Handle set = first_ ? Handle(H5Dcreate2(parent, name.c_str(), file_type, file_space.get(), H5P_DEFAULT,
-                                            H5P_DEFAULT, H5P_DEFAULT),
-                                 H5Dclose, prefix + "create '" + name + "'.")
+    auto create = [&] {
+      Handle creation(ChecksummedDatasetCreation(file_type, full), H5Pclose, prefix + "lay out '" + name + "'.");
+      return Handle(H5Dcreate2(parent, name.c_str(), file_type, file_space.get(), H5P_DEFAULT, creation.get(), H5P_DEFAULT),
+                    H5Dclose, prefix + "create '" + name + "'.");
+    };
+    Handle set = first_ ? create()
                         : Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, prefix + "reopen '" + name + "'.");
     if (first_) w_.Units(set.get());
     Dims count = full;
@@ -1008,6 +1014,7 @@ class Reader {
     }
     if (Count(dims) != out_count) Fail("has '" + name + "' of shape " + DimsText(dims) + ", which does not fit.");
     if (out_count > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+      if (Hdf5ChecksumFailed()) Fail(ChecksumFailureText(name));
       Fail("cannot be read at '" + name + "' (truncated or damaged?).");
     }
   }
@@ -1775,7 +1782,9 @@ CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::Campa
     throw CampaignFileError("Cannot write the campaign file '" + path + "': " + e.what());
   }
   errno = 0;
-  const hid_t id = H5Fcreate(s.partial.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  const Handle access(ChecksummedFileAccess(), H5Pclose,
+                      "Cannot write the campaign file '" + path + "': HDF5 could not set up the file format.");
+  const hid_t id = H5Fcreate(s.partial.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, access.get());
   if (id < 0) {
     const int error = errno;
     throw CampaignFileError("Cannot write the campaign file '" + path + "': creating '" + s.partial + "' failed (" +

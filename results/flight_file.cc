@@ -12,6 +12,8 @@
 
 #include "doe/flight_analysis.h"
 #include "results/dataset_units.h"
+#include "results/atomic_file.h"
+#include "results/hdf5_checksum.h"
 #include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 
@@ -55,7 +57,9 @@ void WriteMatrix(hid_t parent, const std::string& name, const double* row_major,
   const hsize_t dims[2] = {rows, cols};
   const int rank = cols == 0 ? 1 : 2;
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create a dataspace for '" + name + "'");
-  Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle creation(ChecksummedDatasetCreation(H5T_IEEE_F64LE, std::vector<hsize_t>(dims, dims + rank)), H5Pclose,
+                  "lay out the dataset '" + name + "'");
+  Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, creation.get(), H5P_DEFAULT),
              H5Dclose, "create the dataset '" + name + "'");
   Units(set.get());
   if (rows > 0) Check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major), "write '" + name + "'");
@@ -284,6 +288,7 @@ void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecor
   // Written beside the target and renamed into place, so that a failure or a kill half-way
   // never leaves a truncated file where a good one stood.
   const std::string partial = path + ".partial";
+  PreparePartialPath(partial);  // a planted symbolic link there is refused, never followed
   try {
     if (csv) {
       WriteFlightCsv(partial, flights, info);
@@ -314,7 +319,10 @@ Hdf5Dataset ReadHdf5Dataset(const std::string& path, const std::string& dataset)
     n *= d;
   }
   out.values.resize(n);
-  if (n > 0) Check(H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()), "read '" + dataset + "'");
+  if (n > 0 && H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()) < 0) {
+    if (Hdf5ChecksumFailed()) throw std::runtime_error("The flight file '" + path + "' " + ChecksumFailureText(dataset));
+    Check(-1, "read '" + dataset + "'");
+  }
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "doe/flight_analysis.h"
+#include "results/atomic_file.h"
 #include "results/dataset_units.h"
 
 namespace vodoe::results {
@@ -122,10 +123,7 @@ std::string TruthSidecarPath(const std::string& csv_path) {
 void WriteFlightTruthSidecar(const std::string& csv_path, const std::vector<sim::FlightRecord>& flights,
                              const FlightFileInfo& info) {
   const std::string path = TruthSidecarPath(csv_path);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("Cannot open '" + path + "' for the flight truth; check that its directory exists.");
-  out << FlightTruthJson(flights, info).dump(1) << "\n";
-  if (!out.flush()) throw std::runtime_error("Writing the flight truth '" + path + "' failed (is the disk full?).");
+  WriteFileAtomically(path, FlightTruthJson(flights, info).dump(1) + "\n", "the flight truth");
 }
 
 }  // namespace vodoe::results

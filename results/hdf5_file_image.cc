@@ -8,10 +8,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "results/hdf5_checksum.h"
+
 namespace vodoe::results {
 
 hid_t CreateInMemoryHdf5() {
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  // HDF5 1.10's format, with checksummed metadata (results/hdf5_checksum.h).
+  const hid_t fapl = ChecksummedFileAccess();
   if (fapl < 0) return fapl;
   hid_t file = -1;
   if (H5Pset_fapl_core(fapl, std::size_t{4} << 20, /*backing_store=*/0) >= 0) {
@@ -31,8 +34,14 @@ std::string WriteHdf5Image(hid_t file, const std::string& path) {
   std::vector<char> image(static_cast<std::size_t>(size));
   if (H5Fget_file_image(file, image.data(), image.size()) != size) return "HDF5 could not give the file's image";
 
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return std::strerror(errno);
+  // Created afresh, never through a link: a symbolic link planted at `path` would otherwise have
+  // its target overwritten (the caller removes a partial file left by a killed run first).
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == EEXIST || error == ELOOP) return "it exists (a symbolic link?); vodoe creates it afresh";
+    return std::strerror(error);
+  }
   std::size_t done = 0;
   while (done < image.size()) {
     const ssize_t n = ::write(fd, image.data() + done, image.size() - done);

@@ -27,7 +27,8 @@ namespace vodoe::results {
 // negative id on failure, as H5Fcreate.
 hid_t CreateInMemoryHdf5();
 
-// Flushes the in-memory file `file` and writes its image to `path` (created or truncated,
+// Flushes the in-memory file `file` and writes its image to `path` (created with O_EXCL and
+// O_NOFOLLOW — the caller clears the way with PreparePartialPath, results/atomic_file.h —,
 // written, fsync'd and closed, every step checked); "" on success, else the system's reason
 // ("No space left on device") or what HDF5 could not do. On failure `path` may hold a part of
 // the image: the caller removes it.

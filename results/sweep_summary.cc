@@ -15,6 +15,7 @@
 #include "doe/flight_setup.h"
 #include "estimation/subspace/model_characteristics.h"
 #include "results/atomic_file.h"
+#include "results/hdf5_checksum.h"
 #include "results/hdf5_file_image.h"
 #include "results/hdf5_handle.h"
 #include "results/report_statistics.h"
@@ -123,7 +124,8 @@ class H5Out {
             const void* values) const {
     Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                  Why(std::string("shape '") + name + "'"));
-    Handle set(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+    Handle creation(ChecksummedDatasetCreation(file_type, dims), H5Pclose, Why(std::string("lay out '") + name + "'"));
+    Handle set(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, creation.get(), H5P_DEFAULT), H5Dclose,
                Why(std::string("create '") + name + "'"));
     hsize_t count = 1;
     for (hsize_t d : dims) count *= d;
@@ -253,6 +255,7 @@ void WriteSweepSummaryCsv(const std::string& path, const SweepSummary& summary) 
 
 void WriteSweepSummaryHdf5(const std::string& path, const SweepSummary& s) {
   const std::string partial = path + ".partial";
+  PreparePartialPath(partial);  // a planted symbolic link there is refused, never followed
   {
     const H5Out w(path);
     // Built in memory and written with one checked write (results/hdf5_file_image.h): a full disk

@@ -14,6 +14,7 @@
 #include "doe/identification_bias.h"
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
+#include "results/hdf5_checksum.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -99,16 +100,21 @@ std::vector<std::vector<std::string>> DimensionLabels(hid_t group, const Dims& d
 
 // The values of a dataset as cells, row-major; integers as integers, reals as reals, strings as
 // strings. Empty for any other type (compound, …), which the table leaves out.
-std::vector<ExportCell> ReadCells(hid_t set, std::size_t count, const std::string& path) {
+std::vector<ExportCell> ReadCells(hid_t set, std::size_t count, const std::string& path, const std::string& dataset) {
   Handle type(H5Dget_type(set), H5Tclose, "The campaign file '" + path + "' has a dataset of unreadable type.");
   std::vector<ExportCell> cells;
   cells.reserve(count);
-  const std::string damaged = "The campaign file '" + path + "' has a dataset under /flights that cannot be read.";
+  const std::string unreadable = "The campaign file '" + path + "' has a dataset '" + dataset + "' that cannot be read.";
+  // The reason of the H5Dread that just failed: a checksum that does not match, or damage.
+  auto damaged = [&] {
+    return CampaignFileError(Hdf5ChecksumFailed() ? "The campaign file '" + path + "' " + ChecksumFailureText(dataset)
+                                                  : unreadable);
+  };
   switch (H5Tget_class(type.get())) {
     case H5T_INTEGER: {
       std::vector<long long> v(count);
       if (count && H5Dread(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
-        throw CampaignFileError(damaged);
+        throw damaged();
       }
       for (long long x : v) cells.emplace_back(x);
       break;
@@ -116,18 +122,18 @@ std::vector<ExportCell> ReadCells(hid_t set, std::size_t count, const std::strin
     case H5T_FLOAT: {
       std::vector<double> v(count);
       if (count && H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
-        throw CampaignFileError(damaged);
+        throw damaged();
       }
       for (double x : v) cells.emplace_back(x);
       break;
     }
     case H5T_STRING: {
       if (H5Tis_variable_str(type.get()) > 0) {
-        Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, damaged);
+        Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, unreadable);
         H5Tset_size(mem.get(), H5T_VARIABLE);
         H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
         std::vector<char*> v(count, nullptr);
-        if (count && H5Dread(set, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) throw CampaignFileError(damaged);
+        if (count && H5Dread(set, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) throw damaged();
         for (char* p : v) {
           cells.emplace_back(std::string(p ? p : ""));
           H5free_memory(p);
@@ -135,7 +141,7 @@ std::vector<ExportCell> ReadCells(hid_t set, std::size_t count, const std::strin
       } else {
         const std::size_t size = H5Tget_size(type.get());
         std::vector<char> v(count * size);
-        if (count && H5Dread(set, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) throw CampaignFileError(damaged);
+        if (count && H5Dread(set, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) throw damaged();
         for (std::size_t i = 0; i < count; ++i) {
           std::string s(v.data() + i * size, size);
           cells.emplace_back(s.substr(0, s.find('\0')));
@@ -172,7 +178,7 @@ void CollectColumns(hid_t group, const std::string& prefix, hsize_t flights, con
     if (dims[0] != flights) continue;
     std::size_t per_flight = 1;
     for (std::size_t d = 1; d < dims.size(); ++d) per_flight *= dims[d];
-    std::vector<ExportCell> cells = ReadCells(object.get(), flights * per_flight, path);
+    std::vector<ExportCell> cells = ReadCells(object.get(), flights * per_flight, path, "/flights/" + prefix + name);
     if (cells.empty() && flights > 0) continue;
     const std::vector<std::vector<std::string>> labels = DimensionLabels(group, dims);
     for (std::size_t e = 0; e < per_flight; ++e) {

@@ -522,6 +522,41 @@ TEST_F(BadInput, PlantedLinksAtTheLockAndPartialFilesAreRefusedNotFollowed) {
   EXPECT_FALSE(fs::exists(Path("d/report.html.partial")));
 }
 
+// Round two: every other file vodoe writes through a partial file — `vodoe simulate`'s output
+// (its HDF5 image was opened with O_TRUNC and followed a link), the truth sidecar of its CSV,
+// its TUM logs, a sweep's summary.h5 — refuses a symbolic link planted at the partial's name,
+// before anything is flown when it can, and the link's target is untouched.
+TEST_F(BadInput, PlantedLinksAtSimulateAndSweepPartialFilesAreRefused) {
+  WriteFile(Path("small.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                    "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  WriteFile(Path("victim"), "precious\n");
+  fs::create_symlink(Path("victim"), Path("f.h5.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("f.h5")), 1,
+                {"'" + Path("f.h5.partial") + "' is a symbolic link, where vodoe writes a partial file"});
+  EXPECT_FALSE(fs::exists(Path("f.h5")));
+  fs::create_symlink(Path("victim"), Path("g.truth.json.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("g.csv")), 1,
+                {"'" + Path("g.truth.json.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("g.csv"))) << "refused before the CSV was written";
+  fs::create_directories(Path("tum"));
+  fs::create_symlink(Path("victim"), Path("tum/run1_campaign0_vo.txt.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --tum " + Quoted("tum")), 1,
+                {"'" + Path("tum/run1_campaign0_vo.txt.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("tum/run1_campaign0_vo.txt")));
+  fs::create_directories(Path("sweep"));
+  fs::create_symlink(Path("victim"), Path("sweep/summary.h5.partial"));
+  ExpectOneLine(Vodoe("sweep " + Quoted("small.yaml") + " --out " + Quoted("sweep") + " --no-report"), 1,
+                {"'" + Path("sweep/summary.h5.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("sweep/summary.h5")));
+  EXPECT_EQ(ReadWholeFile(Path("victim")), "precious\n");
+  // Without the links the same commands write their files.
+  fs::remove(Path("f.h5.partial"));
+  const CliResult r = Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("f.h5"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Path("f.h5")));
+  EXPECT_FALSE(fs::exists(Path("f.h5.partial")));
+}
+
 // ---- issue 25: a hung gnuplot ------------------------------------------------------------------------
 
 TEST_F(BadInput, AGnuplotThatNeverExitsIsStoppedNamingTheFigure) {
@@ -580,6 +615,50 @@ TEST_F(BadInput, AChangedDigitInTheJournalIsRefusedOnResumeNamingFileAndLine) {
   const CliResult a = Vodoe("export " + Quoted("cut/results.h5") + " --table runs");
   const CliResult b = Vodoe("export " + Quoted("full/results.h5") + " --table runs");
   EXPECT_EQ(a.out, b.out);
+}
+
+// ---- issue 25 (round two): checksums on the HDF5 datasets -------------------------------------------
+
+// A byte of a dataset changed on disk after the write (here: one bit of flight 0's tracking RMS)
+// is found by the dataset's Fletcher32 checksum when export, report or merge read the file: one
+// line naming the file and the dataset, and the file is left as it is.
+TEST_F(BadInput, AFlippedDataByteInAResultsFileIsFoundByItsChecksum) {
+  SmallRun("run");
+  const CliResult json = Vodoe("export " + Quoted("run/results.h5") + " --table runs --format json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  const std::string key = "\"tracking_rms\": ";
+  const std::size_t at = json.out.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const double rms = std::stod(json.out.substr(at + key.size()));
+  std::string pattern(sizeof rms, '\0');  // the file's H5T_IEEE_F64LE is this machine's double
+  std::memcpy(pattern.data(), &rms, sizeof rms);
+  std::string bytes = ReadWholeFile(Path("run/results.h5"));
+  const std::size_t where = bytes.find(pattern);
+  ASSERT_NE(where, std::string::npos);
+  ASSERT_EQ(bytes.find(pattern, where + 1), std::string::npos) << "the value is stored once";
+  bytes[where + 2] = static_cast<char>(bytes[where + 2] ^ 0x10);
+  WriteFile(Path("run/results.h5"), bytes);
+  const std::string damaged = "The campaign file '" + Path("run/results.h5") +
+                              "' fails the checksum of '/flights/tracking_rms': its bytes changed after vodoe wrote them";
+  ExpectOneLine(Vodoe("export " + Quoted("run/results.h5") + " --table runs"), 1, {damaged});
+  ExpectOneLine(Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot ''"), 1, {damaged});
+  ExpectOneLine(Vodoe("merge " + Quoted("run/results.h5") + " --out " + Quoted("merged.h5") + " --no-report"), 1,
+                {"fails the checksum of '/flights/tracking_rms'"});
+  EXPECT_FALSE(fs::exists(Path("rep/report.html")));
+  EXPECT_FALSE(fs::exists(Path("merged.h5")));
+  EXPECT_EQ(ReadWholeFile(Path("run/results.h5")), bytes);
+}
+
+// A results file of the format before the checksums (contiguous datasets, HDF5 1.8 format),
+// written by vodoe at ca0389c, still reads: export and report work on it.
+TEST_F(BadInput, AResultsFileWrittenBeforeTheChecksumsStillReads) {
+  const std::string old_file = testing::FixturePath("results/small_before_checksums.h5");
+  const CliResult runs = Vodoe("export '" + old_file + "' --table runs --format json");
+  ASSERT_EQ(runs.status, 0) << runs.err;
+  EXPECT_NE(runs.out.find("\"name\": \"c0-r4\""), std::string::npos);
+  const CliResult report = Vodoe("report '" + old_file + "' --out " + Quoted("rep") + " --gnuplot ''");
+  EXPECT_EQ(report.status, 0) << report.err;
+  EXPECT_TRUE(fs::exists(Path("rep/report.html")));
 }
 
 // ---- a full disk --------------------------------------------------------------------------------
