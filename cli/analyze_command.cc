@@ -55,10 +55,12 @@
 #include "cli/command.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/output_checks.h"
 #include "cli/threads_option.h"
 #include "doe/logged_campaign.h"
 #include "doe/manifest.h"
 #include "doe/pooled_flights.h"
+#include "results/atomic_file.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
 
@@ -80,6 +82,7 @@ nlohmann::ordered_json Stats(const estimation::ErrorStatistics& s) {
 template <typename Body>
 void WriteCsvAtomically(const std::string& path, const char* header, Body body) {
   const std::string partial = path + ".partial";
+  results::PreparePartialPath(partial);  // a planted symbolic link is refused, never followed
   {
     std::ofstream out(partial, std::ios::binary);
     if (!out) throw std::runtime_error("Cannot write the error file '" + partial + "'; check the --out directory.");
@@ -139,6 +142,23 @@ std::string Scientific(double v) {
   return s.str();
 }
 
+// Before the analysis: no file analyze writes in `dir` may be (or link to) the manifest or a log
+// it reads — `--out logs` with a flight's log at logs/results.h5 would be overwritten.
+void RefuseOutputsOverInputs(const std::filesystem::path& dir, const doe::Manifest& manifest,
+                             const po::variables_map& vm) {
+  const std::vector<InputFile> inputs = ManifestInputs(manifest, vm["manifest"].as<std::string>());
+  std::vector<std::string> outputs = {(dir / "results.h5").string()};
+  if (!vm["no-report"].as<bool>()) outputs.push_back((dir / "report.html").string());
+  if (vm["write-errors"].as<bool>()) {
+    for (const doe::ManifestFlight& f : manifest.flights) {
+      for (const char* suffix : {".at_vo_times.csv", ".analysed.csv"}) {
+        outputs.push_back((dir / "errors" / (f.name + suffix)).string());
+      }
+    }
+  }
+  for (const std::string& output : outputs) RefuseOutputOverInputs("--out", output, inputs);
+}
+
 }  // namespace
 
 int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
@@ -161,12 +181,13 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
   const int threads = ThreadsOption(vm);
+  namespace fs = std::filesystem;
+  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / manifest.name;
+  RefuseOutputsOverInputs(dir, manifest, vm);
   doe::LoggedCampaign campaign = doe::AnalyzeLoggedCampaignDetailed(manifest, threads);
   doe::CampaignResults& results = campaign.results;
   results.vodoe_version = kVodoeVersion;
 
-  namespace fs = std::filesystem;
-  const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / manifest.name;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");

@@ -69,16 +69,7 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
   const std::string out_path = vm["out"].as<std::string>();
   RefuseOutputOverInputs("--out", out_path, {{"manifest", vm["manifest"].as<std::string>()}});
   const doe::Manifest manifest = doe::LoadManifestFile(vm["manifest"].as<std::string>());
-  {
-    std::vector<InputFile> logs;
-    for (const doe::ManifestFlight& f : manifest.flights) {
-      for (const doe::LogSpec* log : {&f.vo, &f.mocap}) {
-        logs.push_back({"log of flight '" + f.name + "'", log->path});
-        if (!log->times_path.empty()) logs.push_back({"times file of flight '" + f.name + "'", log->times_path});
-      }
-    }
-    RefuseOutputOverInputs("--out", out_path, logs);
-  }
+  RefuseOutputOverInputs("--out", out_path, ManifestInputs(manifest, vm["manifest"].as<std::string>()));
   // Models over the factors need factors that vary; trials of one condition have none to model.
   if (!doe::HasDesign(manifest)) {
     throw std::runtime_error("The noise-term models are fitted over the campaign's factors, but " + manifest.source +

@@ -19,4 +19,15 @@ void RefuseOutputOverInputs(const std::string& option, const std::string& output
   }
 }
 
+std::vector<InputFile> ManifestInputs(const doe::Manifest& manifest, const std::string& manifest_path) {
+  std::vector<InputFile> inputs = {{"manifest", manifest_path}};
+  for (const doe::ManifestFlight& f : manifest.flights) {
+    for (const doe::LogSpec* log : {&f.vo, &f.mocap}) {
+      inputs.push_back({"log of flight '" + f.name + "'", log->path});
+      if (!log->times_path.empty()) inputs.push_back({"times file of flight '" + f.name + "'", log->times_path});
+    }
+  }
+  return inputs;
+}
+
 }  // namespace vodoe::cli

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "doe/manifest.h"
+
 namespace vodoe::cli {
 
 struct InputFile {
@@ -20,5 +22,9 @@ struct InputFile {
 // the same file as one of `inputs` (the same inode: equal paths, a symbolic or hard link). An
 // output that does not exist yet cannot be an input.
 void RefuseOutputOverInputs(const std::string& option, const std::string& output, const std::vector<InputFile>& inputs);
+
+// What a manifest makes `analyze` and `fit` read: the manifest file itself, and each flight's VO
+// and MOCAP logs and KITTI times files (their roles name the flight).
+std::vector<InputFile> ManifestInputs(const doe::Manifest& manifest, const std::string& manifest_path);
 
 }  // namespace vodoe::cli

@@ -13,11 +13,14 @@ hid_t ChecksummedDatasetCreation(hid_t file_type, const std::vector<hsize_t>& di
   const bool variable = H5Tis_variable_str(file_type) > 0 || H5Tget_class(file_type) == H5T_VLEN;
   const std::size_t element = H5Tget_size(file_type);
   if (count == 0 || variable || element == 0) return dcpl;
-  // Whole rows (every later dimension complete), as many as fit in a chunk, at least one.
+  // Whole rows (every later dimension complete), as many as fit in a chunk, at least one; the
+  // rows shared evenly between the chunks, since HDF5 stores the last chunk at full size too.
   std::vector<hsize_t> chunk = dims;
   hsize_t row_bytes = element;
   for (std::size_t k = 1; k < dims.size(); ++k) row_bytes *= dims[k];
-  chunk[0] = std::clamp<hsize_t>(kChecksumChunkBytes / row_bytes, 1, dims[0]);
+  const hsize_t rows_per_chunk = std::clamp<hsize_t>(kChecksumChunkBytes / row_bytes, 1, dims[0]);
+  const hsize_t chunks = (dims[0] + rows_per_chunk - 1) / rows_per_chunk;
+  chunk[0] = (dims[0] + chunks - 1) / chunks;
   if (H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) < 0 || H5Pset_fletcher32(dcpl) < 0) {
     H5Pclose(dcpl);
     return -1;

@@ -9,13 +9,15 @@
 //   H5Dcreate2(parent, name, file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
 //   if (H5Dread(...) < 0 && Hdf5ChecksumFailed()) ... "fails its checksum" ...
 //
-// The files are written in HDF5 1.10's file format (ChecksummedFileAccess), whose metadata —
-// superblock, object headers with their attributes, chunk indexes — carries checksums too, and
-// whose single-chunk and fixed-array chunk indexes cost no B-tree node per dataset (in the
-// 1.8 format a chunked dataset costs a 3 kB B-tree node: a 4-flight results file grew from 127
-// to 541 kB; in this format it is 119 kB). Reading them needs HDF5 1.10 or later (2016: h5py,
-// Debian 10 and later, MATLAB releases built on HDF5 1.10). Files written before (the 1.8 format,
-// contiguous datasets without the filter) read as they always did.
+// The campaign results file is written in HDF5 1.10's file format (ChecksummedFileAccess),
+// whose metadata — superblock, object headers with their attributes, chunk indexes — carries
+// checksums too, and whose single-chunk and fixed-array chunk indexes cost no B-tree node per
+// dataset (in the earliest format a chunked dataset costs a 3 kB B-tree node: a 4-flight results
+// file grew from 127 to 541 kB; in 1.10's it is 119 kB). Reading it needs HDF5 1.10 or later
+// (2016: h5py, Debian 10 and later, MATLAB releases built on HDF5 1.10). The files built in
+// memory (flight files, sweep summaries: results/hdf5_file_image.h) keep the earliest format,
+// checksummed datasets only. Files written before (contiguous datasets without the filter)
+// read as they always did.
 // Variable-length strings are left contiguous: their checksum would cover only the references
 // into HDF5's global heap, not the text (the heap itself has no checksum).
 #pragma once

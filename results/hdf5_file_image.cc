@@ -8,13 +8,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "results/hdf5_checksum.h"
-
 namespace vodoe::results {
 
 hid_t CreateInMemoryHdf5() {
-  // HDF5 1.10's format, with checksummed metadata (results/hdf5_checksum.h).
-  const hid_t fapl = ChecksummedFileAccess();
+  // HDF5's earliest file format: with the metadata-checksummed formats of 1.8 and 1.10 the image
+  // that H5Fget_file_image gives fails its own superblock checksum when opened (HDF5 1.10.8), so
+  // only the datasets carry checksums here (results/hdf5_checksum.h).
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   if (fapl < 0) return fapl;
   hid_t file = -1;
   if (H5Pset_fapl_core(fapl, std::size_t{4} << 20, /*backing_store=*/0) >= 0) {

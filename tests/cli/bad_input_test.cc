@@ -458,6 +458,40 @@ TEST_F(BadInput, ExportAndReportNeverWriteOverTheResultsFileTheyRead) {
   EXPECT_EQ(ReadWholeFile(Path("run/results.h5")), h5);
 }
 
+// Round two: `vodoe analyze` writes DIR/results.h5, DIR/report.html and DIR/errors/*.csv; none of
+// them may be a log (or the manifest) it reads, named so or through a link — refused before the
+// analysis, the log byte-identical.
+TEST_F(BadInput, AnalyzeNeverWritesOverTheLogsOrManifestItReads) {
+  const std::string fixtures = testing::FixturePath("ingest/");
+  fs::create_directories(Path("logs"));
+  const std::string vo = ReadWholeFile(fixtures + "fr1_xyz_rgbdslam.txt");
+  const std::string mocap = ReadWholeFile(fixtures + "fr1_xyz_groundtruth.txt");
+  WriteFile(Path("logs/vo.txt"), vo);
+  WriteFile(Path("logs/results.h5"), mocap);  // a MOCAP log that happens to bear the results file's name
+  const std::string manifest =
+      "name: one\ningest: {preset: evo, format: tum}\nflights:\n  - {name: f, vo: logs/vo.txt, mocap: logs/results.h5}\n";
+  WriteFile(Path("m.yaml"), manifest);
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("logs") + " --no-report"), 2,
+                {"--out '" + Path("logs/results.h5") + "' is the log of flight 'f' this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("logs/results.h5")), mocap);
+  // An error file that links to the VO log, and a report that links to the manifest.
+  fs::create_directories(Path("out/errors"));
+  WriteFile(Path("logs/mocap.txt"), mocap);
+  WriteFile(Path("m.yaml"),
+            "name: one\ningest: {preset: evo, format: tum}\nflights:\n  - {name: f, vo: logs/vo.txt, mocap: logs/mocap.txt}\n");
+  fs::create_symlink(Path("logs/vo.txt"), Path("out/errors/f.analysed.csv"));
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("out") + " --no-report --write-errors"), 2,
+                {"--out '" + Path("out/errors/f.analysed.csv") + "' is the log of flight 'f' this command reads (the same file as"});
+  fs::create_symlink(Path("m.yaml"), Path("out/report.html"));
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("out")), 2,
+                {"--out '" + Path("out/report.html") + "' is the manifest this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("logs/vo.txt")), vo);
+  EXPECT_FALSE(fs::exists(Path("out/results.h5")));
+  // Elsewhere, the same manifest is analysed.
+  const CliResult r = Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("fine") + " --no-report --write-errors");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 // ---- issue 25: standard output that cannot be written --------------------------------------------
 
 TEST_F(BadInput, AFullStandardOutputIsOneLineAndANonZeroExit) {
