@@ -95,12 +95,37 @@ double ParseNumber(const std::string& field, const std::string& source, int line
   return v;
 }
 
+// How far a logged quaternion's norm may be from 1: logs printed with 4 decimals are off by
+// ~1e-4 (the public fixtures by at most 1.5e-4), while a norm of 2 or 0.5 is not a rounded unit
+// quaternion but a wrong column, a scaled export or a different convention — normalising it
+// silently would make up an orientation.
+constexpr double kQuaternionNormTolerance = 0.01;
+
 Eigen::Quaterniond CheckedQuaternion(double w, double x, double y, double z, const std::string& source, int line) {
   const Eigen::Quaterniond q(w, x, y, z);
   if (!(q.squaredNorm() > 1e-12)) {
     Fail(source, line, "the orientation quaternion is zero; a pose needs a unit quaternion (fix or remove the line).");
   }
+  if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
+    std::ostringstream norm;
+    norm.precision(6);
+    norm << q.norm();
+    Fail(source, line, "the orientation quaternion (w, x, y, z) has norm " + norm.str() + ", not 1 (within " +
+                           "0.01); a pose needs a unit quaternion — check the quaternion columns and their order.");
+  }
   return q.normalized();
+}
+
+// A header name used for a column must name one column only: with two, which one was meant?
+void RefuseRepeatedName(const std::vector<std::string>& names, int used, const std::string& source, int line) {
+  if (used < 0) return;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (static_cast<int>(i) != used && names[i] == names[static_cast<std::size_t>(used)]) {
+      const std::size_t a = std::min(static_cast<std::size_t>(used), i), b = std::max(static_cast<std::size_t>(used), i);
+      Fail(source, line, "header columns " + std::to_string(a + 1) + " and " + std::to_string(b + 1) +
+                             " are both named '" + names[i] + "'; rename one of them.");
+    }
+  }
 }
 
 Samples ParseTum(const std::vector<std::string>& lines, const std::string& source) {
@@ -170,11 +195,20 @@ Samples ParseEuroc(const std::vector<std::string>& lines, const std::string& sou
         named.push_back(FindName(names, {std::string("q_RS_") + a, std::string("q_WS_") + a}));
       }
       if (named[1] >= 0 && named[2] >= 0 && named[3] >= 0) {
+        for (std::size_t k = 1; k < named.size(); ++k) RefuseRepeatedName(names, named[k], source, number);
         by_name = true;
         col = named;
         s.has_orientation = named[4] >= 0 && named[5] >= 0 && named[6] >= 0 && named[7] >= 0;
         if (!s.has_orientation) col.resize(4);
         needed = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
+      } else if (names.size() >= 4) {
+        // A header (not a one-field comment) that names no EuRoC position columns: taking its
+        // columns by position would read whatever they hold as p_x, p_y, p_z.
+        std::string listed;
+        for (const std::string& n : names) listed += (listed.empty() ? "'" : ", '") + n + "'";
+        Fail(source, number, "the EuRoC header names no position columns (p_RS_R_x, p_RS_R_y, p_RS_R_z or p_WS_x, "
+                             "p_WS_y, p_WS_z) among " + listed +
+                             "; for other column names set the log's format to csv and name them in ingest.columns.");
       }
       continue;
     }
@@ -279,8 +313,11 @@ Samples ParseCsv(const std::vector<std::string>& lines, const std::string& sourc
     const std::vector<std::string> fields = SplitCsv(line);
     if (columns.empty()) {
       header_line = number;
+      std::vector<std::string> unquoted;
+      for (const std::string& f : fields) unquoted.push_back(Unquote(f));
       for (int k = 0; k < 8; ++k) {
         columns.push_back(ColumnIndex(fields, *names[k], kRoles[k], source, number, k < 4 || c.quaternion_required));
+        RefuseRepeatedName(unquoted, columns.back(), source, number);
       }
       s.has_orientation = columns[4] >= 0 && columns[5] >= 0 && columns[6] >= 0 && columns[7] >= 0;
       continue;

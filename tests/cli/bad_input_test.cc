@@ -409,6 +409,45 @@ TEST_F(BadInput, ACsvColumnNamedTwiceIsRefusedWhenItIsUsed) {
                 {Path("d.csv") + ":1: header columns 2 and 3 are both named 'y'; rename one of them"});
 }
 
+// ---- issue 25 (round two): the log readers of analyze -------------------------------------------
+
+// A EuRoC header that names none of EuRoC's position columns is refused (its columns used to be
+// taken by position); a quaternion far from unit norm is refused naming its line (it used to be
+// normalised silently); a CSV log header naming a used column twice is refused (the first was
+// taken). Each before anything is written.
+TEST_F(BadInput, LogReadersRefuseUnknownHeadersScaledQuaternionsAndRepeatedNames) {
+  std::string tum;
+  for (int k = 0; k < 40; ++k) tum += std::to_string(k * 0.05) + " " + std::to_string(0.01 * k) + " 0 1 0 0 0 1\n";
+  WriteFile(Path("vo.txt"), tum);
+  auto manifest = [&](const std::string& mocap) {
+    WriteFile(Path("m.yaml"), "name: one\nflights:\n  - {name: f, vo: vo.txt, mocap: " + mocap + "}\n");
+    return "analyze " + Quoted("m.yaml") + " --out " + Quoted("out") + " --no-report";
+  };
+  WriteFile(Path("mocap.csv"), "#time [ns],px,py,pz,qw,qx,qy,qz\n0,0,0,1,1,0,0,0\n50000000,0.01,0,1,1,0,0,0\n");
+  ExpectOneLine(Vodoe(manifest("{path: mocap.csv, format: euroc}")), 1,
+                {Path("mocap.csv") + ":1: the EuRoC header names no position columns (p_RS_R_x, p_RS_R_y, p_RS_R_z or "
+                 "p_WS_x, p_WS_y, p_WS_z) among 'time', 'px'"});
+  std::string scaled = tum;
+  scaled.replace(scaled.find("\n", scaled.find("\n") + 1) + 1, 0, "0.0123 0 0 1 0 0 0 2\n");  // line 3: norm 2
+  WriteFile(Path("scaled.txt"), scaled);
+  ExpectOneLine(Vodoe(manifest("scaled.txt")), 1,
+                {Path("scaled.txt") + ":3: the orientation quaternion (w, x, y, z) has norm 2, not 1 (within 0.01)"});
+  WriteFile(Path("twice.csv"), "t,x,y,z,x\n0,0,0,1,5\n0.05,0.01,0,1,5\n");
+  ExpectOneLine(Vodoe(manifest("{path: twice.csv, format: csv}")), 1,
+                {Path("twice.csv") + ":1: header columns 2 and 5 are both named 'x'; rename one of them"});
+  WriteFile(Path("twice_euroc.csv"),
+            "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], p_RS_R_x [m]\n0,0,0,1,3\n50000000,0.01,0,1,3\n");
+  ExpectOneLine(Vodoe(manifest("{path: twice_euroc.csv, format: euroc}")), 1,
+                {":1: header columns 2 and 5 are both named 'p_RS_R_x'"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+  // A comment line before the data is no header, and a norm off by rounding is a unit quaternion.
+  WriteFile(Path("commented.csv"), "# exported by the lab's tool\n0,0,0,1,0.99995,0,0,0\n50000000,0.01,0,1,1,0,0,0\n");
+  WriteFile(Path("m.yaml"), "name: one\nflights:\n  - {name: f, vo: vo.txt, mocap: {path: commented.csv, format: euroc}}\n");
+  const CliResult ok = Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("ok") + " --no-report --format json");
+  EXPECT_EQ(ok.err.find("quaternion"), std::string::npos) << ok.err;
+  EXPECT_EQ(ok.err.find("header"), std::string::npos) << ok.err;
+}
+
 // ---- issue 25: outputs that are inputs -----------------------------------------------------------
 
 // No output option may name (or link to) a file the command reads: it is refused as a usage

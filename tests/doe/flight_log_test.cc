@@ -186,9 +186,12 @@ TEST(FlightLog, ReadsKittiPosesWithTheirTimesFile) {
 }
 
 TEST(FlightLog, ReadsCsvOrientationWhenTheHeaderHasIt) {
-  const PoseLog log = ParsePoseLog("t,x,y,z,qw,qx,qy,qz\n0,1,2,3,0,0,0,2\n", "q.csv", kCsv);
+  const PoseLog log = ParsePoseLog("t,x,y,z,qw,qx,qy,qz\n0,1,2,3,0,0,0,1.004\n", "q.csv", kCsv);
   ASSERT_TRUE(log.HasOrientation());
-  EXPECT_NEAR(log.orientation[0].z(), 1.0, 1e-15);  // normalised
+  EXPECT_NEAR(log.orientation[0].z(), 1.0, 1e-15);  // normalised (a rounded unit quaternion)
+  // Far from unit norm it is no rounded unit quaternion: refused naming the line (issue 25).
+  EXPECT_NE(ErrorOf("t,x,y,z,qw,qx,qy,qz\n0,1,2,3,0,0,0,2\n", kCsv).find("run01_vo.txt:2: the orientation quaternion (w, x, y, z) has norm 2"),
+            std::string::npos);
   EXPECT_FALSE(ParsePoseLog("t,x,y,z\n0,1,2,3\n", "p.csv", kCsv).HasOrientation());
   PoseLogOptions o = kCsv;
   o.columns.quaternion_required = true;
