@@ -36,6 +36,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/limit_options.h"
 #include "cli/options.h"
 #include "cli/output_checks.h"
 #include "cli/threads_option.h"
@@ -187,10 +188,8 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       "seed", po::value<std::uint64_t>(), "master seed of every random stream, instead of the scenario's")(
       "resume", po::bool_switch(), "continue the run in --out from its journal, flying only the missing flights")(
       "shard", po::value<std::string>(), "fly only shard I of N (1-based, e.g. 2/4); merge the shards with vodoe merge")(
-      "no-report", po::bool_switch(), "do not write report.html")(
-      "max-flights", po::value<std::int64_t>(), "refuse a run (or shard) of more flights (default: the scenario's limits.max_flights, 1000000)")(
-      "max-memory", po::value<double>(), "refuse a run whose estimated memory exceeds this many MB (default: limits.max_memory_mb, or 80% of RAM)")(
-      "max-disk", po::value<double>(), "refuse a run whose estimated output exceeds this many MB (default: limits.max_disk_mb, or the free space of --out)");
+      "no-report", po::bool_switch(), "do not write report.html");
+  AddLimitOptions(desc, "run (or shard)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -225,12 +224,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
 
   // Everything the run needs is checked before the output directory, its lock or the journal
   // exists, so that a refused command leaves nothing that would block it once corrected.
-  doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
-  if (vm.count("max-flights")) limits.max_flights = vm["max-flights"].as<std::int64_t>();
-  if (vm.count("max-memory")) limits.max_memory_mb = vm["max-memory"].as<double>();
-  if (vm.count("max-disk")) limits.max_disk_mb = vm["max-disk"].as<double>();
-  if (limits.max_flights < 1) throw UsageError("--max-flights must be at least 1");
-  if (limits.max_memory_mb < 0 || limits.max_disk_mb < 0) throw UsageError("--max-memory and --max-disk must be >= 0 (MB)");
+  const doe::ResourceLimits limits = WithLimitOptions(doe::ScenarioLimits(scenario), vm);
   const bool report = !vm["no-report"].as<bool>() && shard.count == 1;
   const doe::FlightWork work = doe::CheckFlightWork(scenario, design, limits);
   doe::CheckCampaignNeeds(doe::EstimateCampaignNeeds(static_cast<std::int64_t>(design.runs.size()), campaigns,

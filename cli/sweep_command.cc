@@ -30,6 +30,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/limit_options.h"
 #include "cli/options.h"
 #include "cli/progress_line.h"
 #include "cli/sweep_files.h"
@@ -125,6 +126,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
       "resume", po::bool_switch(), "continue the sweep in --out from its journals, flying only the missing flights")(
       "shard", po::value<std::string>(), "fly only shard I of N (1-based) of all variants' flights; merge with vodoe merge DIR")(
       "no-report", po::bool_switch(), "write no HTML reports (summary.csv and summary.h5 are still written)");
+  AddLimitOptions(desc, "sweep (or shard of it)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -174,16 +176,19 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     options[v].shard_index = doe::VariantShardIndex(offsets[v], shard.index - 1, shard.count);
   }
 
-  // As vodoe run: every variant's flights and error models checked, and what the whole sweep
-  // needs (its flights and disk summed; memory that of the largest variant, they run one after
-  // the other) held against the base scenario's limits, before any directory or journal exists.
+  // As vodoe run: every variant's flights and error models checked, each variant's needs held
+  // against its own limits (a sweep axis may set limits.*), and what the whole sweep needs (its
+  // flights and disk summed; memory that of the largest variant, they run one after the other)
+  // against the base scenario's limits — the command line's --max-* over both — before any
+  // directory or journal exists.
   doe::CampaignNeeds needs;
-  const doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
+  const doe::ResourceLimits limits = WithLimitOptions(doe::ScenarioLimits(scenario), vm);
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
     const doe::SweepVariant& variant = sweep.variants[v];
+    const doe::ResourceLimits own = WithLimitOptions(doe::ScenarioLimits(variant.scenario), vm);
     doe::FlightWork work;
     try {
-      work = doe::CheckFlightWork(variant.scenario, variant.design, limits);
+      work = doe::CheckFlightWork(variant.scenario, variant.design, own);
     } catch (const doe::ResourceLimitError& e) {
       throw doe::ResourceLimitError("sweep variant " + variant.name + ": " + e.what());
     }
@@ -194,6 +199,11 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
     const doe::CampaignNeeds n = doe::EstimateCampaignNeeds(static_cast<std::int64_t>(variant.design.runs.size()),
                                                             campaigns, shard.count, threads, report, false, work);
+    try {
+      doe::CheckCampaignNeeds(n, own, (dir / variant.name).string());
+    } catch (const doe::ResourceLimitError& e) {
+      throw doe::ResourceLimitError("sweep variant " + variant.name + ": " + e.what());
+    }
     needs.runs += n.runs;
     needs.campaigns = n.campaigns;
     needs.flights += n.flights;

@@ -26,6 +26,15 @@ std::string Megabytes(double bytes) {
   return s.str();
 }
 
+// A limit as the user gave it, in MB: "0.01 MB" must not print as the "0.1 MB" an estimate
+// rounds up to, or the message contradicts the option it quotes.
+std::string LimitMegabytes(double mb) {
+  std::ostringstream s;
+  s.precision(6);
+  s << mb << " MB";
+  return s.str();
+}
+
 // The free space of the file system that will hold `dir`: of `dir` or its nearest existing
 // ancestor. Negative when it cannot be measured.
 double FreeBytes(const std::string& dir) {
@@ -81,7 +90,7 @@ void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits
   if (memory_mb > 0.0 && needs.memory_bytes > memory_mb * 1e6) {
     throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
                              Megabytes(needs.memory_bytes) + " of memory, beyond the limit of " +
-                             Megabytes(memory_mb * 1e6) +
+                             (memory_default ? Megabytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) +
                              (memory_default ? " (80 % of this machine's memory)" : "") +
                              "; run fewer campaigns, split the run with --shard I/N, or raise limits.max_memory_mb "
                              "(or --max-memory MB).");
@@ -92,7 +101,7 @@ void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits
     throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
                              Megabytes(needs.disk_bytes) + " of disk in '" + out_dir + "', beyond " +
                              (disk_default ? "the " + Megabytes(disk_bytes) + " free there"
-                                           : "the limit of " + Megabytes(disk_bytes)) +
+                                           : "the limit of " + LimitMegabytes(limits.max_disk_mb)) +
                              "; free space, choose another --out, or " +
                              (disk_default ? "set" : "raise") + " limits.max_disk_mb (or --max-disk MB).");
   }
@@ -113,7 +122,7 @@ void CheckStudyFlights(double flights, const ResourceLimits& limits, const std::
   if (memory_mb > 0.0 && needed > memory_mb * 1e6) {
     throw ResourceLimitError("The study of " + count.str() + " flights (" + what + ") keeps every flight's results: an " +
                              "estimated " + Megabytes(needed) + " of memory, beyond the limit of " +
-                             Megabytes(memory_mb * 1e6) + (memory_default ? " (80 % of this machine's memory)" : "") +
+                             (memory_default ? Megabytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) + (memory_default ? " (80 % of this machine's memory)" : "") +
                              "; give fewer campaigns, or raise limits.max_memory_mb.");
   }
 }

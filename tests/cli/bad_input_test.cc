@@ -403,6 +403,30 @@ TEST_F(BadInput, StudiesAndSweepsOfABillionCampaignsAreRefusedAtOnce) {
   EXPECT_FALSE(fs::exists(Path("out")));
 }
 
+// Round two: `vodoe sweep` takes the --max-flights / --max-memory / --max-disk its messages
+// suggest, holds each variant to its own limits (a sweep axis may set them; they were ignored),
+// and quotes a limit as given (a --max-disk of 0.01 printed as "0.1 MB").
+TEST_F(BadInput, SweepTakesTheLimitOptionsItsMessagesNameAndEachVariantsOwnLimits) {
+  WriteFile(Path("s.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  const std::string sweep = "sweep " + Quoted("s.yaml") + " --out " + Quoted("out") + " --no-report";
+  ExpectOneLine(Vodoe(sweep + " --max-flights 6"), 1,
+                {"sweep variant replicates-2: The run would fly 8 flights", "beyond the limit of 6 (limits.max_flights in the "
+                 "scenario, or --max-flights)"});
+  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1, {"The run would fly 12 flights", "beyond the limit of 10"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out/replicates-1") + "', beyond the limit of 0.01 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-memory 1"), 1, {"of memory, beyond the limit of 1 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk -1"), 2, {"--max-memory and --max-disk must be >= 0 (MB)"});
+  WriteFile(Path("v.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                "sweep: {axes: [{key: limits.max_flights, values: [100, 3]}]}\n");
+  ExpectOneLine(Vodoe("sweep " + Quoted("v.yaml") + " --out " + Quoted("out") + " --no-report"), 1,
+                {"sweep variant max_flights-3: The run would fly 4 flights", "beyond the limit of 3"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+  // The option raises a variant's own limit as it raises the scenario's.
+  const CliResult r = Vodoe("sweep " + Quoted("v.yaml") + " --out " + Quoted("out") + " --no-report --max-flights 100");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 TEST_F(BadInput, ACsvColumnNamedTwiceIsRefusedWhenItIsUsed) {
   WriteFile(Path("d.csv"), "a,y,y\n1,2,3\n2,3,4\n1,2,2\n2,5,1\n");
   ExpectOneLine(Vodoe("anova --csv " + Quoted("d.csv") + " --response y --factors a"), 1,
