@@ -64,9 +64,15 @@ bool IsOtherNotation(const std::string& s) {
     if (base == 'b') return all_of("01_");
   }
   if (s.find('_') == std::string::npos && s.find('\'') == std::string::npos) return false;
+  // Separators go between digits, as YAML 1.1 reads them (1_000, 1__0, 1_): a run of them must
+  // follow a digit, so "_-1E2" or "-_1" is a name, not a separated number (the fuzzer's finding:
+  // "_-1E2" was another notation while "-_-1E2" was a name).
   std::string plain;
-  for (char c : s) {
-    if (c != '_' && c != '\'') plain += c;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const char c = s[k];
+    const bool separator = c == '_' || c == '\'';
+    if (separator && (k == 0 || !(IsDigit(s[k - 1]) || s[k - 1] == '_' || s[k - 1] == '\''))) return false;
+    if (!separator) plain += c;
   }
   bool nonzero = false;
   return IsDecimal(plain, nonzero);

@@ -37,6 +37,7 @@ yaml_sources=(doe/yaml_reader.cc doe/scenario.cc doe/scenario_sections.cc doe/an
 manifest_sources=("${yaml_sources[@]}" doe/manifest.cc)
 table_sources=(doe/delimited_text.cc results/csv_table.cc doe/flight_log.cc)
 journal_sources=(results/flight_journal.cc results/journal_line.cc doe/campaign_result.cc)
+level_word_sources=(doe/level_word.cc)
 
 compile() {  # source (relative) -> object path on stdout
   local src="$1" obj="$out/obj/$(echo "$1" | tr '/' '_').o"
@@ -66,13 +67,14 @@ link() {  # name sources...
 }
 
 wanted=("${@:3}")
-[ ${#wanted[@]} -gt 0 ] || wanted=(scenario_fuzzer manifest_fuzzer table_fuzzer journal_fuzzer)
+[ ${#wanted[@]} -gt 0 ] || wanted=(scenario_fuzzer manifest_fuzzer table_fuzzer journal_fuzzer level_word_fuzzer)
 for h in "${wanted[@]}"; do
   case "$h" in
     scenario_fuzzer) link scenario_fuzzer "${yaml_sources[@]}" ;;
     manifest_fuzzer) link manifest_fuzzer "${manifest_sources[@]}" ;;
     table_fuzzer) link table_fuzzer "${table_sources[@]}" ;;
     journal_fuzzer) link journal_fuzzer "${journal_sources[@]}" ;;
+    level_word_fuzzer) link level_word_fuzzer "${level_word_sources[@]}" ;;
     *) echo "fuzz/build.sh: unknown harness '$h'" >&2; exit 2 ;;
   esac
 done

@@ -13,7 +13,7 @@ out="${VODOE_FUZZ_DIR:-$root/build/fuzz}"
 seconds="${1:?usage: fuzz/run.sh SECONDS [HARNESS...]}"
 shift
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzzer manifest_fuzzer table_fuzzer journal_fuzzer)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzzer manifest_fuzzer table_fuzzer journal_fuzzer level_word_fuzzer)
 mkdir -p "$out/artifacts" "$out/logs"
 
 seeds() {  # the seed files of a harness
@@ -22,6 +22,7 @@ seeds() {  # the seed files of a harness
     manifest_fuzzer) ls "$root"/docs/example_manifest.yaml "$root"/fuzz/seeds/yaml/* ;;
     table_fuzzer) find "$root/tests/fixtures" \( -name '*.csv' -o -name '*.txt' \) -size -256k | head -60; ls "$root"/fuzz/seeds/table/* ;;
     journal_fuzzer) ls "$root"/tests/fixtures/journal/* ;;
+    level_word_fuzzer) ls "$root"/fuzz/seeds/level_word/* ;;
   esac
 }
 

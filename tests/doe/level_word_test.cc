@@ -42,6 +42,17 @@ TEST(LevelWord, OtherNotationsAreNeitherNumbersNorNames) {
   }
 }
 
+// fuzz/level_word_fuzzer's first finding: a separator before the sign or the first digit made
+// "_-1E2" another notation while "-_-1E2" was a name; separators go after a digit only.
+TEST(LevelWord, SeparatorsOnlyAfterADigitMakeAnotherNotation) {
+  for (const std::string word : {"_-1E2", "-_-1E2", "-_1", "_1", "'5", "1e_5"}) {
+    EXPECT_EQ(KindOf(word), LevelWordKind::kName) << word;
+  }
+  for (const std::string word : {"1__0", "1_", "-1_000", "1_0.5_5"}) {
+    EXPECT_EQ(KindOf(word), LevelWordKind::kOtherNotation) << word;
+  }
+}
+
 TEST(LevelWord, NamesStayNames) {
   for (const std::string word : {"no", "yes", "low", "1a", "e5", "1e", "", "-", ".", "nano", "info", "0xg", "0b2",
                                  "_", "a_b", "1.2.3", "0x"}) {
