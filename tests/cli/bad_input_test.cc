@@ -403,10 +403,73 @@ TEST_F(BadInput, StudiesAndSweepsOfABillionCampaignsAreRefusedAtOnce) {
   EXPECT_FALSE(fs::exists(Path("out")));
 }
 
+// Round two: `vodoe sweep` takes the --max-flights / --max-memory / --max-disk its messages
+// suggest, holds each variant to its own limits (a sweep axis may set them; they were ignored),
+// and quotes a limit as given (a --max-disk of 0.01 printed as "0.1 MB").
+TEST_F(BadInput, SweepTakesTheLimitOptionsItsMessagesNameAndEachVariantsOwnLimits) {
+  WriteFile(Path("s.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  const std::string sweep = "sweep " + Quoted("s.yaml") + " --out " + Quoted("out") + " --no-report";
+  ExpectOneLine(Vodoe(sweep + " --max-flights 6"), 1,
+                {"sweep variant replicates-2: The run would fly 8 flights", "beyond the limit of 6 (limits.max_flights in the "
+                 "scenario, or --max-flights)"});
+  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1, {"The run would fly 12 flights", "beyond the limit of 10"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out/replicates-1") + "', beyond the limit of 0.01 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-memory 1"), 1, {"of memory, beyond the limit of 1 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk -1"), 2, {"--max-memory and --max-disk must be >= 0 (MB)"});
+  WriteFile(Path("v.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                "sweep: {axes: [{key: limits.max_flights, values: [100, 3]}]}\n");
+  ExpectOneLine(Vodoe("sweep " + Quoted("v.yaml") + " --out " + Quoted("out") + " --no-report"), 1,
+                {"sweep variant max_flights-3: The run would fly 4 flights", "beyond the limit of 3"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+  // The option raises a variant's own limit as it raises the scenario's.
+  const CliResult r = Vodoe("sweep " + Quoted("v.yaml") + " --out " + Quoted("out") + " --no-report --max-flights 100");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 TEST_F(BadInput, ACsvColumnNamedTwiceIsRefusedWhenItIsUsed) {
   WriteFile(Path("d.csv"), "a,y,y\n1,2,3\n2,3,4\n1,2,2\n2,5,1\n");
   ExpectOneLine(Vodoe("anova --csv " + Quoted("d.csv") + " --response y --factors a"), 1,
                 {Path("d.csv") + ":1: header columns 2 and 3 are both named 'y'; rename one of them"});
+}
+
+// ---- issue 25 (round two): the log readers of analyze -------------------------------------------
+
+// A EuRoC header that names none of EuRoC's position columns is refused (its columns used to be
+// taken by position); a quaternion far from unit norm is refused naming its line (it used to be
+// normalised silently); a CSV log header naming a used column twice is refused (the first was
+// taken). Each before anything is written.
+TEST_F(BadInput, LogReadersRefuseUnknownHeadersScaledQuaternionsAndRepeatedNames) {
+  std::string tum;
+  for (int k = 0; k < 40; ++k) tum += std::to_string(k * 0.05) + " " + std::to_string(0.01 * k) + " 0 1 0 0 0 1\n";
+  WriteFile(Path("vo.txt"), tum);
+  auto manifest = [&](const std::string& mocap) {
+    WriteFile(Path("m.yaml"), "name: one\nflights:\n  - {name: f, vo: vo.txt, mocap: " + mocap + "}\n");
+    return "analyze " + Quoted("m.yaml") + " --out " + Quoted("out") + " --no-report";
+  };
+  WriteFile(Path("mocap.csv"), "#time [ns],px,py,pz,qw,qx,qy,qz\n0,0,0,1,1,0,0,0\n50000000,0.01,0,1,1,0,0,0\n");
+  ExpectOneLine(Vodoe(manifest("{path: mocap.csv, format: euroc}")), 1,
+                {Path("mocap.csv") + ":1: the EuRoC header names no position columns (p_RS_R_x, p_RS_R_y, p_RS_R_z or "
+                 "p_WS_x, p_WS_y, p_WS_z) among 'time', 'px'"});
+  std::string scaled = tum;
+  scaled.replace(scaled.find("\n", scaled.find("\n") + 1) + 1, 0, "0.0123 0 0 1 0 0 0 2\n");  // line 3: norm 2
+  WriteFile(Path("scaled.txt"), scaled);
+  ExpectOneLine(Vodoe(manifest("scaled.txt")), 1,
+                {Path("scaled.txt") + ":3: the orientation quaternion (w, x, y, z) has norm 2, not 1 (within 0.01)"});
+  WriteFile(Path("twice.csv"), "t,x,y,z,x\n0,0,0,1,5\n0.05,0.01,0,1,5\n");
+  ExpectOneLine(Vodoe(manifest("{path: twice.csv, format: csv}")), 1,
+                {Path("twice.csv") + ":1: header columns 2 and 5 are both named 'x'; rename one of them"});
+  WriteFile(Path("twice_euroc.csv"),
+            "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], p_RS_R_x [m]\n0,0,0,1,3\n50000000,0.01,0,1,3\n");
+  ExpectOneLine(Vodoe(manifest("{path: twice_euroc.csv, format: euroc}")), 1,
+                {":1: header columns 2 and 5 are both named 'p_RS_R_x'"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+  // A comment line before the data is no header, and a norm off by rounding is a unit quaternion.
+  WriteFile(Path("commented.csv"), "# exported by the lab's tool\n0,0,0,1,0.99995,0,0,0\n50000000,0.01,0,1,1,0,0,0\n");
+  WriteFile(Path("m.yaml"), "name: one\nflights:\n  - {name: f, vo: vo.txt, mocap: {path: commented.csv, format: euroc}}\n");
+  const CliResult ok = Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("ok") + " --no-report --format json");
+  EXPECT_EQ(ok.err.find("quaternion"), std::string::npos) << ok.err;
+  EXPECT_EQ(ok.err.find("header"), std::string::npos) << ok.err;
 }
 
 // ---- issue 25: outputs that are inputs -----------------------------------------------------------
@@ -456,6 +519,40 @@ TEST_F(BadInput, ExportAndReportNeverWriteOverTheResultsFileTheyRead) {
   ExpectOneLine(Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot ''"), 2,
                 {"--out '" + Path("rep/report.html") + "' is the results file this command reads"});
   EXPECT_EQ(ReadWholeFile(Path("run/results.h5")), h5);
+}
+
+// Round two: `vodoe analyze` writes DIR/results.h5, DIR/report.html and DIR/errors/*.csv; none of
+// them may be a log (or the manifest) it reads, named so or through a link — refused before the
+// analysis, the log byte-identical.
+TEST_F(BadInput, AnalyzeNeverWritesOverTheLogsOrManifestItReads) {
+  const std::string fixtures = testing::FixturePath("ingest/");
+  fs::create_directories(Path("logs"));
+  const std::string vo = ReadWholeFile(fixtures + "fr1_xyz_rgbdslam.txt");
+  const std::string mocap = ReadWholeFile(fixtures + "fr1_xyz_groundtruth.txt");
+  WriteFile(Path("logs/vo.txt"), vo);
+  WriteFile(Path("logs/results.h5"), mocap);  // a MOCAP log that happens to bear the results file's name
+  const std::string manifest =
+      "name: one\ningest: {preset: evo, format: tum}\nflights:\n  - {name: f, vo: logs/vo.txt, mocap: logs/results.h5}\n";
+  WriteFile(Path("m.yaml"), manifest);
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("logs") + " --no-report"), 2,
+                {"--out '" + Path("logs/results.h5") + "' is the log of flight 'f' this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("logs/results.h5")), mocap);
+  // An error file that links to the VO log, and a report that links to the manifest.
+  fs::create_directories(Path("out/errors"));
+  WriteFile(Path("logs/mocap.txt"), mocap);
+  WriteFile(Path("m.yaml"),
+            "name: one\ningest: {preset: evo, format: tum}\nflights:\n  - {name: f, vo: logs/vo.txt, mocap: logs/mocap.txt}\n");
+  fs::create_symlink(Path("logs/vo.txt"), Path("out/errors/f.analysed.csv"));
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("out") + " --no-report --write-errors"), 2,
+                {"--out '" + Path("out/errors/f.analysed.csv") + "' is the log of flight 'f' this command reads (the same file as"});
+  fs::create_symlink(Path("m.yaml"), Path("out/report.html"));
+  ExpectOneLine(Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("out")), 2,
+                {"--out '" + Path("out/report.html") + "' is the manifest this command reads"});
+  EXPECT_EQ(ReadWholeFile(Path("logs/vo.txt")), vo);
+  EXPECT_FALSE(fs::exists(Path("out/results.h5")));
+  // Elsewhere, the same manifest is analysed.
+  const CliResult r = Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("fine") + " --no-report --write-errors");
+  EXPECT_EQ(r.status, 0) << r.err;
 }
 
 // ---- issue 25: standard output that cannot be written --------------------------------------------
@@ -522,6 +619,41 @@ TEST_F(BadInput, PlantedLinksAtTheLockAndPartialFilesAreRefusedNotFollowed) {
   EXPECT_FALSE(fs::exists(Path("d/report.html.partial")));
 }
 
+// Round two: every other file vodoe writes through a partial file — `vodoe simulate`'s output
+// (its HDF5 image was opened with O_TRUNC and followed a link), the truth sidecar of its CSV,
+// its TUM logs, a sweep's summary.h5 — refuses a symbolic link planted at the partial's name,
+// before anything is flown when it can, and the link's target is untouched.
+TEST_F(BadInput, PlantedLinksAtSimulateAndSweepPartialFilesAreRefused) {
+  WriteFile(Path("small.yaml"), std::string(testing::kSmallCampaignYaml) +
+                                    "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
+  WriteFile(Path("victim"), "precious\n");
+  fs::create_symlink(Path("victim"), Path("f.h5.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("f.h5")), 1,
+                {"'" + Path("f.h5.partial") + "' is a symbolic link, where vodoe writes a partial file"});
+  EXPECT_FALSE(fs::exists(Path("f.h5")));
+  fs::create_symlink(Path("victim"), Path("g.truth.json.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("g.csv")), 1,
+                {"'" + Path("g.truth.json.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("g.csv"))) << "refused before the CSV was written";
+  fs::create_directories(Path("tum"));
+  fs::create_symlink(Path("victim"), Path("tum/run1_campaign0_vo.txt.partial"));
+  ExpectOneLine(Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --tum " + Quoted("tum")), 1,
+                {"'" + Path("tum/run1_campaign0_vo.txt.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("tum/run1_campaign0_vo.txt")));
+  fs::create_directories(Path("sweep"));
+  fs::create_symlink(Path("victim"), Path("sweep/summary.h5.partial"));
+  ExpectOneLine(Vodoe("sweep " + Quoted("small.yaml") + " --out " + Quoted("sweep") + " --no-report"), 1,
+                {"'" + Path("sweep/summary.h5.partial") + "' is a symbolic link"});
+  EXPECT_FALSE(fs::exists(Path("sweep/summary.h5")));
+  EXPECT_EQ(ReadWholeFile(Path("victim")), "precious\n");
+  // Without the links the same commands write their files.
+  fs::remove(Path("f.h5.partial"));
+  const CliResult r = Vodoe("simulate " + Quoted("small.yaml") + " --run 1 --out " + Quoted("f.h5"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Path("f.h5")));
+  EXPECT_FALSE(fs::exists(Path("f.h5.partial")));
+}
+
 // ---- issue 25: a hung gnuplot ------------------------------------------------------------------------
 
 TEST_F(BadInput, AGnuplotThatNeverExitsIsStoppedNamingTheFigure) {
@@ -580,6 +712,50 @@ TEST_F(BadInput, AChangedDigitInTheJournalIsRefusedOnResumeNamingFileAndLine) {
   const CliResult a = Vodoe("export " + Quoted("cut/results.h5") + " --table runs");
   const CliResult b = Vodoe("export " + Quoted("full/results.h5") + " --table runs");
   EXPECT_EQ(a.out, b.out);
+}
+
+// ---- issue 25 (round two): checksums on the HDF5 datasets -------------------------------------------
+
+// A byte of a dataset changed on disk after the write (here: one bit of flight 0's tracking RMS)
+// is found by the dataset's Fletcher32 checksum when export, report or merge read the file: one
+// line naming the file and the dataset, and the file is left as it is.
+TEST_F(BadInput, AFlippedDataByteInAResultsFileIsFoundByItsChecksum) {
+  SmallRun("run");
+  const CliResult json = Vodoe("export " + Quoted("run/results.h5") + " --table runs --format json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  const std::string key = "\"tracking_rms\": ";
+  const std::size_t at = json.out.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const double rms = std::stod(json.out.substr(at + key.size()));
+  std::string pattern(sizeof rms, '\0');  // the file's H5T_IEEE_F64LE is this machine's double
+  std::memcpy(pattern.data(), &rms, sizeof rms);
+  std::string bytes = ReadWholeFile(Path("run/results.h5"));
+  const std::size_t where = bytes.find(pattern);
+  ASSERT_NE(where, std::string::npos);
+  ASSERT_EQ(bytes.find(pattern, where + 1), std::string::npos) << "the value is stored once";
+  bytes[where + 2] = static_cast<char>(bytes[where + 2] ^ 0x10);
+  WriteFile(Path("run/results.h5"), bytes);
+  const std::string damaged = "The campaign file '" + Path("run/results.h5") +
+                              "' fails the checksum of '/flights/tracking_rms': its bytes changed after vodoe wrote them";
+  ExpectOneLine(Vodoe("export " + Quoted("run/results.h5") + " --table runs"), 1, {damaged});
+  ExpectOneLine(Vodoe("report " + Quoted("run/results.h5") + " --out " + Quoted("rep") + " --gnuplot ''"), 1, {damaged});
+  ExpectOneLine(Vodoe("merge " + Quoted("run/results.h5") + " --out " + Quoted("merged.h5") + " --no-report"), 1,
+                {"fails the checksum of '/flights/tracking_rms'"});
+  EXPECT_FALSE(fs::exists(Path("rep/report.html")));
+  EXPECT_FALSE(fs::exists(Path("merged.h5")));
+  EXPECT_EQ(ReadWholeFile(Path("run/results.h5")), bytes);
+}
+
+// A results file of the format before the checksums (contiguous datasets, HDF5 1.8 format),
+// written by vodoe at ca0389c, still reads: export and report work on it.
+TEST_F(BadInput, AResultsFileWrittenBeforeTheChecksumsStillReads) {
+  const std::string old_file = testing::FixturePath("results/small_before_checksums.h5");
+  const CliResult runs = Vodoe("export '" + old_file + "' --table runs --format json");
+  ASSERT_EQ(runs.status, 0) << runs.err;
+  EXPECT_NE(runs.out.find("\"name\": \"c0-r4\""), std::string::npos);
+  const CliResult report = Vodoe("report '" + old_file + "' --out " + Quoted("rep") + " --gnuplot ''");
+  EXPECT_EQ(report.status, 0) << report.err;
+  EXPECT_TRUE(fs::exists(Path("rep/report.html")));
 }
 
 // ---- a full disk --------------------------------------------------------------------------------
