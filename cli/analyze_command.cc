@@ -29,8 +29,10 @@
 // "vo_format", "mocap_format", "duplicates":{"vo","mocap"}, "aligned_on", "ate":{"rmse","mean",
 // "median","std","min","max","pairs"}, "rotation_ape_deg":{the same}, "sim3_scale",
 // "interpolated_fraction", "repeated_times_left_out", "rpe":[{"length","pairs","trans":{…},
-// "trans_perc":{…}, "rot_deg":{…}}], "notes":[…]; at the top "pooled":[{"quantity","unit",
-// "flights","mean","sd","min","max"}] (doe/pooled_flights.h) and "anova" null when the manifest
+// "trans_perc":{…}, "rot_deg":{…}}], "evo_rpe":[{"delta","delta_unit","all_pairs","pairs_from_reference",
+// "delta_tol","relation","unit","pairs","rmse","mean","median","std","min","max"}] (ingest.evo_rpe), "notes":[…]; at the top "pooled":[{"quantity","unit",
+// "flights","mean","sd","min","max"}] (doe/pooled_flights.h), "pooled_cells":[{"design_point","levels",
+// "flights":[names],"pooled":[as "pooled"]}] (the trials of each cell; empty without a design), and "anova" null when the manifest
 // has no design — no factor with two levels: one flight, or trials of one condition):
 // {"manifest","flights":[{"name","run","design_point","replicate","levels":{factor: label},
 //  "vo_path","mocap_path","vo_rows","mocap_rows","time_offset","associated","dropped":{"outside",
@@ -117,6 +119,20 @@ void WriteErrorFiles(const std::filesystem::path& dir, const doe::IngestedFlight
                      });
 }
 
+// The series of a flight's trajectory figures (results/trajectory_figures.h): every pair.
+results::FlightTrajectory TrajectoryOf(const doe::IngestedFlight& f) {
+  results::FlightTrajectory t;
+  t.name = f.name;
+  t.t = f.t;
+  t.estimate = f.vo;
+  t.ground_truth = f.mocap;
+  t.alignment = estimation::AlignmentKindName(f.alignment.kind);
+  for (const estimation::RelativeError& e : f.trajectory.rpe) {
+    t.rpe.push_back({e.length, e.translation_errors, e.rotation_errors_deg});
+  }
+  return t;
+}
+
 std::string Levels(const doe::Design& design, const doe::DesignRun& run) {
   std::string s;
   for (std::size_t i = 0; i < design.factors.size(); ++i) {
@@ -178,6 +194,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
     report.alpha = manifest.analysis.anova.alpha;
     report.title = "vodoe logged campaign: " + manifest.name;
     report.threads = threads;
+    for (const doe::IngestedFlight& f : campaign.flights) report.trajectories.push_back(TrajectoryOf(f));
     report_path = results::WriteReport(results, dir.string(), report);
   }
   std::string errors_dir;
@@ -217,6 +234,19 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                        {"trans", Stats(e.translation)},
                        {"trans_perc", Stats(e.translation_percent)},
                        {"rot_deg", Stats(e.rotation_deg)}});
+      }
+      nlohmann::ordered_json evo_rpe = nlohmann::ordered_json::array();
+      for (const estimation::RelativePoseErrorResult& e : f.trajectory.evo_rpe) {
+        nlohmann::ordered_json entry = {{"delta", e.options.delta},
+                                        {"delta_unit", estimation::DeltaUnitName(e.options.unit)},
+                                        {"all_pairs", e.options.all_pairs},
+                                        {"pairs_from_reference", e.options.pairs_from_reference},
+                                        {"delta_tol", e.options.relative_tolerance},
+                                        {"relation", estimation::PoseRelationName(e.relation)},
+                                        {"unit", estimation::PoseRelationUnit(e.relation)},
+                                        {"pairs", e.statistics.count}};
+        entry.update(Stats(e.statistics));
+        evo_rpe.push_back(entry);
       }
       nlohmann::ordered_json n = nlohmann::ordered_json::array(), n_se = nlohmann::ordered_json::array();
       for (int a = 0; a < doe::kAxes; ++a) {
@@ -279,6 +309,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                          {"interpolated_fraction", f.trajectory.interpolated_fraction},
                          {"repeated_times_left_out", f.repeated_times_left_out},
                          {"rpe", rpe},
+                         {"evo_rpe", evo_rpe},
                          {"notes", f.notes},
                          {"N", n},
                          {"N_se", n_se},
@@ -308,6 +339,19 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
                         {"max", Finite(p.max)}});
     }
     j["pooled"] = pooled;
+    nlohmann::ordered_json cells = nlohmann::ordered_json::array();
+    if (has_design) {
+      for (const doe::PooledCell& c : doe::PoolCells(results)) {
+        nlohmann::ordered_json names = nlohmann::ordered_json::array(), statistics = nlohmann::ordered_json::array();
+        for (std::size_t i : c.flights) names.push_back(doe::FlightName(results.flights[i]));
+        for (const doe::PooledStatistic& p : c.statistics) {
+          statistics.push_back({{"quantity", p.name}, {"unit", p.unit}, {"flights", p.flights}, {"mean", Finite(p.mean)},
+                                {"sd", Finite(p.sd)}, {"min", Finite(p.min)}, {"max", Finite(p.max)}});
+        }
+        cells.push_back({{"design_point", c.design_point}, {"levels", c.levels}, {"flights", names}, {"pooled", statistics}});
+      }
+    }
+    j["pooled_cells"] = cells;
     if (has_design) {
       j["anova"] = {{"model", results.anova_model},
                     {"sstype", manifest.analysis.anova.sstype},
@@ -362,6 +406,9 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
          "every pair; dropped = VO samples outside the MOCAP span, in MOCAP gaps or unmatched\n";
   out << "\nTrajectory error (" << estimation::AlignmentKindName(manifest.ingest.alignment) << " alignment"
       << (manifest.ingest.align_seconds > 0.0 ? " on the first " + Fixed(manifest.ingest.align_seconds, 1) + " s" : std::string())
+      << (manifest.ingest.align_frames > 0 ? " on the first " + std::to_string(manifest.ingest.align_frames) + " pair" +
+                                                 (manifest.ingest.align_frames == 1 ? " (its orientation)" : "s")
+                                           : std::string())
       << "): ATE in m as evo's APE statistics; rotation APE in deg (evo's angle_deg); scale = the Sim(3) "
          "alignment's scale on the same pairs (evo's scale correction); interp = share of the analysed series "
          "interpolated between VO samples; RPE over sub-trajectories of length L as rpg_trajectory_evaluation, "
@@ -386,6 +433,30 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
           << Fixed(e.translation_percent.mean, 2) << ", " << Fixed(e.rotation_deg.mean, 3);
     }
     out << "\n";
+  }
+  bool any_evo_rpe = false;
+  for (const doe::IngestedFlight& f : campaign.flights) any_evo_rpe = any_evo_rpe || !f.trajectory.evo_rpe.empty();
+  if (any_evo_rpe) {
+    out << "\nRelative pose error as evo_rpe (ingest.evo_rpe: pairs by delta in frames f or metres m, on the aligned poses)\n";
+    out << std::left << std::setw(static_cast<int>(name_width)) << "flight" << std::right << "  " << std::setw(14) << "delta"
+        << "  " << std::left << std::setw(26) << "relation" << std::right << "  " << std::setw(6) << "pairs" << "  "
+        << std::setw(10) << "rmse" << "  " << std::setw(10) << "mean" << "  " << std::setw(10) << "median" << "  "
+        << std::setw(10) << "std" << "  " << std::setw(10) << "max" << "\n";
+    for (const doe::IngestedFlight& f : campaign.flights) {
+      for (const estimation::RelativePoseErrorResult& e : f.trajectory.evo_rpe) {
+        std::ostringstream delta;
+        delta << e.options.delta << " " << estimation::DeltaUnitName(e.options.unit) << (e.options.all_pairs ? " all" : "")
+              << (e.options.pairs_from_reference ? " ref" : "");
+        const std::string unit = estimation::PoseRelationUnit(e.relation);
+        const estimation::ErrorStatistics& st = e.statistics;
+        out << std::left << std::setw(static_cast<int>(name_width)) << f.name << std::right << "  " << std::setw(14)
+            << delta.str() << "  " << std::left << std::setw(26)
+            << (std::string(estimation::PoseRelationName(e.relation)) + (unit.empty() ? "" : " [" + unit + "]")) << std::right
+            << "  " << std::setw(6) << st.count << "  " << std::setw(10) << Scientific(st.rmse) << "  " << std::setw(10)
+            << Scientific(st.mean) << "  " << std::setw(10) << Scientific(st.median) << "  " << std::setw(10)
+            << Scientific(st.std) << "  " << std::setw(10) << Scientific(st.max) << "\n";
+      }
+    }
   }
   for (std::size_t k = 0; k < campaign.flights.size(); ++k) {
     const doe::IngestedFlight& f = campaign.flights[k];
@@ -423,6 +494,20 @@ int RunAnalyzeCommand(const std::vector<std::string>& args, std::ostream& out) {
         << "  n " << std::setw(3) << p.flights << "  " << std::setw(10) << Scientific(p.mean) << "  " << std::setw(10)
         << Scientific(p.sd) << "  " << std::setw(10) << Scientific(p.min) << "  " << std::setw(10) << Scientific(p.max)
         << "\n";
+  }
+  if (has_design) {
+    for (const doe::PooledCell& c : doe::PoolCells(results)) {
+      if (c.flights.size() < 2) continue;
+      out << "\nPooled over the " << c.flights.size() << " trials of cell " << c.levels << " (design point "
+          << c.design_point << "): mean, sample sd, min, max\n";
+      for (const doe::PooledStatistic& p : c.statistics) {
+        if (p.flights == 0) continue;
+        out << "  " << std::left << std::setw(22) << (p.name + (p.unit.empty() ? "" : " [" + p.unit + "]")) << std::right
+            << "  n " << std::setw(3) << p.flights << "  " << std::setw(10) << Scientific(p.mean) << "  " << std::setw(10)
+            << Scientific(p.sd) << "  " << std::setw(10) << Scientific(p.min) << "  " << std::setw(10) << Scientific(p.max)
+            << "\n";
+      }
+    }
   }
   static const char* const kTypes[] = {"", "I", "II", "III"};
   if (!has_design) {

@@ -24,6 +24,7 @@ const std::vector<Command>& Commands() {
       {"merge", "merge the results files of the shards of one campaign run and recompute the ANOVAs", &RunMergeCommand},
       {"report", "write the HTML report (tables, gnuplot figures) of a campaign results file", &RunReportCommand},
       {"analyze", "analyse real flight logs (VO + MOCAP, TUM or CSV) listed in a manifest as vodoe run does", &RunAnalyzeCommand},
+      {"compare", "compare VO estimators on the same sequences: ATE, rotation APE, RPE per sequence from analyze results", &RunCompareCommand},
       {"power", "power of every ANOVA source against the replicates per cell: Monte Carlo and noncentral F, replicates needed", &RunPowerCommand},
       {"fit", "model the noise terms of a logged campaign per factor (thesis ch. 4) and write the scenario that simulates them", &RunFitCommand},
       {"sweep", "run every variant of a scenario's sweep: section (grid or zip of key paths), summary of power and errors", &RunSweepCommand},

@@ -22,5 +22,6 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunExportCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunCompareCommand(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace vodoe::cli

@@ -80,7 +80,14 @@ bool ParseCommandLine(const std::vector<std::string>& args, const po::options_de
   all.add(desc);
   all.add_options()("help,h", "show this help");
   po::positional_options_description pos;
-  for (const auto& name : positional) pos.add(name.c_str(), 1);
+  for (const auto& name : positional) {
+    // "name*": every remaining bare argument (a list option, e.g. vodoe compare's files).
+    if (!name.empty() && name.back() == '*') {
+      pos.add(name.substr(0, name.size() - 1).c_str(), -1);
+    } else {
+      pos.add(name.c_str(), 1);
+    }
+  }
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(all).positional(pos).run();
     CheckNumberWords(parsed, all);

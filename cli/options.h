@@ -22,7 +22,8 @@ namespace vodoe::cli {
 enum class OutputFormat { kTable, kCsv, kJson };
 
 // Parses `args` against `desc` (which should not itself declare --help; it is added here).
-// `positional` names the options that bare arguments fill, in order (e.g. {"scenario"}).
+// `positional` names the options that bare arguments fill, in order (e.g. {"scenario"}); a last
+// name ending in '*' ("results*") takes every remaining bare argument (a vector option).
 // Returns false when --help was asked for (the help has been written to `out`).
 bool ParseCommandLine(const std::vector<std::string>& args,
                       const boost::program_options::options_description& desc,

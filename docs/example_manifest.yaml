@@ -28,6 +28,8 @@ ingest:                          # every key is optional; the defaults are in do
                                  # | similarity (sim3) | posyaw (4 DoF: translation + yaw, for VIO)
                                  # | origin (first pose onto first pose, evo's --align_origin)
   align_seconds: 0               # s: fit the alignment on the first N s only; 0 = the whole flight
+  align_frames: 0                # or on the first N pairs (evo --n_to_align); 1 = rpg's single-frame
+                                 # alignment with the first poses' orientations (rigid, posyaw)
   association: interpolate       # interpolate MOCAP at each VO time | nearest (TUM associate.py, rpg)
                                  # | evo (evo's sync: shorter log walked, no uniqueness, |dt| <= max)
   max_difference: 0.02           # s, nearest and evo only
@@ -35,10 +37,14 @@ ingest:                          # every key is optional; the defaults are in do
   resample: auto                 # auto (only when frames are missing) | always | never
   resample_tolerance: 0.5
   max_interpolated_fraction: 0.25  # warn when more of the analysed series is interpolated
+  refuse_interpolated_fraction: 0.5  # refuse a flight's noise analysis above this (1 = never)
   gravity: auto                  # auto | x | y | z | -x | -y | -z: posyaw yaws about it; auto warns
                                  # when the logs' gravity is not along z (KITTI, planar motion)
   rpe_lengths: auto              # m, e.g. [1, 2, 5]; auto = 10 … 50 % of the MOCAP path (rpg's default)
   rpe_max_length_difference: 0.2 # a sub-trajectory's length may differ from L by 0.2 L
+  evo_rpe:                       # evo_rpe's relative pose error (absent: none); a list for several
+    - {delta: 1, delta_unit: f, relations: [trans_part, angle_deg]}   # evo_rpe -d 1 -u f
+    - {delta: 0.5, delta_unit: m, all_pairs: true, delta_tol: 0.1}    # -d 0.5 -u m --all_pairs -t 0.1
 analysis:                        # as a scenario's analysis section; these are the defaults
   noise_model: nkgm
   taus: octave

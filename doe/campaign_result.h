@@ -28,6 +28,7 @@
 #include "doe/design.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/allan/noise_terms.h"
+#include "estimation/ingest/relative_pose_error.h"
 #include "estimation/ingest/trajectory_error.h"
 #include "estimation/linear_model/anova.h"
 
@@ -107,6 +108,9 @@ struct TrajectoryErrorResult {
   // missing frames, estimation::kInterpolatedWeight) rather than on one; 0 when not resampled.
   double interpolated_fraction = 0.0;
   std::vector<estimation::RelativeError> rpe;     // per sub-trajectory length; empty: no orientations
+  // evo_rpe's relative pose errors (ingest.evo_rpe: per delta setting, per pose relation, in the
+  // manifest's order); empty when none was asked for or a log has no orientations.
+  std::vector<estimation::RelativePoseErrorResult> evo_rpe;
 };
 
 // The generator's state-space error dynamics of a flight (thesis eq. 4.71–4.74 evaluated at the

@@ -14,6 +14,8 @@
 #include "doe/campaign_runner.h"
 #include "doe/flight_analysis.h"
 #include "doe/flight_log.h"
+#include "estimation/ingest/first_pose_alignment.h"
+#include "estimation/ingest/relative_pose_error.h"
 #include "estimation/ingest/time_association.h"
 
 namespace vodoe::doe {
@@ -187,6 +189,40 @@ Eigen::Index DropRepeatedTimes(Eigen::VectorXd& t, Eigen::MatrixX3d& a, Eigen::M
   return dropped;
 }
 
+// evo_rpe's relative pose errors of every ingest.evo_rpe entry on the aligned poses (the VO
+// orientations turned by the alignment, as evo transforms its poses); a delta that gives no pair is
+// noted and stored with no statistics.
+void ComputeEvoRpe(const IngestSpec& spec, const ManifestFlight& flight, IngestedFlight& f,
+                   const std::vector<Eigen::Matrix3d>& vo_r, const std::vector<Eigen::Matrix3d>& mocap_r) {
+  if (spec.evo_rpe.empty()) return;
+  estimation::PoseSeries reference{mocap_r, f.mocap};
+  estimation::PoseSeries estimate;
+  estimate.position = f.vo;
+  estimate.rotation.reserve(vo_r.size());
+  for (const Eigen::Matrix3d& r : vo_r) estimate.rotation.push_back(f.alignment.rotation * r);
+  for (const IngestSpec::EvoRpe& entry : spec.evo_rpe) {
+    std::vector<estimation::PosePair> pairs;
+    try {
+      pairs = estimation::RelativePosePairs(entry.options.pairs_from_reference ? reference.position : estimate.position,
+                                            entry.options);
+    } catch (const std::invalid_argument& e) {
+      f.notes.push_back(std::string("evo RPE not computed: ") + e.what());
+    }
+    for (estimation::PoseRelation relation : entry.relations) {
+      estimation::RelativePoseErrorResult r;
+      r.options = entry.options;
+      r.relation = relation;
+      try {
+        r.statistics = estimation::ComputeErrorStatistics(
+            pairs.empty() ? Eigen::VectorXd() : estimation::RelativePoseErrors(reference, estimate, pairs, relation));
+      } catch (const std::invalid_argument& e) {
+        throw LoggedFlightError(FlightLabel(flight) + ": the evo RPE of " + f.vo_path + " failed: " + e.what());
+      }
+      f.trajectory.evo_rpe.push_back(r);
+    }
+  }
+}
+
 }  // namespace
 
 IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flight) {
@@ -269,6 +305,13 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
     fit_rows = 0;
     while (fit_rows < a.Kept() && a.t[fit_rows] - a.t[0] <= spec.align_seconds) ++fit_rows;
   }
+  if (spec.align_frames > 0) {
+    if (spec.align_frames > a.Kept()) {
+      throw LoggedFlightError(FlightLabel(flight) + ": ingest.align_frames is " + std::to_string(spec.align_frames) +
+                              " but only " + std::to_string(a.Kept()) + " pairs were associated; choose fewer frames.");
+    }
+    fit_rows = spec.align_frames;
+  }
   f.aligned_on = fit_rows;
   estimation::AlignmentOptions alignment_options;
   if (spec.gravity_axis >= 0) alignment_options.vertical_axis = spec.gravity_axis;
@@ -290,7 +333,18 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
                             " log has no orientation; use alignment rigid, or a log with orientations.");
   }
   try {
-    if (spec.alignment == estimation::AlignmentKind::kOrigin) {
+    if (spec.align_frames == 1 && spec.alignment != estimation::AlignmentKind::kOrigin &&
+        spec.alignment != estimation::AlignmentKind::kNone) {
+      if (!oriented && spec.alignment != estimation::AlignmentKind::kTranslation) {
+        throw LoggedFlightError(FlightLabel(flight) + ": align_frames 1 aligns the first poses with their orientations, but the " +
+                                (vo.HasOrientation() ? f.mocap_path : f.vo_path) +
+                                " log has no orientation; align on 2 or more frames, or use a log with orientations.");
+      }
+      f.alignment = estimation::AlignFirstPose(spec.alignment, vo_kept.row(0).transpose(),
+                                               oriented ? vo_r[0] : Eigen::Matrix3d::Identity(), a.mocap.row(0).transpose(),
+                                               oriented ? mocap_r[0] : Eigen::Matrix3d::Identity(), alignment_options);
+      f.alignment.rms = (a.mocap.row(0) - f.alignment.Apply(Eigen::MatrixX3d(vo_kept.topRows(1))).row(0)).norm();
+    } else if (spec.alignment == estimation::AlignmentKind::kOrigin) {
       f.aligned_on = 1;
       f.alignment = estimation::AlignOrigins(vo_kept.row(0).transpose(), vo_r[0], a.mocap.row(0).transpose(), mocap_r[0]);
       f.alignment.rms = std::sqrt((a.mocap - f.alignment.Apply(vo_kept)).squaredNorm() / static_cast<double>(a.Kept()));
@@ -301,9 +355,10 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
   } catch (const std::invalid_argument& e) {
     throw LoggedFlightError(FlightLabel(flight) + ": the " + estimation::AlignmentKindName(spec.alignment) +
                             " alignment of " + f.vo_path + " onto " + f.mocap_path +
-                            (fit_rows < a.Kept() ? " on its first " + Number(spec.align_seconds) + " s (" +
-                                                       std::to_string(fit_rows) + " pairs)"
-                                                 : std::string()) +
+                            (fit_rows == a.Kept() ? std::string()
+                             : spec.align_frames > 0
+                                 ? " on its first " + std::to_string(fit_rows) + " pairs"
+                                 : " on its first " + Number(spec.align_seconds) + " s (" + std::to_string(fit_rows) + " pairs)") +
                             " failed: " + e.what());
   }
   f.vo_index = a.vo_index;
@@ -345,6 +400,7 @@ IngestedFlight IngestFlight(const Manifest& manifest, const ManifestFlight& flig
       f.trajectory.rpe.push_back(estimation::RelativeTrajectoryError(vo_kept, vo_q, a.mocap, mocap_q, length, ro));
       if (f.trajectory.rpe.back().translation.count == 0) skipped += (skipped.empty() ? "" : ", ") + Number(length);
     }
+    ComputeEvoRpe(spec, flight, f, vo_r, mocap_r);
     if (!skipped.empty()) {
       f.notes.push_back("RPE: too few sub-trajectories (< 2) of length " + skipped + " m on a MOCAP path of " +
                         Number(estimation::DistanceFromStart(a.mocap)[a.Kept() - 1]) + " m");
@@ -459,6 +515,17 @@ FlightResult AnalyzeLoggedFlight(const Manifest& manifest, const Design& design,
   r.duration = in.analysed_t[in.analysed_t.size() - 1] - in.analysed_t[0];
   r.tracking_rms = std::nan("");
   r.vo_samples = static_cast<int>(in.analysed_t.size());
+  if (in.trajectory.interpolated_fraction > manifest.ingest.refuse_interpolated_fraction) {
+    const auto interpolated = std::count(in.analysed_interpolated.begin(), in.analysed_interpolated.end(), true);
+    throw LoggedFlightError(
+        FlightLabel(flight) + ": " + std::to_string(interpolated) + " of the " + std::to_string(in.analysed_t.size()) +
+        " samples of the series to analyse (" + Number(std::round(1000.0 * in.trajectory.interpolated_fraction) / 10.0) +
+        " %) would be interpolated between VO samples of " + flight.vo.path + " (resampled at " + Number(in.rate_hz) +
+        " Hz, intervals up to " + Number(in.timing.largest_interval) +
+        " s), more than ingest.refuse_interpolated_fraction " + Number(manifest.ingest.refuse_interpolated_fraction) +
+        ": its Allan variance would be that of the resampler's straight lines. Use resample: never to take the samples "
+        "as they are at their mean rate, or raise refuse_interpolated_fraction (1 = never refuse) to analyse it anyway.");
+  }
   for (int axis = 0; axis < kAxes; ++axis) {
     try {
       r.noise[axis] = AnalyzeAxisNoise(in.analysed_error.col(axis), in.rate_hz, manifest.analysis);

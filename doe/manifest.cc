@@ -30,12 +30,14 @@ void ApplyPreset(IngestSpec& s) {
       s.association.max_difference = 0.01;
       s.duplicate_times = DuplicateTimes::kKeepAll;
       s.alignment = estimation::AlignmentKind::kRigid;
+      s.refuse_interpolated_fraction = 1.0;  // see IngestPreset: evo's figures never resample
       break;
     case IngestPreset::kRpg:
       s.association.method = estimation::AssociationMethod::kNearest;
       s.association.max_difference = 0.02;
       s.duplicate_times = DuplicateTimes::kKeepAll;
       s.alignment = estimation::AlignmentKind::kSimilarity;
+      s.refuse_interpolated_fraction = 1.0;
       break;
   }
 }
@@ -56,10 +58,54 @@ int ParseGravity(const std::string& name) {
   throw std::invalid_argument("unknown gravity axis '" + name + "'; expected auto, x, y, z, -x, -y or -z");
 }
 
+// One entry of ingest.evo_rpe (doe/manifest.h).
+IngestSpec::EvoRpe ParseEvoRpeEntry(const YamlReader& e) {
+  e.AllowKeys({"delta", "delta_unit", "relations", "all_pairs", "delta_tol", "pairs_from_reference"});
+  IngestSpec::EvoRpe entry;
+  estimation::RelativePoseErrorOptions& o = entry.options;
+  o.delta = e.Get<double>("delta", o.delta);
+  try {
+    o.unit = estimation::ParseDeltaUnit(e.Get<std::string>("delta_unit", "f"));
+  } catch (const std::invalid_argument& x) {
+    e.Fail("delta_unit", x.what());
+  }
+  o.all_pairs = e.Get<bool>("all_pairs", false);
+  o.pairs_from_reference = e.Get<bool>("pairs_from_reference", false);
+  o.relative_tolerance = e.Get<double>("delta_tol", o.relative_tolerance);
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& x) {
+    e.Fail(o.unit == estimation::DeltaUnit::kFrames || o.delta <= 0.0 ? "delta" : "delta_tol", x.what());
+  }
+  if (e.Has("relations")) {
+    entry.relations.clear();
+    for (const std::string& word : e.List<std::string>("relations")) {
+      try {
+        entry.relations.push_back(estimation::ParsePoseRelation(word));
+      } catch (const std::invalid_argument& x) {
+        e.Fail("relations", x.what());
+      }
+    }
+    if (entry.relations.empty()) e.Fail("relations", "expected one or more of evo's pose relations, e.g. [trans_part, angle_deg]");
+  }
+  return entry;
+}
+
+std::vector<IngestSpec::EvoRpe> ParseEvoRpe(const YamlReader& r) {
+  std::vector<IngestSpec::EvoRpe> entries;
+  if (r.Node()["evo_rpe"].IsMap()) {
+    entries.push_back(ParseEvoRpeEntry(r.Child("evo_rpe")));
+  } else {
+    for (const YamlReader& e : r.Sequence("evo_rpe")) entries.push_back(ParseEvoRpeEntry(e));
+    if (entries.empty()) r.Fail("evo_rpe", "expected a mapping {delta, delta_unit, …} or a list of them");
+  }
+  return entries;
+}
+
 IngestSpec ParseIngest(const YamlReader& r) {
   r.AllowKeys({"preset", "format", "columns", "duplicate_times", "time_offset", "alignment", "align_seconds",
                "association", "max_difference", "max_gap", "gravity", "resample", "resample_tolerance",
-               "max_interpolated_fraction", "rpe_lengths", "rpe_max_length_difference"});
+               "max_interpolated_fraction", "refuse_interpolated_fraction", "rpe_lengths", "rpe_max_length_difference", "align_frames", "evo_rpe"});
   IngestSpec s;
   try {
     s.preset = ParsePreset(r.Get<std::string>("preset", "thesis"));
@@ -75,6 +121,10 @@ IngestSpec ParseIngest(const YamlReader& r) {
   s.max_interpolated_fraction = r.Get<double>("max_interpolated_fraction", s.max_interpolated_fraction);
   if (!(s.max_interpolated_fraction >= 0.0 && s.max_interpolated_fraction <= 1.0)) {
     r.Fail("max_interpolated_fraction", "expected a fraction in [0, 1] of the analysed samples, e.g. 0.25");
+  }
+  s.refuse_interpolated_fraction = r.Get<double>("refuse_interpolated_fraction", s.refuse_interpolated_fraction);
+  if (!(s.refuse_interpolated_fraction >= 0.0 && s.refuse_interpolated_fraction <= 1.0)) {
+    r.Fail("refuse_interpolated_fraction", "expected a fraction in [0, 1] of the analysed samples (1 = never refuse), e.g. 0.5");
   }
   try {
     s.format = ParseLogFormat(r.Get<std::string>("format", "tum"));
@@ -105,6 +155,12 @@ IngestSpec ParseIngest(const YamlReader& r) {
   if (!(s.align_seconds >= 0.0) || !std::isfinite(s.align_seconds)) {
     r.Fail("align_seconds", "expected a non-negative number of seconds (0 = align on the whole flight)");
   }
+  s.align_frames = r.Get<int>("align_frames", 0);
+  if (s.align_frames < 0) r.Fail("align_frames", "expected a number of pairs, 1 or more (0 = align on the whole flight)");
+  if (s.align_frames > 0 && s.align_seconds > 0.0) {
+    r.Fail("align_frames", "give align_frames or align_seconds, not both: they choose the same pairs two ways");
+  }
+  if (r.Has("evo_rpe")) s.evo_rpe = ParseEvoRpe(r);
   if (r.Has("rpe_lengths")) {
     const YAML::Node lengths = r.Node()["rpe_lengths"];
     if (!(lengths.IsScalar() && lengths.Scalar() == "auto")) {

@@ -16,6 +16,8 @@
 //     time_offset: 0.0                    # s, added to the VO times (VO clock → MOCAP clock)
 //     alignment: none                     # none | translation | rigid (se3) | similarity (sim3) | posyaw | origin
 //     align_seconds: 0                    # s: fit the alignment on the first N s only; 0 = whole flight
+//     align_frames: 0                     # or on the first N pairs (evo --n_to_align, rpg align_num_frames);
+//                                         # 1 = the first pose, with its orientation (rpg's single-frame se3 / posyaw)
 //     association: interpolate            # interpolate | nearest (TUM associate.py, rpg) | evo (evo's sync)
 //     max_difference: 0.02                # s, nearest and evo: largest time difference of a pair
 //     max_gap: 0.1                        # s, interpolate: longest MOCAP interval bridged
@@ -23,8 +25,12 @@
 //     resample: auto                      # auto | always | never (estimation/ingest/sample_timing.h)
 //     resample_tolerance: 0.5             # auto: largest relative interval deviation kept as is
 //     max_interpolated_fraction: 0.25     # warn when more of the analysed series is interpolated
+//     refuse_interpolated_fraction: 0.5   # refuse the flight's noise analysis above this (1 = never)
 //     rpe_lengths: auto                   # m: sub-trajectory lengths of the RPE; auto = 10 … 50 % of the path
 //     rpe_max_length_difference: 0.2      # fraction of a length (rpg's max_dist_diff)
+//     evo_rpe:                            # evo_rpe's relative pose error; absent = not computed; a list for several deltas
+//       - {delta: 1, delta_unit: f, relations: [trans_part, angle_deg], all_pairs: false, delta_tol: 0.1,
+//          pairs_from_reference: false}   # evo -d, -u (f | m), -r (any of evo's 7 words), --all_pairs, -t
 //   analysis: {...}                       # as a scenario's (doe/analysis_spec.h)
 //   flights:
 //     - {name: run01, vo: logs/run01_vo.txt, mocap: logs/run01_mocap.txt,
@@ -54,6 +60,7 @@
 #include "doe/analysis_spec.h"
 #include "doe/factor.h"
 #include "doe/flight_log.h"
+#include "estimation/ingest/relative_pose_error.h"
 #include "estimation/ingest/sample_timing.h"
 #include "estimation/ingest/time_association.h"
 #include "estimation/ingest/trajectory_alignment.h"
@@ -73,6 +80,10 @@ namespace vodoe::doe {
 //                     — rpg_trajectory_evaluation's defaults (associate_timestamps.py with
 //                     max_diff 0.02 and uniqueness, np.loadtxt keeps every row, align_type sim3);
 //                     its eval_cfg.yaml align_type se3 / posyaw is `alignment: rigid` / `posyaw`.
+// evo and rpg also set refuse_interpolated_fraction 1 (warn, never refuse): their trajectory
+// figures use the pairs as logged, and public estimates with timestamp jitter and a dropped frame
+// (TUM fr1/xyz with RGBD-SLAM: 90 % of the resampled grid between samples) are what they are for;
+// the noise analysis of such a log then runs with the interpolation warning.
 enum class IngestPreset { kThesis, kEvo, kRpg };
 const char* IngestPresetName(IngestPreset preset);
 
@@ -94,6 +105,12 @@ struct IngestSpec {
   // (rpg's align_num_frames, evo's --n_to_align, in time), and apply it to the whole flight, so
   // that the drift after it stays in the error; 0 = every sample.
   double align_seconds = 0.0;
+  // Fit the alignment on the first align_frames associated pairs (evo's --n_to_align, rpg's
+  // align_num_frames; exclusive with align_seconds); 0 = every pair. 1 is rpg's single-frame
+  // alignment, which uses the first poses' orientations: rigid puts the first VO pose onto the
+  // first MOCAP pose (= alignment origin), posyaw the yaw between the first orientations, translation
+  // the first positions; similarity needs 2 or more (estimation/ingest/first_pose_alignment.h).
+  int align_frames = 0;
   // The RPE (estimation/ingest/trajectory_error.h): sub-trajectory lengths in m; empty = rpg's
   // default, 10, 20, 30, 40, 50 % of the path length of the whole MOCAP log as read (as rpg takes
   // its raw ground truth), each truncated to cm; the MOCAP noise adds to that path (0.2 mm white
@@ -101,6 +118,15 @@ struct IngestSpec {
   // carry orientations.
   std::vector<double> rpe_lengths;
   double rpe_max_length_difference = 0.2;
+  // evo_rpe's relative pose errors (estimation/ingest/relative_pose_error.h): per entry the pairs
+  // of one delta setting and the errors of each of its pose relations, on the aligned poses;
+  // computed only when both logs carry orientations. Empty: none.
+  struct EvoRpe {
+    estimation::RelativePoseErrorOptions options;
+    std::vector<estimation::PoseRelation> relations = {estimation::PoseRelation::kTranslationPart,
+                                                       estimation::PoseRelation::kAngleDeg};
+  };
+  std::vector<EvoRpe> evo_rpe;
   // auto: resample onto a uniform grid at the median rate only when an interval deviates from
   // the median by more than resample_tolerance (dropped frames, MOCAP gaps); jitter below it is
   // left alone, since interpolation would smooth white noise (estimation/ingest/sample_timing.h).
@@ -110,6 +136,12 @@ struct IngestSpec {
   // samples rather than on one (doe/logged_campaign.h, interpolated_fraction): such a series is
   // mostly the resampler's straight lines, whose Allan variance at short τ is not the VO's.
   double max_interpolated_fraction = 0.25;
+  // Above this fraction the flight's noise analysis is refused (LoggedFlightError naming the
+  // fraction, the rate and the largest gap): a series that is more interpolated than logged — a
+  // keyframe log at 2.8–3.7 Hz with gaps up to 2 s resampled at its median rate — has the Allan
+  // variance of the resampler's straight lines at every short τ, not a biased VO figure. 1 never
+  // refuses; `resample: never` takes the samples as they are instead (doe/logged_campaign.h).
+  double refuse_interpolated_fraction = 0.5;
   // The axis of the logs' frames that gravity is along: 0, 1, 2 for x, y, z (the sign does not
   // matter here), or −1 (`auto`): stated by a KITTI log's format (its camera frame has y down),
   // else estimated from the MOCAP trajectory's motion. posyaw yaws about this axis when it is

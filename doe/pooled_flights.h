@@ -10,7 +10,11 @@
 // The quantities, in this order: every ANOVA response of the noise model (N_x … the model
 // characteristics, doe::ResponseNames), then ate_rmse (m), ate_pooled_rmse (m: the RMSE over
 // every pair of every flight, sqrt(Σ n_i rmse_i² / Σ n_i), the ATE of the flights as one
-// trajectory), rot_ape_rmse (deg), sim3_scale and interpolated_fraction. A flight without the
+// trajectory), rot_ape_rmse (deg), sim3_scale and interpolated_fraction; then, for every RPE length
+// that every flight with an RPE shares (explicit ingest.rpe_lengths; the automatic ones differ per
+// path), rpe_trans_mean[L=…] (m) and rpe_rot_mean[L=…] (deg), rpg's mean errors at that length;
+// and for every ingest.evo_rpe setting and relation, evo_rpe_rmse[relation, delta unit …] in the
+// relation's unit. A flight without the
 // quantity (a failed identification, a log without orientations) is left out of that quantity;
 // no flight with it gives NaN statistics and flights = 0.
 #pragma once
@@ -30,5 +34,18 @@ struct PooledStatistic {
 };
 
 std::vector<PooledStatistic> PoolFlights(const std::vector<FlightResult>& flights, estimation::NoiseModelKind model);
+
+// The trials of one cell of a logged campaign's design — the flights at one combination of factor
+// levels (one design point) — pooled as PoolFlights pools a campaign: rpg's mt_* figures (mean ±
+// sd over the trials) for each condition of a design with replicates.
+struct PooledCell {
+  int design_point = 0;
+  std::string levels;                  // "height=1 yf=no" (empty without factors)
+  std::vector<std::size_t> flights;    // indices into CampaignResults::flights, in file order
+  std::vector<PooledStatistic> statistics;
+};
+
+// One entry per design point that has a flight, in design-point order.
+std::vector<PooledCell> PoolCells(const CampaignResults& results);
 
 }  // namespace vodoe::doe

@@ -18,6 +18,7 @@
 #include "results/gnuplot_figure.h"
 #include "results/html_text.h"
 #include "results/report_figures.h"
+#include "results/report_pooled.h"
 #include "results/report_statistics.h"
 #include "results/report_studies.h"
 
@@ -492,8 +493,10 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
                              (ec ? ec.message() : std::string("not a directory")) +
                              "; choose a directory you can write (--out).");
   }
-  const std::vector<ReportFigure> figures =
-      DrawReportFigures(results, figures_dir.string(), options.gnuplot, options.alpha);
+  std::vector<ReportFigure> figures = DrawReportFigures(results, figures_dir.string(), options.gnuplot, options.alpha);
+  for (ReportFigure& f : DrawTrajectoryFigures(options.trajectories, figures_dir.string(), options.gnuplot)) {
+    figures.push_back(std::move(f));
+  }
 
   const std::string title =
       options.title.empty() ? "vodoe campaign: " + (results.scenario_name.empty() ? std::string("(unnamed)")
@@ -528,6 +531,7 @@ ReportFiles WriteReportFiles(const doe::CampaignResults& results, const std::str
   BiasSection(h, results);
   CharacteristicsSection(h, results);
   TrajectorySection(h, results);
+  h << PooledTrialsSection(results);
   h << TransformSection(results, options.alpha);
   h << IdentificationTruthSection(results);
   h << NoiseModelChecksSection(results, options.alpha);

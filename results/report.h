@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "doe/campaign_result.h"
+#include "results/trajectory_figures.h"
 
 namespace vodoe::results {
 
@@ -36,6 +37,9 @@ struct ReportOptions {
                                     // figures/ directory
   int threads = 0;                  // OpenMP threads of the predictor cross-validation's flights
                                     // (results/report_studies.h); 0: all cores
+  // The logged flights' series (`vodoe analyze`): their trajectory figures follow the campaign's
+  // (results/trajectory_figures.h). Empty for a simulated campaign, or a report from a results file.
+  std::vector<FlightTrajectory> trajectories;
 };
 
 // Writes DIR/report.html and DIR/figures/ (only DIR/report.html when self-contained); returns the

@@ -189,6 +189,8 @@ RelativeError RelativeTrajectoryError(const Eigen::MatrixX3d& estimate, const st
   r.translation = ComputeErrorStatistics(trans);
   r.translation_percent = ComputeErrorStatistics(trans * (100.0 / length));
   r.rotation_deg = ComputeErrorStatistics(rot);
+  r.translation_errors = trans;
+  r.rotation_errors_deg = rot;
   return r;
 }
 

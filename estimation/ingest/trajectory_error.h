@@ -80,6 +80,9 @@ struct RelativeError {
   ErrorStatistics translation;          // ‖t_E‖, m
   ErrorStatistics translation_percent;  // 100 ‖t_E‖ / L
   ErrorStatistics rotation_deg;         // angle of R_E, degrees
+  // The per-pair errors behind the statistics (for box plots); empty below 2 pairs, and in
+  // results read back from a file, which stores the statistics only.
+  Eigen::VectorXd translation_errors, rotation_errors_deg;
 };
 
 // The RPE of the estimate (positions and orientations, unaligned) against the ground truth at
