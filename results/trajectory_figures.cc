@@ -66,7 +66,7 @@ void DrawTop(const Context& ctx, const FlightTrajectory& f, const std::string& d
   figure.caption = "Top view (x–y, equal scales) of the flight's positions: the ground truth (MOCAP) in grey, the VO "
                    "estimate after the " + f.alignment + " alignment in blue; the circle marks the start.";
   Draw(ctx, figure,
-       Preamble(PngPath(ctx, figure.name), 760, 640) + "set size ratio -1\nset key top right\nset title " +
+       Preamble(PngPath(ctx, figure.name), 760, 680) + "set size ratio -1\nset key below horizontal\nset title " +
            GnuplotString(f.name + ": trajectory, top view") + "\nset xlabel \"x [m]\"\nset ylabel \"y [m]\"\nplot " +
            GnuplotString(data) + " using 2:3 with lines lw 2 lc rgb \"" + kTruthColour + "\" title \"ground truth\", \\\n  " +
            GnuplotString(data) + " using 5:6 with lines lw 1.5 lc rgb \"" + kEstimateColour + "\" title \"estimate\", \\\n  " +
