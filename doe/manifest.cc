@@ -319,6 +319,10 @@ const char* IngestPresetName(IngestPreset preset) {
 }
 
 Manifest LoadManifestFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError("'" + path + "' is a directory, not a manifest file; give the YAML file in it");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("cannot open manifest file '" + path + "' for reading");
   std::ostringstream text;

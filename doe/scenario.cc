@@ -202,6 +202,10 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
 }
 
 Scenario LoadScenarioFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError("'" + path + "' is a directory, not a scenario file; give the YAML file in it");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("cannot open scenario file '" + path + "' for reading");
   std::ostringstream text;

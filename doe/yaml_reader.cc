@@ -228,9 +228,64 @@ class DuplicateKeyCheck : public YAML::EventHandler {
 
 }  // namespace
 
+// The deepest nesting of flow collections ([ and {) a file may hold: yaml-cpp recurses once per
+// level and reports a deeper file as "bad file" (or exhausts the stack); no scenario needs 10.
+constexpr int kMaxFlowDepth = 64;
+
+// What yaml-cpp would misreport or silently cut: a NUL byte (the text ends there for it), a
+// second byte-order mark, carriage returns without line feeds (classic Mac line ends: one line
+// for yaml-cpp) and flow collections nested beyond kMaxFlowDepth. Empty when none, else the
+// message with the place.
+std::string TextProblem(const std::string& text, const std::string& source) {
+  if (text.compare(0, 6, "\xEF\xBB\xBF\xEF\xBB\xBF") == 0) {
+    return source + ":1:1: the file starts with two UTF-8 byte-order marks; remove the second (an editor added one "
+                    "to a file that had one)";
+  }
+  std::size_t line = 1, column = 1;
+  int depth = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const std::string where = source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+    if (c == '\0') return where + "a NUL byte; a YAML file is text (is this a binary file?)";
+    if (c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) {
+      return where + "a carriage return without a line feed (classic Mac line ends); save the file with LF (or "
+                     "CRLF) line ends";
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+      comment = false;
+      if (quote == 0) continue;
+    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+      ++column;  // a character, not a UTF-8 continuation byte
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (quote == '"' && c == '\\') ++i;  // an escape: the next byte is not a closing quote
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) comment = true;
+    else if (c == '"' || c == '\'') quote = (i == 0 || std::string(" \t\n[{,:").find(text[i - 1]) != std::string::npos) ? c : 0;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth) {
+        return where + "lists or mappings nested more than " + std::to_string(kMaxFlowDepth) +
+               " levels deep; a scenario needs a few";
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return {};
+}
+
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   const std::string bad = FirstNonUtf8(text, source);
   if (!bad.empty()) throw ScenarioError(bad);
+  const std::string problem = TextProblem(text, source);
+  if (!problem.empty()) throw ScenarioError(problem);
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);

@@ -134,6 +134,32 @@ TEST_F(BadInput, NonUtf8ByteInAScenarioNameIsRefusedWithItsPlace) {
   ExpectOneLine(Vodoe("design " + Quoted("q.yaml")), 1, {":1:17: the byte 0xC0 is not UTF-8"});
 }
 
+// ---- issue 25 (round two): messages that named the wrong cause --------------------------------------
+
+// A directory was "must be a YAML mapping"; CR-only line ends "malformed YAML: illegal map value";
+// a doubled byte-order mark "unknown key '\ufefffactors'"; deep nesting "bad file"; a NUL byte
+// cut the text silently. Each is now named, with its place.
+TEST_F(BadInput, ScenarioTextProblemsAreNamedForWhatTheyAre) {
+  fs::create_directories(Path("adir"));
+  ExpectOneLine(Vodoe("design " + Quoted("adir")), 1, {"'" + Path("adir") + "' is a directory, not a scenario file"});
+  ExpectOneLine(Vodoe("analyze " + Quoted("adir") + " --out " + Quoted("out")), 1,
+                {"'" + Path("adir") + "' is a directory, not a manifest file"});
+  WriteFile(Path("cr.yaml"), "factors:\r  - {name: h, levels: [1, 2]}\r");
+  ExpectOneLine(Vodoe("design " + Quoted("cr.yaml")), 1,
+                {Path("cr.yaml") + ":1:9: a carriage return without a line feed (classic Mac line ends)"});
+  WriteFile(Path("crlf.yaml"), "factors:\r\n  - {name: h, levels: [1, 2]}\r\n");
+  EXPECT_EQ(Vodoe("design " + Quoted("crlf.yaml")).status, 0);
+  WriteFile(Path("bom.yaml"), "\xEF\xBB\xBF\xEF\xBB\xBF" "factors:\n  - {name: h, levels: [1, 2]}\n");
+  ExpectOneLine(Vodoe("design " + Quoted("bom.yaml")), 1,
+                {Path("bom.yaml") + ":1:1: the file starts with two UTF-8 byte-order marks; remove the second"});
+  WriteFile(Path("deep.yaml"), "factors:\n  - {name: h, levels: [1, 2]}\nx: " + std::string(100, '[') + std::string(100, ']') + "\n");
+  ExpectOneLine(Vodoe("design " + Quoted("deep.yaml")), 1,
+                {Path("deep.yaml") + ":3:68: lists or mappings nested more than 64 levels deep"});
+  WriteFile(Path("nul.yaml"), std::string("factors:\n  - {name: h, levels: [1, 2]}\ndescription: \"a\0b\"\n", 58));
+  ExpectOneLine(Vodoe("design " + Quoted("nul.yaml")), 1, {Path("nul.yaml") + ":3:16: a NUL byte; a YAML file is text"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+}
+
 // ---- issue 25: an empty scenario path ----------------------------------------------------------
 
 // An empty word (a script's unset $SCENARIO) is not the default scenario: every command that
