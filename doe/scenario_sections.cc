@@ -373,7 +373,15 @@ void ParseErrorModel(const YamlReader& r, ErrorModelSection& e) {
     const std::vector<std::string> parts = r.List<std::string>("components");
     if (parts.empty()) r.Fail("components", "expected at least one of noise, state_space, physical");
     e.use_noise = e.use_state_space = e.use_physical = false;
-    for (const auto& p : parts) {
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const std::string& p = parts[k];
+      // Named twice is a typing error (meant another component?), not "use it more".
+      for (std::size_t j = 0; j < k; ++j) {
+        if (parts[j] == p) {
+          r.Fail("components", "the component '" + p + "' is listed twice (items " + std::to_string(j + 1) + " and " +
+                                   std::to_string(k + 1) + "); list each of noise, state_space, physical once");
+        }
+      }
       if (p == "noise") {
         e.use_noise = true;
       } else if (p == "state_space") {

@@ -157,6 +157,12 @@ TEST_F(BadInput, ScenarioTextProblemsAreNamedForWhatTheyAre) {
                 {Path("deep.yaml") + ":3:68: lists or mappings nested more than 64 levels deep"});
   WriteFile(Path("nul.yaml"), std::string("factors:\n  - {name: h, levels: [1, 2]}\ndescription: \"a\0b\"\n", 58));
   ExpectOneLine(Vodoe("design " + Quoted("nul.yaml")), 1, {Path("nul.yaml") + ":3:16: a NUL byte; a YAML file is text"});
+  // An error-model component listed twice was de-duplicated silently.
+  std::string twice = testing::kSmallCampaignYaml;
+  twice.replace(twice.find("error_model:\n"), 13, "error_model:\n  components: [noise, noise]\n");
+  WriteFile(Path("twice.yaml"), twice);
+  ExpectOneLine(Vodoe("run " + Quoted("twice.yaml") + " --out " + Quoted("out")), 1,
+                {"error_model.components: the component 'noise' is listed twice (items 1 and 2)"});
   EXPECT_FALSE(fs::exists(Path("out")));
 }
 
