@@ -60,6 +60,9 @@ CrossValidationErrors CrossValidate(const Eigen::MatrixXd& x, const Eigen::Vecto
   CrossValidationErrors e;
   const Eigen::Index n = x.rows(), p = x.cols();
   if (n <= p) return e;
+  // More folds than runs hold one run each, which is leave-one-out with empty folds besides:
+  // k is the runs then (and a k of a million no longer loops a million times per campaign).
+  folds = static_cast<int>(std::min<Eigen::Index>(folds, n));
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);
   if (qr.rank() < p) return e;
   const Eigen::VectorXd b = qr.solve(y);
@@ -368,7 +371,7 @@ ModelBuildingStudy RunModelBuildingStudy(const CampaignResults& results, const S
       v.response = key.first;
       v.split_level = key.second;
       v.scheme = loo ? "loo" : "kfold";
-      v.k = loo ? cv_runs[key] : options.folds;
+      v.k = loo ? cv_runs[key] : std::min(options.folds, cv_runs[key]);  // the k CrossValidate used
       v.cv_rmse = rms(a[loo ? 0 : 1]);
       v.in_sample_rmse = rms(a[2]);
       v.actual_rmse = rms(a[3]);

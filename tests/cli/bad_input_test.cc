@@ -504,6 +504,16 @@ TEST_F(BadInput, LogReadersRefuseUnknownHeadersScaledQuaternionsAndRepeatedNames
   EXPECT_EQ(ok.err.find("header"), std::string::npos) << ok.err;
 }
 
+// Round two: --folds beyond the runs was reported as k = 1000000 (and looped that often per
+// campaign); with more folds than runs each fold holds one run, so k is the runs.
+TEST_F(BadInput, MoreFoldsThanRunsAreReportedAsTheRuns) {
+  SmallRun("run");
+  const CliResult r = Vodoe("export " + Quoted("run/results.h5") + " --table cv --folds 1000000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("1000000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",kfold,4,"), std::string::npos) << r.out;
+}
+
 // ---- issue 25: outputs that are inputs -----------------------------------------------------------
 
 // No output option may name (or link to) a file the command reads: it is refused as a usage
