@@ -182,6 +182,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
   // against the base scenario's limits — the command line's --max-* over both — before any
   // directory or journal exists.
   doe::CampaignNeeds needs;
+  std::vector<doe::CampaignNeeds> variant_needs;
   const doe::ResourceLimits limits = WithLimitOptions(doe::ScenarioLimits(scenario), vm);
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
     const doe::SweepVariant& variant = sweep.variants[v];
@@ -199,11 +200,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
     const doe::CampaignNeeds n = doe::EstimateCampaignNeeds(static_cast<std::int64_t>(variant.design.runs.size()),
                                                             campaigns, shard.count, threads, report, false, work);
-    try {
-      doe::CheckCampaignNeeds(n, own, (dir / variant.name).string());
-    } catch (const doe::ResourceLimitError& e) {
-      throw doe::ResourceLimitError("sweep variant " + variant.name + ": " + e.what());
-    }
+    variant_needs.push_back(n);
     needs.runs += n.runs;
     needs.campaigns = n.campaigns;
     needs.flights += n.flights;
@@ -211,6 +208,15 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     needs.memory_bytes = std::max(needs.memory_bytes, n.memory_bytes);
   }
   doe::CheckCampaignNeeds(needs, limits, dir.string());
+  for (std::size_t v = 0; v < sweep.variants.size(); ++v) {
+    const doe::SweepVariant& variant = sweep.variants[v];
+    try {
+      doe::CheckCampaignNeeds(variant_needs[v], WithLimitOptions(doe::ScenarioLimits(variant.scenario), vm),
+                              (dir / variant.name).string());
+    } catch (const doe::ResourceLimitError& e) {
+      throw doe::ResourceLimitError("sweep variant " + variant.name + ": " + e.what());
+    }
+  }
   // Only now the flights' list: a billion campaigns would not fit in memory (issue 25).
   std::size_t units = 0;
   for (std::size_t v = 0; v < sweep.variants.size(); ++v) units += doe::CampaignUnits(sweep.variants[v].design, options[v]).size();

@@ -12,6 +12,12 @@
 // number-like level words, an empty scenario path, exact fits, outputs that are inputs, a full
 // standard output, scenario names as folders, planted links, a hung gnuplot, design CSV quoting,
 // journal checksums, duplicate CSV header names, and failed writes that keep the earlier file.
+// Round two of issue 25: dataset checksums (a flipped byte found by report, export and merge;
+// files of the format before still read), planted links at simulate's and sweep's partial files,
+// analyze outputs that are its inputs, the log readers' header and quaternion checks, sweep's
+// limit options and its variants' own limits, and messages that named the wrong cause (a
+// directory, CR-only line ends, a doubled BOM, deep nesting, NUL bytes, a component listed twice,
+// more folds than runs, limits rounded to 0.1 MB).
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -442,11 +448,9 @@ TEST_F(BadInput, SweepTakesTheLimitOptionsItsMessagesNameAndEachVariantsOwnLimit
   WriteFile(Path("s.yaml"), std::string(testing::kSmallCampaignYaml) +
                                 "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
   const std::string sweep = "sweep " + Quoted("s.yaml") + " --out " + Quoted("out") + " --no-report";
-  ExpectOneLine(Vodoe(sweep + " --max-flights 6"), 1,
-                {"sweep variant replicates-2: The run would fly 8 flights", "beyond the limit of 6 (limits.max_flights in the "
-                 "scenario, or --max-flights)"});
-  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1, {"The run would fly 12 flights", "beyond the limit of 10"});
-  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out/replicates-1") + "', beyond the limit of 0.01 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1,
+                {"The run would fly 12 flights", "beyond the limit of 10 (limits.max_flights in the scenario, or --max-flights)"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out") + "', beyond the limit of 0.01 MB"});
   ExpectOneLine(Vodoe(sweep + " --max-memory 1"), 1, {"of memory, beyond the limit of 1 MB"});
   ExpectOneLine(Vodoe(sweep + " --max-disk -1"), 2, {"--max-memory and --max-disk must be >= 0 (MB)"});
   WriteFile(Path("v.yaml"), std::string(testing::kSmallCampaignYaml) +
