@@ -12,6 +12,12 @@
 // number-like level words, an empty scenario path, exact fits, outputs that are inputs, a full
 // standard output, scenario names as folders, planted links, a hung gnuplot, design CSV quoting,
 // journal checksums, duplicate CSV header names, and failed writes that keep the earlier file.
+// Round two of issue 25: dataset checksums (a flipped byte found by report, export and merge;
+// files of the format before still read), planted links at simulate's and sweep's partial files,
+// analyze outputs that are its inputs, the log readers' header and quaternion checks, sweep's
+// limit options and its variants' own limits, and messages that named the wrong cause (a
+// directory, CR-only line ends, a doubled BOM, deep nesting, NUL bytes, a component listed twice,
+// more folds than runs, limits rounded to 0.1 MB).
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -132,6 +138,38 @@ TEST_F(BadInput, NonUtf8ByteInAScenarioNameIsRefusedWithItsPlace) {
   // Also inside a quoted string and as an overlong form of '/'.
   WriteFile(Path("q.yaml"), "description: \"a \xc0\xaf b\"\nfactors:\n  - {name: a, levels: [1, 2]}\n");
   ExpectOneLine(Vodoe("design " + Quoted("q.yaml")), 1, {":1:17: the byte 0xC0 is not UTF-8"});
+}
+
+// ---- issue 25 (round two): messages that named the wrong cause --------------------------------------
+
+// A directory was "must be a YAML mapping"; CR-only line ends "malformed YAML: illegal map value";
+// a doubled byte-order mark "unknown key '\ufefffactors'"; deep nesting "bad file"; a NUL byte
+// cut the text silently. Each is now named, with its place.
+TEST_F(BadInput, ScenarioTextProblemsAreNamedForWhatTheyAre) {
+  fs::create_directories(Path("adir"));
+  ExpectOneLine(Vodoe("design " + Quoted("adir")), 1, {"'" + Path("adir") + "' is a directory, not a scenario file"});
+  ExpectOneLine(Vodoe("analyze " + Quoted("adir") + " --out " + Quoted("out")), 1,
+                {"'" + Path("adir") + "' is a directory, not a manifest file"});
+  WriteFile(Path("cr.yaml"), "factors:\r  - {name: h, levels: [1, 2]}\r");
+  ExpectOneLine(Vodoe("design " + Quoted("cr.yaml")), 1,
+                {Path("cr.yaml") + ":1:9: a carriage return without a line feed (classic Mac line ends)"});
+  WriteFile(Path("crlf.yaml"), "factors:\r\n  - {name: h, levels: [1, 2]}\r\n");
+  EXPECT_EQ(Vodoe("design " + Quoted("crlf.yaml")).status, 0);
+  WriteFile(Path("bom.yaml"), "\xEF\xBB\xBF\xEF\xBB\xBF" "factors:\n  - {name: h, levels: [1, 2]}\n");
+  ExpectOneLine(Vodoe("design " + Quoted("bom.yaml")), 1,
+                {Path("bom.yaml") + ":1:1: the file starts with two UTF-8 byte-order marks; remove the second"});
+  WriteFile(Path("deep.yaml"), "factors:\n  - {name: h, levels: [1, 2]}\nx: " + std::string(100, '[') + std::string(100, ']') + "\n");
+  ExpectOneLine(Vodoe("design " + Quoted("deep.yaml")), 1,
+                {Path("deep.yaml") + ":3:68: lists or mappings nested more than 64 levels deep"});
+  WriteFile(Path("nul.yaml"), std::string("factors:\n  - {name: h, levels: [1, 2]}\ndescription: \"a\0b\"\n", 58));
+  ExpectOneLine(Vodoe("design " + Quoted("nul.yaml")), 1, {Path("nul.yaml") + ":3:16: a NUL byte; a YAML file is text"});
+  // An error-model component listed twice was de-duplicated silently.
+  std::string twice = testing::kSmallCampaignYaml;
+  twice.replace(twice.find("error_model:\n"), 13, "error_model:\n  components: [noise, noise]\n");
+  WriteFile(Path("twice.yaml"), twice);
+  ExpectOneLine(Vodoe("run " + Quoted("twice.yaml") + " --out " + Quoted("out")), 1,
+                {"error_model.components: the component 'noise' is listed twice (items 1 and 2)"});
+  EXPECT_FALSE(fs::exists(Path("out")));
 }
 
 // ---- issue 25: an empty scenario path ----------------------------------------------------------
@@ -410,11 +448,9 @@ TEST_F(BadInput, SweepTakesTheLimitOptionsItsMessagesNameAndEachVariantsOwnLimit
   WriteFile(Path("s.yaml"), std::string(testing::kSmallCampaignYaml) +
                                 "sweep: {axes: [{key: design.replicates, values: [1, 2]}]}\n");
   const std::string sweep = "sweep " + Quoted("s.yaml") + " --out " + Quoted("out") + " --no-report";
-  ExpectOneLine(Vodoe(sweep + " --max-flights 6"), 1,
-                {"sweep variant replicates-2: The run would fly 8 flights", "beyond the limit of 6 (limits.max_flights in the "
-                 "scenario, or --max-flights)"});
-  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1, {"The run would fly 12 flights", "beyond the limit of 10"});
-  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out/replicates-1") + "', beyond the limit of 0.01 MB"});
+  ExpectOneLine(Vodoe(sweep + " --max-flights 10"), 1,
+                {"The run would fly 12 flights", "beyond the limit of 10 (limits.max_flights in the scenario, or --max-flights)"});
+  ExpectOneLine(Vodoe(sweep + " --max-disk 0.01"), 1, {"of disk in '" + Path("out") + "', beyond the limit of 0.01 MB"});
   ExpectOneLine(Vodoe(sweep + " --max-memory 1"), 1, {"of memory, beyond the limit of 1 MB"});
   ExpectOneLine(Vodoe(sweep + " --max-disk -1"), 2, {"--max-memory and --max-disk must be >= 0 (MB)"});
   WriteFile(Path("v.yaml"), std::string(testing::kSmallCampaignYaml) +
@@ -470,6 +506,16 @@ TEST_F(BadInput, LogReadersRefuseUnknownHeadersScaledQuaternionsAndRepeatedNames
   const CliResult ok = Vodoe("analyze " + Quoted("m.yaml") + " --out " + Quoted("ok") + " --no-report --format json");
   EXPECT_EQ(ok.err.find("quaternion"), std::string::npos) << ok.err;
   EXPECT_EQ(ok.err.find("header"), std::string::npos) << ok.err;
+}
+
+// Round two: --folds beyond the runs was reported as k = 1000000 (and looped that often per
+// campaign); with more folds than runs each fold holds one run, so k is the runs.
+TEST_F(BadInput, MoreFoldsThanRunsAreReportedAsTheRuns) {
+  SmallRun("run");
+  const CliResult r = Vodoe("export " + Quoted("run/results.h5") + " --table cv --folds 1000000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("1000000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",kfold,4,"), std::string::npos) << r.out;
 }
 
 // ---- issue 25: outputs that are inputs -----------------------------------------------------------
