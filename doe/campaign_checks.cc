@@ -54,9 +54,14 @@ FlightWork CheckFlightWork(const Scenario& scenario, const Design& design, const
       const sim::ThesisTrajectoryOptions& t = o.trajectory;
       std::string key = "flight.trajectory", why;
       if (!o.use_waypoints) {
-        const double turn = spec.tav > 0.0 ? t.laps * 2.0 * 3.141592653589793 / spec.tav : 0.0;
+        const double laps = sim::ThesisLaps(t, spec.tav);
+        const double turn = spec.tav > 0.0 ? laps * 2.0 * 3.141592653589793 / spec.tav : 0.0;
         const std::vector<std::pair<double, std::pair<std::string, std::string>>> parts = {
-            {turn, {"flight.trajectory.laps", "laps " + Short(t.laps) + " at TAV " + Short(spec.tav) + " rad/s"}},
+            {turn, t.circle_time > 0.0
+                       ? std::pair<std::string, std::string>{"flight.trajectory.circle_time",
+                                                             "circle_time " + Short(t.circle_time) + " s"}
+                       : std::pair<std::string, std::string>{"flight.trajectory.laps",
+                                                             "laps " + Short(t.laps) + " at TAV " + Short(spec.tav) + " rad/s"}},
             {6.0 * t.hover_time, {"flight.trajectory.hover_time", "hover_time " + Short(t.hover_time) + " s"}},
             {2.0 * t.ground_time, {"flight.trajectory.ground_time", "ground_time " + Short(t.ground_time) + " s"}},
             {2.0 * t.ramp_time, {"flight.trajectory.ramp_time", "ramp_time " + Short(t.ramp_time) + " s"}},

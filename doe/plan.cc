@@ -82,43 +82,6 @@ std::string GroupKey(const PlanCandidateSpec& c) {
   return EmitYaml(tree);
 }
 
-double TrueTermValue(const FlightResult& f, std::size_t index) {
-  const estimation::NoiseTerms& t = f.noise[index % kAxes].truth;
-  switch (index / kAxes) {
-    case 0: return t.n;
-    case 1: return t.k;
-    case 2: return t.t_b;
-    case 3: return t.q_b;
-    default: return t.r;
-  }
-}
-
-PlanTermResult TermError(const std::vector<FlightResult>& flights, estimation::NoiseModelKind model, std::size_t index,
-                         const std::string& name) {
-  PlanTermResult t;
-  t.response = name;
-  double sum = 0.0, sum2 = 0.0, rsum = 0.0, rsum2 = 0.0;
-  int relative = 0;
-  for (const FlightResult& f : flights) {
-    if (f.status != "completed" || !f.noise[index % kAxes].truth_known) continue;
-    const double fit = ResponseValue(f, model, index), truth = TrueTermValue(f, index);
-    if (!std::isfinite(fit) || !std::isfinite(truth)) continue;
-    ++t.flights;
-    sum += fit - truth;
-    sum2 += (fit - truth) * (fit - truth);
-    if (truth > 0.0) {
-      ++relative;
-      rsum += fit / truth - 1.0;
-      rsum2 += (fit / truth - 1.0) * (fit / truth - 1.0);
-    }
-  }
-  t.bias = t.flights ? sum / t.flights : kNaN;
-  t.rmse = t.flights ? std::sqrt(sum2 / t.flights) : kNaN;
-  t.rel_bias = relative ? rsum / relative : kNaN;
-  t.rel_rmse = relative ? std::sqrt(rsum2 / relative) : kNaN;
-  return t;
-}
-
 // Without studies.plan.sources: the main effects with a true effect of at least
 // kDefaultNamedShare of the true cell values' variation — the effects a campaign is flown to see;
 // a source the truth barely has (the thesis models' small YF terms) would make every candidate fail.
@@ -296,19 +259,9 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
     const Scenario& s = spec.candidates[g.members.front()].scenario;
-    std::vector<FlightResult> flown;
-    const PowerStudy study = RunPowerStudy(s, GroupOptions(spec, g), [&](const FlightResult& f) {
-      flown.push_back(f);  // calls are serialised (RunFlights)
-      if (on_flight_done) on_flight_done(f);
-    });
+    // The study keeps per flight only the numbers it needs (its memory is flat in the campaigns).
+    const PowerStudy study = RunPowerStudy(s, GroupOptions(spec, g), on_flight_done);
     plan.flights_flown += study.flights;
-    // The mean simulated duration of each design point's flights.
-    std::map<int, std::pair<double, int>> duration;
-    for (const FlightResult& f : flown) {
-      auto& d = duration[f.design_point];
-      d.first += f.duration;
-      ++d.second;
-    }
     const std::vector<std::string> names = ResponseNames(s.analysis.noise_model);
     const std::size_t noise_responses = names.size() - 5;
     for (std::size_t m : g.members) {
@@ -321,8 +274,8 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
       out.anova_model = ResolveAnovaModel(c.scenario, c.design);
       double seconds = 0.0;
       for (const DesignRun& run : c.design.runs) {
-        const auto it = duration.find(run.design_point);
-        if (it != duration.end() && it->second.second > 0) seconds += it->second.first / it->second.second;
+        const auto it = study.mean_duration.find(run.design_point);
+        if (it != study.mean_duration.end()) seconds += it->second;
       }
       out.flight_minutes = seconds / 60.0;
       const std::size_t point =
@@ -360,7 +313,10 @@ PlanStudy RunPlanStudy(const Scenario& scenario, const PlanSpec& spec,
         }
         out.sources.insert(out.sources.end(), named.begin(), named.end());
         out.sources.insert(out.sources.end(), null.begin(), null.end());
-        if (rp.index < noise_responses) out.terms.push_back(TermError(flown, s.analysis.noise_model, rp.index, rp.response));
+        if (rp.index < noise_responses) {
+          out.terms.push_back({.response = rp.response, .flights = rp.fit_error.flights, .bias = rp.fit_error.bias,
+                               .rmse = rp.fit_error.rmse, .rel_bias = rp.fit_error.rel_bias, .rel_rmse = rp.fit_error.rel_rmse});
+        }
       }
       out.any_null = study.any_null[point];
       const Interval spurious = WilsonInterval(out.any_null.rejected, out.any_null.analysed);

@@ -14,6 +14,7 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/non_central_f.hpp>
 
+#include "doe/anova_transforms.h"
 #include "doe/campaign_runner.h"
 #include "doe/null_source_checks.h"
 #include "doe/yaml_reader.h"
@@ -139,20 +140,57 @@ double TrueResponseValue(const FlightResult& f, std::size_t index) {
 
 std::string Plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
-// The pilot of one response: cell means, pooled variance, truth.
-ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::map<int, std::size_t>& cell_index,
-                            estimation::NoiseModelKind noise_model, std::size_t index, const std::string& name,
-                            std::size_t noise_responses, std::vector<double>& inverse_n) {
+// One flight as the study keeps it: the numbers its analysis reads (about a hundred bytes for a
+// few responses), not the flight's Allan curves and identified models, so that the study's memory
+// stays small however many campaigns it flies.
+struct StudyFlight {
+  bool completed = false;
+  double duration = 0.0;           // s flown
+  std::vector<double> value;       // per studied response (NaN: missing)
+  std::vector<double> truth;       // per studied response: the generator's value (NaN: not known)
+  std::string status, ident_error; // kept when a value is missing: why
+};
+// A flight is a pure function of (design point, stream replicate), whatever design it is flown in.
+using FlightKey = std::pair<int, std::int64_t>;
+using StudyFlights = std::map<FlightKey, StudyFlight>;
+
+StudyFlight ToStudyFlight(const FlightResult& f, estimation::NoiseModelKind model, const std::vector<std::size_t>& selected,
+                          std::size_t noise_responses) {
+  StudyFlight s;
+  s.completed = f.status == "completed";
+  s.duration = f.duration;
+  bool missing = false;
+  for (std::size_t j : selected) {
+    s.value.push_back(ResponseValue(f, model, j));
+    missing = missing || !std::isfinite(s.value.back());
+    s.truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
+  }
+  if (missing) {
+    s.status = f.status;
+    s.ident_error = f.ident.error;
+  }
+  return s;
+}
+
+// The flight of `run` in campaign c of a design of stride `stride`, or null.
+const StudyFlight* FindFlight(const StudyFlights& store, std::int64_t stride, int c, const DesignRun& run) {
+  const auto it = store.find({run.design_point, static_cast<std::int64_t>(c) * stride + run.replicate});
+  return it == store.end() ? nullptr : &it->second;
+}
+
+// The pilot of one response (studied response s, ResponseNames index `index`): cell means, pooled
+// variance, truth; `pilot` lists every flight of the largest design with its cell.
+ResponsePower EstimatePilot(const std::vector<std::pair<std::size_t, const StudyFlight*>>& pilot, std::size_t cells,
+                            std::size_t s, std::size_t index, const std::string& name, std::size_t noise_responses,
+                            std::vector<double>& inverse_n) {
   ResponsePower r;
   r.response = name;
   r.index = index;
-  const std::size_t cells = cell_index.size();
   std::vector<std::vector<double>> values(cells);
   r.truth_known = index < noise_responses && !pilot.empty();
   std::vector<double> truth(cells, kNaN);
-  for (const FlightResult& f : pilot) {
-    const std::size_t c = cell_index.at(f.design_point);
-    const double v = ResponseValue(f, noise_model, index);
+  for (const auto& [c, f] : pilot) {
+    const double v = f->value[s];
     if (std::isfinite(v)) {
       values[c].push_back(v);
       if (v <= 0.0) ++r.pilot_non_positive;
@@ -160,10 +198,10 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
       ++r.pilot_missing;
     }
     if (r.truth_known) {
-      if (!f.noise[index % kAxes].truth_known) {
+      if (std::isnan(f->truth[s])) {
         r.truth_known = false;
       } else if (std::isnan(truth[c])) {
-        truth[c] = TrueResponseValue(f, index);
+        truth[c] = f->truth[s];
       }
     }
   }
@@ -210,55 +248,154 @@ ResponsePower EstimatePilot(const std::vector<FlightResult>& pilot, const std::m
   return r;
 }
 
+// The Monte Carlo ANOVAs of one response at one replicate count, as AnalyzeCampaigns computes
+// them (the same model, transform, missing-value and constant-response rules; complete campaigns
+// only), kept as p-values only, with the F tests on the cell-centred campaigns.
+struct McAnova {
+  Eigen::MatrixXd p;                    // terms × campaigns
+  std::vector<bool> ok;                 // per campaign: analysed
+  std::string first_error;              // why the first campaign not analysed was not
+  std::vector<RejectionCount> centred;  // per term (doe/null_source_checks.h)
+};
+
+McAnova MonteCarloAnova(const Scenario& scenario, const Design& design, const ModelAt& m, const StudyFlights& store,
+                        int campaigns, std::size_t s, const std::string& name, bool noise_term, double alpha) {
+  McAnova out;
+  if (!m.model) {
+    out.first_error = m.error;
+    return out;
+  }
+  const std::int64_t stride = CampaignReplicateStride(design);
+  const Eigen::Index runs = static_cast<Eigen::Index>(design.runs.size());
+  // The complete campaigns' raw values (NaN where missing) and the reason of the first missing one.
+  std::vector<int> complete;
+  std::vector<std::string> error;
+  Eigen::MatrixXd y(runs, campaigns);
+  for (int c = 0; c < campaigns; ++c) {
+    bool all = true;
+    std::string why;
+    for (Eigen::Index i = 0; i < runs && all; ++i) {
+      const DesignRun& run = design.runs[static_cast<std::size_t>(i)];
+      const StudyFlight* f = FindFlight(store, stride, c, run);
+      if (f == nullptr) {
+        all = false;
+        break;
+      }
+      y(i, static_cast<Eigen::Index>(complete.size())) = f->value[s];
+      if (!std::isfinite(f->value[s]) && why.empty()) {
+        why = "the response " + name + " is missing for run " + std::to_string(run.run) + " of campaign " +
+              std::to_string(c) + (noise_term ? " (" + f->status + ")" : " (the identification failed: " + f->ident_error + ")");
+      }
+    }
+    if (!all) continue;  // incomplete: AnalyzeCampaigns skips it
+    complete.push_back(c);
+    error.push_back(why);
+  }
+  y.conservativeResize(runs, static_cast<Eigen::Index>(complete.size()));
+  const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
+  double lambda = kNaN;
+  std::string lambda_error;
+  if (transform == estimation::ResponseTransform::kBoxCox) {
+    std::vector<Eigen::VectorXd> values;
+    for (Eigen::Index k = 0; k < y.cols(); ++k) values.push_back(y.col(k));
+    std::vector<int> cells;
+    for (const DesignRun& run : design.runs) cells.push_back(run.design_point);
+    lambda = PooledBoxCoxLambda(values, cells, m.model->Design().matrix, &lambda_error);
+  }
+  for (Eigen::Index k = 0; k < y.cols(); ++k) {
+    std::string& why = error[static_cast<std::size_t>(k)];
+    const std::string campaign = std::to_string(complete[static_cast<std::size_t>(k)]);
+    if (why.empty() && transform != estimation::ResponseTransform::kNone) {
+      if (transform == estimation::ResponseTransform::kBoxCox && std::isnan(lambda)) {
+        why = "no Box-Cox transform of " + name + ": " + lambda_error;
+      } else {
+        try {
+          y.col(k) = estimation::ApplyTransform(transform, y.col(k), lambda);
+        } catch (const std::invalid_argument& e) {
+          why = "no " + estimation::ResponseTransformName(transform) + " transform of " + name + " in campaign " + campaign +
+                ": " + e.what();
+        }
+      }
+    }
+    if (why.empty() && y.col(k).maxCoeff() == y.col(k).minCoeff()) {
+      why = "the response " + name + " has the same value in every run of campaign " + campaign +
+            "; there is no variation to analyse";
+    }
+    if (!why.empty()) y.col(k).setConstant(kNaN);
+  }
+  std::vector<Eigen::Index> usable;
+  for (Eigen::Index k = 0; k < y.cols(); ++k) {
+    if (error[static_cast<std::size_t>(k)].empty()) {
+      usable.push_back(k);
+    } else if (out.first_error.empty()) {
+      out.first_error = error[static_cast<std::size_t>(k)];
+    }
+  }
+  const std::size_t terms = m.model->TermNames().size();
+  out.p = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(terms), y.cols(), kNaN);
+  out.ok.assign(static_cast<std::size_t>(y.cols()), false);
+  if (!usable.empty()) {
+    Eigen::MatrixXd analysed(runs, static_cast<Eigen::Index>(usable.size()));
+    for (std::size_t u = 0; u < usable.size(); ++u) analysed.col(static_cast<Eigen::Index>(u)) = y.col(usable[u]);
+    estimation::AnovaBatch batch;
+    m.model->AnalyzeMany(analysed, batch, /*p_values=*/true);
+    for (std::size_t u = 0; u < usable.size(); ++u) {
+      out.p.col(usable[u]) = batch.p.col(static_cast<Eigen::Index>(u));
+      out.ok[static_cast<std::size_t>(usable[u])] = true;
+    }
+  }
+  out.centred = CellCentredRejections(*m.model, m.cell_of_run, y, alpha);
+  return out;
+}
+
 // For every null source (TrueEffect::kNo) of response r at every replicate count: the F test's
 // rejection rate on the cell-centred campaigns of that count and the pilot's fitted-mean contrast
 // against the truth (doe/null_source_checks.h).
-void CheckNullSources(const Scenario& scenario, const std::vector<Design>& designs,
-                      const std::vector<std::vector<FlightResult>>& flights, const std::vector<ModelAt>& models,
-                      std::size_t response, ResponsePower& r, double alpha) {
-  bool any = false;
-  for (const SourcePower& sp : r.sources) any = any || sp.truth == TrueEffect::kNo;
-  if (!any || !r.error.empty()) return;
+void CheckNullSources(const std::vector<ModelAt>& models, const std::vector<std::vector<McAnova>>& mc, std::size_t s,
+                      ResponsePower& r, double alpha) {
+  if (!r.error.empty()) return;
   CellSummary cells{.means = r.cell_means, .variances = r.cell_variances, .counts = r.cell_counts,
                     .true_values = r.true_values};
   for (std::size_t i = 0; i < models.size(); ++i) {
     const ModelAt& m = models[i];
     if (!m.model) continue;
-    const Eigen::MatrixXd analysed = AnalysedResponseMatrix(scenario, designs[i], flights[i], response);
-    const std::vector<RejectionCount> centred = CellCentredRejections(*m.model, m.cell_of_run, analysed, alpha);
     const auto& terms = m.model->TermNames();
     for (SourcePower& sp : r.sources) {
       PowerPoint& p = sp.points[i];
       if (sp.truth != TrueEffect::kNo || !p.in_model) continue;
       const auto t = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), sp.source) - terms.begin());
       const FittedContrast artefact = FittedMeanContrast(*m.model, t, m.cell_of_run, cells);
-      p.null_check = DiagnoseNullSource(r.response + ": " + sp.source, p.analysed, p.rejected, centred[t], artefact, alpha);
+      p.null_check = DiagnoseNullSource(r.response + ": " + sp.source, p.analysed, p.rejected, mc[i][s].centred[t],
+                                        artefact, alpha);
     }
   }
 }
 
 // The campaigns of replicate count i in which a null source of some studied response is
 // significant, among those in which every studied response was analysed.
-RejectionCount AnyNullRejected(const PowerStudy& study, std::size_t i, const std::vector<CampaignAnova>& anova,
-                               const std::vector<std::size_t>& selected) {
+RejectionCount AnyNullRejected(const PowerStudy& study, const ModelAt& m, const std::vector<McAnova>& mc,
+                               std::size_t i) {
   RejectionCount count;
+  if (!m.model) return count;
+  const auto& terms = m.model->TermNames();
+  std::vector<std::vector<Eigen::Index>> null_terms(study.responses.size());
   bool has_null = false;
-  for (const ResponsePower& r : study.responses) {
-    for (const SourcePower& sp : r.sources) has_null = has_null || (sp.truth == TrueEffect::kNo && sp.points[i].in_model);
+  for (std::size_t s = 0; s < study.responses.size(); ++s) {
+    for (const SourcePower& sp : study.responses[s].sources) {
+      if (sp.truth != TrueEffect::kNo || !sp.points[i].in_model) continue;
+      null_terms[s].push_back(static_cast<Eigen::Index>(std::find(terms.begin(), terms.end(), sp.source) - terms.begin()));
+      has_null = true;
+    }
   }
-  if (!has_null) return count;
-  for (const CampaignAnova& ca : anova) {
+  if (!has_null || mc.empty()) return count;
+  for (std::size_t c = 0; c < mc.front().ok.size(); ++c) {
     bool all = true, rejected = false;
-    for (std::size_t s = 0; s < selected.size(); ++s) {
-      const ResponseAnova& ra = ca.responses[selected[s]];
-      if (!ra.ok) {
+    for (std::size_t s = 0; s < mc.size() && all; ++s) {
+      if (c >= mc[s].ok.size() || !mc[s].ok[c]) {
         all = false;
         break;
       }
-      for (const SourcePower& sp : study.responses[s].sources) {
-        if (sp.truth != TrueEffect::kNo) continue;
-        for (const estimation::AnovaRow& row : ra.sources) rejected = rejected || (row.name == sp.source && row.p < study.alpha);
-      }
+      for (Eigen::Index t : null_terms[s]) rejected = rejected || mc[s].p(t, static_cast<Eigen::Index>(c)) < study.alpha;
     }
     if (!all) continue;
     ++count.analysed;
@@ -289,7 +426,7 @@ void RefuseInapplicableTransform(const Scenario& scenario, const std::vector<Res
         where + ": analysis.anova.transform: " + estimation::ResponseTransformName(transform) + " cannot be applied to " +
         r.response + ": " + std::to_string(r.pilot_non_positive) + " of its " + std::to_string(r.pilot_values) +
         " simulated values (" + share + " %) are 0 or below (a fitted term at its bound 0), so every campaign holding one " +
-        "would go unanalysed; use transform: none (or analysis.anova.test: permutation) for this study, or leave " +
+        "would go unanalysed; use transform: none for this study, or leave " +
         r.response + " out of the responses.");
   }
 }
@@ -405,50 +542,15 @@ std::size_t PowerStudyFlightCount(const Scenario& scenario, const PowerStudyOpti
   return keys.size();
 }
 
-PowerStudy RunPowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
-                         const std::function<void(const FlightResult&)>& on_flight_done) {
-  options.Validate();
-  SelectedResponses(scenario, options);  // an unknown name fails now, not after the flights
-  PowerStudyOptions sorted = options;
-  const std::set<int> unique(options.replicates.begin(), options.replicates.end());
-  sorted.replicates.assign(unique.begin(), unique.end());
-  std::vector<Design> designs;
-  for (int r : sorted.replicates) designs.push_back(ReplicatedDesign(scenario, r));
+namespace {
 
-  CampaignRunOptions run;
-  run.campaigns = sorted.campaigns;
-  run.threads = sorted.threads;
-  std::vector<std::vector<FlightResult>> flights(designs.size());
-  // The largest design holds (without centre points) every flight of the smaller ones.
-  flights.back() = RunFlights(scenario, designs.back(), run, {}, on_flight_done);
-  std::size_t flown = flights.back().size();
-  for (std::size_t i = 0; i + 1 < designs.size(); ++i) {
-    const std::vector<FlightResult> done = RegroupFlights(designs.back(), flights.back(), designs[i], run.campaigns);
-    flights[i] = RunFlights(scenario, designs[i], run, done, on_flight_done);
-    flown += flights[i].size() - done.size();
-  }
-  PowerStudy study = AnalyzePowerStudy(scenario, sorted, designs, flights);
-  study.flights = flown;
-  return study;
-}
-
-PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
-                             const std::vector<Design>& designs, const std::vector<std::vector<FlightResult>>& flights) {
-  options.Validate();
-  std::vector<int> reps = options.replicates;
-  std::sort(reps.begin(), reps.end());
-  if (std::adjacent_find(reps.begin(), reps.end()) != reps.end() || reps != options.replicates) {
-    throw std::invalid_argument("AnalyzePowerStudy needs the replicate counts ascending and distinct, as the designs.");
-  }
-  if (designs.size() != reps.size() || flights.size() != reps.size()) {
-    throw std::invalid_argument("AnalyzePowerStudy was given " + std::to_string(designs.size()) + " designs and " +
-                                std::to_string(flights.size()) + " flight sets for " + std::to_string(reps.size()) +
-                                " replicate counts; it needs one of each per count.");
-  }
+// The study from the flights of `store` (every flight of M campaigns of every design).
+PowerStudy AnalyzeStore(const Scenario& scenario, const PowerStudyOptions& options, const std::vector<Design>& designs,
+                        const StudyFlights& store, const std::vector<std::size_t>& selected) {
+  const std::vector<int>& reps = options.replicates;
   const estimation::NoiseModelKind noise_model = scenario.analysis.noise_model;
   const std::vector<std::string> names = ResponseNames(noise_model);
   const std::size_t noise_responses = names.size() - 5;  // the last five are model characteristics
-  const std::vector<std::size_t> selected = SelectedResponses(scenario, options);
 
   PowerStudy study;
   study.scenario = scenario.name;
@@ -457,35 +559,74 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
   study.campaigns = options.campaigns;
   study.replicates = reps;
   study.pilot_replicates = reps.back();
-  for (const auto& f : flights) study.flights += f.size();
+  study.flights = store.size();
 
   // The pilot: every flight of the largest design; cells in design-point order.
-  const std::vector<FlightResult>& pilot = flights.back();
   std::map<int, std::size_t> cell_index;
   for (const DesignRun& run : designs.back().runs) cell_index.emplace(run.design_point, 0);
   std::size_t next = 0;
   for (auto& [point, index] : cell_index) index = next++;
+  std::vector<std::pair<std::size_t, const StudyFlight*>> pilot;
+  {
+    const std::int64_t stride = CampaignReplicateStride(designs.back());
+    for (int c = 0; c < options.campaigns; ++c) {
+      for (const DesignRun& run : designs.back().runs) {
+        if (const StudyFlight* f = FindFlight(store, stride, c, run)) pilot.emplace_back(cell_index.at(run.design_point), f);
+      }
+    }
+  }
   std::vector<std::vector<double>> inverse_n(selected.size());
   for (std::size_t s = 0; s < selected.size(); ++s) {
-    study.responses.push_back(EstimatePilot(pilot, cell_index, noise_model, selected[s], names[selected[s]],
-                                            noise_responses, inverse_n[s]));
+    study.responses.push_back(EstimatePilot(pilot, cell_index.size(), s, selected[s], names[selected[s]], noise_responses,
+                                            inverse_n[s]));
   }
-
   RefuseInapplicableTransform(scenario, study.responses);
 
-  // The models of the listed replicate counts, and the Monte Carlo ANOVAs.
+  // The fitted terms against the truth over every flight, and each design point's mean duration.
+  std::map<int, std::pair<double, int>> duration;
+  for (const auto& [key, f] : store) {
+    auto& d = duration[key.first];
+    d.first += f.duration;
+    ++d.second;
+  }
+  for (const auto& [point, d] : duration) study.mean_duration[point] = d.first / d.second;
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    FitError& e = study.responses[s].fit_error;
+    double sum = 0.0, sum2 = 0.0, rsum = 0.0, rsum2 = 0.0;
+    int relative = 0;
+    for (const auto& [key, f] : store) {
+      const double fit = f.value[s], truth = f.truth[s];
+      if (!f.completed || !std::isfinite(fit) || !std::isfinite(truth)) continue;
+      ++e.flights;
+      sum += fit - truth;
+      sum2 += (fit - truth) * (fit - truth);
+      if (truth > 0.0) {
+        ++relative;
+        rsum += fit / truth - 1.0;
+        rsum2 += (fit / truth - 1.0) * (fit / truth - 1.0);
+      }
+    }
+    e.bias = e.flights ? sum / e.flights : kNaN;
+    e.rmse = e.flights ? std::sqrt(sum2 / e.flights) : kNaN;
+    e.rel_bias = relative ? rsum / relative : kNaN;
+    e.rel_rmse = relative ? std::sqrt(rsum2 / relative) : kNaN;
+  }
+
+  // The models of the listed replicate counts, and the Monte Carlo ANOVAs (p-values only).
   std::vector<ModelAt> models;
-  std::vector<std::vector<CampaignAnova>> anova;
+  std::vector<std::vector<McAnova>> mc(reps.size());
   for (std::size_t i = 0; i < reps.size(); ++i) {
     models.push_back(BuildModelAt(scenario, designs[i], reps[i], cell_index));
     study.models.push_back(models.back().terms);
     study.error_df.push_back(models.back().model ? models.back().model->ErrorDf() : 0.0);
-    anova.push_back(AnalyzeCampaigns(scenario, designs[i], flights[i]));
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      mc[i].push_back(MonteCarloAnova(scenario, designs[i], models[i], store, options.campaigns, s, names[selected[s]],
+                                      selected[s] < noise_responses, study.alpha));
+    }
   }
 
   for (std::size_t s = 0; s < selected.size(); ++s) {
     ResponsePower& r = study.responses[s];
-    const std::size_t j = selected[s];
     // The sources: every term of every r's model, in order of first appearance.
     std::vector<std::string> sources;
     for (const ModelAt& m : models) {
@@ -530,19 +671,12 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
             sp.true_ss_share = a.true_total_ss > 0.0 ? a.true_ss[term] / a.true_total_ss : 0.0;
             sp.truth = sp.true_ss_share > kTrueEffectShare ? TrueEffect::kYes : TrueEffect::kNo;
           }
-          // Monte Carlo: campaigns in increasing order, the source found by name.
-          std::string first_error;
-          for (const CampaignAnova& ca : anova[i]) {
-            const ResponseAnova& ra = ca.responses[j];
-            if (!ra.ok) {
-              if (first_error.empty()) first_error = ra.error;
-              continue;
-            }
-            for (const estimation::AnovaRow& row : ra.sources) {
-              if (row.name != sp.source) continue;
-              ++p.analysed;
-              p.rejected += row.p < study.alpha ? 1 : 0;
-            }
+          // Monte Carlo: the analysed campaigns whose p < alpha.
+          const McAnova& anova = mc[i][s];
+          for (std::size_t c = 0; c < anova.ok.size(); ++c) {
+            if (!anova.ok[c]) continue;
+            ++p.analysed;
+            p.rejected += anova.p(static_cast<Eigen::Index>(term), static_cast<Eigen::Index>(c)) < study.alpha ? 1 : 0;
           }
           if (p.analysed > 0) {
             p.mc_power = static_cast<double>(p.rejected) / p.analysed;
@@ -550,20 +684,21 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
             p.mc_low = w.low;
             p.mc_high = w.high;
           } else {
-            p.note = first_error.empty() ? "no campaign was analysed" : first_error;
+            p.note = anova.first_error.empty() ? "no campaign was analysed" : anova.first_error;
           }
         }
         sp.points.push_back(std::move(p));
       }
     }
     for (SourcePower& sp : r.sources) {
-      std::vector<double> mc;
-      for (const PowerPoint& p : sp.points) mc.push_back(p.mc_power);
-      sp.mc_needed = SmallestReplicates(reps, mc, options.target);
+      std::vector<double> power;
+      for (const PowerPoint& p : sp.points) power.push_back(p.mc_power);
+      sp.mc_needed = SmallestReplicates(reps, power, options.target);
     }
-    CheckNullSources(scenario, designs, flights, models, j, r, study.alpha);
+    CheckNullSources(models, mc, s, r, study.alpha);
   }
-  for (std::size_t i = 0; i < reps.size(); ++i) study.any_null.push_back(AnyNullRejected(study, i, anova[i], selected));
+  for (std::size_t i = 0; i < reps.size(); ++i) study.any_null.push_back(AnyNullRejected(study, models[i], mc[i], i));
+  mc.clear();
 
   // The analytic needed replicates: r = 1, 2, … up to the search limit, stopping once every
   // source of every response has reached the target (both variants) or the limit is reached.
@@ -596,6 +731,80 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
       }
     }
   }
+  return study;
+}
+
+}  // namespace
+
+PowerStudy RunPowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
+                         const std::function<void(const FlightResult&)>& on_flight_done) {
+  options.Validate();
+  const std::vector<std::size_t> selected = SelectedResponses(scenario, options);  // an unknown name fails now
+  PowerStudyOptions sorted = options;
+  const std::set<int> unique(options.replicates.begin(), options.replicates.end());
+  sorted.replicates.assign(unique.begin(), unique.end());
+  std::vector<Design> designs;
+  for (int r : sorted.replicates) designs.push_back(ReplicatedDesign(scenario, r));
+
+  CampaignRunOptions run;
+  run.campaigns = sorted.campaigns;
+  run.threads = sorted.threads;
+  // Every flight is kept as a StudyFlight as it finishes (the callbacks are serialised), so the
+  // memory is the study's numbers, not the flights.
+  const std::size_t noise_responses = ResponseNames(scenario.analysis.noise_model).size() - 5;
+  StudyFlights store;
+  const auto keep = [&](std::int64_t stride) {
+    return [&, stride](const FlightResult& f) {
+      store.emplace(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate},
+                    ToStudyFlight(f, scenario.analysis.noise_model, selected, noise_responses));
+      if (on_flight_done) on_flight_done(f);
+    };
+  };
+  // The largest design holds (without centre points) every flight of the smaller ones; what a
+  // smaller one lacks (centre points change the strides) is flown for it.
+  FlyFlights(scenario, designs.back(), run, {}, keep(CampaignReplicateStride(designs.back())));
+  for (std::size_t i = 0; i + 1 < designs.size(); ++i) {
+    const std::int64_t stride = CampaignReplicateStride(designs[i]);
+    std::set<std::pair<int, int>> done;
+    for (int c = 0; c < run.campaigns; ++c) {
+      for (const DesignRun& r : designs[i].runs) {
+        if (FindFlight(store, stride, c, r)) done.insert({c, r.run});
+      }
+    }
+    if (done.size() < static_cast<std::size_t>(run.campaigns) * designs[i].runs.size()) {
+      FlyFlights(scenario, designs[i], run, done, keep(stride));
+    }
+  }
+  return AnalyzeStore(scenario, sorted, designs, store, selected);
+}
+
+PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& options,
+                             const std::vector<Design>& designs, const std::vector<std::vector<FlightResult>>& flights) {
+  options.Validate();
+  std::vector<int> reps = options.replicates;
+  std::sort(reps.begin(), reps.end());
+  if (std::adjacent_find(reps.begin(), reps.end()) != reps.end() || reps != options.replicates) {
+    throw std::invalid_argument("AnalyzePowerStudy needs the replicate counts ascending and distinct, as the designs.");
+  }
+  if (designs.size() != reps.size() || flights.size() != reps.size()) {
+    throw std::invalid_argument("AnalyzePowerStudy was given " + std::to_string(designs.size()) + " designs and " +
+                                std::to_string(flights.size()) + " flight sets for " + std::to_string(reps.size()) +
+                                " replicate counts; it needs one of each per count.");
+  }
+  const std::vector<std::size_t> selected = SelectedResponses(scenario, options);
+  const std::size_t noise_responses = ResponseNames(scenario.analysis.noise_model).size() - 5;
+  StudyFlights store;
+  std::size_t given = 0;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const std::int64_t stride = CampaignReplicateStride(designs[i]);
+    for (const FlightResult& f : flights[i]) {
+      store.emplace(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate},
+                    ToStudyFlight(f, scenario.analysis.noise_model, selected, noise_responses));
+    }
+    given += flights[i].size();
+  }
+  PowerStudy study = AnalyzeStore(scenario, options, designs, store, selected);
+  study.flights = given;  // as given: a flight shared by several designs counts once per design
   return study;
 }
 

@@ -20,8 +20,19 @@
 // finished flights (RegroupFlights), and only what is not there is flown. The estimates at
 // different r are then positively correlated (common random numbers), which makes the curves
 // smoother; each one is still an unbiased binomial estimate. Aggregation runs in (r, campaign,
-// response, source) order after all flights are sorted, so the numbers are the same on any
-// thread count.
+// response, source) order over flights keyed by (design point, stream replicate), so the numbers
+// are the same on any thread count. Memory: each flight is kept as it finishes as the few numbers
+// the study reads (the studied responses, their truth, the duration, ~100 bytes), never as a
+// FlightResult, and each campaign's ANOVA as its p-values only — so `vodoe power` and `vodoe
+// plan` stay within a few MB of each other at 100 and 400 campaigns (bench/RESULTS.md, session 8).
+//
+// Null sources (doe/null_source_checks.h): for every source without a true effect, at every r, the
+// F test's rejection rate on the cell-centred campaigns (the test's calibration) and the pilot's
+// fitted-mean contrast against the truth (the estimator's artefact), the flag and its cause
+// (PowerPoint::null_check), and per r the share of campaigns in which at least one null source of
+// any studied response is significant (PowerStudy::any_null). analysis.anova.transform log or
+// boxcox is refused (std::invalid_argument, one line naming the key) when a studied response has
+// values ≤ 0 in the flights (a fitted term at its bound 0): it could not be applied to them.
 //
 // Analytic power (noncentral F; Montgomery, Design and Analysis of Experiments, 8th ed., §3.7.1
 // and §5.3.5; Cohen 1988 §8). The pilot is the r_max Monte Carlo run itself: its M·r_max flights
@@ -58,6 +69,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -103,6 +115,14 @@ struct SourcePower {
   int analytic_true_needed = 0;
 };
 
+// The fitted values of a noise-term response against the generator's truth over every completed
+// flight of the study whose truth is known: bias and RMSE of fit − truth, and of fit/truth − 1
+// over those with truth > 0 (NaN without flights).
+struct FitError {
+  int flights = 0;
+  double bias = 0.0, rmse = 0.0, rel_bias = 0.0, rel_rmse = 0.0;
+};
+
 struct ResponsePower {
   std::string response;
   std::size_t index = 0;               // into ResponseNames
@@ -118,6 +138,7 @@ struct ResponsePower {
   std::vector<double> cell_variances;  // within-cell variance per design point (NaN below 2 values)
   std::vector<int> cell_counts;        // finite values per design point
   std::vector<double> true_values;     // per design point; empty when the truth is unknown
+  FitError fit_error;                  // flights 0 when the truth is unknown
   std::vector<SourcePower> sources;    // union of the sources of every r's model, in model order
   std::string error;                   // non-empty: the pilot could not estimate σ² (why)
 };
@@ -137,6 +158,7 @@ struct PowerStudy {
   // any studied response is significant, among those where every studied response was analysed
   // — the chance that a campaign of that design reports a spurious effect.
   std::vector<RejectionCount> any_null;
+  std::map<int, double> mean_duration; // design point → mean simulated duration of its flights, s
 };
 
 // The scenario's design with `replicates` per cell (a design blocked by replicate, blocks =

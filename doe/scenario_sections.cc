@@ -54,7 +54,7 @@ void ParseVehicle(const YamlReader& r, sim::QuadrotorParams& p) {
 }
 
 void ParseTrajectory(const YamlReader& r, sim::FlightOptions& f) {
-  r.AllowKeys({"kind", "line_length", "line_bearing", "circle_radius", "circle_center_bearing", "laps", "direction",
+  r.AllowKeys({"kind", "line_length", "line_bearing", "circle_radius", "circle_center_bearing", "laps", "circle_time", "direction",
                "climb_speed", "cruise_speed", "ramp_time", "hover_time", "ground_time", "yaw_rate", "fixed_yaw",
                "waypoints", "speed"});
   const std::string kind = r.Get<std::string>("kind", "thesis");
@@ -66,6 +66,7 @@ void ParseTrajectory(const YamlReader& r, sim::FlightOptions& f) {
   Read(r, "circle_radius", t.circle_radius);
   Read(r, "circle_center_bearing", t.circle_center_bearing);
   Read(r, "laps", t.laps);
+  Read(r, "circle_time", t.circle_time);
   Read(r, "direction", t.direction);
   Read(r, "climb_speed", t.climb_speed);
   Read(r, "cruise_speed", t.cruise_speed);

@@ -1,5 +1,6 @@
 #include "sim/trajectory/thesis_trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -33,10 +34,20 @@ void ThesisTrajectoryOptions::Validate() const {
   RequirePositive("hover_time", hover_time);
   RequirePositive("ground_time", ground_time);
   RequirePositive("yaw_rate", yaw_rate);
+  if (!(circle_time >= 0.0) || !std::isfinite(circle_time)) {
+    std::ostringstream msg;
+    msg << "The trajectory setting circle_time = " << circle_time << " s must be 0 (off) or a positive time.";
+    throw std::invalid_argument(msg.str());
+  }
   if (direction != 1 && direction != -1) {
     throw std::invalid_argument("The trajectory setting direction = " + std::to_string(direction) +
                                 " must be 1 (counter-clockwise) or -1 (clockwise).");
   }
+}
+
+double ThesisLaps(const ThesisTrajectoryOptions& o, double tav) {
+  if (!(o.circle_time > 0.0)) return o.laps;
+  return std::max(1.0, std::round(o.circle_time * tav / (2.0 * std::numbers::pi)));
 }
 
 double MinJerkDuration(double distance, double peak_speed) {
@@ -63,10 +74,11 @@ Trajectory BuildThesisTrajectory(double height, double tav, bool yaw_following,
     msg << "The trajectory angular velocity (TAV) " << tav << " rad/s must be positive.";
     throw std::invalid_argument(msg.str());
   }
-  const double angle_total = o.direction * o.laps * 2.0 * std::numbers::pi;
+  const double laps = ThesisLaps(o, tav);
+  const double angle_total = o.direction * laps * 2.0 * std::numbers::pi;
   if (std::abs(angle_total) / tav < o.ramp_time) {
     std::ostringstream msg;
-    msg << "The circles (" << o.laps << " laps at TAV " << tav << " rad/s) are shorter than the "
+    msg << "The circles (" << laps << " laps at TAV " << tav << " rad/s) are shorter than the "
         << "angular-speed ramp of " << o.ramp_time << " s; lower ramp_time or add laps.";
     throw std::invalid_argument(msg.str());
   }

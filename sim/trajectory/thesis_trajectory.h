@@ -28,6 +28,12 @@ struct ThesisTrajectoryOptions {
   double circle_center_bearing = 0.0;
   // Number of laps; a whole number keeps start and end at the same point.
   double laps = 2.0;
+  // Time on the circles, s; 0 = off (the circles last laps·2π/TAV). When set, the laps at each
+  // TAV are the whole number nearest circle_time·TAV/2π (at least 1, see ThesisLaps) and `laps`
+  // is not used: flights at every TAV then last about as long, so that an estimate that depends
+  // on the flight's length (the fitted white-noise term N) does not vary with TAV through it.
+  // The thesis' levels 0.2 and 0.6 rad/s with circle_time = 20π s (2 laps at 0.2) fly 2 and 6.
+  double circle_time = 0.0;
   // +1 counter-clockwise, −1 clockwise (seen from above).
   int direction = 1;
   // Peak vertical speed of the climb and the descent, m/s.
@@ -48,6 +54,10 @@ struct ThesisTrajectoryOptions {
   // Throws std::invalid_argument naming the field, its value and the rule.
   void Validate() const;
 };
+
+// The laps flown at `tav`: options.laps, or with circle_time > 0 the whole number of laps
+// nearest circle_time·tav/2π, at least 1.
+double ThesisLaps(const ThesisTrajectoryOptions& options, double tav);
 
 Trajectory BuildThesisTrajectory(double height, double tav, bool yaw_following,
                                  const ThesisTrajectoryOptions& options = {});

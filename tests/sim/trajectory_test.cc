@@ -57,6 +57,24 @@ TEST(Trajectory, CirclesFlyAtTheTavAndTheFactorHeight) {
   }
 }
 
+TEST(Trajectory, ACircleTimeGivesEveryTavTheSameFlightLength) {
+  ThesisTrajectoryOptions o;
+  o.circle_time = 20.0 * std::numbers::pi;  // 2 laps at 0.2 rad/s
+  EXPECT_EQ(ThesisLaps(o, 0.2), 2.0);
+  EXPECT_EQ(ThesisLaps(o, 0.6), 6.0);
+  EXPECT_EQ(ThesisLaps(o, 0.01), 1.0);  // at least one lap
+  // With whole laps at both levels the circles last the same and so do the flights.
+  const double slow = BuildThesisTrajectory(1.0, 0.2, false, o).Duration();
+  const double fast = BuildThesisTrajectory(1.0, 0.6, false, o).Duration();
+  EXPECT_NEAR(slow, fast, 1e-9);
+  // Without it the thesis' flights at 0.6 rad/s are shorter by 2 laps' time at 0.2 minus at 0.6.
+  const ThesisTrajectoryOptions plain;
+  EXPECT_NEAR(BuildThesisTrajectory(1.0, 0.2, false, plain).Duration() - BuildThesisTrajectory(1.0, 0.6, false, plain).Duration(),
+              4.0 * std::numbers::pi / 0.2 - 4.0 * std::numbers::pi / 0.6, 1e-9);
+  o.circle_time = -1.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 TEST(Trajectory, YawFollowingPointsTheBodyAlongTheHorizontalVelocity) {
   const Trajectory t = BuildThesisTrajectory(1.0, 0.6, true);
   int checked = 0;
