@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "results/external_ident_method.h"
 
 namespace vodoe::cli {
 
@@ -64,6 +65,8 @@ void PrintHelp(std::ostream& out) {
 }  // namespace
 
 int RunVodoe(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  // `command:` entries of analysis.ident.methods run the user's program (results/external_ident_method.h).
+  results::EnableExternalCommandMethods();
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     PrintHelp(args.empty() ? err : out);
     return args.empty() ? 2 : 0;

@@ -222,6 +222,8 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   options.threads = threads;
   options.shard_index = shard.index - 1;
   options.shard_count = shard.count;
+  // External identification methods' files: a failed flight's are kept here.
+  options.ident_work_dir = (dir / "external_ident").string();
 
   // Everything the run needs is checked before the output directory, its lock or the journal
   // exists, so that a refused command leaves nothing that would block it once corrected.

@@ -171,6 +171,7 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
     options[v].campaigns = campaigns;
     options[v].threads = threads;
     options[v].shard_count = shard.count;
+    options[v].ident_work_dir = (dir / sweep.variants[v].name / "external_ident").string();
     options[v].shard_index = doe::VariantShardIndex(offsets[v], shard.index - 1, shard.count);
   }
 

@@ -1,11 +1,13 @@
 #include "doe/analysis_spec.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "doe/identification_method_registry.h"
 #include "doe/yaml_reader.h"
 
 namespace vodoe::doe {
@@ -22,16 +24,50 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
   if (s.taus == estimation::TauGrid::kExplicit) {
     return std::pair<std::string, std::string>("taus", "expected octave, decade or all");
   }
-  if (s.ident.methods.empty() || s.ident.methods.front() != s.ident.method) {
+  if (s.ident.methods.empty()) {
+    return std::pair<std::string, std::string>("ident.methods", "must list at least one method, the primary method first");
+  }
+  if (const auto primary = BuiltinSubspaceMethod(s.ident.methods.front().name); primary && *primary != s.ident.method) {
     return std::pair<std::string, std::string>("ident.methods",
                                                "must list at least one method, the primary method first");
   }
   for (std::size_t i = 0; i < s.ident.methods.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (s.ident.methods[i] == s.ident.methods[j]) {
+    const IdentMethodSpec& m = s.ident.methods[i];
+    const std::string key = "ident.methods";
+    if (m.name.empty()) return std::pair<std::string, std::string>(key, "an entry has no name; give each method a name");
+    for (const char c : m.name) {
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) {
         return std::pair<std::string, std::string>(
-            "ident.methods", "lists " + estimation::ToString(s.ident.methods[i]) + " twice; give each method once");
+            key, "the method name '" + m.name + "' may hold only letters, digits, '-' and '_' (it names the group "
+                 "/flights/ident_variants/NAME.INPUT)");
       }
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (m.name == s.ident.methods[j].name) {
+        return std::pair<std::string, std::string>(key, "lists " + m.name + " twice; give each method once");
+      }
+    }
+    const bool builtin = BuiltinSubspaceMethod(m.name).has_value();
+    if (m.external() && builtin) {
+      return std::pair<std::string, std::string>(
+          key, "'" + m.name + "' is a built-in method and cannot name a command; call the external method otherwise");
+    }
+    if (m.external() && m.command.front().empty()) {
+      return std::pair<std::string, std::string>(key, "the command of " + m.name + " has an empty program name");
+    }
+    if (!m.external() && !builtin && !IsRegisteredIdentificationMethod(m.name)) {
+      return std::pair<std::string, std::string>(
+          key, "'" + m.name + "' is neither built in (moesp, po-moesp, indirect-po-moesp) nor a registered C++ method "
+               "(doe::RegisterIdentificationMethod); an external method needs a command");
+    }
+    if (!(m.timeout > 0.0) || !std::isfinite(m.timeout)) {
+      return std::pair<std::string, std::string>(
+          key, "the timeout of " + m.name + " must be a positive number of seconds, found " + std::to_string(m.timeout));
+    }
+    if (m.order < -1 || (m.order >= 0 && m.order >= s.ident.block_rows && !m.external())) {
+      return std::pair<std::string, std::string>(
+          key, "the order " + std::to_string(m.order) + " of " + m.name + " must be 1 or more, or auto (0), and below "
+               "the block rows (" + std::to_string(s.ident.block_rows) + ")");
     }
   }
   if (s.ident.inputs.empty()) {
@@ -96,7 +132,74 @@ std::string ShortestNumber(double v) {
   return std::string(buffer, result.ptr);
 }
 
+// One entry of ident.methods: a name ("po-moesp", a registered method) or a mapping
+// {name, command, order, timeout}.
+IdentMethodSpec ParseMethodEntry(const YamlReader& ident, const YAML::Node& entry, std::size_t index) {
+  const std::string key = "methods[" + std::to_string(index) + "]";
+  IdentMethodSpec m;
+  if (entry.IsScalar()) {
+    m.name = entry.Scalar();
+    if (!BuiltinSubspaceMethod(m.name) && !IsRegisteredIdentificationMethod(m.name)) {
+      ident.Fail(key, "expected moesp, po-moesp, indirect-po-moesp, a registered C++ method or a mapping "
+                      "{name, command, order, timeout} of an external method, found '" + m.name + "'");
+    }
+    return m;
+  }
+  if (!entry.IsMap()) ident.Fail(key, "expected a method name or a mapping {name, command, order, timeout}");
+  const YamlReader r(entry, ident.Path() + "." + key, ident.Source());
+  r.AllowKeys({"name", "command", "order", "timeout"});
+  m.name = r.Require<std::string>("name");
+  if (r.Has("command")) {
+    const YAML::Node command = entry["command"];
+    if (command.IsScalar()) {
+      r.Fail("command", "expected a list [program, argument, …] (it is run without a shell), found the text '" +
+                            command.Scalar() + "'");
+    }
+    m.command = r.List<std::string>("command");
+    if (m.command.empty()) r.Fail("command", "expected at least the program to run");
+  }
+  if (r.Has("order")) {
+    const YAML::Node order = entry["order"];
+    if (order.IsScalar() && order.Scalar() == "auto") {
+      m.order = 0;
+    } else {
+      m.order = r.As<int>(order, "order");
+      if (m.order < 0) r.Fail("order", "must be 1 or more, or auto (0), found " + std::to_string(m.order));
+    }
+  }
+  m.timeout = r.Get<double>("timeout", m.timeout);
+  if (!(m.timeout > 0.0) || !std::isfinite(m.timeout)) {
+    r.Fail("timeout", "must be a positive number of seconds, found " + std::to_string(m.timeout));
+  }
+  return m;
+}
+
+// A method as DescribeAnalysis names it: the bare name for a built-in or registered method with
+// the analysis' order (as before external methods existed), else name{order=…;command=[…];timeout=…}.
+std::string DescribeMethod(const IdentMethodSpec& m) {
+  if (!m.external() && m.order == -1) return m.name;
+  std::string text = m.name + "{order=" + std::to_string(m.order);
+  if (m.external()) {
+    text += ";command=[";
+    for (std::size_t i = 0; i < m.command.size(); ++i) {
+      text += i ? ",\"" : "\"";
+      for (const char c : m.command[i]) text += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+      text += '"';
+    }
+    text += "];timeout=" + ShortestNumber(m.timeout);
+  }
+  return text + "}";
+}
+
 }  // namespace
+
+std::optional<estimation::SubspaceMethod> BuiltinSubspaceMethod(const std::string& name) {
+  try {
+    return estimation::ParseSubspaceMethod(name);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
 
 std::string IdentInputName(IdentInput input) {
   return input == IdentInput::kTruePosition ? "true_position" : "vo_position";
@@ -170,15 +273,11 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
     }
     if (ident->Has("methods")) {
       s.ident.methods.clear();
-      for (const std::string& method : ident->List<std::string>("methods")) {
-        try {
-          s.ident.methods.push_back(estimation::ParseSubspaceMethod(method));
-        } catch (const std::invalid_argument&) {
-          ident->Fail("methods", "expected moesp, po-moesp or indirect-po-moesp, found '" + method + "'");
-        }
-      }
+      const YAML::Node list = ident->Node()["methods"];
+      if (!list.IsSequence()) ident->Fail("methods", "expected a list of methods");
+      for (std::size_t i = 0; i < list.size(); ++i) s.ident.methods.push_back(ParseMethodEntry(*ident, list[i], i));
       if (s.ident.methods.empty()) ident->Fail("methods", "must list at least one of po-moesp, moesp, indirect-po-moesp");
-      s.ident.method = s.ident.methods.front();
+      if (const auto primary = BuiltinSubspaceMethod(s.ident.methods.front().name)) s.ident.method = *primary;
     }
     if (ident->Has("inputs")) {
       s.ident.inputs.clear();
@@ -194,7 +293,7 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
       const std::string method = ident->Require<std::string>("method");
       try {
         s.ident.method = estimation::ParseSubspaceMethod(method);
-        s.ident.methods = {s.ident.method};
+        s.ident.methods = {IdentMethodSpec{.name = method}};
       } catch (const std::invalid_argument&) {
         ident->Fail("method", "expected moesp, po-moesp or indirect-po-moesp, found '" + method + "'");
       }
@@ -254,9 +353,11 @@ std::string DescribeAnalysis(const AnalysisSpec& s) {
   // The lists are named only when they go beyond the one-method, VO-input default, so that the
   // description (and the journals that store it) of every earlier analysis stays the same.
   std::string variants;
-  if (s.ident.methods.size() > 1 || s.ident.inputs != std::vector<IdentInput>{IdentInput::kVoPosition}) {
+  const bool plain = s.ident.methods.size() == 1 && DescribeMethod(s.ident.methods.front()) ==
+                                                        estimation::ToString(s.ident.method);
+  if (!plain || s.ident.inputs != std::vector<IdentInput>{IdentInput::kVoPosition}) {
     variants = " ident.methods=";
-    for (std::size_t i = 0; i < s.ident.methods.size(); ++i) variants += (i ? "," : "") + estimation::ToString(s.ident.methods[i]);
+    for (std::size_t i = 0; i < s.ident.methods.size(); ++i) variants += (i ? "," : "") + DescribeMethod(s.ident.methods[i]);
     variants += " ident.inputs=";
     for (std::size_t i = 0; i < s.ident.inputs.size(); ++i) variants += (i ? "," : "") + IdentInputName(s.ident.inputs[i]);
   }

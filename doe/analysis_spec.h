@@ -11,6 +11,11 @@
 //     ident: {method: po-moesp, order: 3, block_rows: 10, feedthrough: false}
 //     # or several identifications per flight, every method × input (the first is the primary):
 //     # ident: {methods: [po-moesp, moesp], inputs: [vo_position, true_position], …}
+//     # a method may be the user's own: a C++ method registered by name
+//     # (doe/identification_method_registry.h) or an external command, run per flight and input
+//     # (results/external_ident_method.h):
+//     # ident: {methods: [po-moesp, {name: mine, command: [python3, my_ident.py, "{in}", "{out}"],
+//     #                              order: 3, timeout: 30}]}
 //     anova: {model: auto, sstype: 3, alpha: 0.05, transform: none}   # none | log | boxcox
 //
 //   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
@@ -20,6 +25,7 @@
 // ScenarioErrors naming file:line:column and the key.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +53,30 @@ enum class IdentInput { kVoPosition, kTruePosition };
 std::string IdentInputName(IdentInput input);        // "vo_position" | "true_position"
 IdentInput ParseIdentInput(const std::string& name);  // throws std::invalid_argument naming the word
 
+// One entry of analysis.ident.methods: a built-in subspace method (moesp, po-moesp,
+// indirect-po-moesp), a C++ method registered under `name` (doe/identification_method_registry.h),
+// or an external command (`command` not empty) that vodoe runs per flight and input.
+struct IdentMethodSpec {
+  // The method's name: the group /flights/ident_variants/NAME.INPUT and the bias table's method.
+  // Letters, digits, '-' and '_' (it names HDF5 groups and files).
+  std::string name{};
+  // External methods: the program and its arguments, run without a shell; "{in}" (the series
+  // file), "{out}" (the JSON answer to write), "{order}" and "{dir}" (the flight's folder) are
+  // replaced in every argument. Empty for built-in and registered methods.
+  std::vector<std::string> command{};
+  // The model order for this method; 0 = auto, -1 = analysis.ident.order.
+  int order = -1;
+  // s: an external command still running after this long is killed (its process group), and
+  // the flight's identification fails. Raise it for slow tools (Octave starts in about 1 s).
+  double timeout = 60.0;
+
+  bool external() const { return !command.empty(); }
+  bool operator==(const IdentMethodSpec&) const = default;
+};
+
+// The built-in method of that name, or nothing ("mine").
+std::optional<estimation::SubspaceMethod> BuiltinSubspaceMethod(const std::string& name);
+
 struct AnalysisSpec {
   // The noise terms fitted to each axis' Allan variance; nkgm (N, K, T_B, Q_B) is the thesis'
   // model without the rate ramp. nkgmr adds R, which the thesis fitted too but which is
@@ -62,13 +92,15 @@ struct AnalysisSpec {
   estimation::AllanEstimator estimator = estimation::AllanEstimator::kOverlapping;
 
   struct Ident {
-    // po-moesp (the thesis' MOESP-PO, eq. 3.25–3.30) or moesp (biased under coloured noise).
-    // The primary method: always methods.front().
+    // po-moesp (the thesis' MOESP-PO, eq. 3.25–3.30) or moesp (biased under coloured noise):
+    // the primary method when it is built in (methods.front()); what logged flights
+    // (`vodoe analyze`) are identified with. po-moesp when the primary method is the user's.
     estimation::SubspaceMethod method = estimation::SubspaceMethod::kPoMoesp;
     // Every method to identify each flight with (`methods:`, or `method:` alone); each costs
     // one identification per input per flight. The primary identification (FlightResult::ident,
-    // the campaign ANOVA of the characteristics) is (methods.front(), inputs.front()).
-    std::vector<estimation::SubspaceMethod> methods = {estimation::SubspaceMethod::kPoMoesp};
+    // the campaign ANOVA of the characteristics, the predictor cross-validation) is
+    // (methods.front(), inputs.front()).
+    std::vector<IdentMethodSpec> methods = {IdentMethodSpec{.name = "po-moesp"}};
     // The inputs u to identify with: vo_position (the thesis') and/or true_position.
     std::vector<IdentInput> inputs = {IdentInput::kVoPosition};
     // Model order n; 0 (written "auto" or 0) = the largest logarithmic singular-value gap.

@@ -17,6 +17,7 @@
 #include "doe/anova_transforms.h"
 #include "doe/flight_analysis.h"
 #include "doe/flight_setup.h"
+#include "doe/identification_method_registry.h"
 #include "estimation/linear_model/factorial_data.h"
 #include "estimation/linear_model/model_terms.h"
 #include "estimation/linear_model/response_transform.h"
@@ -124,11 +125,27 @@ sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const 
   return record;
 }
 
+std::vector<IdentificationLevel> IdentificationLevelsOf(const Design& design, int run_index) {
+  const DesignRun& run = design.runs.at(static_cast<std::size_t>(run_index));
+  std::vector<IdentificationLevel> levels;
+  for (std::size_t i = 0; i < design.factors.size() && i < run.levels.size(); ++i) {
+    levels.push_back({.factor = design.factors[i].name, .value = run.levels[i].value, .unit = design.factors[i].unit,
+                      .label = run.levels[i].label});
+  }
+  return levels;
+}
+
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                                SharedFlightPaths* paths, const sim::Trajectory* reference) {
+                                SharedFlightPaths* paths, const sim::Trajectory* reference,
+                                const std::vector<std::unique_ptr<IdentificationMethod>>* methods) {
   const sim::FlightRecord record = FlyUnit(scenario, design, unit, paths, reference);
-  FlightResult f = AnalyzeFlight(record, scenario.analysis);
   const DesignRun& run = design.runs[static_cast<std::size_t>(unit.run_index)];
+  FlightResult labels;
+  labels.campaign = unit.campaign;
+  labels.run = run.run;
+  FlightResult f = AnalyzeFlight(record, scenario.analysis,
+                                 {.methods = methods, .flight = FlightName(labels),
+                                  .levels = IdentificationLevelsOf(design, unit.run_index)});
   f.campaign = unit.campaign;
   f.run = run.run;
   f.design_point = run.design_point;
@@ -156,6 +173,9 @@ void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRu
   // Flights are the parallel unit; Eigen does not thread inside them (EIGEN_DONT_PARALLELIZE),
   // which would make the last bits depend on the team size.
   std::vector<std::string> errors(todo.size());
+  // One object per identification method for the whole run (external commands get their folder).
+  const std::vector<std::unique_ptr<IdentificationMethod>> methods =
+      MakeIdentificationMethods(scenario.analysis, {.work_dir = options.ident_work_dir});
   SharedFlightPaths paths(scenario.simulation.flight, scenario.simulation.reuse);
   std::atomic<bool> stop{false};
   std::mutex callback;
@@ -166,7 +186,7 @@ void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRu
     if (stop.load(std::memory_order_relaxed)) continue;
     const auto k = static_cast<std::size_t>(i);
     try {
-      const FlightResult flight = SimulateAndAnalyze(scenario, design, todo[k], &paths, &references.at(todo[k].run_index));
+      const FlightResult flight = SimulateAndAnalyze(scenario, design, todo[k], &paths, &references.at(todo[k].run_index), &methods);
       if (on_flight_done) {
         const std::lock_guard<std::mutex> lock(callback);
         on_flight_done(flight);

@@ -24,6 +24,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <utility>
@@ -34,6 +35,7 @@
 #include "doe/campaign_result.h"
 #include "doe/design.h"
 #include "doe/flight_reuse.h"
+#include "doe/identification_method.h"
 #include "doe/scenario.h"
 #include "estimation/linear_model/anova.h"
 #include "sim/flight_simulator.h"
@@ -49,6 +51,9 @@ struct CampaignRunOptions {
   // (0-based here; the CLI's --shard I/N is 1-based).
   int shard_index = 0;
   int shard_count = 1;
+  // The folder of external identification methods' files (doe/identification_method_registry.h,
+  // IdentificationContext::work_dir); empty: a temporary folder. Does not change any result.
+  std::string ident_work_dir;
 };
 
 // One unit of work: campaign c (0-based), run sheet index (0-based into design.runs).
@@ -83,9 +88,15 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const FlightUnit& unit,
                           SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
 
-// FlyUnit, then AnalyzeFlight (doe/flight_analysis.h) and the unit's run-sheet labels.
+// FlyUnit, then AnalyzeFlight (doe/flight_analysis.h) and the unit's run-sheet labels. `methods`
+// (may be null: built for the call) are the run's identification methods
+// (MakeIdentificationMethods of scenario.analysis), shared by every unit.
 FlightResult SimulateAndAnalyze(const Scenario& scenario, const Design& design, const FlightUnit& unit,
-                                SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr);
+                                SharedFlightPaths* paths = nullptr, const sim::Trajectory* reference = nullptr,
+                                const std::vector<std::unique_ptr<IdentificationMethod>>* methods = nullptr);
+
+// The factor levels of run sheet entry `run_index` as the identification methods see them.
+std::vector<IdentificationLevel> IdentificationLevelsOf(const Design& design, int run_index);
 
 // Flies every unit of the shard whose (campaign, run) is not in `done` and hands each finished
 // flight to `on_flight_done` (may be empty; serialised, never two at once, from the worker

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "doe/builtin_identification_methods.h"
+#include "doe/identification_method_registry.h"
 #include "estimation/allan/allan_confidence.h"
 #include "estimation/subspace/kalman_predictor.h"
 #include "estimation/subspace/minimum_phase_form.h"
@@ -130,66 +132,6 @@ AxisNoiseResult AnalyzeAxisNoise(const Eigen::Ref<const Eigen::VectorXd>& error,
 
 namespace {
 
-// The subspace options of analysis.ident for one method.
-estimation::SubspaceOptions SubspaceOptionsOf(const AnalysisSpec& spec) {
-  estimation::SubspaceOptions options;
-  options.method = spec.ident.method;
-  options.block_rows = spec.ident.block_rows;
-  options.order = spec.ident.order;
-  options.feedthrough = spec.ident.feedthrough;
-  options.noise_model = true;
-  return options;
-}
-
-// The flight's IdentResult of an identified model from u to y: the matrices, characteristics,
-// the noise model's checks and the complete predictor's E_abs (eq. 3.70). Throws when the noise
-// model is unavailable or the predictor is unstable.
-IdentResult DescribeIdentification(const estimation::SubspaceResult& s, const Eigen::MatrixXd& u,
-                                   const Eigen::MatrixXd& y) {
-  if (!s.noise_model_available) throw std::runtime_error(s.noise_model_note);
-  IdentResult r;
-  r.order = static_cast<int>(s.order);
-  r.A = s.model.A;
-  r.B = s.model.B;
-  r.C = s.model.C;
-  r.K = s.K;
-  r.innovation_cov = s.innovation_cov;
-  r.singular_values = s.singular_values;
-  const Eigen::VectorXcd eig = estimation::SortedEigenvalues(s.model.A);
-  r.eig_A.assign(eig.data(), eig.data() + eig.size());
-
-  const estimation::ModelCharacteristics mc = estimation::ComputeModelCharacteristics(s.model, y, {});
-  r.dsigma_B = mc.dsigma_B;
-  for (int k = 0; k < kAxes && k < mc.sigma_G_max.size(); ++k) r.sigma_G_max[k] = mc.sigma_G_max[k];
-  r.e_max = mc.e_max;
-
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  r.innovation_cov_ratio.fill(kNaN);
-  r.ljung_box_p.fill(kNaN);
-  r.input_correlation_p.fill(kNaN);
-  for (int k = 0; k < kAxes && k < s.innovation_cov_ratio.size(); ++k) r.innovation_cov_ratio[k] = s.innovation_cov_ratio[k];
-  if (s.residual_tests.lags > 0) {
-    for (int k = 0; k < kAxes && k < s.residual_tests.ljung_box_p.size(); ++k) {
-      r.ljung_box_p[k] = s.residual_tests.ljung_box_p[k];
-      r.input_correlation_p[k] = s.residual_tests.cross_p[k];
-    }
-  }
-  r.noise_consistent = s.noise_model_consistent;
-
-  // The thesis' complete one-step predictor (eq. 3.59–3.63) from the predictor's own x̂(0) (the
-  // one whose residuals Σe is the covariance of); CompletePredictor throws std::domain_error
-  // when A − K C is not stable.
-  const estimation::PredictorSystem predictor = estimation::CompletePredictor(s.model, s.K);
-  const Eigen::MatrixXd y_hat = estimation::PredictOneStep(predictor, u, y, s.predictor_x0);
-  for (int k = 0; k < kAxes && k < y.cols(); ++k) {
-    const estimation::AbsoluteErrorStats stats = estimation::AbsoluteErrorStatistics(y.col(k), y_hat.col(k));
-    r.predictor_abs_mean[k] = stats.mean;
-    r.predictor_abs_std[k] = stats.sd;
-  }
-  r.ok = true;
-  return r;
-}
-
 IdentResult Failed(const std::exception& e) {
   IdentResult r;
   r.ok = false;
@@ -197,30 +139,47 @@ IdentResult Failed(const std::exception& e) {
   return r;
 }
 
-}  // namespace
+// The series of one identification input of the flight.
+IdentificationSeries SeriesOf(const std::string& flight, IdentInput input, const Eigen::MatrixXd& u,
+                              const Eigen::MatrixXd& y, const Eigen::MatrixXd& reference, double rate_hz,
+                              const std::vector<IdentificationLevel>& levels, const AnalysisSpec& spec,
+                              const IdentMethodSpec& method) {
+  return IdentificationSeries{.flight = flight, .input = IdentInputName(input), .u = u, .y = y, .reference = reference,
+                              .rate_hz = rate_hz, .levels = levels,
+                              .order = method.order >= 0 ? method.order : spec.ident.order,
+                              .block_rows = spec.ident.block_rows, .feedthrough = spec.ident.feedthrough};
+}
 
-IdentResult IdentifyFlightModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const AnalysisSpec& spec) {
+// One identification through `method`, described on (u, y); never throws.
+IdentResult IdentifyWith(const IdentificationMethod& method, const IdentificationSeries& series, bool check) {
   try {
-    estimation::SubspaceOptions options = SubspaceOptionsOf(spec);
-    // indirect-po-moesp from an input that is not in a loop with y is PO-MOESP itself.
-    if (options.method == estimation::SubspaceMethod::kIndirectPoMoesp) options.method = estimation::SubspaceMethod::kPoMoesp;
-    return DescribeIdentification(estimation::IdentifySubspace(u, y, options), u, y);
+    const IdentifiedModel model = method.Identify(series);
+    if (check) CheckIdentifiedModel(model, series.u.cols(), series.y.cols(), series.order, series.feedthrough);
+    return DescribeIdentifiedModel(model, series.u, series.y);
   } catch (const std::exception& e) {
     return Failed(e);
   }
 }
 
+}  // namespace
+
+IdentResult IdentifyFlightModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const AnalysisSpec& spec) {
+  // indirect-po-moesp from an input that is not in a loop with y is PO-MOESP itself.
+  const estimation::SubspaceMethod method = spec.ident.method == estimation::SubspaceMethod::kIndirectPoMoesp
+                                                ? estimation::SubspaceMethod::kPoMoesp
+                                                : spec.ident.method;
+  const IdentMethodSpec m{.name = estimation::ToString(method)};
+  return IdentifyWith(SubspaceIdentificationMethod(method),
+                      SeriesOf("", IdentInput::kTruePosition, u, y, u, 0.0, {}, spec, m), false);
+}
+
 IdentResult IdentifyFlightModelThroughReference(const Eigen::MatrixXd& reference, const Eigen::MatrixXd& y,
                                                 const AnalysisSpec& spec) {
-  try {
-    // The VO position is the true position plus the VO error: u = r + y, F = I.
-    const Eigen::MatrixXd feedback = Eigen::MatrixXd::Identity(reference.cols(), y.cols());
-    const estimation::SubspaceResult s =
-        estimation::IdentifyThroughReference(reference, y, feedback, SubspaceOptionsOf(spec));
-    return DescribeIdentification(s, reference + y * feedback.transpose(), y);
-  } catch (const std::exception& e) {
-    return Failed(e);
-  }
+  // The VO position is the true position plus the VO error: u = r + y, F = I.
+  const Eigen::MatrixXd u = reference + y;
+  const IdentMethodSpec m{.name = "indirect-po-moesp"};
+  return IdentifyWith(SubspaceIdentificationMethod(estimation::SubspaceMethod::kIndirectPoMoesp),
+                      SeriesOf("", IdentInput::kVoPosition, u, y, reference, 0.0, {}, spec, m), false);
 }
 
 void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput input, const Eigen::MatrixXd& y) {
@@ -254,6 +213,11 @@ void CompareWithTruth(IdentVariant& v, const StateSpaceTruth& truth, IdentInput 
 }
 
 FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec) {
+  return AnalyzeFlight(record, spec, FlightIdentificationContext{});
+}
+
+FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec,
+                           const FlightIdentificationContext& context) {
   FlightResult f;
   f.design_point = static_cast<int>(record.spec.key.design_point);
   f.replicate = static_cast<int>(record.spec.key.replicate);
@@ -280,20 +244,32 @@ FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& 
   }
   if (!not_analysed.empty()) f.status += ": not analysed: " + not_analysed;
   f.state_space_truth = StateSpaceTruthOf(truth);
-  for (const estimation::SubspaceMethod method : spec.ident.methods) {
+  std::vector<std::unique_ptr<IdentificationMethod>> own;
+  const std::vector<std::unique_ptr<IdentificationMethod>>* methods = context.methods;
+  if (!methods) {
+    own = MakeIdentificationMethods(spec, {});
+    methods = &own;
+  }
+  if (methods->size() != spec.ident.methods.size()) {
+    throw std::invalid_argument("AnalyzeFlight: " + std::to_string(methods->size()) + " method objects for the " +
+                                std::to_string(spec.ident.methods.size()) + " methods of analysis.ident.methods");
+  }
+  const Eigen::MatrixXd vo_position = record.vo_position, vo_truth = record.vo_truth, vo_error = record.vo_error;
+  for (std::size_t k = 0; k < spec.ident.methods.size(); ++k) {
+    const IdentMethodSpec& method = spec.ident.methods[k];
+    // The built-in methods' results are as they were before the interface: no note, no size check.
+    const bool users = !BuiltinSubspaceMethod(method.name) || method.external();
     for (const IdentInput input : spec.ident.inputs) {
-      AnalysisSpec one = spec;
-      one.ident.method = method;
       IdentVariant v;
-      v.method = estimation::ToString(method);
+      v.method = method.name;
       v.input = IdentInputName(input);
-      if (method == estimation::SubspaceMethod::kIndirectPoMoesp && input == IdentInput::kVoPosition) {
-        // Closed loop: identified from the true position, seen from the VO position.
-        v.ident = IdentifyFlightModelThroughReference(record.vo_truth, record.vo_error, one);
-      } else {
-        const Eigen::MatrixXd u = input == IdentInput::kTruePosition ? Eigen::MatrixXd(record.vo_truth)
-                                                                     : Eigen::MatrixXd(record.vo_position);
-        v.ident = IdentifyFlightModel(u, record.vo_error, one);
+      const Eigen::MatrixXd& u = input == IdentInput::kTruePosition ? vo_truth : vo_position;
+      v.ident = IdentifyWith(*(*methods)[k],
+                             SeriesOf(context.flight, input, u, vo_error, vo_truth, truth.rate, context.levels, spec, method),
+                             users);
+      if (users && !v.ident.ok) {
+        f.notes += (f.notes.empty() ? "" : "\n") + (context.flight.empty() ? std::string("the flight") : context.flight) +
+                   ": the identification " + v.method + "." + v.input + " failed: " + v.ident.error;
       }
       if (f.state_space_truth.alone && v.ident.ok) CompareWithTruth(v, f.state_space_truth, input, record.vo_error);
       f.ident_variants.push_back(std::move(v));

@@ -39,16 +39,38 @@
 // replicate in the design instead of the campaign's stream replicate).
 #pragma once
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "doe/analysis_spec.h"
 #include "doe/campaign_result.h"
+#include "doe/identification_method.h"
 #include "estimation/subspace/model_comparison.h"
 #include "sim/flight_simulator.h"
 
 namespace vodoe::doe {
 
 // The result does not depend on the caller's thread settings (Eigen is built with
-// EIGEN_DONT_PARALLELIZE, see CMakeLists.txt).
+// EIGEN_DONT_PARALLELIZE, see CMakeLists.txt). The identification methods are built for the call
+// (MakeIdentificationMethods with a default context).
 FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec);
+
+// What the identification methods of a flight's analysis are given beside its series.
+struct FlightIdentificationContext {
+  // One object per analysis.ident.methods entry (MakeIdentificationMethods), shared by every
+  // flight of a run; null: built for the call.
+  const std::vector<std::unique_ptr<IdentificationMethod>>* methods = nullptr;
+  std::string flight{};                     // "c0-r3": in the methods' files and the notes
+  std::vector<IdentificationLevel> levels{};  // the run's factor levels
+};
+
+// The same with the run's method objects and the flight's labels. A method that is not built in
+// (registered or external) and fails adds one line to the flight's notes: "c0-r3: the
+// identification mine.vo_position failed: <reason>"; its model is also checked
+// (CheckIdentifiedModel: sizes, finite values, Σe positive definite, the method's order).
+FlightResult AnalyzeFlight(const sim::FlightRecord& record, const AnalysisSpec& spec,
+                           const FlightIdentificationContext& context);
 
 // The noise-term fit of one axis alone (the first half of AnalyzeFlight), for tests and tools.
 // Throws std::invalid_argument when the series is too short for the grid or the fit.

@@ -301,7 +301,19 @@ Manifest LoadManifestText(const std::string& text, const std::string& source, co
     if (!(factors.IsSequence() && factors.size() == 0)) m.factors = ParseFactorList(root, 1);
   }
   if (root.Has("ingest")) m.ingest = ParseIngest(root.Child("ingest"));
-  if (root.Has("analysis")) m.analysis = ParseAnalysisSpec(root.Child("analysis"));
+  if (root.Has("analysis")) {
+    m.analysis = ParseAnalysisSpec(root.Child("analysis"));
+    // Logged flights are identified with the primary built-in method alone (no truth to score
+    // the user's methods against): a method of the user's would be silently skipped.
+    for (const IdentMethodSpec& method : m.analysis.ident.methods) {
+      if (!BuiltinSubspaceMethod(method.name) || method.external()) {
+        root.Child("analysis").Child("ident").Fail(
+            "methods", "the method '" + method.name + "' is not built in; logged flights are identified with "
+                       "moesp, po-moesp or indirect-po-moesp (score your own method against simulated flights with "
+                       "`vodoe run`)");
+      }
+    }
+  }
   const std::vector<YamlReader> flights = root.Sequence("flights");
   if (flights.empty()) root.Fail("flights", "a manifest needs a list of one or more flights");
   std::set<std::string> names;

@@ -118,7 +118,7 @@ std::vector<std::vector<const FlightResult*>> CompleteCampaigns(const CampaignRe
 
 PrimaryIdentification PrimaryIdentificationOf(const FlightResult& flight, const Scenario& scenario) {
   if (!flight.ident_variants.empty()) return {flight.ident_variants.front().method, flight.ident_variants.front().input};
-  return {estimation::ToString(scenario.analysis.ident.methods.front()), IdentInputName(scenario.analysis.ident.inputs.front())};
+  return {scenario.analysis.ident.methods.front().name, IdentInputName(scenario.analysis.ident.inputs.front())};
 }
 
 MatrixInterpolationStudy RunMatrixInterpolationStudy(const CampaignResults& results, const Scenario& scenario,

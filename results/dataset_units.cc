@@ -189,4 +189,21 @@ std::optional<DatasetUnits> FlightFileDatasetUnits(const std::string& path) {
   return std::nullopt;
 }
 
+std::optional<DatasetUnits> IdentInputDatasetUnits(const std::string& name, const std::string& u_units,
+                                                   const std::string& y_units,
+                                                   const std::vector<std::string>& level_units) {
+  if (name == "u") return DatasetUnits{u_units, kWorldFrame};
+  if (name == "y") return DatasetUnits{y_units, kWorldFrame};
+  if (name == "true_position") return DatasetUnits{"m", kWorldFrame};
+  if (name == "t") return DatasetUnits{"s", ""};
+  if (name == "rate") return DatasetUnits{"Hz", ""};
+  if (name == "order") return kOne;
+  if (name == "level_values") {
+    std::string list;
+    for (std::size_t i = 0; i < level_units.size(); ++i) list += (i ? "," : "") + (level_units[i].empty() ? std::string("1") : level_units[i]);
+    return DatasetUnits{list.empty() ? "1" : list, ""};
+  }
+  return std::nullopt;
+}
+
 }  // namespace vodoe::results

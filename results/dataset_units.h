@@ -42,6 +42,14 @@ std::optional<DatasetUnits> CampaignDatasetUnits(const std::string& path, const 
 // group ("vo/position", "generator/state_space/seen_from_vo_position/K"); nullopt when unknown.
 std::optional<DatasetUnits> FlightFileDatasetUnits(const std::string& relative_path);
 
+// The units of a dataset of an external identification method's input file
+// (results/external_ident_method.h) by its name ("u", "y", "t", "true_position", "rate", "order",
+// "level_values"); the series' own units for u and y, `level_units` (one per
+// factor, "1" for none) for the level values. nullopt when unknown.
+std::optional<DatasetUnits> IdentInputDatasetUnits(const std::string& name, const std::string& u_units,
+                                                   const std::string& y_units,
+                                                   const std::vector<std::string>& level_units);
+
 // The noise terms N, K, T_B, Q_B, R of the Allan fit of a position error in m (thesis eq. 2.19):
 // σ²(τ) = N²/τ, K²τ/3, (Q_B T_B² / τ)[…], R²τ²/2, so N in m s^0.5, K in m s^-0.5, T_B in s, Q_B in
 // m^2 s^-1 (the stationary variance Q_B T_B / 2 is in m²), R in m s^-1.

@@ -17,9 +17,10 @@ build_pkgs=(
   clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 60 s)
   slurm-wlm munge   # the one-node cluster of scripts/slurm/ and its test (sweep job arrays)
   python3-pandas python3-h5py   # tests/cli/export_readback.py: `vodoe export` read back by pandas
+  python3-numpy python3-scipy   # tests/cli/external_ident_cli_test.cc: the numpy PO-MOESP of examples/ident/
 )
 mpi_pkgs=(libopenmpi-dev openmpi-bin)
-peer_pkgs=(r-base-core r-cran-car octave octave-statistics libslicot-dev gfortran
+peer_pkgs=(r-base-core r-cran-car octave octave-statistics octave-control libslicot-dev gfortran
            python3-numpy python3-scipy python3-statsmodels python3-yaml python3-colorama
            hyperfine)
 

@@ -50,6 +50,12 @@ foreach(source IN LISTS test_sources)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# examples/ident/cpp_method.cc: a user's C++ identification method registered by name (README,
+# "Your own identification code in the runner"), built here and run by tests/cli/external_ident_cli_test.cc.
+add_executable(cpp_ident_method "${PROJECT_SOURCE_DIR}/examples/ident/cpp_method.cc")
+target_link_libraries(cpp_ident_method PRIVATE vodoe_doe OpenMP::OpenMP_CXX)
+add_dependencies(external_ident_cli_test cpp_ident_method)
+
 add_test(NAME layering COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh" "${PROJECT_SOURCE_DIR}")
 add_test(NAME self_contained COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_self_contained.sh" "${PROJECT_SOURCE_DIR}")
 # The report in headless Chromium; the screenshots stay in build/<preset>/tests/browser/ (.ci/run keeps them).

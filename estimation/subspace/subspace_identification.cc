@@ -82,8 +82,8 @@ void EstimateNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, cons
   }
 }
 
-// The invariant (Σe against the covariance of the predictor's own residuals) and the residual
-// tests, on the identification data.
+}  // namespace
+
 void CheckNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const SubspaceOptions& options,
                      SubspaceResult& result) {
   if (!result.noise_model_available) {
@@ -99,8 +99,6 @@ void CheckNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const S
   const int lags = std::min<int>(options.residual_test_lags, static_cast<int>(e.rows() / 4));
   if (lags >= 1) result.residual_tests = TestResiduals(e, u, lags);
 }
-
-}  // namespace
 
 std::string ToString(SubspaceMethod method) {
   switch (method) {

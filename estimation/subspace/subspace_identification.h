@@ -125,6 +125,16 @@ SubspaceResult IdentifySubspace(const Eigen::MatrixXd& u, const Eigen::MatrixXd&
 SubspaceResult IdentifyThroughReference(const Eigen::MatrixXd& r, const Eigen::MatrixXd& y, const Eigen::MatrixXd& F,
                                         const SubspaceOptions& options);
 
+// The checks IdentifySubspace makes of its noise model on the identification data, for a model
+// identified elsewhere: Σe against the covariance of the predictor's own residuals from
+// result.predictor_x0 (innovation_cov_ratio, noise_model_consistent within
+// options.consistency_tolerance) and the residual tests (options.residual_test_lags, at most a
+// quarter of the samples). Reads result.model, K, innovation_cov, predictor_x0,
+// noise_model_available and deterministic; nothing is checked when the noise model is unavailable
+// (then noise_model_consistent = false) or deterministic.
+void CheckNoiseModel(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, const SubspaceOptions& options,
+                     SubspaceResult& result);
+
 // "moesp" / "po-moesp" / "indirect-po-moesp" and back; ParseSubspaceMethod throws
 // std::invalid_argument on others.
 std::string ToString(SubspaceMethod method);

@@ -159,7 +159,7 @@ TEST(AnalysisSpecIdentVariants, MethodsAndInputsListsWithThePrimaryFirst) {
   const AnalysisSpec a = Load("analysis:\n  ident: {methods: [moesp, po-moesp], inputs: [true_position, vo_position]}\n");
   ASSERT_EQ(a.ident.methods.size(), 2u);
   EXPECT_EQ(a.ident.method, estimation::SubspaceMethod::kMoesp);
-  EXPECT_EQ(a.ident.methods[1], estimation::SubspaceMethod::kPoMoesp);
+  EXPECT_EQ(a.ident.methods[1].name, "po-moesp");
   ASSERT_EQ(a.ident.inputs.size(), 2u);
   EXPECT_EQ(a.ident.inputs[0], IdentInput::kTruePosition);
   EXPECT_NE(DescribeAnalysis(a).find(" ident.methods=moesp,po-moesp ident.inputs=true_position,vo_position"),
@@ -167,7 +167,7 @@ TEST(AnalysisSpecIdentVariants, MethodsAndInputsListsWithThePrimaryFirst) {
       << DescribeAnalysis(a);
   // The one-method shorthand keeps the description every earlier journal stored.
   const AnalysisSpec one = Load("analysis:\n  ident: {method: moesp}\n");
-  EXPECT_EQ(one.ident.methods, std::vector<estimation::SubspaceMethod>{estimation::SubspaceMethod::kMoesp});
+  EXPECT_EQ(one.ident.methods, std::vector<IdentMethodSpec>{IdentMethodSpec{.name = "moesp"}});
   EXPECT_EQ(DescribeAnalysis(one).find("ident.methods"), std::string::npos);
   EXPECT_EQ(DescribeAnalysis(AnalysisSpec{}).find("ident.inputs"), std::string::npos);
 }
