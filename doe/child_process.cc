@@ -81,6 +81,11 @@ bool WaitForEnd(pid_t pid, Clock::time_point deadline) {
 
 }  // namespace
 
+std::mutex& ChildSpawnMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 std::string ChildProcessResult::Describe() const {
   std::ostringstream s;
   switch (end) {
@@ -130,8 +135,10 @@ ChildProcessResult RunChildProcess(const ChildProcessOptions& options) {
 
   const Clock::time_point start = Clock::now();
   pid_t pid = -1;
+  std::unique_lock<std::mutex> spawning(ChildSpawnMutex());
   const int spawned = ::posix_spawnp(&pid, argv[0], &files, &attributes, argv.data(), envp.data());
   ::posix_spawn_file_actions_destroy(&files);
+  spawning.unlock();
   ::posix_spawnattr_destroy(&attributes);
   if (spawned != 0) {
     result.end = ChildProcessEnd::kNotStarted;

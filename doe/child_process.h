@@ -14,6 +14,7 @@
 // Thread-safe: every call is independent.
 #pragma once
 
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,11 @@ struct ChildProcessResult {
   // 30 s and was killed", "could not be started: …".
   std::string Describe() const;
 };
+
+// Held while a child is spawned. A file opened without O_CLOEXEC by another thread (the HDF5
+// library opens its files so) leaks into every child spawned while it is open, and with it the
+// file's lock: hold this mutex while such a file is open, so that no child inherits it.
+std::mutex& ChildSpawnMutex();
 
 // Throws std::invalid_argument for an empty argv or a time limit that is not positive; every
 // failure of the program itself is in the result.

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -192,9 +193,11 @@ class ExternalCommandMethod : public doe::IdentificationMethod {
  public:
   ExternalCommandMethod(doe::IdentMethodSpec spec, std::string work_dir, bool own_dir)
       : spec_(std::move(spec)), work_dir_(std::move(work_dir)), own_dir_(own_dir) {
+    // HDF5_USE_FILE_LOCKING=FALSE: the reader need not lock a file nobody else writes.
     for (const char* name : {"OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"}) {
       if (std::getenv(name) == nullptr) environment_.emplace_back(name, "1");
     }
+    if (std::getenv("HDF5_USE_FILE_LOCKING") == nullptr) environment_.emplace_back("HDF5_USE_FILE_LOCKING", "FALSE");
   }
   ~ExternalCommandMethod() override {
     // A temporary folder of our own goes when it holds nothing (no failed flight's files).
@@ -221,6 +224,9 @@ class ExternalCommandMethod : public doe::IdentificationMethod {
       return std::runtime_error(why + " (files kept in " + (e ? dir : kept) + ")");
     };
     try {
+      // No child may be spawned while the file is open: it would inherit the descriptor and the
+      // HDF5 lock with it (doe::ChildSpawnMutex).
+      const std::lock_guard<std::mutex> no_spawn(doe::ChildSpawnMutex());
       WriteIdentificationInput(in, s, spec_.name);
     } catch (const std::exception& e) {
       throw failed(std::string("the input file could not be written: ") + e.what());

@@ -389,6 +389,9 @@ std::string FlightResultToJsonLine(const doe::FlightResult& f) {
     }
     j["ident_variants"] = std::move(variants);
   }
+  // The notes (a user's identification method that failed, issue 23); absent when empty, so
+  // that journals of before read back as they were written.
+  if (!f.notes.empty()) j["notes"] = f.notes;
   // Invalid UTF-8 in an error message (it can quote a file) is replaced rather than thrown on.
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
@@ -454,6 +457,7 @@ doe::FlightResult FlightResultFromJsonLine(const std::string& line) {
       if (i == 0) f.ident_variants[0].ident = f.ident;
     }
   }
+  if (j.contains("notes")) f.notes = S(j, "notes", "");
   return f;
 }
 

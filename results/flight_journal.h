@@ -16,7 +16,8 @@
 //   line 2…  one FlightResult each (FlightResultToJsonLine), in the order the flights finished;
 //            "state_space_truth" (when the flight has a state-space component) and
 //            "ident_variants" (the primary's "ident" left out: it is the flight's own) are absent
-//            from journals of before and read back empty.
+//            from journals of before and read back empty; so is "notes" (only when not empty:
+//            the failures of a user's identification method).
 // Doubles are written in the shortest form that reads back to the same bits (nlohmann's
 // Grisu2-based dump), so a resumed run is bit-identical to an uninterrupted one; JSON has no
 // NaN or infinity, so those are written as the strings "nan", "inf" and "-inf" (a NaN's sign

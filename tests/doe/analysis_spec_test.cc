@@ -176,7 +176,10 @@ TEST(AnalysisSpecIdentVariants, BadListsAreNamedErrors) {
   EXPECT_NE(ErrorOf("analysis:\n  ident: {method: moesp, methods: [moesp]}\n")
                 .find("give method (one) or methods (a list), not both"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [n4sid]}\n").find("expected moesp, po-moesp or indirect-po-moesp, found 'n4sid'"),
+  // A bare name that is neither built in nor registered (an external method is a mapping with a command).
+  EXPECT_NE(ErrorOf("analysis:\n  ident: {methods: [n4sid]}\n")
+                .find("expected moesp, po-moesp, indirect-po-moesp, a registered C++ method or a mapping {name, "
+                      "command, order, timeout} of an external method, found 'n4sid'"),
             std::string::npos);
   EXPECT_NE(ErrorOf("analysis:\n  ident: {inputs: [gps]}\n").find("expected vo_position or true_position, found 'gps'"),
             std::string::npos);
