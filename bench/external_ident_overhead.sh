@@ -6,10 +6,10 @@
 # less the trivial command's own time (the same cp started as many times from bash), is what
 # vodoe adds per flight and input: the input file, the spawn, the wait, the JSON answer, its
 # checks and the scoring of the model (characteristics, predictor, comparison with the truth).
-#   bench/external_ident_overhead.sh [VODOE] [CAMPAIGNS] [THREADS]    # defaults: build/release/vodoe 13 2
+#   bench/external_ident_overhead.sh [VODOE] [CAMPAIGNS] [THREADS]    # defaults: build/release/cli/vodoe 13 2
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-vodoe=${1:-$here/../build/release/vodoe}
+vodoe=${1:-$here/../build/release/cli/vodoe}
 campaigns=${2:-13}
 threads=${3:-2}
 work=$(mktemp -d)
@@ -33,7 +33,7 @@ t_ext=$(seconds "$vodoe" run "$work/external.yaml" --out "$work/external" --repl
 # The command's own time: the same number of cp runs from a shell (fork + exec + cp), one at a time.
 touch "$work/out.json"
 t_cmd=$(seconds bash -c "for i in \$(seq $flights); do /bin/cp '$work/answer.json' '$work/out.json'; done")
-failed=$("$vodoe" export "$work/external/results.h5" --table bias | grep '^rel_h2_error,trivial,vo_position,-1,' | cut -d, -f16,17)
+failed=$("$vodoe" export "$work/external/results.h5" --table bias | grep '^rel_h2_error,trivial,vo_position,,' | cut -d, -f16,17)
 printf 'machine: %s, %s cores, load %s\n' "$(uname -srm)" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)"
 printf 'flights: %d (%d campaigns x %d runs), threads %d; trivial method dropped (unstable,failed): %s\n' \
   "$flights" "$campaigns" "$runs" "$threads" "$failed"
