@@ -1,4 +1,6 @@
-// `vodoe compare RESULTS.h5 RESULTS.h5 … [--label NAME]… [--metric M]… [--format table|csv|json]`:
+// `vodoe compare RESULTS.h5 RESULTS.h5 … [--label NAME]… [--metric M]… [--figures DIR]
+// [--format table|csv|json]`: with --figures, DIR/compare_<metric>.png, a box plot per metric
+// across the estimators (results/comparison_figures.h), beside the table.
 // VO estimators compared on the same sequences (doe/estimator_comparison.h) — each file one
 // estimator's `vodoe analyze` results, its label the manifest's name unless --label gives one (as
 // many --label as files, in order). Per metric (default ate_rmse and rot_ape_rmse; any per-flight
@@ -19,6 +21,7 @@
 #include "cli/options.h"
 #include "doe/estimator_comparison.h"
 #include "results/campaign_store.h"
+#include "results/comparison_figures.h"
 
 namespace po = boost::program_options;
 
@@ -44,7 +47,8 @@ int RunCompareCommand(const std::vector<std::string>& args, std::ostream& out) {
       "label", po::value<std::vector<std::string>>(), "the estimator's name, one per results file in order (default: the manifest name)")(
       "metric", po::value<std::vector<std::string>>(),
       "per-flight figure to compare (repeatable; default ate_rmse and rot_ape_rmse), e.g. sim3_scale, "
-      "rpe_trans_mean[L=1], evo_rpe_rmse[trans_part, 1 f], N_x");
+      "rpe_trans_mean[L=1], evo_rpe_rmse[trans_part, 1 f], N_x")(
+      "figures", po::value<std::string>(), "also draw one box plot per metric across the estimators into this directory");
   const std::vector<std::string> formats = {"table", "csv", "json"};
   AddFormatOption(desc, formats);
   po::variables_map vm;
@@ -69,6 +73,7 @@ int RunCompareCommand(const std::vector<std::string>& args, std::ostream& out) {
   }
   const doe::EstimatorComparison c = doe::CompareEstimators(estimators, metrics);
   const std::size_t n_e = c.estimators.size();
+  if (vm.count("figures")) results::DrawComparisonBoxplots(c, vm["figures"].as<std::string>());
 
   if (format == OutputFormat::kJson) {
     nlohmann::ordered_json j;

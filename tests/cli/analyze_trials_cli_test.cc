@@ -134,6 +134,14 @@ TEST_F(AnalyzeTrials, CompareTabulatesTheEstimatorsPerSequenceAsAnalyzeComputedT
   EXPECT_NEAR(ate["mean"]["rigid"].get<double>(), means[0], 1e-15);
   EXPECT_NEAR(ate["mean"]["sim3"].get<double>(), means[1], 1e-15);
   // The table names the best with *; CSV has one row per metric × sequence × estimator.
+  // --figures: one box plot per metric, a real PNG.
+  const testing::CliResult figures = RunVodoe("compare " + files + " --figures '" + *dir_ + "/compare_figures'", *dir_);
+  ASSERT_EQ(figures.status, 0) << figures.err;
+  for (const char* png : {"compare_ate_rmse.png", "compare_rot_ape_rmse.png"}) {
+    const std::string bytes = testing::ReadWholeFile(*dir_ + "/compare_figures/" + png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
   const testing::CliResult table = RunVodoe("compare " + files + " --label A --label B --metric sim3_scale", *dir_);
   ASSERT_EQ(table.status, 0) << table.err;
   EXPECT_NE(table.out.find("sim3_scale"), std::string::npos) << table.out;
