@@ -30,7 +30,7 @@ std::string Slug(const std::string& s) {
 }
 
 struct Band {
-  double low = 0, median = 0, high = 0;
+  double tau = 0, low = 0, median = 0, high = 0;
   int count = 0;
 };
 
@@ -88,15 +88,17 @@ std::string WritePredictiveCheckPage(const doe::PredictiveCheck& check, const st
 
   for (const doe::CheckedCell& cell : check.cells) {
     const std::string axis = sim::kAxisNames[static_cast<std::size_t>(cell.axis)];
-    // The band of the figure: the mean over the cell's flights of each end at each τ.
-    std::map<double, Band> band;
+    // The band of the figure: the mean over the cell's flights of each end at each τ of the octave
+    // grid (by index: the flights' τ differ slightly with their rates).
+    std::map<std::size_t, Band> band;
     std::ostringstream real;
     for (const doe::CheckedFlight& f : check.flights) {
       if (f.cell != cell.cell) continue;
       const auto& taus = f.tau[static_cast<std::size_t>(cell.axis)];
       const auto& values = f.allan[static_cast<std::size_t>(cell.axis)];
       for (std::size_t i = 0; i < taus.size(); ++i) {
-        Band& b = band[taus[i]];
+        Band& b = band[i];
+        b.tau += taus[i];
         b.low += values[i].low;
         b.median += values[i].median;
         b.high += values[i].high;
@@ -106,8 +108,8 @@ std::string WritePredictiveCheckPage(const doe::PredictiveCheck& check, const st
       real << "\n\n";
     }
     std::ostringstream sim;
-    for (const auto& [tau, b] : band) {
-      sim << Format("%.9g", tau) << " " << Format("%.9g", b.low / b.count) << " " << Format("%.9g", b.median / b.count) << " "
+    for (const auto& [index, b] : band) {
+      sim << Format("%.9g", b.tau / b.count) << " " << Format("%.9g", b.low / b.count) << " " << Format("%.9g", b.median / b.count) << " "
           << Format("%.9g", b.high / b.count) << "\n";
     }
     const std::string name = "check_" + Slug(cell.cell) + "_" + axis;
