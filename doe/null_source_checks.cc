@@ -1,3 +1,4 @@
+#include "doe/noise_term_models.h"
 #include "doe/null_source_checks.h"
 
 #include <cmath>
@@ -28,14 +29,7 @@ std::string Number(const char* format, double x) {
 
 // The generator's value of noise-term response `index` (ResponseNames order: terms outer, axes inner).
 double TrueResponseValue(const FlightResult& f, std::size_t index) {
-  const estimation::NoiseTerms& t = f.noise[index % kAxes].truth;
-  switch (index / kAxes) {
-    case 0: return t.n;
-    case 1: return t.k;
-    case 2: return t.t_b;
-    case 3: return t.q_b;
-    default: return t.r;
-  }
+  return NoiseCoefficient(f.noise[index % kAxes].truth, static_cast<int>(index / kAxes));
 }
 
 // The two-sided normal quantile z_{1−α/2}.

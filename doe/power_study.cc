@@ -1,3 +1,4 @@
+#include "doe/noise_term_models.h"
 #include "doe/power_study.h"
 
 #include <algorithm>
@@ -128,14 +129,7 @@ AnalyticTerms AnalyticAt(const ModelAt& m, const ResponsePower& r, const std::ve
 
 // The true value of noise-term response `index` in one flight (the generator's coefficient).
 double TrueResponseValue(const FlightResult& f, std::size_t index) {
-  const estimation::NoiseTerms& t = f.noise[index % kAxes].truth;
-  switch (index / kAxes) {
-    case 0: return t.n;
-    case 1: return t.k;
-    case 2: return t.t_b;
-    case 3: return t.q_b;
-    default: return t.r;
-  }
+  return NoiseCoefficient(f.noise[index % kAxes].truth, static_cast<int>(index / kAxes));
 }
 
 std::string Plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
