@@ -34,6 +34,10 @@ namespace fs = std::filesystem;
 
 bool Quick() { return std::getenv("VODOE_TEST_QUICK") != nullptr; }
 
+// The chance that a value exchangeable with S copies falls between their type-7 5 % and 95 %
+// quantiles: the band spans (S − 1)·0.9 of the S + 1 gaps, so 0.891 at 200 copies, 0.856 at 40.
+double ExpectedCoverage(int copies, double band = 0.90) { return band * (copies - 1.0) / (copies + 1.0); }
+
 // The first `train` trials of each cell, and the rest.
 void SplitTrials(const Manifest& m, std::size_t train, std::vector<std::size_t>& training, std::vector<std::size_t>& held_out) {
   std::map<std::vector<int>, std::size_t> seen;
@@ -95,8 +99,11 @@ TEST_F(RealVioTrials, SpectralModelFittedOnHalfTheTrialsCoversTheOtherHalf) {
       }
     }
   }
-  for (int a = 0; a < 3; ++a) EXPECT_GE(pooled[static_cast<std::size_t>(a)], 0.80) << "axis " << a;
-  EXPECT_GE((pooled[0] + pooled[1] + pooled[2]) / 3.0, 0.84);
+  // Quick sizes (the sanitizer run) have a narrower band in expectation (ExpectedCoverage): the
+  // thresholds scale with it.
+  const double scale = ExpectedCoverage(options.simulations) / ExpectedCoverage(200);
+  for (int a = 0; a < 3; ++a) EXPECT_GE(pooled[static_cast<std::size_t>(a)], 0.80 * scale) << "axis " << a;
+  EXPECT_GE((pooled[0] + pooled[1] + pooled[2]) / 3.0, 0.84 * scale);
 }
 
 TEST_F(RealVioTrials, FittedScenarioFliesWithItsDurationAndNamesItsProvenance) {
@@ -250,9 +257,11 @@ TEST(PredictiveCheckCalibration, KnownModelsAreCoveredAndAWrongScenarioFails) {
   // 16 flights × ≈ 9 τ per axis, correlated within a flight: ≈ 90 % within a few points.
   const double mean = (right.coverage[0] + right.coverage[1] + right.coverage[2]) / 3.0;
   // The per-axis verdict (≥ 85 %) is a one-sided rule a right model fails on one axis now and then
-  // at this size (coverage sd ≈ 3–4 % per axis), so it is the mean that is held to ≈ 90 %.
-  EXPECT_NEAR(mean, 0.90, 0.05) << right.verdict;
-  for (int a = 0; a < 3; ++a) EXPECT_GT(right.coverage[static_cast<std::size_t>(a)], 0.78) << right.verdict;
+  // at this size (coverage sd ≈ 3–4 % per axis), so it is the mean that is held to the band's
+  // expected coverage for this many copies (0.885 at 120, 0.856 at 40).
+  const double expected = ExpectedCoverage(options.simulations);
+  EXPECT_NEAR(mean, expected, 0.05) << right.verdict;
+  for (int a = 0; a < 3; ++a) EXPECT_GT(right.coverage[static_cast<std::size_t>(a)], expected - 0.10) << right.verdict;
   EXPECT_NEAR(right.ate_coverage, 0.90, 0.15);
   std::cout << "calibration: " << right.verdict << "\n";
 
