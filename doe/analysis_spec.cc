@@ -106,16 +106,6 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
   return std::nullopt;
 }
 
-std::string TauGridName(estimation::TauGrid grid) {
-  switch (grid) {
-    case estimation::TauGrid::kOctave: return "octave";
-    case estimation::TauGrid::kDecade: return "decade";
-    case estimation::TauGrid::kAll: return "all";
-    case estimation::TauGrid::kExplicit: break;
-  }
-  return "explicit";
-}
-
 std::string EstimatorName(estimation::AllanEstimator e) {
   switch (e) {
     case estimation::AllanEstimator::kOverlapping: return "overlapping";
@@ -192,6 +182,16 @@ std::string DescribeMethod(const IdentMethodSpec& m) {
 }
 
 }  // namespace
+
+std::string TauGridName(estimation::TauGrid grid) {
+  switch (grid) {
+    case estimation::TauGrid::kOctave: return "octave";
+    case estimation::TauGrid::kDecade: return "decade";
+    case estimation::TauGrid::kAll: return "all";
+    case estimation::TauGrid::kExplicit: break;
+  }
+  return "explicit";
+}
 
 std::optional<estimation::SubspaceMethod> BuiltinSubspaceMethod(const std::string& name) {
   try {

@@ -140,6 +140,9 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& section);
 // stores it, so that resuming with a different analysis is refused.
 std::string DescribeAnalysis(const AnalysisSpec& spec);
 
+// "octave" / "decade" / "all" (the words of `taus:`), "explicit" for a list.
+std::string TauGridName(estimation::TauGrid grid);
+
 // "auto" / "main" / "2way" / "full" and back; the parser throws std::invalid_argument naming
 // the word and the choices.
 std::string AnovaModelChoiceName(AnovaModelChoice model);

@@ -4,19 +4,6 @@
 #include <sstream>
 
 namespace vodoe::doe {
-namespace {
-
-std::string TauGridName(estimation::TauGrid grid) {
-  switch (grid) {
-    case estimation::TauGrid::kOctave: return "octave";
-    case estimation::TauGrid::kDecade: return "decade";
-    case estimation::TauGrid::kAll: return "all";
-    case estimation::TauGrid::kExplicit: break;
-  }
-  return "octave";
-}
-
-}  // namespace
 
 std::string YamlNumber(double v) {
   char buffer[64];
