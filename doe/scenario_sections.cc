@@ -397,13 +397,21 @@ void ParseSpectral(const YamlReader& r, ErrorModelSection& e) {
     for (int a = 0; a < 3; ++a) cell.model.psd[static_cast<std::size_t>(a)] = PositiveList(psd, sim::kAxisNames[static_cast<std::size_t>(a)]);
     if (c.Has("flight_to_flight")) {
       const YamlReader v = c.Child("flight_to_flight");
-      v.AllowKeys({"frequencies", "sd", "dof"});
+      v.AllowKeys({"frequencies", "sd", "dof", "sampling_sd", "sampling_duration"});
       Read(v, "dof", cell.model.variation_dof);
       cell.model.variation_frequencies = PositiveList(v, "frequencies");
-      const YamlReader sd = v.Child("sd");
-      sd.AllowKeys({"x", "y", "z"});
-      for (int a = 0; a < 3; ++a) {
-        cell.model.variation_sd[static_cast<std::size_t>(a)] = sd.List<double>(sim::kAxisNames[static_cast<std::size_t>(a)]);
+      const auto per_axis = [&v](const std::string& key, std::array<std::vector<double>, 3>& out) {
+        const YamlReader sd = v.Child(key);
+        sd.AllowKeys({"x", "y", "z"});
+        for (int a = 0; a < 3; ++a) out[static_cast<std::size_t>(a)] = sd.List<double>(sim::kAxisNames[static_cast<std::size_t>(a)]);
+      };
+      per_axis("sd", cell.model.variation_sd);
+      if (v.Has("sampling_sd")) {
+        per_axis("sampling_sd", cell.model.variation_sampling_sd);
+        if (!v.Has("sampling_duration")) v.Fail("sampling_sd", "sampling_sd needs sampling_duration (the flight length it holds for, s)");
+        Read(v, "sampling_duration", cell.model.variation_sampling_duration);
+      } else if (v.Has("sampling_duration")) {
+        v.Fail("sampling_duration", "sampling_duration without sampling_sd");
       }
     }
     Check(c, [&] { cell.model.Validate(); });

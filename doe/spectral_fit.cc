@@ -135,7 +135,7 @@ SpectralCell FitSpectralCell(const std::vector<const IngestedFlight*>& trials, c
   std::reverse(cell.model.variation_frequencies.begin(), cell.model.variation_frequencies.end());  // increasing f
   // Pooled over the three axes: a trial that relocalised or lost track is off on every axis, and
   // 3(n − 1) degrees of freedom steady the estimate that n − 1 per axis would not.
-  std::vector<double> sd;
+  std::vector<double> sd, sampling_sd;
   for (std::size_t b = 0; b < node_index.size(); ++b) {
     double excess = 0.0, noise = 0.0;
     int count = 0;
@@ -156,10 +156,18 @@ SpectralCell FitSpectralCell(const std::vector<const IngestedFlight*>& trials, c
     excess /= count;
     noise /= count;
     sd.push_back(std::sqrt(excess * (1.0 + 1.0 / n) + noise / n));
+    sampling_sd.push_back(std::sqrt(noise));
   }
   std::reverse(sd.begin(), sd.end());
+  std::reverse(sampling_sd.begin(), sampling_sd.end());
   for (auto& axis : cell.model.variation_sd) axis = sd;
   cell.model.variation_dof = trials.size() >= 2 ? static_cast<int>(trials.size()) - 1 : 0;
+  // The sampling spread takes the scale's uncertainty too (sim/vo_error/spectral_error.h): the
+  // n − 1 degrees of freedom are those of the trials' whole spread, sampling included.
+  if (cell.model.variation_dof > 0) {
+    for (auto& axis : cell.model.variation_sampling_sd) axis = sampling_sd;
+    cell.model.variation_sampling_duration = cell.logged_duration;
+  }
   cell.model.Validate();
   return cell;
 }

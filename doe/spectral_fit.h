@@ -15,8 +15,10 @@
 // Var_sim)) / 4, averaged over the axes and the τ nearest each of three nodes (the shortest,
 // middle and longest τ, at f = 0.37/τ). The node sd is the predictive one for a new flight — the
 // cell's mean PSD is itself estimated from n trials: sd² = Var u (1 + 1/n) + Var_sim / (4n) (one
-// trial: the second term alone) — with Student-t values of 3(n − 1) degrees of freedom (the sd is
-// estimated from n trials on three axes).
+// trial: the second term alone) — with Student-t values of n − 1 degrees of freedom (the trials'
+// level is common to the axes, so the three axes do not add degrees of freedom), the t applied to
+// the whole spread, sampling included (variation_sampling_sd: the sampling part, at the cell's
+// median logged duration).
 #pragma once
 
 #include <cstdint>

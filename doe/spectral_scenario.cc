@@ -115,10 +115,18 @@ SpectralScenario FitSpectralScenario(const Manifest& manifest, const LoggedCampa
     for (int a = 0; a < 3; ++a) y << "          " << sim::kAxisNames[static_cast<std::size_t>(a)] << ": " << List(c.model.psd[static_cast<std::size_t>(a)]) << "\n";
     y << "        flight_to_flight:  # sd of each flight's log-amplitude at these frequencies\n          frequencies: "
       << List(c.model.variation_frequencies) << "\n          sd: {";
-    for (int a = 0; a < 3; ++a) {
-      y << (a ? ", " : "") << sim::kAxisNames[static_cast<std::size_t>(a)] << ": " << List(c.model.variation_sd[static_cast<std::size_t>(a)]);
+    const auto per_axis = [&y](const std::array<std::vector<double>, 3>& v) {
+      for (int a = 0; a < 3; ++a) y << (a ? ", " : "") << sim::kAxisNames[static_cast<std::size_t>(a)] << ": " << List(v[static_cast<std::size_t>(a)]);
+    };
+    per_axis(c.model.variation_sd);
+    y << "}\n          dof: " << c.model.variation_dof << "\n";
+    if (!c.model.variation_sampling_sd[0].empty()) {
+      y << "          # the part of a flight's spread that sampling alone gives a flight of sampling_duration s\n"
+           "          sampling_sd: {";
+      per_axis(c.model.variation_sampling_sd);
+      y << "}\n          sampling_duration: " << YamlNumber(std::round(c.model.variation_sampling_duration * 100) / 100) << "\n";
     }
-    y << "}\n          dof: " << c.model.variation_dof << "\n        logged: {flights: " << c.logged_flights
+    y << "        logged: {flights: " << c.logged_flights
       << ", duration: " << YamlNumber(std::round(c.logged_duration * 100) / 100) << ", rate: "
       << YamlNumber(std::round(c.logged_rate * 1000) / 1000) << "}\n";
   }

@@ -80,6 +80,26 @@ void SpectralErrorModel::Validate() const {
       }
     }
   }
+  bool sampling = false;
+  for (const auto& s : variation_sampling_sd) sampling = sampling || !s.empty();
+  if (!sampling) return;
+  if (!(variation_sampling_duration > 0.0) || !std::isfinite(variation_sampling_duration)) {
+    throw std::invalid_argument("flight_to_flight.sampling_duration is " + Number(variation_sampling_duration) +
+                                "; with sampling_sd it must be finite and > 0 s");
+  }
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<double>& s = variation_sampling_sd[static_cast<std::size_t>(a)];
+    if (s.size() != variation_frequencies.size()) {
+      throw std::invalid_argument(std::string("flight_to_flight.sampling_sd.") + kAxes[a] + " has " + std::to_string(s.size()) +
+                                  " values for " + std::to_string(variation_frequencies.size()) + " frequencies");
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!(s[i] >= 0.0) || !std::isfinite(s[i])) {
+        throw std::invalid_argument(std::string("flight_to_flight.sampling_sd.") + kAxes[a] + "[" + std::to_string(i) +
+                                    "] is " + Number(s[i]) + "; it must be finite and >= 0");
+      }
+    }
+  }
 }
 
 double SpectralErrorModel::PsdAt(int axis, double f) const {
@@ -135,16 +155,22 @@ Eigen::MatrixX3d GenerateSpectralError(const SpectralErrorModel& m, double rate,
   StreamKey variation_key = key;
   variation_key.substream = 0;
   RandomStream variation_rng(variation_key);
-  double scale = 1.0;
+  double w = 1.0;  // the flight's χ² scale draw ν/χ²_ν (the header)
   if (m.variation_dof > 0 && !m.variation_frequencies.empty()) {
     double chi2 = 0.0;
     for (int i = 0; i < m.variation_dof; ++i) chi2 += std::pow(variation_rng.Normal(), 2);
-    scale = std::sqrt(static_cast<double>(m.variation_dof) / std::max(chi2, 1e-12));
+    w = static_cast<double>(m.variation_dof) / std::max(chi2, 1e-12);
   }
+  const double sampling_share =
+      m.variation_sampling_duration > 0.0 ? m.variation_sampling_duration * rate / static_cast<double>(n) : 0.0;  // T_0/T
   std::array<std::vector<double>, 3> node_values;
   for (int a = 0; a < 3; ++a) {
-    for (double sd : m.variation_sd[static_cast<std::size_t>(a)]) {
-      node_values[static_cast<std::size_t>(a)].push_back(sd * scale * variation_rng.Normal());
+    const std::vector<double>& sd = m.variation_sd[static_cast<std::size_t>(a)];
+    const std::vector<double>& ss = m.variation_sampling_sd[static_cast<std::size_t>(a)];
+    for (std::size_t i = 0; i < sd.size(); ++i) {
+      const double sampling = ss.empty() ? 0.0 : ss[i] * ss[i] * sampling_share;
+      const double variance = std::max(0.0, w * sd[i] * sd[i] + (w - 1.0) * sampling);
+      node_values[static_cast<std::size_t>(a)].push_back(std::sqrt(variance) * variation_rng.Normal());
     }
   }
 

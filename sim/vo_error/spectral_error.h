@@ -26,8 +26,19 @@
 // axis and node (z ~ N(0, 1) independent), and v_a(f) = Var u_a(f), so that the mean PSD over
 // flights is the table's: real trials of one condition differ more at some τ than at others (a
 // relocalisation changes the drift, not the jitter), which one amplitude for all τ cannot give.
-// With variation_dof ν > 0 the values are Student-t (see the field) and v the normal variance, so
-// the median flight keeps the table's level.
+// With variation_dof ν > 0 the values are Student-t (see the field) and v stays the normal
+// variance (a t has no finite mean of e^{2u}), so the median flight is where it is for ν = 0.
+//
+// Why the sampling spread takes part (variation_sampling_sd = s_s at the logged duration T_0):
+// what n logged trials estimate is the whole spread of a flight's ln σ²(τ) about the condition's
+// mean, Var = 4 sd_u² + V_s (level variation plus the Allan estimate's own sampling variance V_s =
+// 4 s_s²), with n − 1 degrees of freedom. The predictive law of a new flight is then Student-t
+// for the whole deviation (normal theory, unknown mean and variance): given the flight's χ²_ν
+// draw w = ν/χ²_ν, the deviation is normal with variance w · Var. The synthesis adds V_s by
+// itself, so the node value's variance is w sd² + (w − 1) s_s² (T_0/T) (floored at 0; the
+// sampling variance of an Allan point falls as 1/T), which is w sd² without the sampling term and
+// sd² at w = 1. Without it the t tails widen only the level part: when sampling is most of the
+// spread the 90 % band of 5 trials comes out ≈ 1.3× too narrow (t₄'s 2.13 against 1.64).
 //
 // Allan variance in closed form for the sampled process (τ = m/f_s): the m-sample average has
 // gain sin²(πfτ)/(m sin(πf/f_s))², the difference of consecutive averages 4 sin²(πfτ), so
@@ -55,6 +66,11 @@ struct SpectralErrorModel {
   // z·sd·√(ν/χ²_ν), one χ²_ν per flight — Student's t, the predictive law of a new flight when the
   // sd itself was estimated from ν + 1 trials (a few trials understate the spread as often as not).
   int variation_dof = 0;
+  // The sd of the log-amplitude that sampling alone gives a flight of `sampling_duration` seconds
+  // at each node (per axis; empty: not given). With ν > 0 it lets the scale's uncertainty widen
+  // the whole spread of a new flight, not only its flight-to-flight part (see Generation below).
+  std::array<std::vector<double>, 3> variation_sampling_sd;
+  double variation_sampling_duration = 0.0;  // s, > 0 when variation_sampling_sd is given
 
   // Throws std::invalid_argument naming the first bad entry (sizes, order, non-finite or
   // non-positive values).

@@ -18,7 +18,8 @@ std::string Manifest() { return "'" + testing::Fixture("vio_trials/manifest.yaml
 
 TEST(CheckCli, HeldOutTrialsOfRealVioPassWithPageCsvAndJson) {
   const std::string dir = testing::ScratchDir("check_cli");
-  // Trials 5–9 held out (fold 1 of tests/doe/predictive_check_test.cc: 79–84 %, exit 4 at 85 %).
+  // Trials 5–9 held out (fold 1 of tests/doe/predictive_check_test.cc: 85 %, 91 %, 88 % at 200 copies;
+  // at 60 copies the band is narrower and the verdict may go either way).
   const auto r = RunVodoe("check " + Manifest() + " --holdout 5 --simulations 60 --format json --out '" + dir + "/check'", dir);
   ASSERT_TRUE(r.status == 0 || r.status == 4) << r.err << r.out.substr(0, 2000);
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -47,6 +48,7 @@ TEST(CheckCli, FittedScenarioRunsAndAWrongOneFailsWithExitFour) {
   const std::string yaml = testing::ReadWholeFile(dir + "/fitted.yaml");
   EXPECT_NE(yaml.find("components: [spectral]"), std::string::npos);
   EXPECT_NE(yaml.find("provenance:"), std::string::npos);
+  EXPECT_NE(yaml.find("sampling_sd: {x: ["), std::string::npos);  // the t widens the sampling spread too
 
   const auto run = RunVodoe("run '" + dir + "/fitted.yaml' --replicates 1 --no-report --threads 2 --out '" + dir + "/run'", dir);
   ASSERT_EQ(run.status, 0) << run.err << run.out;

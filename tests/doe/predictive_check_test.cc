@@ -1,8 +1,9 @@
 // The posterior predictive check (doe/predictive_check.h) and the spectral model it checks
 // (doe/spectral_fit.h, doe/spectral_scenario.h), on the data users have (issue 21):
 //  - real VIO: rpg's vislam_rp, ten trials on each of EuRoC MH_04 and V1_02 — the spectral model
-//    fitted on the first five trials of each sequence puts ≥ 85 % of the other five's Allan points
-//    inside its simulated 90 % band on every axis;
+//    fitted on five trials of each sequence puts ≥ 85 % of the other five's Allan points inside
+//    its simulated 90 % band on every axis, both ways round;
+//  - the fit route calibrated on logs of a known spectral model;
 //  - calibration: "logs" simulated from the thesis scenario (known models) are covered ≈ 90 % by
 //    that scenario, and a scenario with the noise ×2 fails the check;
 //  - the fitted scenario loads, flies and names its provenance; the check does not depend on the
@@ -63,10 +64,11 @@ Manifest* RealVioTrials::manifest_ = nullptr;
 LoggedCampaign* RealVioTrials::logged_ = nullptr;
 
 // Two-fold: fitted on trials 0–4 of each sequence and checked on 5–9, then the other way round.
-// Measured (200 copies): fold 1 79 %, 84 %, 84 % (x, y, z) — MH_04's trials 5–9 lie 1.2
-// predictive sd above trials 0–4 on x at every τ —, fold 2 84 %, 91 %, 90 %; pooled 82 %, 88 %, 87 %.
-// The issue's ≥ 85 % on every axis holds for y and z, not for x: the test holds the pooled
-// coverage to ≥ 80 % per axis and ≥ 84 % on average.
+// Measured (200 copies): fold 1 85 %, 91 %, 88 % (x, y, z) — MH_04's trials 5–9 lie ≈ 0.8
+// predictive sd above trials 0–4 on x at every τ —, fold 2 87 %, 92 %, 92 %. (Before the scale's
+// uncertainty widened the sampling part too: 79 %, 84 %, 84 % and 84 %, 91 %, 90 %.) The issue's
+// ≥ 85 % on every axis in each fold at 200 copies; the sanitizer run's fewer copies hold the
+// pooled coverage to 80 % (scaled to their narrower band) — it checks memory, not statistics.
 TEST_F(RealVioTrials, SpectralModelFittedOnHalfTheTrialsCoversTheOtherHalf) {
   std::vector<std::size_t> first, second;
   SplitTrials(*manifest_, 5, first, second);
@@ -84,7 +86,9 @@ TEST_F(RealVioTrials, SpectralModelFittedOnHalfTheTrialsCoversTheOtherHalf) {
     for (int a = 0; a < 3; ++a) {
       pooled[static_cast<std::size_t>(a)] += check.coverage[static_cast<std::size_t>(a)] / 2.0;
       EXPECT_GT(check.points[static_cast<std::size_t>(a)], 80);
+      if (!Quick()) EXPECT_GE(check.coverage[static_cast<std::size_t>(a)] + 1e-9, 0.85) << "fold " << fold + 1 << " axis " << a;
     }
+    if (!Quick()) EXPECT_TRUE(check.passed) << check.verdict;
     std::cout << "fold " << fold + 1 << ": " << check.verdict << "; ATE inside " << check.ate_coverage << "; terms inside "
               << check.terms_coverage[0] << " " << check.terms_coverage[1] << " " << check.terms_coverage[2] << "\n";
     if (fold == 0) {
@@ -102,8 +106,7 @@ TEST_F(RealVioTrials, SpectralModelFittedOnHalfTheTrialsCoversTheOtherHalf) {
   // Quick sizes (the sanitizer run) have a narrower band in expectation (ExpectedCoverage): the
   // thresholds scale with it.
   const double scale = ExpectedCoverage(options.simulations) / ExpectedCoverage(200);
-  for (int a = 0; a < 3; ++a) EXPECT_GE(pooled[static_cast<std::size_t>(a)], 0.80 * scale) << "axis " << a;
-  EXPECT_GE((pooled[0] + pooled[1] + pooled[2]) / 3.0, 0.84 * scale);
+  for (int a = 0; a < 3; ++a) EXPECT_GE(pooled[static_cast<std::size_t>(a)], (Quick() ? 0.80 : 0.86) * scale) << "axis " << a;
 }
 
 TEST_F(RealVioTrials, FittedScenarioFliesWithItsDurationAndNamesItsProvenance) {
@@ -202,14 +205,13 @@ TEST_F(RealVioTrials, NestedFitsAreOrderedAndCurvesFarOffTheDataAreFlagged) {
   EXPECT_GT(point_misfits, 0);  // the smooth VIO errors: nk and nkgm leave the envelope at short τ
 }
 
-// Logs of flights simulated from the thesis scenario: VO and truth as TUM files, one flight per cell.
+// Logs of flights simulated from a scenario: VO and truth as TUM files, `replicates` flights per cell.
 struct SimulatedLogs {
   fs::path dir;
   Manifest manifest;
 };
 
-SimulatedLogs WriteThesisLogs(const fs::path& dir, int replicates) {
-  const Scenario scenario = LoadEmbeddedScenario("thesis");
+SimulatedLogs WriteSimulatedLogs(const Scenario& scenario, const fs::path& dir, int replicates, std::uint64_t seed = 4242) {
   const Design d = BuildScenarioDesign(scenario);
   fs::create_directories(dir);
   std::ofstream m(dir / "manifest.yaml");
@@ -225,7 +227,7 @@ SimulatedLogs WriteThesisLogs(const fs::path& dir, int replicates) {
     if (done[run.design_point] >= replicates) continue;
     const int rep = done[run.design_point]++;
     sim::FlightSpec spec = MakeFlightSpec(scenario, d, run);
-    spec.key.seed = 4242;  // not the check's streams
+    spec.key.seed = seed;  // not the check's streams
     spec.key.replicate = static_cast<std::uint32_t>(rep);
     const sim::FlightRecord r = sim::SimulateFlight(spec, scenario.simulation.flight);
     const std::string name = "cell" + std::to_string(run.design_point) + "_r" + std::to_string(rep);
@@ -247,7 +249,7 @@ SimulatedLogs WriteThesisLogs(const fs::path& dir, int replicates) {
 TEST(PredictiveCheckCalibration, KnownModelsAreCoveredAndAWrongScenarioFails) {
   const fs::path dir = fs::path(testing::BuildDir()) / "tests" / "predictive_check_logs";
   fs::remove_all(dir);
-  const SimulatedLogs logs = WriteThesisLogs(dir, 1);
+  const SimulatedLogs logs = WriteSimulatedLogs(LoadEmbeddedScenario("thesis"), dir, 1);
   const LoggedCampaign logged = AnalyzeLoggedCampaignDetailed(logs.manifest);
   ASSERT_EQ(logged.flights.size(), 16u);
   PredictiveCheckOptions options;
@@ -276,6 +278,53 @@ TEST(PredictiveCheckCalibration, KnownModelsAreCoveredAndAWrongScenarioFails) {
   for (int a = 0; a < 3; ++a) EXPECT_LT(wrong.coverage[static_cast<std::size_t>(a)], 0.5) << wrong.verdict;
   EXPECT_NE(wrong.verdict.find("below"), std::string::npos) << wrong.verdict;  // the logs lie below the doubled noise
   fs::remove_all(dir);
+}
+
+// The fit route calibrated: "logs" of a known spectral model with a known flight-to-flight
+// variation (the model fitted to all twenty real trials, its variation normal), ten trials a cell;
+// fitted on five, checked on the other five, over several campaigns of logs. A right predictive
+// law covers the held-out points as often as the band promises; the law that lets the scale's
+// uncertainty widen only the level part of the spread (no sampling_sd) covers fewer.
+TEST(PredictiveCheckCalibration, FiveFittedTrialsPredictFiveMoreOfAKnownSpectralModel) {
+  const Manifest real = LoadManifestFile(testing::Fixture("vio_trials/manifest.yaml"));
+  const LoggedCampaign real_logs = AnalyzeLoggedCampaignDetailed(real);
+  Scenario truth = LoadScenarioText(FitSpectralScenario(real, real_logs, AllFlights(real_logs)).yaml, "truth");
+  for (SpectralCell& c : truth.simulation.error_model.spectral_cells) {
+    c.model.variation_dof = 0;
+    for (auto& s : c.model.variation_sampling_sd) s.clear();
+    c.model.variation_sampling_duration = 0.0;
+  }
+  // Measured (6 campaigns, 100 copies): 0.896 with the sampling part, 0.869 without, 0.882 promised.
+  const int campaigns = Quick() ? 1 : 4;
+  PredictiveCheckOptions options;
+  options.simulations = Quick() ? 20 : 60;
+  double with_sampling = 0.0, without_sampling = 0.0;
+  for (int k = 0; k < campaigns; ++k) {
+    const fs::path dir = fs::path(testing::BuildDir()) / "tests" / ("check_fit_calibration_" + std::to_string(k));
+    fs::remove_all(dir);
+    const SimulatedLogs logs = WriteSimulatedLogs(truth, dir, 10, 7000 + static_cast<std::uint64_t>(k));
+    const LoggedCampaign logged = AnalyzeLoggedCampaignDetailed(logs.manifest);
+    std::vector<std::size_t> training, held_out;
+    SplitTrials(logs.manifest, 5, training, held_out);
+    ASSERT_EQ(held_out.size(), 10u);
+    Scenario fitted = LoadScenarioText(FitSpectralScenario(logs.manifest, logged, training).yaml, "fitted");
+    const PredictiveCheck check = RunPredictiveCheck(logs.manifest, logged, held_out, fitted, options);
+    for (SpectralCell& c : fitted.simulation.error_model.spectral_cells) {
+      ASSERT_FALSE(c.model.variation_sampling_sd[0].empty());
+      for (auto& s : c.model.variation_sampling_sd) s.clear();
+      c.model.variation_sampling_duration = 0.0;
+    }
+    const PredictiveCheck level_only = RunPredictiveCheck(logs.manifest, logged, held_out, fitted, options);
+    for (int a = 0; a < 3; ++a) {
+      with_sampling += check.coverage[static_cast<std::size_t>(a)] / (3.0 * campaigns);
+      without_sampling += level_only.coverage[static_cast<std::size_t>(a)] / (3.0 * campaigns);
+    }
+    fs::remove_all(dir);
+  }
+  std::cout << "held-out coverage of a known model, fitted on 5 trials: " << with_sampling << " (the t on the level part alone: "
+            << without_sampling << "; a right law " << ExpectedCoverage(options.simulations) << ")\n";
+  EXPECT_NEAR(with_sampling, ExpectedCoverage(options.simulations), Quick() ? 0.08 : 0.04);
+  if (!Quick()) EXPECT_LT(without_sampling, with_sampling);
 }
 
 TEST(PredictiveCheckCalibration, RefusesAScenarioWhoseCellsTheLogsDoNotHave) {

@@ -1,9 +1,12 @@
 // The spectral VO error generator (sim/vo_error/spectral_error.h): its samples have the Allan
 // variance of the closed form, white noise reproduces eq. 2.7, the flight-to-flight factor has the
-// spread asked for and keeps the mean PSD, and bad tables are refused naming the entry.
+// spread asked for and keeps the mean PSD, its Student-t scale widens the sampling spread too,
+// and bad tables are refused naming the entry.
 #include "sim/vo_error/spectral_error.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -138,6 +141,59 @@ TEST(SpectralError, FlightToFlightVariationHasItsSpreadPerFrequencyAndKeepsTheMe
   EXPECT_GT(sd(slow), 2.0 * sd(fast));
 }
 
+// The predictive law of a new flight (variation_dof ν with the sampling part given): the whole
+// spread of ln σ²(τ) between flights is Student-t with ν degrees of freedom and variance
+// 4 (sd² + s_s²) at w = 1, not only its level part. Here the level and the sampling shares are
+// equal (s_s measured first from flights without variation), so the 90 % half-width is t₄'s
+// 2.132 × 2 √(sd² + s_s²); the t on the level alone gives a band ≈ 10 % narrower.
+TEST(SpectralError, TheScalesUncertaintyWidensTheSamplingSpreadToo) {
+  const bool quick = std::getenv("VODOE_TEST_QUICK") != nullptr;
+  const int flights = quick ? 400 : 2000;
+  const Eigen::Index n = 1350;
+  const double rate = 20.0;
+  const int m_tau = 32;  // τ = 1.6 s
+  auto log_avars = [&](const SpectralErrorModel& model, std::uint64_t seed) {
+    std::vector<double> out;
+    for (int f = 0; f < flights; ++f) {
+      StreamKey key;
+      key.seed = seed;
+      key.replicate = static_cast<std::uint32_t>(f);
+      const Eigen::MatrixX3d e = GenerateSpectralError(model, rate, n, key);
+      for (int a = 0; a < 3; ++a) out.push_back(std::log(Avar(e.col(a), m_tau)));
+    }
+    return out;
+  };
+  auto variance = [](const std::vector<double>& v) {
+    double mean = 0.0, ss = 0.0;
+    for (double x : v) mean += x / static_cast<double>(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return ss / static_cast<double>(v.size() - 1);
+  };
+  auto half_width = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const auto at = [&](double p) { return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))]; };
+    return 0.5 * (at(0.95) - at(0.05));
+  };
+  SpectralErrorModel m = RedModel();
+  const double sampling_sd = std::sqrt(variance(log_avars(m, 11))) / 2.0;  // on the log-amplitude scale
+  m.variation_frequencies = {0.5};
+  m.variation_sd = {std::vector<double>{sampling_sd}, std::vector<double>{sampling_sd}, std::vector<double>{sampling_sd}};
+  m.variation_dof = 4;
+  SpectralErrorModel level_only = m;
+  m.variation_sampling_sd = m.variation_sd;
+  m.variation_sampling_duration = static_cast<double>(n) / rate;
+  m.Validate();
+  const double expected = 2.1318 * 2.0 * std::sqrt(2.0) * sampling_sd;
+  const double whole = half_width(log_avars(m, 12)), level = half_width(log_avars(level_only, 12));
+  EXPECT_NEAR(whole / expected, 1.0, quick ? 0.15 : 0.07) << "half-width " << whole << ", t₄ " << expected;
+  EXPECT_LT(level / whole, 0.96) << level << " against " << whole;
+  // A flight of four times the logged length keeps a quarter of the sampling variance: its
+  // node variance is w sd² + (w − 1) s_s²/4, so its band is narrower than at the logged length.
+  SpectralErrorModel longer = m;
+  longer.variation_sampling_duration = 0.25 * static_cast<double>(n) / rate;
+  EXPECT_LT(half_width(log_avars(longer, 12)), whole);
+}
+
 TEST(SpectralError, SameKeySameSeriesAndTheAxesDrawApart) {
   const SpectralErrorModel m = RedModel();
   StreamKey key;
@@ -168,6 +224,19 @@ TEST(SpectralError, BadTablesAreRefusedNamingTheEntry) {
   EXPECT_THROW(m.Validate(), std::invalid_argument);
   m.variation_sd[1] = {0.1, 0.2};
   EXPECT_THROW(m.Validate(), std::invalid_argument);
+  m.variation_sd[1] = {0.1};
+  m.Validate();
+  m.variation_sampling_sd = {std::vector<double>{0.1}, std::vector<double>{0.1}, std::vector<double>{-0.1}};
+  m.variation_sampling_duration = 60.0;
+  try {
+    m.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sampling_sd.z[0]"), std::string::npos) << e.what();
+  }
+  m.variation_sampling_sd[2] = {0.1};
+  m.variation_sampling_duration = 0.0;
+  EXPECT_THROW(m.Validate(), std::invalid_argument);  // the duration it holds for is needed
 }
 
 }  // namespace
