@@ -85,7 +85,7 @@ TEST(NestedNoiseFit, TheSmoothErrorOfTheRegressionFitsNoWorseWithTheLargerModels
 TEST(NestedNoiseFit, HoldsOnEverySimulatedSeries) {
   // Thesis-length series (1 000–1 600 samples at 15 Hz): noise terms of the thesis' range and
   // smooth errors, half each.
-  const int series = Quick() ? 40 : 400;
+  const int series = Quick() ? 40 : 1000;
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < series; ++i) {
