@@ -216,7 +216,14 @@ int RunFitCommand(const std::vector<std::string>& args, std::ostream& out) {
       line << std::setprecision(4) << " " << (c.name == "(Intercept)" ? "" : "+ ") << c.estimate << " (± " << c.std_error
            << ")" << (c.name == "(Intercept)" ? "" : "·" + c.name);
     }
-    line << "  R² " << std::setprecision(3) << m.model.fit.r_squared;
+    // An intercept-only model explains nothing by construction (R² is 0 up to round-off) and a
+    // response that is the same on every flight (a term at its bound throughout) has no R².
+    const double r2 = m.model.fit.r_squared;
+    if (!std::isfinite(r2)) {
+      line << "  R² - (the same value on every flight)";
+    } else {
+      line << "  R² " << std::setprecision(3) << (std::abs(r2) < 1e-9 ? 0.0 : r2);
+    }
     out << line.str() << "\n";
   }
   if (!refit_note.empty()) out << "note: " << refit_note << "\n";

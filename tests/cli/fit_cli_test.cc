@@ -5,6 +5,8 @@
 // a scenario. Checks: every fitted coefficient is within kSigmas standard errors of the
 // generating one (0 for a term the truth does not have); the scenario loads and `vodoe run`
 // simulates it; a split factor that is not a two-level factor is a one-line error.
+// And fit → run on real VIO trials (issue 21): a source the fitted generator holds constant is
+// rejected at the nominal α over 100 campaigns, or the run's report names the estimator's bias.
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -15,6 +17,8 @@
 
 #include "cli_test_support.h"
 #include "doe/scenario.h"
+#include "results/campaign_store.h"
+#include "results/report_statistics.h"
 
 namespace vodoe {
 namespace {
@@ -131,6 +135,49 @@ TEST(FitCli, RecoversTheGeneratingModelsFromSimulatedLogsAndWritesARunnableScena
   const auto bad = RunVodoe("fit " + dir + "/manifest.yaml --out " + dir + "/x.yaml --generator terms --split speed");
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("The split factor 'speed' is not a factor of the campaign"), std::string::npos) << bad.err;
+}
+
+// fit → run of the thesis' route (--generator terms) on rpg's twenty VI-SLAM trials: every term
+// the fit left without a sequence effect is a null source of the fitted generator. Over 100
+// campaigns of the fitted scenario (flight reuse: the physics once a cell) each such source is
+// rejected within the Monte Carlo error of α = 0.05, or the report's null-source check flags it and
+// names the cause — the test's calibration on cell-centred data and the fitted cell means against
+// the generator's (the issue's "R_y and R_z significant in 5 of 5 campaigns" came unexplained).
+TEST(FitCli, FittedGeneratorsNullSourcesAreRejectedAtAlphaOrTheirCauseIsNamed) {
+  const std::string dir = testing::ScratchDir("fit_run_null");
+  const auto fit = RunVodoe("fit '" + testing::Fixture("vio_trials/manifest.yaml") + "' --generator terms --out '" + dir +
+                            "/fitted.yaml'", dir);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  std::string yaml = testing::ReadWholeFile(dir + "/fitted.yaml");
+  const std::size_t flight = yaml.find("\nflight:\n");
+  ASSERT_NE(flight, std::string::npos) << yaml;
+  yaml.insert(flight + 9, "  reuse: cell\n");
+  testing::WriteFile(dir + "/fitted_reuse.yaml", yaml);
+  const int campaigns = std::getenv("VODOE_TEST_QUICK") ? 30 : 100;
+  const auto run = RunVodoe("run '" + dir + "/fitted_reuse.yaml' --replicates " + std::to_string(campaigns) +
+                            " --threads 2 --no-report --out '" + dir + "/run'", dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const doe::CampaignResults results = results::ReadCampaignHdf5(dir + "/run/results.h5");
+  results::RejectionTable table = results::RejectionRates(results, 0.05);
+  results::AddNullSourceChecks(results, table, nullptr);
+  int null_sources = 0, flagged = 0;
+  for (const results::RejectionRate& c : table.cells) {
+    if (c.truth != results::TruthEffect::kNull) continue;
+    ++null_sources;
+    ASSERT_TRUE(c.null_check.computed) << c.response << ": " << c.source;
+    const bool at_alpha = c.rejected.low <= 0.05 && 0.05 <= c.rejected.high;
+    EXPECT_EQ(c.null_check.flagged, !at_alpha) << c.response;
+    if (at_alpha) continue;
+    ++flagged;
+    // A flagged source has a named cause and one sentence that gives its figures.
+    EXPECT_NE(c.null_check.cause, doe::NullSourceCause::kNone) << c.response;
+    EXPECT_NE(c.null_check.cause, doe::NullSourceCause::kUnexplained) << c.response << ": " << c.null_check.explanation;
+    EXPECT_NE(c.null_check.explanation.find(c.response), std::string::npos) << c.null_check.explanation;
+    std::cout << c.response << ": " << c.null_check.explanation << "\n";
+  }
+  // Terms whose fit found no sequence effect on some axis: N_x, N_y, K_z, T_B_x, T_B_y, Q_B_x, Q_B_y.
+  EXPECT_GE(null_sources, 5);
+  std::cout << null_sources << " null sources, " << flagged << " flagged with their cause\n";
 }
 
 }  // namespace
