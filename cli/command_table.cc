@@ -31,6 +31,7 @@ const std::vector<Command>& Commands() {
       {"check", "posterior predictive check: do flights simulated from a scenario look like the logged ones? (Allan band coverage)", &RunCheckCommand},
       {"sweep", "run every variant of a scenario's sweep: section (grid or zip of key paths), summary of power and errors", &RunSweepCommand},
       {"plan", "which campaign to fly next: candidate designs' power, type-I error, fit errors, flight minutes, verdict", &RunPlanCommand},
+      {"score", "score models identified offline by any tool (MODELS.json) against the truth of a simulate flight file", &RunScoreCommand},
       {"export", "one table of a results file (runs, anova, bias) as CSV or JSON rows for pandas, R, MATLAB", &RunExportCommand},
   };
   return commands;

@@ -23,6 +23,7 @@ int RunCheckCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunExportCommand(const std::vector<std::string>& args, std::ostream& out);
+int RunScoreCommand(const std::vector<std::string>& args, std::ostream& out);
 int RunCompareCommand(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace vodoe::cli

@@ -1,5 +1,7 @@
-// `vodoe simulate [SCENARIO] --run K [--campaign C] [--replicates N] [--out FILE.csv|FILE.h5]
-// [--tum DIR] [--threads T] [--format table|json]`: simulates run K of a scenario's design in
+// `vodoe simulate [SCENARIO] --run K|--all-runs [--campaign C] [--replicates N] [--out FILE.csv|FILE.h5]
+// [--tum DIR] [--threads T] [--format table|json]`: simulates run K of a scenario's design (or,
+// with --all-runs, every run of it, into one HDF5 flight file whose groups are
+// campaign_C_run_K: results/flight_file.h) in
 // campaigns C … C+N−1 — N Monte Carlo replicates, each the very flight `vodoe run` flies as that
 // (campaign, run) (doe::CampaignFlightSpec's stream key; with flight.reuse none) — and prints one
 // summary line per flight — duration, samples, tracking RMS, status — plus every coefficient the
@@ -9,6 +11,9 @@
 // format ("timestamp tx ty tz qx qy qz qw", what `vodoe analyze` and `vodoe fit` read):
 // DIR/runK_campaignC_vo.txt (VO position and yaw) and DIR/runK_campaignC_mocap.txt (MOCAP position
 // and attitude; only when the scenario records MOCAP, flight.record_mocap).
+#include <omp.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -98,50 +103,158 @@ void WriteTumLogs(const std::string& dir, int run, int campaign, const sim::Flig
   if (r.mocap_t.size() > 0) WriteTum(stem + "_mocap.txt", r.mocap_t, r.mocap_position, r.mocap_attitude, "MOCAP");
 }
 
-// Every record is kept until the output is written, so `--replicates 1000000000` is refused
-// before the first flight, not by std::bad_alloc: the count against limits.max_flights and the
-// records' memory (the planned duration's VO and MOCAP rows, doubled as in doe/resource_limits.h)
-// against limits.max_memory_mb.
-void CheckReplicatesFit(const doe::Scenario& scenario, const sim::FlightSpec& spec, int replicates,
-                        const po::variables_map& vm) {
+// The flights' memory is checked before the first flight, so that `--replicates 1000000000` is
+// refused with a sentence, not by std::bad_alloc: the count against limits.max_flights and the
+// records' memory (the planned duration's VO and MOCAP rows) against limits.max_memory_mb. One run
+// keeps every record until the output is written, and the file's image beside them (doubled, as
+// in doe/resource_limits.h); --all-runs frees each record once it is in the file's image, so the
+// image is held once, with a batch of records.
+void CheckFlightsFit(const doe::Scenario& scenario, const std::vector<sim::FlightSpec>& specs, int replicates,
+                     bool all_runs, std::size_t batch, const po::variables_map& vm) {
   doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
   if (vm.count("max-flights")) limits.max_flights = vm["max-flights"].as<std::int64_t>();
   if (vm.count("max-memory")) limits.max_memory_mb = vm["max-memory"].as<double>();
   if (limits.max_flights < 1) throw UsageError("--max-flights must be at least 1");
   if (limits.max_memory_mb < 0) throw UsageError("--max-memory must be >= 0 (MB)");
-  if (replicates > limits.max_flights) {
-    throw doe::ResourceLimitError("--replicates " + std::to_string(replicates) + " is beyond the limit of " +
-                                  std::to_string(limits.max_flights) +
+  const std::int64_t flights = static_cast<std::int64_t>(replicates) * static_cast<std::int64_t>(specs.size());
+  const std::string what = all_runs ? "--all-runs with --replicates " + std::to_string(replicates) + " (" +
+                                          std::to_string(flights) + " flights)"
+                                    : "--replicates " + std::to_string(replicates);
+  if (flights > limits.max_flights) {
+    throw doe::ResourceLimitError(what + " is beyond the limit of " + std::to_string(limits.max_flights) +
                                   " flights (limits.max_flights in the scenario, or --max-flights); vodoe run flies "
                                   "large numbers of flights into its journal instead of memory.");
   }
   const sim::FlightOptions& o = scenario.simulation.flight;
-  const double seconds = sim::BuildFlightTrajectory(spec, o).Duration();
   constexpr double kVoDoubles = 16.0, kMocapDoubles = 8.0;  // per row of a FlightRecord (sim/flight_simulator.h)
-  const double record_bytes =
-      2.0 * 8.0 * seconds * (o.vo.rate * kVoDoubles + (o.record_mocap ? o.mocap.rate * kMocapDoubles : 0.0));
-  const double needed = doe::kMemoryBaseBytes + replicates * record_bytes;
+  double all_bytes = 0.0, largest = 0.0, longest = 0.0;
+  for (const sim::FlightSpec& spec : specs) {
+    const double seconds = sim::BuildFlightTrajectory(spec, o).Duration();
+    const double bytes = 8.0 * seconds * (o.vo.rate * kVoDoubles + (o.record_mocap ? o.mocap.rate * kMocapDoubles : 0.0));
+    all_bytes += replicates * bytes;
+    largest = std::max(largest, bytes);
+    longest = std::max(longest, seconds);
+  }
+  const double needed = doe::kMemoryBaseBytes + (all_runs ? all_bytes + static_cast<double>(batch) * largest : 2.0 * all_bytes);
   const bool memory_default = limits.max_memory_mb <= 0.0;
   const double limit_mb = memory_default ? doe::DefaultMemoryLimitMb() : limits.max_memory_mb;
   if (limit_mb > 0.0 && needed > limit_mb * 1e6) {
     std::ostringstream msg;
-    msg << std::setprecision(3) << "--replicates " << replicates << " keeps every flight in memory until the output is "
-        << "written: an estimated " << needed / 1e6 << " MB (" << record_bytes / 1e6 << " MB a flight of "
-        << seconds << " s), beyond the limit of " << limit_mb << " MB"
-        << (memory_default ? " (80 % of this machine's memory)" : "")
+    msg << std::setprecision(3) << what << " keeps every flight in memory until the output is written: an estimated "
+        << needed / 1e6 << " MB (up to " << (all_runs ? 1.0 : 2.0) * largest / 1e6 << " MB a flight of " << longest
+        << " s), beyond the limit of " << limit_mb << " MB" << (memory_default ? " (80 % of this machine's memory)" : "")
         << "; simulate fewer replicates, or raise limits.max_memory_mb (or --max-memory MB).";
     throw doe::ResourceLimitError(msg.str());
   }
 }
 
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// `--all-runs`: every run of the design in campaigns C … C+N−1, in the runner's (campaign, run)
+// order, flown a batch at a time over the threads and added to the file's image in that order (so
+// the file is the same on any thread count), then written through F.partial and a rename.
+int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int replicates, int threads,
+                    OutputFormat format, const po::variables_map& vm, std::ostream& out) {
+  const std::string path = vm["out"].as<std::string>();
+  RefuseOutputOverInputs("--out", path, {{"scenario file", scenario.source}});
+  results::PreparePartialPath(path + ".partial");  // a planted link is refused before anything is flown
+  const doe::Design design = doe::BuildScenarioDesign(scenario);
+  doe::CheckFlightWork(scenario, design, doe::ScenarioLimits(scenario));
+  std::vector<sim::FlightSpec> specs;
+  for (const doe::DesignRun& r : design.runs) specs.push_back(doe::MakeFlightSpec(scenario, design, r));
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+  const std::size_t batch = static_cast<std::size_t>(std::max(16, 4 * team));
+  CheckFlightsFit(scenario, specs, replicates, true, batch, vm);
+  std::vector<doe::FlightUnit> units;
+  for (int c = first_campaign; c < first_campaign + replicates; ++c) {
+    for (int r = 0; r < static_cast<int>(design.runs.size()); ++r) units.push_back({.campaign = c, .run_index = r});
+  }
+  const std::string scenario_name = scenario.name.empty() ? scenario.source : scenario.name;
+  results::FlightHdf5Builder file({.scenario_name = scenario_name,
+                                   .scenario_text = scenario.text,
+                                   .run = 0,
+                                   .replicate = -1,
+                                   .campaigns = {},
+                                   .mocap_rate_hz = scenario.simulation.flight.mocap.rate,
+                                   .vo_rate_hz = scenario.simulation.flight.vo.rate},
+                                  /*all_runs=*/true);
+  ProgressLine progress("simulating", units.size(), "flights");
+  std::vector<std::string> lines;
+  nlohmann::json summaries = nlohmann::json::array();
+  int failed = 0;
+  for (std::size_t first = 0; first < units.size(); first += batch) {
+    const std::size_t count = std::min(batch, units.size() - first);
+    std::vector<sim::FlightRecord> records(count);
+    std::vector<std::string> errors(count);
+#pragma omp parallel for schedule(dynamic) num_threads(team)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(count); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      try {
+        records[k] = sim::SimulateFlight(doe::CampaignFlightSpec(scenario, design, units[first + k]),
+                                         scenario.simulation.flight);
+        progress.Advance();
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      const doe::FlightUnit& u = units[first + k];
+      const doe::DesignRun& r = design.runs[static_cast<std::size_t>(u.run_index)];
+      if (!errors[k].empty()) {
+        throw std::runtime_error("Run " + std::to_string(r.run) + " of campaign " + std::to_string(u.campaign) + ": " + errors[k]);
+      }
+      file.Add(records[k], {.campaign = u.campaign, .run = r.run, .replicate = r.replicate});
+      if (vm.count("tum")) WriteTumLogs(vm["tum"].as<std::string>(), r.run, u.campaign, records[k]);
+      failed += records[k].status != sim::FlightStatus::kCompleted;
+      if (format == OutputFormat::kJson) {
+        nlohmann::json j = SummaryJson(records[k], u.campaign);
+        j["run"] = r.run;
+        j["design_point"] = r.design_point;
+        j["replicate"] = r.replicate;
+        summaries.push_back(std::move(j));
+      } else {
+        lines.push_back(Summary(records[k], u.campaign));
+      }
+      records[k] = sim::FlightRecord{};  // in the file's image now
+    }
+  }
+  progress.Finish();
+  file.Write(path);
+  if (format == OutputFormat::kJson) {
+    nlohmann::json j;
+    j["scenario"] = scenario_name;
+    j["runs"] = design.runs.size();
+    j["campaigns"] = replicates;
+    j["first_campaign"] = first_campaign;
+    j["flights"] = std::move(summaries);
+    j["out"] = path;
+    out << j.dump(2) << "\n";
+  } else {
+    for (const sim::FlightSpec& spec : specs) {
+      for (const auto& a : spec.error.adjustments) {
+        out << "note: " << a.cell << ": " << a.coefficient << "_" << sim::kAxisNames[a.axis] << " = " << a.value << ", "
+            << a.action << " (non-positive policy)\n";
+      }
+    }
+    for (const std::string& l : lines) out << l << "\n";
+    out << "wrote " << units.size() << " flights (" << replicates << " campaign" << (replicates == 1 ? "" : "s") << " x "
+        << design.runs.size() << " runs) to " << path << "\n";
+  }
+  return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) {
-  po::options_description desc("vodoe simulate [SCENARIO] --run K [options]\n"
-                               "Simulates run K of the scenario's design (without SCENARIO, the embedded thesis "
-                               "campaign)");
+  po::options_description desc("vodoe simulate [SCENARIO] --run K | --all-runs [options]\n"
+                               "Simulates run K (or every run) of the scenario's design (without SCENARIO, the "
+                               "embedded thesis campaign)");
   desc.add_options()("scenario", po::value<std::string>()->default_value(""), "scenario YAML file, or embedded:NAME")(
-      "run", po::value<int>()->required(), "1-based run of the design (standard order, as 'vodoe design' lists)")(
+      "run", po::value<int>(), "1-based run of the design (standard order, as 'vodoe design' lists)")(
+      "all-runs", po::bool_switch(),
+      "every run of the design instead of one (x --replicates campaigns), into one HDF5 flight file (--out F.h5)")(
       "campaign", po::value<int>()->default_value(0),
       "0-based campaign of the first flight: the flight vodoe run flies as (campaign, run)")(
       "replicates", po::value<int>()->default_value(1),
@@ -164,13 +277,22 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
                      "--replicate " + std::to_string(vm["replicate"].as<int>()) + " is --campaign " +
                      std::to_string(vm["replicate"].as<int>() - 1));
   }
-  const int run = vm["run"].as<int>(), first_campaign = vm["campaign"].as<int>(),
+  const bool all_runs = vm["all-runs"].as<bool>();
+  if (all_runs == (vm.count("run") != 0)) {
+    throw UsageError(all_runs ? "give --run K or --all-runs, not both" : "give the run to simulate, --run K (1-based), or --all-runs");
+  }
+  if (all_runs && (!vm.count("out") || !(EndsWith(vm["out"].as<std::string>(), ".h5") ||
+                                          EndsWith(vm["out"].as<std::string>(), ".hdf5")))) {
+    throw UsageError("--all-runs writes one HDF5 flight file: give --out FILE.h5");
+  }
+  const int run = all_runs ? 0 : vm["run"].as<int>(), first_campaign = vm["campaign"].as<int>(),
             replicates = vm["replicates"].as<int>();
   if (first_campaign < 0) throw UsageError("--campaign must be at least 0, not " + std::to_string(first_campaign));
   if (replicates < 1) throw UsageError("--replicates must be at least 1, not " + std::to_string(replicates));
   const int threads = ThreadsOption(vm);
 
   const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  if (all_runs) return SimulateAllRuns(scenario, first_campaign, replicates, threads, format, vm, out);
   if (vm.count("out")) {
     const std::string path = vm["out"].as<std::string>();
     RefuseOutputOverInputs("--out", path, {{"scenario file", scenario.source}});
@@ -192,7 +314,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
     one.runs = {design_run};
     doe::CheckFlightWork(scenario, one, doe::ScenarioLimits(scenario));
   }
-  CheckReplicatesFit(scenario, spec, replicates, vm);
+  CheckFlightsFit(scenario, {spec}, replicates, false, 0, vm);
   // The stream keys `vodoe run` gives (campaign, run): campaign · stride + the run's replicate.
   std::vector<int> campaigns;
   std::vector<std::uint32_t> keys;

@@ -313,20 +313,29 @@ doe::IdentifiedModel ReadIdentificationAnswer(const std::string& path) {
   if (!in) throw std::runtime_error("the command wrote no answer " + path);
   std::stringstream text;
   text << in.rdbuf();
-  json answer;
+  const json answer = ParseAnswerJson(text.str(), "the answer " + path);
+  if (!answer.is_object()) throw std::runtime_error("the answer " + path + " is not a JSON object");
+  if (answer.contains("error")) throw std::runtime_error("the method reports: " + AnswerError(answer));
+  return AnswerModel(answer);
+}
+
+nlohmann::json ParseAnswerJson(const std::string& text, const std::string& what) {
   try {
-    answer = json::parse(text.str());
+    return json::parse(text);
   } catch (const json::parse_error& e) {
-    const std::string hint = text.str().find("NaN") != std::string::npos || text.str().find("Infinity") != std::string::npos
+    const std::string hint = text.find("NaN") != std::string::npos || text.find("Infinity") != std::string::npos
                                  ? " (NaN and Infinity, which Python's json writes, are not JSON)"
                                  : "";
-    throw std::runtime_error("the answer " + path + " is not JSON: " + e.what() + hint);
+    throw std::runtime_error(what + " is not JSON: " + e.what() + hint);
   }
-  if (!answer.is_object()) throw std::runtime_error("the answer " + path + " is not a JSON object");
-  if (answer.contains("error")) {
-    const json& e = answer.at("error");
-    throw std::runtime_error("the method reports: " + (e.is_string() ? e.get<std::string>() : e.dump()));
-  }
+}
+
+std::string AnswerError(const nlohmann::json& answer) {
+  const json& e = answer.at("error");
+  return e.is_string() ? e.get<std::string>() : e.dump();
+}
+
+doe::IdentifiedModel AnswerModel(const nlohmann::json& answer) {
   doe::IdentifiedModel m;
   m.A = MatrixOf(answer, "A", true);
   m.B = MatrixOf(answer, "B", true);

@@ -40,6 +40,8 @@
 
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "doe/identification_method.h"
 #include "doe/identification_method_registry.h"
 
@@ -62,5 +64,16 @@ void WriteIdentificationInput(const std::string& path, const doe::Identification
 // The model of an answer file; throws std::runtime_error with the reason (not JSON, a missing or
 // malformed matrix, the method's own "error"). Sizes are checked by doe::CheckIdentifiedModel.
 doe::IdentifiedModel ReadIdentificationAnswer(const std::string& path);
+
+// The model of an answer already parsed (a JSON object with A, B, C, K, innovation_cov and the
+// optional D, x0, singular_values, as above; other keys are ignored); throws std::runtime_error
+// naming the key for a missing or malformed matrix. `vodoe score`'s MODELS.json entries are such
+// objects (results/models_file.h).
+doe::IdentifiedModel AnswerModel(const nlohmann::json& answer);
+// `text` parsed; std::runtime_error "WHAT is not JSON: <the parser's reason>" (with a hint when it
+// holds Python's NaN or Infinity) otherwise.
+nlohmann::json ParseAnswerJson(const std::string& text, const std::string& what);
+// The text of an answer's "error" (a string as it is, anything else as JSON); the answer has one.
+std::string AnswerError(const nlohmann::json& answer);
 
 }  // namespace vodoe::results

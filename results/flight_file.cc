@@ -136,14 +136,15 @@ std::string Components(const sim::VoErrorParameters& e) {
   return s;
 }
 
-void WriteFlight(hid_t file, const sim::FlightRecord& r, const FlightFileInfo& info, int campaign,
+void WriteFlight(hid_t file, const sim::FlightRecord& r, const FlightFileInfo& info, const FlightFileEntry& entry,
                  const std::string& name) {
   Handle g = Group(file, name);
   // The labels of the results file (README, "Files and indices"): run 1-based, the rest 0-based.
-  AttrInt(g.get(), "campaign", campaign);
-  AttrInt(g.get(), "run", info.run);
+  AttrInt(g.get(), "campaign", entry.campaign);
+  AttrInt(g.get(), "run", entry.run);
   AttrInt(g.get(), "design_point", r.spec.key.design_point);
-  AttrInt(g.get(), "replicate", info.replicate);
+  AttrInt(g.get(), "replicate", entry.replicate);
+  AttrString(g.get(), "flight", "c" + std::to_string(entry.campaign) + "-r" + std::to_string(entry.run));
   AttrInt(g.get(), "stream_replicate", r.spec.key.replicate);
   AttrString(g.get(), "cell", r.spec.cell);
   AttrString(g.get(), "status", sim::FlightStatusName(r.status));
@@ -233,6 +234,12 @@ std::string FlightGroupName(int campaign) {
   return name;
 }
 
+std::string FlightGroupName(int campaign, int run) {
+  char name[48];
+  std::snprintf(name, sizeof name, "campaign_%04d_run_%04d", campaign, run);
+  return name;
+}
+
 void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord>& flights, const FlightFileInfo& info) {
   CheckCampaigns(flights, info);
   std::ofstream out(path);
@@ -254,27 +261,79 @@ void WriteFlightCsv(const std::string& path, const std::vector<sim::FlightRecord
   if (!out) throw std::runtime_error("Writing '" + path + "' failed.");
 }
 
+struct FlightHdf5Builder::State {
+  Handle file;
+  FlightFileInfo info;
+  bool all_runs;
+  long long flights = 0;
+  bool first = true;
+  State(const FlightFileInfo& i, bool all)
+      : file(CreateInMemoryHdf5(), H5Fclose, "create a flight file in memory"), info(i), all_runs(all) {}
+};
+
+FlightHdf5Builder::FlightHdf5Builder(const FlightFileInfo& info, bool all_runs) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
+  // Built in memory and written in one checked write (results/hdf5_file_image.h).
+  state_ = std::make_unique<State>(info, all_runs);
+  const hid_t file = state_->file.get();
+  AttrString(file, "format", "vodoe-flight");
+  // Version 2: 0-based campaign groups and indices (version 1 had 1-based replicate_R groups).
+  AttrInt(file, "version", 2);
+  AttrString(file, "scenario", info.scenario_name);
+  AttrString(file, "scenario_text", info.scenario_text);
+  // A file of every run has no one run, design point or replicate: each flight's group says its own.
+  AttrInt(file, "run", all_runs ? 0 : info.run);
+  AttrInt(file, "replicate", all_runs ? -1 : info.replicate);
+  AttrString(file, "runs", all_runs ? "all" : "one");
+}
+
+FlightHdf5Builder::~FlightHdf5Builder() = default;
+
+void FlightHdf5Builder::Add(const sim::FlightRecord& record, const FlightFileEntry& entry) {
+  State& s = *state_;
+  if (s.first) {
+    AttrUInt64(s.file.get(), "seed", record.spec.key.seed);
+    AttrInt(s.file.get(), "design_point", s.all_runs ? -1 : static_cast<long long>(record.spec.key.design_point));
+    s.first = false;
+  }
+  WriteFlight(s.file.get(), record, s.info, entry,
+              s.all_runs ? FlightGroupName(entry.campaign, entry.run) : FlightGroupName(entry.campaign));
+  ++s.flights;
+}
+
+void FlightHdf5Builder::WriteTo(const std::string& path) {
+  State& s = *state_;
+  if (s.first) {  // no flight: the attributes a reader expects all the same
+    AttrUInt64(s.file.get(), "seed", 0);
+    AttrInt(s.file.get(), "design_point", s.all_runs ? -1 : 0);
+    s.first = false;
+  }
+  AttrInt(s.file.get(), "flights", s.flights);
+  const std::string error = WriteHdf5Image(s.file.get(), path);
+  if (!error.empty()) throw std::runtime_error("Writing '" + path + "' failed (" + error + ").");
+}
+
+void FlightHdf5Builder::Write(const std::string& path) {
+  const std::string partial = path + ".partial";
+  PreparePartialPath(partial);  // a planted symbolic link there is refused, never followed
+  try {
+    WriteTo(partial);
+    std::filesystem::rename(partial, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
+}
+
 void WriteFlightHdf5(const std::string& path, const std::vector<sim::FlightRecord>& flights,
                      const FlightFileInfo& info) {
   CheckCampaigns(flights, info);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
-  // Built in memory and written in one checked write (results/hdf5_file_image.h).
-  Handle file(CreateInMemoryHdf5(), H5Fclose, "create the file '" + path + "' in memory");
-  AttrString(file.get(), "format", "vodoe-flight");
-  // Version 2: 0-based campaign groups and indices (version 1 had 1-based replicate_R groups).
-  AttrInt(file.get(), "version", 2);
-  AttrString(file.get(), "scenario", info.scenario_name);
-  AttrString(file.get(), "scenario_text", info.scenario_text);
-  AttrUInt64(file.get(), "seed", flights.empty() ? 0 : flights.front().spec.key.seed);
-  AttrInt(file.get(), "run", info.run);
-  AttrInt(file.get(), "design_point", flights.empty() ? 0 : flights.front().spec.key.design_point);
-  AttrInt(file.get(), "replicate", info.replicate);
-  AttrInt(file.get(), "flights", static_cast<long long>(flights.size()));
+  FlightHdf5Builder file(info, false);
   for (std::size_t i = 0; i < flights.size(); ++i) {
-    WriteFlight(file.get(), flights[i], info, info.campaigns[i], FlightGroupName(info.campaigns[i]));
+    file.Add(flights[i], {.campaign = info.campaigns[i], .run = info.run, .replicate = info.replicate});
   }
-  const std::string error = WriteHdf5Image(file.get(), path);
-  if (!error.empty()) throw std::runtime_error("Writing '" + path + "' failed (" + error + ").");
+  file.WriteTo(path);
 }
 
 void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecord>& flights,

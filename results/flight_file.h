@@ -10,10 +10,15 @@
 // `--run K`); design_point, replicate (of the cell in the design), campaign (the Monte Carlo
 // replicate: flight c of `vodoe simulate --run K` is the flight `vodoe run` flies as campaign c,
 // run K) and stream_replicate (the Philox key) are 0-based, as in the results file.
-// HDF5 layout (per flight, the group of its campaign C, zero-padded: "campaign_0000"):
+// HDF5 layout (per flight, the group of its campaign C, zero-padded: "campaign_0000"; in a file of
+// every run of the design, `vodoe simulate --all-runs`, the group of campaign C and run K:
+// "campaign_0000_run_0003"):
 //   /                         attrs format="vodoe-flight", version=2, scenario, scenario_text, seed,
-//                             run, design_point, replicate, flights (the count)
-//   /campaign_C               attrs campaign, run, design_point, replicate, stream_replicate, cell,
+//                             runs ("one" | "all"), run, design_point, replicate (of the file's one
+//                             run; 0, -1, -1 in a file of every run), flights (the count)
+//   /campaign_C               attrs flight ("c0-r3", doe::FlightName: the name vodoe run's results
+//                             and `vodoe score`'s MODELS.json give it), campaign, run, design_point,
+//                             replicate, stream_replicate, cell,
 //                             status, status_message, duration, planned_duration, tracking_rms,
 //                             tracking_peak, yaw_following_peak_error, height, tav, yaw_following
 //   /campaign_C/vo/           attr rate (Hz); t (N), reference, truth, position, error, error_noise,
@@ -36,6 +41,7 @@
 // precision; the truth and the indices go beside it in F.truth.json (results/flight_truth.h).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,6 +70,41 @@ std::string FlightGroupName(int campaign);
 // By extension: .csv, or .h5/.hdf5; anything else is a std::invalid_argument naming the path.
 void WriteFlightFile(const std::string& path, const std::vector<sim::FlightRecord>& flights,
                      const FlightFileInfo& info);
+
+// The labels of one flight of a file (README, "Files and indices").
+struct FlightFileEntry {
+  int campaign = 0;   // 0-based
+  int run = 0;        // 1-based run of the run sheet
+  int replicate = 0;  // 0-based replicate of the run's design point in the design
+};
+
+// An HDF5 flight file built flight by flight in memory, then written in one checked write
+// (results/hdf5_file_image.h): what `vodoe simulate --all-runs` uses, so that each record can be
+// freed once it is in the file (the file's image is held once, not the records beside it).
+// With `all_runs`, groups are named FlightGroupName(campaign, run) and the root's run is 0.
+//   FlightHdf5Builder file(info, /*all_runs=*/true);
+//   file.Add(record, {.campaign = 0, .run = 3, .replicate = 0});
+//   file.Write("flights.h5");
+class FlightHdf5Builder {
+ public:
+  // info.campaigns is not read (each Add says its flight's); throws std::runtime_error when HDF5 fails.
+  FlightHdf5Builder(const FlightFileInfo& info, bool all_runs);
+  ~FlightHdf5Builder();
+  FlightHdf5Builder(const FlightHdf5Builder&) = delete;
+  FlightHdf5Builder& operator=(const FlightHdf5Builder&) = delete;
+  void Add(const sim::FlightRecord& record, const FlightFileEntry& entry);
+  // The file at `path` directly (created exclusively: PreparePartialPath first), or through
+  // `path`.partial and a rename (Write); std::runtime_error naming the path on failure.
+  void WriteTo(const std::string& path);
+  void Write(const std::string& path);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The group of campaign C and run K in a file of every run: "campaign_0000_run_0003".
+std::string FlightGroupName(int campaign, int run);
 
 // A numeric dataset read back (row-major values and dimensions), for tests and tools.
 struct Hdf5Dataset {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
@@ -469,6 +470,43 @@ void WriteTableCsv(const ExportTable& table, std::ostream& out) {
       WriteCsvField(out, row[c]);
     }
     out << '\n';
+  }
+}
+
+void WriteTableText(const ExportTable& table, std::ostream& out, int precision) {
+  std::vector<std::vector<std::string>> cells(table.rows.size() + 1);
+  cells[0] = table.columns;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    for (const ExportCell& cell : table.rows[r]) {
+      std::ostringstream text;
+      if (const auto* i = std::get_if<long long>(&cell)) {
+        text << *i;
+      } else if (const auto* d = std::get_if<double>(&cell)) {
+        if (std::isfinite(*d)) {
+          text << std::setprecision(precision) << *d;
+        } else {
+          text << "-";
+        }
+      } else if (const auto* str = std::get_if<std::string>(&cell)) {
+        text << *str;
+      } else {
+        text << "-";
+      }
+      cells[r + 1].push_back(text.str());
+    }
+  }
+  std::vector<std::size_t> width(table.columns.size(), 0);
+  for (const auto& row : cells) {
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  for (const auto& row : cells) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      if (c) line += "  ";
+      line += row[c] + std::string(width[c] - row[c].size(), ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
   }
 }
 

@@ -93,6 +93,9 @@ ExportTable ExportNamedTable(const std::string& results_path, const std::string&
 
 // RFC 4180 CSV: a header line, fields with a comma, quote or line break quoted.
 void WriteTableCsv(const ExportTable& table, std::ostream& out);
+// Aligned columns for a terminal: a header line, then one line per row; reals with `precision`
+// significant digits, NaN and missing cells "-".
+void WriteTableText(const ExportTable& table, std::ostream& out, int precision = 6);
 // [{"column": value, …}, …], one object per row, columns in table order.
 void WriteTableJson(const ExportTable& table, std::ostream& out);
 

@@ -223,6 +223,16 @@ def rows(m):
     return np.atleast_2d(m).tolist()
 
 
+def identify(u, y, order, block_rows):
+    """The answer vodoe reads (a dict of the JSON keys) for u (T x m), y (T x l)."""
+    n = order if order > 0 else 3
+    a, c, sv = po_moesp(u, y, n, block_rows)
+    b, x0 = b_and_x0(a, c, u, y)
+    k, xh0, sigma, eps, info = fit_noise_model_multistart(a, b, c, u, y, x0)
+    return {"A": rows(a), "B": rows(b), "C": rows(c), "K": rows(k), "innovation_cov": rows(sigma),
+            "x0": xh0.tolist(), "singular_values": sv.tolist()}
+
+
 def main():
     if len(sys.argv) != 3:
         raise SystemExit("usage: numpy_pomoesp.py IN.h5 OUT.json")
@@ -231,13 +241,9 @@ def main():
         y = f["y"][()]
         order = int(f["order"][()])
         block_rows = int(f.attrs["block_rows"])
-    n = order if order > 0 else 3
-    a, c, sv = po_moesp(u, y, n, block_rows)
-    b, x0 = b_and_x0(a, c, u, y)
-    k, xh0, sigma, eps, info = fit_noise_model_multistart(a, b, c, u, y, x0)
+    answer = identify(u, y, order, block_rows)
     with open(sys.argv[2], "w") as out:
-        json.dump({"A": rows(a), "B": rows(b), "C": rows(c), "K": rows(k), "innovation_cov": rows(sigma),
-                   "x0": xh0.tolist(), "singular_values": sv.tolist()}, out)
+        json.dump(answer, out)
 
 
 if __name__ == "__main__":
