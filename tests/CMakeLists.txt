@@ -47,7 +47,12 @@ foreach(source IN LISTS test_sources)
     # The store tests damage files with the HDF5 API itself (a deleted dataset).
     target_link_libraries(${name} PRIVATE HDF5::HDF5)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Issue 23's main check runs a numpy PO-MOESP over 200 flights twice (in the runner, offline).
+  set(timeout 600)
+  if(name STREQUAL "score_numpy_cli_test")
+    set(timeout 3600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endforeach()
 
 # examples/ident/cpp_method.cc: a user's C++ identification method registered by name (README,
