@@ -22,6 +22,8 @@
 //  {"response","campaign_1":{"ok","error","significant":[…]},"analysed_campaigns",
 //   "rejection_rate":{source: rate,…}}]} (null for a shard),"paths":{"out","journal","results",
 //  "report"}}.
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -168,6 +170,56 @@ results::CampaignAnovaLayout CampaignAnovaLayoutOf(const doe::Scenario& scenario
   return layout;
 }
 
+// --keep-series: each flight's identification series into the results file. The flights are
+// flown again (doe::FlyUnit: a flight is a pure function of its unit, so these are the series its
+// analysis used, with flight.reuse cell too), a batch at a time over the threads and written in
+// (campaign, run) order — rather than carried through the journal, which would grow by the series
+// of every flight and make a resumed run's series depend on the journal's format.
+void KeepSeries(const doe::Scenario& scenario, const doe::Design& design, const std::vector<std::pair<int, int>>& flights,
+                int threads, results::CampaignFileWriter& file) {
+  std::map<int, int> index_of_run;
+  for (std::size_t i = 0; i < design.runs.size(); ++i) index_of_run[design.runs[i].run] = static_cast<int>(i);
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+  const std::size_t batch = static_cast<std::size_t>(4 * team);
+  ProgressLine progress("keeping the series of", flights.size(), "flights");
+  for (std::size_t first = 0; first < flights.size(); first += batch) {
+    const std::size_t count = std::min(batch, flights.size() - first);
+    std::vector<sim::FlightRecord> records(count);
+    std::vector<std::string> errors(count);
+#pragma omp parallel for schedule(dynamic) num_threads(team)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(count); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      try {
+        const auto [campaign, run] = flights[first + k];
+        records[k] = doe::FlyUnit(scenario, design, {.campaign = campaign, .run_index = index_of_run.at(run)});
+        progress.Advance();
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto [campaign, run] = flights[first + k];
+      if (!errors[k].empty()) {
+        throw std::runtime_error("Run " + std::to_string(run) + " of campaign " + std::to_string(campaign) +
+                                 ", flown again for --keep-series: " + errors[k]);
+      }
+      const doe::DesignRun& r = design.runs[static_cast<std::size_t>(index_of_run.at(run))];
+      const sim::FlightRecord& record = records[k];
+      file.AddSeries({.flight = "c" + std::to_string(campaign) + "-r" + std::to_string(run),
+                      .campaign = campaign,
+                      .run = run,
+                      .design_point = r.design_point,
+                      .replicate = r.replicate,
+                      .rate_hz = record.spec.error.rate,
+                      .t = record.vo_t,
+                      .vo_position = record.vo_position,
+                      .true_position = record.vo_truth,
+                      .vo_error = record.vo_error});
+    }
+  }
+  progress.Finish();
+}
+
 std::string Join(const std::vector<std::string>& items) {
   std::string s;
   for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -188,7 +240,10 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       "seed", po::value<std::uint64_t>(), "master seed of every random stream, instead of the scenario's")(
       "resume", po::bool_switch(), "continue the run in --out from its journal, flying only the missing flights")(
       "shard", po::value<std::string>(), "fly only shard I of N (1-based, e.g. 2/4); merge the shards with vodoe merge")(
-      "no-report", po::bool_switch(), "do not write report.html");
+      "no-report", po::bool_switch(), "do not write report.html")(
+      "keep-series", po::bool_switch(),
+      "keep each flight's identification series (t, VO position, true position, VO error) in the results file "
+      "under /series/<flight> (about 80 bytes a VO sample a flight)");
   AddLimitOptions(desc, "run (or shard)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
@@ -346,6 +401,11 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       if (campaign_ends && batch.size() >= kBatchFlights) write_batch();
     }
     if (!batch.empty()) write_batch();
+    if (vm["keep-series"].as<bool>()) {
+      std::vector<std::pair<int, int>> flown_units;
+      for (const JournalLine& l : lines) flown_units.emplace_back(l.campaign, l.run);
+      KeepSeries(scenario, design, flown_units, threads, file);
+    }
     file.Finish();
   }
   std::string report_path;

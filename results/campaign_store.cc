@@ -1737,6 +1737,7 @@ struct CampaignFileWriter::State {
     // A full disk: free the partial file's blocks first, so that closing (which flushes HDF5's
     // metadata) cannot fail on the same full disk and leave HDF5 a file to flush again at exit.
     if (file) ::truncate(partial.c_str(), 0);
+    series.reset();
     file.reset();
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
@@ -1767,6 +1768,8 @@ struct CampaignFileWriter::State {
   std::vector<hsize_t> anovas_written;  // per group: /anova, then each transform
   bool anovas_created = false;
   std::map<std::string, hsize_t> no_flat_values;  // the ANOVA groups have no ragged arrays
+  std::optional<Handle> series;  // /series, created by the first AddSeries
+  long long series_count = 0;
 };
 
 CampaignFileWriter::CampaignFileWriter(const std::string& path, const doe::CampaignResults& header,
@@ -1887,8 +1890,42 @@ void CampaignFileWriter::AddAnovas(const std::vector<doe::CampaignAnova>& anova,
   s.Flush(false);
 }
 
+void CampaignFileWriter::AddSeries(const FlightSeries& series) {
+  State& s = *state_;
+  const QuietHdf5 quiet;
+  if (!s.series) {
+    s.series.emplace(s.w.Group(s.file->get(), "series"));
+    s.w.AttrString(s.series->get(), "format", "vodoe-series");
+    s.w.AttrInt(s.series->get(), "version", 1);
+  }
+  if (H5Lexists(s.series->get(), series.flight.c_str(), H5P_DEFAULT) > 0) {
+    throw CampaignFileError("Cannot write the campaign file '" + s.target + "': the series of " + series.flight +
+                            " were added twice.");
+  }
+  const Handle g = s.w.Group(s.series->get(), series.flight);
+  s.w.AttrInt(g.get(), "campaign", series.campaign);
+  s.w.AttrInt(g.get(), "run", series.run);
+  s.w.AttrInt(g.get(), "design_point", series.design_point);
+  s.w.AttrInt(g.get(), "replicate", series.replicate);
+  s.w.Attr(g.get(), "rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &series.rate_hz);
+  const auto rows = [&](const char* name, const Eigen::MatrixXd& m) {
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = m;
+    s.w.Data(g.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+             {static_cast<hsize_t>(rm.rows()), static_cast<hsize_t>(rm.cols())}, rm.data());
+  };
+  s.w.Data(g.get(), "t", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(series.t.size())}, series.t.data());
+  rows("vo_position", series.vo_position);
+  rows("true_position", series.true_position);
+  rows("vo_error", series.vo_error);
+  ++s.series_count;
+}
+
 void CampaignFileWriter::Finish() {
   State& s = *state_;
+  if (s.series) {
+    s.w.AttrInt(s.series->get(), "flights", s.series_count);
+    s.series.reset();  // closed before the file, whose close would otherwise wait for it
+  }
   if (!s.anova_layout) throw CampaignFileError("The ANOVAs of the campaign file '" + s.target + "' were not begun.");
   AddFlights({});  // a file of no flights still has every dataset of /flights
   if (!s.anovas_created) {

@@ -106,6 +106,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Core>
 #include <utility>
 #include <vector>
 
@@ -167,6 +169,20 @@ struct CampaignAnovaLayout {
 // renames PATH.partial to PATH. Until Finish succeeds PATH is untouched; a writer destroyed
 // before (an exception, a full disk) removes PATH.partial. Every failure is a CampaignFileError naming PATH and what failed
 // ("writing 'PATH.partial' failed (No space left on device)").
+// The identification series of one flight, as `vodoe run --keep-series` keeps them:
+//   /series      attrs format="vodoe-series", version=1, flights (the count)
+//   /series/c0-r3   (doe::FlightName) attrs campaign, run, design_point, replicate, rate (Hz);
+//                t (T, s: the VO times), vo_position, true_position, vo_error (T × 3, m, world):
+//                u is vo_position or true_position (analysis.ident.inputs), y is vo_error.
+// In h5py: f["series/c0-r3/vo_error"][()] (T × 3); in MATLAB h5read gives the transpose (3 × T).
+struct FlightSeries {
+  std::string flight;  // "c0-r3"
+  int campaign = 0, run = 0, design_point = 0, replicate = 0;
+  double rate_hz = 0.0;
+  Eigen::VectorXd t;
+  Eigen::MatrixXd vo_position, true_position, vo_error;
+};
+
 class CampaignFileWriter {
  public:
   CampaignFileWriter(const std::string& path, const doe::CampaignResults& header, const CampaignFileLayout& layout);
@@ -182,6 +198,9 @@ class CampaignFileWriter {
   // layout, or more campaigns than it holds.
   void BeginAnovas(const CampaignAnovaLayout& layout);
   void AddAnovas(const std::vector<doe::CampaignAnova>& anova, const std::vector<doe::TransformedAnova>& transforms);
+  // The series of one more flight under /series (see FlightSeries), in any order, before Finish.
+  // Throws CampaignFileError for a flight added twice or a write that fails.
+  void AddSeries(const FlightSeries& series);
   void Finish();  // after BeginAnovas
   // Every ANOVA at once (BeginAnovas with their layout, AddAnovas, Finish()).
   void Finish(const std::vector<doe::CampaignAnova>& anova, const std::string& anova_transform,

@@ -61,6 +61,12 @@ std::optional<DatasetUnits> CampaignDatasetUnits(const std::string& path, const 
   auto unit_of_factor = [&](std::size_t i) {
     return i < factor_units.size() && !factor_units[i].empty() ? factor_units[i] : std::string("1");
   };
+  // `vodoe run --keep-series`: /series/<flight>/ t (s), vo_position, true_position, vo_error (m).
+  if (StartsWith(group, "/series/") && group.find('/', 8) == std::string::npos) {
+    if (name == "t") return DatasetUnits{"s", ""};
+    if (name == "vo_position" || name == "true_position" || name == "vo_error") return DatasetUnits{"m", kWorldFrame};
+    return std::nullopt;
+  }
   if (group == "/design") {
     if (name == "factor_names" || name == "factor_units" || name == "factor_kinds" || name == "block_words" ||
         name == "level_label") {

@@ -3,7 +3,8 @@
 // same numbers on 1 and 2 threads; the true models read from that file, written as MODELS.json,
 // score zero error in every table and format; bad input — a flight the file does not hold, wrong
 // sizes, NaN, malformed JSON, a file that is not a flight file — is one line naming the flight (or
-// file) and the reason, exit 1, nothing written; usage errors exit 2.
+// file) and the reason, exit 1, nothing written; usage errors exit 2; `vodoe run --keep-series`
+// keeps the series of every flight, those the flight file holds, with their units.
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -204,6 +205,33 @@ TEST_F(ScoreCli, BadInputIsOneLineNamingTheFlightAndTheReasonAndNothingIsWritten
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
   }
+}
+
+TEST_F(ScoreCli, KeepSeriesKeepsTheSeriesTheRunAnalysedWithTheirUnits) {
+  const std::string s = "'" + Path("s.yaml") + "'";
+  const testing::CliResult run =
+      Vodoe("run " + s + " --out '" + Path("out") + "' --replicates 2 --threads 2 --no-report --keep-series");
+  ASSERT_EQ(run.status, 0) << run.err;
+  ASSERT_EQ(Vodoe("simulate " + s + " --all-runs --replicates 2 --out '" + Path("all.h5") + "'").status, 0);
+  const std::string results = Path("out/results.h5");
+  EXPECT_EQ(results::ReadHdf5StringAttribute(results, "/series", "format"), "vodoe-series");
+  for (int c = 0; c < 2; ++c) {
+    for (int r = 1; r <= 4; ++r) {
+      const std::string flight = "/series/c" + std::to_string(c) + "-r" + std::to_string(r);
+      const std::string group = "/" + results::FlightGroupName(c, r) + "/vo/";
+      for (const auto& [kept, flown] : std::vector<std::pair<std::string, std::string>>{
+               {"vo_error", "error"}, {"vo_position", "position"}, {"true_position", "truth"}, {"t", "t"}}) {
+        const results::Hdf5Dataset a = results::ReadHdf5Dataset(results, flight + "/" + kept);
+        const results::Hdf5Dataset b = results::ReadHdf5Dataset(Path("all.h5"), group + flown);
+        EXPECT_EQ(a.dims, b.dims) << flight << "/" << kept;
+        EXPECT_EQ(a.values, b.values) << flight << "/" << kept;
+        EXPECT_EQ(results::ReadHdf5StringAttribute(results, flight + "/" + kept, "units"), kept == "t" ? "s" : "m");
+      }
+    }
+  }
+  // The rest of the file is as without the series: the report and the exports read it.
+  EXPECT_EQ(Vodoe("export '" + results + "' --table bias").status, 0);
+  EXPECT_EQ(Vodoe("report '" + results + "' --out '" + Path("report") + "'").status, 0);
 }
 
 }  // namespace
