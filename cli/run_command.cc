@@ -1,5 +1,5 @@
 // `vodoe run [SCENARIO] [--out DIR] [--replicates N] [--threads T] [--seed S] [--resume]
-// [--shard I/N] [--format table|json] [--no-report]`: the campaign run — N Monte Carlo
+// [--shard I/N] [--format table|json] [--no-report] [--keep-series]`: the campaign run — N Monte Carlo
 // replicates of the scenario's whole run sheet, every flight simulated and analysed (Allan
 // variance and noise-term fit per axis, PO-MOESP model, characteristics, Kalman predictor), the
 // ANOVA of every response over the runs of each campaign, written to DIR/results.h5 with the
@@ -22,8 +22,6 @@
 //  {"response","campaign_1":{"ok","error","significant":[…]},"analysed_campaigns",
 //   "rejection_rate":{source: rate,…}}]} (null for a shard),"paths":{"out","journal","results",
 //  "report"}}.
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -47,6 +45,7 @@
 #include "doe/anova_transforms.h"
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
+#include "doe/flights_in_order.h"
 #include "doe/scenario.h"
 #include "results/atomic_file.h"
 #include "results/campaign_store.h"
@@ -179,44 +178,27 @@ void KeepSeries(const doe::Scenario& scenario, const doe::Design& design, const 
                 int threads, results::CampaignFileWriter& file) {
   std::map<int, int> index_of_run;
   for (std::size_t i = 0; i < design.runs.size(); ++i) index_of_run[design.runs[i].run] = static_cast<int>(i);
-  const int team = threads > 0 ? threads : omp_get_max_threads();
-  const std::size_t batch = static_cast<std::size_t>(4 * team);
-  ProgressLine progress("keeping the series of", flights.size(), "flights");
-  for (std::size_t first = 0; first < flights.size(); first += batch) {
-    const std::size_t count = std::min(batch, flights.size() - first);
-    std::vector<sim::FlightRecord> records(count);
-    std::vector<std::string> errors(count);
-#pragma omp parallel for schedule(dynamic) num_threads(team)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(count); ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      try {
-        const auto [campaign, run] = flights[first + k];
-        records[k] = doe::FlyUnit(scenario, design, {.campaign = campaign, .run_index = index_of_run.at(run)});
-        progress.Advance();
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-      }
-    }
-    for (std::size_t k = 0; k < count; ++k) {
-      const auto [campaign, run] = flights[first + k];
-      if (!errors[k].empty()) {
-        throw std::runtime_error("Run " + std::to_string(run) + " of campaign " + std::to_string(campaign) +
-                                 ", flown again for --keep-series: " + errors[k]);
-      }
-      const doe::DesignRun& r = design.runs[static_cast<std::size_t>(index_of_run.at(run))];
-      const sim::FlightRecord& record = records[k];
-      file.AddSeries({.flight = "c" + std::to_string(campaign) + "-r" + std::to_string(run),
-                      .campaign = campaign,
-                      .run = run,
-                      .design_point = r.design_point,
-                      .replicate = r.replicate,
-                      .rate_hz = record.spec.error.rate,
-                      .t = record.vo_t,
-                      .vo_position = record.vo_position,
-                      .true_position = record.vo_truth,
-                      .vo_error = record.vo_error});
-    }
-  }
+  std::vector<doe::FlightUnit> units;
+  for (const auto& [campaign, run] : flights) units.push_back({.campaign = campaign, .run_index = index_of_run.at(run)});
+  ProgressLine progress("keeping the series of", units.size(), "flights");
+  const auto fly = [&](const doe::FlightUnit& u) {
+    sim::FlightRecord r = doe::FlyUnit(scenario, design, u);
+    progress.Advance();
+    return r;
+  };
+  doe::FlyInOrder(design, units, threads, fly, [&](const doe::FlightUnit& u, const sim::FlightRecord& record) {
+    const doe::DesignRun& r = design.runs[static_cast<std::size_t>(u.run_index)];
+    file.AddSeries({.flight = "c" + std::to_string(u.campaign) + "-r" + std::to_string(r.run),
+                    .campaign = u.campaign,
+                    .run = r.run,
+                    .design_point = r.design_point,
+                    .replicate = r.replicate,
+                    .rate_hz = record.spec.error.rate,
+                    .t = record.vo_t,
+                    .vo_position = record.vo_position,
+                    .true_position = record.vo_truth,
+                    .vo_error = record.vo_error});
+  });
   progress.Finish();
 }
 

@@ -11,8 +11,6 @@
 // format ("timestamp tx ty tz qx qy qz qw", what `vodoe analyze` and `vodoe fit` read):
 // DIR/runK_campaignC_vo.txt (VO position and yaw) and DIR/runK_campaignC_mocap.txt (MOCAP position
 // and attitude; only when the scenario records MOCAP, flight.record_mocap).
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -32,6 +30,7 @@
 #include "doe/campaign_runner.h"
 #include "doe/design.h"
 #include "doe/flight_setup.h"
+#include "doe/flights_in_order.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
 #include "results/atomic_file.h"
@@ -164,9 +163,7 @@ int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int repli
   doe::CheckFlightWork(scenario, design, doe::ScenarioLimits(scenario));
   std::vector<sim::FlightSpec> specs;
   for (const doe::DesignRun& r : design.runs) specs.push_back(doe::MakeFlightSpec(scenario, design, r));
-  const int team = threads > 0 ? threads : omp_get_max_threads();
-  const std::size_t batch = static_cast<std::size_t>(std::max(16, 4 * team));
-  CheckFlightsFit(scenario, specs, replicates, true, batch, vm);
+  CheckFlightsFit(scenario, specs, replicates, true, doe::FlyInOrderBatch(threads), vm);
   std::vector<doe::FlightUnit> units;
   for (int c = first_campaign; c < first_campaign + replicates; ++c) {
     for (int r = 0; r < static_cast<int>(design.runs.size()); ++r) units.push_back({.campaign = c, .run_index = r});
@@ -184,42 +181,27 @@ int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int repli
   std::vector<std::string> lines;
   nlohmann::json summaries = nlohmann::json::array();
   int failed = 0;
-  for (std::size_t first = 0; first < units.size(); first += batch) {
-    const std::size_t count = std::min(batch, units.size() - first);
-    std::vector<sim::FlightRecord> records(count);
-    std::vector<std::string> errors(count);
-#pragma omp parallel for schedule(dynamic) num_threads(team)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(count); ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      try {
-        records[k] = sim::SimulateFlight(doe::CampaignFlightSpec(scenario, design, units[first + k]),
-                                         scenario.simulation.flight);
-        progress.Advance();
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-      }
+  // The flight `vodoe simulate --run K --campaign C` flies (MOCAP as the scenario records it).
+  const auto fly = [&](const doe::FlightUnit& u) {
+    sim::FlightRecord r = sim::SimulateFlight(doe::CampaignFlightSpec(scenario, design, u), scenario.simulation.flight);
+    progress.Advance();
+    return r;
+  };
+  doe::FlyInOrder(design, units, threads, fly, [&](const doe::FlightUnit& u, const sim::FlightRecord& record) {
+    const doe::DesignRun& r = design.runs[static_cast<std::size_t>(u.run_index)];
+    file.Add(record, {.campaign = u.campaign, .run = r.run, .replicate = r.replicate});
+    if (vm.count("tum")) WriteTumLogs(vm["tum"].as<std::string>(), r.run, u.campaign, record);
+    failed += record.status != sim::FlightStatus::kCompleted;
+    if (format == OutputFormat::kJson) {
+      nlohmann::json j = SummaryJson(record, u.campaign);
+      j["run"] = r.run;
+      j["design_point"] = r.design_point;
+      j["replicate"] = r.replicate;
+      summaries.push_back(std::move(j));
+    } else {
+      lines.push_back(Summary(record, u.campaign));
     }
-    for (std::size_t k = 0; k < count; ++k) {
-      const doe::FlightUnit& u = units[first + k];
-      const doe::DesignRun& r = design.runs[static_cast<std::size_t>(u.run_index)];
-      if (!errors[k].empty()) {
-        throw std::runtime_error("Run " + std::to_string(r.run) + " of campaign " + std::to_string(u.campaign) + ": " + errors[k]);
-      }
-      file.Add(records[k], {.campaign = u.campaign, .run = r.run, .replicate = r.replicate});
-      if (vm.count("tum")) WriteTumLogs(vm["tum"].as<std::string>(), r.run, u.campaign, records[k]);
-      failed += records[k].status != sim::FlightStatus::kCompleted;
-      if (format == OutputFormat::kJson) {
-        nlohmann::json j = SummaryJson(records[k], u.campaign);
-        j["run"] = r.run;
-        j["design_point"] = r.design_point;
-        j["replicate"] = r.replicate;
-        summaries.push_back(std::move(j));
-      } else {
-        lines.push_back(Summary(records[k], u.campaign));
-      }
-      records[k] = sim::FlightRecord{};  // in the file's image now
-    }
-  }
+  });
   progress.Finish();
   file.Write(path);
   if (format == OutputFormat::kJson) {

@@ -56,6 +56,7 @@
 //                alone (N: the component is the only one), tav (N), generator_input (N strings);
 //                A, B, C, K, innovation_cov (N × 3 × 3, NaN where not present): the generator's
 //                matrices at the flight's TAV.
+//   /series      (vodoe run --keep-series only) each flight's identification series: FlightSeries below.
 //   /flights/ident_variants      (when every flight has the same analysis.ident.methods × inputs)
 //                attr variants ("po-moesp.vo_position,…", the primary first); one group per
 //                variant METHOD.INPUT with attrs method, input, index: ok, has_model, truth_known

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.h"
+#include "doe/small_state_space_campaign.h"
 #include "results/flight_file.h"
 
 namespace vodoe {
@@ -22,21 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Scenario() {
-  return "name: scored\n"
-         "seed: 99\n"
-         "factors:\n"
-         "  - {name: height, unit: m, levels: [1, 2]}\n"
-         "  - {name: tav, unit: rad/s, levels: [0.4, 0.6]}\n"
-         "design: {type: full}\n"
-         "flight:\n"
-         "  physics_rate: 250\n"
-         "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
-         "               cruise_speed: 1.0, ramp_time: 1.5}\n"
-         "error_model:\n"
-         "  components: [state_space]\n"
-         "  state_space: {source: thesis, variable: tav, input: vo_position, innovation_std: [0.002, 0.002, 0.002]}\n";
-}
+std::string Scenario() { return testing::SmallStateSpaceCampaignYaml("scored", 99, 1, ""); }
 
 nlohmann::json Rows(const results::Hdf5Dataset& d) {
   nlohmann::json rows = nlohmann::json::array();

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_support.h"
+#include "doe/small_state_space_campaign.h"
 
 namespace vodoe {
 namespace {
@@ -28,21 +29,8 @@ std::string Example(const std::string& name) { return std::string(testing::Sourc
 
 // A 2 × 2 campaign of short flights whose VO error is the thesis' state-space model alone.
 std::string Scenario(const std::string& methods) {
-  return "name: scored\n"
-         "seed: 2323\n"
-         "factors:\n"
-         "  - {name: height, unit: m, levels: [1, 2]}\n"
-         "  - {name: tav, unit: rad/s, levels: [0.4, 0.6]}\n"
-         "design: {type: full}\n"
-         "flight:\n"
-         "  physics_rate: 250\n"
-         "  trajectory: {laps: 2, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
-         "               cruise_speed: 1.0, ramp_time: 1.5}\n"
-         "error_model:\n"
-         "  components: [state_space]\n"
-         "  state_space: {source: thesis, variable: tav, input: vo_position, innovation_std: [0.002, 0.002, 0.002]}\n"
-         "analysis:\n"
-         "  ident: {methods: " + methods + ", inputs: [vo_position], order: 3, block_rows: 10}\n";
+  return testing::SmallStateSpaceCampaignYaml(
+      "scored", 2323, 2, "  ident: {methods: " + methods + ", inputs: [vo_position], order: 3, block_rows: 10}\n");
 }
 
 // The CSV lines of one method's rows (its name is the table's second column).

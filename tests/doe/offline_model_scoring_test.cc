@@ -17,6 +17,7 @@
 #include "doe/identification_method_registry.h"
 #include "doe/offline_model_scoring.h"
 #include "doe/scenario.h"
+#include "doe/small_state_space_campaign.h"
 
 namespace vodoe::doe {
 namespace {
@@ -42,21 +43,8 @@ void RegisterPlainPoMoesp() {
 
 Scenario StateSpaceScenario() {
   RegisterPlainPoMoesp();
-  return LoadScenarioText("name: ss\n"
-                          "seed: 5\n"
-                          "factors:\n"
-                          "  - {name: height, unit: m, levels: [1, 2]}\n"
-                          "  - {name: tav, unit: rad/s, levels: [0.4, 0.6]}\n"
-                          "design: {type: full}\n"
-                          "flight:\n"
-                          "  physics_rate: 250\n"
-                          "  trajectory: {laps: 2, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
-                          "               cruise_speed: 1.0, ramp_time: 1.5}\n"
-                          "error_model:\n"
-                          "  components: [state_space]\n"
-                          "  state_space: {source: thesis, variable: tav, input: vo_position, innovation_std: [0.002, 0.002, 0.002]}\n"
-                          "analysis:\n"
-                          "  ident: {methods: [plain-po-moesp], inputs: [vo_position, true_position]}\n",
+  return LoadScenarioText(testing::SmallStateSpaceCampaignYaml(
+                              "ss", 5, 2, "  ident: {methods: [plain-po-moesp], inputs: [vo_position, true_position]}\n"),
                           "ss.yaml");
 }
 

@@ -14,6 +14,7 @@
 #include "doe/campaign_runner.h"
 #include "doe/flight_analysis.h"
 #include "doe/scenario.h"
+#include "doe/small_state_space_campaign.h"
 #include "results/flight_file.h"
 #include "results/flight_file_reader.h"
 
@@ -21,21 +22,7 @@ namespace vodoe::results {
 namespace {
 
 doe::Scenario StateSpaceScenario() {
-  return doe::LoadScenarioText(
-      "name: ss\n"
-      "seed: 7\n"
-      "factors:\n"
-      "  - {name: height, unit: m, levels: [1, 2]}\n"
-      "  - {name: tav, unit: rad/s, levels: [0.4, 0.6]}\n"
-      "design: {type: full}\n"
-      "flight:\n"
-      "  physics_rate: 250\n"
-      "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
-      "               cruise_speed: 1.0, ramp_time: 1.5}\n"
-      "error_model:\n"
-      "  components: [state_space]\n"
-      "  state_space: {source: thesis, variable: tav, input: vo_position, innovation_std: [0.002, 0.002, 0.002]}\n",
-      "ss.yaml");
+  return doe::LoadScenarioText(testing::SmallStateSpaceCampaignYaml("ss", 7, 1, ""), "ss.yaml");
 }
 
 FlightFileInfo Info(const std::vector<int>& campaigns) {
