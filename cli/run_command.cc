@@ -1,5 +1,5 @@
 // `vodoe run [SCENARIO] [--out DIR] [--replicates N] [--threads T] [--seed S] [--resume]
-// [--shard I/N] [--format table|json] [--no-report]`: the campaign run — N Monte Carlo
+// [--shard I/N] [--format table|json] [--no-report] [--keep-series]`: the campaign run — N Monte Carlo
 // replicates of the scenario's whole run sheet, every flight simulated and analysed (Allan
 // variance and noise-term fit per axis, PO-MOESP model, characteristics, Kalman predictor), the
 // ANOVA of every response over the runs of each campaign, written to DIR/results.h5 with the
@@ -45,6 +45,7 @@
 #include "doe/anova_transforms.h"
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
+#include "doe/flights_in_order.h"
 #include "doe/scenario.h"
 #include "results/atomic_file.h"
 #include "results/campaign_store.h"
@@ -168,6 +169,39 @@ results::CampaignAnovaLayout CampaignAnovaLayoutOf(const doe::Scenario& scenario
   return layout;
 }
 
+// --keep-series: each flight's identification series into the results file. The flights are
+// flown again (doe::FlyUnit: a flight is a pure function of its unit, so these are the series its
+// analysis used, with flight.reuse cell too), a batch at a time over the threads and written in
+// (campaign, run) order — rather than carried through the journal, which would grow by the series
+// of every flight and make a resumed run's series depend on the journal's format.
+void KeepSeries(const doe::Scenario& scenario, const doe::Design& design, const std::vector<std::pair<int, int>>& flights,
+                int threads, results::CampaignFileWriter& file) {
+  std::map<int, int> index_of_run;
+  for (std::size_t i = 0; i < design.runs.size(); ++i) index_of_run[design.runs[i].run] = static_cast<int>(i);
+  std::vector<doe::FlightUnit> units;
+  for (const auto& [campaign, run] : flights) units.push_back({.campaign = campaign, .run_index = index_of_run.at(run)});
+  ProgressLine progress("keeping the series of", units.size(), "flights");
+  const auto fly = [&](const doe::FlightUnit& u) {
+    sim::FlightRecord r = doe::FlyUnit(scenario, design, u);
+    progress.Advance();
+    return r;
+  };
+  doe::FlyInOrder(design, units, threads, fly, [&](const doe::FlightUnit& u, const sim::FlightRecord& record) {
+    const doe::DesignRun& r = design.runs[static_cast<std::size_t>(u.run_index)];
+    file.AddSeries({.flight = "c" + std::to_string(u.campaign) + "-r" + std::to_string(r.run),
+                    .campaign = u.campaign,
+                    .run = r.run,
+                    .design_point = r.design_point,
+                    .replicate = r.replicate,
+                    .rate_hz = record.spec.error.rate,
+                    .t = record.vo_t,
+                    .vo_position = record.vo_position,
+                    .true_position = record.vo_truth,
+                    .vo_error = record.vo_error});
+  });
+  progress.Finish();
+}
+
 std::string Join(const std::vector<std::string>& items) {
   std::string s;
   for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
@@ -188,7 +222,10 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       "seed", po::value<std::uint64_t>(), "master seed of every random stream, instead of the scenario's")(
       "resume", po::bool_switch(), "continue the run in --out from its journal, flying only the missing flights")(
       "shard", po::value<std::string>(), "fly only shard I of N (1-based, e.g. 2/4); merge the shards with vodoe merge")(
-      "no-report", po::bool_switch(), "do not write report.html");
+      "no-report", po::bool_switch(), "do not write report.html")(
+      "keep-series", po::bool_switch(),
+      "keep each flight's identification series (t, VO position, true position, VO error) in the results file "
+      "under /series/<flight> (about 80 bytes a VO sample a flight)");
   AddLimitOptions(desc, "run (or shard)");
   const std::vector<std::string> formats = {"table", "json"};
   AddFormatOption(desc, formats);
@@ -346,6 +383,11 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
       if (campaign_ends && batch.size() >= kBatchFlights) write_batch();
     }
     if (!batch.empty()) write_batch();
+    if (vm["keep-series"].as<bool>()) {
+      std::vector<std::pair<int, int>> flown_units;
+      for (const JournalLine& l : lines) flown_units.emplace_back(l.campaign, l.run);
+      KeepSeries(scenario, design, flown_units, threads, file);
+    }
     file.Finish();
   }
   std::string report_path;
