@@ -1,8 +1,11 @@
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <exception>
 #include <new>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,19 +41,63 @@ const std::vector<Command>& Commands() {
 
 namespace {
 
-// An error message as one line of reasonable length: line breaks (a quoted file's content) become
-// spaces, and a message past 2000 characters (one that quotes a whole 5 MB line) is cut, saying so.
+// The length of the UTF-8 sequence that starts with byte `c` (1 for a stray continuation byte).
+std::size_t Utf8Length(unsigned char c) { return c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1; }
+
+// `text` cut after about `keep` bytes, on a character boundary.
+std::size_t CutPoint(std::string_view text, std::size_t keep) {
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t next = at + Utf8Length(static_cast<unsigned char>(text[at]));
+    if (next > keep) break;
+    at = next;
+  }
+  return at;
+}
+
+bool IsWordByte(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || (c & 0x80) != 0; }
+
+// An error message as one line of reasonable length. Line breaks (a quoted file's content)
+// become spaces. User content quoted in it — '…' opened after a non-letter and closed before
+// one, so that "doesn't" opens nothing — is cut to 200 bytes saying how many more there were,
+// so that the rule after a 5 MB value stays on the line; a message still past 2000 bytes (a
+// long unquoted list) keeps its first 1500 and last 400 bytes.
 std::string OneLine(const std::string& message) {
-  constexpr std::size_t kMaxCharacters = 2000;
-  std::string line = message.substr(0, kMaxCharacters);
+  constexpr std::size_t kMaxQuoted = 200, kMaxBytes = 2000, kHead = 1500, kTail = 400;
+  // Every quote that can close, found once (a scan per opening quote would be quadratic).
+  std::vector<std::size_t> closers;
+  for (std::size_t k = message.find('\''); k != std::string::npos; k = message.find('\'', k + 1)) {
+    if (k + 1 == message.size() || !IsWordByte(message[k + 1])) closers.push_back(k);
+  }
+  std::size_t next_closer = 0;
+  std::string line;
+  line.reserve(std::min(message.size(), kMaxBytes + 100));
+  for (std::size_t i = 0; i < message.size();) {
+    const bool opens = message[i] == '\'' && (i == 0 || !IsWordByte(message[i - 1]));
+    while (next_closer < closers.size() && closers[next_closer] <= i) ++next_closer;
+    const std::size_t close = opens && next_closer < closers.size() ? closers[next_closer] : std::string::npos;
+    // A path is where the error is: kept whole up to PATH_MAX.
+    const std::string_view inside = close == std::string::npos ? std::string_view() : std::string_view(message).substr(i + 1, close - i - 1);
+    const bool path_like = inside.size() <= 4096 && inside.find('/') != std::string_view::npos &&
+                           inside.find_first_of(" \t\n") == std::string_view::npos;
+    if (close == std::string::npos || inside.size() <= kMaxQuoted || path_like) {
+      line += message[i++];
+      continue;
+    }
+    const std::size_t kept = CutPoint(inside, kMaxQuoted);
+    line += '\'';
+    line.append(inside.substr(0, kept));
+    line += "…' (" + std::to_string(inside.size() - kept) + " more bytes)";
+    i = close + 1;
+  }
   for (char& ch : line) {
     if (ch == '\n' || ch == '\r') ch = ' ';
   }
-  if (message.size() > kMaxCharacters) {
-    // Do not cut a UTF-8 sequence in two.
-    while (!line.empty() && (static_cast<unsigned char>(line.back()) & 0xC0) == 0x80) line.pop_back();
-    if (!line.empty() && (static_cast<unsigned char>(line.back()) & 0x80) != 0) line.pop_back();
-    line += " … (" + std::to_string(message.size() - line.size()) + " more characters left out)";
+  if (line.size() > kMaxBytes) {
+    const std::size_t head = CutPoint(line, kHead);
+    std::size_t tail = line.size() - kTail;
+    while (tail < line.size() && (static_cast<unsigned char>(line[tail]) & 0xC0) == 0x80) ++tail;
+    line = line.substr(0, head) + " … (" + std::to_string(tail - head) + " more bytes) … " + line.substr(tail);
   }
   return line;
 }
@@ -102,13 +149,25 @@ int RunVodoe(const std::vector<std::string>& args, std::ostream& out, std::ostre
       return 1;
     } catch (const nlohmann::json::exception& e) {
       // nlohmann's messages start "[json.exception.type_error.316] …": keep the sentence only.
+      // The readers refuse non-UTF-8 text where they read it (file, line, column); what still
+      // reaches the JSON writer came from somewhere unchecked, e.g. a path on the command line.
       std::string what = e.what();
       const std::size_t close = what.find("] ");
       if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
-      err << "vodoe " << c.name << ": error: the JSON text cannot be read or written: " << OneLine(what) << "\n";
+      if (e.id == 316) {
+        err << "vodoe " << c.name << ": error: a text of the output is not UTF-8 and JSON cannot hold it (" << OneLine(what)
+            << "); it comes from an argument or a file name: give them as UTF-8\n";
+      } else {
+        err << "vodoe " << c.name << ": error: the JSON text cannot be read or written: " << OneLine(what) << "\n";
+      }
       return 1;
     } catch (const std::exception& e) {
       err << "vodoe " << c.name << ": error: " << OneLine(e.what()) << "\n";
+      return 1;
+    } catch (...) {
+      // Not a std::exception (a library's own type): still one line and exit 1, not std::terminate.
+      err << "vodoe " << c.name << ": error: an internal failure of a kind vodoe does not know (not a std::exception); "
+          << "please report it with the command line\n";
       return 1;
     }
   }

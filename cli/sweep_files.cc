@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "doe/campaign_runner.h"
+#include "doe/unreadable_file.h"
 #include "results/campaign_store.h"
 #include "results/report.h"
 #include "results/sweep_report.h"
@@ -23,6 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string ReadText(const std::string& path) {
+  if (const std::string why = doe::WhyUnreadable(path); !why.empty()) {
+    throw std::runtime_error("Cannot open '" + path + "' for reading: " + why + ".");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("Cannot read '" + path + "'.");
   std::ostringstream s;
@@ -111,7 +115,9 @@ int RunSweepMerge(const std::string& dir, const std::string& out_dir, bool no_re
   const std::regex shard_name(R"(results\.shard-([0-9]+)-of-([0-9]+)\.h5)");
   std::vector<doe::CampaignResults> merged;
   std::size_t shard_files = 0, flights = 0;
-  for (const doe::SweepVariant& v : sweep.variants) {
+  std::vector<std::int64_t> offsets;  // of the campaigns the shards ran, known from the first file
+  for (std::size_t vi = 0; vi < sweep.variants.size(); ++vi) {
+    const doe::SweepVariant& v = sweep.variants[vi];
     const fs::path vdir = fs::path(dir) / v.name;
     std::vector<std::string> paths;
     std::error_code ec;
@@ -128,7 +134,10 @@ int RunSweepMerge(const std::string& dir, const std::string& out_dir, bool no_re
     }
     std::vector<doe::CampaignResults> shards;
     for (const std::string& p : paths) shards.push_back(results::ReadCampaignHdf5(p));
-    doe::CampaignResults m = results::MergeCampaignShards(shards, paths);
+    // A missing flight is named by the sweep shard that flies it (doe/sweep.h), which is not the
+    // variant's own campaign shard index.
+    if (offsets.empty()) offsets = doe::VariantFlightOffsets(sweep, shards.front().campaigns);
+    doe::CampaignResults m = results::MergeCampaignShards(shards, paths, offsets[vi]);
     if (m.scenario_text != v.scenario.text) {
       throw std::runtime_error("The shards in '" + vdir.string() + "' were not run from the variant " + v.name +
                                " of the sweep in '" + SweepManifestPath(dir) + "'.");

@@ -147,6 +147,13 @@ void CheckRunCount(const std::vector<Factor>& factors, const DesignSpec& spec) {
   std::ostringstream count;
   count << std::setprecision(3) << runs;
   const std::string limit = std::to_string(static_cast<long long>(kMaxDesignRuns));
+  if (cells <= kMaxDesignRuns && per_replicate > kMaxDesignRuns) {
+    // The factorial itself fits: the centre points make it too large.
+    std::ostringstream centre;
+    centre << std::setprecision(3) << per_replicate - cells;
+    throw std::invalid_argument("design.center_points: " + std::to_string(spec.center_points) + " centre points per block make " +
+                                centre.str() + " centre runs per replicate; a run sheet holds at most " + limit + " runs");
+  }
   if (per_replicate > kMaxDesignRuns) {
     throw std::invalid_argument("design.type: the factors' level combinations make " + count.str() +
                                 " runs per replicate; a run sheet holds at most " + limit +

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "doe/scenario.h"
+#include "doe/unreadable_file.h"
 #include "doe/yaml_reader.h"
 
 namespace vodoe::doe {
@@ -390,6 +391,9 @@ Manifest LoadManifestFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ScenarioError("'" + path + "' is a directory, not a manifest file; give the YAML file in it");
+  }
+  if (const std::string why = WhyUnreadable(path); !why.empty()) {
+    throw ScenarioError("cannot open manifest file '" + path + "' for reading: " + why);
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("cannot open manifest file '" + path + "' for reading");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <thread>
 
@@ -13,17 +14,33 @@
 namespace vodoe::doe {
 namespace {
 
-std::string Megabytes(double bytes) {
-  std::ostringstream s;
-  if (bytes >= 1e9) {
-    s.precision(3);
-    s << bytes / 1e9 << " GB";
-  } else if (bytes >= 1e7) {
-    s << static_cast<long long>(std::ceil(bytes / 1e6)) << " MB";
-  } else {
-    s << std::ceil(bytes / 1e5) / 10 << " MB";
+// An estimate in the unit that suits it, rounded up to three significant digits (kB, MB, GB:
+// 1e3, 1e6, 1e9 bytes, as the limits' MB): 82 kB is not printed as the "0.1 MB" it once rounded
+// to, which read as more than a 0.09 MB limit it was below.
+std::string Bytes(double bytes) {
+  struct Unit {
+    double size;
+    const char* name;
+  };
+  static constexpr Unit kUnits[] = {{1e9, "GB"}, {1e6, "MB"}, {1e3, "kB"}, {1.0, "bytes"}};
+  Unit unit = kUnits[3];
+  for (const Unit& u : kUnits) {
+    if (bytes >= u.size) {
+      unit = u;
+      break;
+    }
   }
-  return s.str();
+  const double value = bytes / unit.size;
+  const int decimals = value >= 100 ? 0 : value >= 10 ? 1 : 2;
+  const double step = std::pow(10.0, -decimals);
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << std::ceil(value / step - 1e-9) * step;
+  std::string text = s.str();
+  if (text.find('.') != std::string::npos) {
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+  }
+  return text + " " + unit.name;
 }
 
 // A limit as the user gave it, in MB: "0.01 MB" must not print as the "0.1 MB" an estimate
@@ -89,8 +106,8 @@ void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits
   const double memory_mb = memory_default ? DefaultMemoryLimitMb() : limits.max_memory_mb;
   if (memory_mb > 0.0 && needs.memory_bytes > memory_mb * 1e6) {
     throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
-                             Megabytes(needs.memory_bytes) + " of memory, beyond the limit of " +
-                             (memory_default ? Megabytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) +
+                             Bytes(needs.memory_bytes) + " of memory, beyond the limit of " +
+                             (memory_default ? Bytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) +
                              (memory_default ? " (80 % of this machine's memory)" : "") +
                              "; run fewer campaigns, split the run with --shard I/N, or raise limits.max_memory_mb "
                              "(or --max-memory MB).");
@@ -99,8 +116,8 @@ void CheckCampaignNeeds(const CampaignNeeds& needs, const ResourceLimits& limits
   const double disk_bytes = disk_default ? FreeBytes(out_dir) : limits.max_disk_mb * 1e6;
   if (disk_bytes >= 0.0 && needs.disk_bytes > disk_bytes) {
     throw ResourceLimitError("The run of " + flights.str() + " flights (" + per + ") needs an estimated " +
-                             Megabytes(needs.disk_bytes) + " of disk in '" + out_dir + "', beyond " +
-                             (disk_default ? "the " + Megabytes(disk_bytes) + " free there"
+                             Bytes(needs.disk_bytes) + " of disk in '" + out_dir + "', beyond " +
+                             (disk_default ? "the " + Bytes(disk_bytes) + " free there"
                                            : "the limit of " + LimitMegabytes(limits.max_disk_mb)) +
                              "; free space, choose another --out, or " +
                              (disk_default ? "set" : "raise") + " limits.max_disk_mb (or --max-disk MB).");
@@ -121,8 +138,8 @@ void CheckStudyFlights(double flights, const ResourceLimits& limits, const std::
   const double needed = kMemoryBaseBytes + flights * kMemoryPerFlightBytes;
   if (memory_mb > 0.0 && needed > memory_mb * 1e6) {
     throw ResourceLimitError("The study of " + count.str() + " flights (" + what + ") keeps every flight's results: an " +
-                             "estimated " + Megabytes(needed) + " of memory, beyond the limit of " +
-                             (memory_default ? Megabytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) + (memory_default ? " (80 % of this machine's memory)" : "") +
+                             "estimated " + Bytes(needed) + " of memory, beyond the limit of " +
+                             (memory_default ? Bytes(memory_mb * 1e6) : LimitMegabytes(memory_mb)) + (memory_default ? " (80 % of this machine's memory)" : "") +
                              "; give fewer campaigns, or raise limits.max_memory_mb.");
   }
 }

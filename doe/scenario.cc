@@ -1,5 +1,6 @@
 #include "doe/scenario.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "doe/design.h"
 #include "doe/level_word.h"
 #include "doe/resource_limits.h"
+#include "doe/unreadable_file.h"
 #include "doe/yaml_reader.h"
 #include "embedded_scenarios.h"
 
@@ -159,6 +161,43 @@ std::vector<Factor> ParseFactorList(const YamlReader& parent, int min_levels) {
   return factors;
 }
 
+namespace {
+
+// A flight input that no factor sets flies its fixed value (flight.factors.fixed_height,
+// fixed_tav, fixed_yaw_following). When the file itself maps the input to a factor by name
+// (thesis.yaml's `factors: {tav: tav, …}`) and that factor is not there — removed from a copy of
+// the thesis scenario, or misspelt — the fixed value would apply silently where the user asked
+// for a factor; that contradiction is refused, naming the key and the way out.
+void CheckNamedFlightFactors(const YamlReader& root, const Scenario& s) {
+  if (!root.Has("flight") || !root.Child("flight").Has("factors")) return;
+  const YamlReader m = root.Child("flight").Child("factors");
+  const FlightFactorNames& n = s.simulation.factors;
+  std::ostringstream tav, height;
+  tav << n.fixed_tav;
+  height << n.fixed_height;
+  const struct {
+    const char* key;
+    const std::string& name;
+    std::string fixed;
+  } inputs[] = {{"height", n.height, "fixed_height (now " + height.str() + " m)"},
+                {"tav", n.tav, "fixed_tav (now " + tav.str() + " rad/s)"},
+                {"yaw_following", n.yaw_following,
+                 std::string("fixed_yaw_following (now ") + (n.fixed_yaw_following ? "true" : "false") + ")"}};
+  std::string known;
+  for (const Factor& f : s.factors) known += (known.empty() ? "" : ", ") + f.name;
+  for (const auto& input : inputs) {
+    if (!m.Has(input.key)) continue;
+    const bool found = std::any_of(s.factors.begin(), s.factors.end(), [&](const Factor& f) { return f.name == input.name; });
+    if (!found) {
+      m.Fail(input.key, "the flight's " + std::string(input.key) + " is set by the factor '" + input.name +
+                            "', which is not among the factors (" + known + "); add the factor, or remove this key to fly "
+                            "every flight at flight.factors." + input.fixed);
+    }
+  }
+}
+
+}  // namespace
+
 Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   const YAML::Node root_node = ParseYaml(text, source);
   if (!root_node.IsMap()) {
@@ -197,6 +236,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
     }
   }
   ParseSimulationSections(root, s.simulation);
+  CheckNamedFlightFactors(root, s);
   if (root.Has("analysis")) s.analysis = ParseAnalysisSpec(root.Child("analysis"));
   if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));
   // Read here for its checks (file and line); doe/campaign_checks.h ScenarioLimits gives it.
@@ -210,6 +250,9 @@ Scenario LoadScenarioFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ScenarioError("'" + path + "' is a directory, not a scenario file; give the YAML file in it");
+  }
+  if (const std::string why = WhyUnreadable(path); !why.empty()) {
+    throw ScenarioError("cannot open scenario file '" + path + "' for reading: " + why);
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("cannot open scenario file '" + path + "' for reading");

@@ -8,6 +8,8 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
+#include "doe/utf8_text.h"
+
 namespace vodoe::doe {
 
 template <> const char* YamlTypeName<double>() { return "a number"; }
@@ -101,49 +103,23 @@ std::string Location(const std::string& source, const YAML::Mark& mark) {
   return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
-// The first byte sequence of `text` that is not UTF-8 (RFC 3629: no overlong forms, no
-// surrogates, nothing above U+10FFFF), as "file:line:column: …" with the column counted in
-// characters; empty when the whole text is UTF-8.
+// The first byte of `text` that is not UTF-8 (doe/utf8_text.h), as "file:line:column: …" with
+// the column counted in characters; empty when the whole text is UTF-8.
 std::string FirstNonUtf8(const std::string& text, const std::string& source) {
-  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-  const std::size_t n = text.size();
+  const std::size_t bad = FirstNonUtf8Byte(text);
+  if (bad == std::string_view::npos) return {};
   std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i < n;) {
-    const unsigned char c = s[i];
-    std::size_t length = 0;
-    std::uint32_t low = 0;  // smallest code point of that length (to refuse overlong forms)
-    std::uint32_t code = 0;
-    if (c < 0x80) {
-      length = 1;
-      code = c;
-    } else if ((c & 0xE0) == 0xC0) {
-      length = 2, low = 0x80, code = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      length = 3, low = 0x800, code = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      length = 4, low = 0x10000, code = c & 0x07;
-    }
-    bool ok = length > 0 && i + length <= n;
-    for (std::size_t k = 1; ok && k < length; ++k) {
-      ok = (s[i + k] & 0xC0) == 0x80;
-      code = (code << 6) | (s[i + k] & 0x3F);
-    }
-    ok = ok && code >= low && code <= 0x10FFFF && !(code >= 0xD800 && code <= 0xDFFF);
-    if (!ok) {
-      char byte[8];
-      std::snprintf(byte, sizeof byte, "0x%02X", c);
-      return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the byte " + byte +
-             " is not UTF-8 text; save the file as UTF-8";
-    }
+  for (std::size_t i = 0; i < bad; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
     if (c == '\n') {
       ++line;
       column = 1;
-    } else {
+    } else if ((c & 0xC0) != 0x80) {  // a continuation byte is not a character of its own
       ++column;
     }
-    i += length;
   }
-  return {};
+  return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the byte " + ByteName(text[bad]) +
+         " is not UTF-8 text; save the file as UTF-8";
 }
 
 // Walks the parse events of one document and throws on the second occurrence of a key in a

@@ -22,6 +22,7 @@
 
 #include "doe/flight_analysis.h"
 #include "doe/fractional_factorial.h"
+#include "doe/unreadable_file.h"
 #include "results/atomic_file.h"
 #include "results/dataset_units.h"
 #include "results/hdf5_checksum.h"
@@ -1942,9 +1943,9 @@ void WriteCampaignHdf5(const std::string& path, const doe::CampaignResults& resu
 
 doe::CampaignResults ReadCampaignHdf5(const std::string& path) {
   const QuietHdf5 quiet;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw CampaignFileError("The campaign file '" + path + "' does not exist (or is not a file).");
+  // The cause open(2) gives first: a file this process may not read is not "not an HDF5 file".
+  if (const std::string why = doe::WhyUnreadable(path); !why.empty()) {
+    throw CampaignFileError("The campaign file '" + path + "' cannot be opened for reading: " + why + ".");
   }
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     throw CampaignFileError("The file '" + path + "' is not an HDF5 file; give a results file written by `vodoe run`.");
@@ -2004,7 +2005,7 @@ doe::CampaignResults ReadCampaignHdf5(const std::string& path) {
 }
 
 doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>& shards,
-                                         const std::vector<std::string>& names) {
+                                         const std::vector<std::string>& names, std::int64_t sweep_flight_offset) {
   if (shards.empty()) throw CampaignFileError("No shard files to merge; give the .h5 files of every shard.");
   auto name = [&](std::size_t i) {
     return i < names.size() ? "'" + names[i] + "'" : "shard " + std::to_string(i + 1);
@@ -2073,9 +2074,9 @@ doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>
       expected.emplace(c, run);
       if (holder.count({c, run})) continue;
       if (++missing_count <= 10) {
-        const std::size_t index = c * runs + k;
-        missing.push_back(FlightName(c, run) + " of shard " + std::to_string(index % first.shard_count + 1) + "/" +
-                          std::to_string(first.shard_count));
+        const std::int64_t index = static_cast<std::int64_t>(c * runs + k) + std::max<std::int64_t>(0, sweep_flight_offset);
+        missing.push_back(FlightName(c, run) + " of " + (sweep_flight_offset >= 0 ? "sweep shard " : "shard ") +
+                          std::to_string(index % first.shard_count + 1) + "/" + std::to_string(first.shard_count));
       }
     }
   }
@@ -2092,7 +2093,8 @@ doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>
     if (missing_count > missing.size()) list += ", …";
     throw CampaignFileError(std::to_string(missing_count) + " of " + std::to_string(expected.size()) +
                             " flights are missing: " + list +
-                            "; give every shard's file, and finish unfinished shards with `vodoe run --resume`.");
+                            "; give every shard's file, and finish unfinished shards with " +
+                            (sweep_flight_offset >= 0 ? "`vodoe sweep --shard I/N --resume`." : "`vodoe run --resume`."));
   }
   std::sort(merged.flights.begin(), merged.flights.end(), [](const doe::FlightResult& a, const doe::FlightResult& b) {
     return std::make_pair(a.campaign, a.run) < std::make_pair(b.campaign, b.run);

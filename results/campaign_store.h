@@ -203,8 +203,12 @@ doe::CampaignResults ReadCampaignHdf5(const std::string& path);
 // shard 0 of 1 and no ANOVA, transformed or not (the caller recomputes it, doe::AnalyzeCampaigns). Throws
 // CampaignFileError naming the shard that differs, a flight held twice, or the flights that are
 // missing (and the shard index that should hold them). `names` (optional, one per shard, e.g.
-// the file paths) name the shards in messages; otherwise "shard 1", "shard 2", ….
+// the file paths) name the shards in messages; otherwise "shard 1", "shard 2", …. A sweep
+// variant's shards pass `sweep_flight_offset`, the global number of the variant's first flight
+// (doe::VariantFlightOffsets): a missing flight g is then named by the sweep shard that flies it,
+// (offset + g) mod N + 1 (doe/sweep.h), not by the variant's own campaign shard index.
 doe::CampaignResults MergeCampaignShards(const std::vector<doe::CampaignResults>& shards,
-                                         const std::vector<std::string>& names = {});
+                                         const std::vector<std::string>& names = {},
+                                         std::int64_t sweep_flight_offset = -1);
 
 }  // namespace vodoe::results

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "doe/delimited_text.h"
+#include "doe/utf8_text.h"
 #include "estimation/huge_pages.h"
 
 namespace vodoe::results {
@@ -21,9 +22,13 @@ std::string Trim(const std::string& s) {
 
 std::string Where(const std::string& source, std::size_t line) { return source + ":" + std::to_string(line); }
 
+// The header's names for a message; past 20 the rest are counted, not listed (a header of
+// 300 000 columns would make a 2 MB error line).
 std::string KnownColumns(const std::vector<std::string>& header) {
+  constexpr std::size_t kListed = 20;
   std::string known;
-  for (const auto& h : header) known += (known.empty() ? "" : ", ") + h;
+  for (std::size_t i = 0; i < header.size() && i < kListed; ++i) known += (i ? ", " : "") + header[i];
+  if (header.size() > kListed) known += " and " + std::to_string(header.size() - kListed) + " more";
   return known;
 }
 
@@ -36,6 +41,18 @@ std::string KnownColumns(const std::vector<std::string>& header) {
                              "rescale the column (other units)");
   }
   throw std::runtime_error(where + " holds '" + std::string(field) + "', which is not a number");
+}
+
+// A header name or text cell must be UTF-8: it is written to JSON (--format json) and HDF5
+// strings later, where a stray Latin-1 byte fails with no place named.
+// `what` names the field ("column 'light'", "header column 3"), composed only on failure.
+template <typename What>
+void RequireUtf8(const std::string& source, const doe::TextLine& line, std::string_view field, What what) {
+  const std::size_t bad = doe::FirstNonUtf8Byte(field);
+  if (bad == std::string_view::npos) return;
+  const std::size_t column = line.column + static_cast<std::size_t>(field.data() - line.text.data()) + bad;
+  throw std::runtime_error(Where(source, line.number) + ":" + std::to_string(column) + ": " + what() + ": the byte " +
+                           doe::ByteName(field[bad]) + " is not UTF-8 text; save the file as UTF-8");
 }
 
 // The header of a table: the first line, split, every field named.
@@ -57,6 +74,7 @@ HeaderLine ReadHeader(doe::DelimitedReader& in, std::vector<std::string_view>& f
       throw std::runtime_error(Where(in.SourceName(), line.number) + ": header column " + std::to_string(i + 1) +
                                " has no name");
     }
+    RequireUtf8(in.SourceName(), line, fields[i], [&] { return "header column " + std::to_string(i + 1); });
     h.names.emplace_back(fields[i]);
   }
   return h;
@@ -140,6 +158,7 @@ class CsvTable::Builder {
           c.numbers.push_back(v);
         }
         if (c.text) {
+          RequireUtf8(t.source_name_, line, field, [&] { return "column '" + h.names[i] + "'"; });
           // RFC 4180: a quote inside a quoted field is written twice ("n,o""x" is n,o"x), as
           // WriteTableCsv writes it.
           if (field.find("\"\"") == std::string_view::npos) {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "doe/unreadable_file.h"
 #include "results/journal_line.h"
 
 namespace vodoe::results {
@@ -483,6 +484,9 @@ FlightJournal FlightJournal::Open(const std::string& path, const JournalHeader& 
     // Read line by line (a journal of a long run is hundreds of MB; nothing but the flight being
     // parsed is held). Complete lines end in '\n'; what follows the last one was being written
     // when the process died.
+    if (const std::string why = doe::WhyUnreadable(path); !why.empty()) {
+      throw JournalError("Cannot open the journal '" + path + "' for reading: " + why + ".");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) throw JournalError("Cannot open the journal '" + path + "' for reading.");
     std::string line;
