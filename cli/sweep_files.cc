@@ -143,18 +143,24 @@ int RunSweepMerge(const std::string& dir, const std::string& out_dir, bool no_re
                                " of the sweep in '" + SweepManifestPath(dir) + "'.");
     }
     m.anova = doe::AnalyzeCampaigns(v.scenario, v.design, m.flights);
-    const fs::path target = fs::path(out_dir) / v.name;
-    fs::create_directories(target, ec);
-    if (ec) throw std::runtime_error("Cannot create the output directory '" + target.string() + "' (" + ec.message() + ").");
-    results::WriteCampaignHdf5((target / "results.h5").string(), m);
-    if (!no_report) {
-      results::ReportOptions report;
-      report.alpha = v.scenario.analysis.anova.alpha;
-      results::WriteReport(m, target.string(), report);
-    }
     shard_files += paths.size();
     flights += m.flights.size();
     merged.push_back(std::move(m));
+  }
+  // Written once every variant has merged: a variant whose shards are missing must not leave the
+  // earlier variants' files in --out as if the merge had half succeeded.
+  for (std::size_t vi = 0; vi < sweep.variants.size(); ++vi) {
+    const doe::SweepVariant& v = sweep.variants[vi];
+    const fs::path target = fs::path(out_dir) / v.name;
+    std::error_code ec;
+    fs::create_directories(target, ec);
+    if (ec) throw std::runtime_error("Cannot create the output directory '" + target.string() + "' (" + ec.message() + ").");
+    results::WriteCampaignHdf5((target / "results.h5").string(), merged[vi]);
+    if (!no_report) {
+      results::ReportOptions report;
+      report.alpha = v.scenario.analysis.anova.alpha;
+      results::WriteReport(merged[vi], target.string(), report);
+    }
   }
   WriteSweepManifest(out_dir, scenario);
   const SweepOutputs o = WriteSweepOutputs(sweep, merged, out_dir, !no_report);

@@ -804,6 +804,94 @@ TEST_F(BadInput, AResultsFileWrittenBeforeTheChecksumsStillReads) {
   EXPECT_TRUE(fs::exists(Path("rep/report.html")));
 }
 
+// ---- issue 25 (round three): open errors, text that is not UTF-8, long values, misplaced blame -------
+
+TEST_F(BadInput, InputsThatCannotBeOpenedNameTheCause) {
+  fs::create_directories(Path("folder"));
+  ExpectOneLine(Vodoe("report " + Quoted("none.h5")), 1, {"The campaign file '" + Path("none.h5") + "' cannot be opened for reading: it does not exist"});
+  ExpectOneLine(Vodoe("export " + Quoted("folder") + " --table runs"), 1, {"cannot be opened for reading: it is a directory"});
+  ExpectOneLine(Vodoe("design " + Quoted("none.yaml")), 1, {"cannot open scenario file '" + Path("none.yaml") + "' for reading: it does not exist"});
+  ExpectOneLine(Vodoe("analyze " + Quoted("folder/none.yaml") + " --out " + Quoted("out")), 1,
+                {"cannot open manifest file '" + Path("folder/none.yaml") + "' for reading: it does not exist"});
+  ExpectOneLine(Vodoe("merge " + Quoted("none.h5") + " " + Quoted("folder") + " --out " + Quoted("m.h5")), 1, {"it does not exist"});
+  // Permission denied, not "not an HDF5 file": as root every file is readable, so the commands run
+  // as the user nobody when this process is root (skipped where nobody cannot reach the binary).
+  SmallRun("run");
+  const std::string locked = Path("run/results.h5");
+  WriteFile(Path("s.yaml"), testing::kSmallCampaignYaml);
+  WriteFile(Path("t.csv"), "y,a\n1,1\n2,2\n");
+  for (const std::string& f : {locked, Path("s.yaml"), Path("t.csv")}) fs::permissions(f, fs::perms::none);
+  const std::string as_nobody = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  const std::string prefix = as_nobody + "'" + testing::VodoeBinary() + "' ";
+  auto run = [&](const std::string& args) {
+    const std::string cmd = prefix + args + " >'" + Path("o.txt") + "' 2>'" + Path("e.txt") + "'";
+    const int raw = std::system(cmd.c_str());
+    CliResult r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.err = ReadWholeFile(Path("e.txt"));
+    return r;
+  };
+  if (run("--version").status != 0) GTEST_SKIP() << "the user nobody cannot run " << testing::VodoeBinary();
+  ExpectOneLine(run("report " + Quoted("run/results.h5") + " --out " + Quoted("rep")), 1,
+                {"The campaign file '" + locked + "' cannot be opened for reading: permission denied"});
+  ExpectOneLine(run("export " + Quoted("run/results.h5") + " --table runs"), 1, {"permission denied"});
+  ExpectOneLine(run("design " + Quoted("s.yaml")), 1, {"cannot open scenario file '" + Path("s.yaml") + "' for reading: permission denied"});
+  ExpectOneLine(run("anova --csv " + Quoted("t.csv") + " --response y --factors a"), 1, {"(Permission denied)"});
+  for (const std::string& f : {locked, Path("s.yaml"), Path("t.csv")}) fs::permissions(f, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST_F(BadInput, TextThatIsNotUtf8InACsvIsNamedWhereItIsRead) {
+  // Before: "[json.exception.type_error.316] incomplete UTF-8 string; last byte: 0xE9" from the
+  // JSON writer, with no file, line or column.
+  WriteFile(Path("u.csv"), "y,a,b\n1.0,x\xe9,p\n2.0,y,p\n1.5,x\xe9,q\n2.7,y,q\n1.1,x\xe9,p\n2.1,y,p\n");
+  ExpectOneLine(Vodoe("anova --csv " + Quoted("u.csv") + " --response y --factors a,b --format json"), 1,
+                {Path("u.csv") + ":2:6: column 'a': the byte 0xE9 is not UTF-8 text; save the file as UTF-8"});
+  WriteFile(Path("h.csv"), "y,x\xe9\n1.0,1\n2.1,2\n2.9,3\n4.2,4\n");
+  ExpectOneLine(Vodoe("regress --csv " + Quoted("h.csv") + " --response y --terms y --format json"), 1,
+                {Path("h.csv") + ":1:4: header column 2: the byte 0xE9 is not UTF-8 text"});
+}
+
+TEST_F(BadInput, AHugeQuotedValueIsCutInTheLineAndTheRuleKept) {
+  WriteFile(Path("s.yaml"), "seed: " + std::string(3000000, '1') + "\nfactors:\n  - {name: a, levels: [1, 2]}\n");
+  const CliResult r = Vodoe("design " + Quoted("s.yaml"));
+  ExpectOneLine(r, 1, {":1:7: seed: expected a non-negative whole number, found '111", "…' (2999800 more bytes)"});
+  EXPECT_LT(r.err.size(), 600u);
+  // A header of 300 000 columns lists 20 and counts the rest.
+  std::string header = "y";
+  for (int i = 0; i < 300000; ++i) header += ",c" + std::to_string(i);
+  WriteFile(Path("wide.csv"), header + "\n");
+  const CliResult w = Vodoe("anova --csv " + Quoted("wide.csv") + " --response y --factors zz");
+  ExpectOneLine(w, 1, {"no column named 'zz' (columns: y, c0, c1,", "c18 and 299981 more)"});
+  EXPECT_LT(w.err.size(), 600u);
+}
+
+TEST_F(BadInput, CentrePointsBeyondTheRunSheetAreBlamedOnCenterPoints) {
+  WriteFile(Path("s.yaml"), "factors:\n  - {name: a, levels: [1, 2]}\n  - {name: b, levels: [1, 2]}\ndesign:\n  center_points: 1000000000\n");
+  ExpectOneLine(Vodoe("design " + Quoted("s.yaml")), 1,
+                {":5:18: design.center_points: 1000000000 centre points per block make 1e+09 centre runs per replicate"});
+}
+
+TEST_F(BadInput, AFlightInputMappedToAFactorThatIsNotThereIsRefused) {
+  // thesis.yaml maps tav to the factor tav by name; a copy without that factor would fly TAV 0.2
+  // silently.
+  std::string yaml = ReadWholeFile(std::string(testing::SourceDir()) + "/scenarios/thesis.yaml");
+  const std::size_t at = yaml.find("  - {name: tav,");
+  ASSERT_NE(at, std::string::npos);
+  yaml.erase(at, yaml.find('\n', at) + 1 - at);
+  WriteFile(Path("t.yaml"), yaml);
+  ExpectOneLine(Vodoe("run " + Quoted("t.yaml") + " --out " + Quoted("out")), 1,
+                {"flight.factors.tav: the flight's tav is set by the factor 'tav', which is not among the factors",
+                 "remove this key to fly every flight at flight.factors.fixed_tav (now 0.2 rad/s)"});
+  EXPECT_FALSE(fs::exists(Path("out")));
+}
+
+TEST_F(BadInput, ASmallDiskEstimateIsPrintedInKilobytes) {
+  WriteFile(Path("s.yaml"), testing::kSmallCampaignYaml);
+  const CliResult r = Vodoe("run " + Quoted("s.yaml") + " --out " + Quoted("out") + " --no-report --max-disk 0.01");
+  ExpectOneLine(r, 1, {" kB of disk in '" + Path("out") + "', beyond the limit of 0.01 MB"});
+  EXPECT_EQ(r.err.find("0.1 MB"), std::string::npos) << r.err;
+}
+
 // ---- a full disk --------------------------------------------------------------------------------
 
 // A 2 MB tmpfs at DIR/disk for the test's lifetime; empty when it cannot be mounted (not root,

@@ -203,6 +203,13 @@ TEST_F(SweepCli, ShardsMergedEqualTheOneProcessSweepBitForBit) {
   const auto missing = RunVodoe("merge '" + dir_ + "/shards' --out '" + dir_ + "/merged' --no-report", dir_);
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.err.find("flights are missing"), std::string::npos) << missing.err;
+  // Named by the sweep shard that flies them (3/3), not by the variant's own campaign shard index
+  // (flight g of a variant starting at global flight o is in sweep shard (o + g) mod 3 + 1).
+  EXPECT_NE(missing.err.find("of sweep shard 3/3"), std::string::npos) << missing.err;
+  EXPECT_EQ(missing.err.find("of sweep shard 1/3"), std::string::npos) << missing.err;
+  EXPECT_EQ(missing.err.find("of sweep shard 2/3"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("`vodoe sweep --shard I/N --resume`"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/merged")) << "a failed merge wrote the variants before the missing one";
   fs::rename(dir_ + "/shard3.h5", dir_ + "/shards/laps-2_replicates-2/results.shard-3-of-3.h5");
   const auto merge = RunVodoe("merge '" + dir_ + "/shards' --out '" + dir_ + "/merged' --no-report", dir_);
   ASSERT_EQ(merge.status, 0) << merge.err;
