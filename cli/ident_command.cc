@@ -153,7 +153,13 @@ int RunIdentCommand(const std::vector<std::string>& args, std::ostream& out) {
     throw UsageError("--shift '" + shift + "' is not one of: ls, tls");
   }
   const int grid = vm["grid"].as<int>();
-  if (grid < 2) throw UsageError("--grid must be at least 2");
+  // σ_G max is the largest singular value over the grid: past 10^6 points the maximum no longer
+  // moves (the response is smooth between them), while the evaluation at 10^9 points ran out of
+  // memory (issue 25) and at 10^8 took minutes.
+  constexpr int kMaxGrid = 1000000;
+  if (grid < 2 || grid > kMaxGrid) {
+    throw UsageError("--grid must be from 2 to " + std::to_string(kMaxGrid) + " frequency points, not " + std::to_string(grid));
+  }
 
   const std::vector<std::string> input_names = results::SplitList(vm["inputs"].as<std::string>());
   const std::vector<std::string> output_names = results::SplitList(vm["outputs"].as<std::string>());

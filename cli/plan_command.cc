@@ -174,6 +174,15 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   {
     const doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
     doe::CheckFlightWork(scenario, doe::BuildScenarioDesign(scenario), limits);
+    // Each candidate flies its own flight: settings (flight.trajectory.laps: 1e9 in a candidate
+    // hung the plan for hours), bounded as the base is.
+    for (const doe::PlanCandidateSpec& c : spec.candidates) {
+      try {
+        doe::CheckFlightWork(c.scenario, c.design, doe::ScenarioLimits(c.scenario));
+      } catch (const std::exception& e) {
+        throw std::runtime_error("plan candidate " + c.name + ": " + e.what());
+      }
+    }
     double bound = 0.0;  // flights shared between candidates counted once each
     for (const doe::PlanCandidateSpec& c : spec.candidates) {
       bound += static_cast<double>(spec.campaigns) * static_cast<double>(c.design.runs.size());

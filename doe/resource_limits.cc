@@ -30,11 +30,11 @@ std::string Bytes(double bytes) {
       break;
     }
   }
-  const double value = bytes / unit.size;
+  const double value = std::max(0.0, bytes) / unit.size;
   const int decimals = value >= 100 ? 0 : value >= 10 ? 1 : 2;
   const double step = std::pow(10.0, -decimals);
   std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << std::ceil(value / step - 1e-9) * step;
+  s << std::fixed << std::setprecision(decimals) << std::max(0.0, std::ceil(value / step - 1e-9)) * step;
   std::string text = s.str();
   if (text.find('.') != std::string::npos) {
     while (text.back() == '0') text.pop_back();

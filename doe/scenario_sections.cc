@@ -3,6 +3,7 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <utility>
 #include <string>
 
 #include "doe/yaml_reader.h"
@@ -14,14 +15,28 @@ namespace {
 
 using sim::NoiseCoefficients;
 
+// A number of the flight or error-model sections is a physical quantity: .nan or .inf there
+// (a noise coefficient N: [.nan, …]) would fly — or hang — on a value that means nothing.
+void RequireFinite(const YamlReader& r, const std::string& key, double value) {
+  if (!std::isfinite(value)) {
+    std::ostringstream v;
+    v << value;
+    r.Fail(key, "expected a finite number, found " + v.str());
+  }
+}
+
 Eigen::Vector3d Vector3(const YamlReader& r, const std::string& key, const Eigen::Vector3d& fallback) {
   if (!r.Has(key)) return fallback;
   const std::vector<double> v = r.List<double>(key);
   if (v.size() != 3) r.Fail(key, "expected a list of 3 numbers (x, y, z), found " + std::to_string(v.size()));
+  for (const double x : v) RequireFinite(r, key, x);
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-void Read(const YamlReader& r, const std::string& key, double& value) { value = r.Get<double>(key, value); }
+void Read(const YamlReader& r, const std::string& key, double& value) {
+  value = r.Get<double>(key, value);
+  if (r.Has(key)) RequireFinite(r, key, value);
+}
 void Read(const YamlReader& r, const std::string& key, int& value) { value = r.Get<int>(key, value); }
 void Read(const YamlReader& r, const std::string& key, bool& value) { value = r.Get<bool>(key, value); }
 void Read(const YamlReader& r, const std::string& key, Eigen::Vector3d& value) { value = Vector3(r, key, value); }
@@ -181,6 +196,22 @@ void ParseFlight(const YamlReader& r, SimulationSections& s) {
     Read(d, "actuator_time_constant", f.disturbance.actuator_time_constant);
     Read(d, "gyro_noise", f.disturbance.gyro_noise);
     Check(d, [&] { f.disturbance.Validate(); });
+  }
+  // FlightOptions::Validate names the quantity, not its line: the flight-wide numbers it checks
+  // are checked alone first (defaults but that value), so that the error stands at their key.
+  if (r.Has("physics_rate") || r.Has("thrust_margin")) {
+    sim::FlightOptions rate, margin;
+    rate.physics_rate = f.physics_rate;
+    margin.thrust_margin = f.thrust_margin;
+    for (const auto& [key, alone] : {std::pair<const char*, const sim::FlightOptions*>{"physics_rate", &rate},
+                                     std::pair<const char*, const sim::FlightOptions*>{"thrust_margin", &margin}}) {
+      if (!r.Has(key)) continue;
+      try {
+        alone->Validate();
+      } catch (const std::invalid_argument& e) {
+        r.Fail(key, e.what());
+      }
+    }
   }
   Check(r, [&] { f.Validate(); });
   // Rates beyond any quadrotor simulation or sensor, which would only make every flight hang for

@@ -177,6 +177,11 @@ class CsvTable::Builder {
       ++rows;
       if (rows == kEstimateAfter) Reserve(t, EstimatedRows(in, data_begin, rows));
     }
+    // Every command reads a table to compute on its rows; a header alone would fail later with a
+    // message about levels or samples that does not name the file.
+    if (rows == 0) {
+      throw std::runtime_error(Where(t.source_name_, h.line) + ": the header is followed by no data row; the table is empty");
+    }
     t.rows_ = rows;
     return t;
   }

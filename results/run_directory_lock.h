@@ -9,9 +9,11 @@
 // The lock is flock(2) LOCK_EX | LOCK_NB on the file DIR/NAME.lock, which holds the PID and the
 // command of the holder for the refusal message of the next process. The kernel releases a
 // flock when its process ends in any way (kill -9 included), so a lock file left behind never
-// blocks: the next process takes the lock and writes its own PID. The file itself is left in
-// place on release — deleting it would let a process that opened the old file and one that
-// creates a new one both "hold" the lock. The descriptor is opened O_CLOEXEC so that a child
+// blocks: the next process takes the lock and writes its own PID. The holder removes the file on
+// release (a command that ends or refuses leaves no lock file behind); a process that opened the
+// old file and took its flock after that checks that the file it holds is still the one at the
+// path, and opens the path again when not — so that it and a process creating the new file never
+// both "hold" the lock. The descriptor is opened O_CLOEXEC so that a child
 // (gnuplot drawing the report) does not inherit the lock and keep it past the command.
 //
 // One lock per output stem, not per directory: the shards of a cluster run share one --out

@@ -68,3 +68,10 @@ add_test(NAME logged_report_in_chromium
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/logged_report_in_chromium.sh" "$<TARGET_FILE:vodoe>"
                  "${CMAKE_CURRENT_BINARY_DIR}/browser/logged")
 set_tests_properties(logged_report_in_chromium PROPERTIES TIMEOUT 600)
+# The hostile battery of issue 25 replayed (tests/cli/hostile_battery.py): ~400 bad inputs to every
+# command, each judged on its exit status, its one error line, crashes and sanitizer reports, and
+# the files left behind; fails on any wrong case or more than 10 unclear ones.
+add_test(NAME HostileBattery.Replay
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_battery.py" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/test-scratch/hostile_battery" --jobs 2)
+set_tests_properties(HostileBattery.Replay PROPERTIES TIMEOUT 900)

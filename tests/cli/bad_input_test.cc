@@ -369,8 +369,10 @@ TEST_F(BadInput, ARunIntoALockedDirectoryIsRefusedNamingTheHolder) {
     ExpectOneLine(Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("out") + " --resume"), 1,
                   {"There is no journal"});
   }
-  // The lock file is left behind, with a PID that has let go: it must not block.
-  ASSERT_TRUE(fs::exists(Path("out/results.lock")));
+  // The holder removed its lock file on release; one left behind by a holder that died (kill -9),
+  // with a PID that has let go, must not block.
+  EXPECT_FALSE(fs::exists(Path("out/results.lock")));
+  WriteFile(Path("out/results.lock"), "999999 vodoe run\n");
   const CliResult r = Vodoe("run " + Quoted("small.yaml") + " --out " + Quoted("out") + " --no-report");
   EXPECT_EQ(r.status, 0) << r.err;
   // A shard locks its own files: shards of one run share the directory.

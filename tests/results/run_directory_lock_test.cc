@@ -44,8 +44,11 @@ TEST(RunDirectoryLock, SecondHolderIsRefusedNamingTheFirst) {
                                             "/results.lock'; wait for it to end, or choose another output directory.");
     EXPECT_EQ(ErrorOf(dir, "results.shard-1-of-2"), "");  // another stem
   }
-  // Released with its owner; the file stays and does not block.
-  EXPECT_TRUE(std::filesystem::exists(dir + "/results.lock"));
+  // Released with its owner, which removes the file; a file left by a holder that died (kill -9)
+  // does not block.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/results.lock"));
+  EXPECT_EQ(ErrorOf(dir, "results"), "");
+  { std::ofstream(dir + "/results.lock") << "999999 vodoe run\n"; }
   EXPECT_EQ(ErrorOf(dir, "results"), "");
 }
 
