@@ -186,7 +186,7 @@ void CheckNamedFlightFactors(const YamlReader& root, const Scenario& s) {
   std::string known;
   for (const Factor& f : s.factors) known += (known.empty() ? "" : ", ") + f.name;
   for (const auto& input : inputs) {
-    if (!m.Has(input.key)) continue;
+    if (!m.Has(input.key) || input.name.empty()) continue;  // '' says: no factor, the fixed value
     const bool found = std::any_of(s.factors.begin(), s.factors.end(), [&](const Factor& f) { return f.name == input.name; });
     if (!found) {
       m.Fail(input.key, "the flight's " + std::string(input.key) + " is set by the factor '" + input.name +

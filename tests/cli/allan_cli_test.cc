@@ -138,7 +138,7 @@ TEST(AllanCliTest, BadInputGivesOneClearLineAndNonZeroExit) {
   const Case cases[] = {
       {"allan --csv " + nan_csv + " --column y --rate 1", ":5"},  // the file line of the NaN
       {"allan --csv " + short_csv + " --column y --rate 1", "1 samples"},
-      {"allan --csv " + empty_csv + " --column y --rate 1", "no samples"},
+      {"allan --csv " + empty_csv + " --column y --rate 1", "empty.csv:1: the header is followed by no data row"},
       {"allan --csv " + good_csv + " --column y --rate 0", "--rate"},
       {"allan --csv " + good_csv + " --column y --rate -3", "--rate"},
       {"allan --csv " + good_csv + " --column nope --rate 1", "nope"},
