@@ -3,8 +3,8 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "doe/yaml_reader.h"
 #include "sim/vo_error/thesis_models.h"

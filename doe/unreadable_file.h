@@ -12,8 +12,8 @@
 namespace vodoe::doe {
 
 // Empty when `path` opens for reading and is not a directory; otherwise the cause (errno's, in
-// words: permission denied, it does not exist, a part of the path is not a folder, it is a
-// directory, a loop of symbolic links, or strerror's text).
+// words: permission denied, it does not exist, a part of the path is not a directory, it is a
+// directory, its symbolic links form a loop, or strerror's text).
 std::string WhyUnreadable(const std::string& path);
 
 }  // namespace vodoe::doe
