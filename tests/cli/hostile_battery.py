@@ -19,7 +19,8 @@ when a case is wrong or more than 10 are unclear (the issue's bar).
   python3 tests/cli/hostile_battery.py VODOE SCRATCH [--jobs 2] [--only SUBSTRING] [--verbose]
 
 Cases that need root (a tmpfs that fills, permission denied as the user nobody) are skipped
-otherwise and counted as skipped.
+otherwise and counted as skipped. With VODOE_TEST_QUICK set (the sanitizer preset) every 4th case
+runs.
 """
 import argparse
 import concurrent.futures
@@ -682,6 +683,11 @@ def main():
     os.chmod(scratch, 0o755)
     template = build_template(vodoe, scratch)
     cases = [c for c in CASES if a.only in c.group + "/" + c.name]
+    # VODOE_TEST_QUICK (the sanitizer preset): every 4th case, so that each group is met but the
+    # ~5 s an ASan process takes to start and end does not make the battery half an hour.
+    quick = os.environ.get("VODOE_TEST_QUICK", "") not in ("", "0")
+    if quick:
+        cases = cases[::4]
     t0 = time.time()
     counts = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
@@ -702,8 +708,8 @@ def main():
             total[k] = total.get(k, 0) + v
         print("hostile battery: %-9s %s" % (group, ", ".join("%d %s" % (g[k], k) for k in sorted(g))))
     n = sum(total.values())
-    print("hostile battery: %d cases in %.0f s: %d good, %d unclear, %d wrong, %d skipped" %
-          (n, time.time() - t0, total.get("good", 0), total.get("unclear", 0), total.get("wrong", 0), total.get("skipped", 0)))
+    print("hostile battery: %d cases%s in %.0f s: %d good, %d unclear, %d wrong, %d skipped" %
+          (n, " (every 4th: VODOE_TEST_QUICK)" if quick else "", time.time() - t0, total.get("good", 0), total.get("unclear", 0), total.get("wrong", 0), total.get("skipped", 0)))
     shutil.rmtree(template, ignore_errors=True)
     return 1 if total.get("wrong", 0) > 0 or total.get("unclear", 0) > 10 else 0
 
