@@ -1,0 +1,83 @@
+// The left-censored normal linear model (Tobin 1958's "Tobit"), fitted by maximum likelihood, and
+// its Type III likelihood-ratio test of every ANOVA source — for responses held at a lower bound
+// in a share of the runs, such as a fitted noise coefficient (N, K) that the Allan fit puts at its
+// bound 0 when the flight is too short to see it.
+//
+// Model: y*_i = x_i' β + σ ε_i, ε_i ~ N(0, 1); observed y_i = y*_i when y*_i > c_i, and y_i = c_i
+// (censored) otherwise. Log-likelihood (Amemiya, Advanced Econometrics, 1985, eq. 10.2.5):
+//   ℓ = Σ_uncensored [−½ log 2π − log σ − ½ ((y_i − x_i'β)/σ)²] + Σ_censored log Φ((c_i − x_i'β)/σ).
+// It is maximised in Olsen's parametrisation δ = β/σ, θ = 1/σ (Olsen, "Note on the uniqueness of
+// the maximum likelihood estimator for the Tobit model", Econometrica 46(5), 1978), in which ℓ is
+// globally concave, by Newton's method with the analytic gradient and Hessian and step halving;
+// with λ(u) = φ(u)/Φ(u) the inverse Mills ratio and u_i = θ c_i − x_i'δ, per run
+//   uncensored: g_δ = r_i x_i, g_θ = 1/θ − r_i y_i (r_i = θ y_i − x_i'δ), H = −[x x', −y x; −y x', 1/θ² + y²];
+//   censored:   g_δ = −λ x_i, g_θ = λ c_i, H = h [x x', −c x; −c x', c²], h = −λ (u + λ) ∈ (−1, 0).
+// The MLE does not exist when the censored runs can be separated from the others by the model
+// (e.g. a cell of the design whose runs are all at the bound: its mean goes to −∞); the fit then
+// reports converged = false with the reason, and the test does not claim a p-value.
+//
+// Type III test. Term t is tested by the likelihood ratio LR_t = 2 (ℓ_full − ℓ_{−t}) of the model
+// without t's effect-coded columns (the Type III hypothesis of sum-to-zero coding, as for the F
+// test), expressed on the F scale: F_t = (exp(LR_t / n) − 1) · df_E / df_t against F(df_t, df_E).
+// Without censored runs the Gaussian LR is n log(1 + df_t F / df_E), so this is exactly the ANOVA
+// F test (and its small-sample exactness) there; with censoring it is the LR test with the same
+// small-sample scale, instead of the χ²(df_t) limit that is liberal with 5 error df.
+//
+//   CensoredFit fit = FitLeftCensored(X, y, limits);     // y_i ≤ limits_i: censored at limits_i
+//   CensoredAnova test = CensoredTypeIII(model, y, limits);   // test.p[t], test.f[t], test.lr[t]
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimation/linear_model/anova.h"
+
+namespace vodoe::estimation {
+
+struct CensoredFitOptions {
+  // Newton stops when its decrement g'(−H)⁻¹g / 2 — the gain in ℓ the quadratic model still
+  // promises — is below this (ℓ units; the LR tests compare ℓ to ~1e-9).
+  double decrement_tolerance = 1e-13;
+  // Iterations before the fit is declared not converged (Newton on a concave ℓ takes < 30).
+  int max_iterations = 200;
+  // σ below this fraction of the uncensored values' spread is taken as a diverging fit (the
+  // censored runs separated: ℓ unbounded).
+  double min_scale_ratio = 1e-8;
+};
+
+struct CensoredFit {
+  bool converged = false;
+  std::string error;                // why not
+  Eigen::VectorXd beta;             // coefficients on the columns of X
+  double sigma = 0.0;               // scale
+  double log_likelihood = 0.0;
+  int iterations = 0;
+  int censored = 0;                 // runs at their limit
+};
+
+// ML fit of the left-censored model. A run is censored when y_i ≤ limits_i (then y_i is taken as
+// limits_i). Throws std::invalid_argument for mismatched sizes or non-finite values. When the
+// uncensored runs are too few to leave a residual (no more than the columns), or σ collapses
+// towards 0, converged is false and `error` says so. When censored runs are separated (a cell all
+// at the bound), ℓ has a supremum it does not attain: the fit stops at the decrement tolerance
+// with that cell's mean far below its limit, ℓ within the tolerance of the supremum, and the
+// likelihood ratio of such fits is the generalised one (sup over sup), still a valid statistic.
+CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
+                            const CensoredFitOptions& options = {});
+
+struct CensoredAnova {
+  bool ok = false;
+  std::string error;                // why there is no test (a fit did not converge)
+  std::vector<double> lr, f, p;     // per term of the model, in model order
+  double df_error = 0.0;
+  CensoredFit full;
+};
+
+// The Type III LR test of every term of `model` (its design matrix and terms; the sums of
+// squares type is not used: the reduced model is always "every other term").
+CensoredAnova CensoredTypeIII(const AnovaModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
+                              const CensoredFitOptions& options = {});
+
+}  // namespace vodoe::estimation
