@@ -49,6 +49,7 @@
 #include "doe/scenario.h"
 #include "results/atomic_file.h"
 #include "results/gnuplot_figure.h"
+#include "results/power_report.h"
 
 namespace po = boost::program_options;
 
@@ -194,16 +195,22 @@ void WriteText(const std::string& path, const std::string& text) {
   results::WriteFileAtomically(path, text, "the power study");
 }
 
-// Twelve distinguishable colours (a 2-way model of 4 factors has 10 sources; gnuplot's default
-// cycle has 8), then they repeat.
-std::string Colour(std::size_t i) {
-  static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
-                                         "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#aec7e8"};
-  return std::string("\"") + kColours[i % std::size(kColours)] + "\"";
+// The test of the study's ANOVAs, in words (the table's and the page's first line).
+std::string TestDescription(const doe::Scenario& scenario) {
+  static const char* const kTypes[] = {"", "I", "II", "III"};
+  const doe::AnalysisSpec::Anova& a = scenario.analysis.anova;
+  const std::string ss = std::string(", Type ") + kTypes[a.sstype] + " sums of squares";
+  switch (a.test) {
+    case doe::AnovaTest::kPermutation:
+      return "Freedman-Lane permutation tests (" + std::to_string(a.permutations) + " permutations)" + ss;
+    case doe::AnovaTest::kTobit:
+      return "Tobit (left-censored at 0) likelihood-ratio tests on the F scale" + ss;
+    case doe::AnovaTest::kF: break;
+  }
+  return std::string(a.weights == doe::AnovaWeights::kFitSe ? "weighted (w = 1/SE^2 of the fits) F tests" : "F tests") + ss;
 }
 
-// power_curves.png: one panel per key response, one colour per source; Monte Carlo points with
-// Wilson intervals, the analytic (pilot) power as lines. Returns the reason when it is not drawn.
+// power_curves.png: the key responses (N_x, N_y, N_z, e_max when studied, else the first four).
 std::string DrawCurves(const doe::PowerStudy& study, const std::string& png) {
   std::vector<const doe::ResponsePower*> shown;
   for (const char* key : {"N_x", "N_y", "N_z", "e_max"}) {
@@ -215,50 +222,7 @@ std::string DrawCurves(const doe::PowerStudy& study, const std::string& png) {
     if (shown.size() >= 4) break;
     if (std::find(shown.begin(), shown.end(), &r) == shown.end()) shown.push_back(&r);
   }
-  if (shown.empty()) return "no response was studied";
-  const results::GnuplotWorkspace ws;
-  const int columns = shown.size() == 1 ? 1 : 2, rows = (static_cast<int>(shown.size()) + 1) / 2;
-  std::ostringstream gp;
-  gp << "set terminal pngcairo noenhanced size " << 620 * columns << "," << 430 * rows
-     << " font \"DejaVu Sans,10\"\nset output " << results::GnuplotString(results::PartialPath(png))
-     << "\nset encoding utf8\nset grid\nset multiplot layout " << rows << "," << columns << "\n"
-     << "set xlabel \"replicates per cell\"\nset ylabel \"power\"\nset yrange [0:1.05]\nset xrange ["
-     << study.replicates.front() - 0.5 << ":" << study.replicates.back() + 0.5 << "]\nset xtics 1\n"
-     << "set key outside right top vertical font \",8\"\n"
-     << "set arrow 1 from graph 0, first " << study.alpha << " to graph 1, first " << study.alpha
-     << " nohead dashtype 2 lc rgb \"gray40\"\nset arrow 2 from graph 0, first " << study.target
-     << " to graph 1, first " << study.target << " nohead dashtype 3 lc rgb \"gray40\"\n";
-  for (std::size_t k = 0; k < shown.size(); ++k) {
-    const doe::ResponsePower& r = *shown[k];
-    std::ostringstream data;
-    std::vector<std::string> titles;
-    for (const doe::SourcePower& s : r.sources) {
-      data << "# " << s.source << "\n";
-      for (const doe::PowerPoint& p : s.points) {
-        // gnuplot skips "NaN" points, so a source outside some model keeps its colour.
-        data << p.replicates << " " << Dat(p.mc_power) << " " << Dat(p.mc_low) << " " << Dat(p.mc_high) << " "
-             << Dat(p.power) << "\n";
-      }
-      data << "\n\n";
-      titles.push_back(s.source + (s.truth == doe::TrueEffect::kNo ? " (null)" : ""));
-    }
-    const std::string file = ws.WriteFile("power_" + std::to_string(k) + ".dat", data.str());
-    gp << "set title " << results::GnuplotString(r.response + (r.truth_known ? "" : " (truth unknown)")) << "\n";
-    if (r.sources.empty()) {
-      gp << "plot -1 notitle\n";
-      continue;
-    }
-    gp << "plot ";
-    for (std::size_t i = 0; i < r.sources.size(); ++i) {
-      gp << (i ? ", " : "") << results::GnuplotString(file) << " index " << i << " using ($1+" << (static_cast<double>(i) - 0.5 * r.sources.size()) * 0.02
-         << "):2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb " << Colour(i) << " title " << results::GnuplotString(titles[i]) << ", "
-         << results::GnuplotString(file) << " index " << i << " using 1:5 with lines lw 1.5 lc rgb " << Colour(i) << " notitle";
-    }
-    gp << "\n";
-  }
-  gp << "unset multiplot\n";
-  const results::GnuplotRun run = results::RunGnuplot("gnuplot", ws, "power_curves", gp.str(), png);
-  return run.ok ? std::string() : run.error;
+  return results::DrawPowerCurves(study, shown, png, "gnuplot");
 }
 
 }  // namespace
@@ -314,7 +278,7 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
                            "--campaigns " + std::to_string(options.campaigns) +
                                " (or studies.power.campaigns) of each replicate count");
   }
-  for (const char* written : {"power.csv", "power.json", "power_curves.png"}) {
+  for (const char* written : {"power.csv", "power.json", "power_curves.png", "power.html"}) {
     RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});
   }
   std::error_code ec;
@@ -332,22 +296,24 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
   const std::string png_path = (dir / "power_curves.png").string();
   WriteCsv(study, csv_path);
   nlohmann::ordered_json j = StudyJson(study, scenario.seed, seconds);
+  j["test"] = doe::AnovaTestName(scenario.analysis.anova.test);
+  j["weights"] = doe::AnovaWeightsName(scenario.analysis.anova.weights);
   const std::string figure_error = DrawCurves(study, png_path);
+  const std::string page = results::WritePowerReport(study, TestDescription(scenario), dir.string());
   j["paths"] = {{"csv", csv_path},
                 {"json", json_path},
-                {"figure", figure_error.empty() ? nlohmann::ordered_json(png_path) : nlohmann::ordered_json(nullptr)}};
+                {"figure", figure_error.empty() ? nlohmann::ordered_json(png_path) : nlohmann::ordered_json(nullptr)},
+                {"page", page}};
   WriteText(json_path, j.dump(2) + "\n");
 
   if (format == OutputFormat::kJson) {
     out << j.dump(2) << "\n";
     return 0;
   }
-  static const char* const kTypes[] = {"", "I", "II", "III"};
   out << "vodoe power: " << name << ", seed " << scenario.seed << ", " << study.campaigns << " campaign"
       << (study.campaigns == 1 ? "" : "s") << " per replicate count, " << study.flights << " flights in "
       << Fixed(seconds, 1) << " s\n"
-      << "F tests at alpha " << study.alpha << ", Type " << kTypes[scenario.analysis.anova.sstype]
-      << " sums of squares; models:";
+      << TestDescription(scenario) << " at alpha " << study.alpha << "; models:";
   for (std::size_t i = 0; i < study.replicates.size(); ++i) {
     out << " r=" << study.replicates[i] << " " << study.models[i] << " (error df " << study.error_df[i] << ")";
   }
@@ -402,7 +368,7 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
                        : std::string("-"));
   }
   out << "\n";
-  out << "\nwrote " << csv_path << ", " << json_path;
+  out << "\nwrote " << csv_path << ", " << json_path << ", " << page;
   if (figure_error.empty()) {
     out << " and " << png_path << "\n";
   } else {

@@ -103,6 +103,31 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
     return std::pair<std::string, std::string>(
         "anova.alpha", "the significance level must lie strictly between 0 and 1, found " + std::to_string(s.anova.alpha));
   }
+  if (s.anova.permutations < 19 || s.anova.permutations > 1000000) {
+    return std::pair<std::string, std::string>(
+        "anova.permutations", "expected 19 to 1000000 permutations (fewer cannot give p < 0.05), found " +
+                                  std::to_string(s.anova.permutations));
+  }
+  if (s.anova.test != AnovaTest::kF && s.anova.sstype != 3) {
+    return std::pair<std::string, std::string>(
+        "anova.test", AnovaTestName(s.anova.test) + " tests the Type III sources (each against every other term); "
+                      "set sstype: 3, found sstype " + std::to_string(s.anova.sstype));
+  }
+  if (s.anova.test == AnovaTest::kTobit && s.anova.transform != estimation::ResponseTransform::kNone) {
+    return std::pair<std::string, std::string>(
+        "anova.test", "tobit models the responses censored at 0 on their own scale; set transform: none, found transform " +
+                          estimation::ResponseTransformName(s.anova.transform));
+  }
+  if (s.anova.weights == AnovaWeights::kFitSe && s.anova.test != AnovaTest::kF) {
+    return std::pair<std::string, std::string>(
+        "anova.weights", "fit_se weights the least-squares F test; use test: f with it, found test " +
+                             AnovaTestName(s.anova.test));
+  }
+  if (s.anova.weights == AnovaWeights::kFitSe && s.anova.transform != estimation::ResponseTransform::kNone) {
+    return std::pair<std::string, std::string>(
+        "anova.weights", "the fits' standard errors are on the untransformed scale; set transform: none, found transform " +
+                             estimation::ResponseTransformName(s.anova.transform));
+  }
   return std::nullopt;
 }
 
@@ -225,6 +250,30 @@ std::string AnovaModelChoiceName(AnovaModelChoice model) {
   return "auto";
 }
 
+std::string AnovaTestName(AnovaTest test) {
+  switch (test) {
+    case AnovaTest::kF: return "f";
+    case AnovaTest::kPermutation: return "permutation";
+    case AnovaTest::kTobit: break;
+  }
+  return "tobit";
+}
+
+AnovaTest ParseAnovaTest(const std::string& name) {
+  if (name == "f") return AnovaTest::kF;
+  if (name == "permutation") return AnovaTest::kPermutation;
+  if (name == "tobit") return AnovaTest::kTobit;
+  throw std::invalid_argument("Unknown ANOVA test '" + name + "'; expected f, permutation or tobit.");
+}
+
+std::string AnovaWeightsName(AnovaWeights weights) { return weights == AnovaWeights::kNone ? "none" : "fit_se"; }
+
+AnovaWeights ParseAnovaWeights(const std::string& name) {
+  if (name == "none") return AnovaWeights::kNone;
+  if (name == "fit_se") return AnovaWeights::kFitSe;
+  throw std::invalid_argument("Unknown ANOVA weights '" + name + "'; expected none or fit_se.");
+}
+
 AnovaModelChoice ParseAnovaModelChoice(const std::string& name) {
   if (name == "auto") return AnovaModelChoice::kAuto;
   if (name == "main") return AnovaModelChoice::kMain;
@@ -316,7 +365,24 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   }
   if (r.Has("anova")) {
     anova = r.Child("anova");
-    anova->AllowKeys({"model", "sstype", "alpha", "transform"});
+    anova->AllowKeys({"model", "sstype", "alpha", "transform", "test", "permutations", "weights"});
+    if (anova->Has("test")) {
+      const std::string test = anova->Require<std::string>("test");
+      try {
+        s.anova.test = ParseAnovaTest(test);
+      } catch (const std::invalid_argument&) {
+        anova->Fail("test", "expected f, permutation or tobit, found '" + test + "'");
+      }
+    }
+    if (anova->Has("weights")) {
+      const std::string weights = anova->Require<std::string>("weights");
+      try {
+        s.anova.weights = ParseAnovaWeights(weights);
+      } catch (const std::invalid_argument&) {
+        anova->Fail("weights", "expected none or fit_se, found '" + weights + "'");
+      }
+    }
+    s.anova.permutations = anova->Get<int>("permutations", s.anova.permutations);
     if (anova->Has("transform")) {
       const std::string transform = anova->Require<std::string>("transform");
       try {
@@ -369,7 +435,11 @@ std::string DescribeAnalysis(const AnalysisSpec& s) {
          " anova.alpha=" + ShortestNumber(s.anova.alpha) +
          (s.anova.transform == estimation::ResponseTransform::kNone
               ? std::string()
-              : " anova.transform=" + estimation::ResponseTransformName(s.anova.transform));
+              : " anova.transform=" + estimation::ResponseTransformName(s.anova.transform)) +
+         (s.anova.test == AnovaTest::kF ? std::string() : " anova.test=" + AnovaTestName(s.anova.test)) +
+         (s.anova.test == AnovaTest::kPermutation ? " anova.permutations=" + std::to_string(s.anova.permutations)
+                                                   : std::string()) +
+         (s.anova.weights == AnovaWeights::kNone ? std::string() : " anova.weights=" + AnovaWeightsName(s.anova.weights));
 }
 
 }  // namespace vodoe::doe

@@ -17,6 +17,8 @@
 //     # ident: {methods: [po-moesp, {name: mine, command: [python3, my_ident.py, "{in}", "{out}"],
 //     #                              order: 3, timeout: 30}]}
 //     anova: {model: auto, sstype: 3, alpha: 0.05, transform: none}   # none | log | boxcox
+//     # the test of each source (doe/campaign_test.h): f | permutation | tobit; weights none | fit_se
+//     # anova: {test: permutation, permutations: 999}   anova: {test: tobit}   anova: {weights: fit_se}
 //
 //   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
 //   DescribeAnalysis(a);   // "noise_model=nkgm taus=octave … anova.alpha=0.05"
@@ -46,6 +48,20 @@ enum class AnovaModelChoice {
   kTwoWay,  // "2way": main effects and every two-factor interaction (the thesis' 2-way ANOVA)
   kFull,    // "full": every interaction (needs replicates for error degrees of freedom)
 };
+
+// The test of every ANOVA source of a campaign (doe/campaign_test.h).
+enum class AnovaTest {
+  kF,            // "f": the F test of the (weighted) least-squares Type I/II/III ANOVA
+  kPermutation,  // "permutation": Freedman–Lane permutation of the reduced model's residuals (Type III)
+  kTobit,        // "tobit": left-censored normal model at the bound 0, Type III likelihood ratios
+};
+std::string AnovaTestName(AnovaTest test);        // "f" | "permutation" | "tobit"
+AnovaTest ParseAnovaTest(const std::string& name);  // throws std::invalid_argument naming the word
+
+// The weights of the least-squares ANOVA: none (ordinary) or 1/SE² of each flight's fitted term.
+enum class AnovaWeights { kNone, kFitSe };
+std::string AnovaWeightsName(AnovaWeights weights);        // "none" | "fit_se"
+AnovaWeights ParseAnovaWeights(const std::string& name);   // throws std::invalid_argument naming the word
 
 // The input signal u of an identification: the VO position (the thesis' choice, eq. 3.31: it
 // contains the VO error, so the input is correlated with the noise) or the true position.
@@ -124,6 +140,19 @@ struct AnalysisSpec {
     // log and boxcox need positive values: a response with a value ≤ 0 is then not analysed.
     // `vodoe run` also computes the ANOVAs under all three side by side (doe/anova_transforms.h).
     estimation::ResponseTransform transform = estimation::ResponseTransform::kNone;
+    // The test of each source: f (the thesis'), permutation (for skewed responses: exact under
+    // exchangeable errors; Type III only) or tobit (for responses at their bound 0: a fitted N or
+    // K that the Allan fit holds at 0 counts as "0 or below", not as 0; Type III, transform none).
+    // What each costs and its type-I error on the thesis: README "Tests for responses at their bound".
+    AnovaTest test = AnovaTest::kF;
+    // Permutations per campaign and response with test permutation: the p-value's resolution is
+    // 1/(permutations + 1) and its Monte Carlo error √(p(1 − p)/permutations); the cost is
+    // permutations × sources small projections per campaign and response.
+    int permutations = 999;
+    // fit_se: weighted least squares with w = 1/SE² of each flight's fitted noise term (a term
+    // at its bound has no SE: it gets the campaign's largest SE of that response, the least
+    // weight); the model characteristics have no SE and stay unweighted. Test f, transform none.
+    AnovaWeights weights = AnovaWeights::kNone;
   } anova;
 
   // Throws std::invalid_argument naming the key, the value and the rule it broke.

@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include "doe/anova_transforms.h"
+#include "doe/campaign_test.h"
 #include "doe/flight_analysis.h"
 #include "doe/flight_setup.h"
 #include "doe/identification_method_registry.h"
@@ -313,6 +314,7 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
   }
 
   std::optional<estimation::AnovaModel> model;
+  std::optional<CampaignTest> test;  // analysis.anova.test and weights on that model
   std::string model_error;
   bool model_built = false;
   // analysis.anova.transform; Box–Cox λ per response pooled over the complete campaigns (of
@@ -342,13 +344,15 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
       const std::string terms = ResolveAnovaModel(scenario, design);
       try {
         model.emplace(CampaignAnovaModel(scenario, design, terms));
+        test.emplace(scenario.analysis.anova, *model, StrataOf(design), scenario.seed);
       } catch (const std::invalid_argument& e) {
+        model.reset();
         model_error = "the " + terms + " ANOVA model cannot be fitted to this design: " + e.what();
       }
     }
     CampaignAnova ca;
     ca.campaign = campaign;
-    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
+    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size())), se(static_cast<Eigen::Index>(rows.size()));
     for (std::size_t j = 0; j < names.size(); ++j) {
       ResponseAnova ra;
       ra.response = names[j];
@@ -362,6 +366,7 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
       }
       for (std::size_t i = 0; i < rows.size(); ++i) {
         y[static_cast<Eigen::Index>(i)] = ResponseValue(*rows[i], noise_model, j);
+        se[static_cast<Eigen::Index>(i)] = ResponseStandardError(*rows[i], noise_model, j);
         if (!std::isfinite(y[static_cast<Eigen::Index>(i)]) && ra.error.empty()) {
           ra.error = MissingReason(*rows[i], names[j], j < noise_responses);
         }
@@ -386,11 +391,17 @@ std::vector<CampaignAnova> AnalyzeCampaigns(const Scenario& scenario, const Desi
       }
       if (ra.error.empty()) {
         try {
-          const estimation::AnovaTable table = model->Analyze(y);
-          ra.sources = table.sources;
-          ra.residual = table.error;
-          ra.total = table.total;
-          ra.ok = true;
+          const CampaignTestResult r = test->Analyze(
+              y, se, {}, {.response = static_cast<std::uint32_t>(j), .campaign = static_cast<std::uint32_t>(campaign)});
+          if (r.ok) {
+            ra.sources = r.table.sources;
+            ra.residual = r.table.error;
+            ra.total = r.table.total;
+            ra.ok = true;
+          } else {
+            ra.error = "no " + AnovaTestName(scenario.analysis.anova.test) + " test of " + names[j] + " in campaign " +
+                       std::to_string(campaign) + ": " + r.error;
+          }
         } catch (const std::invalid_argument& e) {
           ra.error = e.what();
         }

@@ -42,7 +42,11 @@ std::string AnalysisYaml(const AnalysisSpec& a) {
     << "\n  ident: {method: " << estimation::ToString(a.ident.method) << ", order: " << a.ident.order
     << ", block_rows: " << a.ident.block_rows << ", feedthrough: " << (a.ident.feedthrough ? "true" : "false")
     << "}\n  anova: {model: " << AnovaModelChoiceName(a.anova.model) << ", sstype: " << a.anova.sstype
-    << ", alpha: " << YamlNumber(a.anova.alpha) << "}\n";
+    << ", alpha: " << YamlNumber(a.anova.alpha);
+  if (a.anova.test != AnovaTest::kF) y << ", test: " << AnovaTestName(a.anova.test);
+  if (a.anova.test == AnovaTest::kPermutation) y << ", permutations: " << a.anova.permutations;
+  if (a.anova.weights != AnovaWeights::kNone) y << ", weights: " << AnovaWeightsName(a.anova.weights);
+  y << "}\n";
   return y.str();
 }
 

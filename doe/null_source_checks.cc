@@ -13,7 +13,9 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 
+#include "doe/campaign_test.h"
 #include "doe/power_study.h"
+#include "estimation/linear_model/censored_regression.h"
 #include "estimation/linear_model/response_transform.h"
 
 namespace vodoe::doe {
@@ -53,18 +55,23 @@ Eigen::MatrixXd CellColumns(const estimation::AnovaModel& model, std::size_t ter
 
 Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& design,
                                        const std::vector<FlightResult>& flights, std::size_t response,
-                                       const BoxCoxLambdas* lambdas) {
+                                       const BoxCoxLambdas* lambdas, Eigen::MatrixXd* standard_errors) {
   const estimation::NoiseModelKind noise_model = scenario.analysis.noise_model;
   std::map<int, Eigen::Index> row_of_run;
   for (std::size_t i = 0; i < design.runs.size(); ++i) row_of_run[design.runs[i].run] = static_cast<Eigen::Index>(i);
   const Eigen::Index runs = static_cast<Eigen::Index>(design.runs.size());
   std::map<int, std::pair<Eigen::VectorXd, Eigen::Index>> campaigns;  // values, runs present
+  std::map<int, Eigen::VectorXd> errors;
   for (const FlightResult& f : flights) {
     const auto it = row_of_run.find(f.run);
     if (it == row_of_run.end()) continue;
     auto [c, fresh] = campaigns.try_emplace(f.campaign, Eigen::VectorXd::Constant(runs, kNaN), 0);
     c->second.first[it->second] = ResponseValue(f, noise_model, response);
     ++c->second.second;
+    if (standard_errors) {
+      auto [e, new_e] = errors.try_emplace(f.campaign, Eigen::VectorXd::Constant(runs, kNaN));
+      e->second[it->second] = ResponseStandardError(f, noise_model, response);
+    }
   }
   const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
   BoxCoxLambdas own;
@@ -75,9 +82,10 @@ Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& d
     lambdas = &own;
   }
   const double lambda = transform == estimation::ResponseTransform::kBoxCox ? lambdas->lambda.at(response) : kNaN;
-  std::vector<Eigen::VectorXd> columns;
+  std::vector<Eigen::VectorXd> columns, error_columns;
   for (auto& [campaign, entry] : campaigns) {
     if (entry.second < runs) continue;  // incomplete: not a campaign the ANOVA analyses
+    if (standard_errors) error_columns.push_back(errors.at(campaign));
     Eigen::VectorXd y = entry.first;
     if (y.allFinite() && transform != estimation::ResponseTransform::kNone) {
       if (estimation::FirstNonPositive(y) >= 0 ||
@@ -91,12 +99,17 @@ Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& d
   }
   Eigen::MatrixXd out(runs, static_cast<Eigen::Index>(columns.size()));
   for (std::size_t k = 0; k < columns.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = columns[k];
+  if (standard_errors) {
+    standard_errors->resize(runs, static_cast<Eigen::Index>(error_columns.size()));
+    for (std::size_t k = 0; k < error_columns.size(); ++k) standard_errors->col(static_cast<Eigen::Index>(k)) = error_columns[k];
+  }
   return out;
 }
 
 std::vector<RejectionCount> CellCentredRejections(const estimation::AnovaModel& model,
                                                   const std::vector<std::size_t>& cell_of_run,
-                                                  const Eigen::MatrixXd& responses, double alpha) {
+                                                  const Eigen::MatrixXd& responses, double alpha,
+                                                  const CampaignTest* test, const Eigen::MatrixXd* standard_errors) {
   const Eigen::Index runs = model.Runs();
   if (responses.rows() != runs || static_cast<Eigen::Index>(cell_of_run.size()) != runs) {
     throw std::invalid_argument("CellCentredRejections was given " + std::to_string(responses.rows()) + " responses and " +
@@ -113,30 +126,67 @@ std::vector<RejectionCount> CellCentredRejections(const estimation::AnovaModel& 
   }
   std::vector<RejectionCount> counts(model.TermNames().size());
   if (usable.empty()) return counts;
-  // Each cell's mean pooled over the usable campaigns.
-  std::vector<double> sum(cells, 0.0);
-  std::vector<int> n(cells, 0);
-  for (Eigen::Index k : usable) {
-    for (Eigen::Index i = 0; i < runs; ++i) {
-      sum[cell_of_run[static_cast<std::size_t>(i)]] += responses(i, k);
-      ++n[cell_of_run[static_cast<std::size_t>(i)]];
+  const bool tobit = test != nullptr && test->Spec().test == AnovaTest::kTobit;
+  const bool weighted = test != nullptr && test->Spec().weights == AnovaWeights::kFitSe && standard_errors != nullptr;
+  if (weighted && (standard_errors->rows() != runs || standard_errors->cols() != responses.cols())) {
+    throw std::invalid_argument("CellCentredRejections was given standard errors of " + std::to_string(standard_errors->rows()) +
+                                " × " + std::to_string(standard_errors->cols()) + " for responses of " +
+                                std::to_string(runs) + " × " + std::to_string(responses.cols()) + ".");
+  }
+  // Each cell's mean pooled over the usable campaigns: the plain mean; for tobit the latent one;
+  // with fit_se weights the weighted one (Σ w y / Σ w, the campaign's own weights), which is what
+  // the weighted fit estimates — its weights depend on the values, so its null is that of these.
+  std::vector<double> mean(cells, 0.0);
+  {
+    std::vector<std::vector<double>> values(cells), weights(cells);
+    for (Eigen::Index k : usable) {
+      const Eigen::VectorXd w = weighted ? FitSeWeights(standard_errors->col(k)) : Eigen::VectorXd::Ones(runs);
+      for (Eigen::Index i = 0; i < runs; ++i) {
+        values[cell_of_run[static_cast<std::size_t>(i)]].push_back(responses(i, k));
+        weights[cell_of_run[static_cast<std::size_t>(i)]].push_back(w[i]);
+      }
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      const Eigen::Map<const Eigen::VectorXd> v(values[c].data(), static_cast<Eigen::Index>(values[c].size()));
+      const Eigen::Map<const Eigen::VectorXd> w(weights[c].data(), static_cast<Eigen::Index>(weights[c].size()));
+      if (!tobit) {
+        mean[c] = weighted ? w.dot(v) / w.sum() : v.mean();
+        continue;
+      }
+      const estimation::CensoredFit fit = estimation::FitLeftCensored(Eigen::MatrixXd::Ones(v.size(), 1), v,
+                                                                      Eigen::VectorXd::Zero(v.size()));
+      if (!fit.converged) return counts;
+      mean[c] = fit.beta[0];
     }
   }
   Eigen::MatrixXd centred(runs, static_cast<Eigen::Index>(usable.size()));
+  Eigen::VectorXd limits(runs);
+  for (Eigen::Index i = 0; i < runs; ++i) limits[i] = -mean[cell_of_run[static_cast<std::size_t>(i)]];
   for (std::size_t u = 0; u < usable.size(); ++u) {
     for (Eigen::Index i = 0; i < runs; ++i) {
-      const std::size_t c = cell_of_run[static_cast<std::size_t>(i)];
-      centred(i, static_cast<Eigen::Index>(u)) = responses(i, usable[u]) - sum[c] / n[c];
+      centred(i, static_cast<Eigen::Index>(u)) = responses(i, usable[u]) + limits[i];
     }
   }
-  estimation::AnovaBatch batch;
-  model.AnalyzeMany(centred, batch, /*p_values=*/true);
+  Eigen::MatrixXd p(static_cast<Eigen::Index>(counts.size()), centred.cols());
+  if (test == nullptr || test->Plain()) {
+    estimation::AnovaBatch batch;
+    model.AnalyzeMany(centred, batch, /*p_values=*/true);
+    p = batch.p;
+  } else {
+    for (std::size_t u = 0; u < usable.size(); ++u) {
+      const auto col = static_cast<Eigen::Index>(u);
+      const Eigen::VectorXd se = standard_errors ? Eigen::VectorXd(standard_errors->col(usable[u])) : Eigen::VectorXd();
+      const CampaignTestResult r = test->Analyze(centred.col(col), se, tobit ? limits : Eigen::VectorXd(),
+                                                 {.campaign = static_cast<std::uint32_t>(usable[u]), .variant = 1});
+      for (std::size_t t = 0; t < counts.size(); ++t) p(static_cast<Eigen::Index>(t), col) = r.ok ? r.table.sources[t].p : kNaN;
+    }
+  }
   for (std::size_t t = 0; t < counts.size(); ++t) {
     for (Eigen::Index u = 0; u < centred.cols(); ++u) {
-      const double p = batch.p(static_cast<Eigen::Index>(t), u);
-      if (!std::isfinite(p)) continue;
+      const double pv = p(static_cast<Eigen::Index>(t), u);
+      if (!std::isfinite(pv)) continue;
       ++counts[t].analysed;
-      counts[t].rejected += p < alpha ? 1 : 0;
+      counts[t].rejected += pv < alpha ? 1 : 0;
     }
   }
   return counts;
@@ -321,8 +371,10 @@ std::vector<NullSourceCheck> CheckNullSourcesOfRun(const Scenario& scenario, con
   } catch (const std::invalid_argument&) {
     return checks;  // the run's own ANOVAs failed the same way; nothing to explain
   }
-  const Eigen::MatrixXd analysed = AnalysedResponseMatrix(scenario, design, flights, response);
-  const std::vector<RejectionCount> centred = CellCentredRejections(*model, cell_of_run, analysed, alpha);
+  Eigen::MatrixXd se;
+  const Eigen::MatrixXd analysed = AnalysedResponseMatrix(scenario, design, flights, response, nullptr, &se);
+  const CampaignTest test(scenario.analysis.anova, *model, StrataOf(design), scenario.seed);
+  const std::vector<RejectionCount> centred = CellCentredRejections(*model, cell_of_run, analysed, alpha, &test, &se);
   const std::vector<std::string>& terms = model->TermNames();
   const std::string name = ResponseNames(noise_model)[response];
   for (std::size_t k = 0; k < sources.size(); ++k) {

@@ -44,26 +44,43 @@
 
 namespace vodoe::doe {
 
+class CampaignTest;
+
 // Response `response` (of ResponseNames) of every complete campaign of `flights` on the scale the
 // campaign ANOVA analyses (analysis.anova.transform applied, Box–Cox with `lambdas`, or pooled
 // over `flights` when null): runs (run-sheet order) × complete campaigns (increasing). A campaign
-// with a missing value, or a value the transform cannot take, is a column of NaN.
+// with a missing value, or a value the transform cannot take, is a column of NaN. With
+// `standard_errors`, the same matrix of each value's ResponseStandardError (doe/campaign_test.h).
 Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& design,
                                        const std::vector<FlightResult>& flights, std::size_t response,
-                                       const BoxCoxLambdas* lambdas = nullptr);
+                                       const BoxCoxLambdas* lambdas = nullptr,
+                                       Eigen::MatrixXd* standard_errors = nullptr);
 
 struct RejectionCount {
   int analysed = 0;   // campaigns whose ANOVA could be computed
   int rejected = 0;   // of those, with p < alpha
 };
 
-// The F tests of every term of `model` (in TermNames order) on the cell-centred campaigns:
+// The tests of every term of `model` (in TermNames order) on the cell-centred campaigns:
 // responses is runs × campaigns (the analysed scale; a column holding a NaN is a campaign that
 // could not be analysed and is skipped, as is a column constant after centring), cell_of_run[i]
-// the cell (0 … C−1) of run i. Throws std::invalid_argument when the sizes disagree.
+// the cell (0 … C−1) of run i. With `test` (doe/campaign_test.h; null: the F test) each centred
+// campaign is analysed by that test (column k keyed as campaign k of the calibration's own
+// permutation streams), with `standard_errors` (runs × campaigns, as responses) for fit_se
+// weights. For tobit the centring is on the latent scale: each cell's mean is the censored-normal
+// ML mean of its values pooled over the campaigns (estimation/linear_model/censored_regression.h),
+// subtracted from the values and from the bound 0 alike, so a censored value stays censored at
+// its shifted bound and every latent cell mean is 0 — the null of the Tobit test. A cell whose
+// latent mean has no estimate (too few values above the bound) leaves the calibration empty.
+// With fit_se weights the centring is by the weighted cell mean (each campaign's FitSeWeights):
+// the weights of a fitted term depend on its value, so the weighted fit estimates other cell
+// means than the plain ones, and its null is that they are equal.
+// Throws std::invalid_argument when the sizes disagree.
 std::vector<RejectionCount> CellCentredRejections(const estimation::AnovaModel& model,
                                                   const std::vector<std::size_t>& cell_of_run,
-                                                  const Eigen::MatrixXd& responses, double alpha);
+                                                  const Eigen::MatrixXd& responses, double alpha,
+                                                  const CampaignTest* test = nullptr,
+                                                  const Eigen::MatrixXd* standard_errors = nullptr);
 
 // The pilot's per-cell summary of one response: every value of each cell over the campaigns.
 struct CellSummary {

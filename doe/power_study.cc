@@ -17,6 +17,7 @@
 
 #include "doe/anova_transforms.h"
 #include "doe/campaign_runner.h"
+#include "doe/campaign_test.h"
 #include "doe/null_source_checks.h"
 #include "doe/yaml_reader.h"
 #include "estimation/linear_model/response_transform.h"
@@ -134,47 +135,108 @@ double TrueResponseValue(const FlightResult& f, std::size_t index) {
 
 std::string Plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
-// One flight as the study keeps it: the numbers its analysis reads (about a hundred bytes for a
-// few responses), not the flight's Allan curves and identified models, so that the study's memory
-// stays small however many campaigns it flies.
-struct StudyFlight {
-  bool completed = false;
-  double duration = 0.0;           // s flown
-  std::vector<double> value;       // per studied response (NaN: missing)
-  std::vector<double> truth;       // per studied response: the generator's value (NaN: not known)
-  std::string status, ident_error; // kept when a value is missing: why
-};
 // A flight is a pure function of (design point, stream replicate), whatever design it is flown in.
 using FlightKey = std::pair<int, std::int64_t>;
-using StudyFlights = std::map<FlightKey, StudyFlight>;
 
-StudyFlight ToStudyFlight(const FlightResult& f, estimation::NoiseModelKind model, const std::vector<std::size_t>& selected,
-                          std::size_t noise_responses) {
-  StudyFlight s;
-  s.completed = f.status == "completed";
-  s.duration = f.duration;
-  bool missing = false;
-  for (std::size_t j : selected) {
-    s.value.push_back(ResponseValue(f, model, j));
-    missing = missing || !std::isfinite(s.value.back());
-    s.truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
-  }
-  if (missing) {
-    s.status = f.status;
-    s.ident_error = f.ident.error;
-  }
-  return s;
-}
+// The flights of a study as the numbers its analysis reads, in flat arrays: per flight its key,
+// duration, completion and the studied responses' values (and their SEs with weights fit_se),
+// ≈ 8 bytes a response and 40 bytes of bookkeeping — not the flight's Allan curves and identified
+// models, nor a node per flight — so that the study's memory stays within a few MB however many
+// campaigns it flies. The truths are kept per design point (the generator's coefficients are a
+// function of the cell), with a flight's own only where it differs from its cell's first; the
+// reasons of missing values only for flights that have one. Flights are added in any order
+// (the runner's callbacks are serialised); Seal() sorts them by key before any lookup, and a
+// key added twice keeps its first flight (as std::map::emplace did).
+class StudyFlights {
+ public:
+  StudyFlights(std::size_t responses, bool keep_se) : width_(responses), keep_se_(keep_se) {}
 
-// The flight of `run` in campaign c of a design of stride `stride`, or null.
-const StudyFlight* FindFlight(const StudyFlights& store, std::int64_t stride, int c, const DesignRun& run) {
-  const auto it = store.find({run.design_point, static_cast<std::int64_t>(c) * stride + run.replicate});
-  return it == store.end() ? nullptr : &it->second;
+  void Add(const FlightKey& key, const FlightResult& f, estimation::NoiseModelKind model,
+           const std::vector<std::size_t>& selected, std::size_t noise_responses) {
+    const auto slot = static_cast<std::uint32_t>(keys_.size());
+    keys_.push_back(key);
+    duration_.push_back(f.duration);
+    completed_.push_back(f.status == "completed" ? 1 : 0);
+    bool missing = false;
+    std::vector<double> truth;
+    for (std::size_t j : selected) {
+      values_.push_back(ResponseValue(f, model, j));
+      missing = missing || !std::isfinite(values_.back());
+      if (keep_se_) se_.push_back(ResponseStandardError(f, model, j));
+      truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
+    }
+    const auto [cell, fresh] = point_truth_.try_emplace(key.first, truth);
+    if (!fresh && !SameNumbers(cell->second, truth)) own_truth_.emplace(slot, std::move(truth));
+    if (missing) why_missing_.emplace(slot, std::make_pair(f.status, f.ident.error));
+    sealed_ = false;
+  }
+
+  // Sorts the flights by key (stable: the first of equal keys is kept). Lookups need it.
+  void Seal() {
+    order_.resize(keys_.size());
+    for (std::uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+    std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) { return keys_[a] < keys_[b]; });
+    order_.erase(std::unique(order_.begin(), order_.end(),
+                             [&](std::uint32_t a, std::uint32_t b) { return keys_[a] == keys_[b]; }),
+                 order_.end());
+    sealed_ = true;
+  }
+
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // The slot of the flight of `key`, or kNone.
+  std::uint32_t Find(const FlightKey& key) const {
+    if (!sealed_) throw std::logic_error("StudyFlights::Find before Seal");
+    const auto it = std::lower_bound(order_.begin(), order_.end(), key,
+                                     [&](std::uint32_t a, const FlightKey& k) { return keys_[a] < k; });
+    return it != order_.end() && keys_[*it] == key ? *it : kNone;
+  }
+  // Every distinct flight's slot, in key order.
+  const std::vector<std::uint32_t>& Slots() const { return order_; }
+  std::size_t Size() const { return order_.size(); }
+
+  const FlightKey& Key(std::uint32_t slot) const { return keys_[slot]; }
+  double Value(std::uint32_t slot, std::size_t s) const { return values_[slot * width_ + s]; }
+  double Se(std::uint32_t slot, std::size_t s) const { return keep_se_ ? se_[slot * width_ + s] : kNaN; }
+  double Truth(std::uint32_t slot, std::size_t s) const {
+    const auto own = own_truth_.find(slot);
+    return own != own_truth_.end() ? own->second[s] : point_truth_.at(keys_[slot].first)[s];
+  }
+  double Duration(std::uint32_t slot) const { return duration_[slot]; }
+  bool Completed(std::uint32_t slot) const { return completed_[slot] != 0; }
+  // The flight's status and identification error when one of its values is missing (else empty).
+  std::pair<std::string, std::string> WhyMissing(std::uint32_t slot) const {
+    const auto it = why_missing_.find(slot);
+    return it == why_missing_.end() ? std::pair<std::string, std::string>() : it->second;
+  }
+
+ private:
+  // Equal as stored numbers (NaN equal to NaN): a truth that is the cell's is not kept again.
+  static bool SameNumbers(const std::vector<double>& a, const std::vector<double>& b) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i])))) return false;
+    }
+    return true;
+  }
+  std::size_t width_;
+  bool keep_se_;
+  bool sealed_ = false;
+  std::vector<FlightKey> keys_;
+  std::vector<std::uint32_t> order_;
+  std::vector<double> values_, se_, duration_;
+  std::vector<std::uint8_t> completed_;
+  std::map<int, std::vector<double>> point_truth_;
+  std::map<std::uint32_t, std::vector<double>> own_truth_;
+  std::map<std::uint32_t, std::pair<std::string, std::string>> why_missing_;
+};
+
+// The slot of the flight of `run` in campaign c of a design of stride `stride`, or kNone.
+std::uint32_t FindFlight(const StudyFlights& store, std::int64_t stride, int c, const DesignRun& run) {
+  return store.Find({run.design_point, static_cast<std::int64_t>(c) * stride + run.replicate});
 }
 
 // The pilot of one response (studied response s, ResponseNames index `index`): cell means, pooled
 // variance, truth; `pilot` lists every flight of the largest design with its cell.
-ResponsePower EstimatePilot(const std::vector<std::pair<std::size_t, const StudyFlight*>>& pilot, std::size_t cells,
+ResponsePower EstimatePilot(const StudyFlights& store, const std::vector<std::pair<std::size_t, std::uint32_t>>& pilot, std::size_t cells,
                             std::size_t s, std::size_t index, const std::string& name, std::size_t noise_responses,
                             std::vector<double>& inverse_n) {
   ResponsePower r;
@@ -184,7 +246,7 @@ ResponsePower EstimatePilot(const std::vector<std::pair<std::size_t, const Study
   r.truth_known = index < noise_responses && !pilot.empty();
   std::vector<double> truth(cells, kNaN);
   for (const auto& [c, f] : pilot) {
-    const double v = f->value[s];
+    const double v = store.Value(f, s);
     if (std::isfinite(v)) {
       values[c].push_back(v);
       if (v <= 0.0) ++r.pilot_non_positive;
@@ -192,10 +254,11 @@ ResponsePower EstimatePilot(const std::vector<std::pair<std::size_t, const Study
       ++r.pilot_missing;
     }
     if (r.truth_known) {
-      if (std::isnan(f->truth[s])) {
+      const double t = store.Truth(f, s);
+      if (std::isnan(t)) {
         r.truth_known = false;
       } else if (std::isnan(truth[c])) {
-        truth[c] = f->truth[s];
+        truth[c] = t;
       }
     }
   }
@@ -246,39 +309,46 @@ ResponsePower EstimatePilot(const std::vector<std::pair<std::size_t, const Study
 // them (the same model, transform, missing-value and constant-response rules; complete campaigns
 // only), kept as p-values only, with the F tests on the cell-centred campaigns.
 struct McAnova {
-  Eigen::MatrixXd p;                    // terms × campaigns
+  // terms × campaigns: p < alpha (all the study reads of a p-value: one byte, not eight, a test)
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic> rejected;
   std::vector<bool> ok;                 // per campaign: analysed
   std::string first_error;              // why the first campaign not analysed was not
   std::vector<RejectionCount> centred;  // per term (doe/null_source_checks.h)
 };
 
 McAnova MonteCarloAnova(const Scenario& scenario, const Design& design, const ModelAt& m, const StudyFlights& store,
-                        int campaigns, std::size_t s, const std::string& name, bool noise_term, double alpha) {
+                        int campaigns, std::size_t s, std::size_t index, const std::string& name, bool noise_term,
+                        double alpha) {
   McAnova out;
   if (!m.model) {
     out.first_error = m.error;
     return out;
   }
+  const CampaignTest test(scenario.analysis.anova, *m.model, StrataOf(design), scenario.seed);
   const std::int64_t stride = CampaignReplicateStride(design);
   const Eigen::Index runs = static_cast<Eigen::Index>(design.runs.size());
   // The complete campaigns' raw values (NaN where missing) and the reason of the first missing one.
   std::vector<int> complete;
   std::vector<std::string> error;
-  Eigen::MatrixXd y(runs, campaigns);
+  const bool weighted = scenario.analysis.anova.weights == AnovaWeights::kFitSe;
+  Eigen::MatrixXd y(runs, campaigns), se;
+  if (weighted) se.resize(runs, campaigns);
   for (int c = 0; c < campaigns; ++c) {
     bool all = true;
     std::string why;
     for (Eigen::Index i = 0; i < runs && all; ++i) {
       const DesignRun& run = design.runs[static_cast<std::size_t>(i)];
-      const StudyFlight* f = FindFlight(store, stride, c, run);
-      if (f == nullptr) {
+      const std::uint32_t f = FindFlight(store, stride, c, run);
+      if (f == StudyFlights::kNone) {
         all = false;
         break;
       }
-      y(i, static_cast<Eigen::Index>(complete.size())) = f->value[s];
-      if (!std::isfinite(f->value[s]) && why.empty()) {
+      y(i, static_cast<Eigen::Index>(complete.size())) = store.Value(f, s);
+      if (weighted) se(i, static_cast<Eigen::Index>(complete.size())) = store.Se(f, s);
+      if (!std::isfinite(store.Value(f, s)) && why.empty()) {
+        const auto [status, ident_error] = store.WhyMissing(f);
         why = "the response " + name + " is missing for run " + std::to_string(run.run) + " of campaign " +
-              std::to_string(c) + (noise_term ? " (" + f->status + ")" : " (the identification failed: " + f->ident_error + ")");
+              std::to_string(c) + (noise_term ? " (" + status + ")" : " (the identification failed: " + ident_error + ")");
       }
     }
     if (!all) continue;  // incomplete: AnalyzeCampaigns skips it
@@ -286,6 +356,7 @@ McAnova MonteCarloAnova(const Scenario& scenario, const Design& design, const Mo
     error.push_back(why);
   }
   y.conservativeResize(runs, static_cast<Eigen::Index>(complete.size()));
+  if (weighted) se.conservativeResize(runs, static_cast<Eigen::Index>(complete.size()));
   const estimation::ResponseTransform transform = scenario.analysis.anova.transform;
   double lambda = kNaN;
   std::string lambda_error;
@@ -326,19 +397,38 @@ McAnova MonteCarloAnova(const Scenario& scenario, const Design& design, const Mo
     }
   }
   const std::size_t terms = m.model->TermNames().size();
-  out.p = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(terms), y.cols(), kNaN);
+  out.rejected.setZero(static_cast<Eigen::Index>(terms), y.cols());
   out.ok.assign(static_cast<std::size_t>(y.cols()), false);
   if (!usable.empty()) {
-    Eigen::MatrixXd analysed(runs, static_cast<Eigen::Index>(usable.size()));
-    for (std::size_t u = 0; u < usable.size(); ++u) analysed.col(static_cast<Eigen::Index>(u)) = y.col(usable[u]);
-    estimation::AnovaBatch batch;
-    m.model->AnalyzeMany(analysed, batch, /*p_values=*/true);
-    for (std::size_t u = 0; u < usable.size(); ++u) {
-      out.p.col(usable[u]) = batch.p.col(static_cast<Eigen::Index>(u));
-      out.ok[static_cast<std::size_t>(usable[u])] = true;
+    if (test.Plain()) {
+      Eigen::MatrixXd analysed(runs, static_cast<Eigen::Index>(usable.size()));
+      for (std::size_t u = 0; u < usable.size(); ++u) analysed.col(static_cast<Eigen::Index>(u)) = y.col(usable[u]);
+      estimation::AnovaBatch batch;
+      m.model->AnalyzeMany(analysed, batch, /*p_values=*/true);
+      for (std::size_t u = 0; u < usable.size(); ++u) {
+        out.rejected.col(usable[u]) = (batch.p.col(static_cast<Eigen::Index>(u)).array() < alpha).cast<std::uint8_t>();
+        out.ok[static_cast<std::size_t>(usable[u])] = true;
+      }
+    }
+    for (std::size_t u = 0; u < usable.size() && !test.Plain(); ++u) {
+      // Keyed as AnalyzeCampaigns keys campaign c of this design: the same p as `vodoe run`.
+      const Eigen::Index k = usable[u];
+      const CampaignTestResult r = test.Analyze(
+          y.col(k), weighted ? Eigen::VectorXd(se.col(k)) : Eigen::VectorXd(), {},
+          {.response = static_cast<std::uint32_t>(index), .campaign = static_cast<std::uint32_t>(complete[static_cast<std::size_t>(k)])});
+      if (!r.ok) {
+        if (out.first_error.empty()) {
+          out.first_error = "no " + AnovaTestName(test.Spec().test) + " test of " + name + " in campaign " +
+                            std::to_string(complete[static_cast<std::size_t>(k)]) + ": " + r.error;
+        }
+        y.col(k).setConstant(kNaN);  // not analysed: left out of the calibration as well
+        continue;
+      }
+      for (std::size_t t = 0; t < terms; ++t) out.rejected(static_cast<Eigen::Index>(t), k) = r.table.sources[t].p < alpha ? 1 : 0;
+      out.ok[static_cast<std::size_t>(k)] = true;
     }
   }
-  out.centred = CellCentredRejections(*m.model, m.cell_of_run, y, alpha);
+  out.centred = CellCentredRejections(*m.model, m.cell_of_run, y, alpha, &test, weighted ? &se : nullptr);
   return out;
 }
 
@@ -389,7 +479,7 @@ RejectionCount AnyNullRejected(const PowerStudy& study, const ModelAt& m, const 
         all = false;
         break;
       }
-      for (Eigen::Index t : null_terms[s]) rejected = rejected || mc[s].p(t, static_cast<Eigen::Index>(c)) < study.alpha;
+      for (Eigen::Index t : null_terms[s]) rejected = rejected || mc[s].rejected(t, static_cast<Eigen::Index>(c)) != 0;
     }
     if (!all) continue;
     ++count.analysed;
@@ -553,34 +643,35 @@ PowerStudy AnalyzeStore(const Scenario& scenario, const PowerStudyOptions& optio
   study.campaigns = options.campaigns;
   study.replicates = reps;
   study.pilot_replicates = reps.back();
-  study.flights = store.size();
+  study.flights = store.Size();
 
   // The pilot: every flight of the largest design; cells in design-point order.
   std::map<int, std::size_t> cell_index;
   for (const DesignRun& run : designs.back().runs) cell_index.emplace(run.design_point, 0);
   std::size_t next = 0;
   for (auto& [point, index] : cell_index) index = next++;
-  std::vector<std::pair<std::size_t, const StudyFlight*>> pilot;
+  std::vector<std::pair<std::size_t, std::uint32_t>> pilot;
   {
     const std::int64_t stride = CampaignReplicateStride(designs.back());
     for (int c = 0; c < options.campaigns; ++c) {
       for (const DesignRun& run : designs.back().runs) {
-        if (const StudyFlight* f = FindFlight(store, stride, c, run)) pilot.emplace_back(cell_index.at(run.design_point), f);
+        const std::uint32_t f = FindFlight(store, stride, c, run);
+        if (f != StudyFlights::kNone) pilot.emplace_back(cell_index.at(run.design_point), f);
       }
     }
   }
   std::vector<std::vector<double>> inverse_n(selected.size());
   for (std::size_t s = 0; s < selected.size(); ++s) {
-    study.responses.push_back(EstimatePilot(pilot, cell_index.size(), s, selected[s], names[selected[s]], noise_responses,
+    study.responses.push_back(EstimatePilot(store, pilot, cell_index.size(), s, selected[s], names[selected[s]], noise_responses,
                                             inverse_n[s]));
   }
   RefuseInapplicableTransform(scenario, study.responses);
 
   // The fitted terms against the truth over every flight, and each design point's mean duration.
   std::map<int, std::pair<double, int>> duration;
-  for (const auto& [key, f] : store) {
-    auto& d = duration[key.first];
-    d.first += f.duration;
+  for (const std::uint32_t f : store.Slots()) {
+    auto& d = duration[store.Key(f).first];
+    d.first += store.Duration(f);
     ++d.second;
   }
   for (const auto& [point, d] : duration) study.mean_duration[point] = d.first / d.second;
@@ -588,9 +679,9 @@ PowerStudy AnalyzeStore(const Scenario& scenario, const PowerStudyOptions& optio
     FitError& e = study.responses[s].fit_error;
     double sum = 0.0, sum2 = 0.0, rsum = 0.0, rsum2 = 0.0;
     int relative = 0;
-    for (const auto& [key, f] : store) {
-      const double fit = f.value[s], truth = f.truth[s];
-      if (!f.completed || !std::isfinite(fit) || !std::isfinite(truth)) continue;
+    for (const std::uint32_t f : store.Slots()) {
+      const double fit = store.Value(f, s), truth = store.Truth(f, s);
+      if (!store.Completed(f) || !std::isfinite(fit) || !std::isfinite(truth)) continue;
       ++e.flights;
       sum += fit - truth;
       sum2 += (fit - truth) * (fit - truth);
@@ -614,8 +705,8 @@ PowerStudy AnalyzeStore(const Scenario& scenario, const PowerStudyOptions& optio
     study.models.push_back(models.back().terms);
     study.error_df.push_back(models.back().model ? models.back().model->ErrorDf() : 0.0);
     for (std::size_t s = 0; s < selected.size(); ++s) {
-      mc[i].push_back(MonteCarloAnova(scenario, designs[i], models[i], store, options.campaigns, s, names[selected[s]],
-                                      selected[s] < noise_responses, study.alpha));
+      mc[i].push_back(MonteCarloAnova(scenario, designs[i], models[i], store, options.campaigns, s, selected[s],
+                                      names[selected[s]], selected[s] < noise_responses, study.alpha));
     }
   }
 
@@ -670,7 +761,7 @@ PowerStudy AnalyzeStore(const Scenario& scenario, const PowerStudyOptions& optio
           for (std::size_t c = 0; c < anova.ok.size(); ++c) {
             if (!anova.ok[c]) continue;
             ++p.analysed;
-            p.rejected += anova.p(static_cast<Eigen::Index>(term), static_cast<Eigen::Index>(c)) < study.alpha ? 1 : 0;
+            p.rejected += anova.rejected(static_cast<Eigen::Index>(term), static_cast<Eigen::Index>(c));
           }
           if (p.analysed > 0) {
             p.mc_power = static_cast<double>(p.rejected) / p.analysed;
@@ -743,30 +834,32 @@ PowerStudy RunPowerStudy(const Scenario& scenario, const PowerStudyOptions& opti
   CampaignRunOptions run;
   run.campaigns = sorted.campaigns;
   run.threads = sorted.threads;
-  // Every flight is kept as a StudyFlight as it finishes (the callbacks are serialised), so the
-  // memory is the study's numbers, not the flights.
+  // Every flight is kept in the StudyFlights arrays as it finishes (the callbacks are
+  // serialised), so the memory is the study's numbers, not the flights.
   const std::size_t noise_responses = ResponseNames(scenario.analysis.noise_model).size() - 5;
-  StudyFlights store;
+  StudyFlights store(selected.size(), scenario.analysis.anova.weights == AnovaWeights::kFitSe);
   const auto keep = [&](std::int64_t stride) {
     return [&, stride](const FlightResult& f) {
-      store.emplace(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate},
-                    ToStudyFlight(f, scenario.analysis.noise_model, selected, noise_responses));
+      store.Add(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate}, f,
+                scenario.analysis.noise_model, selected, noise_responses);
       if (on_flight_done) on_flight_done(f);
     };
   };
   // The largest design holds (without centre points) every flight of the smaller ones; what a
   // smaller one lacks (centre points change the strides) is flown for it.
   FlyFlights(scenario, designs.back(), run, {}, keep(CampaignReplicateStride(designs.back())));
+  store.Seal();
   for (std::size_t i = 0; i + 1 < designs.size(); ++i) {
     const std::int64_t stride = CampaignReplicateStride(designs[i]);
     std::set<std::pair<int, int>> done;
     for (int c = 0; c < run.campaigns; ++c) {
       for (const DesignRun& r : designs[i].runs) {
-        if (FindFlight(store, stride, c, r)) done.insert({c, r.run});
+        if (FindFlight(store, stride, c, r) != StudyFlights::kNone) done.insert({c, r.run});
       }
     }
     if (done.size() < static_cast<std::size_t>(run.campaigns) * designs[i].runs.size()) {
       FlyFlights(scenario, designs[i], run, done, keep(stride));
+      store.Seal();
     }
   }
   return AnalyzeStore(scenario, sorted, designs, store, selected);
@@ -787,16 +880,17 @@ PowerStudy AnalyzePowerStudy(const Scenario& scenario, const PowerStudyOptions& 
   }
   const std::vector<std::size_t> selected = SelectedResponses(scenario, options);
   const std::size_t noise_responses = ResponseNames(scenario.analysis.noise_model).size() - 5;
-  StudyFlights store;
+  StudyFlights store(selected.size(), scenario.analysis.anova.weights == AnovaWeights::kFitSe);
   std::size_t given = 0;
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const std::int64_t stride = CampaignReplicateStride(designs[i]);
     for (const FlightResult& f : flights[i]) {
-      store.emplace(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate},
-                    ToStudyFlight(f, scenario.analysis.noise_model, selected, noise_responses));
+      store.Add(FlightKey{f.design_point, static_cast<std::int64_t>(f.campaign) * stride + f.replicate}, f,
+                scenario.analysis.noise_model, selected, noise_responses);
     }
     given += flights[i].size();
   }
+  store.Seal();
   PowerStudy study = AnalyzeStore(scenario, options, designs, store, selected);
   study.flights = given;  // as given: a flight shared by several designs counts once per design
   return study;

@@ -22,9 +22,14 @@
 // smoother; each one is still an unbiased binomial estimate. Aggregation runs in (r, campaign,
 // response, source) order over flights keyed by (design point, stream replicate), so the numbers
 // are the same on any thread count. Memory: each flight is kept as it finishes as the few numbers
-// the study reads (the studied responses, their truth, the duration, ~100 bytes), never as a
-// FlightResult, and each campaign's ANOVA as its p-values only — so `vodoe power` and `vodoe
-// plan` stay within a few MB of each other at 100 and 400 campaigns (bench/RESULTS.md, session 8).
+// the study reads, in flat arrays (the studied responses' values, its key and duration: 8 bytes a
+// response and ≈ 40 more; the truths once per design point), never as a FlightResult, and each
+// campaign's test of each source as one byte (p < α) — so the memory of `vodoe power` and `vodoe
+// plan` grows by well under 1 kB a flight (bench/RESULTS.md, session 9).
+//
+// The test. The Monte Carlo campaigns, the cell-centred calibration and AnalyzeCampaigns all
+// analyse with the scenario's analysis.anova.test and weights (doe/campaign_test.h): the power
+// and type-I error the study reports are those of the test the campaign will use.
 //
 // Null sources (doe/null_source_checks.h): for every source without a true effect, at every r, the
 // F test's rejection rate on the cell-centred campaigns (the test's calibration) and the pilot's

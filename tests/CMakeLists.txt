@@ -68,3 +68,8 @@ add_test(NAME logged_report_in_chromium
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/logged_report_in_chromium.sh" "$<TARGET_FILE:vodoe>"
                  "${CMAKE_CURRENT_BINARY_DIR}/browser/logged")
 set_tests_properties(logged_report_in_chromium PROPERTIES TIMEOUT 600)
+# The power page of `vodoe power` (per-response curves, null sources, spurious-effect risk) in headless Chromium.
+add_test(NAME power_page_in_chromium
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/power_page_in_chromium.sh" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/browser/power")
+set_tests_properties(power_page_in_chromium PROPERTIES TIMEOUT 600)

@@ -84,6 +84,33 @@ TEST_F(PowerCli, WritesTheTableTheCsvTheJsonAndTheFigure) {
   if (!j["paths"]["figure"].is_null()) {
     EXPECT_GT(ReadWholeFile(dir_ + "/out/power_curves.png").size(), 1000u);
   }
+  // The page beside power.csv: the test named, the spurious-effect risk, one figure and table per
+  // response (or the reason the figure is missing).
+  EXPECT_EQ(j["test"], "f");
+  EXPECT_EQ(j["paths"]["page"], dir_ + "/out/power.html");
+  const std::string page = ReadWholeFile(dir_ + "/out/power.html");
+  EXPECT_NE(page.find("F tests, Type III sums of squares at α = 0.050"), std::string::npos) << page;
+  EXPECT_NE(page.find("<h2>Spurious-effect risk</h2>"), std::string::npos);
+  for (const char* response : {"N_x", "K_x", "e_max"}) {
+    EXPECT_NE(page.find("<h2>" + std::string(response) + "</h2>"), std::string::npos) << response;
+    const bool drawn = page.find("src=\"figures/power_" + std::string(response) + ".png\"") != std::string::npos;
+    EXPECT_TRUE(drawn || page.find("Figure not drawn") != std::string::npos) << response;
+    if (drawn) EXPECT_GT(ReadWholeFile(dir_ + "/out/figures/power_" + std::string(response) + ".png").size(), 1000u);
+  }
+  EXPECT_NE(page.find("<td class=\"text\">height*tav</td><td class=\"text\">no</td>"), std::string::npos) << page;
+}
+
+TEST_F(PowerCli, TheScenariosTestIsTheOneTheStudyUses) {
+  WriteFile(dir_ + "/perm.yaml", std::string(kTinyScenario) + "analysis: {anova: {test: permutation, permutations: 99}}\n");
+  const CliResult r = RunVodoe("power '" + dir_ + "/perm.yaml' --campaigns 2 --replicates 2 --threads 2 "
+                               "--responses N_x --out '" + dir_ + "/perm' --format json", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["test"], "permutation");
+  // A permutation p-value of 99 permutations is a multiple of 1/100: the rates are of those.
+  EXPECT_EQ(j["responses"][0]["sources"][0]["points"][0]["analysed"], 2);
+  EXPECT_NE(ReadWholeFile(dir_ + "/perm/power.html").find("Freedman-Lane permutation tests (99 permutations)"),
+            std::string::npos);
 }
 
 TEST_F(PowerCli, BadOptionsAreNamed) {

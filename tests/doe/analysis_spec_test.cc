@@ -87,7 +87,9 @@ TEST(AnalysisSpec, DescriptionDiffersWhenAnyKeyDiffers) {
                               "analysis: {estimator: non_overlapping}\n", "analysis: {ident: {method: moesp}}\n",
                               "analysis: {ident: {order: 4}}\n", "analysis: {ident: {block_rows: 11}}\n",
                               "analysis: {ident: {feedthrough: true}}\n", "analysis: {anova: {model: main}}\n",
-                              "analysis: {anova: {sstype: 1}}\n", "analysis: {anova: {alpha: 0.050000001}}\n"}) {
+                              "analysis: {anova: {sstype: 1}}\n", "analysis: {anova: {alpha: 0.050000001}}\n",
+                              "analysis: {anova: {test: permutation}}\n", "analysis: {anova: {test: tobit}}\n",
+                              "analysis: {anova: {weights: fit_se}}\n"}) {
     EXPECT_NE(DescribeAnalysis(Load(changed)), base) << changed;
   }
 }
@@ -125,6 +127,16 @@ TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
       {"analysis:\n  anova:\n    alpha: 1.5\n", "analysis.anova.alpha", "strictly between 0 and 1"},
       {"analysis:\n  anova:\n    alpha: .nan\n", "analysis.anova.alpha", "strictly between 0 and 1"},
       {"analysis: [nkgm]\n", "user.yaml:4:11: analysis", "expected a mapping"},
+      {"analysis:\n  anova:\n    test: wilcoxon\n", "user.yaml:6:11: analysis.anova.test",
+       "expected f, permutation or tobit, found 'wilcoxon'"},
+      {"analysis:\n  anova:\n    weights: se\n", "user.yaml:6:14: analysis.anova.weights", "expected none or fit_se"},
+      {"analysis:\n  anova:\n    permutations: 9\n", "user.yaml:6:19: analysis.anova.permutations",
+       "expected 19 to 1000000 permutations"},
+      {"analysis:\n  anova: {test: permutation, sstype: 1}\n", "analysis.anova.test", "set sstype: 3, found sstype 1"},
+      {"analysis:\n  anova: {test: tobit, transform: log}\n", "analysis.anova.test", "set transform: none"},
+      {"analysis:\n  anova: {test: permutation, weights: fit_se}\n", "analysis.anova.weights",
+       "use test: f with it, found test permutation"},
+      {"analysis:\n  anova: {weights: fit_se, transform: boxcox}\n", "analysis.anova.weights", "set transform: none"},
   };
   for (const Case& c : cases) {
     const std::string e = ErrorOf(c.text);
@@ -147,6 +159,21 @@ TEST(AnalysisSpecErrors, ValidateNamesTheKeyAndTheRule) {
   a = AnalysisSpec{};
   a.anova.alpha = 1.0;
   EXPECT_THROW(a.Validate(), std::invalid_argument);
+}
+
+TEST(AnalysisSpec, TestPermutationsAndWeightsAreReadAndDescribed) {
+  const AnalysisSpec p = Load("analysis: {anova: {test: permutation, permutations: 199}}\n");
+  EXPECT_EQ(p.anova.test, AnovaTest::kPermutation);
+  EXPECT_EQ(p.anova.permutations, 199);
+  EXPECT_NE(DescribeAnalysis(p).find(" anova.test=permutation anova.permutations=199"), std::string::npos);
+  const AnalysisSpec t = Load("analysis: {anova: {test: tobit}}\n");
+  EXPECT_EQ(t.anova.test, AnovaTest::kTobit);
+  EXPECT_NE(DescribeAnalysis(t).find(" anova.test=tobit"), std::string::npos);
+  EXPECT_EQ(DescribeAnalysis(t).find("permutations"), std::string::npos);
+  const AnalysisSpec w = Load("analysis: {anova: {weights: fit_se}}\n");
+  EXPECT_EQ(w.anova.weights, AnovaWeights::kFitSe);
+  EXPECT_NE(DescribeAnalysis(w).find(" anova.weights=fit_se"), std::string::npos);
+  EXPECT_EQ(Load("analysis: {anova: {test: f, weights: none}}\n").anova.test, AnovaTest::kF);
 }
 
 }  // namespace

@@ -1,0 +1,236 @@
+// The test analysis.anova selects (doe/campaign_test.h): each variant equals its estimation/
+// engine on one campaign, the permutations are a pure function of their key (identical on any
+// thread count) and stay within strata, the fit_se weights follow their rule — and the type-I
+// error of every test (f, f with fit_se weights, permutation, tobit) on cell-centred data shaped
+// like the thesis' fitted N (a share of the flights at the bound 0 that differs between cells,
+// unequal cell spreads, SEs that grow with the value) is within Monte Carlo error of α, through
+// the power study's own calibration path at r = 1 and r = 3.
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "doe/campaign_runner.h"
+#include "doe/campaign_test.h"
+#include "doe/permutation_draws.h"
+#include "doe/power_study.h"
+#include "doe/scenario.h"
+#include "estimation/linear_model/censored_regression.h"
+#include "estimation/linear_model/weighted_anova.h"
+
+namespace vodoe::doe {
+namespace {
+
+bool Quick() { return std::getenv("VODOE_TEST_QUICK") != nullptr; }
+
+// The thesis' four two-level factors; only the design is used (no flight is flown here).
+const char* const kTwoToTheFour =
+    "name: two-to-the-four\n"
+    "seed: 11\n"
+    "factors:\n"
+    "  - {name: height, unit: m, levels: [1, 2]}\n"
+    "  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}\n"
+    "  - {name: yf, levels: ['no', 'yes']}\n"
+    "  - {name: light, unit: lx, levels: [100, 1000]}\n"
+    "design: {type: full}\n";
+
+Scenario WithTest(AnovaTest test, AnovaWeights weights = AnovaWeights::kNone) {
+  Scenario s = LoadScenarioText(kTwoToTheFour, "two-to-the-four.yaml");
+  s.analysis.anova.test = test;
+  s.analysis.anova.weights = weights;
+  s.analysis.anova.permutations = 199;
+  return s;
+}
+
+std::vector<std::size_t> CellsOf(const Design& d) {
+  std::vector<std::size_t> cells;
+  for (const DesignRun& run : d.runs) cells.push_back(static_cast<std::size_t>(run.design_point));
+  return cells;
+}
+
+TEST(PermutationDraws, AreAPureFunctionOfTheKeyAndStayWithinStrata) {
+  const std::vector<int> strata = {1, 1, 2, 2, 2, 1, 3, 2};
+  const Eigen::MatrixXi a = WithinStratumPermutations(strata, 50, {.seed = 4, .response = 2, .campaign = 9, .runs = 8});
+  const Eigen::MatrixXi b = WithinStratumPermutations(strata, 50, {.seed = 4, .response = 2, .campaign = 9, .runs = 8});
+  EXPECT_EQ(a, b);
+  const Eigen::MatrixXi c = WithinStratumPermutations(strata, 50, {.seed = 4, .response = 2, .campaign = 10, .runs = 8});
+  EXPECT_NE(a, c);
+  std::set<std::vector<int>> distinct;
+  for (Eigen::Index k = 0; k < a.cols(); ++k) {
+    std::vector<int> column;
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      EXPECT_EQ(strata[static_cast<std::size_t>(a(i, k))], strata[static_cast<std::size_t>(i)]);
+      column.push_back(a(i, k));
+    }
+    distinct.insert(column);
+  }
+  EXPECT_GT(distinct.size(), 25u);  // 3! · 3! · 1 = 36 arrangements: draws, not one repeated
+}
+
+TEST(FitSeWeights, MissingErrorsGetTheLargestAndNoneMeansEqualWeights) {
+  Eigen::VectorXd se(4);
+  se << 0.5, std::nan(""), 2.0, 0.0;
+  const Eigen::VectorXd w = FitSeWeights(se);
+  EXPECT_DOUBLE_EQ(w[0], 4.0);
+  EXPECT_DOUBLE_EQ(w[1], 0.25);
+  EXPECT_DOUBLE_EQ(w[2], 0.25);
+  EXPECT_DOUBLE_EQ(w[3], 0.25);
+  EXPECT_EQ(FitSeWeights(Eigen::VectorXd::Constant(3, std::nan(""))), Eigen::VectorXd::Ones(3));
+}
+
+class OneCampaign : public ::testing::Test {
+ protected:
+  OneCampaign() : scenario_(WithTest(AnovaTest::kF)), design_(ReplicatedDesign(scenario_, 2)),
+                  model_(CampaignAnovaModel(scenario_, design_, "2way")) {
+    std::mt19937_64 engine(5);
+    std::normal_distribution<double> normal;
+    y_.resize(model_.Runs());
+    se_.resize(model_.Runs());
+    for (Eigen::Index i = 0; i < y_.size(); ++i) {
+      y_[i] = std::max(0.0, 0.4 + normal(engine));
+      se_[i] = y_[i] > 0.0 ? 0.1 + 0.3 * y_[i] : std::nan("");
+    }
+  }
+  CampaignTestResult Run(AnovaTest test, AnovaWeights weights = AnovaWeights::kNone) const {
+    const Scenario s = WithTest(test, weights);
+    const CampaignTest t(s.analysis.anova, model_, StrataOf(design_), s.seed);
+    return t.Analyze(y_, se_, {}, {.response = 0, .campaign = 3});
+  }
+  Scenario scenario_;
+  Design design_;
+  estimation::AnovaModel model_;
+  Eigen::VectorXd y_, se_;
+};
+
+TEST_F(OneCampaign, EachTestIsItsEngine) {
+  const estimation::AnovaTable f = model_.Analyze(y_);
+  const CampaignTestResult plain = Run(AnovaTest::kF);
+  ASSERT_TRUE(plain.ok);
+  const estimation::WeightedAnova w = estimation::WeightedTypeIII(model_.Design(), y_, FitSeWeights(se_));
+  const CampaignTestResult weighted = Run(AnovaTest::kF, AnovaWeights::kFitSe);
+  const estimation::CensoredAnova c = estimation::CensoredTypeIII(model_, y_, Eigen::VectorXd::Zero(y_.size()));
+  ASSERT_TRUE(c.ok) << c.error;
+  const CampaignTestResult tobit = Run(AnovaTest::kTobit);
+  ASSERT_TRUE(tobit.ok) << tobit.error;
+  const CampaignTestResult perm = Run(AnovaTest::kPermutation);
+  for (std::size_t t = 0; t < f.sources.size(); ++t) {
+    EXPECT_EQ(plain.table.sources[t].p, f.sources[t].p);
+    EXPECT_EQ(weighted.table.sources[t].f, w.f[t]);
+    EXPECT_EQ(weighted.table.sources[t].p, w.p[t]);
+    EXPECT_EQ(tobit.table.sources[t].p, c.p[t]);
+    EXPECT_EQ(tobit.table.sources[t].ss, f.sources[t].ss);  // the least-squares SS, described
+    EXPECT_EQ(perm.table.sources[t].f, f.sources[t].f);
+    EXPECT_GE(perm.table.sources[t].p, 1.0 / 200.0);
+    // Monte Carlo p of 199 permutations against the F test's p on nearly normal data.
+    EXPECT_NEAR(perm.table.sources[t].p, f.sources[t].p, 0.15) << f.sources[t].name;
+  }
+  EXPECT_EQ(weighted.table.error.ss, w.error_ss);
+  // The same key gives the same permutations, so the same p: on any thread count.
+  const CampaignTestResult again = Run(AnovaTest::kPermutation);
+  for (std::size_t t = 0; t < f.sources.size(); ++t) EXPECT_EQ(again.table.sources[t].p, perm.table.sources[t].p);
+}
+
+// Campaigns of N_x shaped like the thesis' fitted N: latent μ_c + σ_c ε censored at 0, with μ_c
+// along TAV and σ_c along height (so 18–46 % of a cell's values sit at 0), an SE that grows
+// with the value and is missing at the bound. The truth is the same in every cell: every source
+// is null, and after cell-centring every test's null hypothesis holds.
+std::vector<FlightResult> BoundedFlights(const Design& d, int campaigns, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  std::normal_distribution<double> normal;
+  std::vector<FlightResult> flights;
+  for (int c = 0; c < campaigns; ++c) {
+    for (const DesignRun& run : d.runs) {
+      FlightResult f;
+      f.campaign = c;
+      f.run = run.run;
+      f.design_point = run.design_point;
+      f.replicate = run.replicate;
+      f.status = "completed";
+      for (int a = 0; a < kAxes; ++a) {
+        f.noise[a].tau = {1.0};
+        f.noise[a].truth_known = true;
+        f.noise[a].truth.n = 1.0;
+        f.noise[a].fit.n = 1.0;
+        f.noise[a].se.n = 0.1;
+      }
+      const double mu = run.levels[1].level_index == 0 ? 0.9 : 0.1;
+      const double sigma = run.levels[0].level_index == 0 ? 1.0 : 0.6;
+      const double value = std::max(0.0, mu + sigma * normal(engine));
+      f.noise[0].fit.n = value;
+      f.noise[0].se.n = value > 0.0 ? 0.05 + 0.4 * value : std::nan("");
+      f.ident.ok = true;
+      f.ident.e_max = 1.0;
+      flights.push_back(std::move(f));
+    }
+  }
+  return flights;
+}
+
+// The calibration (cell-centred rejection rate) pooled over every null source of N_x.
+struct Calibration {
+  int analysed = 0, rejected = 0;
+  double Rate() const { return analysed ? static_cast<double>(rejected) / analysed : std::nan(""); }
+};
+std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int campaigns) {
+  const Scenario s = WithTest(test, weights);
+  PowerStudyOptions o;
+  o.replicates = {1, 3};
+  o.campaigns = campaigns;
+  o.responses = {"N_x"};
+  o.analytic_max_replicates = 3;
+  std::vector<Design> designs;
+  for (int r : o.replicates) designs.push_back(ReplicatedDesign(s, r));
+  std::vector<std::vector<FlightResult>> flights(2);
+  flights[1] = BoundedFlights(designs[1], campaigns, 23);
+  flights[0] = RegroupFlights(designs[1], flights[1], designs[0], campaigns);
+  const PowerStudy study = AnalyzePowerStudy(s, o, designs, flights);
+  std::vector<Calibration> out(2);
+  for (const SourcePower& sp : study.responses[0].sources) {
+    EXPECT_EQ(sp.truth, TrueEffect::kNo) << sp.source;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const NullSourceCheck& c = sp.points[i].null_check;
+      if (!c.computed) continue;
+      out[i].analysed += c.centred.analysed;
+      out[i].rejected += c.centred.rejected;
+    }
+  }
+  return out;
+}
+
+// Three binomial SEs of one source's rate over M campaigns: the pooled rate of the correlated
+// sources has at most that variance.
+double Tolerance(int campaigns) { return 3.0 * std::sqrt(0.05 * 0.95 / campaigns); }
+
+TEST(TypeOneError, EveryTestHoldsAlphaOnCellCentredBoundedData) {
+  const int campaigns = Quick() ? 100 : 400;
+  struct Case {
+    const char* name;
+    AnovaTest test;
+    AnovaWeights weights;
+  };
+  for (const Case& c : {Case{"f", AnovaTest::kF, AnovaWeights::kNone},
+                        Case{"f fit_se", AnovaTest::kF, AnovaWeights::kFitSe},
+                        Case{"permutation", AnovaTest::kPermutation, AnovaWeights::kNone},
+                        Case{"tobit", AnovaTest::kTobit, AnovaWeights::kNone}}) {
+    SCOPED_TRACE(c.name);
+    const std::vector<Calibration> cal = CalibrationOf(c.test, c.weights, campaigns);
+    for (std::size_t i = 0; i < cal.size(); ++i) {
+      const int r = i == 0 ? 1 : 3;
+      if (c.test == AnovaTest::kTobit && r == 1) {
+        // 11 coefficients for 16 runs: a campaign with 5 or more values at 0 has no Tobit fit.
+        // The campaigns that have one are not a random sample of the null: not checked here.
+        continue;
+      }
+      ASSERT_GT(cal[i].analysed, 0) << "r = " << r;
+      std::printf("[ type-I ] %-12s r = %d: %d of %d = %.4f\n", c.name, r, cal[i].rejected, cal[i].analysed, cal[i].Rate());
+      EXPECT_NEAR(cal[i].Rate(), 0.05, Tolerance(campaigns)) << "r = " << r;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vodoe::doe
