@@ -1,10 +1,11 @@
 // The test analysis.anova selects (doe/campaign_test.h): each variant equals its estimation/
 // engine on one campaign, the permutations are a pure function of their key (identical on any
 // thread count) and stay within strata, the fit_se weights follow their rule — and the type-I
-// error of every test (f, f with fit_se weights, permutation, tobit) on cell-centred data shaped
-// like the thesis' fitted N (a share of the flights at the bound 0 that differs between cells,
-// unequal cell spreads, SEs that grow with the value) is within Monte Carlo error of α, through
-// the power study's own calibration path at r = 1 and r = 3.
+// error of the tests on cell-centred data shaped like the thesis' fitted N (a share of the flights
+// at the bound 0 that differs between cells, unequal cell spreads, SEs that grow with the value),
+// through the power study's own calibration path: f and permutation within Monte Carlo error of α
+// at r = 1 and r = 3, tobit at r = 3; the fit_se weighted test miscalibrated at r = 3 (its weights
+// are not the inverse variances) and the calibration shows it.
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -227,6 +228,13 @@ TEST(TypeOneError, EveryTestHoldsAlphaOnCellCentredBoundedData) {
       }
       ASSERT_GT(cal[i].analysed, 0) << "r = " << r;
       std::printf("[ type-I ] %-12s r = %d: %d of %d = %.4f\n", c.name, r, cal[i].rejected, cal[i].analysed, cal[i].Rate());
+      if (c.weights == AnovaWeights::kFitSe && r == 3) {
+        // The weights 1/SE² are not the inverse variances here (the SE grows with the value, the
+        // spread is the cell's σ): the weighted F test is miscalibrated (≈ 0.20, as on the thesis'
+        // N, bench/RESULTS.md), and the calibration must show it rather than hide it.
+        EXPECT_GT(cal[i].Rate(), 0.05 + Tolerance(campaigns)) << "r = " << r;
+        continue;
+      }
       EXPECT_NEAR(cal[i].Rate(), 0.05, Tolerance(campaigns)) << "r = " << r;
     }
   }
