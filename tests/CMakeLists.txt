@@ -80,3 +80,8 @@ add_test(NAME HostileBattery.Replay
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_battery.py" "$<TARGET_FILE:vodoe>"
                  "${CMAKE_CURRENT_BINARY_DIR}/test-scratch/hostile_battery" --jobs 2)
 set_tests_properties(HostileBattery.Replay PROPERTIES TIMEOUT 900)
+# The power page of `vodoe power` (per-response curves, null sources, spurious-effect risk) in headless Chromium.
+add_test(NAME power_page_in_chromium
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/power_page_in_chromium.sh" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/browser/power")
+set_tests_properties(power_page_in_chromium PROPERTIES TIMEOUT 600)
