@@ -153,7 +153,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 
 // `--all-runs`: every run of the design in campaigns C … C+N−1, in the runner's (campaign, run)
 // order, flown a batch at a time over the threads and added to the file's image in that order (so
-// the file is the same on any thread count), then written through F.partial and a rename.
+// its numbers do not depend on the thread count), then written through F.partial and a rename.
 int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int replicates, int threads,
                     OutputFormat format, const po::variables_map& vm, std::ostream& out) {
   const std::string path = vm["out"].as<std::string>();
