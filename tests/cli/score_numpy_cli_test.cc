@@ -5,7 +5,9 @@
 // unchanged by the external method's presence. Equal as printed: `vodoe export` and `vodoe score`
 // both write shortest round-trip doubles, so equal text is equal numbers (the flights, the numpy
 // code and the scoring are the same, one BLAS thread each; no tolerance is needed).
-// VODOE_TEST_QUICK=1 flies 8 flights instead of 200. Skipped without python3-numpy/scipy/h5py.
+// The suite flies 24 flights (VODOE_TEST_QUICK=1: 8) — a Python start per flight makes 200 a
+// matter of minutes — and VODOE_TEST_FULL=1 the 200 of the issue (bench/RESULTS.md, session 9).
+// Skipped without python3-numpy/scipy/h5py.
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -51,10 +53,10 @@ std::string Cell(const std::string& line, int column) {
   return c;
 }
 
-TEST(ScoreNumpyPoMoesp, RunAndOfflineScoreGiveTheSameBiasRowsOver200Flights) {
+TEST(ScoreNumpyPoMoesp, RunAndOfflineScoreGiveTheSameBiasRows) {
   if (!HavePythonNumerics()) GTEST_SKIP() << "needs /usr/bin/python3 with numpy, scipy and h5py (apt-get install python3-scipy python3-h5py)";
   const bool quick = std::getenv("VODOE_TEST_QUICK") != nullptr;
-  const int campaigns = quick ? 2 : 50;  // × 4 runs: 200 flights
+  const int campaigns = quick ? 2 : std::getenv("VODOE_TEST_FULL") != nullptr ? 50 : 6;  // × 4 runs: 8, 200, 24 flights
   const std::string flights = std::to_string(4 * campaigns);
   const std::string dir = testing::ScratchDir("score_numpy");
   const std::string numpy = "{name: numpy-po-moesp, order: 3, timeout: 600, command: [" + std::string(kPython) + ", '" +
