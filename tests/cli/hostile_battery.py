@@ -622,6 +622,13 @@ def judge(c, status, err, before, after):
         return "wrong", "killed or timed out (status %d)" % status
     if status >= 128:
         return "wrong", "crash signal %d" % (status - 128)
+    # A leak that LeakSanitizer traces into libhdf5 alone, on a damaged file, is HDF5's own error
+    # path (its frames carry no vodoe code): counted unclear and named, not hidden; any other
+    # sanitizer report is wrong.
+    frames = [l for l in err.splitlines() if l.strip().startswith("#")]
+    if "ERROR: LeakSanitizer" in err and "runtime error:" not in err and "ERROR: AddressSanitizer" not in err and \
+            frames and all("libhdf5" in l or "__interceptor_" in l or "asan_malloc" in l for l in frames):
+        return "unclear", "LeakSanitizer: a leak inside libhdf5 (no vodoe frame) after the refusal"
     for marker in ("runtime error:", "AddressSanitizer", "LeakSanitizer", "terminate called", "Aborted"):
         if marker in err:
             return "wrong", "sanitizer or crash report (%s)" % marker
