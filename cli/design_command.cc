@@ -39,6 +39,9 @@ std::string Describe(const doe::Scenario& s, const doe::Design& d) {
   }
   out << ", " << d.runs.size() << " runs (" << s.design.replicates << " replicate"
       << (s.design.replicates == 1 ? "" : "s");
+  if (!s.design.cell_replicates.empty()) {
+    out << " by default, " << s.design.cell_replicates.size() << " cell rule" << (s.design.cell_replicates.size() == 1 ? "" : "s");
+  }
   if (s.design.center_points > 0) out << ", " << s.design.center_points << " centre point(s) per block";
   out << ")";
   return out.str();

@@ -107,6 +107,37 @@ int CodedProduct(const std::vector<int>& cell, Word word) {
   return product;
 }
 
+// The runs of each base cell: design.replicates, or the count of the last design.replicates.cells
+// entry whose levels the cell has. Throws for an entry that names a factor or level the design
+// lacks or matches no cell (a typing error, or a level a fraction leaves out).
+std::vector<int> CellCounts(const std::vector<Factor>& factors, const std::vector<std::vector<int>>& base_cells,
+                            const DesignSpec& spec) {
+  std::vector<int> counts(base_cells.size(), spec.replicates);
+  for (std::size_t e = 0; e < spec.cell_replicates.size(); ++e) {
+    const CellReplicates& entry = spec.cell_replicates[e];
+    const std::string key = "design.replicates.cells[" + std::to_string(e) + "]";
+    if (entry.replicates < 1) {
+      throw std::invalid_argument(key + ": replicates must be 1 or more, found " + std::to_string(entry.replicates));
+    }
+    for (const auto& [f, level] : entry.levels) {
+      if (f < 0 || f >= static_cast<int>(factors.size()) || level < 0 || level >= factors[static_cast<std::size_t>(f)].LevelCount()) {
+        throw std::invalid_argument(key + ": the levels name a factor or level the design does not have");
+      }
+    }
+    bool matched = false;
+    for (std::size_t c = 0; c < base_cells.size(); ++c) {
+      const bool match = std::all_of(entry.levels.begin(), entry.levels.end(), [&](const std::pair<int, int>& fl) {
+        return base_cells[c][static_cast<std::size_t>(fl.first)] == fl.second;
+      });
+      if (!match) continue;
+      counts[c] = entry.replicates;
+      matched = true;
+    }
+    if (!matched) throw std::invalid_argument(key + ": its levels match no cell of the design (a fraction may leave that cell out)");
+  }
+  return counts;
+}
+
 }  // namespace
 
 int Design::FactorIndex(const std::string& name) const {
@@ -142,7 +173,9 @@ void CheckRunCount(const std::vector<Factor>& factors, const DesignSpec& spec) {
   if (spec.type == DesignType::kFractional) cells = std::ldexp(cells, -spec.fraction);
   const double blocks = std::max(1, spec.blocks);
   const double per_replicate = cells + static_cast<double>(std::max(0, spec.center_points)) * blocks * qualitative_cells;
-  const double runs = per_replicate * static_cast<double>(std::max(1, spec.replicates));
+  double most = std::max(1, spec.replicates);
+  for (const CellReplicates& c : spec.cell_replicates) most = std::max(most, static_cast<double>(c.replicates));
+  const double runs = per_replicate * most;
   if (runs <= kMaxDesignRuns) return;
   std::ostringstream count;
   count << std::setprecision(3) << runs;
@@ -187,9 +220,20 @@ Design BuildDesign(const std::vector<Factor>& factors, const DesignSpec& spec, s
     d.fraction = AnalyzeFraction(k, generators);
   }
   const std::vector<std::vector<int>> base_cells = BaseCells(factors, d.fraction);
+  const std::vector<int> counts = CellCounts(factors, base_cells, spec);
+  const int most = *std::max_element(counts.begin(), counts.end());
 
-  // Blocks: by confounding interactions (two-level designs), or one block per replicate.
-  const BlockPlan blocks = PlanBlocks(factors, spec, d.fraction);
+  // Blocks: by confounding interactions (two-level designs), or one block per replicate. With
+  // unequal counts only by replicate: a confounded block would lose its balance with the cells.
+  DesignSpec block_spec = spec;
+  if (!spec.cell_replicates.empty()) {
+    if (spec.blocks != 1 && (spec.blocks != most || !spec.block_generators.empty())) {
+      throw std::invalid_argument("design.blocks: with design.replicates.cells the blocks are 1 or one per replicate (" +
+                                  std::to_string(most) + ", the largest count), not " + std::to_string(spec.blocks));
+    }
+    block_spec.replicates = most;
+  }
+  const BlockPlan blocks = PlanBlocks(factors, block_spec, d.fraction);
   d.block_words = blocks.words_text;
 
   std::vector<std::vector<FactorSetting>> center_cells;
@@ -209,9 +253,10 @@ Design BuildDesign(const std::vector<Factor>& factors, const DesignSpec& spec, s
 
   std::vector<int> center_replicates(center_cells.size(), 0);
   int std_order = 0;
-  for (int r = 0; r < spec.replicates; ++r) {
+  for (int r = 0; r < most; ++r) {
     const int block_offset = blocks.by_replicate ? r : r * blocks.count;
     for (std::size_t c = 0; c < base_cells.size(); ++c) {
+      if (r >= counts[c]) continue;
       DesignRun run;
       run.std_order = ++std_order;
       run.design_point = static_cast<int>(c);

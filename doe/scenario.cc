@@ -1,7 +1,9 @@
 #include "doe/scenario.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -104,7 +106,64 @@ Factor ParseFactor(const YamlReader& r, std::set<std::string>& seen, int min_lev
   return f;
 }
 
-DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
+// The level of `factor` written `text` in design.replicates.cells: its label, or for a quantitative
+// factor a number equal to one of its values ("0.60" for 0.6); -1 when none.
+int LevelIndex(const Factor& factor, const std::string& text) {
+  for (int i = 0; i < factor.LevelCount(); ++i) {
+    if (factor.labels[static_cast<std::size_t>(i)] == text) return i;
+  }
+  if (!factor.IsQuantitative()) return -1;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0') return -1;
+  for (int i = 0; i < factor.LevelCount(); ++i) {
+    if (factor.values[static_cast<std::size_t>(i)] == v) return i;
+  }
+  return -1;
+}
+
+// design.replicates: a count, or {default: N, cells: [{levels: {factor: level, …}, replicates: M}, …]}.
+void ParseReplicates(const YamlReader& r, const std::vector<Factor>& factors, DesignSpec& d) {
+  if (!r.Has("replicates") || !r.Node()["replicates"].IsMap()) {
+    d.replicates = r.Get<int>("replicates", 1);
+    return;
+  }
+  const YamlReader rr = r.Child("replicates");
+  rr.AllowKeys({"default", "cells"});
+  d.replicates = rr.Get<int>("default", 1);
+  if (d.replicates < 1) rr.Fail("default", "must be 1 or more, found " + std::to_string(d.replicates));
+  const std::vector<YamlReader> cells = rr.Sequence("cells");
+  if (cells.empty()) rr.Fail("cells", "expected a list of {levels: {factor: level}, replicates: N} entries");
+  for (const YamlReader& c : cells) {
+    c.AllowKeys({"levels", "replicates"});
+    CellReplicates entry;
+    entry.replicates = c.Require<int>("replicates");
+    if (entry.replicates < 1) c.Fail("replicates", "must be 1 or more, found " + std::to_string(entry.replicates));
+    const YamlReader levels = c.Child("levels");
+    if (levels.Node().size() == 0) c.Fail("levels", "expected one or more factor: level pairs, e.g. {tav: 0.6}");
+    for (const auto& item : levels.Node()) {
+      const std::string name = item.first.Scalar();
+      const auto f = std::find_if(factors.begin(), factors.end(), [&](const Factor& x) { return x.name == name; });
+      if (f == factors.end()) {
+        std::string known;
+        for (const Factor& x : factors) known += (known.empty() ? "" : ", ") + x.name;
+        levels.Fail(name, "'" + name + "' is not a factor of the scenario (factors: " + known + ")");
+      }
+      if (!item.second.IsScalar()) levels.Fail(name, "expected one level of factor '" + name + "'");
+      const int level = LevelIndex(*f, item.second.Scalar());
+      if (level < 0) {
+        std::string known;
+        for (const std::string& l : f->labels) known += (known.empty() ? "" : ", ") + l;
+        levels.Fail(name, "'" + item.second.Scalar() + "' is not a level of factor '" + name + "' (levels: " + known + ")");
+      }
+      entry.levels.emplace_back(static_cast<int>(f - factors.begin()), level);
+    }
+    d.cell_replicates.push_back(entry);
+  }
+}
+
+DesignSpec ParseDesign(const YamlReader& r, const std::vector<Factor>& factors) {
+  const std::size_t factor_count = factors.size();
   r.AllowKeys({"type", "fraction", "generators", "replicates", "center_points", "blocks",
                "block_generators", "randomize", "order_seed"});
   DesignSpec d;
@@ -118,7 +177,7 @@ DesignSpec ParseDesign(const YamlReader& r, std::size_t factor_count) {
   }
   d.fraction = r.Get<int>("fraction", 0);
   d.generators = r.List<std::string>("generators");
-  d.replicates = r.Get<int>("replicates", 1);
+  ParseReplicates(r, factors, d);
   d.center_points = r.Get<int>("center_points", 0);
   d.blocks = r.Get<int>("blocks", 1);
   d.block_generators = r.List<std::string>("block_generators");
@@ -183,7 +242,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
 
   if (root.Has("design")) {
     const YamlReader design = root.Child("design");
-    s.design = ParseDesign(design, s.factors.size());
+    s.design = ParseDesign(design, s.factors);
     // Build the design once now, so that a generator on an unknown factor or a fraction that
     // does not exist is reported against the file and line of the design section.
     try {

@@ -208,6 +208,60 @@ TEST(FullDesign, ReplicatesRepeatEveryCellAndCentrePointsSitAtMidRange) {
   for (const auto& r : d.runs) EXPECT_TRUE(keys.insert({r.design_point, r.replicate}).second) << "duplicate stream key";
 }
 
+TEST(UnequalAllocation, CellRulesSetEachCellsReplicatesTheLaterRuleWinning) {
+  const Scenario thesis = LoadEmbeddedScenario("thesis");  // height, tav, yf, light
+  DesignSpec spec = thesis.design;
+  spec.replicates = 2;
+  spec.cell_replicates = {{.levels = {{1, 1}}, .replicates = 5},            // tav 0.6: 5
+                          {.levels = {{1, 1}, {0, 0}}, .replicates = 3}};   // tav 0.6 and height 1: 3
+  const Design d = BuildDesign(thesis.factors, spec, 1);
+  std::map<int, int> per_cell;
+  std::map<int, std::set<int>> replicates;
+  for (const auto& r : d.runs) {
+    ++per_cell[r.design_point];
+    replicates[r.design_point].insert(r.replicate);
+  }
+  ASSERT_EQ(per_cell.size(), 16u);
+  int total = 0;
+  for (const auto& [c, n] : per_cell) {
+    const DesignRun& any = *std::find_if(d.runs.begin(), d.runs.end(), [&](const DesignRun& r) { return r.design_point == c; });
+    const int tav = any.levels[1].level_index, height = any.levels[0].level_index;
+    const int want = tav == 1 ? (height == 0 ? 3 : 5) : 2;
+    EXPECT_EQ(n, want) << "cell " << c;
+    // The replicates of a cell are 0 … n−1: the stream keys of the equal design with n per cell.
+    EXPECT_EQ(*replicates[c].rbegin(), n - 1);
+    EXPECT_EQ(static_cast<int>(replicates[c].size()), n);
+    total += n;
+  }
+  EXPECT_EQ(total, 8 * 2 + 4 * 3 + 4 * 5);
+  EXPECT_EQ(static_cast<int>(d.runs.size()), total);
+}
+
+TEST(UnequalAllocation, FractionsTakeCellRulesAndARuleMatchingNoCellIsRefused) {
+  DesignSpec spec = Fraction(1);  // 2^(4−1), D = ABC
+  spec.cell_replicates = {{.levels = {{0, 1}}, .replicates = 3}};
+  const Design d = BuildDesign(TwoLevelFactors(4), spec, 1);
+  EXPECT_EQ(d.runs.size(), 4u * 1u + 4u * 3u);
+  spec.cell_replicates = {{.levels = {{0, 1}, {1, 1}, {2, 1}, {3, 0}}, .replicates = 2}};  // D = ABC: no such cell
+  try {
+    BuildDesign(TwoLevelFactors(4), spec, 1);
+    FAIL() << "a rule matching no cell of the fraction was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("design.replicates.cells[0]: its levels match no cell"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UnequalAllocation, BlocksAreOnePerReplicateOfTheLargestCount) {
+  DesignSpec spec;
+  spec.replicates = 1;
+  spec.cell_replicates = {{.levels = {{0, 1}}, .replicates = 3}};
+  spec.blocks = 3;
+  const Design d = BuildDesign(TwoLevelFactors(3), spec, 1);
+  for (const DesignRun& r : d.runs) EXPECT_EQ(r.block, r.replicate + 1);
+  spec.blocks = 2;
+  EXPECT_THROW(BuildDesign(TwoLevelFactors(3), spec, 1), std::invalid_argument);
+}
+
 TEST(Blocking, TwoBlocksConfoundTheHighestInteraction) {
   DesignSpec spec;
   spec.blocks = 2;

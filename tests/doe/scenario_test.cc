@@ -105,6 +105,35 @@ TEST(ScenarioErrors, WrongTypesAndInconsistentDesignsNameTheKey) {
             std::string::npos);
 }
 
+TEST(Scenario, PerCellReplicatesAreReadByLabelOrValue) {
+  const Scenario s = LoadScenarioText(
+      "factors:\n  - {name: height, unit: m, levels: [1, 2]}\n  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}\n"
+      "design:\n  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.60}, replicates: 4}\n"
+      "      - {levels: {tav: 0.6, height: 2}, replicates: 3}\n",
+      "cells.yaml");
+  EXPECT_EQ(s.design.replicates, 2);
+  ASSERT_EQ(s.design.cell_replicates.size(), 2u);
+  EXPECT_EQ(s.design.cell_replicates[0].levels, (std::vector<std::pair<int, int>>{{1, 1}}));
+  EXPECT_EQ(s.design.cell_replicates[1].levels, (std::vector<std::pair<int, int>>{{1, 1}, {0, 1}}));
+  EXPECT_EQ(BuildScenarioDesign(s).runs.size(), 2u * 2u + 4u + 3u);
+}
+
+TEST(ScenarioErrors, PerCellReplicatesNameTheFactorOrLevelThatIsWrong) {
+  const std::string head = "factors:\n  - {name: height, levels: [1, 2]}\n  - {name: tav, levels: [0.2, 0.6]}\n";
+  const std::string unknown_factor =
+      ErrorOf(head + "design:\n  replicates: {default: 1, cells: [{levels: {tva: 0.6}, replicates: 2}]}\n");
+  EXPECT_NE(unknown_factor.find("bad.yaml:5:"), std::string::npos) << unknown_factor;
+  EXPECT_NE(unknown_factor.find("'tva' is not a factor of the scenario (factors: height, tav)"), std::string::npos)
+      << unknown_factor;
+  const std::string unknown_level =
+      ErrorOf(head + "design:\n  replicates: {default: 1, cells: [{levels: {tav: 0.4}, replicates: 2}]}\n");
+  EXPECT_NE(unknown_level.find("'0.4' is not a level of factor 'tav' (levels: 0.2, 0.6)"), std::string::npos) << unknown_level;
+  EXPECT_NE(ErrorOf(head + "design:\n  replicates: {default: 1, cells: [{levels: {tav: 0.6}, replicates: 0}]}\n")
+                .find("design.replicates.cells[0].replicates: must be 1 or more"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + "design:\n  replicates: {default: 1, cell: []}\n").find("design.replicates"), std::string::npos);
+}
+
 TEST(ScenarioErrors, NoFactorsIsRefused) {
   EXPECT_NE(ErrorOf("seed: 1\n").find("factors"), std::string::npos);
   EXPECT_NE(ErrorOf("- 1\n- 2\n").find("must be a YAML mapping"), std::string::npos);
