@@ -27,11 +27,6 @@ std::string Number(const char* format, double x) {
   return b;
 }
 
-// The generator's value of noise-term response `index` (ResponseNames order: terms outer, axes inner).
-double TrueResponseValue(const FlightResult& f, std::size_t index) {
-  return NoiseCoefficient(f.noise[index % kAxes].truth, static_cast<int>(index / kAxes));
-}
-
 // The two-sided normal quantile z_{1−α/2}.
 double TwoSidedQuantile(double alpha) {
   return boost::math::quantile(boost::math::complement(boost::math::normal_distribution<double>(), alpha / 2.0));
@@ -50,6 +45,12 @@ Eigen::MatrixXd CellColumns(const estimation::AnovaModel& model, std::size_t ter
 }
 
 }  // namespace
+
+// The generator's value of noise-term response `index` (ResponseNames order: terms outer, axes inner).
+double TrueResponseValue(const FlightResult& f, std::size_t index) {
+  return NoiseCoefficient(f.noise[index % kAxes].truth, static_cast<int>(index / kAxes));
+}
+
 
 Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& design,
                                        const std::vector<FlightResult>& flights, std::size_t response,

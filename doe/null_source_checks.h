@@ -52,6 +52,10 @@ Eigen::MatrixXd AnalysedResponseMatrix(const Scenario& scenario, const Design& d
                                        const std::vector<FlightResult>& flights, std::size_t response,
                                        const BoxCoxLambdas* lambdas = nullptr);
 
+// The generator's value of noise-term response `index` (ResponseNames order: terms outer, axes
+// inner) in one flight: the coefficient the fitted term estimates.
+double TrueResponseValue(const FlightResult& f, std::size_t index);
+
 struct RejectionCount {
   int analysed = 0;   // campaigns whose ANOVA could be computed
   int rejected = 0;   // of those, with p < alpha

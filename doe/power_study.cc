@@ -1,4 +1,3 @@
-#include "doe/noise_term_models.h"
 #include "doe/power_study.h"
 
 #include <algorithm>
@@ -125,11 +124,6 @@ AnalyticTerms AnalyticAt(const ModelAt& m, const ResponsePower& r, const std::ve
     }
   }
   return a;
-}
-
-// The true value of noise-term response `index` in one flight (the generator's coefficient).
-double TrueResponseValue(const FlightResult& f, std::size_t index) {
-  return NoiseCoefficient(f.noise[index % kAxes].truth, static_cast<int>(index / kAxes));
 }
 
 std::string Plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
