@@ -1,0 +1,180 @@
+// The analytic power of unequal allocations (doe/allocation_power.h): exact where the theory is
+// exact (equal variances: the noncentral F of the engine's own Type III sums of squares, which
+// tests/estimation checks against car::Anova on unbalanced data), the doubly noncentral F against
+// sampled chi-squares, and the Satterthwaite approximation against Monte Carlo F tests of the
+// ANOVA engine on heteroscedastic, unbalanced data with lack of fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include <boost/math/distributions/non_central_f.hpp>
+
+#include "doe/allocation_power.h"
+#include "doe/power_study.h"
+#include "estimation/linear_model/anova.h"
+
+namespace vodoe::doe {
+namespace {
+
+// Monte Carlo tolerance: 4 standard errors of a rate plus what the approximation may be off by.
+constexpr double kApproximationSlack = 0.015;
+
+std::vector<std::vector<int>> Cells(int k) {
+  std::vector<std::vector<int>> cells;
+  for (int c = 0; c < (1 << k); ++c) {
+    std::vector<int> l;
+    for (int f = 0; f < k; ++f) l.push_back((c >> f) & 1);
+    cells.push_back(l);
+  }
+  return cells;
+}
+
+// The engine's model of the runs of `counts` (cell order), factors A, B, C, ….
+estimation::AnovaModel EngineModel(const std::vector<std::vector<int>>& cells, const std::vector<int>& counts,
+                                   const estimation::ModelTerms& terms, std::vector<std::size_t>& cell_of_run) {
+  const std::size_t k = cells.front().size();
+  std::vector<std::vector<std::string>> labels(k);
+  cell_of_run.clear();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    for (int n = 0; n < counts[c]; ++n) {
+      cell_of_run.push_back(c);
+      for (std::size_t f = 0; f < k; ++f) labels[f].push_back(cells[c][f] ? "hi" : "lo");
+    }
+  }
+  estimation::FactorialData data;
+  for (std::size_t f = 0; f < k; ++f) data.AddQualitative(std::string(1, static_cast<char>('A' + f)), labels[f]);
+  return estimation::AnovaModel(data, terms);
+}
+
+TEST(AllocationPower, EqualVariancesGiveTheNoncentralFOfTheEnginesTypeIIISums) {
+  const auto cells = Cells(3);
+  const std::vector<int> counts = {1, 3, 2, 5, 2, 1, 4, 2};  // unbalanced
+  const std::vector<double> means = {1.0, 1.4, 0.7, 1.9, 1.2, 1.5, 0.8, 2.4};
+  const double sigma2 = 0.3;
+  const estimation::ModelTerms terms = estimation::ModelTerms::Full(3);
+  std::vector<std::size_t> cell_of_run;
+  const estimation::AnovaModel engine = EngineModel(cells, counts, terms, cell_of_run);
+  Eigen::VectorXd mu(static_cast<Eigen::Index>(cell_of_run.size()));
+  for (std::size_t i = 0; i < cell_of_run.size(); ++i) mu[static_cast<Eigen::Index>(i)] = means[cell_of_run[i]];
+  const estimation::AnovaTable table = engine.Analyze(mu);
+  const auto power = AllocationPower({.levels = cells, .counts = counts, .terms = terms, .means = means,
+                                      .variances = std::vector<double>(8, sigma2), .pilot_counts = {}, .alpha = 0.05});
+  ASSERT_EQ(power.size(), terms.Size());
+  for (std::size_t t = 0; t < terms.Size(); ++t) {
+    const double lambda = table.sources[t].ss / sigma2;
+    EXPECT_NEAR(power[t].lambda, lambda, 1e-9 * (1.0 + lambda)) << table.sources[t].name;
+    EXPECT_NEAR(power[t].lambda_error, 0.0, 1e-9);  // the full model fits any cell means
+    EXPECT_DOUBLE_EQ(power[t].error_df, engine.ErrorDf());
+    EXPECT_NEAR(power[t].effective_error_df, engine.ErrorDf(), 1e-9);
+    EXPECT_NEAR(power[t].power, NoncentralFPower(1.0, engine.ErrorDf(), lambda, 0.05), 1e-9) << table.sources[t].name;
+  }
+}
+
+TEST(AllocationPower, LackOfFitIsTheEnginesErrorSumOfSquaresOfTheMeans) {
+  const auto cells = Cells(3);
+  const std::vector<int> counts = {2, 2, 3, 2, 2, 4, 2, 2};
+  std::vector<double> means(8);
+  for (std::size_t c = 0; c < 8; ++c) means[c] = 1.0 + 0.3 * cells[c][0] + 0.4 * (cells[c][0] ^ cells[c][1] ^ cells[c][2]);
+  const estimation::ModelTerms terms = estimation::ModelTerms::TwoWay(3);
+  std::vector<std::size_t> cell_of_run;
+  const estimation::AnovaModel engine = EngineModel(cells, counts, terms, cell_of_run);
+  Eigen::VectorXd mu(static_cast<Eigen::Index>(cell_of_run.size()));
+  for (std::size_t i = 0; i < cell_of_run.size(); ++i) mu[static_cast<Eigen::Index>(i)] = means[cell_of_run[i]];
+  const double sse = engine.Analyze(mu).error.ss;
+  ASSERT_GT(sse, 0.1);
+  const auto power = AllocationPower({.levels = cells, .counts = counts, .terms = terms, .means = means,
+                                      .variances = std::vector<double>(8, 0.5), .pilot_counts = {}, .alpha = 0.05});
+  EXPECT_NEAR(power[0].lambda_error, sse / 0.5, 1e-9);
+  // Lack of fit inflates the error mean square: less power than the noncentral F without it.
+  EXPECT_LT(power[0].power, NoncentralFPower(1.0, engine.ErrorDf(), power[0].lambda, 0.05) - 0.01);
+}
+
+TEST(DoublyNoncentralF, TailMatchesSampledChiSquares) {
+  // F'' = (χ'²(1, λ1)/1) / (χ'²(ν2, λ2)/ν2) sampled from normals: P(F'' > c).
+  const double lambda1 = 6.0, lambda2 = 4.0, c = 3.2;
+  const int nu2 = 9, samples = 400000;
+  std::mt19937_64 rng(20261223);
+  std::normal_distribution<double> z;
+  int above = 0;
+  for (int i = 0; i < samples; ++i) {
+    const double x1 = std::pow(z(rng) + std::sqrt(lambda1), 2.0);
+    double x2 = std::pow(z(rng) + std::sqrt(lambda2), 2.0);  // the whole λ2 on one coordinate
+    for (int j = 1; j < nu2; ++j) x2 += std::pow(z(rng), 2.0);
+    above += x1 / (x2 / nu2) > c ? 1 : 0;
+  }
+  const double mc = static_cast<double>(above) / samples, se = std::sqrt(mc * (1.0 - mc) / samples);
+  EXPECT_NEAR(DoublyNoncentralFUpperTail(c, 1.0, nu2, lambda1, lambda2), mc, 4.0 * se);
+  // Without λ2 the tail is Boost's noncentral F.
+  const boost::math::non_central_f_distribution<double> f(1.0, nu2, lambda1);
+  EXPECT_NEAR(DoublyNoncentralFUpperTail(c, 1.0, nu2, lambda1, 0.0), boost::math::cdf(boost::math::complement(f, c)), 1e-12);
+}
+
+// The approximation on data where it is an approximation: unequal variances (9× in the cells at
+// B high), unequal counts that follow them (6 at B high, 2 at B low, one more at A high) and a
+// three-factor interaction the 2way model leaves in its error term. The engine's F tests over
+// simulated campaigns decide.
+TEST(AllocationPower, SatterthwaiteApproximationMatchesMonteCarloFTests) {
+  const auto cells = Cells(3);
+  std::vector<int> counts(8);
+  std::vector<double> means(8), variances(8);
+  for (std::size_t c = 0; c < 8; ++c) {
+    counts[c] = (cells[c][1] ? 6 : 2) + cells[c][0];
+    variances[c] = cells[c][1] ? 9.0 : 1.0;
+    means[c] = 1.1 * cells[c][0] + 1.4 * cells[c][1] + 0.5 * (cells[c][0] ^ cells[c][1] ^ cells[c][2]);
+  }
+  const estimation::ModelTerms terms = estimation::ModelTerms::TwoWay(3);
+  std::vector<std::size_t> cell_of_run;
+  const estimation::AnovaModel engine = EngineModel(cells, counts, terms, cell_of_run);
+  const auto power = AllocationPower({.levels = cells, .counts = counts, .terms = terms, .means = means,
+                                      .variances = variances, .pilot_counts = {}, .alpha = 0.05});
+  const int campaigns = std::getenv("VODOE_TEST_QUICK") ? 2000 : 8000;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> z;
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(cell_of_run.size()), campaigns);
+  for (int j = 0; j < campaigns; ++j) {
+    for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
+      const std::size_t c = cell_of_run[i];
+      y(static_cast<Eigen::Index>(i), j) = means[c] + std::sqrt(variances[c]) * z(rng);
+    }
+  }
+  estimation::AnovaBatch batch;
+  engine.AnalyzeMany(y, batch, true);
+  // The homoscedastic noncentral F with the mean error variance and no lack of fit, for contrast:
+  // it must be off somewhere, or this case would not test the approximation.
+  Eigen::VectorXd mu(static_cast<Eigen::Index>(cell_of_run.size()));
+  double mean_variance = 0.0;
+  for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
+    mu[static_cast<Eigen::Index>(i)] = means[cell_of_run[i]];
+    mean_variance += variances[cell_of_run[i]] / static_cast<double>(cell_of_run.size());
+  }
+  const estimation::AnovaTable exact = engine.Analyze(mu);
+  double naive_worst = 0.0;
+  for (std::size_t t = 0; t < terms.Size(); ++t) {
+    int rejected = 0;
+    for (int j = 0; j < campaigns; ++j) rejected += batch.p(static_cast<Eigen::Index>(t), j) < 0.05 ? 1 : 0;
+    const double mc = static_cast<double>(rejected) / campaigns, se = std::sqrt(std::max(mc * (1.0 - mc), 0.01) / campaigns);
+    const double naive = NoncentralFPower(1.0, engine.ErrorDf(), exact.sources[t].ss / mean_variance, 0.05);
+    naive_worst = std::max(naive_worst, std::abs(naive - mc) - 4.0 * se);
+    std::cout << engine.TermNames()[t] << ": Monte Carlo " << mc << " ± " << se << ", approximation " << power[t].power
+              << ", homoscedastic noncentral F " << naive << "\n";
+    EXPECT_NEAR(power[t].power, mc, 4.0 * se + kApproximationSlack) << engine.TermNames()[t] << " MC " << mc;
+  }
+  EXPECT_GT(naive_worst, kApproximationSlack) << "the homoscedastic form is as good here: the case tests nothing";
+}
+
+TEST(AllocationPower, PilotMeansAreDebiasedAndAliasedCellsAreRefused) {
+  const auto cells = Cells(3);
+  const std::vector<double> flat(8, 1.0), variances(8, 2.0);
+  // Equal pilot means: the debiased noncentrality is 0 and the power alpha.
+  const auto p = AllocationPower({.levels = cells, .counts = std::vector<int>(8, 2), .terms = estimation::ModelTerms::MainEffects(3),
+                                  .means = flat, .variances = variances, .pilot_counts = std::vector<int>(8, 10), .alpha = 0.05});
+  EXPECT_NEAR(p[0].power, 0.05, 1e-9);
+  // A half fraction (C = AB) cannot estimate the 2way model.
+  EXPECT_FALSE(AllocationEstimable(cells, std::vector<int>{0, 2, 2, 0, 2, 0, 0, 2}, estimation::ModelTerms::TwoWay(3)));
+  EXPECT_TRUE(AllocationEstimable(cells, std::vector<int>{0, 2, 2, 0, 2, 0, 0, 2}, estimation::ModelTerms::MainEffects(3)));
+}
+
+}  // namespace
+}  // namespace vodoe::doe
