@@ -17,6 +17,19 @@
 //   "mc_low","mc_high","analysed","rejected","analytic_power","analytic_power_true","note","null_check"}],
 //   "terms":[{"response","flights","bias","rmse","rel_bias","rel_rmse"}]}],"paths":{…}};
 // unknown numbers are null; truth is "yes", "no" or "unknown".
+//
+// `vodoe plan [SCENARIO] --search` (or a scenario with studies.plan.search): the design search of
+// doe/design_search.h instead of the listed candidates — the cheapest two-level design (unequal
+// allocations, the half fraction) whose joint power reaches the target, verified by sequential
+// Monte Carlo. Writes DIR/plan.json and DIR/report.html with DIR/figures/plan_search_front.png.
+// JSON: {"scenario","seed","alpha","target","seconds","verdict","chosen" (null when none),
+//  "search":{"pilot_flights_per_cell","screened","flights_flown","targets":[{"response","source"}],
+//  "design_yaml","front":[DESIGN],"finalists":[DESIGN + {"campaigns","joint":COUNT,"decision",
+//  "targets":[COUNT + {"response","source"}],"null_sources":[COUNT + {"response","source"}],
+//  "any_null_significant":COUNT}]},"paths":{…}}; DESIGN = {"name","fraction","anova_model","flights",
+//  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
+//  (per target),"analytic_joint_low","analytic_joint_high"}; COUNT = {"analysed","rejected","rate",
+//  "low","high"}.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +47,7 @@
 #include "cli/output_checks.h"
 #include "cli/progress_line.h"
 #include "doe/campaign_checks.h"
+#include "doe/design_search.h"
 #include "doe/plan.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
@@ -114,6 +128,62 @@ nlohmann::ordered_json PlanJson(const doe::PlanStudy& plan, std::uint64_t seed, 
   return j;
 }
 
+nlohmann::ordered_json CountJson(const doe::RejectionCount& c) {
+  const doe::Interval w = doe::WilsonInterval(c.rejected, c.analysed);
+  return {{"analysed", c.analysed}, {"rejected", c.rejected},
+          {"rate", Number(c.analysed ? static_cast<double>(c.rejected) / c.analysed : std::nan(""))},
+          {"low", Number(w.low)}, {"high", Number(w.high)}};
+}
+
+nlohmann::ordered_json SearchDesignJson(const doe::SearchDesign& d) {
+  return {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
+          {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
+          {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
+          {"analytic_joint_high", Number(d.joint_high)}};
+}
+
+nlohmann::ordered_json SearchJson(const doe::DesignSearch& s, std::uint64_t seed, double seconds) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = seed;
+  j["alpha"] = s.alpha;
+  j["target"] = s.target;
+  j["seconds"] = seconds;
+  j["verdict"] = s.verdict;
+  j["chosen"] = s.chosen >= 0 ? nlohmann::ordered_json(s.finalists[static_cast<std::size_t>(s.chosen)].design.name)
+                              : nlohmann::ordered_json(nullptr);
+  nlohmann::ordered_json targets = nlohmann::ordered_json::array(), front = nlohmann::ordered_json::array(),
+                         finalists = nlohmann::ordered_json::array();
+  for (const doe::SearchTarget& t : s.targets) targets.push_back({{"response", t.response}, {"source", t.source}});
+  for (const doe::SearchDesign& d : s.front) front.push_back(SearchDesignJson(d));
+  for (const doe::SearchVerification& v : s.finalists) {
+    nlohmann::ordered_json per_target = nlohmann::ordered_json::array(), nulls = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < v.targets.size() && i < s.targets.size(); ++i) {
+      nlohmann::ordered_json c = CountJson(v.targets[i]);
+      c["response"] = s.targets[i].response;
+      c["source"] = s.targets[i].source;
+      per_target.push_back(c);
+    }
+    for (std::size_t i = 0; i < v.nulls.size(); ++i) {
+      nlohmann::ordered_json c = CountJson(v.nulls[i]);
+      c["response"] = v.null_sources[i].response;
+      c["source"] = v.null_sources[i].source;
+      nulls.push_back(c);
+    }
+    nlohmann::ordered_json f = SearchDesignJson(v.design);
+    f["campaigns"] = v.analysed;
+    f["joint"] = CountJson({.analysed = v.analysed, .rejected = v.joint});
+    f["decision"] = v.decision;
+    f["targets"] = per_target;
+    f["null_sources"] = nulls;
+    f["any_null_significant"] = CountJson(v.any_null);
+    finalists.push_back(f);
+  }
+  j["search"] = {{"pilot_flights_per_cell", s.pilot_flights}, {"screened", s.screened}, {"flights_flown", s.flights_flown},
+                 {"targets", targets}, {"design_yaml", s.design_yaml}, {"front", front}, {"finalists", finalists}};
+  return j;
+}
+
 std::string PlanCsv(const doe::PlanStudy& plan) {
   std::ostringstream out;
   out << "candidate,flights,flight_minutes,response,source,named,truth,power,mc_se,mc_low,mc_high,analysed,rejected,"
@@ -137,6 +207,41 @@ std::string PlanCsv(const doe::PlanStudy& plan) {
   return out.str();
 }
 
+// `vodoe plan --search`: the design search's plan.json, report.html and table.
+int RunSearch(const doe::Scenario& scenario, const doe::PlanSpec& spec, const doe::DesignSearchSpec& search_spec,
+              const std::filesystem::path& dir, OutputFormat format, std::chrono::steady_clock::time_point start,
+              std::ostream& out) {
+  // The verification adds flights as it goes: the line counts the pilot, then grows.
+  ProgressLine progress("flying", doe::SearchPilotFlightCount(scenario, search_spec), "flights");
+  const doe::DesignSearch s = doe::RunDesignSearch(scenario, spec, search_spec, [&](const doe::FlightResult&) { progress.Advance(); });
+  progress.Finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string json_path = (dir / "plan.json").string();
+  nlohmann::ordered_json j = SearchJson(s, scenario.seed, seconds);
+  const std::string report = results::WritePlanSearchReport(s, dir.string());
+  j["paths"] = {{"json", json_path}, {"report", report}, {"figure", (dir / "figures" / "plan_search_front.png").string()}};
+  WriteText(json_path, j.dump(2) + "\n");
+  if (format == OutputFormat::kJson) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << "vodoe plan --search: " << s.scenario << ", " << s.screened << " designs screened, " << s.finalists.size()
+      << " verified by Monte Carlo, " << s.flights_flown << " flights in " << Fixed(seconds, 1) << " s; F tests at alpha "
+      << s.alpha << ", target joint power " << s.target << "\n\n";
+  for (std::size_t i = 0; i < s.finalists.size(); ++i) {
+    const doe::SearchVerification& v = s.finalists[i];
+    out << (static_cast<int>(i) == s.chosen ? "* " : "  ") << v.design.name << ": " << v.design.flights << " flights, "
+        << Fixed(v.design.minutes, 1) << " min, cost " << Fixed(v.design.cost, 1) << "; joint power " << Fixed(v.joint_rate, 2)
+        << " [" << Fixed(v.joint_low, 2) << ", " << Fixed(v.joint_high, 2) << "] over " << v.analysed << " campaigns ("
+        << v.decision << "; analytic " << Fixed(v.design.joint_low, 2) << "-" << Fixed(v.design.joint_high, 2)
+        << "); P(any null significant) " << Fixed(v.any_null_rate, 2) << "\n";
+  }
+  out << "\nverdict: " << s.verdict << "\n";
+  if (!s.design_yaml.empty()) out << "\n" << s.design_yaml;
+  out << "wrote " << json_path << " and " << report << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
@@ -148,6 +253,8 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   desc.add_options()("scenario", po::value<std::string>()->default_value(""), "scenario YAML file, or embedded:NAME")(
       "campaigns", po::value<int>(), "Monte Carlo campaigns per candidate (default: studies.plan.campaigns, else 100)")(
       "target", po::value<double>(), "the power every named source must reach, in (0, 1) (default: studies.plan.target, else 0.8)")(
+      "search", po::bool_switch(), "search the designs (unequal allocations, half fractions) for the cheapest whose joint power "
+      "reaches the target, instead of ranking the listed candidates (also: studies.plan.search)")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it")(
       "out", po::value<std::string>(), "output directory (default: vodoe-out/<scenario name>-plan)");
   const std::vector<std::string> formats = {"table", "json"};
@@ -168,6 +275,14 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (spec.threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(spec.threads));
 
   const std::string name = doe::DisplayName(scenario);
+  const bool search = vm["search"].as<bool>() || doe::HasDesignSearch(scenario);
+  if (search && vm.count("campaigns")) {
+    throw UsageError("--campaigns sets the campaigns of listed candidates; the search adds campaigns until its Wilson "
+                     "interval decides (studies.plan.search.batch and max_campaigns)");
+  }
+  doe::DesignSearchSpec search_spec;
+  if (search) search_spec = doe::ParseDesignSearch(scenario);
+  search_spec.threads = spec.threads;
   namespace fs = std::filesystem;
   const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-plan");
   // Bounded before anything exists: a billion campaigns used to grow to 7.5 GB.
@@ -178,9 +293,15 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
     for (const doe::PlanCandidateSpec& c : spec.candidates) {
       bound += static_cast<double>(spec.campaigns) * static_cast<double>(c.design.runs.size());
     }
+    if (search) {  // the pilot, and at most max_campaigns campaigns of the largest cells of the space
+      bound = static_cast<double>(doe::SearchPilotFlightCount(scenario, search_spec)) +
+              static_cast<double>(search_spec.max_campaigns) * std::ldexp(1.0, static_cast<int>(scenario.factors.size())) *
+                  search_spec.max_replicates;
+    }
     doe::CheckStudyFlights(bound, limits,
-                           "--campaigns " + std::to_string(spec.campaigns) +
-                               " (or studies.plan.campaigns) of every candidate");
+                           search ? std::string("studies.plan.search (its pilot and max_campaigns)")
+                                  : "--campaigns " + std::to_string(spec.campaigns) +
+                                        " (or studies.plan.campaigns) of every candidate");
   }
   for (const char* written : {"plan.json", "plan.csv", "report.html"}) {
     RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});
@@ -190,6 +311,7 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (ec) throw std::runtime_error("Cannot create the output directory '" + dir.string() + "' (" + ec.message() + ").");
 
   const auto start = std::chrono::steady_clock::now();
+  if (search) return RunSearch(scenario, spec, search_spec, dir, format, start, out);
   ProgressLine progress("flying", doe::PlanFlightCount(spec), "flights");
   const doe::PlanStudy plan = doe::RunPlanStudy(scenario, spec, [&](const doe::FlightResult&) { progress.Advance(); });
   progress.Finish();

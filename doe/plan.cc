@@ -76,7 +76,8 @@ std::string GroupKey(const PlanCandidateSpec& c) {
   if (tree["design"].IsDefined() && tree["design"].IsMap()) {
     YAML::Node d = tree["design"];
     const bool blocked_by_replicate = c.scenario.design.replicates > 1 && c.scenario.design.blocks == c.scenario.design.replicates;
-    d.remove("replicates");
+    // Per-cell counts (a mapping) are part of what the candidate is: only a plain count groups.
+    if (!d["replicates"].IsMap()) d.remove("replicates");
     if (blocked_by_replicate) d["blocks"] = "by-replicate";
   }
   return EmitYaml(tree);
@@ -151,7 +152,8 @@ PlanSpec ParsePlan(const Scenario& scenario) {
   }
   const YamlReader r(studies["plan"], "studies.plan", source);
   if (!studies["plan"].IsMap()) r.Fail("", "expected a mapping with candidates:, responses:, sources:, target:, campaigns:");
-  r.AllowKeys({"campaigns", "target", "responses", "sources", "candidates"});
+  // search: the design search's settings (doe/design_search.h, ParseDesignSearch reads them).
+  r.AllowKeys({"campaigns", "target", "responses", "sources", "candidates", "search"});
   spec.campaigns = r.Get<int>("campaigns", spec.campaigns);
   if (spec.campaigns < 1) r.Fail("campaigns", "expected at least 1 campaign, found " + std::to_string(spec.campaigns));
   spec.target = r.Get<double>("target", spec.target);

@@ -199,4 +199,115 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
   return html.string();
 }
 
+// ---- the design search's page (vodoe plan --search)
+
+namespace {
+
+// The search figure: analytic joint power (product and minimum bounds) of the Pareto front against
+// the cost, and every finalist's Monte Carlo joint power with its Wilson bar; only the finalists are
+// labelled, numbered in the figure and named in the table under it, so no label covers a point.
+std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, const std::string& gnuplot) {
+  if (gnuplot.empty()) return "no gnuplot was given";
+  if (s.front.empty()) return "the search screened no design";
+  const GnuplotWorkspace ws;
+  std::ostringstream front, finalists, labels;
+  double max_cost = 0.0;
+  for (const doe::SearchDesign& d : s.front) {
+    front << Dat(d.cost) << " " << Dat(d.joint_low) << " " << Dat(d.joint_high) << "\n";
+    max_cost = std::max(max_cost, d.cost);
+  }
+  for (std::size_t i = 0; i < s.finalists.size(); ++i) {
+    const doe::SearchVerification& v = s.finalists[i];
+    finalists << Dat(v.design.cost) << " " << Dat(v.joint_rate) << " " << Dat(v.joint_low) << " " << Dat(v.joint_high) << " "
+              << (static_cast<int>(i) == s.chosen ? 1 : 0) << "\n";
+    // Numbers above the bar's top, alternately a little higher, so neighbours do not collide.
+    labels << Dat(v.design.cost) << " " << Dat(std::min(1.0, v.joint_high) + (i % 2 ? 0.075 : 0.035)) << " \"" << (i + 1)
+           << "\"\n";
+    max_cost = std::max(max_cost, v.design.cost);
+  }
+  const std::string front_file = ws.WriteFile("front.dat", front.str());
+  const std::string finalist_file = ws.WriteFile("finalists.dat", finalists.str());
+  const std::string label_file = ws.WriteFile("labels.dat", labels.str());
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output " << GnuplotString(PartialPath(png))
+     << "\nset encoding utf8\nset grid\nset xlabel \"cost per campaign (flight minutes unless the scenario sets a cost)\"\n"
+     << "set ylabel \"joint power: every named source significant\"\nset yrange [0:1.12]\nset xrange [0:"
+     << Dat(max_cost * 1.08 + 0.1) << "]\nset key outside right top vertical font \",9\"\n"
+     << "set arrow 1 from graph 0, first " << s.target << " to graph 1, first " << s.target
+     << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Design search: joint power against cost, target " + Num(s.target))
+     << "\nplot " << GnuplotString(front_file) << " using 1:2 with steps lw 1.5 lc rgb " << Colour(0)
+     << " title \"Pareto front, analytic lower bound (product)\", " << GnuplotString(front_file)
+     << " using 1:3 with points pt 6 ps 0.7 lc rgb " << Colour(0) << " title \"analytic upper bound (weakest source)\", "
+     << GnuplotString(finalist_file) << " using 1:2:3:4 with yerrorbars pt 7 ps 1.1 lw 1.5 lc rgb " << Colour(1)
+     << " title \"finalists: Monte Carlo, Wilson 95 %\", " << GnuplotString(finalist_file)
+     << " using 1:($5 > 0 ? $2 : 1/0) with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title \"chosen\", "
+     << GnuplotString(label_file) << " using 1:2:3 with labels font \",9\" notitle\n";
+  const GnuplotRun run = RunGnuplot(gnuplot, ws, "plan_search_front", gp.str(), png);
+  return run.ok ? "" : run.error;
+}
+
+}  // namespace
+
+std::string WritePlanSearchReport(const doe::DesignSearch& s, const std::string& out_dir, const std::string& gnuplot) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "figures", ec);
+  if (ec) throw std::runtime_error("Cannot create '" + (dir / "figures").string() + "' (" + ec.message() + ").");
+  const std::string png = (dir / "figures" / "plan_search_front.png").string();
+  const std::string missing = DrawSearchFront(s, png, gnuplot);
+  std::string targets;
+  for (const doe::SearchTarget& t : s.targets) targets += (targets.empty() ? "" : ", ") + t.response + ": " + t.source;
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan --search: " << HtmlEscape(s.scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan --search: " << HtmlEscape(s.scenario) << "</h1>\n"
+    << "<p class=\"verdict\">" << HtmlEscape(s.verdict) << "</p>\n";
+  if (!s.design_yaml.empty()) h << "<p>The chosen design, as a scenario's design section:</p>\n<pre>" << HtmlEscape(s.design_yaml) << "</pre>\n";
+  h << "<p>Joint power: the share of campaigns in which every one of " << HtmlEscape(targets) << " is significant at alpha "
+    << Num(s.alpha) << ". " << s.screened << " designs screened analytically from a pilot of " << s.pilot_flights
+    << " flights per cell (unequal cell variances by Satterthwaite's effective error df, the model's lack of fit as the "
+       "doubly noncentral F); the joint power of a screened design lies between the product of its sources' powers and the "
+       "weakest one. The cheapest designs whose upper bound reaches the target were flown as Monte Carlo campaigns, "
+       "batch after batch, until the Wilson 95 % interval of the joint power cleared the target or fell below it; "
+    << s.flights_flown << " distinct flights simulated.</p>\n<h2>Joint power against cost</h2>\n";
+  if (missing.empty()) {
+    h << "<img src=\"figures/plan_search_front.png\" alt=\"joint power against cost\">\n";
+  } else {
+    h << "<p class=\"missing\">Not drawn: " << HtmlEscape(missing) << ".</p>\n";
+  }
+  h << "<h2>Finalists (Monte Carlo)</h2>\n<table><tr><th>#</th><th class=\"text\">design</th><th class=\"text\">ANOVA model</th>"
+    << "<th>flights</th><th>flight minutes</th><th>cost</th><th>analytic joint power</th><th>MC joint power</th>"
+    << "<th>campaigns</th><th class=\"text\">decision</th><th>P(≥ 1 null source significant)</th>"
+    << "<th class=\"text\">null sources off alpha</th></tr>\n";
+  for (std::size_t i = 0; i < s.finalists.size(); ++i) {
+    const doe::SearchVerification& v = s.finalists[i];
+    std::string off;
+    for (std::size_t n = 0; n < v.null_sources.size(); ++n) {
+      const doe::RejectionCount& c = v.nulls[n];
+      if (c.analysed == 0) continue;
+      const doe::Interval w = doe::WilsonInterval(c.rejected, c.analysed);
+      if (w.low <= s.alpha && w.high >= s.alpha) continue;
+      off += (off.empty() ? "" : ", ") + v.null_sources[n].response + ": " + v.null_sources[n].source + " " +
+             Num(static_cast<double>(c.rejected) / c.analysed, 2);
+    }
+    h << "<tr" << (static_cast<int>(i) == s.chosen ? " class=\"chosen\"" : "") << "><td>" << (i + 1) << "</td><td class=\"text\">"
+      << HtmlEscape(v.design.name) << "</td><td class=\"text\">" << v.design.model << "</td><td>" << v.design.flights << "</td><td>"
+      << Num(v.design.minutes, 4) << "</td><td>" << Num(v.design.cost, 4) << "</td><td>" << Num(v.design.joint_low, 2) << " – "
+      << Num(v.design.joint_high, 2) << "</td><td>" << Num(v.joint_rate, 2) << " [" << Num(v.joint_low, 2) << ", "
+      << Num(v.joint_high, 2) << "]</td><td>" << v.analysed << "</td><td class=\"text\">" << v.decision << "</td><td>"
+      << Num(v.any_null_rate, 2) << " [" << Num(v.any_null_low, 2) << ", " << Num(v.any_null_high, 2) << "]</td><td class=\"text\">"
+      << HtmlEscape(off.empty() ? "none" : off) << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Pareto front (analytic)</h2>\n<table><tr><th class=\"text\">design</th><th>flights</th><th>flight minutes</th>"
+    << "<th>cost</th><th>joint power, lower bound</th><th>upper bound</th></tr>\n";
+  for (const doe::SearchDesign& d : s.front) {
+    h << "<tr><td class=\"text\">" << HtmlEscape(d.name) << "</td><td>" << d.flights << "</td><td>" << Num(d.minutes, 4) << "</td><td>"
+      << Num(d.cost, 4) << "</td><td>" << Num(d.joint_low, 2) << "</td><td>" << Num(d.joint_high, 2) << "</td></tr>\n";
+  }
+  h << "</table>\n</body></html>\n";
+  const fs::path html = dir / "report.html";
+  WriteFileAtomically(html.string(), h.str(), "the report");
+  return html.string();
+}
+
 }  // namespace vodoe::results

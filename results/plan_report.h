@@ -11,6 +11,7 @@
 
 #include <string>
 
+#include "doe/design_search.h"
 #include "doe/plan.h"
 
 namespace vodoe::results {
@@ -18,5 +19,13 @@ namespace vodoe::results {
 // Writes DIR/report.html and DIR/figures/plan_power_cost.png (gnuplot = "" draws nothing);
 // returns the HTML path; std::runtime_error naming a path that cannot be written.
 std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_dir, const std::string& gnuplot = "gnuplot");
+
+// The design search's page (`vodoe plan --search`): DIR/report.html with the verdict (joint power,
+// its Wilson interval, the spurious-effect risk), the chosen design as a scenario design section,
+// the finalists' Monte Carlo table, the analytic Pareto front, and DIR/figures/plan_search_front.png
+// (joint power against cost: the front's bounds, the finalists' Monte Carlo with Wilson bars,
+// numbered as in the table). Same errors as WritePlanReport.
+std::string WritePlanSearchReport(const doe::DesignSearch& search, const std::string& out_dir,
+                                  const std::string& gnuplot = "gnuplot");
 
 }  // namespace vodoe::results

@@ -1,0 +1,749 @@
+#include "doe/design_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "doe/allocation_power.h"
+#include "doe/campaign_runner.h"
+#include "doe/design.h"
+#include "doe/plan.h"
+#include "doe/power_study.h"
+#include "doe/yaml_reader.h"
+#include "estimation/linear_model/anova.h"
+
+namespace vodoe::doe {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// As doe/power_study.cc: a source is null in the truth below this share of the true cell values'
+// corrected total sum of squares; a default target needs at least kDefaultNamedShare.
+constexpr double kTrueEffectShare = 1e-10;
+constexpr double kDefaultNamedShare = 0.05;
+// Rounds of finalists tried when none of a round reaches the target.
+constexpr int kMaxRounds = 3;
+
+std::string Fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
+  return b;
+}
+
+// The ±1 sign of term `term` (factor indices) in a cell.
+double TermSign(const std::vector<int>& cell, const estimation::Term& term) {
+  double s = 1.0;
+  for (std::size_t f : term) s *= cell[f] == 1 ? 1.0 : -1.0;
+  return s;
+}
+
+// SS_t / SS_total of cell values v on the balanced full 2^k design (orthogonal contrasts).
+double TrueShare(const SearchPilot& pilot, const std::vector<double>& v, const estimation::Term& term) {
+  const double cells = static_cast<double>(v.size());
+  double mean = 0.0, contrast = 0.0, total = 0.0;
+  for (double x : v) mean += x / cells;
+  for (std::size_t c = 0; c < v.size(); ++c) {
+    contrast += TermSign(pilot.levels[c], term) * v[c] / cells;
+    total += (v[c] - mean) * (v[c] - mean);
+  }
+  return total > 0.0 ? cells * contrast * contrast / total : 0.0;
+}
+
+estimation::ModelTerms ModelNamed(const std::string& model, std::size_t k) {
+  if (model == "main") return estimation::ModelTerms::MainEffects(k);
+  if (model == "2way") return estimation::ModelTerms::TwoWay(k);
+  return estimation::ModelTerms::Full(k);
+}
+
+std::string ModelChoiceName(AnovaModelChoice choice) {
+  switch (choice) {
+    case AnovaModelChoice::kMain: return "main";
+    case AnovaModelChoice::kTwoWay: return "2way";
+    case AnovaModelChoice::kFull: return "full";
+    case AnovaModelChoice::kAuto: break;
+  }
+  return "auto";
+}
+
+// The index of the term called `source` ("height*tav") in `terms`, or terms.Size().
+std::size_t TermIndex(const estimation::ModelTerms& terms, const std::vector<std::string>& names, const std::string& source) {
+  for (std::size_t t = 0; t < terms.Size(); ++t) {
+    if (terms.Name(t, names) == source) return t;
+  }
+  return terms.Size();
+}
+
+// Index of a full-design cell from its levels (standard order: first factor fastest).
+int CellIndex(const std::vector<int>& levels) {
+  int index = 0;
+  for (std::size_t f = 0; f < levels.size(); ++f) index |= levels[f] << f;
+  return index;
+}
+
+std::vector<Factor> PilotFactors(const Scenario& scenario) {
+  for (const Factor& f : scenario.factors) {
+    if (f.LevelCount() != 2) {
+      throw std::invalid_argument("The design search covers two-level factors only; factor '" + f.name + "' has " +
+                                  std::to_string(f.LevelCount()) + " levels.");
+    }
+  }
+  return scenario.factors;
+}
+
+// The cells of the 2^(k−1) minimum-aberration half fraction (full-design indices).
+std::vector<int> HalfFractionCells(const std::vector<Factor>& factors) {
+  DesignSpec spec;
+  spec.type = DesignType::kFractional;
+  spec.fraction = 1;
+  spec.randomize = false;
+  const Design d = BuildDesign(factors, spec, 1);
+  std::vector<int> cells;
+  for (const DesignRun& run : d.runs) {
+    std::vector<int> levels;
+    for (const FactorSetting& s : run.levels) levels.push_back(s.level_index);
+    cells.push_back(CellIndex(levels));
+  }
+  return cells;
+}
+
+// The allocations of one base (the full design or a fraction): equal, one-factor and two-factor rules.
+struct Allocation {
+  int default_replicates = 1;
+  std::vector<CellReplicates> rules;
+  std::vector<int> counts;
+  std::string name;
+};
+
+std::vector<Allocation> Allocations(const SearchPilot& pilot, const std::vector<int>& base, const std::string& base_name,
+                                    const DesignSearchSpec& spec) {
+  const std::size_t cells = pilot.levels.size(), k = pilot.factors.size();
+  std::vector<Allocation> out;
+  std::set<std::vector<int>> seen;
+  const auto add = [&](Allocation a) {
+    if (seen.insert(a.counts).second) out.push_back(std::move(a));
+  };
+  const auto level_text = [&](std::size_t f, int l) { return pilot.factors[f] + " " + pilot.level_labels[f][static_cast<std::size_t>(l)]; };
+  for (int r = 1; r <= spec.max_replicates; ++r) {
+    Allocation a{.default_replicates = r, .rules = {}, .counts = std::vector<int>(cells, 0),
+                 .name = base_name + ", " + std::to_string(r) + " per cell"};
+    for (int c : base) a.counts[static_cast<std::size_t>(c)] = r;
+    add(a);
+  }
+  for (std::size_t f = 0; f < k; ++f) {
+    for (int high = 1; high <= spec.max_replicates; ++high) {
+      for (int low = 1; low <= spec.max_replicates; ++low) {
+        if (high == low) continue;
+        Allocation a{.default_replicates = low, .rules = {{.levels = {{static_cast<int>(f), 1}}, .replicates = high}},
+                     .counts = std::vector<int>(cells, 0),
+                     .name = base_name + ", " + std::to_string(low) + " per cell, " + std::to_string(high) + " at " +
+                             level_text(f, 1)};
+        for (int c : base) a.counts[static_cast<std::size_t>(c)] = pilot.levels[static_cast<std::size_t>(c)][f] == 1 ? high : low;
+        add(a);
+      }
+    }
+  }
+  const int rp = spec.pair_max_replicates;
+  for (std::size_t f = 0; f < k; ++f) {
+    for (std::size_t g = f + 1; g < k; ++g) {
+      for (int code = 0; code < rp * rp * rp * rp; ++code) {
+        int n[4], rest = code;  // n[lf + 2 lg]
+        for (int& x : n) {
+          x = rest % rp + 1;
+          rest /= rp;
+        }
+        Allocation a{.default_replicates = n[0], .rules = {}, .counts = std::vector<int>(cells, 0), .name = ""};
+        for (int lg = 0; lg < 2; ++lg) {
+          for (int lf = 0; lf < 2; ++lf) {
+            if (lf + lg == 0) continue;
+            a.rules.push_back({.levels = {{static_cast<int>(f), lf}, {static_cast<int>(g), lg}}, .replicates = n[lf + 2 * lg]});
+          }
+        }
+        for (int c : base) {
+          const auto& l = pilot.levels[static_cast<std::size_t>(c)];
+          a.counts[static_cast<std::size_t>(c)] = n[l[f] + 2 * l[g]];
+        }
+        std::ostringstream name;
+        name << base_name << ", " << pilot.factors[f] << " x " << pilot.factors[g] << ": ";
+        for (int lg = 0; lg < 2; ++lg) {
+          for (int lf = 0; lf < 2; ++lf) {
+            name << (lf + lg ? ", " : "") << n[lf + 2 * lg] << " at (" << pilot.level_labels[f][static_cast<std::size_t>(lf)]
+                 << ", " << pilot.level_labels[g][static_cast<std::size_t>(lg)] << ")";
+          }
+        }
+        a.name = name.str();
+        add(a);
+      }
+    }
+  }
+  return out;
+}
+
+// The model a design's campaign ANOVA uses (ResolveAnovaModel on the cells: auto is 2way when
+// estimable with an error df, else main).
+std::string ResolveModel(const std::string& choice, const SearchPilot& pilot, const std::vector<int>& counts) {
+  if (choice != "auto") return choice;
+  return AllocationEstimable(pilot.levels, counts, estimation::ModelTerms::TwoWay(pilot.factors.size())) ? "2way" : "main";
+}
+
+std::string YamlLabel(const std::string& label) {
+  char* end = nullptr;
+  std::strtod(label.c_str(), &end);
+  if (!label.empty() && end != label.c_str() && *end == '\0') return label;
+  std::string q = "\"";
+  for (char c : label) q += c == '"' ? std::string("\\\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// One flight as the search keeps it.
+struct SearchFlight {
+  double minutes = 0.0;
+  std::vector<double> value, truth;  // per response
+};
+using FlightStore = std::map<std::pair<int, std::int64_t>, SearchFlight>;  // (cell, stream replicate)
+
+// A verified design's campaign ANOVA: its run sheet mapped to the pool, its model, the terms of
+// the targets and of the null sources.
+struct VerifiedModel {
+  std::vector<std::pair<int, int>> cell_and_q;  // per run: full cell, replicate within the cell
+  std::optional<estimation::AnovaModel> model;
+  std::vector<std::pair<std::size_t, std::size_t>> targets;  // (response, term)
+  std::vector<std::pair<std::size_t, std::size_t>> nulls;    // (response, term)
+};
+
+}  // namespace
+
+bool HasDesignSearch(const Scenario& scenario) {
+  const YAML::Node root = ParseYaml(scenario.text, scenario.source);
+  return root.IsMap() && root["studies"].IsMap() && root["studies"]["plan"].IsMap() && root["studies"]["plan"]["search"].IsDefined();
+}
+
+DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {
+  DesignSearchSpec s;
+  if (!HasDesignSearch(scenario)) return s;
+  const YAML::Node root = ParseYaml(scenario.text, scenario.source);
+  const YAML::Node node = root["studies"]["plan"]["search"];
+  if (node.IsNull()) return s;
+  const YamlReader r(node, "studies.plan.search", scenario.source);
+  if (!node.IsMap()) r.Fail("", "expected a mapping such as {max_replicates: 8, cost: {per_minute: 1}}");
+  r.AllowKeys({"max_replicates", "pair_max_replicates", "fractions", "cost", "pilot_flights", "finalists", "batch",
+               "max_campaigns"});
+  const auto positive = [&](const char* key, int& value, int low, int high) {
+    value = r.Get<int>(key, value);
+    if (value < low || value > high) {
+      r.Fail(key, "expected a whole number from " + std::to_string(low) + " to " + std::to_string(high) + ", found " +
+                      std::to_string(value));
+    }
+  };
+  positive("max_replicates", s.max_replicates, 1, 64);
+  positive("pair_max_replicates", s.pair_max_replicates, 0, 12);
+  positive("pilot_flights", s.pilot_flights, 2, 100000);
+  positive("finalists", s.finalists, 1, 50);
+  positive("batch", s.batch, 1, 100000);
+  positive("max_campaigns", s.max_campaigns, 1, 1000000);
+  s.fractions = r.Get<bool>("fractions", s.fractions);
+  if (r.Has("cost")) {
+    const YamlReader cost = r.Child("cost");
+    cost.AllowKeys({"per_flight", "per_minute"});
+    s.cost_per_flight = cost.Get<double>("per_flight", 0.0);
+    s.cost_per_minute = cost.Get<double>("per_minute", 0.0);
+    if (!(s.cost_per_flight >= 0.0) || !(s.cost_per_minute >= 0.0) || s.cost_per_flight + s.cost_per_minute <= 0.0) {
+      cost.Fail("", "expected per_flight and per_minute ≥ 0, not both 0 (e.g. {per_flight: 50, per_minute: 2})");
+    }
+  }
+  return s;
+}
+
+std::vector<SearchTarget> SearchTargets(const SearchPilot& pilot, const std::vector<std::string>& sources) {
+  const estimation::ModelTerms two_way = estimation::ModelTerms::TwoWay(pilot.factors.size());
+  std::vector<SearchTarget> out;
+  for (const std::string& source : sources) {
+    if (TermIndex(two_way, pilot.factors, source) == two_way.Size()) {
+      throw std::invalid_argument("The named source '" + source + "' is not a main effect or two-factor interaction of " +
+                                  "the factors; the design search targets such terms (e.g. height or height*tav).");
+    }
+  }
+  for (std::size_t s = 0; s < pilot.responses.size(); ++s) {
+    for (std::size_t t = 0; t < two_way.Size(); ++t) {
+      const std::string name = two_way.Name(t, pilot.factors);
+      bool named = std::find(sources.begin(), sources.end(), name) != sources.end();
+      if (sources.empty()) {
+        named = two_way[t].size() == 1 && !pilot.truth[s].empty() &&
+                TrueShare(pilot, pilot.truth[s], two_way[t]) >= kDefaultNamedShare;
+      }
+      if (named) out.push_back({pilot.responses[s], name});
+    }
+  }
+  if (out.empty()) {
+    throw std::invalid_argument("The design search has no source to detect: name the sources that matter "
+                                "(studies.plan.sources), e.g. [height, light].");
+  }
+  return out;
+}
+
+std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vector<SearchTarget>& targets,
+                                        const DesignSearchSpec& spec, const std::string& model_choice, double alpha) {
+  const std::size_t k = pilot.factors.size(), cells = pilot.levels.size();
+  if (cells != (std::size_t{1} << k)) throw std::invalid_argument("The search pilot must hold the 2^k cells of the full design.");
+  struct Base {
+    int fraction;
+    std::vector<int> cells;
+    std::string name;
+  };
+  std::vector<Base> bases;
+  std::vector<int> all(cells);
+  for (std::size_t c = 0; c < cells; ++c) all[c] = static_cast<int>(c);
+  bases.push_back({0, all, "2^" + std::to_string(k)});
+  if (spec.fractions && k >= 4) {
+    std::vector<Factor> factors;
+    for (std::size_t f = 0; f < k; ++f) {
+      factors.push_back({.name = pilot.factors[f], .unit = "", .kind = FactorKind::kQualitative,
+                         .values = {kNaN, kNaN}, .labels = pilot.level_labels[f]});
+    }
+    bases.push_back({1, HalfFractionCells(factors), "2^(" + std::to_string(k) + "-1)"});
+  }
+  std::vector<std::size_t> response_of(targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    response_of[i] = static_cast<std::size_t>(
+        std::find(pilot.responses.begin(), pilot.responses.end(), targets[i].response) - pilot.responses.begin());
+    if (response_of[i] >= pilot.responses.size()) {
+      throw std::invalid_argument("The target response '" + targets[i].response + "' is not in the search pilot.");
+    }
+  }
+  std::vector<SearchDesign> out;
+  for (const Base& base : bases) {
+    for (Allocation& a : Allocations(pilot, base.cells, base.name, spec)) {
+      SearchDesign d;
+      d.name = a.name;
+      d.fraction = base.fraction;
+      d.default_replicates = a.default_replicates;
+      d.rules = std::move(a.rules);
+      d.counts = std::move(a.counts);
+      d.model = ResolveModel(model_choice, pilot, d.counts);
+      const estimation::ModelTerms terms = ModelNamed(d.model, k);
+      if (!AllocationEstimable(pilot.levels, d.counts, terms)) continue;
+      for (std::size_t c = 0; c < cells; ++c) {
+        d.flights += d.counts[c];
+        d.minutes += d.counts[c] * pilot.minutes[c];
+      }
+      d.cost = spec.cost_per_flight * d.flights + spec.cost_per_minute * d.minutes;
+      std::map<std::size_t, std::vector<TermPowerApprox>> by_response;
+      d.joint_low = 1.0;
+      d.joint_high = 1.0;
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        const std::size_t s = response_of[i];
+        if (!by_response.count(s)) {
+          by_response[s] = AllocationPower({.levels = pilot.levels, .counts = d.counts, .terms = terms,
+                                            .means = pilot.means[s], .variances = pilot.variances[s],
+                                            .pilot_counts = pilot.counts[s], .alpha = alpha});
+        }
+        const std::size_t t = TermIndex(terms, pilot.factors, targets[i].source);
+        const double p = t < terms.Size() && std::isfinite(by_response[s][t].power) ? by_response[s][t].power : 0.0;
+        d.analytic.push_back(p);
+        d.joint_low *= p;
+        d.joint_high = std::min(d.joint_high, p);
+      }
+      out.push_back(std::move(d));
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const SearchDesign& a, const SearchDesign& b) {
+    return a.cost != b.cost ? a.cost < b.cost : a.flights < b.flights;
+  });
+  return out;
+}
+
+std::vector<SearchDesign> ParetoFront(const std::vector<SearchDesign>& sorted) {
+  std::vector<SearchDesign> front;
+  double best = -1.0;
+  for (const SearchDesign& d : sorted) {
+    if (d.joint_low > best + 1e-12) {
+      front.push_back(d);
+      best = d.joint_low;
+    }
+  }
+  return front;
+}
+
+std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& d) {
+  std::ostringstream y;
+  y << "design:\n  type: " << (d.fraction ? "fractional" : "full") << "\n";
+  if (d.fraction) y << "  fraction: " << d.fraction << "\n";
+  if (d.rules.empty()) {
+    y << "  replicates: " << d.default_replicates << "\n";
+    return y.str();
+  }
+  y << "  replicates:\n    default: " << d.default_replicates << "\n    cells:\n";
+  for (const CellReplicates& rule : d.rules) {
+    y << "      - {levels: {";
+    for (std::size_t i = 0; i < rule.levels.size(); ++i) {
+      const auto [f, l] = rule.levels[i];
+      y << (i ? ", " : "") << pilot.factors[static_cast<std::size_t>(f)] << ": "
+        << YamlLabel(pilot.level_labels[static_cast<std::size_t>(f)][static_cast<std::size_t>(l)]);
+    }
+    y << "}, replicates: " << rule.replicates << "}\n";
+  }
+  return y.str();
+}
+
+std::size_t SearchPilotFlightCount(const Scenario& scenario, const DesignSearchSpec& spec) {
+  const int per_cell = (spec.pilot_flights + spec.max_replicates - 1) / spec.max_replicates * spec.max_replicates;
+  return (std::size_t{1} << scenario.factors.size()) * static_cast<std::size_t>(per_cell);
+}
+
+DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, const DesignSearchSpec& spec,
+                             const std::function<void(const FlightResult&)>& on_flight_done) {
+  const std::vector<Factor> factors = PilotFactors(scenario);
+  if (scenario.analysis.anova.transform != estimation::ResponseTransform::kNone) {
+    throw std::invalid_argument(scenario.source + ": analysis.anova.transform: the design search analyses the fitted "
+                                "values as they are; set transform: none for the search.");
+  }
+  const std::size_t k = factors.size(), cells = std::size_t{1} << k;
+  const std::vector<std::string> names = ResponseNames(scenario.analysis.noise_model);
+  const std::size_t noise_responses = names.size() - 5;
+  std::vector<std::size_t> selected;
+  for (const std::string& want : plan.responses) {
+    const auto it = std::find(names.begin(), names.end(), want);
+    if (it == names.end()) throw std::invalid_argument("The response '" + want + "' is not one of the campaign analysis' responses.");
+    selected.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+
+  // The pool: the full design with R replicates per cell, stream replicate c·R + q of campaign c.
+  const int R = spec.max_replicates;
+  const int pilot_campaigns = (spec.pilot_flights + R - 1) / R;
+  DesignSpec pool_spec;
+  pool_spec.replicates = R;
+  pool_spec.randomize = false;
+  const Design pool = BuildDesign(factors, pool_spec, scenario.seed);
+  FlightStore store;
+  CampaignRunOptions run;
+  run.threads = spec.threads;
+  const auto keep = [&](const FlightResult& f) {
+    SearchFlight s;
+    s.minutes = f.duration / 60.0;
+    for (std::size_t j : selected) {
+      s.value.push_back(ResponseValue(f, scenario.analysis.noise_model, j));
+      s.truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
+    }
+    store[{f.design_point, static_cast<std::int64_t>(f.campaign) * R + f.replicate}] = std::move(s);
+    if (on_flight_done) on_flight_done(f);
+  };
+  // Flies the pool's units of campaigns [0, campaigns) that `wanted` accepts and are not flown yet.
+  const auto fly = [&](int campaigns, const std::function<bool(int campaign, const DesignRun&)>& wanted) {
+    std::set<std::pair<int, int>> skip;
+    std::size_t todo = 0;
+    for (int c = 0; c < campaigns; ++c) {
+      for (const DesignRun& r : pool.runs) {
+        if (!wanted(c, r) || store.count({r.design_point, static_cast<std::int64_t>(c) * R + r.replicate})) {
+          skip.insert({c, r.run});
+        } else {
+          ++todo;
+        }
+      }
+    }
+    if (todo == 0) return;
+    run.campaigns = campaigns;
+    FlyFlights(scenario, pool, run, skip, keep);
+  };
+
+  DesignSearch out;
+  out.scenario = DisplayName(scenario);
+  out.alpha = scenario.analysis.anova.alpha;
+  out.target = plan.target;
+  out.pilot_flights = pilot_campaigns * R;
+  fly(pilot_campaigns, [](int, const DesignRun&) { return true; });
+
+  // The pilot's cell summaries.
+  SearchPilot& pilot = out.pilot;
+  for (const Factor& f : factors) {
+    pilot.factors.push_back(f.name);
+    pilot.level_labels.push_back(f.labels);
+  }
+  pilot.levels.assign(cells, std::vector<int>(k, 0));
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (std::size_t f = 0; f < k; ++f) pilot.levels[c][f] = static_cast<int>((c >> f) & 1U);
+  }
+  pilot.responses = plan.responses;
+  pilot.minutes.assign(cells, 0.0);
+  pilot.means.assign(selected.size(), std::vector<double>(cells, 0.0));
+  pilot.variances.assign(selected.size(), std::vector<double>(cells, 0.0));
+  pilot.counts.assign(selected.size(), std::vector<int>(cells, 0));
+  pilot.truth.assign(selected.size(), std::vector<double>(cells, kNaN));
+  std::vector<int> flown(cells, 0);
+  std::vector<std::vector<std::vector<double>>> values(selected.size(), std::vector<std::vector<double>>(cells));
+  for (const auto& [key, f] : store) {
+    const auto c = static_cast<std::size_t>(key.first);
+    pilot.minutes[c] += f.minutes;
+    ++flown[c];
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      if (std::isfinite(f.value[s])) values[s][c].push_back(f.value[s]);
+      if (std::isnan(pilot.truth[s][c])) pilot.truth[s][c] = f.truth[s];
+    }
+  }
+  for (std::size_t c = 0; c < cells; ++c) pilot.minutes[c] /= std::max(1, flown[c]);
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    bool truth_known = true;
+    for (std::size_t c = 0; c < cells; ++c) {
+      const std::vector<double>& v = values[s][c];
+      if (v.size() < 2) {
+        throw std::invalid_argument("The search pilot has fewer than two values of " + plan.responses[s] + " in cell " +
+                                    std::to_string(c) + " (its fits failed); raise studies.plan.search.pilot_flights.");
+      }
+      double mean = 0.0, ss = 0.0;
+      for (double x : v) mean += x / static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      pilot.means[s][c] = mean;
+      pilot.variances[s][c] = ss / static_cast<double>(v.size() - 1);
+      pilot.counts[s][c] = static_cast<int>(v.size());
+      if (!(pilot.variances[s][c] > 0.0)) {
+        throw std::invalid_argument("The search pilot's values of " + plan.responses[s] + " do not vary in cell " +
+                                    std::to_string(c) + "; the power of a test on it is undefined.");
+      }
+      truth_known = truth_known && std::isfinite(pilot.truth[s][c]);
+    }
+    if (!truth_known) pilot.truth[s].clear();
+  }
+
+  out.targets = SearchTargets(pilot, plan.sources);
+  const std::vector<SearchDesign> screened =
+      ScreenDesigns(pilot, out.targets, spec, ModelChoiceName(scenario.analysis.anova.model), out.alpha);
+  out.screened = screened.size();
+  out.front = ParetoFront(screened);
+  // The finalists of each round: an anchor, the next design (by cost) whose lower bound reaches the
+  // target — likely to pass — and, of the designs cheaper than it whose upper bound reaches the
+  // target, those with the highest lower bound (the best cheaper gambles). Without an anchor: the
+  // cheapest designs whose upper bound reaches it.
+  // The anchor's lower bound must clear the target by what max_campaigns can resolve (the Wilson
+  // half width at the target, with a fifth more for the analytic error), or it ends undecided.
+  const double anchor_power =
+      std::min(0.999, plan.target + 1.2 * 1.959963984540054 * std::sqrt(plan.target * (1.0 - plan.target) / spec.max_campaigns));
+  std::set<const SearchDesign*> tried;
+  const auto round_of = [&]() {
+    std::vector<const SearchDesign*> group;
+    const SearchDesign* anchor = nullptr;
+    for (const SearchDesign& d : screened) {
+      if (d.joint_low >= anchor_power && !tried.count(&d)) {
+        anchor = &d;
+        break;
+      }
+    }
+    if (anchor == nullptr) {
+      for (const SearchDesign& d : screened) {
+        if (d.joint_high >= plan.target && !tried.count(&d) && static_cast<int>(group.size()) < spec.finalists) group.push_back(&d);
+      }
+      return group;
+    }
+    std::vector<const SearchDesign*> cheaper;
+    for (const SearchDesign& d : screened) {
+      if (&d == anchor) break;
+      if (d.joint_high >= plan.target && !tried.count(&d)) cheaper.push_back(&d);
+    }
+    std::stable_sort(cheaper.begin(), cheaper.end(), [](const SearchDesign* a, const SearchDesign* b) { return a->joint_low > b->joint_low; });
+    for (const SearchDesign* d : cheaper) {
+      if (static_cast<int>(group.size()) + 1 >= spec.finalists) break;
+      group.push_back(d);
+    }
+    group.push_back(anchor);
+    std::stable_sort(group.begin(), group.end(), [](const SearchDesign* a, const SearchDesign* b) { return a->cost < b->cost; });
+    return group;
+  };
+  bool any_finalist = false;
+
+  // The verification models.
+  const auto verified_model = [&](const SearchDesign& d, SearchVerification& v) {
+    DesignSpec ds;
+    ds.type = d.fraction ? DesignType::kFractional : DesignType::kFull;
+    ds.fraction = d.fraction;
+    ds.replicates = d.default_replicates;
+    ds.cell_replicates = d.rules;
+    const Design design = BuildDesign(factors, ds, scenario.seed);
+    VerifiedModel m;
+    for (const DesignRun& r : design.runs) {
+      std::vector<int> levels;
+      for (const FactorSetting& s : r.levels) levels.push_back(s.level_index);
+      m.cell_and_q.emplace_back(CellIndex(levels), r.replicate);
+    }
+    m.model.emplace(CampaignAnovaModel(scenario, design, d.model));
+    const estimation::ModelTerms& terms = m.model->Terms();
+    for (const SearchTarget& t : out.targets) {
+      const std::size_t s = static_cast<std::size_t>(std::find(plan.responses.begin(), plan.responses.end(), t.response) -
+                                                      plan.responses.begin());
+      m.targets.emplace_back(s, TermIndex(terms, pilot.factors, t.source));
+    }
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      if (pilot.truth[s].empty()) continue;
+      for (std::size_t t = 0; t < terms.Size(); ++t) {
+        if (TrueShare(pilot, pilot.truth[s], terms[t]) > kTrueEffectShare) continue;
+        m.nulls.emplace_back(s, t);
+        v.null_sources.push_back({plan.responses[s], terms.Name(t, pilot.factors)});
+      }
+    }
+    v.targets.assign(m.targets.size(), {});
+    v.nulls.assign(m.nulls.size(), {});
+    return m;
+  };
+  // Campaigns [from, to) of one design: analysed when every response of every run is finite and varies.
+  const auto analyse = [&](const VerifiedModel& m, SearchVerification& v, int from, int to) {
+    const Eigen::Index runs = static_cast<Eigen::Index>(m.cell_and_q.size());
+    std::vector<Eigen::MatrixXd> y(selected.size(), Eigen::MatrixXd(runs, to - from));
+    std::vector<int> usable;
+    for (int j = from; j < to; ++j) {
+      bool ok = true;
+      for (Eigen::Index i = 0; i < runs && ok; ++i) {
+        const auto [cell, q] = m.cell_and_q[static_cast<std::size_t>(i)];
+        const auto it = store.find({cell, static_cast<std::int64_t>(pilot_campaigns + j) * R + q});
+        if (it == store.end()) throw std::logic_error("design search: a verification flight was not flown");
+        for (std::size_t s = 0; s < selected.size(); ++s) {
+          y[s](i, static_cast<Eigen::Index>(usable.size())) = it->second.value[s];
+          ok = ok && std::isfinite(it->second.value[s]);
+        }
+      }
+      for (std::size_t s = 0; s < selected.size() && ok; ++s) {
+        const auto col = y[s].col(static_cast<Eigen::Index>(usable.size()));
+        ok = col.maxCoeff() > col.minCoeff();
+      }
+      if (ok) usable.push_back(j);
+    }
+    if (usable.empty()) return;
+    std::vector<Eigen::MatrixXd> p(selected.size());
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      estimation::AnovaBatch batch;
+      m.model->AnalyzeMany(y[s].leftCols(static_cast<Eigen::Index>(usable.size())), batch, /*p_values=*/true);
+      p[s] = batch.p;
+    }
+    const std::size_t terms = m.model->Terms().Size();
+    for (std::size_t u = 0; u < usable.size(); ++u) {
+      const auto col = static_cast<Eigen::Index>(u);
+      bool joint = true, any_null = false;
+      for (std::size_t i = 0; i < m.targets.size(); ++i) {
+        const auto [s, t] = m.targets[i];
+        const bool rejected = t < terms && p[s](static_cast<Eigen::Index>(t), col) < out.alpha;
+        ++v.targets[i].analysed;
+        v.targets[i].rejected += rejected ? 1 : 0;
+        joint = joint && rejected;
+      }
+      for (std::size_t i = 0; i < m.nulls.size(); ++i) {
+        const auto [s, t] = m.nulls[i];
+        const bool rejected = p[s](static_cast<Eigen::Index>(t), col) < out.alpha;
+        ++v.nulls[i].analysed;
+        v.nulls[i].rejected += rejected ? 1 : 0;
+        any_null = any_null || rejected;
+      }
+      ++v.analysed;
+      v.joint += joint ? 1 : 0;
+      if (!m.nulls.empty()) {
+        ++v.any_null.analysed;
+        v.any_null.rejected += any_null ? 1 : 0;
+      }
+    }
+  };
+
+  // Sequential verification, round after round of the cheapest finalists.
+  for (int round = 0; round < kMaxRounds; ++round) {
+    const std::vector<const SearchDesign*> picked = round_of();
+    if (picked.empty()) break;
+    any_finalist = true;
+    std::vector<SearchVerification> group(picked.size());
+    std::vector<VerifiedModel> models;
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      tried.insert(picked[i]);
+      group[i].design = *picked[i];
+      models.push_back(verified_model(group[i].design, group[i]));
+    }
+    int done = 0;
+    while (true) {
+      double reached_cost = std::numeric_limits<double>::infinity();
+      for (const SearchVerification& v : group) {
+        if (v.decision == "reaches") reached_cost = std::min(reached_cost, v.design.cost);
+      }
+      std::vector<std::size_t> active;
+      for (std::size_t i = 0; i < group.size(); ++i) {
+        if (!group[i].decision.empty()) continue;
+        if (group[i].design.cost >= reached_cost) {
+          group[i].decision = "stopped";  // a cheaper design already reaches the target
+        } else {
+          active.push_back(i);
+        }
+      }
+      if (active.empty()) break;
+      if (done >= spec.max_campaigns) {
+        for (std::size_t i : active) group[i].decision = "undecided";
+        break;
+      }
+      const int next = std::min(spec.max_campaigns, done + spec.batch);
+      std::vector<int> need(cells, 0);
+      for (std::size_t i : active) {
+        for (std::size_t c = 0; c < cells; ++c) need[c] = std::max(need[c], group[i].design.counts[c]);
+      }
+      fly(pilot_campaigns + next, [&](int c, const DesignRun& r) {
+        return c >= pilot_campaigns + done && r.replicate < need[static_cast<std::size_t>(r.design_point)];
+      });
+      for (std::size_t i : active) {
+        SearchVerification& v = group[i];
+        analyse(models[i], v, done, next);
+        const Interval w = WilsonInterval(v.joint, v.analysed);
+        if (v.analysed > 0 && w.low >= plan.target) v.decision = "reaches";
+        if (v.analysed > 0 && w.high < plan.target) v.decision = "fails";
+      }
+      done = next;
+    }
+    bool reached = false;
+    for (SearchVerification& v : group) {
+      const Interval w = WilsonInterval(v.joint, v.analysed);
+      v.joint_rate = v.analysed ? static_cast<double>(v.joint) / v.analysed : kNaN;
+      v.joint_low = w.low;
+      v.joint_high = w.high;
+      const Interval a = WilsonInterval(v.any_null.rejected, v.any_null.analysed);
+      v.any_null_rate = v.any_null.analysed ? static_cast<double>(v.any_null.rejected) / v.any_null.analysed : kNaN;
+      v.any_null_low = a.low;
+      v.any_null_high = a.high;
+      reached = reached || v.decision == "reaches";
+      out.finalists.push_back(std::move(v));
+    }
+    if (reached) break;
+  }
+  out.flights_flown = store.size();
+
+  // The verdict.
+  for (std::size_t i = 0; i < out.finalists.size(); ++i) {
+    const SearchVerification& v = out.finalists[i];
+    if (v.decision != "reaches") continue;
+    if (out.chosen < 0 || v.design.cost < out.finalists[static_cast<std::size_t>(out.chosen)].design.cost) {
+      out.chosen = static_cast<int>(i);
+    }
+  }
+  std::string targets;
+  for (const SearchTarget& t : out.targets) targets += (targets.empty() ? "" : ", ") + t.response + ": " + t.source;
+  if (out.chosen < 0) {
+    out.verdict = "The search found no design whose joint power for " + targets + " reaches " + Fixed(plan.target, 2) +
+                  (!any_finalist ? ": no design of the space reaches it analytically (raise studies.plan.search.max_replicates)."
+                                     : ": the Monte Carlo of the " + std::to_string(out.finalists.size()) +
+                                           " cheapest finalists did not clear it (see the finalists).");
+    return out;
+  }
+  const SearchVerification& c = out.finalists[static_cast<std::size_t>(out.chosen)];
+  out.design_yaml = SearchDesignYaml(pilot, c.design);
+  std::string nulls;
+  for (std::size_t i = 0; i < c.null_sources.size(); ++i) {
+    const RejectionCount& n = c.nulls[i];
+    if (n.analysed == 0) continue;
+    const double rate = static_cast<double>(n.rejected) / n.analysed;
+    const Interval w = WilsonInterval(n.rejected, n.analysed);
+    if (w.low <= out.alpha && w.high >= out.alpha) continue;
+    nulls += (nulls.empty() ? "" : ", ") + c.null_sources[i].response + ": " + c.null_sources[i].source + " " + Fixed(rate, 2);
+  }
+  out.verdict = "Fly '" + c.design.name + "' (" + std::to_string(c.design.flights) + " flights, " +
+                Fixed(c.design.minutes, 1) + " flight minutes): the cheapest design the search verified whose joint power (" +
+                targets + " all significant in one campaign) reaches " + Fixed(plan.target, 2) + ": " +
+                Fixed(c.joint_rate, 2) + " [" + Fixed(c.joint_low, 2) + ", " + Fixed(c.joint_high, 2) + "] over " +
+                std::to_string(c.analysed) + " Monte Carlo campaigns. Its spurious-effect risk: P(at least one null source " +
+                "significant) = " + Fixed(c.any_null_rate, 2) + " [" + Fixed(c.any_null_low, 2) + ", " +
+                Fixed(c.any_null_high, 2) + "]" +
+                (nulls.empty() ? "; every null source within Monte Carlo error of alpha."
+                               : "; null sources rejected more (or less) often than alpha " + Fixed(out.alpha, 2) + ": " + nulls + ".");
+  return out;
+}
+
+}  // namespace vodoe::doe
