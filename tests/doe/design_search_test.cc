@@ -14,6 +14,7 @@
 #include "doe/plan.h"
 #include "doe/scenario.h"
 #include "doe/yaml_reader.h"
+#include "synthetic_plan.h"
 
 namespace vodoe::doe {
 namespace {
@@ -127,35 +128,14 @@ TEST(DesignSearch, BadSearchSectionNamesTheKey) {
   EXPECT_EQ(ParseDesignSearch(LoadScenarioText(base + "{batch: 10}\n", "s.yaml")).batch, 10);
 }
 
-// The synthetic scenario of tests/doe/plan_test.cc: height has the only true effect and r = 2
+// The synthetic scenario of tests/doe/synthetic_plan.h: height has the only true effect and r = 2
 // (8 flights) is the cheapest equal design reaching 80 % power.
 std::string SyntheticSearchYaml() {
-  return "name: synthetic\n"
-         "seed: 3\n"
-         "factors:\n"
-         "  - {name: height, unit: m, levels: [1, 2]}\n"
-         "  - {name: cam, levels: ['a', 'b']}\n"
-         "design: {type: full}\n"
-         "flight:\n"
-         "  physics_rate: 250\n"
-         "  factors: {tav: '', yaw_following: '', fixed_tav: 1.0}\n"
-         "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
-         "               cruise_speed: 1.0, ramp_time: 1.0}\n"
-         "error_model:\n"
-         "  noise:\n"
-         "    source: cells\n"
-         "    cells:\n"
-         "      - {design_point: 0, N: [1.0e-4, 1.0e-4, 1.0e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
-         "      - {design_point: 1, N: [1.25e-4, 1.25e-4, 1.25e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
-         "      - {design_point: 2, N: [1.0e-4, 1.0e-4, 1.0e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
-         "      - {design_point: 3, N: [1.25e-4, 1.25e-4, 1.25e-4], K: [1.0e-3, 1.0e-3, 1.0e-3]}\n"
-         "analysis: {noise_model: nk}\n"
-         "studies:\n"
-         "  plan:\n"
-         "    responses: [N_x]\n"
-         "    sources: [height]\n"
-         "    search: {max_replicates: 3, pair_max_replicates: 2, pilot_flights: 24, finalists: 2, batch: 20,\n"
-         "             max_campaigns: 100}\n";
+  return vodoe::testing::SyntheticPlanScenario(
+      "    responses: [N_x]\n"
+      "    sources: [height]\n"
+      "    search: {max_replicates: 3, pair_max_replicates: 2, pilot_flights: 24, finalists: 2, batch: 20,\n"
+      "             max_campaigns: 100}\n");
 }
 
 TEST(DesignSearch, SyntheticScenarioSearchReachesTheTargetAtNoMoreThanTwoReplicatesCost) {
