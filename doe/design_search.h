@@ -36,10 +36,12 @@
 // generator's true values. The cost of a design is Σ_c n_c (per_flight + per_minute · minutes_c).
 //
 // Screening (doe/allocation_power.h): the power of each named (response, source) under unequal
-// cell variances and the model's lack of fit, from the pilot; the joint power lies between the
-// product of the marginal powers (Kimball's inequality: the tests share their error mean square,
-// and the responses of one flight are not negatively correlated) and their minimum. The front is
-// the Pareto set of (cost, product bound).
+// cell variances and the model's lack of fit, from the pilot. The joint power is at most the
+// weakest marginal power, and about at least their product: exactly so when the tests'
+// numerators are independent and share their error mean square (Kimball 1951: the rejections are
+// then positively associated) and the responses are independent; on unbalanced cells the Type III
+// numerators are correlated and the bound is approximate. The front is the Pareto set of
+// (cost, product).
 //
 // Finalists. Each round takes an anchor — the cheapest design not yet verified whose lower bound
 // clears the target by what max_campaigns can resolve (target + 1.2 · 1.96 √(t(1−t)/max_campaigns)),
