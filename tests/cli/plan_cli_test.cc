@@ -86,3 +86,56 @@ TEST(PlanCli, ACandidateThatCannotBeBuiltIsOneLineBeforeAnyFlight) {
 
 }  // namespace
 }  // namespace vodoe
+
+namespace vodoe {
+namespace {
+
+// `vodoe plan --search` on the small campaign (N doubles with height): plan.json with the search's
+// documented shape, the page with its front figure, and --campaigns refused in search mode.
+TEST(PlanCli, SearchWritesTheFrontTheFinalistsAndAVerdict) {
+  const std::string dir = testing::ScratchDir("plan_search_cli");
+  WriteFile(dir + "/search.yaml", std::string(testing::kSmallCampaignYaml) +
+                                      "studies:\n  plan:\n    responses: [N_x]\n    sources: [height]\n"
+                                      "    search: {max_replicates: 2, pair_max_replicates: 0, pilot_flights: 4,\n"
+                                      "             finalists: 2, batch: 10, max_campaigns: 20}\n");
+  const auto r = RunVodoe("plan '" + dir + "/search.yaml' --out '" + dir + "/out' --threads 2", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("vodoe plan --search: small, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nverdict: "), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir + "/out/plan.json"));
+  ASSERT_TRUE(j["verdict"].is_string());
+  const nlohmann::json& s = j["search"];
+  EXPECT_EQ(s["pilot_flights_per_cell"], 4);
+  EXPECT_GT(s["screened"].get<int>(), 0);
+  ASSERT_EQ(s["targets"].size(), 1u);
+  EXPECT_EQ(s["targets"][0]["source"], "height");
+  ASSERT_FALSE(s["front"].empty());
+  for (const auto& d : s["front"]) {
+    for (const char* key : {"name", "fraction", "anova_model", "flights", "flight_minutes", "cost", "counts",
+                            "analytic_power", "analytic_joint_low", "analytic_joint_high"}) {
+      EXPECT_TRUE(d.contains(key)) << key;
+    }
+    EXPECT_EQ(d["counts"].size(), 4u);
+  }
+  ASSERT_FALSE(s["finalists"].empty());
+  for (const auto& f : s["finalists"]) {
+    const std::string decision = f["decision"];
+    EXPECT_TRUE(decision == "reaches" || decision == "fails" || decision == "undecided" || decision == "stopped") << decision;
+    for (const char* key : {"analysed", "rejected", "rate", "low", "high"}) EXPECT_TRUE(f["joint"].contains(key)) << key;
+    EXPECT_TRUE(f["any_null_significant"].contains("rate"));
+    ASSERT_EQ(f["targets"].size(), 1u);
+    EXPECT_LE(f["joint"]["rejected"].get<int>(), f["targets"][0]["rejected"].get<int>());  // joint ⊆ the one target
+  }
+  if (!j["chosen"].is_null()) EXPECT_NE(s["design_yaml"].get<std::string>().find("design:"), std::string::npos);
+  const std::string page = ReadWholeFile(dir + "/out/report.html");
+  EXPECT_NE(page.find("Pareto front"), std::string::npos);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(dir + "/out/figures/plan_search_front.png"));
+  }
+  const auto refused = RunVodoe("plan '" + dir + "/search.yaml' --search --campaigns 5 --out '" + dir + "/out2'", dir);
+  EXPECT_NE(refused.status, 0);
+  EXPECT_NE(refused.err.find("--campaigns sets the campaigns of listed candidates"), std::string::npos) << refused.err;
+}
+
+}  // namespace
+}  // namespace vodoe
