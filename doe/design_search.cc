@@ -217,8 +217,13 @@ struct VerifiedModel {
 }  // namespace
 
 bool HasDesignSearch(const Scenario& scenario) {
+  // Each level checked before it is indexed: yaml-cpp throws on a key of a missing node.
   const YAML::Node root = ParseYaml(scenario.text, scenario.source);
-  return root.IsMap() && root["studies"].IsMap() && root["studies"]["plan"].IsMap() && root["studies"]["plan"]["search"].IsDefined();
+  if (!root.IsMap()) return false;
+  const YAML::Node studies = root["studies"];
+  if (!studies.IsDefined() || !studies.IsMap()) return false;
+  const YAML::Node plan = studies["plan"];
+  return plan.IsDefined() && plan.IsMap() && plan["search"].IsDefined();
 }
 
 DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {

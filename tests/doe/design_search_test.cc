@@ -126,6 +126,11 @@ TEST(DesignSearch, BadSearchSectionNamesTheKey) {
   EXPECT_NE(error_of("{cost: {per_flight: 0, per_minute: 0}}").find("studies.plan.search.cost"), std::string::npos);
   EXPECT_NE(error_of("{finalist: 2}").find("finalist"), std::string::npos);
   EXPECT_EQ(ParseDesignSearch(LoadScenarioText(base + "{batch: 10}\n", "s.yaml")).batch, 10);
+  // Scenarios without the section (no studies, studies without plan) are not searches, and not errors.
+  EXPECT_FALSE(HasDesignSearch(LoadScenarioText("factors:\n  - {name: a, levels: [1, 2]}\n", "s.yaml")));
+  EXPECT_FALSE(HasDesignSearch(
+      LoadScenarioText("factors:\n  - {name: a, levels: [1, 2]}\nstudies:\n  power: {campaigns: 5}\n", "s.yaml")));
+  EXPECT_TRUE(HasDesignSearch(LoadScenarioText(base + "{}\n", "s.yaml")));
 }
 
 // The synthetic scenario of tests/doe/synthetic_plan.h: height has the only true effect and r = 2
