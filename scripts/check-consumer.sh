@@ -12,17 +12,23 @@
 #      version of the package.
 #   scripts/check-consumer.sh                   steps 1-3 against build/release
 #   scripts/check-consumer.sh --installed DIR   steps 2-3 against a vodoe already installed in DIR
-#                                               (check-package.sh: /usr, from the Debian packages)
+#   scripts/check-consumer.sh --installed DIR --no-headers
+#                                               step 3 alone (check-package.sh: /usr, from the
+#                                               Debian packages, whose headers it first proves
+#                                               byte for byte those that step 2 compiled alone)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
 fail() { echo "check-consumer: $*" >&2; exit 1; }
+usage="usage: scripts/check-consumer.sh [--installed PREFIX [--no-headers]]"
 installed=
+headers=1
 if [ "${1:-}" = --installed ]; then
-  [ $# -eq 2 ] || fail "usage: scripts/check-consumer.sh [--installed PREFIX]"
+  [ $# -eq 2 ] || { [ $# -eq 3 ] && [ "$3" = --no-headers ]; } || fail "$usage"
   installed=$2
+  [ $# -eq 2 ] || headers=0
 elif [ $# -ne 0 ]; then
-  fail "usage: scripts/check-consumer.sh [--installed PREFIX]"
+  fail "$usage"
 fi
 version=$(sed -n 's/^project(vodoe VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 [ -n "$version" ] || fail "no project(vodoe VERSION …) line in CMakeLists.txt"
@@ -75,13 +81,17 @@ configure() {
     fail "$1 found vodoe in '$found', not in $package_dir"
 }
 
-# 2. Every installed header alone.
-t0=$(date +%s)
-configure tests/installed_headers "$scratch/headers"
-cmake --build "$scratch/headers" -j "$(nproc)" >"$scratch/headers-build.log" 2>&1 ||
-  { grep -E -A3 'FAILED|error' "$scratch/headers-build.log" | head -60; fail "an installed header does not compile alone (above)"; }
-echo "every installed header compiles alone: $(sed -n 's/^-- \([0-9]* headers\) in .*/\1/p' "$scratch/headers.log")" \
-     "($(($(date +%s) - t0)) s)"
+# 2. Every installed header alone (~130 compiles, the dearest part of this check).
+if [ "$headers" -eq 1 ]; then
+  t0=$(date +%s)
+  configure tests/installed_headers "$scratch/headers"
+  cmake --build "$scratch/headers" -j "$(nproc)" >"$scratch/headers-build.log" 2>&1 ||
+    { grep -E -A3 'FAILED|error' "$scratch/headers-build.log" | head -60; fail "an installed header does not compile alone (above)"; }
+  echo "every installed header compiles alone: $(sed -n 's/^-- \([0-9]* headers\) in .*/\1/p' "$scratch/headers.log")" \
+       "($(($(date +%s) - t0)) s)"
+else
+  echo "the installed headers alone: not compiled again (--no-headers)"
+fi
 
 # 3. The consumer, copied out of the repository as a user copies the template: nothing of the
 # source or build tree may appear in its build then.

@@ -12,8 +12,11 @@
 #      libboost-dev on libboost1.74-dev): what a clean machine must install, checked without one;
 #   3. dpkg -i of both on this machine (as root; without root this step is skipped and said so),
 #      then `vodoe --version` and `vodoe design` on the installed scenario from /usr/bin,
-#      scripts/check-consumer.sh --installed /usr (every installed header compiles alone and
-#      examples/consumer builds with find_package(vodoe) from /usr, runs and scores), then
+#      a check that /usr/include/vodoe holds byte for byte the headers that `cmake --install` of
+#      the same build puts in a prefix (where scripts/check-consumer.sh, CI's step before this one,
+#      compiles every one alone: they are not compiled alone a second time here), then
+#      scripts/check-consumer.sh --installed /usr --no-headers (examples/consumer builds with
+#      find_package(vodoe) from /usr, runs and scores), then
 #      dpkg -r of both and a check that /usr/bin/vodoe and /usr/include/vodoe are gone.
 # Step 3 installs on the machine itself rather than into a scratch root with `dpkg --root`:
 # dpkg --root needs a whole Debian system in that root for the Depends and for running vodoe
@@ -109,7 +112,18 @@ version=$(/usr/bin/vodoe --version) || { remove; fail "the installed vodoe --ver
 grep -qF "$(dpkg-deb -f "$deb" Version)" <<<"$version" ||
   { remove; fail "the installed vodoe says '$version', not the package's version"; }
 echo "installed: $version (/usr/bin/vodoe), reads /usr/share/vodoe/scenarios/thesis.yaml"
-bash scripts/check-consumer.sh --installed /usr || { remove; fail "the library of vodoe-dev, installed in /usr, failed"; }
+prefix_copy=$(mktemp -d /tmp/vodoe-dev-prefix.XXXXXX)
+cmake --install build/release --component dev --prefix "$prefix_copy" >/dev/null ||
+  { rm -rf "$prefix_copy"; remove; fail "cmake --install build/release --component dev failed"; }
+if ! diff -r "$prefix_copy/include/vodoe" /usr/include/vodoe >"$prefix_copy.diff"; then
+  head -20 "$prefix_copy.diff" >&2; rm -rf "$prefix_copy" "$prefix_copy.diff"; remove
+  fail "/usr/include/vodoe of vodoe-dev differs from the headers cmake --install puts in a prefix (above)"
+fi
+echo "/usr/include/vodoe: the $(find /usr/include/vodoe -name '*.h' | wc -l) headers of a prefix install, byte for byte" \
+     "(check-consumer.sh compiles each alone there)"
+rm -rf "$prefix_copy" "$prefix_copy.diff"
+bash scripts/check-consumer.sh --installed /usr --no-headers ||
+  { remove; fail "the library of vodoe-dev, installed in /usr, failed"; }
 dpkg -r vodoe-dev vodoe >/dev/null
 [ ! -e /usr/bin/vodoe ] || fail "dpkg -r vodoe left /usr/bin/vodoe"
 [ ! -e /usr/include/vodoe ] && [ ! -e /usr/lib/cmake/vodoe ] || fail "dpkg -r vodoe-dev left /usr/include/vodoe or /usr/lib/cmake/vodoe"

@@ -14,6 +14,7 @@ build_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox ccache python3
   chromium   # tests/browser: the report rendered in headless Chromium
   file       # cpack -G DEB finds the ELF files for dpkg-shlibdeps with it
+  mold       # the linker of the builds when installed (cmake/build_speed.cmake): CI links ~220 programs
   clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 60 s)
   slurm-wlm munge   # the one-node cluster of scripts/slurm/ and its test (sweep job arrays)
   python3-pandas python3-h5py   # tests/cli/export_readback.py: `vodoe export` read back by pandas
