@@ -20,6 +20,8 @@ touch "$out/obj/.started"
 sleep 1  # objects written from now on are newer than the stamp
 cxx=clang++-14
 command -v ccache >/dev/null && cxx="ccache clang++-14"
+link_flags=()
+command -v mold >/dev/null && link_flags=(-fuse-ld=mold)  # as cmake/build_speed.cmake
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
        -fno-sanitize-recover=undefined -I"$root" -I"$root/scenarios" -I/usr/include/eigen3
        -I/usr/include/bullet -DBT_USE_DOUBLE_PRECISION
@@ -60,7 +62,7 @@ link() {  # name sources...
     [ -f "$obj" ] || { echo "fuzz/build.sh: compiling $s failed" >&2; exit 1; }
     objs+=("$obj")
   done
-  $cxx "${flags[@]}" -fsanitize=fuzzer "${objs[@]}" "$(compile "$out/generated/embedded_scenarios.cc")" \
+  $cxx "${flags[@]}" "${link_flags[@]}" -fsanitize=fuzzer "${objs[@]}" "$(compile "$out/generated/embedded_scenarios.cc")" \
        "$libs/libvodoe_doe.a" "$libs/libvodoe_sim.a" "$libs/libvodoe_estimation.a" \
        -lBulletDynamics-float64 -lBulletCollision-float64 -lLinearMath-float64 -fopenmp -lyaml-cpp -o "$out/$name"
   echo "built $out/$name" >&2

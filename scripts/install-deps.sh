@@ -15,7 +15,7 @@ build_pkgs=(
   chromium   # tests/browser: the report rendered in headless Chromium
   file       # cpack -G DEB finds the ELF files for dpkg-shlibdeps with it
   mold       # the linker of the builds when installed (cmake/build_speed.cmake): CI links ~220 programs
-  clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 60 s)
+  clang-14 libclang-rt-14-dev   # the libFuzzer harnesses of fuzz/ (CI runs each for 30 s)
   slurm-wlm munge   # the one-node cluster of scripts/slurm/ and its test (sweep job arrays)
   python3-pandas python3-h5py   # tests/cli/export_readback.py: `vodoe export` read back by pandas
   python3-numpy python3-scipy   # tests/cli/external_ident_cli_test.cc: the numpy PO-MOESP of examples/ident/
