@@ -63,17 +63,34 @@ TEST(RunDirectoryLock, MovedLockIsHeldOnce) {
 
 TEST(RunDirectoryLock, LockOfAKilledProcessDoesNotBlock) {
   const std::string dir = TempDir("lock_killed");
+  // The child writes one byte once it holds the lock and has written its line. (Polling for a
+  // refusal was flaky under load: Acquire takes the flock, then writes the holder, and a poll
+  // could come between the two, or take the lock before the child did.)
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
   const pid_t child = ::fork();
   if (child == 0) {
-    const RunDirectoryLock held = RunDirectoryLock::Acquire(dir, "results", "child");
-    ::pause();  // until killed
-    ::_exit(0);
+    ::close(ready[0]);
+    try {
+      const RunDirectoryLock held = RunDirectoryLock::Acquire(dir, "results", "child");
+      const char byte = 1;
+      if (::write(ready[1], &byte, 1) != 1) ::_exit(1);
+      ::pause();  // until killed
+    } catch (...) {
+    }
+    ::_exit(1);
   }
-  // Wait until the child holds it, then kill -9.
-  for (int i = 0; i < 500 && ErrorOf(dir, "results").empty(); ++i) ::usleep(10000);
-  ASSERT_NE(ErrorOf(dir, "results").find("process " + std::to_string(child) + " (child)"), std::string::npos);
+  ::close(ready[1]);
+  char byte = 0;
+  const bool held = ::read(ready[0], &byte, 1) == 1;
+  ::close(ready[0]);
+  const std::string refusal = held ? ErrorOf(dir, "results") : "";
+  // kill -9 before any check: a failed check must not leave the child paused, holding ctest's
+  // output pipe open (ctest, and CI with it, would wait for it).
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
+  ASSERT_TRUE(held) << "the child could not take the lock";
+  ASSERT_NE(refusal.find("process " + std::to_string(child) + " (child)"), std::string::npos) << refusal;
   EXPECT_EQ(ErrorOf(dir, "results"), "");
 }
 
