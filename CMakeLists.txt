@@ -19,7 +19,7 @@ find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
-# How it is linked (mold) and what is precompiled: cmake/build_speed.cmake.
+# How it is linked (mold when installed): cmake/build_speed.cmake.
 include(cmake/build_speed.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)

@@ -81,7 +81,7 @@ configure() {
     fail "$1 found vodoe in '$found', not in $package_dir"
 }
 
-# 2. Every installed header alone (~130 compiles, the dearest part of this check).
+# 2. Every installed header alone (~150 compiles, the dearest part of this check).
 if [ "$headers" -eq 1 ]; then
   t0=$(date +%s)
   configure tests/installed_headers "$scratch/headers"
