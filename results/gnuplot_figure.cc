@@ -10,6 +10,8 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -55,6 +57,13 @@ std::string GnuplotWorkspace::WriteFile(const std::string& name, const std::stri
 }
 
 std::string PartialPath(const std::string& png) { return png + ".partial"; }
+
+std::string GnuplotNumber(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
 
 std::string GnuplotString(const std::string& text) {
   std::string out = "\"";

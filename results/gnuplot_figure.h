@@ -66,4 +66,8 @@ std::string PartialPath(const std::string& png);
 // (which gnuplot turns back into a line break), so any file name or label is safe in a script.
 std::string GnuplotString(const std::string& text);
 
+// `v` as a number of a gnuplot data file (%.10g); "NaN" for a value that is not finite, which
+// gnuplot skips.
+std::string GnuplotNumber(double v);
+
 }  // namespace vodoe::results

@@ -25,12 +25,6 @@ std::string Num(double v, int digits = 3) {
   return b;
 }
 
-std::string Dat(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
 
 std::string Colour(std::size_t i) {
   static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
@@ -73,22 +67,22 @@ std::string DrawPowerCost(const doe::PlanStudy& plan, const std::string& png, co
       const doe::PlanCandidateResult& c = plan.candidates[i];
       for (const doe::PlanSourceResult& s : c.sources) {
         if (s.response + ": " + s.source != key) continue;
-        data << Dat(x[i]) << " " << Dat(s.mc_power) << " " << Dat(s.mc_low) << " " << Dat(s.mc_high) << " "
-             << Dat(s.analytic_power) << "\n";
+        data << GnuplotNumber(x[i]) << " " << GnuplotNumber(s.mc_power) << " " << GnuplotNumber(s.mc_low) << " " << GnuplotNumber(s.mc_high) << " "
+             << GnuplotNumber(s.analytic_power) << "\n";
       }
     }
     data << "\n\n";
   }
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t i = order[k];
-    labels << Dat(x[i]) << (k % 2 ? " -0.09 " : " -0.03 ") << GnuplotString(plan.candidates[i].name) << "\n";
+    labels << GnuplotNumber(x[i]) << (k % 2 ? " -0.09 " : " -0.03 ") << GnuplotString(plan.candidates[i].name) << "\n";
   }
   const std::string file = ws.WriteFile("power_cost.dat", data.str());
   const std::string label_file = ws.WriteFile("labels.dat", labels.str());
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output "
      << GnuplotString(PartialPath(png)) << "\nset encoding utf8\nset grid\nset xlabel \"flight minutes per campaign\"\n"
-     << "set ylabel \"Monte Carlo power (filled, Wilson interval; open: analytic)\"\nset yrange [-0.16:1.05]\nset xrange [0:" << Dat(max_minutes * 1.15 + 0.1)
+     << "set ylabel \"Monte Carlo power (filled, Wilson interval; open: analytic)\"\nset yrange [-0.16:1.05]\nset xrange [0:" << GnuplotNumber(max_minutes * 1.15 + 0.1)
      << "]\nset key outside right top vertical font \",9\"\n"
      << "set arrow 1 from graph 0, first " << plan.target << " to graph 1, first " << plan.target
      << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Power against cost, target " + Num(plan.target))
@@ -213,15 +207,15 @@ std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, 
   std::ostringstream front, finalists, labels;
   double max_cost = 0.0;
   for (const doe::SearchDesign& d : s.front) {
-    front << Dat(d.cost) << " " << Dat(d.joint_low) << " " << Dat(d.joint_high) << "\n";
+    front << GnuplotNumber(d.cost) << " " << GnuplotNumber(d.joint_low) << " " << GnuplotNumber(d.joint_high) << "\n";
     max_cost = std::max(max_cost, d.cost);
   }
   for (std::size_t i = 0; i < s.finalists.size(); ++i) {
     const doe::SearchVerification& v = s.finalists[i];
-    finalists << Dat(v.design.cost) << " " << Dat(v.joint_rate) << " " << Dat(v.joint_low) << " " << Dat(v.joint_high) << " "
+    finalists << GnuplotNumber(v.design.cost) << " " << GnuplotNumber(v.joint_rate) << " " << GnuplotNumber(v.joint_low) << " " << GnuplotNumber(v.joint_high) << " "
               << (static_cast<int>(i) == s.chosen ? 1 : 0) << "\n";
     // Numbers above the bar's top, alternately a little higher, so neighbours do not collide.
-    labels << Dat(v.design.cost) << " " << Dat(std::min(1.0, v.joint_high) + (i % 2 ? 0.075 : 0.035)) << " \"" << (i + 1)
+    labels << GnuplotNumber(v.design.cost) << " " << GnuplotNumber(std::min(1.0, v.joint_high) + (i % 2 ? 0.075 : 0.035)) << " \"" << (i + 1)
            << "\"\n";
     max_cost = std::max(max_cost, v.design.cost);
   }
@@ -232,7 +226,7 @@ std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, 
   gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output " << GnuplotString(PartialPath(png))
      << "\nset encoding utf8\nset grid\nset xlabel \"cost per campaign (flight minutes unless the scenario sets a cost)\"\n"
      << "set ylabel \"joint power: every named source significant\"\nset yrange [0:1.12]\nset xrange [0:"
-     << Dat(max_cost * 1.08 + 0.1) << "]\nset key outside right top vertical font \",9\"\n"
+     << GnuplotNumber(max_cost * 1.08 + 0.1) << "]\nset key outside right top vertical font \",9\"\n"
      << "set arrow 1 from graph 0, first " << s.target << " to graph 1, first " << s.target
      << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Design search: joint power against cost, target " + Num(s.target))
      << "\nplot " << GnuplotString(front_file) << " using 1:2 with steps lw 1.5 lc rgb " << Colour(0)

@@ -24,13 +24,6 @@ std::string Num(double v, int digits = 2) {
   return b;
 }
 
-// A number in a gnuplot data file; gnuplot skips "NaN".
-std::string Dat(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
 
 // Distinguishable colours for the sources with an effect; greys for the null ones.
 std::string Colour(std::size_t i, bool null) {
@@ -67,14 +60,14 @@ void Panels(const doe::PowerStudy& study, const doe::ResponsePower& r, const Gnu
     for (const doe::SourcePower* s : sources) {
       data << "# " << s->source << "\n";
       for (const doe::PowerPoint& p : s->points) {
-        data << p.replicates << " " << Dat(p.mc_power) << " " << Dat(p.mc_low) << " " << Dat(p.mc_high) << " "
-             << Dat(p.power) << "\n";
+        data << p.replicates << " " << GnuplotNumber(p.mc_power) << " " << GnuplotNumber(p.mc_low) << " " << GnuplotNumber(p.mc_high) << " "
+             << GnuplotNumber(p.power) << "\n";
       }
       data << "\n\n";
     }
     const std::string file = ws.WriteFile("power_" + std::to_string(k) + "_" + std::to_string(pass) + ".dat", data.str());
     gp << "set title " << GnuplotString(r.response + (null ? ": null sources (type-I error)" : ": sources with an effect"))
-       << "\nset ylabel " << GnuplotString(null ? "rejection rate" : "power") << "\nset yrange [0:" << Dat(top) << "]\n"
+       << "\nset ylabel " << GnuplotString(null ? "rejection rate" : "power") << "\nset yrange [0:" << GnuplotNumber(top) << "]\n"
        << "unset arrow\nset arrow 1 from graph 0, first " << (null ? study.alpha : study.target) << " to graph 1, first "
        << (null ? study.alpha : study.target) << " nohead dashtype 2 lc rgb \"gray30\"\n";
     if (sources.empty()) {
@@ -86,7 +79,7 @@ void Panels(const doe::PowerStudy& study, const doe::ResponsePower& r, const Gnu
     const double spread = 0.3 / static_cast<double>(std::max<std::size_t>(sources.size(), 1));
     for (std::size_t i = 0; i < sources.size(); ++i) {
       const double offset = (static_cast<double>(i) - 0.5 * static_cast<double>(sources.size() - 1)) * spread;
-      gp << (i ? ", " : "") << GnuplotString(file) << " index " << i << " using ($1+" << Dat(offset)
+      gp << (i ? ", " : "") << GnuplotString(file) << " index " << i << " using ($1+" << GnuplotNumber(offset)
          << "):2:3:4 with yerrorbars pt 7 ps 0.8 lw 1.2 lc rgb " << Colour(i, null) << " title "
          << GnuplotString(sources[i]->source) << ", " << GnuplotString(file) << " index " << i
          << " using 1:5 with lines lw 1.5 dashtype " << (null ? 3 : 1) << " lc rgb " << Colour(i, null) << " notitle";

@@ -26,12 +26,6 @@ std::string Num(double v, int digits = 3) {
   return buffer;
 }
 
-std::string Dat(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
 
 std::string Colour(std::size_t i) {
   static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
@@ -136,7 +130,7 @@ Figure DrawPower(const SweepSummary& s, std::size_t a, const std::string& figure
           s, a, [&](const SweepRow& r) { return r.response == response && r.source == source; },
           [](const SweepRow& r) { return r.power; });
       data << "# " << source << "\n";
-      for (std::size_t k = 0; k < power.size(); ++k) data << k << " " << Dat(power[k]) << "\n";
+      for (std::size_t k = 0; k < power.size(); ++k) data << k << " " << GnuplotNumber(power[k]) << "\n";
       data << "\n\n";
     }
     const std::string file = ws.WriteFile("power_" + std::to_string(p) + ".dat", data.str());
@@ -192,7 +186,7 @@ Figure DrawError(const SweepSummary& s, std::size_t a, const std::string& figure
     const std::vector<double> bias = Marginal(one, a, keep, [](const SweepRow& r) { return r.rel_bias; });
     const std::vector<double> rmse = Marginal(one, a, keep, [](const SweepRow& r) { return r.rel_rmse; });
     data << "# " << response << "\n";
-    for (std::size_t k = 0; k < bias.size(); ++k) data << k << " " << Dat(bias[k]) << " " << Dat(rmse[k]) << "\n";
+    for (std::size_t k = 0; k < bias.size(); ++k) data << k << " " << GnuplotNumber(bias[k]) << " " << GnuplotNumber(rmse[k]) << "\n";
     data << "\n\n";
   }
   const std::string file = ws.WriteFile("error.dat", data.str());
