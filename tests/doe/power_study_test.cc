@@ -335,6 +335,44 @@ TEST(PowerStudyFlights, AFlightOfTheReplicatedDesignIsTheSameFlightRegrouped) {
   EXPECT_EQ(PowerStudyFlightCount(s, o), 3u * 32u);
 }
 
+// design.replicates.cells with one block per replicate: the power study's r replaces the default
+// count, so the largest count — and the number of blocks — follows r (it used to keep the
+// scenario's block count and refuse every r whose largest count differed).
+TEST(ReplicatedDesign, PerCellCountsKeepOneBlockPerReplicateOfTheLargestCount) {
+  Scenario s = LoadScenarioText(
+      "name: cells-blocked\n"
+      "seed: 4\n"
+      "factors:\n"
+      "  - {name: height, unit: m, levels: [1, 2]}\n"
+      "  - {name: tav, unit: rad/s, levels: [0.2, 0.6]}\n"
+      "design:\n"
+      "  type: full\n"
+      "  replicates:\n"
+      "    default: 2\n"
+      "    cells:\n"
+      "      - {levels: {tav: 0.6}, replicates: 3}\n"
+      "  blocks: 3\n",
+      "cells-blocked.yaml");
+  for (int r = 1; r <= 5; ++r) {
+    SCOPED_TRACE(r);
+    const Design d = ReplicatedDesign(s, r);
+    const int largest = std::max(r, 3);
+    int runs = 0, most_block = 0;
+    for (const DesignRun& run : d.runs) {
+      EXPECT_EQ(run.block, run.replicate + 1);  // block q holds the q-th run of every cell that has one
+      most_block = std::max(most_block, run.block);
+      const bool fast = run.levels[1].level_index == 1;
+      EXPECT_LT(run.replicate, fast ? 3 : r);
+      ++runs;
+    }
+    EXPECT_EQ(most_block, largest);
+    EXPECT_EQ(runs, 2 * r + 2 * 3);
+  }
+  // Blocks that are neither 1 nor the largest count stay refused, with the design's reason.
+  s.design.blocks = 2;
+  EXPECT_THROW(ReplicatedDesign(s, 2), std::invalid_argument);
+}
+
 TEST(PowerStudyFlights, TheStudyIsTheSameOnOneAndTwoThreads) {
   const Scenario s = ShortThesis();
   PowerStudyOptions o;
