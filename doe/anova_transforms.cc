@@ -46,6 +46,14 @@ double PooledBoxCoxLambda(const std::vector<Eigen::VectorXd>& values, const std:
   }
 }
 
+AnovaTest TransformStudyTest(const AnalysisSpec::Anova& spec, estimation::ResponseTransform transform) {
+  // The Tobit model's bound 0 and the fits' standard errors are on the untransformed scale
+  // (AnalysisSpec refuses them with a transform): on log or Box–Cox values they would censor at
+  // the wrong place and weigh with the wrong variances, so those columns use the F test.
+  if (transform == estimation::ResponseTransform::kNone) return spec.test;
+  return spec.test == AnovaTest::kTobit ? AnovaTest::kF : spec.test;
+}
+
 std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, const Design& design,
                                                     const std::vector<FlightResult>& flights,
                                                     const BoxCoxLambdas* lambdas) {
@@ -54,6 +62,8 @@ std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, co
                        estimation::ResponseTransform::kBoxCox}) {
     Scenario s = scenario;
     s.analysis.anova.transform = t;
+    s.analysis.anova.test = TransformStudyTest(scenario.analysis.anova, t);
+    if (t != estimation::ResponseTransform::kNone) s.analysis.anova.weights = AnovaWeights::kNone;
     out.push_back({.transform = estimation::ResponseTransformName(t), .anova = AnalyzeCampaigns(s, design, flights, lambdas)});
   }
   return out;

@@ -22,18 +22,26 @@
 #include <Eigen/Core>
 
 #include "doe/campaign_result.h"
+#include "doe/analysis_spec.h"
 #include "doe/campaign_runner.h"
 #include "doe/design.h"
 #include "doe/scenario.h"
+#include "estimation/linear_model/response_transform.h"
 
 namespace vodoe::doe {
 
 // AnalyzeCampaigns (doe/campaign_runner.h) with analysis.anova.transform set to none, log and
-// boxcox in turn; the ANOVA of the scenario's own transform is one of them.
+// boxcox in turn; the ANOVA of the scenario's own transform is one of them. Each uses the
+// scenario's analysis.anova.test where it applies to that scale (TransformStudyTest): f and
+// permutation under every transform; tobit and fit_se weights (their bound 0 and standard errors
+// are on the untransformed scale) under none only, the F test under log and Box–Cox.
 // `lambdas` (may be null) as in AnalyzeCampaigns: the pooled λ of the whole run for boxcox.
 std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, const Design& design,
                                                     const std::vector<FlightResult>& flights,
                                                     const BoxCoxLambdas* lambdas = nullptr);
+
+// The test of the transform study's column `transform` for the scenario's `spec` (see above).
+AnovaTest TransformStudyTest(const AnalysisSpec::Anova& spec, estimation::ResponseTransform transform);
 
 // The pooled Box–Cox λ of one response: values[c] the response over the runs of complete
 // campaign c (run-sheet order), cells[i] the design point of run i, model_matrix the campaign

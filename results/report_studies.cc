@@ -200,7 +200,10 @@ std::string TransformSection(const doe::CampaignResults& results, double alpha) 
        "likelihood on the pooled campaigns). Red: the truth does not depend on the source (type-I error, expected "
        "near α); green: it does (power). A response with a value ≤ 0 is not analysed under log or Box–Cox (n/a). "
        "The analysis.anova.transform of this run is <b>"
-    << HtmlEscape(results.anova_transform) << "</b>. All rows: <code>vodoe export --table anova</code>.</p>\n"
+    << HtmlEscape(results.anova_transform) << "</b>. Every column uses the run's analysis.anova.test where it applies "
+       "to its scale: f and permutation under every transform; tobit and fit_se weights (their bound 0 and the fits' "
+       "standard errors are on the untransformed scale) under none only, the F test under log and Box–Cox. All rows: "
+       "<code>vodoe export --table anova</code>.</p>\n"
     << "<table><tr><th class=\"text\">response</th><th class=\"text\">source</th><th class=\"text\">truth</th>";
   for (const std::string& n : names) h << "<th>" << HtmlEscape(n) << "</th>";
   h << "<th>Box–Cox λ</th></tr>\n";

@@ -128,5 +128,36 @@ TEST(AnovaTransforms, ZerosAreNotAnalysedUnderLogOrBoxCox) {
   EXPECT_TRUE(t[1].anova[0].responses[0].ok);
 }
 
+
+// Each column analyses with the scenario's test where it applies to the scale: tobit on the
+// untransformed N_x (its p differs from the F test's: some values are at the bound), the F test
+// under log (no bound there); permutation under every transform.
+TEST(AnovaTransforms, EachColumnUsesTheScenarioTestWhereItAppliesToTheScale) {
+  Scenario s = LogNormalScenario();
+  const Design d = BuildScenarioDesign(s);
+  std::vector<FlightResult> flights = LogNormalFlights(d, 2, 0.5, 9);
+  // Two runs of campaign 0 at the Tobit bound (still positive for log: N_y keeps its values).
+  for (int i : {0, 5}) flights[static_cast<std::size_t>(i)].noise[0].fit.n = 0.0;
+  s.analysis.anova.test = AnovaTest::kTobit;
+  EXPECT_EQ(TransformStudyTest(s.analysis.anova, estimation::ResponseTransform::kNone), AnovaTest::kTobit);
+  EXPECT_EQ(TransformStudyTest(s.analysis.anova, estimation::ResponseTransform::kLog), AnovaTest::kF);
+  const std::vector<TransformedAnova> tobit = AnalyzeEveryTransform(s, d, flights);
+  Scenario plain = s;
+  plain.analysis.anova.test = AnovaTest::kF;
+  const std::vector<TransformedAnova> f = AnalyzeEveryTransform(plain, d, flights);
+  const ResponseAnova& censored = tobit[0].anova[0].responses[0];
+  ASSERT_TRUE(censored.ok) << censored.error;
+  EXPECT_NE(censored.sources[0].p, f[0].anova[0].responses[0].sources[0].p);  // the Tobit LR, not F
+  // Under log the zeros are refused as without tobit, and campaign 1 (no zeros) gets the F test.
+  EXPECT_FALSE(tobit[1].anova[0].responses[0].ok);
+  ASSERT_TRUE(tobit[1].anova[1].responses[0].ok);
+  EXPECT_EQ(tobit[1].anova[1].responses[0].sources[0].p, f[1].anova[1].responses[0].sources[0].p);
+  s.analysis.anova.test = AnovaTest::kPermutation;
+  for (const auto t : {estimation::ResponseTransform::kNone, estimation::ResponseTransform::kLog,
+                       estimation::ResponseTransform::kBoxCox}) {
+    EXPECT_EQ(TransformStudyTest(s.analysis.anova, t), AnovaTest::kPermutation);
+  }
+}
+
 }  // namespace
 }  // namespace vodoe::doe
