@@ -36,6 +36,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -46,6 +47,7 @@
 #include "cli/options.h"
 #include "cli/output_checks.h"
 #include "cli/progress_line.h"
+#include "doe/anova_test_caveat.h"
 #include "doe/campaign_checks.h"
 #include "doe/design_search.h"
 #include "doe/plan.h"
@@ -264,6 +266,10 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   const OutputFormat format = ParseFormat(vm, formats);
 
   const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  // A test measured to reject true nulls above alpha on fitted noise terms is never used silently.
+  if (const std::string caveat = doe::AnovaTestCaveat(scenario.analysis.anova); !caveat.empty()) {
+    std::cerr << "vodoe plan: warning: " << caveat << "\n";
+  }
   doe::PlanSpec spec = doe::ParsePlan(scenario);  // every candidate built and checked before any flight
   if (vm.count("campaigns")) spec.campaigns = vm["campaigns"].as<int>();
   if (spec.campaigns < 1) throw UsageError("--campaigns must be at least 1, not " + std::to_string(spec.campaigns));

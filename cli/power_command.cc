@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -43,6 +44,7 @@
 #include "cli/output_checks.h"
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
+#include "doe/anova_test_caveat.h"
 #include "doe/campaign_checks.h"
 #include "doe/power_study.h"
 #include "doe/resource_limits.h"
@@ -249,6 +251,10 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
   // The scenario's studies.power settings, where it has them; an option given on the command
   // line overrides its key.
   const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  // A test measured to reject true nulls above alpha on fitted noise terms is never used silently.
+  if (const std::string caveat = doe::AnovaTestCaveat(scenario.analysis.anova); !caveat.empty()) {
+    std::cerr << "vodoe power: warning: " << caveat << "\n";
+  }
   doe::PowerStudyOptions options = scenario.studies.power.value_or(doe::PowerStudyOptions{});
   auto given = [&](const char* key) { return vm.count(key) && !vm[key].defaulted(); };
   if (given("replicates") || !scenario.studies.power) options.replicates = ParseReplicates(vm["replicates"].as<std::string>());

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -42,6 +43,7 @@
 #include "cli/threads_option.h"
 #include "cli/progress_line.h"
 #include "doe/analysis_spec.h"
+#include "doe/anova_test_caveat.h"
 #include "doe/anova_transforms.h"
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
@@ -239,6 +241,10 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out) {
   const bool resume = vm["resume"].as<bool>();
 
   doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  // A test measured to reject true nulls above alpha on fitted noise terms is never used silently.
+  if (const std::string caveat = doe::AnovaTestCaveat(scenario.analysis.anova); !caveat.empty()) {
+    std::cerr << "vodoe run: warning: " << caveat << "\n";
+  }
   if (vm.count("seed")) scenario.seed = vm["seed"].as<std::uint64_t>();
   const doe::Design design = doe::BuildScenarioDesign(scenario);
   const std::string name = doe::DisplayName(scenario);

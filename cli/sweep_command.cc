@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,7 @@
 #include "cli/progress_line.h"
 #include "cli/sweep_files.h"
 #include "doe/analysis_spec.h"
+#include "doe/anova_test_caveat.h"
 #include "doe/campaign_checks.h"
 #include "doe/campaign_runner.h"
 #include "doe/resource_limits.h"
@@ -144,6 +146,10 @@ int RunSweepCommand(const std::vector<std::string>& args, std::ostream& out) {
   }
 
   const doe::Scenario scenario = doe::LoadScenario(ScenarioArgument(vm));
+  // A test measured to reject true nulls above alpha on fitted noise terms is never used silently.
+  if (const std::string caveat = doe::AnovaTestCaveat(scenario.analysis.anova); !caveat.empty()) {
+    std::cerr << "vodoe sweep: warning: " << caveat << "\n";
+  }
   const doe::Sweep sweep = doe::ExpandSweep(scenario);  // every variant checked before anything runs
   if (vm["list"].as<bool>()) return List(sweep, format, out);
 

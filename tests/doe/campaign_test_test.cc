@@ -139,7 +139,13 @@ TEST_F(OneCampaign, EachTestIsItsEngine) {
 // along TAV and σ_c along height (so 18–46 % of a cell's values sit at 0), an SE that grows
 // with the value and is missing at the bound. The truth is the same in every cell: every source
 // is null, and after cell-centring every test's null hypothesis holds.
-std::vector<FlightResult> BoundedFlights(const Design& d, int campaigns, std::uint64_t seed) {
+// spreads: σ_c at the low and the high level of factor spread_factor (0 height, 1 TAV: along TAV
+// the cells near the bound spread most, as on the thesis).
+struct Spreads {
+  double low = 1.0, high = 0.6;
+  std::size_t factor = 0;
+};
+std::vector<FlightResult> BoundedFlights(const Design& d, int campaigns, std::uint64_t seed, Spreads spreads = {}) {
   std::mt19937_64 engine(seed);
   std::normal_distribution<double> normal;
   std::vector<FlightResult> flights;
@@ -159,7 +165,7 @@ std::vector<FlightResult> BoundedFlights(const Design& d, int campaigns, std::ui
         f.noise[a].se.n = 0.1;
       }
       const double mu = run.levels[1].level_index == 0 ? 0.9 : 0.1;
-      const double sigma = run.levels[0].level_index == 0 ? 1.0 : 0.6;
+      const double sigma = run.levels[spreads.factor].level_index == 0 ? spreads.low : spreads.high;
       const double value = std::max(0.0, mu + sigma * normal(engine));
       f.noise[0].fit.n = value;
       f.noise[0].se.n = value > 0.0 ? 0.05 + 0.4 * value : std::nan("");
@@ -176,7 +182,9 @@ struct Calibration {
   int analysed = 0, rejected = 0;
   double Rate() const { return analysed ? static_cast<double>(rejected) / analysed : std::nan(""); }
 };
-std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int campaigns) {
+// only: that source alone (empty: every null source).
+std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int campaigns, Spreads spreads = {},
+                                       const std::string& only = "") {
   const Scenario s = WithTest(test, weights);
   PowerStudyOptions o;
   o.replicates = {1, 3};
@@ -186,12 +194,13 @@ std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int
   std::vector<Design> designs;
   for (int r : o.replicates) designs.push_back(ReplicatedDesign(s, r));
   std::vector<std::vector<FlightResult>> flights(2);
-  flights[1] = BoundedFlights(designs[1], campaigns, 23);
+  flights[1] = BoundedFlights(designs[1], campaigns, 23, spreads);
   flights[0] = RegroupFlights(designs[1], flights[1], designs[0], campaigns);
   const PowerStudy study = AnalyzePowerStudy(s, o, designs, flights);
   std::vector<Calibration> out(2);
   for (const SourcePower& sp : study.responses[0].sources) {
     EXPECT_EQ(sp.truth, TrueEffect::kNo) << sp.source;
+    if (!only.empty() && sp.source != only) continue;
     for (std::size_t i = 0; i < 2; ++i) {
       const NullSourceCheck& c = sp.points[i].null_check;
       if (!c.computed) continue;
@@ -238,6 +247,23 @@ TEST(TypeOneError, EveryTestHoldsAlphaOnCellCentredBoundedData) {
       EXPECT_NEAR(cal[i].Rate(), 0.05, Tolerance(campaigns)) << "r = " << r;
     }
   }
+}
+
+
+// Why the Tobit test fails on the thesis' N_x (0.24 at r = 3) although it holds α above: it has
+// one latent σ for every cell, and the thesis' cells differ in spread by up to 20×, the cells
+// near the bound spreading most. With the cells at TAV low (latent mean 0.9, none at 0) spreading
+// 10× less than those at TAV high (mean 0.1, 46 % at 0), as on the thesis, the common-σ likelihood misplaces the latent means of the
+// censored cells and the calibration rejects the true null of TAV (the factor the spreads follow)
+// well above α — what the warning of
+// doe/anova_test_caveat.h says; the calibration must show it, not hide it.
+TEST(TypeOneError, TobitIsMiscalibratedWhenTheCellSpreadsDiffer) {
+  const int campaigns = Quick() ? 100 : 300;
+  const std::vector<Calibration> cal = CalibrationOf(AnovaTest::kTobit, AnovaWeights::kNone, campaigns, {.low = 0.1, .high = 1.0, .factor = 1}, "tav");
+  ASSERT_GT(cal[1].analysed, 0);
+  std::printf("[ type-I ] tobit, spreads 10x apart, r = 3, tav: %d of %d = %.4f\n", cal[1].rejected, cal[1].analysed,
+              cal[1].Rate());
+  EXPECT_GT(cal[1].Rate(), 0.05 + Tolerance(campaigns));
 }
 
 }  // namespace

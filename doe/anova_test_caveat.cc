@@ -1,0 +1,21 @@
+#include "doe/anova_test_caveat.h"
+
+namespace vodoe::doe {
+
+std::string AnovaTestCaveat(const AnalysisSpec::Anova& spec) {
+  if (spec.test == AnovaTest::kTobit) {
+    return "analysis.anova.test: tobit assumes one latent normal spread in every cell; on fitted noise terms whose "
+           "cell spreads differ (up to 20x on the thesis' N_x) it rejects true nulls above alpha (0.24 on cell-centred "
+           "thesis N_x at r = 3, README 'Tests for responses at their bound'): read each null source's calibration "
+           "before its p-values, or use test: f.";
+  }
+  if (spec.weights == AnovaWeights::kFitSe) {
+    return "analysis.anova.weights: fit_se weighs by the Allan fits' standard errors, which are not the "
+           "flight-to-flight spread near the bound 0 (up to 5x it on the thesis' N_x, unevenly across cells); the "
+           "weighted F test rejects true nulls above alpha (0.06-0.21 on cell-centred thesis data, README 'Tests for "
+           "responses at their bound'): use weights: none.";
+  }
+  return "";
+}
+
+}  // namespace vodoe::doe

@@ -1,0 +1,32 @@
+// The known limit of a campaign test chosen by analysis.anova (test, weights) on fitted noise
+// terms: one line that `vodoe run`, `vodoe power`, `vodoe plan` and `vodoe sweep` print as a warning
+// before they start, so that a test measured to reject true nulls above α on the thesis is never
+// used silently. The figures are those of README.md "Tests for responses at their bound" and
+// bench/RESULTS.md (session 10): on cell-centred thesis data every null hypothesis holds, so a
+// rate above α there is the test's, not the estimator's.
+//
+//   if (std::string w = AnovaTestCaveat(scenario.analysis.anova); !w.empty()) std::cerr << "warning: " << w << "\n";
+//
+// Why these two and not f or permutation: the least-squares F test and the Freedman–Lane test hold
+// α on the same data (0.02–0.09); the Tobit likelihood and the fit_se weights each assume a
+// variance structure that the fitted N and K do not have —
+//   tobit   one latent normal spread σ in every cell, while the cells of the thesis' N_x differ in
+//           spread by up to 20× (the cells near the bound spread most): the common-σ maximum
+//           likelihood misplaces the latent means of the censored cells, so the likelihood ratio
+//           finds differences that are not there (a small-sample correction cannot remove that:
+//           with one σ the r = 3 test holds α, 0.058);
+//   fit_se  weights 1/SE² of the Allan fit, whose SE of N near its bound (the delta method of
+//           N = √N², se(N²)/2N) overstates the flight-to-flight spread up to 5×, unevenly across
+//           cells; random-effects weights 1/(τ² + SE²) do not help, τ̂² is 0 (metafor DL and REML).
+#pragma once
+
+#include <string>
+
+#include "doe/analysis_spec.h"
+
+namespace vodoe::doe {
+
+// The warning for `spec` (without a "warning: " prefix), or empty when the test has no known limit.
+std::string AnovaTestCaveat(const AnalysisSpec::Anova& spec);
+
+}  // namespace vodoe::doe
