@@ -118,6 +118,14 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
                 std::to_string(p) + " coefficients: the likelihood grows without bound as σ → 0";
     return fit;
   }
+  // Standardise: Newton runs on v / s with s the values' spread, then β, σ and ℓ are mapped back
+  // (β = s β̃, σ = s σ̃, ℓ = ℓ̃ − n_uncensored log s: each uncensored density carries 1/σ). Without
+  // it a response of scale 1e-4 (a fitted N) puts θ = 1/σ near 1e4 beside δ = β/σ near 1, and the
+  // Hessian's θ row is ~1e-8 of the others: Newton stalled in step halving and did not converge
+  // in 200 iterations on 300 thesis values of N_y that it fits in a few at scale 1.
+  const double extent = v.cwiseAbs().maxCoeff();
+  const double s = hi > lo ? hi - lo : (extent > 0.0 ? extent : 1.0);
+  v /= s;  // the censored entries are their limits, so these are scaled too
   // Start: least squares on every run with the censored ones at their limit.
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);
   const Eigen::VectorXd beta0 = qr.solve(v);
@@ -126,7 +134,7 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
   Eigen::VectorXd z(p + 1);
   z.head(p) = beta0 / sigma0;
   z[p] = 1.0 / sigma0;
-  const double spread = hi > lo ? hi - lo : std::max(std::abs(hi), 1.0);
+  const double spread = 1.0;  // of the uncensored v / s (or their largest magnitude when they are one value)
   Evaluation e = Evaluate(x, v, censored, z, true);
   for (fit.iterations = 0; fit.iterations < options.max_iterations; ++fit.iterations) {
     // Newton: −H is positive definite (Olsen).
@@ -171,9 +179,9 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
     fit.error = "Newton's method did not converge in " + std::to_string(options.max_iterations) + " iterations";
     return fit;
   }
-  fit.sigma = 1.0 / z[p];
-  fit.beta = z.head(p) * fit.sigma;
-  fit.log_likelihood = e.value;
+  fit.sigma = s / z[p];
+  fit.beta = z.head(p) * fit.sigma;  // β = s δ / θ
+  fit.log_likelihood = e.value - static_cast<double>(n - fit.censored) * std::log(s);
   return fit;
 }
 

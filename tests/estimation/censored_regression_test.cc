@@ -65,6 +65,55 @@ TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
   }
 }
 
+// The fit is equivariant in the scale of y: at the scale of a fitted N (1e-4) it is the fit at
+// scale 1 with β, σ scaled and ℓ shifted by −n_uncensored·log s — and converges. (Newton used to
+// stall there: θ = 1/σ near 1e4 beside δ near 1 made the Hessian ill-conditioned, and 300 thesis
+// values of N_y at 49 % censoring "did not converge in 200 iterations".)
+TEST(CensoredRegression, TheFitIsEquivariantInTheScaleOfTheResponse) {
+  const peer::CsvTable cases = peer::ReadFixtureCsv("tobit/cases.csv");
+  for (const auto& c : cases.rows) {
+    const int id = std::stoi(c[0]);
+    const std::size_t factors = std::stoul(c[1]);
+    char name[64];
+    std::snprintf(name, sizeof name, "tobit/data_%02d.csv", id);
+    const peer::CsvTable data = peer::ReadFixtureCsv(name);
+    const AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
+    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
+    const CensoredFit one = FitLeftCensored(model.Design().matrix, y, limits);
+    ASSERT_TRUE(one.converged) << "case " << id << ": " << one.error;
+    for (double scale : {1e-4, 1e-6, 1e3}) {
+      const CensoredFit small = FitLeftCensored(model.Design().matrix, scale * y, scale * limits);
+      ASSERT_TRUE(small.converged) << "case " << id << " scale " << scale << ": " << small.error;
+      const double uncensored = static_cast<double>(y.size() - one.censored);
+      EXPECT_NEAR(small.log_likelihood, one.log_likelihood - uncensored * std::log(scale),
+                  kLogLikelihoodTolerance * std::abs(one.log_likelihood))
+          << "case " << id << " scale " << scale;
+      EXPECT_NEAR(small.sigma / scale, one.sigma, kScaleTolerance * one.sigma) << "case " << id;
+      for (Eigen::Index j = 0; j < one.beta.size(); ++j) {
+        EXPECT_NEAR(small.beta[j] / scale, one.beta[j], kPredictorTolerance * (1.0 + std::abs(one.beta[j])))
+            << "case " << id << " coefficient " << j;
+      }
+    }
+  }
+}
+
+// A cell of the thesis' fitted N_y at its own scale (values near 1e-4, 148 of 300 at the bound):
+// the mean-only fit equals survreg's (fitted at 1e4 times the scale, tests/peers/tobit_thesis_cell.R).
+// Newton used to stall here ("did not converge in 200 iterations"), which left the cell-centred
+// calibration of the Tobit test on N_y and K_y empty ("no calibration").
+TEST(CensoredRegression, ACellOfFittedNAtItsOwnScaleEqualsSurvreg) {
+  const Eigen::VectorXd y = peer::ReadFixtureCsv("tobit/thesis_n_y_cell_2.csv").Numbers("y");
+  const peer::CsvTable survreg = peer::ReadFixtureCsv("tobit/survreg_thesis_n_y_cell_2.csv");
+  const CensoredFit fit = FitLeftCensored(Eigen::MatrixXd::Ones(y.size(), 1), y, Eigen::VectorXd::Zero(y.size()));
+  ASSERT_TRUE(fit.converged) << fit.error;
+  EXPECT_EQ(fit.censored, 148);
+  const double mean = survreg.Numbers("mean")[0], scale = survreg.Numbers("scale")[0];
+  const double loglik = survreg.Numbers("loglik")[0];
+  EXPECT_NEAR(fit.beta[0], mean, kPredictorTolerance * scale);
+  EXPECT_NEAR(fit.sigma, scale, kScaleTolerance * scale);
+  EXPECT_NEAR(fit.log_likelihood, loglik, kLogLikelihoodTolerance * std::abs(loglik));
+}
+
 TEST(CensoredRegression, WithoutCensoredRunsTheTestIsTheAnovaFTest) {
   const peer::CsvTable data = peer::ReadFixtureCsv("tobit/data_04.csv");
   const AnovaModel model(peer::FactorsOf(data, 4), ModelTerms::TwoWay(4));
