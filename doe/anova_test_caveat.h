@@ -2,7 +2,7 @@
 // terms: one line that `vodoe run`, `vodoe power`, `vodoe plan` and `vodoe sweep` print as a warning
 // before they start, so that a test measured to reject true nulls above α on the thesis is never
 // used silently. The figures are those of README.md "Tests for responses at their bound" and
-// bench/RESULTS.md (session 10): on cell-centred thesis data every null hypothesis holds, so a
+// bench/RESULTS.md (session 10, bench/peers/censored_weighted_causes.R): on cell-centred thesis data every null hypothesis holds, so a
 // rate above α there is the test's, not the estimator's.
 //
 //   if (std::string w = AnovaTestCaveat(scenario.analysis.anova); !w.empty()) std::cerr << "warning: " << w << "\n";
@@ -14,7 +14,8 @@
 //           spread by up to 20× (the cells near the bound spread most): the common-σ maximum
 //           likelihood misplaces the latent means of the censored cells, so the likelihood ratio
 //           finds differences that are not there (a small-sample correction cannot remove that:
-//           with one σ the r = 3 test holds α, 0.058);
+//           with one σ the r = 3 test holds α, 0.062; at r = 1, 5 error df, it is liberal, 0.113,
+//           even there);
 //   fit_se  weights 1/SE² of the Allan fit, whose SE of N near its bound (the delta method of
 //           N = √N², se(N²)/2N) overstates the flight-to-flight spread up to 5×, unevenly across
 //           cells; random-effects weights 1/(τ² + SE²) do not help, τ̂² is 0 (metafor DL and REML).

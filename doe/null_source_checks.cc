@@ -289,9 +289,12 @@ NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int 
             : miscalibrated                 ? NullSourceCause::kMiscalibrated
             : artefact_found                ? NullSourceCause::kArtefact
                                             : NullSourceCause::kUnexplained;
+  // The count says how many cell-centred campaigns the test could analyse (a Tobit fit may have no
+  // maximum in some), so a rate over few campaigns is read as such.
   const std::string calibration = "on cell-centred data (every cell keeps its spread, loses its mean) the test rejects in " +
                                   Number("%.3f", c.calibration) + " [" + Number("%.3f", c.calibration_low) + ", " +
-                                  Number("%.3f", c.calibration_high) + "]";
+                                  Number("%.3f", c.calibration_high) + "] of the " + std::to_string(centred.analysed) +
+                                  " campaigns it could analyse";
   std::string contrast;
   if (std::isfinite(artefact.contrast)) {
     contrast = "the fitted cell means differ along " + source + " by " + Number("%.4g", artefact.contrast) +

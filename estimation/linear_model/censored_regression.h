@@ -8,7 +8,9 @@
 //   ℓ = Σ_uncensored [−½ log 2π − log σ − ½ ((y_i − x_i'β)/σ)²] + Σ_censored log Φ((c_i − x_i'β)/σ).
 // It is maximised in Olsen's parametrisation δ = β/σ, θ = 1/σ (Olsen, "Note on the uniqueness of
 // the maximum likelihood estimator for the Tobit model", Econometrica 46(5), 1978), in which ℓ is
-// globally concave, by Newton's method with the analytic gradient and Hessian and step halving;
+// globally concave, by Newton's method with the analytic gradient and Hessian and step halving,
+// on the values divided by their spread (β, σ and ℓ mapped back: the fit is scale-equivariant,
+// and Newton on raw values of 1e-4 stalled on an ill-conditioned Hessian);
 // with λ(u) = φ(u)/Φ(u) the inverse Mills ratio and u_i = θ c_i − x_i'δ, per run
 //   uncensored: g_δ = r_i x_i, g_θ = 1/θ − r_i y_i (r_i = θ y_i − x_i'δ), H = −[x x', −y x; −y x', 1/θ² + y²];
 //   censored:   g_δ = −λ x_i, g_θ = λ c_i, H = h [x x', −c x; −c x', c²], h = −λ (u + λ) ∈ (−1, 0).
