@@ -5,6 +5,8 @@
 // LR is then the F test exactly).
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -27,21 +29,44 @@ ModelTerms TermsOf(const std::string& model, std::size_t factors) {
   return ModelTerms::Full(factors);
 }
 
-TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
-  const peer::CsvTable cases = peer::ReadFixtureCsv("tobit/cases.csv");
-  ASSERT_EQ(cases.rows.size(), 4u);
-  for (const auto& c : cases.rows) {
+// One case of tests/fixtures/tobit (tests/peers/tobit_survival.R): its row of cases.csv (id,
+// factors, model, rows, censored), its data and its model.
+struct TobitCase {
+  int id = 0;
+  std::vector<std::string> row;
+  peer::CsvTable data;
+  AnovaModel model;
+  Eigen::VectorXd y, limits;
+};
+std::vector<TobitCase> TobitCases() {
+  std::vector<TobitCase> out;
+  for (const auto& c : peer::ReadFixtureCsv("tobit/cases.csv").rows) {
     const int id = std::stoi(c[0]);
     const std::size_t factors = std::stoul(c[1]);
     char name[64];
     std::snprintf(name, sizeof name, "tobit/data_%02d.csv", id);
-    const peer::CsvTable data = peer::ReadFixtureCsv(name);
+    peer::CsvTable data = peer::ReadFixtureCsv(name);
+    AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
+    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
+    out.push_back({id, c, std::move(data), std::move(model), y, limits});
+  }
+  return out;
+}
+
+TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
+  const std::vector<TobitCase> cases = TobitCases();
+  ASSERT_EQ(cases.size(), 4u);
+  for (const TobitCase& k : cases) {
+    const int id = k.id;
+    const std::vector<std::string>& c = k.row;
+    const AnovaModel& model = k.model;
+    const Eigen::VectorXd& y = k.y;
+    const Eigen::VectorXd& limits = k.limits;
+    char name[64];
     std::snprintf(name, sizeof name, "tobit/survreg_%02d.csv", id);
     const peer::CsvTable survreg = peer::ReadFixtureCsv(name);
     std::snprintf(name, sizeof name, "tobit/lp_%02d.csv", id);
     const Eigen::VectorXd lp = peer::ReadFixtureCsv(name).Numbers("lp");
-    const AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
-    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
     const CensoredAnova test = CensoredTypeIII(model, y, limits);
     ASSERT_TRUE(test.ok) << "case " << id << ": " << test.error;
     EXPECT_EQ(test.full.censored, std::stoi(c[4])) << "case " << id;
@@ -70,15 +95,11 @@ TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
 // stall there: θ = 1/σ near 1e4 beside δ near 1 made the Hessian ill-conditioned, and 300 thesis
 // values of N_y at 49 % censoring "did not converge in 200 iterations".)
 TEST(CensoredRegression, TheFitIsEquivariantInTheScaleOfTheResponse) {
-  const peer::CsvTable cases = peer::ReadFixtureCsv("tobit/cases.csv");
-  for (const auto& c : cases.rows) {
-    const int id = std::stoi(c[0]);
-    const std::size_t factors = std::stoul(c[1]);
-    char name[64];
-    std::snprintf(name, sizeof name, "tobit/data_%02d.csv", id);
-    const peer::CsvTable data = peer::ReadFixtureCsv(name);
-    const AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
-    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
+  for (const TobitCase& k : TobitCases()) {
+    const int id = k.id;
+    const AnovaModel& model = k.model;
+    const Eigen::VectorXd& y = k.y;
+    const Eigen::VectorXd& limits = k.limits;
     const CensoredFit one = FitLeftCensored(model.Design().matrix, y, limits);
     ASSERT_TRUE(one.converged) << "case " << id << ": " << one.error;
     for (double scale : {1e-4, 1e-6, 1e3}) {
