@@ -2,8 +2,8 @@
 // terms: one line that `vodoe run`, `vodoe power`, `vodoe plan` and `vodoe sweep` print as a warning
 // before they start, so that a test measured to reject true nulls above α on the thesis is never
 // used silently. The figures are those of README.md "Tests for responses at their bound" and
-// bench/RESULTS.md (session 10, bench/peers/censored_weighted_causes.R): on cell-centred thesis data every null hypothesis holds, so a
-// rate above α there is the test's, not the estimator's.
+// bench/RESULTS.md (session 10, bench/peers/censored_weighted_causes.R): on cell-centred thesis
+// data every null hypothesis holds, so a rate above α there is the test's, not the estimator's.
 //
 //   if (std::string w = AnovaTestCaveat(scenario.analysis.anova); !w.empty()) std::cerr << "warning: " << w << "\n";
 //

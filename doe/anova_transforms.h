@@ -21,8 +21,8 @@
 
 #include <Eigen/Core>
 
-#include "doe/campaign_result.h"
 #include "doe/analysis_spec.h"
+#include "doe/campaign_result.h"
 #include "doe/campaign_runner.h"
 #include "doe/design.h"
 #include "doe/scenario.h"

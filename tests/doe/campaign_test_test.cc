@@ -5,7 +5,8 @@
 // at the bound 0 that differs between cells, unequal cell spreads, SEs that grow with the value),
 // through the power study's own calibration path: f and permutation within Monte Carlo error of α
 // at r = 1 and r = 3, tobit at r = 3; the fit_se weighted test miscalibrated at r = 3 (its weights
-// are not the inverse variances) and the calibration shows it.
+// are not the inverse variances) and the Tobit test miscalibrated when the cells' spreads differ
+// as the thesis' do, and the calibration shows both.
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -139,8 +140,8 @@ TEST_F(OneCampaign, EachTestIsItsEngine) {
 // along TAV and σ_c along height (so 18–46 % of a cell's values sit at 0), an SE that grows
 // with the value and is missing at the bound. The truth is the same in every cell: every source
 // is null, and after cell-centring every test's null hypothesis holds.
-// spreads: σ_c at the low and the high level of factor spread_factor (0 height, 1 TAV: along TAV
-// the cells near the bound spread most, as on the thesis).
+// spreads: σ_c at the low and the high level of factor `factor` (0 height, 1 TAV: along TAV the
+// cells near the bound can be made to spread most, as on the thesis).
 struct Spreads {
   double low = 1.0, high = 0.6;
   std::size_t factor = 0;
@@ -249,17 +250,17 @@ TEST(TypeOneError, EveryTestHoldsAlphaOnCellCentredBoundedData) {
   }
 }
 
-
 // Why the Tobit test fails on the thesis' N_x (0.24 at r = 3) although it holds α above: it has
 // one latent σ for every cell, and the thesis' cells differ in spread by up to 20×, the cells
 // near the bound spreading most. With the cells at TAV low (latent mean 0.9, none at 0) spreading
-// 10× less than those at TAV high (mean 0.1, 46 % at 0), as on the thesis, the common-σ likelihood misplaces the latent means of the
-// censored cells and the calibration rejects the true null of TAV (the factor the spreads follow)
-// well above α — what the warning of
-// doe/anova_test_caveat.h says; the calibration must show it, not hide it.
+// 10× less than those at TAV high (mean 0.1, 46 % at 0), as on the thesis, the common-σ
+// likelihood misplaces the latent means of the censored cells, and the calibration rejects the
+// true null of TAV (the factor the spreads follow) well above α — what the warning of
+// doe/anova_test_caveat.h says; the calibration must show it, not hide it (measured: 0.16).
 TEST(TypeOneError, TobitIsMiscalibratedWhenTheCellSpreadsDiffer) {
   const int campaigns = Quick() ? 100 : 300;
-  const std::vector<Calibration> cal = CalibrationOf(AnovaTest::kTobit, AnovaWeights::kNone, campaigns, {.low = 0.1, .high = 1.0, .factor = 1}, "tav");
+  const std::vector<Calibration> cal =
+      CalibrationOf(AnovaTest::kTobit, AnovaWeights::kNone, campaigns, {.low = 0.1, .high = 1.0, .factor = 1}, "tav");
   ASSERT_GT(cal[1].analysed, 0);
   std::printf("[ type-I ] tobit, spreads 10x apart, r = 3, tav: %d of %d = %.4f\n", cal[1].rejected, cal[1].analysed,
               cal[1].Rate());
