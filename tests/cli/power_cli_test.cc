@@ -1,6 +1,7 @@
 // `vodoe power` end to end on a tiny 2^2 campaign of short flights: the table, power.csv (one row
 // per response × source × replicate count), power.json (parsable, the same study) and the figure;
-// bad options exit 2 naming the option, an unknown response exits 1 naming it.
+// bad options exit 2 naming the option, an unknown response exits 1 naming it; a test with a
+// measured limit is named in a warning line.
 #include <fstream>
 #include <string>
 
@@ -111,6 +112,27 @@ TEST_F(PowerCli, TheScenariosTestIsTheOneTheStudyUses) {
   EXPECT_EQ(j["responses"][0]["sources"][0]["points"][0]["analysed"], 2);
   EXPECT_NE(ReadWholeFile(dir_ + "/perm/power.html").find("Freedman-Lane permutation tests (99 permutations)"),
             std::string::npos);
+}
+
+// A test measured to reject true nulls above alpha on fitted noise terms (doe/anova_test_caveat.h)
+// is named in one warning line on stderr before the study starts; stdout stays the JSON, and the
+// tests without a known limit print none.
+TEST_F(PowerCli, AWeightedStudyWarnsInOneLineAndThePermutationOneDoesNot) {
+  WriteFile(dir_ + "/perm.yaml", std::string(kTinyScenario) + "analysis: {anova: {test: permutation, permutations: 19}}\n");
+  WriteFile(dir_ + "/wls.yaml", std::string(kTinyScenario) + "analysis: {anova: {weights: fit_se}}\n");
+  const CliResult quiet = RunVodoe("power '" + dir_ + "/perm.yaml' --campaigns 2 --replicates 2 --threads 2 "
+                                   "--responses N_x --out '" + dir_ + "/perm' --format json", dir_);
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
+  const CliResult r = RunVodoe("power '" + dir_ + "/wls.yaml' --campaigns 2 --replicates 2 --threads 2 "
+                               "--responses N_x --out '" + dir_ + "/wls' --format json", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string head = "vodoe power: warning: analysis.anova.weights: fit_se ";
+  const std::size_t at = r.err.find(head);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::size_t end = r.err.find('\n', at);
+  EXPECT_NE(r.err.substr(at, end - at).find("use weights: none."), std::string::npos) << r.err;  // one line
+  EXPECT_EQ(nlohmann::json::parse(r.out)["weights"], "fit_se");
 }
 
 TEST_F(PowerCli, BadOptionsAreNamed) {
