@@ -119,17 +119,19 @@ std::string SpuriousRisk(const PlanCandidateResult& c, double alpha) {
 std::vector<PlanCandidateSpec> DefaultPlanCandidates(const Scenario& scenario) {
   const YAML::Node base = BaseTree(scenario);
   std::vector<PlanCandidateSpec> out;
-  const int r0 = scenario.design.replicates;
+  // Each candidate has r runs in every cell (a plain count replaces per-cell rules); blocks by
+  // replicate (of the largest count, with per-cell rules) become one per replicate of r.
+  const bool by_replicate = BlocksByReplicate(scenario);
   for (int r : {1, 2, 3}) {
     YAML::Node design(YAML::NodeType::Map);
     design["replicates"] = r;
-    if (scenario.design.blocks == r0 && r0 > 1) design["blocks"] = r;
+    if (by_replicate) design["blocks"] = r;
     out.push_back(BuildCandidate(base, std::to_string(r) + " replicate" + (r == 1 ? "" : "s") + " per cell", nullptr,
                                  &design, nullptr));
   }
   YAML::Node design(YAML::NodeType::Map);
   design["replicates"] = 1;
-  if (scenario.design.blocks == r0 && r0 > 1) design["blocks"] = 1;
+  if (by_replicate) design["blocks"] = 1;
   YAML::Node flight(YAML::NodeType::Map);
   const double laps = 3 * scenario.simulation.flight.trajectory.laps;
   flight["trajectory"]["laps"] = laps;

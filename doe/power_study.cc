@@ -569,27 +569,31 @@ int SmallestReplicates(const std::vector<int>& replicates, const std::vector<dou
   return best;
 }
 
+int LargestCellCount(const Scenario& scenario, const DesignSpec& spec) {
+  if (spec.cell_replicates.empty()) return spec.replicates;
+  DesignSpec unblocked = spec;
+  unblocked.blocks = 1;
+  unblocked.block_generators.clear();
+  int most = 0;
+  for (const DesignRun& run : BuildDesign(scenario.factors, unblocked, scenario.seed).runs) {
+    most = std::max(most, run.replicate + 1);
+  }
+  return most;
+}
+
+bool BlocksByReplicate(const Scenario& scenario) {
+  const int most = LargestCellCount(scenario, scenario.design);
+  return most > 1 && scenario.design.blocks == most;
+}
+
 Design ReplicatedDesign(const Scenario& scenario, int replicates) {
   DesignSpec spec = scenario.design;
   try {
-    // Blocks by replicate follow the count: one block per replicate of the largest cell count
-    // (design.replicates.cells: the rules' counts stay, the default becomes r, so the largest
-    // count, and with it the number of blocks, may change with r).
-    const auto largest = [&](const DesignSpec& s) {
-      DesignSpec unblocked = s;
-      unblocked.blocks = 1;
-      unblocked.block_generators.clear();
-      int most = 0;
-      for (const DesignRun& run : BuildDesign(scenario.factors, unblocked, scenario.seed).runs) {
-        most = std::max(most, run.replicate + 1);
-      }
-      return most;
-    };
-    const bool unequal = !spec.cell_replicates.empty();
-    const int most = unequal ? largest(spec) : spec.replicates;
-    const bool blocked_by_replicate = most > 1 && spec.blocks == most;
+    // Blocks by replicate follow the count: with design.replicates.cells the rules' counts stay
+    // and the default becomes r, so the largest count, and with it the blocks, may change with r.
+    const bool by_replicate = BlocksByReplicate(scenario);
     spec.replicates = replicates;
-    if (blocked_by_replicate) spec.blocks = unequal ? largest(spec) : replicates;
+    if (by_replicate) spec.blocks = LargestCellCount(scenario, spec);
     return BuildDesign(scenario.factors, spec, scenario.seed);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("The scenario's design cannot be built with " + Plural(replicates, "replicate") +

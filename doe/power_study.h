@@ -168,7 +168,16 @@ struct PowerStudy {
 
 // The scenario's design with `replicates` per cell (a design blocked by replicate, blocks =
 // replicates > 1, stays so). Throws std::invalid_argument naming r when it cannot be built.
+// With design.replicates.cells, `replicates` replaces the default count, the rules' counts stay,
+// and blocks by replicate follow the largest count of the result.
 Design ReplicatedDesign(const Scenario& scenario, int replicates);
+
+// The most runs any cell has under `spec` (design.replicates, or the largest count of the
+// design.replicates.cells rules and the default), and whether the scenario's blocks are one per
+// replicate of that count (blocks = that count > 1): the designs the power study and the plan
+// derive from the scenario keep such blocks, one per replicate of their own largest count.
+int LargestCellCount(const Scenario& scenario, const DesignSpec& spec);
+bool BlocksByReplicate(const Scenario& scenario);
 
 // The flights of `from` (any number of campaigns of that design) that are also flights of
 // `campaigns` campaigns of `to` — the same design point and stream replicate — relabelled as

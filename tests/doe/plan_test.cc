@@ -57,6 +57,32 @@ TEST(Plan, ThesisDefaultsAreTheReplicateCountsAndLongerFlights) {
   EXPECT_EQ(spec.candidates[0].name, "1 replicate per cell");
 }
 
+// A scenario of per-cell counts blocked by replicate (blocks = the largest count, 3): the default
+// candidates are r runs in every cell, one block per replicate of r (the scenario's 3 blocks used
+// to be kept, and every candidate was refused: "split by confounding into 2, 4, 8, … blocks").
+TEST(Plan, DefaultCandidatesOfPerCellCountsBlockedByReplicateBlockByTheirOwnCount) {
+  std::string text = LoadEmbeddedScenario("thesis").text;
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("  replicates: 1\n", "  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.6}, replicates: 3}\n");
+  replace("  blocks: 1\n", "  blocks: 3\n");
+  const Scenario s = LoadScenarioText(text, "cells.yaml");
+  ASSERT_TRUE(BlocksByReplicate(s));
+  EXPECT_EQ(LargestCellCount(s, s.design), 3);
+  const PlanSpec spec = ParsePlan(s);
+  ASSERT_EQ(spec.candidates.size(), 4u);
+  const int replicates[] = {1, 2, 3, 1};
+  for (std::size_t k = 0; k < spec.candidates.size(); ++k) {
+    SCOPED_TRACE(spec.candidates[k].name);
+    const Design& d = spec.candidates[k].design;
+    EXPECT_EQ(d.runs.size(), 16u * static_cast<std::size_t>(replicates[k]));
+    for (const DesignRun& run : d.runs) EXPECT_EQ(run.block, run.replicate + 1);
+  }
+}
+
 TEST(Plan, CandidatesAreMergedIntoTheScenario) {
   const PlanSpec spec = ParsePlan(LoadScenarioText(SyntheticPlanYaml(
       "    target: 0.9\n    sources: [height]\n    candidates:\n"
