@@ -5,6 +5,8 @@
 // LR is then the F test exactly).
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -27,21 +29,44 @@ ModelTerms TermsOf(const std::string& model, std::size_t factors) {
   return ModelTerms::Full(factors);
 }
 
-TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
-  const peer::CsvTable cases = peer::ReadFixtureCsv("tobit/cases.csv");
-  ASSERT_EQ(cases.rows.size(), 4u);
-  for (const auto& c : cases.rows) {
+// One case of tests/fixtures/tobit (tests/peers/tobit_survival.R): its row of cases.csv (id,
+// factors, model, rows, censored), its data and its model.
+struct TobitCase {
+  int id = 0;
+  std::vector<std::string> row;
+  peer::CsvTable data;
+  AnovaModel model;
+  Eigen::VectorXd y, limits;
+};
+std::vector<TobitCase> TobitCases() {
+  std::vector<TobitCase> out;
+  for (const auto& c : peer::ReadFixtureCsv("tobit/cases.csv").rows) {
     const int id = std::stoi(c[0]);
     const std::size_t factors = std::stoul(c[1]);
     char name[64];
     std::snprintf(name, sizeof name, "tobit/data_%02d.csv", id);
-    const peer::CsvTable data = peer::ReadFixtureCsv(name);
+    peer::CsvTable data = peer::ReadFixtureCsv(name);
+    AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
+    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
+    out.push_back({id, c, std::move(data), std::move(model), y, limits});
+  }
+  return out;
+}
+
+TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
+  const std::vector<TobitCase> cases = TobitCases();
+  ASSERT_EQ(cases.size(), 4u);
+  for (const TobitCase& k : cases) {
+    const int id = k.id;
+    const std::vector<std::string>& c = k.row;
+    const AnovaModel& model = k.model;
+    const Eigen::VectorXd& y = k.y;
+    const Eigen::VectorXd& limits = k.limits;
+    char name[64];
     std::snprintf(name, sizeof name, "tobit/survreg_%02d.csv", id);
     const peer::CsvTable survreg = peer::ReadFixtureCsv(name);
     std::snprintf(name, sizeof name, "tobit/lp_%02d.csv", id);
     const Eigen::VectorXd lp = peer::ReadFixtureCsv(name).Numbers("lp");
-    const AnovaModel model(peer::FactorsOf(data, factors), TermsOf(c[2], factors));
-    const Eigen::VectorXd y = data.Numbers("y"), limits = data.Numbers("limit");
     const CensoredAnova test = CensoredTypeIII(model, y, limits);
     ASSERT_TRUE(test.ok) << "case " << id << ": " << test.error;
     EXPECT_EQ(test.full.censored, std::stoi(c[4])) << "case " << id;
@@ -63,6 +88,51 @@ TEST(CensoredRegression, LikelihoodsScaleAndPredictorEqualSurvreg) {
       EXPECT_NEAR(test.lr[t], lr, kLogLikelihoodTolerance * std::abs(loglik[0]) * 4.0) << "case " << id << " " << term;
     }
   }
+}
+
+// The fit is equivariant in the scale of y: at the scale of a fitted N (1e-4) it is the fit at
+// scale 1 with β, σ scaled and ℓ shifted by −n_uncensored·log s — and converges. (Newton used to
+// stall there: θ = 1/σ near 1e4 beside δ near 1 made the Hessian ill-conditioned, and 300 thesis
+// values of N_y at 49 % censoring "did not converge in 200 iterations".)
+TEST(CensoredRegression, TheFitIsEquivariantInTheScaleOfTheResponse) {
+  for (const TobitCase& k : TobitCases()) {
+    const int id = k.id;
+    const AnovaModel& model = k.model;
+    const Eigen::VectorXd& y = k.y;
+    const Eigen::VectorXd& limits = k.limits;
+    const CensoredFit one = FitLeftCensored(model.Design().matrix, y, limits);
+    ASSERT_TRUE(one.converged) << "case " << id << ": " << one.error;
+    for (double scale : {1e-4, 1e-6, 1e3}) {
+      const CensoredFit small = FitLeftCensored(model.Design().matrix, scale * y, scale * limits);
+      ASSERT_TRUE(small.converged) << "case " << id << " scale " << scale << ": " << small.error;
+      const double uncensored = static_cast<double>(y.size() - one.censored);
+      EXPECT_NEAR(small.log_likelihood, one.log_likelihood - uncensored * std::log(scale),
+                  kLogLikelihoodTolerance * std::abs(one.log_likelihood))
+          << "case " << id << " scale " << scale;
+      EXPECT_NEAR(small.sigma / scale, one.sigma, kScaleTolerance * one.sigma) << "case " << id;
+      for (Eigen::Index j = 0; j < one.beta.size(); ++j) {
+        EXPECT_NEAR(small.beta[j] / scale, one.beta[j], kPredictorTolerance * (1.0 + std::abs(one.beta[j])))
+            << "case " << id << " coefficient " << j;
+      }
+    }
+  }
+}
+
+// A cell of the thesis' fitted N_y at its own scale (values near 1e-4, 148 of 300 at the bound):
+// the mean-only fit equals survreg's (fitted at 1e4 times the scale, tests/peers/tobit_thesis_cell.R).
+// Newton used to stall here ("did not converge in 200 iterations"), which left the cell-centred
+// calibration of the Tobit test on N_y and K_y empty ("no calibration").
+TEST(CensoredRegression, ACellOfFittedNAtItsOwnScaleEqualsSurvreg) {
+  const Eigen::VectorXd y = peer::ReadFixtureCsv("tobit/thesis_n_y_cell_2.csv").Numbers("y");
+  const peer::CsvTable survreg = peer::ReadFixtureCsv("tobit/survreg_thesis_n_y_cell_2.csv");
+  const CensoredFit fit = FitLeftCensored(Eigen::MatrixXd::Ones(y.size(), 1), y, Eigen::VectorXd::Zero(y.size()));
+  ASSERT_TRUE(fit.converged) << fit.error;
+  EXPECT_EQ(fit.censored, 148);
+  const double mean = survreg.Numbers("mean")[0], scale = survreg.Numbers("scale")[0];
+  const double loglik = survreg.Numbers("loglik")[0];
+  EXPECT_NEAR(fit.beta[0], mean, kPredictorTolerance * scale);
+  EXPECT_NEAR(fit.sigma, scale, kScaleTolerance * scale);
+  EXPECT_NEAR(fit.log_likelihood, loglik, kLogLikelihoodTolerance * std::abs(loglik));
 }
 
 TEST(CensoredRegression, WithoutCensoredRunsTheTestIsTheAnovaFTest) {
