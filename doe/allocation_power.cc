@@ -34,9 +34,16 @@ void CheckInput(const std::vector<std::vector<int>>& levels, const std::vector<i
   }
 }
 
-// The cells' rows of the ±1 (contr.sum) model matrix: intercept, then one column per term (the
-// product of its factors' signs, level 0 → −1, level 1 → +1).
-Eigen::MatrixXd CodedCells(const std::vector<std::vector<int>>& levels, const estimation::ModelTerms& terms) {
+// P(F'(df1, df2, λ) > x); the central F at λ = 0 (Boost 1.74's noncentral complement is wrong there).
+double NoncentralTail(double x, double df1, double df2, double lambda) {
+  if (!(x > 0.0)) return 1.0;
+  if (lambda <= 0.0) return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(df1, df2), x));
+  return boost::math::cdf(boost::math::complement(boost::math::non_central_f_distribution<double>(df1, df2, lambda), x));
+}
+
+}  // namespace
+
+Eigen::MatrixXd CodedCellRows(const std::vector<std::vector<int>>& levels, const estimation::ModelTerms& terms) {
   Eigen::MatrixXd c(static_cast<Eigen::Index>(levels.size()), static_cast<Eigen::Index>(terms.Size() + 1));
   for (std::size_t i = 0; i < levels.size(); ++i) {
     c(static_cast<Eigen::Index>(i), 0) = 1.0;
@@ -48,15 +55,6 @@ Eigen::MatrixXd CodedCells(const std::vector<std::vector<int>>& levels, const es
   }
   return c;
 }
-
-// P(F'(df1, df2, λ) > x); the central F at λ = 0 (Boost 1.74's noncentral complement is wrong there).
-double NoncentralTail(double x, double df1, double df2, double lambda) {
-  if (!(x > 0.0)) return 1.0;
-  if (lambda <= 0.0) return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(df1, df2), x));
-  return boost::math::cdf(boost::math::complement(boost::math::non_central_f_distribution<double>(df1, df2, lambda), x));
-}
-
-}  // namespace
 
 double DoublyNoncentralFUpperTail(double critical, double df1, double df2, double lambda1, double lambda2) {
   if (!(df1 > 0.0) || !(df2 > 0.0) || !std::isfinite(critical) || !std::isfinite(lambda1) || !std::isfinite(lambda2)) {
@@ -85,7 +83,7 @@ double DoublyNoncentralFUpperTail(double critical, double df1, double df2, doubl
 bool AllocationEstimable(const std::vector<std::vector<int>>& levels, const std::vector<int>& counts,
                          const estimation::ModelTerms& terms) {
   CheckInput(levels, counts, terms);
-  const Eigen::MatrixXd c = CodedCells(levels, terms);
+  const Eigen::MatrixXd c = CodedCellRows(levels, terms);
   int n = 0, active = 0;
   for (int k : counts) {
     n += std::max(0, k);
@@ -115,7 +113,7 @@ std::vector<TermPowerApprox> AllocationPower(const AllocationInput& in) {
     for (TermPowerApprox& t : out) t.note = "the model is not estimable on these cells with an error df left";
     return out;
   }
-  const Eigen::MatrixXd c = CodedCells(in.levels, in.terms);
+  const Eigen::MatrixXd c = CodedCellRows(in.levels, in.terms);
   const Eigen::Index p = c.cols();
   std::vector<std::size_t> active;
   double runs = 0.0;

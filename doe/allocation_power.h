@@ -33,6 +33,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "estimation/linear_model/model_terms.h"
 
 namespace vodoe::doe {
@@ -55,6 +57,10 @@ struct TermPowerApprox {
   double effective_error_df = 0.0;  // ν₂ (Satterthwaite)
   std::string note;
 };
+
+// The cells' rows of the ±1 (contr.sum) model matrix: intercept, then one column per term (the
+// product of its factors' signs, level 0 → −1, level 1 → +1).
+Eigen::MatrixXd CodedCellRows(const std::vector<std::vector<int>>& levels, const estimation::ModelTerms& terms);
 
 // Whether the model's columns are estimable on the cells with runs and leave ≥ 1 error df.
 bool AllocationEstimable(const std::vector<std::vector<int>>& levels, const std::vector<int>& counts,

@@ -189,15 +189,6 @@ std::string ResolveModel(const std::string& choice, const SearchPilot& pilot, co
   return AllocationEstimable(pilot.levels, counts, estimation::ModelTerms::TwoWay(pilot.factors.size())) ? "2way" : "main";
 }
 
-std::string YamlLabel(const std::string& label) {
-  char* end = nullptr;
-  std::strtod(label.c_str(), &end);
-  if (!label.empty() && end != label.c_str() && *end == '\0') return label;
-  std::string q = "\"";
-  for (char c : label) q += c == '"' ? std::string("\\\"") : std::string(1, c);
-  return q + "\"";
-}
-
 // One flight as the search keeps it.
 struct SearchFlight {
   double minutes = 0.0;
@@ -370,6 +361,15 @@ std::vector<SearchDesign> ParetoFront(const std::vector<SearchDesign>& sorted) {
     }
   }
   return front;
+}
+
+std::string YamlLabel(const std::string& label) {
+  char* end = nullptr;
+  std::strtod(label.c_str(), &end);
+  if (!label.empty() && end != label.c_str() && *end == '\0') return label;
+  std::string q = "\"";
+  for (char c : label) q += c == '"' ? std::string("\\\"") : std::string(1, c);
+  return q + "\"";
 }
 
 std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& d) {

@@ -170,6 +170,10 @@ std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vec
 // The Pareto front of (cost ↓, joint_low ↑) of designs sorted by cost.
 std::vector<SearchDesign> ParetoFront(const std::vector<SearchDesign>& sorted);
 
+// A factor level as a YAML scalar of a design section: a number as it is, any other label quoted
+// (so that "no" stays a name, not a boolean).
+std::string YamlLabel(const std::string& label);
+
 // `design:` YAML of a searched design (type, fraction, replicates with its cell rules).
 std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& design);
 
