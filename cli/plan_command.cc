@@ -30,6 +30,12 @@
 //  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
 //  (per target),"analytic_joint_low","analytic_joint_high"}; COUNT = {"analysed","rejected","rate",
 //  "low","high"}.
+//
+// `vodoe plan SCENARIO --augment PILOT.h5 [--draws B] [--per-draw M] [--max-added N]`: the runs to
+// add to a campaign already flown (the results file of `vodoe analyze` or `vodoe run`), with the
+// pilot's uncertainty carried through by a parametric bootstrap (doe/pilot_augmentation.h,
+// cli/plan_augment.h for its JSON). Writes DIR/plan.json and DIR/report.html with
+// DIR/figures/plan_augment_assurance.png.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +51,7 @@
 #include "cli/null_check_json.h"
 #include "cli/options.h"
 #include "cli/output_checks.h"
+#include "cli/plan_augment.h"
 #include "cli/progress_line.h"
 #include "doe/campaign_checks.h"
 #include "doe/design_search.h"
@@ -255,6 +262,11 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
       "target", po::value<double>(), "the power every named source must reach, in (0, 1) (default: studies.plan.target, else 0.8)")(
       "search", po::bool_switch(), "search the designs (unequal allocations, half fractions) for the cheapest whose joint power "
       "reaches the target, instead of ranking the listed candidates (also: studies.plan.search)")(
+      "augment", po::value<std::string>(), "the results file of a campaign already flown (vodoe analyze or vodoe run): "
+      "recommend the runs to add so that the named sources become significant, with the pilot's uncertainty carried through")(
+      "draws", po::value<int>()->default_value(400), "with --augment: truth draws of the pilot's parametric bootstrap")(
+      "per-draw", po::value<int>()->default_value(25), "with --augment: campaigns of the added flights per truth draw")(
+      "max-added", po::value<int>()->default_value(6), "with --augment: the most flights added to one cell")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it")(
       "out", po::value<std::string>(), "output directory (default: vodoe-out/<scenario name>-plan)");
   const std::vector<std::string> formats = {"table", "json"};
@@ -275,6 +287,30 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (spec.threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(spec.threads));
 
   const std::string name = doe::DisplayName(scenario);
+  if (vm.count("augment")) {
+    if (vm["search"].as<bool>() || vm.count("campaigns")) {
+      throw UsageError("--augment plans the runs to add to a flown pilot; it takes neither --search nor --campaigns");
+    }
+    AugmentOptions augment;
+    augment.pilot = vm["augment"].as<std::string>();
+    augment.draws = vm["draws"].as<int>();
+    augment.campaigns_per_draw = vm["per-draw"].as<int>();
+    augment.max_added = vm["max-added"].as<int>();
+    augment.threads = spec.threads;
+    if (augment.draws < 2 || augment.draws > 100000) throw UsageError("--draws must be from 2 to 100000, not " + std::to_string(augment.draws));
+    if (augment.campaigns_per_draw < 1 || augment.campaigns_per_draw > 10000) {
+      throw UsageError("--per-draw must be from 1 to 10000, not " + std::to_string(augment.campaigns_per_draw));
+    }
+    if (augment.max_added < 1 || augment.max_added > 64) {
+      throw UsageError("--max-added must be from 1 to 64, not " + std::to_string(augment.max_added));
+    }
+    namespace fs = std::filesystem;
+    const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-plan");
+    for (const char* written : {"plan.json", "report.html"}) {
+      RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}, {"pilot", augment.pilot}});
+    }
+    return RunPlanAugment(scenario, spec, augment, dir, format, out);
+  }
   const bool search = vm["search"].as<bool>() || doe::HasDesignSearch(scenario);
   if (search && vm.count("campaigns")) {
     throw UsageError("--campaigns sets the campaigns of listed candidates; the search adds campaigns until its Wilson "

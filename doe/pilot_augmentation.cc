@@ -414,7 +414,10 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
     pilot_state += (t ? ", " : "") + targets[t].response + ": " + targets[t].source + (a.pilot_significant[t] ? " yes" : " no");
   }
   const std::string pilot_line = "The pilot (" + std::to_string(a.pilot_flights) + " flights) alone, significant at alpha " +
-                                 Fixed(spec.alpha, 2) + ": " + pilot_state + ". ";
+                                 Fixed(spec.alpha, 2) + ": " + pilot_state +
+                                 (a.pilot_joint ? " — every named source is significant already: no run needs adding; "
+                                                  "the assurance below is the chance that it stays so if you fly more. "
+                                                : ". ");
   const int pick = a.chosen >= 0 ? a.chosen : a.best;
   if (pick < 0) {
     a.verdict = pilot_line + "No candidate augmentation could be analysed (see the candidates' notes).";

@@ -112,6 +112,44 @@ p.flag { background: #fdecea; padding: 0.3em 0.6em; font-size: 0.9em; }
 img { max-width: 100%; border: 1px solid #ddd; }
 )css";
 
+
+// The augmentation's figure; returns why it was not drawn ("" when drawn).
+std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& png, const std::string& gnuplot) {
+  if (gnuplot.empty()) return "no gnuplot was given";
+  std::ostringstream valid, liberal, chosen;
+  double max_cost = 0.0;
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+    const doe::AugmentCandidate& c = a.candidates[i];
+    if (!std::isfinite(c.assurance)) continue;
+    ++points;
+    std::ostringstream& file = c.valid ? valid : liberal;
+    file << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << " " << GnuplotNumber(c.power_p10) << "\n";
+    if (static_cast<int>(i) == a.chosen) chosen << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << "\n";
+    max_cost = std::max(max_cost, c.cost);
+  }
+  if (points == 0) return "no candidate could be analysed";
+  const GnuplotWorkspace ws;
+  // gnuplot refuses to plot an empty file: a point off the axes stands in for an empty set.
+  const auto body = [](const std::ostringstream& s) { return s.str().empty() ? std::string("-1 -1 -1\n") : s.str(); };
+  const std::string valid_file = ws.WriteFile("valid.dat", body(valid));
+  const std::string liberal_file = ws.WriteFile("liberal.dat", body(liberal));
+  const std::string chosen_file = ws.WriteFile("chosen.dat", chosen.str().empty() ? std::string("-1 -1\n") : chosen.str());
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output " << GnuplotString(PartialPath(png))
+     << "\nset encoding utf8\nset grid\nset xlabel \"cost of the added flights (flight minutes unless the scenario sets a cost)\"\n"
+     << "set ylabel \"assurance: P(every named source significant), pilot + added\"\nset yrange [0:1.05]\nset xrange [0:"
+     << GnuplotNumber(max_cost * 1.05 + 0.1) << "]\nset key outside right top vertical font \",9\"\n"
+     << "set arrow 1 from graph 0, first " << a.target << " to graph 1, first " << a.target
+     << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Augmenting the pilot: assurance against cost, target " + Num(a.target))
+     << "\nplot " << GnuplotString(valid_file) << " using 1:2 with points pt 7 ps 0.8 lc rgb " << Colour(0)
+     << " title \"valid tests: assurance\", " << GnuplotString(valid_file) << " using 1:3 with points pt 1 ps 0.6 lc rgb "
+     << Colour(0) << " title \"valid tests: 10th percentile of the draws' power\", " << GnuplotString(liberal_file)
+     << " using 1:2 with points pt 6 ps 0.7 lc rgb \"gray60\" title \"liberal test (size > 1.5 alpha): not recommended\", "
+     << GnuplotString(chosen_file) << " using 1:2 with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title \"recommended\"\n";
+  const GnuplotRun run = RunGnuplot(gnuplot, ws, "plan_augment_assurance", gp.str(), png);
+  return run.ok ? "" : run.error;
+}
 }  // namespace
 
 std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_dir, const std::string& gnuplot) {
@@ -297,6 +335,61 @@ std::string WritePlanSearchReport(const doe::DesignSearch& s, const std::string&
   for (const doe::SearchDesign& d : s.front) {
     h << "<tr><td class=\"text\">" << HtmlEscape(d.name) << "</td><td>" << d.flights << "</td><td>" << Num(d.minutes, 4) << "</td><td>"
       << Num(d.cost, 4) << "</td><td>" << Num(d.joint_low, 2) << "</td><td>" << Num(d.joint_high, 2) << "</td></tr>\n";
+  }
+  h << "</table>\n</body></html>\n";
+  const fs::path html = dir / "report.html";
+  WriteFileAtomically(html.string(), h.str(), "the report");
+  return html.string();
+}
+
+std::string WritePlanAugmentReport(const doe::Augmentation& a, const std::string& scenario, const std::string& pilot,
+                                   const std::string& out_dir, const std::string& gnuplot) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "figures", ec);
+  if (ec) throw std::runtime_error("Cannot create '" + (dir / "figures").string() + "' (" + ec.message() + ").");
+  const std::string png = (dir / "figures" / "plan_augment_assurance.png").string();
+  const std::string missing = DrawAugmentAssurance(a, png, gnuplot);
+  std::string targets;
+  for (const doe::AugmentTarget& t : a.targets) targets += (targets.empty() ? "" : ", ") + t.response + ": " + t.source;
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan --augment: " << HtmlEscape(scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan --augment: " << HtmlEscape(scenario) << "</h1>\n"
+    << "<p>Pilot: " << HtmlEscape(pilot) << ", " << a.pilot_flights << " flights.</p>\n<p class=\"verdict\">" << HtmlEscape(a.verdict)
+    << "</p>\n";
+  if (!a.added_runs_yaml.empty()) h << "<p>The runs to add:</p>\n<pre>" << HtmlEscape(a.added_runs_yaml) << "</pre>\n";
+  if (!a.design_yaml.empty()) h << "<p>The combined campaign, as a scenario's design section:</p>\n<pre>" << HtmlEscape(a.design_yaml) << "</pre>\n";
+  h << "<p>Assurance: over " << a.draws << " draws of the truth from the pilot (a parametric bootstrap of its fitted ANOVA "
+       "model: per-cell variances where a cell was flown twice or more, the residual variance elsewhere, the coefficients "
+       "normal around the estimates), " << a.campaigns_per_draw << " campaigns of the added flights each, analysed together "
+       "with the pilot's observed flights; the share in which every one of " << HtmlEscape(targets) << " is significant at alpha "
+    << Num(a.alpha) << ". Candidates whose F test would reject a null effect in more than 1.5 alpha of campaigns (pooled "
+       "error with unequal cell variances) are shown but not recommended.</p>\n<h2>Assurance against cost</h2>\n";
+  if (missing.empty()) {
+    h << "<img src=\"figures/plan_augment_assurance.png\" alt=\"assurance against cost\">\n";
+  } else {
+    h << "<p class=\"missing\">Not drawn: " << HtmlEscape(missing) << ".</p>\n";
+  }
+  h << "<h2>The pilot's fit</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">model</th><th>residual "
+       "variance</th><th>df</th><th>cells with their own variance</th></tr>\n";
+  for (const doe::PilotFit& f : a.fits) {
+    int own = 0;
+    for (bool b : f.own_variance) own += b ? 1 : 0;
+    h << "<tr><td class=\"text\">" << HtmlEscape(f.response) << "</td><td class=\"text\">" << HtmlEscape(f.model) << "</td><td>"
+      << Num(f.pooled_variance) << "</td><td>" << f.pooled_df << "</td><td>" << own << " of " << f.own_variance.size() << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Candidates (by cost)</h2>\n<table><tr><th class=\"text\">augmentation</th><th class=\"text\">kind</th>"
+    << "<th>flights</th><th>flight minutes</th><th>cost</th><th class=\"text\">ANOVA model</th><th>assurance</th><th>MC s.e.</th>"
+    << "<th>10th percentile</th><th>largest size</th><th class=\"text\">note</th></tr>\n";
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+    const doe::AugmentCandidate& c = a.candidates[i];
+    double size = 0.0;
+    for (double s : c.target_size) size = std::max(size, s);
+    h << "<tr" << (static_cast<int>(i) == a.chosen ? " class=\"chosen\"" : "") << "><td class=\"text\">" << HtmlEscape(c.name)
+      << "</td><td class=\"text\">" << c.kind << "</td><td>" << c.flights << "</td><td>" << Num(c.minutes, 4) << "</td><td>"
+      << Num(c.cost, 4) << "</td><td class=\"text\">" << HtmlEscape(c.model) << "</td><td>" << Num(c.assurance, 2) << "</td><td>"
+      << Num(c.assurance_se, 2) << "</td><td>" << Num(c.power_p10, 2) << "</td><td>" << Num(size, 2) << "</td><td class=\"text\">"
+      << HtmlEscape(c.note) << "</td></tr>\n";
   }
   h << "</table>\n</body></html>\n";
   const fs::path html = dir / "report.html";

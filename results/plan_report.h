@@ -12,6 +12,7 @@
 #include <string>
 
 #include "doe/design_search.h"
+#include "doe/pilot_augmentation.h"
 #include "doe/plan.h"
 
 namespace vodoe::results {
@@ -27,5 +28,13 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
 // numbered as in the table). Same errors as WritePlanReport.
 std::string WritePlanSearchReport(const doe::DesignSearch& search, const std::string& out_dir,
                                   const std::string& gnuplot = "gnuplot");
+
+// The augmentation page (`vodoe plan SCENARIO --augment PILOT.h5`, doe/pilot_augmentation.h):
+// DIR/report.html with the verdict, the runs to add (and the combined design), the pilot's fit,
+// every candidate's assurance, its 10th percentile and its tests' size, and
+// DIR/figures/plan_augment_assurance.png (assurance against cost: valid candidates, liberal ones
+// greyed, the recommended marked, the target dashed). Same errors as WritePlanReport.
+std::string WritePlanAugmentReport(const doe::Augmentation& augmentation, const std::string& scenario,
+                                   const std::string& pilot, const std::string& out_dir, const std::string& gnuplot = "gnuplot");
 
 }  // namespace vodoe::results
