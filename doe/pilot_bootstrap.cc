@@ -25,6 +25,12 @@ estimation::ModelTerms TermsNamed(const std::string& model, std::size_t k) {
   return estimation::ModelTerms::Full(k);
 }
 
+// A cell keeps its own variance from this many flights on (ν_c ≥ 4): below, s²_c ν/χ²_ν has an
+// infinite variance (ν ≤ 4) or mean (ν ≤ 2), and sixteen such draws of a 2^4 flown three times
+// (ν_c = 2) made every assurance near 0.2 whatever was added — the pooled value (ν = N − p) says
+// more. Heteroscedasticity then shows only in cells flown five times or more.
+constexpr int kOwnVarianceFlights = 5;
+
 // χ²(ν) by inversion of a uniform on (0, 1): one stream word per variate, whatever ν.
 double ChiSquared(sim::RandomStream& rng, int nu) {
   return boost::math::quantile(boost::math::chi_squared_distribution<double>(nu), rng.UniformOpen());
@@ -59,17 +65,9 @@ PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::strin
     ++fit.counts[c];
     sum[c] += y[i];
   }
-  const bool every_cell_twice = std::all_of(fit.counts.begin(), fit.counts.end(), [](int n) { return n >= 2; });
   std::string model = model_choice;
-  if (every_cell_twice) {
-    model = "full";
-    fit.model = "cell means";
-  } else {
-    if (model == "auto") {
-      model = AllocationEstimable(levels, fit.counts, estimation::ModelTerms::TwoWay(k)) ? "2way" : "main";
-    }
-    fit.model = model;
-  }
+  if (model == "auto") model = AllocationEstimable(levels, fit.counts, estimation::ModelTerms::TwoWay(k)) ? "2way" : "main";
+  fit.model = model;
   fit.terms = TermsNamed(model, k);
   if (!AllocationEstimable(levels, fit.counts, fit.terms)) {
     int flown = 0;
@@ -111,7 +109,7 @@ PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::strin
   fit.variance_df.assign(cells, fit.pooled_df);
   fit.own_variance.assign(cells, false);
   for (std::size_t c = 0; c < cells; ++c) {
-    if (fit.counts[c] < 2) continue;
+    if (fit.counts[c] < kOwnVarianceFlights) continue;
     const double s2 = within[c] / (fit.counts[c] - 1);
     if (!(s2 > 0.0)) {
       // A cell whose flights agree exactly keeps the pooled value: a zero variance would make

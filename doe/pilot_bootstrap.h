@@ -7,14 +7,19 @@
 //   TruthDraw t = DrawPilotTruth(fit, /*seed=*/1, /*response=*/0, /*draw=*/17);   // t.means[c], t.variances[c]
 //
 // The fitted model. Cells of the full 2^k design in standard order (first factor fastest), ±1
-// (contr.sum) coded rows C_c of the terms, intercept first. When the pilot flew every cell at
-// least twice the model is the saturated one (cell means: no assumption on which interactions are
-// null); otherwise the scenario's analysis.anova.model resolved on the pilot's cells as the campaign
-// analysis resolves it (auto: 2way when estimable with an error df, else main), which predicts the
-// cells the pilot never flew (a fraction) from that model — what the pilot says of an unflown cell
-// is only what the model assumes. OLS: β̂ = G Σ_c n_c ȳ_c C_cᵀ, G = (Σ_c n_c C_cᵀC_c)⁻¹.
-// Variances: s²_c with ν_c = n_c − 1 df in every cell with n_c ≥ 2; the residual mean square
-// s²_p = RSS/(N − p) with ν_p = N − p df in the others (one pooled value).
+// (contr.sum) coded rows C_c of the terms, intercept first. The model is the scenario's
+// analysis.anova.model resolved on the pilot's cells as the campaign analysis resolves it (auto:
+// 2way when estimable with an error df, else main) — the mean structure the campaign ANOVA will
+// fit. It predicts the cells the pilot never flew (a fraction): what the pilot says of an unflown
+// cell is only what the model assumes. Not the saturated cell means even when every cell was
+// flown twice: their draws would carry the pilot's noise into every higher-order interaction (a
+// flat prior on 2^k means puts E[interaction²] at the observed square plus σ²/n), a lack of fit
+// that inflates the combined campaign's error term (on the thesis 2^4 ×3 pilot: assurance 0.28
+// of 6 more flights per cell against 0.32 with the 2way fit). A lack of fit the pilot does show
+// stays in the residual variance. OLS: β̂ = G Σ_c n_c ȳ_c C_cᵀ, G = (Σ_c n_c C_cᵀC_c)⁻¹.
+// Variances: s²_c with ν_c = n_c − 1 df in every cell flown at least 5 times (ν_c ≥ 4, so that
+// the draws of σ²_c have a finite variance); the residual mean square s²_p = RSS/(N − p) with
+// ν_p = N − p df in the others (one pooled value; for cell means, the pooled within-cell variance).
 //
 // One draw (the posterior of the normal linear model under the reference prior p(β, σ²) ∝ 1/σ²,
 // Box & Tiao 1973, Bayesian Inference in Statistical Analysis, §2.7 and §2.8; the "parametric
@@ -56,16 +61,16 @@ std::vector<std::vector<int>> FullDesignLevels(std::size_t factors);
 
 struct PilotFit {
   std::string response;
-  std::string model;                 // "cell means", or the resolved "main" / "2way" / "full"
+  std::string model;                 // the resolved "main" / "2way" / "full"
   estimation::ModelTerms terms;
   Eigen::MatrixXd coded;             // cells × p: the ±1 rows C_c of every full-design cell
   Eigen::VectorXd beta;              // β̂ (p)
   Eigen::MatrixXd gram_inverse;      // G (p × p)
   std::vector<int> counts;           // pilot flights per cell
   std::vector<double> cell_means;    // ȳ_c (NaN where n_c = 0)
-  std::vector<double> variances;     // s²_c where n_c ≥ 2, else s²_p
+  std::vector<double> variances;     // s²_c where n_c ≥ 5, else s²_p
   std::vector<int> variance_df;      // ν_c, or ν_p for the pooled cells
-  std::vector<bool> own_variance;    // n_c ≥ 2
+  std::vector<bool> own_variance;    // n_c ≥ 5 (and the cell's flights differ)
   double pooled_variance = 0.0;      // s²_p
   int pooled_df = 0;                 // ν_p = N − p
 };

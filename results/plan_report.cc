@@ -360,7 +360,7 @@ std::string WritePlanAugmentReport(const doe::Augmentation& a, const std::string
   if (!a.added_runs_yaml.empty()) h << "<p>The runs to add:</p>\n<pre>" << HtmlEscape(a.added_runs_yaml) << "</pre>\n";
   if (!a.design_yaml.empty()) h << "<p>The combined campaign, as a scenario's design section:</p>\n<pre>" << HtmlEscape(a.design_yaml) << "</pre>\n";
   h << "<p>Assurance: over " << a.draws << " draws of the truth from the pilot (a parametric bootstrap of its fitted ANOVA "
-       "model: per-cell variances where a cell was flown twice or more, the residual variance elsewhere, the coefficients "
+       "model: per-cell variances where a cell was flown five times or more, the residual variance elsewhere, the coefficients "
        "normal around the estimates), " << a.campaigns_per_draw << " campaigns of the added flights each, analysed together "
        "with the pilot's observed flights; the share in which every one of " << HtmlEscape(targets) << " is significant at alpha "
     << Num(a.alpha) << ". Candidates whose F test would reject a null effect in more than 1.5 alpha of campaigns (pooled "

@@ -55,7 +55,7 @@ TEST(PlanAugmentCli, RecommendsRunsToAddWithPlanJsonAndPage) {
   EXPECT_EQ(a["pilot_flights"], 8);
   EXPECT_EQ(a["pilot_counts"], nlohmann::json({2, 2, 2, 2}));
   EXPECT_EQ(a["draws"], 40);
-  EXPECT_EQ(a["fits"][0]["model"], "cell means");
+  EXPECT_EQ(a["fits"][0]["model"], "2way");
   EXPECT_EQ(a["targets"][0]["source"], "height");
   ASSERT_GT(a["candidates"].size(), 10u);
   double cost = -1.0;

@@ -144,6 +144,7 @@ TEST(PilotAugmentation, AllocationsThatMakeTheTestLiberalAreNotRecommended) {
       EXPECT_FALSE(c.valid);
       EXPECT_GT(c.target_size[0], 0.075);
       EXPECT_NE(c.note.find("liberal"), std::string::npos);
+      std::cout << c.name << ": size " << c.target_size[0] << "\n";
     }
     if (c.name == "2^2: add 8 at B hi, 0 at B lo") {
       loud = true;

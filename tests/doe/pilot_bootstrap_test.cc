@@ -111,10 +111,11 @@ TEST(PilotBootstrap, PooledDrawsFollowTheScaledInverseChiSquareAndTheNormal) {
   EXPECT_LT(KsDistance(z1, [&](double x) { return boost::math::cdf(normal, x); }), KsCritical(z1.size()));
 }
 
-TEST(PilotBootstrap, EveryCellFlownTwiceDrawsCellMeansWithTheirOwnVariances) {
+TEST(PilotBootstrap, CellsFlownFiveTimesKeepTheirOwnVariances) {
+  // 2^2 under auto: the two-way model is saturated, so the coefficients are the cell means.
   const PilotData p = Pilot(2, 7, [](int c) { return c >= 2 ? 2.0 : 0.5; }, 9);
   const PilotFit fit = FitPilot(p, 0, "auto");
-  EXPECT_EQ(fit.model, "cell means");
+  EXPECT_EQ(fit.model, "2way");
   const int n = Draws();
   std::vector<double> mean(4, 0.0);
   std::vector<std::vector<double>> pivot(4), z(4);
