@@ -125,7 +125,9 @@ std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& 
     ++points;
     std::ostringstream& file = c.valid ? valid : liberal;
     file << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << " " << GnuplotNumber(c.power_p10) << "\n";
-    if (static_cast<int>(i) == a.chosen) chosen << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << "\n";
+    if (static_cast<int>(i) == (a.chosen >= 0 ? a.chosen : a.best)) {
+      chosen << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << "\n";
+    }
     max_cost = std::max(max_cost, c.cost);
   }
   if (points == 0) return "no candidate could be analysed";
@@ -138,15 +140,15 @@ std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& 
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output " << GnuplotString(PartialPath(png))
      << "\nset encoding utf8\nset grid\nset xlabel \"cost of the added flights (flight minutes unless the scenario sets a cost)\"\n"
-     << "set ylabel \"assurance: P(every named source significant), pilot + added\"\nset yrange [0:1.05]\nset xrange [0:"
-     << GnuplotNumber(max_cost * 1.05 + 0.1) << "]\nset key outside right top vertical font \",9\"\n"
+     << "set ylabel \"assurance: P(every named source significant), pilot + added\"\nset yrange [0:1.3]\nset xrange [0:"
+     << GnuplotNumber(max_cost * 1.05 + 0.1) << "]\nset key inside left top vertical font \",9\" box opaque\n"
      << "set arrow 1 from graph 0, first " << a.target << " to graph 1, first " << a.target
      << " nohead dashtype 2 lc rgb \"gray30\"\nset title " << GnuplotString("Augmenting the pilot: assurance against cost, target " + Num(a.target))
      << "\nplot " << GnuplotString(valid_file) << " using 1:2 with points pt 7 ps 0.8 lc rgb " << Colour(0)
      << " title \"valid tests: assurance\", " << GnuplotString(valid_file) << " using 1:3 with points pt 1 ps 0.6 lc rgb "
      << Colour(0) << " title \"valid tests: 10th percentile of the draws' power\", " << GnuplotString(liberal_file)
      << " using 1:2 with points pt 6 ps 0.7 lc rgb \"gray60\" title \"liberal test (size > 1.5 alpha): not recommended\", "
-     << GnuplotString(chosen_file) << " using 1:2 with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title \"recommended\"\n";
+     << GnuplotString(chosen_file) << " using 1:2 with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title " << (a.chosen >= 0 ? "\"recommended\"" : "\"best, short of the target\"") << "\n";
   const GnuplotRun run = RunGnuplot(gnuplot, ws, "plan_augment_assurance", gp.str(), png);
   return run.ok ? "" : run.error;
 }
