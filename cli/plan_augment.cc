@@ -94,12 +94,7 @@ int RunPlanAugment(const doe::Scenario& scenario, const doe::PlanSpec& plan, con
   spec.cost_per_minute = cost.cost_per_minute;
   spec.alpha = anova.alpha;
   spec.target = plan.target;
-  switch (anova.model) {
-    case doe::AnovaModelChoice::kMain: spec.model_choice = "main"; break;
-    case doe::AnovaModelChoice::kTwoWay: spec.model_choice = "2way"; break;
-    case doe::AnovaModelChoice::kFull: spec.model_choice = "full"; break;
-    case doe::AnovaModelChoice::kAuto: spec.model_choice = "auto"; break;
-  }
+  spec.model_choice = doe::AnovaModelChoiceName(anova.model);
   spec.sstype = static_cast<estimation::SumOfSquares>(anova.sstype);
   spec.seed = scenario.seed;
   spec.threads = options.threads;

@@ -49,12 +49,6 @@ std::string CombinedModel(const std::string& choice, const std::vector<std::vect
   return AllocationEstimable(levels, counts, estimation::ModelTerms::TwoWay(levels.front().size())) ? "2way" : "main";
 }
 
-estimation::ModelTerms TermsOf(const std::string& model, std::size_t k) {
-  if (model == "main") return estimation::ModelTerms::MainEffects(k);
-  if (model == "2way") return estimation::ModelTerms::TwoWay(k);
-  return estimation::ModelTerms::Full(k);
-}
-
 // Mean flight minutes per cell: the pilot's where it flew, elsewhere the main-effects least-squares
 // prediction from the flown cells (durations depend on a factor such as TAV additively), or the
 // pilot's overall mean when the main effects are not estimable.
@@ -71,14 +65,7 @@ std::vector<double> CellMinutes(const PilotData& pilot, const std::vector<int>& 
   Eigen::VectorXd predicted = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(cells), total / pilot.cells.size());
   if (AllocationEstimable(levels, counts, main)) {
     const Eigen::MatrixXd c = CodedCellRows(levels, main);
-    Eigen::MatrixXd xtx = Eigen::MatrixXd::Zero(c.cols(), c.cols());
-    Eigen::VectorXd xty = Eigen::VectorXd::Zero(c.cols());
-    for (std::size_t i = 0; i < cells; ++i) {
-      if (counts[i] == 0) continue;
-      xtx += counts[i] * c.row(static_cast<Eigen::Index>(i)).transpose() * c.row(static_cast<Eigen::Index>(i));
-      xty += sum[i] * c.row(static_cast<Eigen::Index>(i)).transpose();
-    }
-    predicted = c * xtx.ldlt().solve(xty);
+    predicted = c * CellLeastSquares(c, counts, sum);
   }
   for (std::size_t i = 0; i < cells; ++i) {
     out[i] = counts[i] > 0 ? sum[i] / counts[i] : std::max(0.0, predicted(static_cast<Eigen::Index>(i)));
@@ -197,7 +184,7 @@ AugmentedCampaign::AugmentedCampaign(const PilotData& pilot, const std::vector<i
   if (added.size() != combined.size()) throw std::invalid_argument("AugmentedCampaign: one added count per cell of the full design.");
   for (std::size_t c = 0; c < combined.size(); ++c) combined[c] += added[c];
   model_name_ = CombinedModel(spec.model_choice, levels, combined);
-  if (!AllocationEstimable(levels, combined, TermsOf(model_name_, k))) {
+  if (!AllocationEstimable(levels, combined, estimation::ModelTerms::Parse(model_name_, pilot.factors))) {
     throw std::invalid_argument("the combined campaign's " + model_name_ + " ANOVA model is not estimable with an error df");
   }
   // Rows: the pilot's flights, then the added flights cell by cell.
@@ -211,7 +198,7 @@ AugmentedCampaign::AugmentedCampaign(const PilotData& pilot, const std::vector<i
   }
   estimation::FactorialData data;
   for (std::size_t f = 0; f < k; ++f) data.AddQualitative(pilot.factors[f], labels[f]);
-  model_ = std::make_unique<estimation::AnovaModel>(data, TermsOf(model_name_, k), estimation::AnovaOptions{.type = spec.sstype});
+  model_ = std::make_unique<estimation::AnovaModel>(data, estimation::ModelTerms::Parse(model_name_, pilot.factors), estimation::AnovaOptions{.type = spec.sstype});
   const std::vector<std::string>& names = model_->TermNames();
   for (const AugmentTarget& t : targets) {
     const auto r = std::find(pilot.responses.begin(), pilot.responses.end(), t.response);
@@ -357,14 +344,12 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
         const AugmentedCampaign::Outcome o =
             campaign.Simulate(truth[static_cast<std::size_t>(b)], spec.seed, static_cast<std::uint32_t>(b), spec.campaigns_per_draw);
         power[static_cast<std::size_t>(b)] = static_cast<double>(o.joint) / o.campaigns;
-        for (std::size_t t = 0; t < targets.size(); ++t) {
-          c.target_assurance[t] += static_cast<double>(o.per_target[t]) / o.campaigns / spec.draws;
-        }
+        for (std::size_t t = 0; t < targets.size(); ++t) c.target_assurance[t] += static_cast<double>(o.per_target[t]) / o.campaigns;
       }
       // The size of each target's test at the pilot's cell variances.
       std::vector<int> combined = a.pilot_counts;
       for (std::size_t cell = 0; cell < combined.size(); ++cell) combined[cell] += c.added[cell];
-      const estimation::ModelTerms terms = TermsOf(c.model, k);
+      const estimation::ModelTerms terms = estimation::ModelTerms::Parse(c.model, pilot.factors);
       for (const AugmentTarget& t : targets) {
         const std::size_t s = static_cast<std::size_t>(std::find(pilot.responses.begin(), pilot.responses.end(), t.response) -
                                                        pilot.responses.begin());
@@ -383,8 +368,11 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
         c.note = "liberal: a null effect would be significant in more than " + Fixed(kLiberalSize * spec.alpha, 3) +
                  " of campaigns (more flights in the quieter cells)";
       }
+      // Sums divided once, so that B draws of power 1 give exactly 1.
+      for (double& t : c.target_assurance) t /= spec.draws;
       double mean = 0.0, ss = 0.0;
-      for (double p : power) mean += p / spec.draws;
+      for (double p : power) mean += p;
+      mean /= spec.draws;
       for (double p : power) ss += (p - mean) * (p - mean);
       c.assurance = mean;
       c.assurance_se = spec.draws > 1 ? std::sqrt(ss / (spec.draws - 1) / spec.draws) : kNaN;

@@ -19,12 +19,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // permutation draws').
 constexpr auto kTruthStream = static_cast<sim::StreamId>(static_cast<std::uint32_t>(sim::StreamId::kUser) + 40);
 
-estimation::ModelTerms TermsNamed(const std::string& model, std::size_t k) {
-  if (model == "main") return estimation::ModelTerms::MainEffects(k);
-  if (model == "2way") return estimation::ModelTerms::TwoWay(k);
-  return estimation::ModelTerms::Full(k);
-}
-
 // A cell keeps its own variance from this many flights on (ν_c ≥ 4): below, s²_c ν/χ²_ν has an
 // infinite variance (ν ≤ 4) or mean (ν ≤ 2), and sixteen such draws of a 2^4 flown three times
 // (ν_c = 2) made every assurance near 0.2 whatever was added — the pooled value (ν = N − p) says
@@ -45,6 +39,22 @@ std::vector<std::vector<int>> FullDesignLevels(std::size_t factors) {
     for (std::size_t f = 0; f < factors; ++f) levels[c][f] = static_cast<int>((c >> f) & 1U);
   }
   return levels;
+}
+
+Eigen::VectorXd CellLeastSquares(const Eigen::MatrixXd& coded, const std::vector<int>& counts, const std::vector<double>& sums,
+                                 Eigen::MatrixXd* gram_inverse) {
+  const Eigen::Index p = coded.cols();
+  Eigen::MatrixXd xtx = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd xty = Eigen::VectorXd::Zero(p);
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    if (counts[c] == 0) continue;
+    const auto row = coded.row(static_cast<Eigen::Index>(c));
+    xtx += counts[c] * row.transpose() * row;
+    xty += sums[c] * row.transpose();
+  }
+  const Eigen::MatrixXd g = xtx.ldlt().solve(Eigen::MatrixXd::Identity(p, p));
+  if (gram_inverse != nullptr) *gram_inverse = g;
+  return g * xty;
 }
 
 PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::string& model_choice) {
@@ -68,7 +78,7 @@ PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::strin
   std::string model = model_choice;
   if (model == "auto") model = AllocationEstimable(levels, fit.counts, estimation::ModelTerms::TwoWay(k)) ? "2way" : "main";
   fit.model = model;
-  fit.terms = TermsNamed(model, k);
+  fit.terms = estimation::ModelTerms::Parse(model, pilot.factors);
   if (!AllocationEstimable(levels, fit.counts, fit.terms)) {
     int flown = 0;
     for (int n : fit.counts) flown += n > 0 ? 1 : 0;
@@ -79,18 +89,11 @@ PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::strin
   }
   fit.coded = CodedCellRows(levels, fit.terms);
   const Eigen::Index p = fit.coded.cols();
-  Eigen::MatrixXd xtx = Eigen::MatrixXd::Zero(p, p);
-  Eigen::VectorXd xty = Eigen::VectorXd::Zero(p);
   fit.cell_means.assign(cells, kNaN);
   for (std::size_t c = 0; c < cells; ++c) {
-    if (fit.counts[c] == 0) continue;
-    fit.cell_means[c] = sum[c] / fit.counts[c];
-    const auto row = fit.coded.row(static_cast<Eigen::Index>(c));
-    xtx += fit.counts[c] * row.transpose() * row;
-    xty += sum[c] * row.transpose();
+    if (fit.counts[c] > 0) fit.cell_means[c] = sum[c] / fit.counts[c];
   }
-  fit.gram_inverse = xtx.ldlt().solve(Eigen::MatrixXd::Identity(p, p));
-  fit.beta = fit.gram_inverse * xty;
+  fit.beta = CellLeastSquares(fit.coded, fit.counts, sum, &fit.gram_inverse);
   std::vector<double> within(cells, 0.0);
   double rss = 0.0;
   for (std::size_t i = 0; i < pilot.cells.size(); ++i) {

@@ -80,6 +80,12 @@ struct PilotFit {
 // pilot has too few flights for the model with an error df, or its values do not vary.
 PilotFit FitPilot(const PilotData& pilot, std::size_t response, const std::string& model_choice);
 
+// Weighted least squares on cells: β = G Σ_c sum_c C_cᵀ with G = (Σ_c n_c C_cᵀC_c)⁻¹ (sum_c the total of
+// the n_c values of cell c; cells with n_c = 0 ignored): the OLS fit of the runs through their cells.
+// `gram_inverse` (optional) receives G.
+Eigen::VectorXd CellLeastSquares(const Eigen::MatrixXd& coded, const std::vector<int>& counts, const std::vector<double>& sums,
+                                 Eigen::MatrixXd* gram_inverse = nullptr);
+
 struct TruthDraw {
   std::vector<double> means, variances;  // per full-design cell
 };

@@ -151,7 +151,9 @@ TEST(PilotAugmentation, AllocationsThatMakeTheTestLiberalAreNotRecommended) {
       EXPECT_TRUE(c.valid);
       EXPECT_LT(c.target_size[0], 0.05);
     }
-    if (c.kind == "replicates") EXPECT_NEAR(c.target_size[0], 0.05, 0.01) << c.name;  // balanced: nearly exact
+    if (c.kind == "replicates") {
+      EXPECT_NEAR(c.target_size[0], 0.05, 0.01) << c.name;  // balanced: nearly exact
+    }
   }
   EXPECT_TRUE(quiet && loud);
   const int pick = a.chosen >= 0 ? a.chosen : a.best;
