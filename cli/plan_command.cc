@@ -311,6 +311,9 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
     return RunPlanAugment(scenario, spec, augment, dir, format, out);
   }
+  for (const char* option : {"draws", "per-draw", "max-added"}) {
+    if (!vm[option].defaulted()) throw UsageError(std::string("--") + option + " applies to --augment only");
+  }
   const bool search = vm["search"].as<bool>() || doe::HasDesignSearch(scenario);
   if (search && vm.count("campaigns")) {
     throw UsageError("--campaigns sets the campaigns of listed candidates; the search adds campaigns until its Wilson "

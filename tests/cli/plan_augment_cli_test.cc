@@ -87,6 +87,29 @@ TEST(PlanAugmentCli, RecommendsRunsToAddWithPlanJsonAndPage) {
   EXPECT_EQ(k["verdict"], j["verdict"]);
 }
 
+// A pilot of real logs: `vodoe analyze` of ten replicated VI-SLAM trials on each of two EuRoC
+// sequences (tests/fixtures/vio_trials), augmented for the sequence effect on N_x.
+TEST(PlanAugmentCli, APilotOfRealLogsFromVodoeAnalyze) {
+  const std::string dir = testing::ScratchDir("plan_augment_cli_real");
+  const std::string manifest = std::string(testing::SourceDir()) + "/tests/fixtures/vio_trials/manifest.yaml";
+  const auto analysed = RunVodoe("analyze '" + manifest + "' --out '" + dir + "/an' --no-report --threads 2", dir);
+  ASSERT_EQ(analysed.status, 0) << analysed.err;
+  WriteFile(dir + "/s.yaml", "name: vio\nfactors:\n  - {name: sequence, levels: [MH_04, V1_02]}\nstudies:\n  plan:\n"
+                             "    responses: [N_x]\n    sources: [sequence]\n");
+  const auto r = RunVodoe("plan '" + dir + "/s.yaml' --augment '" + dir + "/an/results.h5' --draws 40 --per-draw 5 "
+                          "--format json --out '" + dir + "/out' --threads 2", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["augment"]["pilot_flights"], 20);
+  EXPECT_EQ(j["augment"]["pilot_counts"], nlohmann::json({10, 10}));
+  EXPECT_EQ(j["augment"]["fits"][0]["own_variance"], nlohmann::json({true, true}));  // ten flights per cell
+  EXPECT_GT(j["augment"]["candidates"].size(), 5u);
+  // The options of --augment are refused without it.
+  const auto refused = RunVodoe("plan '" + dir + "/s.yaml' --draws 10 --out '" + dir + "/x'", dir);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--draws applies to --augment only"), std::string::npos) << refused.err;
+}
+
 void ExpectOneLine(const testing::CliResult& r, const std::string& text, const std::string& out) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
