@@ -35,6 +35,13 @@ double PooledBoxCoxLambda(const std::vector<Eigen::VectorXd>& values, const std:
     x = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(column.size()));
     for (Eigen::Index i = 0; i < n; ++i) x(i, column[cells[static_cast<std::size_t>(i % runs)]]) = 1.0;
   } else {
+    // One flight per cell and no campaign ANOVA model to pool over (it has no error df, e.g. a
+    // 2^(3−1) flown once: the runner leaves the matrix empty): nothing to estimate λ from. Before,
+    // the empty matrix was copied into n rows and `vodoe run` crashed.
+    if (model_matrix.rows() != runs || model_matrix.cols() == 0) {
+      if (why) *why = "no within-cell replicates and no campaign ANOVA model with an error df to estimate the Box–Cox lambda on";
+      return kNaN;
+    }
     x.resize(n, model_matrix.cols());
     for (std::size_t c = 0; c < values.size(); ++c) x.middleRows(static_cast<Eigen::Index>(c) * runs, runs) = model_matrix;
   }

@@ -38,7 +38,8 @@ std::vector<TransformedAnova> AnalyzeEveryTransform(const Scenario& scenario, co
 // The pooled Box–Cox λ of one response: values[c] the response over the runs of complete
 // campaign c (run-sheet order), cells[i] the design point of run i, model_matrix the campaign
 // ANOVA's model matrix (used when the cells leave no within-cell degrees of freedom). NaN, with
-// the reason in *why, when a value is not positive or finite.
+// the reason in *why, when a value is not positive or finite, or when every run has its own cell
+// and model_matrix does not have a row per run (no model to pool over).
 double PooledBoxCoxLambda(const std::vector<Eigen::VectorXd>& values, const std::vector<int>& cells,
                           const Eigen::MatrixXd& model_matrix, std::string* why);
 

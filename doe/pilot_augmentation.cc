@@ -406,9 +406,22 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
                                  (a.pilot_joint ? " — every named source is significant already: no run needs adding; "
                                                   "the assurance below is the chance that it stays so if you fly more. "
                                                 : ". ");
+  // A target the pilot's model does not hold (an interaction aliased in a fraction, or left out
+  // of a main-effects fit) is null in every draw: its assurance is that of a null effect.
+  std::string unseen;
+  for (const AugmentTarget& t : targets) {
+    const PilotFit& fit = a.fits[static_cast<std::size_t>(
+        std::find(pilot.responses.begin(), pilot.responses.end(), t.response) - pilot.responses.begin())];
+    bool held = false;
+    for (std::size_t i = 0; i < fit.terms.Size(); ++i) held = held || fit.terms.Name(i, pilot.factors) == t.source;
+    if (!held) unseen += (unseen.empty() ? "" : ", ") + t.response + ": " + t.source + " (" + fit.model + " fit)";
+  }
+  const std::string unseen_line =
+      unseen.empty() ? "" : " The pilot's model could not hold " + unseen + ": the draws take it as null, so its assurance "
+                            "is that of a null effect — the pilot cannot predict it; fly a fold-over or replicates first.";
   const int pick = a.chosen >= 0 ? a.chosen : a.best;
   if (pick < 0) {
-    a.verdict = pilot_line + "No candidate augmentation could be analysed (see the candidates' notes).";
+    a.verdict = pilot_line + "No candidate augmentation could be analysed (see the candidates' notes)." + unseen_line;
     return a;
   }
   const AugmentCandidate& c = a.candidates[static_cast<std::size_t>(pick)];
@@ -434,6 +447,7 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
                 std::to_string(c.flights) + " flights), reaches " + assurance + ", short by " +
                 Fixed(spec.target - c.assurance, 2) + " (allow more flights per cell: --max-added).";
   }
+  a.verdict += unseen_line;
   return a;
 }
 

@@ -128,5 +128,14 @@ TEST(AnovaTransforms, ZerosAreNotAnalysedUnderLogOrBoxCox) {
   EXPECT_TRUE(t[1].anova[0].responses[0].ok);
 }
 
+// A campaign of one flight per cell whose ANOVA model has no error df (a 2^(3−1) flown once): the
+// runner passes an empty model matrix; the λ is NaN with its reason (it used to crash `vodoe run`).
+TEST(AnovaTransforms, NoReplicatesAndNoModelGiveNoLambdaInsteadOfACrash) {
+  const std::vector<Eigen::VectorXd> values = {(Eigen::VectorXd(4) << 1.0, 2.0, 3.0, 5.0).finished()};
+  std::string why;
+  EXPECT_TRUE(std::isnan(PooledBoxCoxLambda(values, {0, 1, 2, 3}, Eigen::MatrixXd(), &why)));
+  EXPECT_NE(why.find("no within-cell replicates and no campaign ANOVA model"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace vodoe::doe

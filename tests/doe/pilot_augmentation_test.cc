@@ -197,6 +197,13 @@ TEST(PilotAugmentation, AHalfFractionPilotIsOfferedItsFoldOversWhichDeAlias) {
     EXPECT_TRUE(combined.TargetsInModel());
   }
   EXPECT_TRUE(whole);
+  // The interaction the fraction aliases is not in the pilot's model: the verdict says so.
+  AugmentSpec quick;
+  quick.draws = 10;
+  quick.campaigns_per_draw = 2;
+  quick.max_added = 1;
+  const Augmentation planned = PlanAugmentation(p, {{"y", "A*B"}}, quick);
+  EXPECT_NE(planned.verdict.find("The pilot's model could not hold y: A*B (main fit)"), std::string::npos) << planned.verdict;
   // Without a fold-over the pilot's cells stay a fraction, analysed with main effects.
   AugmentSpec spec;
   std::vector<int> more(8, 0);
