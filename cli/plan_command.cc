@@ -15,8 +15,13 @@
 //   "worst_source","worst_power","any_null_significant":{"analysed","rejected","rate","low","high"},
 //   "sources":[{"response","source","named","truth","true_share","power","mc_se",
 //   "mc_low","mc_high","analysed","rejected","analytic_power","analytic_power_true","note","null_check"}],
-//   "terms":[{"response","flights","bias","rmse","rel_bias","rel_rmse"}]}],"paths":{…}};
-// unknown numbers are null; truth is "yes", "no" or "unknown".
+//   "terms":[{"response","flights","bias","rmse","rel_bias","rel_rmse"}]}],
+//  "search" (null unless no candidate reaches the target and the design search ran: the "search"
+//  object below with its "verdict" and "chosen"),"search_error" (why the search could not run, or
+//  null),"paths":{…}}; unknown numbers are null; truth is "yes", "no" or "unknown".
+// When no candidate reaches the target, the design search (doe/plan_search_fallback.h; its settings
+// from studies.plan.search, --no-search turns it off) runs and the verdict, the table, plan.json and
+// the page show the cheapest design it found that does.
 //
 // `vodoe plan [SCENARIO] --search` (or a scenario with studies.plan.search): the design search of
 // doe/design_search.h instead of the listed candidates — the cheapest two-level design (unequal
@@ -49,6 +54,7 @@
 #include "doe/campaign_checks.h"
 #include "doe/design_search.h"
 #include "doe/plan.h"
+#include "doe/plan_search_fallback.h"
 #include "doe/resource_limits.h"
 #include "doe/scenario.h"
 #include "results/atomic_file.h"
@@ -142,16 +148,8 @@ nlohmann::ordered_json SearchDesignJson(const doe::SearchDesign& d) {
           {"analytic_joint_high", Number(d.joint_high)}};
 }
 
-nlohmann::ordered_json SearchJson(const doe::DesignSearch& s, std::uint64_t seed, double seconds) {
-  nlohmann::ordered_json j;
-  j["scenario"] = s.scenario;
-  j["seed"] = seed;
-  j["alpha"] = s.alpha;
-  j["target"] = s.target;
-  j["seconds"] = seconds;
-  j["verdict"] = s.verdict;
-  j["chosen"] = s.chosen >= 0 ? nlohmann::ordered_json(s.finalists[static_cast<std::size_t>(s.chosen)].design.name)
-                              : nlohmann::ordered_json(nullptr);
+// The "search" object of plan.json: what the search screened, flew and verified.
+nlohmann::ordered_json SearchSectionJson(const doe::DesignSearch& s) {
   nlohmann::ordered_json targets = nlohmann::ordered_json::array(), front = nlohmann::ordered_json::array(),
                          finalists = nlohmann::ordered_json::array();
   for (const doe::SearchTarget& t : s.targets) targets.push_back({{"response", t.response}, {"source", t.source}});
@@ -179,8 +177,25 @@ nlohmann::ordered_json SearchJson(const doe::DesignSearch& s, std::uint64_t seed
     f["any_null_significant"] = CountJson(v.any_null);
     finalists.push_back(f);
   }
-  j["search"] = {{"pilot_flights_per_cell", s.pilot_flights}, {"screened", s.screened}, {"flights_flown", s.flights_flown},
-                 {"targets", targets}, {"design_yaml", s.design_yaml}, {"front", front}, {"finalists", finalists}};
+  return {{"pilot_flights_per_cell", s.pilot_flights}, {"screened", s.screened}, {"flights_flown", s.flights_flown},
+          {"targets", targets}, {"design_yaml", s.design_yaml}, {"front", front}, {"finalists", finalists}};
+}
+
+nlohmann::ordered_json SearchChosen(const doe::DesignSearch& s) {
+  return s.chosen >= 0 ? nlohmann::ordered_json(s.finalists[static_cast<std::size_t>(s.chosen)].design.name)
+                       : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json SearchJson(const doe::DesignSearch& s, std::uint64_t seed, double seconds) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = seed;
+  j["alpha"] = s.alpha;
+  j["target"] = s.target;
+  j["seconds"] = seconds;
+  j["verdict"] = s.verdict;
+  j["chosen"] = SearchChosen(s);
+  j["search"] = SearchSectionJson(s);
   return j;
 }
 
@@ -254,7 +269,9 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
       "campaigns", po::value<int>(), "Monte Carlo campaigns per candidate (default: studies.plan.campaigns, else 100)")(
       "target", po::value<double>(), "the power every named source must reach, in (0, 1) (default: studies.plan.target, else 0.8)")(
       "search", po::bool_switch(), "search the designs (unequal allocations, half fractions) for the cheapest whose joint power "
-      "reaches the target, instead of ranking the listed candidates (also: studies.plan.search)")(
+      "reaches the target, instead of ranking the listed candidates (also: studies.plan.search without candidates)")(
+      "no-search", po::bool_switch(), "when no listed candidate reaches the target, do not run the design search for the "
+      "cheapest design that does (by default it runs, with the settings of studies.plan.search)")(
       "threads", po::value<int>()->default_value(0), "OpenMP threads over flights (0: all cores); no result depends on it")(
       "out", po::value<std::string>(), "output directory (default: vodoe-out/<scenario name>-plan)");
   const std::vector<std::string> formats = {"table", "json"};
@@ -275,13 +292,16 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (spec.threads < 0) throw UsageError("--threads must be 0 (all cores) or more, not " + std::to_string(spec.threads));
 
   const std::string name = doe::DisplayName(scenario);
-  const bool search = vm["search"].as<bool>() || doe::HasDesignSearch(scenario);
+  // studies.plan.search beside listed candidates: the candidates first, the search when none reaches.
+  const bool search = vm["search"].as<bool>() || (doe::HasDesignSearch(scenario) && !spec.candidates_listed);
+  const bool fallback = !search && !vm["no-search"].as<bool>();
+  if (search && vm["no-search"].as<bool>()) throw UsageError("--search and --no-search exclude each other");
   if (search && vm.count("campaigns")) {
     throw UsageError("--campaigns sets the campaigns of listed candidates; the search adds campaigns until its Wilson "
                      "interval decides (studies.plan.search.batch and max_campaigns)");
   }
   doe::DesignSearchSpec search_spec;
-  if (search) search_spec = doe::ParseDesignSearch(scenario);
+  if (search || fallback) search_spec = doe::ParseDesignSearch(scenario);
   search_spec.threads = spec.threads;
   namespace fs = std::filesystem;
   const fs::path dir = vm.count("out") ? fs::path(vm["out"].as<std::string>()) : fs::path("vodoe-out") / (doe::OutputFolderName(scenario) + "-plan");
@@ -302,15 +322,20 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
     for (const doe::PlanCandidateSpec& c : spec.candidates) {
       bound += static_cast<double>(spec.campaigns) * static_cast<double>(c.design.runs.size());
     }
-    if (search) {  // the pilot, and at most max_campaigns campaigns of the largest cells of the space
-      bound = static_cast<double>(doe::SearchPilotFlightCount(scenario, search_spec)) +
-              static_cast<double>(search_spec.max_campaigns) * std::ldexp(1.0, static_cast<int>(scenario.factors.size())) *
-                  search_spec.max_replicates;
-    }
+    // The search: the pilot, and at most max_campaigns campaigns of the largest cells of the space.
+    const double search_bound =
+        static_cast<double>(doe::SearchPilotFlightCount(scenario, search_spec)) +
+        static_cast<double>(search_spec.max_campaigns) * std::ldexp(1.0, static_cast<int>(scenario.factors.size())) *
+            search_spec.max_replicates;
+    if (search) bound = search_bound;
+    if (fallback) bound += search_bound;
     doe::CheckStudyFlights(bound, limits,
                            search ? std::string("studies.plan.search (its pilot and max_campaigns)")
                                   : "--campaigns " + std::to_string(spec.campaigns) +
-                                        " (or studies.plan.campaigns) of every candidate");
+                                        " (or studies.plan.campaigns) of every candidate" +
+                                        (fallback ? " and the design search run when none reaches the target "
+                                                    "(studies.plan.search, or --no-search)"
+                                                  : ""));
   }
   for (const char* written : {"plan.json", "plan.csv", "report.html"}) {
     RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});
@@ -322,12 +347,25 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   if (search) return RunSearch(scenario, spec, search_spec, dir, format, start, out);
   ProgressLine progress("flying", doe::PlanFlightCount(spec), "flights");
-  const doe::PlanStudy plan = doe::RunPlanStudy(scenario, spec, [&](const doe::FlightResult&) { progress.Advance(); });
+  doe::PlanStudy plan = doe::RunPlanStudy(scenario, spec, [&](const doe::FlightResult&) { progress.Advance(); });
   progress.Finish();
+  if (fallback && plan.chosen < 0) {
+    ProgressLine searching("searching", doe::SearchPilotFlightCount(scenario, search_spec), "flights");
+    doe::SearchWhenNoCandidateReaches(scenario, spec, search_spec, plan, [&](const doe::FlightResult&) { searching.Advance(); });
+    searching.Finish();
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const std::string json_path = (dir / "plan.json").string(), csv_path = (dir / "plan.csv").string();
   nlohmann::ordered_json j = PlanJson(plan, scenario.seed, seconds);
+  if (plan.search) {
+    j["search"] = SearchSectionJson(*plan.search);
+    j["search"]["verdict"] = plan.search->verdict;
+    j["search"]["chosen"] = SearchChosen(*plan.search);
+  } else {
+    j["search"] = nullptr;
+  }
+  j["search_error"] = plan.search_error.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(plan.search_error);
   const std::string report = results::WritePlanReport(plan, dir.string());
   j["paths"] = {{"json", json_path}, {"csv", csv_path}, {"report", report},
                 {"figure", (dir / "figures" / "plan_power_cost.png").string()}};
@@ -373,7 +411,9 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
           << ", rel. RMSE " << Fixed(t.rel_rmse, 3) << " (" << t.flights << " flights)\n";
     }
   }
-  out << "\nverdict: " << plan.verdict << "\nwrote " << json_path << ", " << csv_path << " and " << report << "\n";
+  out << "\nverdict: " << plan.verdict << "\n";
+  if (plan.search && !plan.search->design_yaml.empty()) out << "\nthe design search's choice:\n" << plan.search->design_yaml;
+  out << "wrote " << json_path << ", " << csv_path << " and " << report << "\n";
   return 0;
 }
 

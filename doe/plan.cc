@@ -177,6 +177,7 @@ PlanSpec ParsePlan(const Scenario& scenario) {
     spec.candidates = DefaultPlanCandidates(scenario);
     return spec;
   }
+  spec.candidates_listed = true;
   const std::vector<YamlReader> items = r.Sequence("candidates");
   if (items.empty()) r.Fail("candidates", "expected a list of one or more candidates {name:, design:, flight:, factors:}");
   const YAML::Node base = BaseTree(scenario);

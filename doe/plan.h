@@ -43,11 +43,13 @@
 
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "doe/campaign_result.h"
 #include "doe/design.h"
+#include "doe/design_search.h"
 #include "doe/power_study.h"
 #include "doe/scenario.h"
 
@@ -68,6 +70,7 @@ struct PlanSpec {
   // cell values' variation (SourcePower::true_ss_share).
   std::vector<std::string> sources;
   std::vector<PlanCandidateSpec> candidates;
+  bool candidates_listed = false;         // studies.plan.candidates given (else: the default candidates)
 };
 
 // The scenario's studies.plan section, or, when it has none, the default plan of the thesis
@@ -130,7 +133,11 @@ struct PlanStudy {
   std::vector<std::string> responses;
   std::vector<PlanCandidateResult> candidates;
   int chosen = -1;                       // index of the verdict's candidate; −1 when none reaches the target
-  std::string verdict;                   // one sentence
+  std::string verdict;                   // one sentence (and, after a search, what the search found)
+  // When no candidate reaches the target: the design search's result (doe/plan_search_fallback.h),
+  // or why it could not run.
+  std::optional<DesignSearch> search;
+  std::string search_error;
 };
 
 // The number of distinct flights RunPlanStudy simulates (for a progress display).

@@ -97,6 +97,9 @@ std::string DrawPowerCost(const doe::PlanStudy& plan, const std::string& png, co
   return run.ok ? "" : run.error;
 }
 
+std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, const std::string& gnuplot);
+void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::string& missing);
+
 constexpr const char* kStyle = R"css(
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 1300px;
        padding: 0 1.5em; color: #222; line-height: 1.45; }
@@ -140,7 +143,22 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
       << Num(c.worst_power) << "</td><td class=\"text\">" << (c.reaches_target ? "yes" : "no") << "</td><td>"
       << Num(c.any_null_rate, 2) << " [" << Num(c.any_null_low, 2) << ", " << Num(c.any_null_high, 2) << "]</td></tr>\n";
   }
-  h << "</table>\n<h2>Power against cost</h2>\n";
+  h << "</table>\n";
+  // No candidate reaches the target: the design search's cheapest design that does, right under
+  // the candidates, as the verdict says.
+  if (plan.search) {
+    const std::string search_png = (dir / "figures" / "plan_search_front.png").string();
+    h << "<h2>The cheapest design the search found</h2>\n<p class=\"verdict\">" << HtmlEscape(plan.search->verdict)
+      << "</p>\n<p>No listed candidate reaches the target, so the design search (<code>vodoe plan --search</code>, its "
+         "settings from <code>studies.plan.search</code>) ran on the scenario's factors and flight settings with the same "
+         "responses, sources and target.</p>\n";
+    SearchSections(h, *plan.search, DrawSearchFront(*plan.search, search_png, gnuplot));
+  } else if (!plan.search_error.empty()) {
+    h << "<h2>The design search</h2>\n<p class=\"missing\">No listed candidate reaches the target and the design search "
+         "could not run: "
+      << HtmlEscape(plan.search_error) << "</p>\n";
+  }
+  h << "<h2>Power against cost</h2>\n";
   if (missing.empty()) {
     h << "<img src=\"figures/plan_power_cost.png\" alt=\"power against flight minutes\">\n";
   } else {
@@ -240,22 +258,12 @@ std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, 
   return run.ok ? "" : run.error;
 }
 
-}  // namespace
-
-std::string WritePlanSearchReport(const doe::DesignSearch& s, const std::string& out_dir, const std::string& gnuplot) {
-  const fs::path dir(out_dir);
-  std::error_code ec;
-  fs::create_directories(dir / "figures", ec);
-  if (ec) throw std::runtime_error("Cannot create '" + (dir / "figures").string() + "' (" + ec.message() + ").");
-  const std::string png = (dir / "figures" / "plan_search_front.png").string();
-  const std::string missing = DrawSearchFront(s, png, gnuplot);
+// The search's sections of a page (its own, or the plan's when no candidate reaches the target):
+// the chosen design's section, how the search works, the figure (or why it is missing), the
+// finalists and the Pareto front.
+void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::string& missing) {
   std::string targets;
   for (const doe::SearchTarget& t : s.targets) targets += (targets.empty() ? "" : ", ") + t.response + ": " + t.source;
-
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan --search: " << HtmlEscape(s.scenario)
-    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan --search: " << HtmlEscape(s.scenario) << "</h1>\n"
-    << "<p class=\"verdict\">" << HtmlEscape(s.verdict) << "</p>\n";
   if (!s.design_yaml.empty()) h << "<p>The chosen design, as a scenario's design section:</p>\n<pre>" << HtmlEscape(s.design_yaml) << "</pre>\n";
   h << "<p>Joint power: the share of campaigns in which every one of " << HtmlEscape(targets) << " is significant at alpha "
     << Num(s.alpha) << ". " << s.screened << " designs screened analytically from a pilot of " << s.pilot_flights
@@ -298,7 +306,24 @@ std::string WritePlanSearchReport(const doe::DesignSearch& s, const std::string&
     h << "<tr><td class=\"text\">" << HtmlEscape(d.name) << "</td><td>" << d.flights << "</td><td>" << Num(d.minutes, 4) << "</td><td>"
       << Num(d.cost, 4) << "</td><td>" << Num(d.joint_low, 2) << "</td><td>" << Num(d.joint_high, 2) << "</td></tr>\n";
   }
-  h << "</table>\n</body></html>\n";
+  h << "</table>\n";
+}
+
+}  // namespace
+
+std::string WritePlanSearchReport(const doe::DesignSearch& s, const std::string& out_dir, const std::string& gnuplot) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "figures", ec);
+  if (ec) throw std::runtime_error("Cannot create '" + (dir / "figures").string() + "' (" + ec.message() + ").");
+  const std::string png = (dir / "figures" / "plan_search_front.png").string();
+  const std::string missing = DrawSearchFront(s, png, gnuplot);
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>vodoe plan --search: " << HtmlEscape(s.scenario)
+    << "</title><style>" << kStyle << "</style></head><body>\n<h1>vodoe plan --search: " << HtmlEscape(s.scenario) << "</h1>\n"
+    << "<p class=\"verdict\">" << HtmlEscape(s.verdict) << "</p>\n";
+  SearchSections(h, s, missing);
+  h << "</body></html>\n";
   const fs::path html = dir / "report.html";
   WriteFileAtomically(html.string(), h.str(), "the report");
   return html.string();

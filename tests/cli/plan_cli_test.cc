@@ -11,6 +11,7 @@
 
 #include "cli/cli_test_support.h"
 #include "doe/small_campaign.h"
+#include "doe/synthetic_plan.h"
 #include "results/csv_table.h"
 
 namespace vodoe {
@@ -33,8 +34,10 @@ const char* const kPlan =
 TEST(PlanCli, WritesTheTableJsonCsvAndReportWithAVerdict) {
   const std::string dir = testing::ScratchDir("plan_cli");
   WriteFile(dir + "/plan.yaml", std::string(testing::kSmallCampaignYaml) + kPlan);
-  const auto r = RunVodoe("plan '" + dir + "/plan.yaml' --out '" + dir + "/out'", dir);
+  // --no-search: whatever the candidates reach, no design search runs (the next test runs one).
+  const auto r = RunVodoe("plan '" + dir + "/plan.yaml' --out '" + dir + "/out' --no-search", dir);
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(ReadWholeFile(dir + "/out/plan.json"))["search"].is_null());
   EXPECT_NE(r.out.find("vodoe plan: small, 2 candidates, 3 campaigns each, 24 flights"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\nverdict: "), std::string::npos) << r.out;
   const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir + "/out/plan.json"));
@@ -135,6 +138,54 @@ TEST(PlanCli, SearchWritesTheFrontTheFinalistsAndAVerdict) {
   const auto refused = RunVodoe("plan '" + dir + "/search.yaml' --search --campaigns 5 --out '" + dir + "/out2'", dir);
   EXPECT_NE(refused.status, 0);
   EXPECT_NE(refused.err.find("--campaigns sets the campaigns of listed candidates"), std::string::npos) << refused.err;
+}
+
+}  // namespace
+}  // namespace vodoe
+
+namespace vodoe {
+namespace {
+
+// Listed candidates none of which reaches the target (r = 1 on the synthetic plan scenario, power
+// ≈ 0.22): the design search runs with the scenario's studies.plan.search settings and the table,
+// plan.json and the page show the cheapest design it found (at most the 8 flights of r = 2).
+TEST(PlanCli, WhenNoCandidateReachesTheTargetThePlanShowsTheSearchsCheapestDesign) {
+  const std::string dir = testing::ScratchDir("plan_fallback_cli");
+  WriteFile(dir + "/plan.yaml", vodoe::testing::SyntheticPlanScenario(
+                                    "    campaigns: 20\n    responses: [N_x]\n    sources: [height]\n"
+                                    "    search: {max_replicates: 3, pair_max_replicates: 0, pilot_flights: 24,\n"
+                                    "             finalists: 2, batch: 20, max_campaigns: 100}\n"
+                                    "    candidates:\n      - {name: r1, design: {replicates: 1}}\n"));
+  const auto r = RunVodoe("plan '" + dir + "/plan.yaml' --out '" + dir + "/out' --threads 2", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("vodoe plan: synthetic, 1 candidates"), std::string::npos) << r.out;  // candidates ranked first
+  EXPECT_NE(r.out.find("The cheapest design the search found that reaches it: '"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the design search's choice:\ndesign:"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadWholeFile(dir + "/out/plan.json"));
+  EXPECT_TRUE(j["chosen"].is_null());  // no candidate
+  ASSERT_TRUE(j["search"].is_object()) << j["search_error"];
+  EXPECT_TRUE(j["search_error"].is_null());
+  ASSERT_TRUE(j["search"]["chosen"].is_string()) << j["search"]["verdict"];
+  const std::string chosen = j["search"]["chosen"];
+  bool found = false;
+  for (const auto& f : j["search"]["finalists"]) {
+    if (f["name"] != chosen) continue;
+    found = true;
+    EXPECT_EQ(f["decision"], "reaches");
+    EXPECT_LE(f["flights"].get<int>(), 8);
+    EXPECT_GE(f["joint"]["low"].get<double>(), 0.8);
+  }
+  EXPECT_TRUE(found);
+  EXPECT_NE(j["verdict"].get<std::string>().find(chosen), std::string::npos);
+  const std::string page = ReadWholeFile(dir + "/out/report.html");
+  EXPECT_NE(page.find("The cheapest design the search found"), std::string::npos);
+  EXPECT_NE(page.find("Pareto front"), std::string::npos);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(dir + "/out/figures/plan_search_front.png"));
+  }
+  const auto both = RunVodoe("plan '" + dir + "/plan.yaml' --search --no-search --out '" + dir + "/out2'", dir);
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("--search and --no-search exclude each other"), std::string::npos) << both.err;
 }
 
 }  // namespace
