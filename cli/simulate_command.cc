@@ -183,7 +183,8 @@ int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int repli
   int failed = 0;
   // The flight `vodoe simulate --run K --campaign C` flies (MOCAP as the scenario records it).
   const auto fly = [&](const doe::FlightUnit& u) {
-    sim::FlightRecord r = sim::SimulateFlight(doe::CampaignFlightSpec(scenario, design, u), scenario.simulation.flight);
+    sim::FlightRecord r = sim::SimulateFlight(doe::CampaignFlightSpec(scenario, design, u),
+                                              doe::FlightOptionsOf(scenario, design.runs[static_cast<std::size_t>(u.run_index)]));
     progress.Advance();
     return r;
   };
@@ -306,7 +307,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
   }
   ProgressLine progress("simulating", static_cast<std::size_t>(replicates), "flights");
   const std::vector<sim::FlightRecord> flights =
-      sim::SimulateReplicates(spec, scenario.simulation.flight, keys, threads, [&progress] { progress.Advance(); });
+      sim::SimulateReplicates(spec, doe::FlightOptionsOf(scenario, design_run), keys, threads, [&progress] { progress.Advance(); });
   progress.Finish();
   const std::string scenario_name = scenario.name.empty() ? scenario.source : scenario.name;
   const results::FlightFileInfo info{.scenario_name = scenario_name,

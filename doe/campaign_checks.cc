@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "doe/flight_setup.h"
 #include "doe/yaml_reader.h"
 #include "sim/flight_simulator.h"
 #include "sim/trajectory/thesis_trajectory.h"
@@ -31,15 +32,16 @@ void CheckCampaignInputs(const Scenario& scenario, const Design& design, const C
   }
   for (std::size_t r = 0; r < design.runs.size(); ++r) {
     const FlightUnit first{0, static_cast<int>(r)}, last{options.campaigns - 1, static_cast<int>(r)};
-    sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, first), scenario.simulation.flight);
+    sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, first), FlightOptionsOf(scenario, design.runs[r]));
     CampaignFlightSpec(scenario, design, last);
   }
 }
 
 FlightWork CheckFlightWork(const Scenario& scenario, const Design& design, const ResourceLimits& limits) {
-  const sim::FlightOptions& o = scenario.simulation.flight;
   FlightWork work;
   for (std::size_t r = 0; r < design.runs.size(); ++r) {
+    // Each run with its own flight.cells settings, if any.
+    const sim::FlightOptions& o = FlightOptionsOf(scenario, design.runs[r]);
     sim::FlightSpec spec;
     double seconds = 0.0;
     try {
@@ -86,10 +88,10 @@ FlightWork CheckFlightWork(const Scenario& scenario, const Design& design, const
                         " s (limits.max_flight_seconds); shorten the flight, or raise the limit"));
     }
     work.seconds = std::max(work.seconds, seconds);
+    work.physics_steps = std::max(work.physics_steps, seconds * o.physics_rate);
+    work.vo_samples = std::max(work.vo_samples, seconds * o.vo.rate);
+    work.mocap_samples = std::max(work.mocap_samples, o.record_mocap ? seconds * o.mocap.rate : 0.0);
   }
-  work.physics_steps = work.seconds * o.physics_rate;
-  work.vo_samples = work.seconds * o.vo.rate;
-  work.mocap_samples = o.record_mocap ? work.seconds * o.mocap.rate : 0.0;
   return work;
 }
 

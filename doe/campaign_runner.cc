@@ -114,14 +114,16 @@ sim::FlightSpec CampaignFlightSpec(const Scenario& scenario, const Design& desig
 sim::FlightRecord FlyUnit(const Scenario& scenario, const Design& design, const FlightUnit& unit,
                           SharedFlightPaths* paths, const sim::Trajectory* reference) {
   const sim::FlightSpec spec = CampaignFlightSpec(scenario, design, unit);
-  sim::FlightOptions options = scenario.simulation.flight;
+  const DesignRun& run = design.runs[static_cast<std::size_t>(unit.run_index)];
+  // The run's own flight.cells settings, if an entry matches its levels.
+  sim::FlightOptions options = FlightOptionsOf(scenario, run);
   // The analysis never reads the motion-capture series; keeping it only costs memory (it is 16×
   // the VO table). It changes nothing else: the samples are drawn either way.
   options.record_mocap = false;
   if (scenario.simulation.reuse.mode != FlightReuse::kCell) return sim::SimulateFlight(spec, options, reference);
   std::optional<SharedFlightPaths> own;
   if (!paths) paths = &own.emplace(options, scenario.simulation.reuse);
-  sim::FlightRecord record = *paths->PathOf(spec);
+  sim::FlightRecord record = *paths->PathOf(spec, options, CellFlightIndex(scenario, run));
   sim::DrawVoError(record, spec, options);
   return record;
 }
@@ -168,7 +170,8 @@ void FlyFlights(const Scenario& scenario, const Design& design, const CampaignRu
   for (const FlightUnit& u : todo) {
     if (references.count(u.run_index)) continue;
     references.emplace(u.run_index,
-                       sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, u), scenario.simulation.flight));
+                       sim::BuildFlightTrajectory(CampaignFlightSpec(scenario, design, u),
+                                                  FlightOptionsOf(scenario, design.runs[static_cast<std::size_t>(u.run_index)])));
   }
 
   // Flights are the parallel unit; Eigen does not thread inside them (EIGEN_DONT_PARALLELIZE),

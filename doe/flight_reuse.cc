@@ -14,12 +14,17 @@ SharedFlightPaths::SharedFlightPaths(const sim::FlightOptions& options, const Fl
 }
 
 std::shared_ptr<const sim::FlightRecord> SharedFlightPaths::PathOf(const sim::FlightSpec& spec) {
+  return PathOf(spec, options_, -1);
+}
+
+std::shared_ptr<const sim::FlightRecord> SharedFlightPaths::PathOf(const sim::FlightSpec& spec,
+                                                                   const sim::FlightOptions& options, int settings) {
   const std::uint32_t dp = spec.key.design_point;
   const std::uint32_t base = ReuseBase(settings_, spec.key.replicate);
   std::shared_ptr<Entry> entry;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    std::shared_ptr<Entry>& slot = entries_[{dp, base}];
+    std::shared_ptr<Entry>& slot = entries_[{dp, settings, base}];
     if (!slot) slot = std::make_shared<Entry>();
     entry = slot;
     // Drop this design point's paths two or more blocks behind: flights run in (campaign, run)
@@ -27,8 +32,9 @@ std::shared_ptr<const sim::FlightRecord> SharedFlightPaths::PathOf(const sim::Fl
     // flown again, to the same bits).
     if (settings_.block > 0) {
       const std::uint64_t reach = 2ull * static_cast<std::uint64_t>(settings_.block);
-      for (auto it = entries_.lower_bound({dp, 0}); it != entries_.end() && it->first.first == dp;) {
-        if (static_cast<std::uint64_t>(it->first.second) + reach <= base) {
+      for (auto it = entries_.lower_bound({dp, settings, 0});
+           it != entries_.end() && std::get<0>(it->first) == dp && std::get<1>(it->first) == settings;) {
+        if (static_cast<std::uint64_t>(std::get<2>(it->first)) + reach <= base) {
           it = entries_.erase(it);
         } else {
           ++it;
@@ -39,7 +45,9 @@ std::shared_ptr<const sim::FlightRecord> SharedFlightPaths::PathOf(const sim::Fl
   std::call_once(entry->once, [&] {
     sim::FlightSpec base_spec = spec;
     base_spec.key.replicate = base;
-    entry->path = std::make_shared<const sim::FlightRecord>(sim::SimulateFlightPath(base_spec, options_));
+    sim::FlightOptions flown = options;
+    flown.record_mocap = false;
+    entry->path = std::make_shared<const sim::FlightRecord>(sim::SimulateFlightPath(base_spec, flown));
     const std::lock_guard<std::mutex> lock(mutex_);
     ++flown_;
   });

@@ -8,7 +8,11 @@
 //   sim::FlightRecord record = *path;
 //   sim::DrawVoError(record, spec, scenario.simulation.flight);
 //
-// A path is a pure function of (scenario, seed, design point, base replicate ρ₀ = ReuseBase), so
+// With flight.cells (per-cell flight settings, doe/scenario_sections.h) a path is also keyed by the
+// entry that sets its flight (−1: the flight section): a cell with other settings never reuses
+// another's path, whatever the design point numbers.
+// A path is a pure function of (scenario, seed, design point, flight settings, base replicate ρ₀ =
+// ReuseBase), so
 // which thread flies it, and whether an evicted path is flown again, changes nothing: results
 // stay bit-identical for any thread count, shard split or resume. Memory: one path (the VO-rate
 // truth, reference and yaw of a flight, ~140 kB for a thesis flight) per design point and block
@@ -19,6 +23,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <tuple>
 #include <utility>
 
 #include "doe/scenario_sections.h"
@@ -40,6 +45,10 @@ class SharedFlightPaths {
   // Thread-safe; concurrent callers for one path wait for the one that flies it. Throws what
   // sim::SimulateFlightPath throws (to every caller of that path).
   std::shared_ptr<const sim::FlightRecord> PathOf(const sim::FlightSpec& spec);
+  // The same, flown with `options` (record_mocap turned off), the flight settings of flight.cells
+  // entry `settings` (CellFlightIndex; −1: those given to the constructor).
+  std::shared_ptr<const sim::FlightRecord> PathOf(const sim::FlightSpec& spec, const sim::FlightOptions& options,
+                                                  int settings);
 
   // Paths flown so far (for tests and the bench).
   long long Flown() const;
@@ -52,7 +61,7 @@ class SharedFlightPaths {
   sim::FlightOptions options_;
   FlightReuseSettings settings_;
   mutable std::mutex mutex_;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::shared_ptr<Entry>> entries_;  // (design point, ρ₀)
+  std::map<std::tuple<std::uint32_t, int, std::uint32_t>, std::shared_ptr<Entry>> entries_;  // (design point, settings, ρ₀)
   long long flown_ = 0;
 };
 

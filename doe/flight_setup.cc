@@ -64,6 +64,24 @@ const SpectralCell& SpectralCellOf(const Scenario& scenario, const Design& d, co
                               std::to_string(cells.size()) + " cells; each names the levels it applies to).");
 }
 
+int CellFlightIndex(const Scenario& scenario, const DesignRun& run) {
+  const std::vector<CellFlightSettings>& cells = scenario.simulation.cell_flights;
+  for (int i = static_cast<int>(cells.size()) - 1; i >= 0; --i) {
+    bool match = true;
+    for (const auto& [factor, level] : cells[static_cast<std::size_t>(i)].levels) {
+      match = match && factor >= 0 && static_cast<std::size_t>(factor) < run.levels.size() &&
+              run.levels[static_cast<std::size_t>(factor)].level_index == level;
+    }
+    if (match) return i;
+  }
+  return -1;
+}
+
+const sim::FlightOptions& FlightOptionsOf(const Scenario& scenario, const DesignRun& run) {
+  const int i = CellFlightIndex(scenario, run);
+  return i < 0 ? scenario.simulation.flight : scenario.simulation.cell_flights[static_cast<std::size_t>(i)].flight;
+}
+
 std::string CellLabel(const Design& d, const DesignRun& run) {
   std::ostringstream s;
   s << "run " << run.run << " (";
@@ -103,7 +121,7 @@ sim::FlightSpec MakeFlightSpec(const Scenario& scenario, const Design& d, const 
   }
 
   sim::VoErrorParameters& e = spec.error;
-  e.rate = scenario.simulation.flight.vo.rate;
+  e.rate = FlightOptionsOf(scenario, run).vo.rate;
   e.use_noise = em.use_noise;
   e.use_state_space = em.use_state_space;
   e.use_physical = em.use_physical;

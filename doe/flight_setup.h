@@ -22,6 +22,13 @@
 
 namespace vodoe::doe {
 
+// The flight.cells entry (doe/scenario_sections.h) that sets the run's flight: the index of the
+// last entry whose levels the run has, or −1 (the flight section).
+int CellFlightIndex(const Scenario& scenario, const DesignRun& run);
+
+// The flight settings the run flies: its flight.cells entry's, else the flight section's.
+const sim::FlightOptions& FlightOptionsOf(const Scenario& scenario, const DesignRun& run);
+
 // "run K (name=label, …)".
 std::string CellLabel(const Design& design, const DesignRun& run);
 

@@ -123,6 +123,48 @@ int LevelIndex(const Factor& factor, const std::string& text) {
   return -1;
 }
 
+// The `levels: {factor: level, …}` of a cell entry (design.replicates.cells, flight.cells) as
+// (factor index, level index) pairs; an unknown factor or level fails at its key.
+std::vector<std::pair<int, int>> ParseCellLevels(const YamlReader& c, const std::vector<Factor>& factors) {
+  const YamlReader levels = c.Child("levels");
+  if (levels.Node().size() == 0) c.Fail("levels", "expected one or more factor: level pairs, e.g. {tav: 0.6}");
+  std::vector<std::pair<int, int>> out;
+  for (const auto& item : levels.Node()) {
+    const std::string name = item.first.Scalar();
+    const auto f = std::find_if(factors.begin(), factors.end(), [&](const Factor& x) { return x.name == name; });
+    if (f == factors.end()) {
+      std::string known;
+      for (const Factor& x : factors) known += (known.empty() ? "" : ", ") + x.name;
+      levels.Fail(name, "'" + name + "' is not a factor of the scenario (factors: " + known + ")");
+    }
+    if (!item.second.IsScalar()) levels.Fail(name, "expected one level of factor '" + name + "'");
+    const int level = LevelIndex(*f, item.second.Scalar());
+    if (level < 0) {
+      std::string known;
+      for (const std::string& l : f->labels) known += (known.empty() ? "" : ", ") + l;
+      levels.Fail(name, "'" + item.second.Scalar() + "' is not a level of factor '" + name + "' (levels: " + known + ")");
+    }
+    out.emplace_back(static_cast<int>(f - factors.begin()), level);
+  }
+  return out;
+}
+
+// flight.cells: [{levels: {factor: level, …}, trajectory: {…}, …}, …] (doe/scenario_sections.h).
+void ParseFlightCells(const YamlReader& root, const std::vector<Factor>& factors, SimulationSections& s) {
+  if (!root.Has("flight")) return;
+  const YamlReader flight = root.Child("flight");
+  if (!flight.Has("cells")) return;
+  const std::vector<YamlReader> cells = flight.Sequence("cells");
+  if (cells.empty()) flight.Fail("cells", "expected a list of {levels: {factor: level}, trajectory: {…}, …} entries");
+  for (const YamlReader& c : cells) {
+    if (!c.Node().IsMap()) c.Fail("", "expected a mapping {levels: {factor: level}, trajectory: {…}, …}");
+    CellFlightSettings entry;
+    entry.levels = ParseCellLevels(c, factors);
+    entry.flight = ParseCellFlight(c, s.flight);
+    s.cell_flights.push_back(std::move(entry));
+  }
+}
+
 // design.replicates: a count, or {default: N, cells: [{levels: {factor: level, …}, replicates: M}, …]}.
 void ParseReplicates(const YamlReader& r, const std::vector<Factor>& factors, DesignSpec& d) {
   if (!r.Has("replicates") || !r.Node()["replicates"].IsMap()) {
@@ -140,25 +182,7 @@ void ParseReplicates(const YamlReader& r, const std::vector<Factor>& factors, De
     CellReplicates entry;
     entry.replicates = c.Require<int>("replicates");
     if (entry.replicates < 1) c.Fail("replicates", "must be 1 or more, found " + std::to_string(entry.replicates));
-    const YamlReader levels = c.Child("levels");
-    if (levels.Node().size() == 0) c.Fail("levels", "expected one or more factor: level pairs, e.g. {tav: 0.6}");
-    for (const auto& item : levels.Node()) {
-      const std::string name = item.first.Scalar();
-      const auto f = std::find_if(factors.begin(), factors.end(), [&](const Factor& x) { return x.name == name; });
-      if (f == factors.end()) {
-        std::string known;
-        for (const Factor& x : factors) known += (known.empty() ? "" : ", ") + x.name;
-        levels.Fail(name, "'" + name + "' is not a factor of the scenario (factors: " + known + ")");
-      }
-      if (!item.second.IsScalar()) levels.Fail(name, "expected one level of factor '" + name + "'");
-      const int level = LevelIndex(*f, item.second.Scalar());
-      if (level < 0) {
-        std::string known;
-        for (const std::string& l : f->labels) known += (known.empty() ? "" : ", ") + l;
-        levels.Fail(name, "'" + item.second.Scalar() + "' is not a level of factor '" + name + "' (levels: " + known + ")");
-      }
-      entry.levels.emplace_back(static_cast<int>(f - factors.begin()), level);
-    }
+    entry.levels = ParseCellLevels(c, factors);
     d.cell_replicates.push_back(entry);
   }
 }
@@ -294,6 +318,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
     }
   }
   ParseSimulationSections(root, s.simulation);
+  ParseFlightCells(root, s.factors, s.simulation);
   CheckNamedFlightFactors(root, s);
   if (root.Has("analysis")) s.analysis = ParseAnalysisSpec(root.Child("analysis"));
   if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));

@@ -72,7 +72,8 @@ void ParseTrajectory(const YamlReader& r, sim::FlightOptions& f) {
   r.AllowKeys({"kind", "line_length", "line_bearing", "circle_radius", "circle_center_bearing", "laps", "circle_time", "direction",
                "climb_speed", "cruise_speed", "ramp_time", "hover_time", "ground_time", "yaw_rate", "fixed_yaw",
                "waypoints", "speed"});
-  const std::string kind = r.Get<std::string>("kind", "thesis");
+  // A flight.cells entry's trajectory keeps the flight section's kind unless it names one.
+  const std::string kind = r.Get<std::string>("kind", f.use_waypoints ? "waypoints" : "thesis");
   if (kind != "thesis" && kind != "waypoints") r.Fail("kind", "expected 'thesis' or 'waypoints', found '" + kind + "'");
   f.use_waypoints = kind == "waypoints";
   sim::ThesisTrajectoryOptions& t = f.trajectory;
@@ -109,9 +110,13 @@ void ParseTrajectory(const YamlReader& r, sim::FlightOptions& f) {
   if (f.use_waypoints && w.waypoints.size() < 2) r.Fail("waypoints", "kind 'waypoints' needs a list of at least 2 points");
 }
 
+// The settings of what a flight is — of the flight section and of a flight.cells entry.
+void ParseFlightOptions(const YamlReader& r, sim::FlightOptions& f);
+
 void ParseFlight(const YamlReader& r, SimulationSections& s) {
+  // cells: per-cell settings, read with the factors (ParseCellFlight).
   r.AllowKeys({"factors", "physics_rate", "thrust_margin", "record_mocap", "reuse", "reuse_block", "arena",
-               "trajectory", "vehicle", "controller", "estimator", "mocap", "vo", "disturbance"});
+               "trajectory", "vehicle", "controller", "estimator", "mocap", "vo", "disturbance", "cells"});
   sim::FlightOptions& f = s.flight;
   if (r.Has("reuse")) {
     const std::string reuse = r.Get<std::string>("reuse", "none");
@@ -128,8 +133,6 @@ void ParseFlight(const YamlReader& r, SimulationSections& s) {
     r.Fail("reuse_block", "expected 0 (one flight per design point) or a positive number of replicates, found " +
                               std::to_string(s.reuse.block));
   }
-  Read(r, "physics_rate", f.physics_rate);
-  Read(r, "thrust_margin", f.thrust_margin);
   Read(r, "record_mocap", f.record_mocap);
   if (r.Has("factors")) {
     const YamlReader m = r.Child("factors");
@@ -144,6 +147,12 @@ void ParseFlight(const YamlReader& r, SimulationSections& s) {
     Read(m, "fixed_tav", n.fixed_tav);
     Read(m, "fixed_yaw_following", n.fixed_yaw_following);
   }
+  ParseFlightOptions(r, f);
+}
+
+void ParseFlightOptions(const YamlReader& r, sim::FlightOptions& f) {
+  Read(r, "physics_rate", f.physics_rate);
+  Read(r, "thrust_margin", f.thrust_margin);
   if (r.Has("arena")) {
     const YamlReader a = r.Child("arena");
     a.AllowKeys({"min", "max", "margin"});
@@ -505,6 +514,27 @@ void ParseErrorModel(const YamlReader& r, ErrorModelSection& e) {
 }
 
 }  // namespace
+
+sim::FlightOptions ParseCellFlight(const YamlReader& entry, const sim::FlightOptions& flight) {
+  for (const char* campaign_wide : {"factors", "reuse", "reuse_block", "record_mocap", "cells"}) {
+    if (entry.Has(campaign_wide)) {
+      entry.Fail(campaign_wide, std::string("a flight.cells entry sets what a cell's flight is, not how the campaign "
+                                            "flies; give ") + campaign_wide + " in the flight section");
+    }
+  }
+  // The results file and the analysis hold one VO and one MOCAP rate per campaign.
+  for (const char* sensor : {"vo", "mocap"}) {
+    if (entry.Has(sensor)) {
+      entry.Fail(sensor, std::string("the sensor rates are the campaign's (its results file stores one); give ") + sensor +
+                             " in the flight section");
+    }
+  }
+  entry.AllowKeys({"levels", "physics_rate", "thrust_margin", "arena", "trajectory", "vehicle", "controller", "estimator",
+                   "disturbance"});
+  sim::FlightOptions f = flight;
+  ParseFlightOptions(entry, f);
+  return f;
+}
 
 SimulationSections::SimulationSections() {
   error_model.noise_models = sim::ThesisNoiseModels();

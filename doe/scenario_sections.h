@@ -99,15 +99,39 @@ struct FlightReuseSettings {
   int block = 100;
 };
 
+// One entry of `flight.cells`: the flight settings of every design cell whose levels match all the
+// listed (factor, level) pairs — the scenario's flight section with the entry's own keys over it:
+//   flight:
+//     trajectory: {laps: 2}
+//     cells:
+//       - {levels: {tav: 0.6}, trajectory: {laps: 6}}   # 6 laps at TAV 0.6, 2 elsewhere
+// The last entry that matches a cell gives its settings (as design.replicates.cells), the cells no
+// entry matches fly the flight section. An entry may set what a flight is (trajectory, vehicle,
+// controller, estimator, arena, disturbance, physics_rate, thrust_margin), not how the campaign
+// flies (factors, reuse, reuse_block, record_mocap) nor the sensor rates (vo, mocap: the results
+// file holds one of each). doe/flight_setup.h FlightOptionsOf
+// gives a run's settings; run, power, plan, sweep and the search fly every run with them, and a
+// shared path under flight.reuse is keyed by the entry too (doe/flight_reuse.h).
+struct CellFlightSettings {
+  std::vector<std::pair<int, int>> levels;  // (factor index, level index), as in the scenario's factors
+  sim::FlightOptions flight;
+};
+
 struct SimulationSections {
   SimulationSections();
   sim::FlightOptions flight;
+  std::vector<CellFlightSettings> cell_flights;  // flight.cells, in order
   FlightReuseSettings reuse;
   FlightFactorNames factors;
   ErrorModelSection error_model;
 };
 
-// Reads the `flight` and `error_model` keys of the scenario root (if present) into `sections`.
+// Reads the `flight` and `error_model` keys of the scenario root (if present) into `sections`;
+// flight.cells is read by ParseCellFlight once the factors are known (doe/scenario.cc).
 void ParseSimulationSections(const YamlReader& root, SimulationSections& sections);
+
+// The flight settings of one flight.cells entry (every key but `levels`) read over `flight`, the
+// flight section's: unknown keys, keys an entry cannot set and bad values fail at their key.
+sim::FlightOptions ParseCellFlight(const YamlReader& entry, const sim::FlightOptions& flight);
 
 }  // namespace vodoe::doe
