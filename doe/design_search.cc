@@ -11,6 +11,7 @@
 #include "doe/allocation_power.h"
 #include "doe/campaign_runner.h"
 #include "doe/design.h"
+#include "doe/fractional_factorial.h"
 #include "doe/plan.h"
 #include "doe/power_study.h"
 #include "doe/yaml_reader.h"
@@ -94,11 +95,11 @@ std::vector<Factor> PilotFactors(const Scenario& scenario) {
   return scenario.factors;
 }
 
-// The cells of the 2^(k−1) minimum-aberration half fraction (full-design indices).
-std::vector<int> HalfFractionCells(const std::vector<Factor>& factors) {
+// The cells of the 2^(k−p) minimum-aberration fraction (full-design indices).
+std::vector<int> FractionCells(const std::vector<Factor>& factors, int p) {
   DesignSpec spec;
   spec.type = DesignType::kFractional;
-  spec.fraction = 1;
+  spec.fraction = p;
   spec.randomize = false;
   const Design d = BuildDesign(factors, spec, 1);
   std::vector<int> cells;
@@ -302,13 +303,27 @@ std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vec
   std::vector<int> all(cells);
   for (std::size_t c = 0; c < cells; ++c) all[c] = static_cast<int>(c);
   bases.push_back({0, all, "2^" + std::to_string(k)});
-  if (spec.fractions && k >= 4) {
+  if (spec.fractions) {
     std::vector<Factor> factors;
     for (std::size_t f = 0; f < k; ++f) {
       factors.push_back({.name = pilot.factors[f], .unit = "", .kind = FactorKind::kQualitative,
                          .values = {kNaN, kNaN}, .labels = pilot.level_labels[f]});
     }
-    bases.push_back({1, HalfFractionCells(factors), "2^(" + std::to_string(k) + "-1)"});
+    // Every regular minimum-aberration 2^(k−p) of resolution III or more: k − p ≥ 3 base factors
+    // and k ≤ 2^(k−p) − 1 (MinimumAberrationGenerators' domain; below it a main effect would be
+    // aliased with another). The resolution is in the name: III aliases main effects with
+    // two-factor interactions, IV two-factor interactions with each other, so the model the
+    // screening and the verification fit is what the fraction estimates (ResolveModel: 2way when
+    // estimable, else main effects).
+    const int kk = static_cast<int>(k);
+    static const char* const kRoman[] = {"", "I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"};
+    for (int p = 1; kk - p >= 3 && kk <= (1 << (kk - p)) - 1; ++p) {
+      const int resolution = AnalyzeFraction(kk, MinimumAberrationGenerators(kk, p)).resolution;
+      if (resolution < 3) break;
+      bases.push_back({p, FractionCells(factors, p),
+                       "2^(" + std::to_string(k) + "-" + std::to_string(p) + ") res " +
+                           (resolution <= 10 ? kRoman[resolution] : std::to_string(resolution))});
+    }
   }
   std::vector<std::size_t> response_of(targets.size());
   for (std::size_t i = 0; i < targets.size(); ++i) {

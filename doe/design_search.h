@@ -10,7 +10,7 @@
 //       search:
 //         max_replicates: 8            # flights per cell, at most
 //         pair_max_replicates: 5       # the rules on two factors' level pairs, at most (0: none)
-//         fractions: true              # also the 2^(k−1) minimum-aberration half fraction
+//         fractions: true              # also the minimum-aberration 2^(k−p) of resolution ≥ III
 //         cost: {per_flight: 0, per_minute: 1}   # default: flight minutes
 //         pilot_flights: 24            # per cell, flown first
 //         finalists: 3                 # verified by Monte Carlo side by side
@@ -21,15 +21,23 @@
 //   DesignSearch s = RunDesignSearch(scenario, plan, spec, nullptr);
 //   s.verdict;  s.chosen;  s.front;  s.finalists[0].mc_joint;
 //
-// The space. Over the full 2^k factorial and (fractions: true, k ≥ 4) its minimum-aberration half
-// 2^(k−1): every equal allocation r = 1 … max_replicates; every one-factor rule (the cells at one
+// The space. Over the full 2^k factorial and (fractions: true) every minimum-aberration regular
+// fraction 2^(k−p), p = 1, 2, … while it has resolution III or more (k − p ≥ 3 and k ≤ 2^(k−p) − 1:
+// the half 2^(4−1) res IV of the thesis, 2^(5−1) res V and 2^(5−2) res III of five factors, …),
+// its resolution in the design's name and its aliasing in what it can fit — resolution III and IV
+// estimate the main effects only (III: each aliased with two-factor interactions; IV: the
+// two-factor interactions aliased in pairs), V and more the two-way model: every equal allocation r = 1 … max_replicates; every one-factor rule (the cells at one
 // level of one factor get a flights, the others b, a ≠ b ≤ max_replicates — "more flights at TAV
 // 0.6"); every two-factor rule (the four level pairs of two factors each get 1 … pair_max flights).
 // Each is a scenario design: `design.replicates: {default: b, cells: [{levels: {tav: 0.6},
 // replicates: a}]}` (doe/design_spec.h), printed for the chosen one. Its ANOVA model is the
 // scenario's analysis.anova.model, auto resolved as the campaign analysis does (2way when
-// estimable with an error df, else main). Laps or flight duration per level and new levels are
-// not searched (each needs pilot flights of its own).
+// estimable with an error df, else main); a named two-factor interaction that a fraction aliases
+// has power 0 there. Not searched: laps or flight duration per level (each setting needs pilot
+// and verification flights of its own, a store per setting that this search does not keep; list
+// such designs as plan candidates with flight.cells, doe/scenario_sections.h, and the plan ranks
+// them), and levels beyond two (the screening's 2^k contrasts and the ±1 coding of
+// doe/allocation_power.h are two-level: a third level needs another power model, not a relabelling).
 //
 // The pilot. pilot_flights flights per cell of the full design (stream replicates 0 … P·R − 1, R =
 // max_replicates): the cell means, variances and mean durations of the fitted responses, and the
@@ -83,7 +91,7 @@ struct PlanSpec;
 struct DesignSearchSpec {
   int max_replicates = 8;       // flights per cell in the one-factor rules and equal allocations
   int pair_max_replicates = 5;  // flights per level pair in the two-factor rules (0: none searched)
-  bool fractions = true;        // the 2^(k−1) half fraction too
+  bool fractions = true;        // the 2^(k−p) fractions of resolution ≥ III too
   double cost_per_flight = 0.0, cost_per_minute = 1.0;
   int pilot_flights = 24;       // per cell (rounded up to a multiple of max_replicates)
   int finalists = 3;            // verified side by side

@@ -71,6 +71,58 @@ TEST(DesignSearch, FindsCochransCostOptimalAllocationTwiceTheCheapFlights) {
   EXPECT_GE(best->cost, continuous - 1e-9);
 }
 
+// 2^5 with a strong effect of A alone (δ = 10, σ = 1 in every cell, a minute a flight): the
+// fractions of resolution ≥ III are 2^(5−1) (res V, two-way model) and 2^(5−2) (res III, main
+// effects only: 8 runs, 6 coefficients, 2 error df); at r = 1 the 2^(5−2) has λ = 8·(δ/2)² = 200
+// against F(1, 2) — power ≈ 1 — so it is the cheapest design reaching 0.8 for A, while the A*B
+// interaction it aliases with a main effect cannot be tested there (power 0).
+TEST(DesignSearch, FractionsOfResolutionThreeAreSearchedWithTheModelTheyEstimate) {
+  SearchPilot p;
+  p.factors = {"A", "B", "C", "D", "E"};
+  p.level_labels.assign(5, {"lo", "hi"});
+  p.responses = {"y"};
+  p.means.assign(1, {});
+  for (int c = 0; c < 32; ++c) {
+    std::vector<int> levels;
+    for (int f = 0; f < 5; ++f) levels.push_back((c >> f) & 1);
+    p.levels.push_back(levels);
+    p.minutes.push_back(1.0);
+    p.means[0].push_back(10.0 * levels[0]);
+  }
+  p.variances = {std::vector<double>(32, 1.0)};
+  p.counts = {std::vector<int>(32, 0)};
+  p.truth = {p.means[0]};
+  DesignSearchSpec spec;
+  spec.max_replicates = 2;
+  spec.pair_max_replicates = 0;
+  const std::vector<SearchDesign> designs = ScreenDesigns(p, SearchTargets(p, {"A"}), spec, "auto", 0.05);
+  std::map<int, std::string> model_of;
+  for (const SearchDesign& d : designs) {
+    model_of[d.fraction] = d.model;
+    int cells = 0;
+    for (int n : d.counts) cells += n > 0 ? 1 : 0;
+    EXPECT_EQ(cells, 32 >> d.fraction) << d.name;
+    EXPECT_NE(d.name.find(d.fraction == 0 ? "2^5" : d.fraction == 1 ? "2^(5-1) res V" : "2^(5-2) res III"), std::string::npos)
+        << d.name;
+  }
+  EXPECT_EQ(model_of.size(), 3u);  // 2^(5−3) would have resolution II: not searched
+  EXPECT_EQ(model_of[1], "2way");
+  EXPECT_EQ(model_of[2], "main");
+  const SearchDesign* best = nullptr;
+  for (const SearchDesign& d : designs) {
+    if (!best && d.joint_low >= 0.8) best = &d;
+  }
+  ASSERT_NE(best, nullptr);
+  EXPECT_EQ(best->fraction, 2) << best->name;
+  EXPECT_EQ(best->flights, 8) << best->name;
+  EXPECT_GT(best->analytic[0], 0.95);
+  for (const SearchDesign& d : ScreenDesigns(p, SearchTargets(p, {"A*B"}), spec, "auto", 0.05)) {
+    if (d.fraction == 2) {
+      EXPECT_EQ(d.analytic[0], 0.0) << d.name;
+    }
+  }
+}
+
 TEST(DesignSearch, ParetoFrontKeepsOnlyDesignsThatBuyPower) {
   SearchDesign a, b, c, d;
   a.cost = 1;  a.joint_low = 0.2;
