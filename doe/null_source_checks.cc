@@ -252,6 +252,14 @@ const char* NullSourceCauseName(NullSourceCause cause) {
   return "none";
 }
 
+std::string ArtefactCause() {
+  // Measured on the thesis (bench/RESULTS.md, Session 10, bench/tav_artefact_scenarios.py).
+  return "Its usual cause is another term of the same Allan fit whose truth changes along the source, which the fit "
+         "trades against this one near its bound 0 (on the thesis: K along TAV — with K held at its TAV mean the fitted "
+         "TAV contrast of N is 0 within Monte Carlo error, z 0.2 and -0.4 for N_x and N_y, while equal flight durations "
+         "remove only 13-15 % of it).";
+}
+
 NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int rejected, const RejectionCount& centred,
                                    const FittedContrast& artefact, double alpha) {
   NullSourceCheck c;
@@ -310,7 +318,8 @@ NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int 
       break;
     case NullSourceCause::kArtefact:
       c.explanation = head + "estimator artefact — " + contrast + ", while " + calibration +
-                      ": the test is valid, a significant " + source + " reflects the estimator, not the VO noise.";
+                      ": the test is valid, a significant " + source + " reflects the estimator, not the VO noise. " +
+                      ArtefactCause();
       break;
     case NullSourceCause::kBoth:
       c.explanation = head + "both — " + calibration + ", and " + contrast + ".";

@@ -122,6 +122,10 @@ struct NullSourceCheck {
   std::string explanation;          // one sentence: what the rejection rate means
 };
 
+// What usually makes an estimator artefact, and what it is on the thesis (measured, bench/RESULTS.md
+// Session 10): the sentence that ends an artefact's explanation and the pages' notes on it.
+std::string ArtefactCause();
+
 // The verdict of one null source (see the header). `source` names it in the explanation.
 NullSourceCheck DiagnoseNullSource(const std::string& source, int analysed, int rejected, const RejectionCount& centred,
                                    const FittedContrast& artefact, double alpha);

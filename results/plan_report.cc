@@ -171,7 +171,8 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
        "rejects too often (or too rarely) on cell-centred data, where every cell keeps its spread and loses its mean; "
        "<i>estimator artefact</i> when the fitted cell means differ along the source although the true ones do not "
        "(the artefact z: that contrast over its standard error) — a valid test then finds a difference of the estimator, "
-       "not an effect on the VO noise.</p>\n";
+       "not an effect on the VO noise. "
+    << HtmlEscape(doe::ArtefactCause()) << "</p>\n";
   for (const doe::PlanCandidateResult& c : plan.candidates) {
     h << "<h2>" << HtmlEscape(c.name) << "</h2>\n<table><tr><th class=\"text\">response</th><th class=\"text\">source</th>"
       << "<th class=\"text\">role</th><th class=\"text\">true effect</th><th>MC power</th><th>± se</th><th>analytic</th>"

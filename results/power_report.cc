@@ -182,7 +182,8 @@ std::string WritePowerReport(const doe::PowerStudy& study, const std::string& te
        "<i>test miscalibrated</i> when the test also rejects too often (or too rarely) on cell-centred data, where every "
        "cell keeps its spread and loses its mean; <i>estimator artefact</i> when the fitted cell means differ along the "
        "source although the true ones do not — a valid test then finds a difference of the estimator, not an effect on "
-       "the VO noise.</p>\n";
+       "the VO noise. "
+    << HtmlEscape(doe::ArtefactCause()) << "</p>\n";
   for (const doe::ResponsePower& r : study.responses) {
     h << "<h2>" << HtmlEscape(r.response) << "</h2>\n";
     if (!r.error.empty()) h << "<p class=\"missing\">" << HtmlEscape(r.error) << ".</p>\n";

@@ -129,6 +129,9 @@ TEST_F(NullSourceStudy, AnArtefactIsFlaggedAsTheEstimatorsAndTheTestStaysCalibra
   // On cell-centred data the (normal, homoscedastic) test holds alpha.
   EXPECT_NEAR(tav.calibration, study_->alpha, Tolerance(study_->alpha, tav.centred.analysed));
   EXPECT_NE(tav.explanation.find("estimator artefact"), std::string::npos) << tav.explanation;
+  // It ends with the artefact's usual cause, and the cause measured on the thesis (K along TAV).
+  EXPECT_EQ(tav.explanation.substr(tav.explanation.size() - ArtefactCause().size()), ArtefactCause());
+  EXPECT_NE(ArtefactCause().find("K along TAV"), std::string::npos);
   // The noncentral F of the fitted means predicts the rate the artefact causes: λ = 16 (1/2)² = 4.
   const PowerPoint& p = Source("N_x", "tav").points[1];
   EXPECT_NEAR(p.mc_power, NoncentralFPower(1, 9, 4.0, study_->alpha), Tolerance(p.mc_power, p.analysed));
@@ -154,6 +157,7 @@ TEST_F(NullSourceStudy, AHeteroscedasticCellIsFlaggedAsAMiscalibratedTest) {
   EXPECT_EQ(cam.cause, NullSourceCause::kMiscalibrated) << cam.explanation;
   EXPECT_NEAR(cam.calibration, 0.186, Tolerance(0.186, cam.centred.analysed));
   EXPECT_LT(std::abs(cam.artefact.z), 3.0);
+  EXPECT_EQ(cam.explanation.find(ArtefactCause()), std::string::npos);  // a miscalibration has no artefact's cause
   EXPECT_NE(cam.explanation.find("test miscalibrated"), std::string::npos) << cam.explanation;
 }
 
