@@ -328,14 +328,14 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
         static_cast<double>(search_spec.max_campaigns) * std::ldexp(1.0, static_cast<int>(scenario.factors.size())) *
             search_spec.max_replicates;
     if (search) bound = search_bound;
-    if (fallback) bound += search_bound;
-    doe::CheckStudyFlights(bound, limits,
-                           search ? std::string("studies.plan.search (its pilot and max_campaigns)")
-                                  : "--campaigns " + std::to_string(spec.campaigns) +
-                                        " (or studies.plan.campaigns) of every candidate" +
-                                        (fallback ? " and the design search run when none reaches the target "
-                                                    "(studies.plan.search, or --no-search)"
-                                                  : ""));
+    const std::string candidates = "--campaigns " + std::to_string(spec.campaigns) + " (or studies.plan.campaigns) of every candidate";
+    doe::CheckStudyFlights(bound, limits, search ? std::string("studies.plan.search (its pilot and max_campaigns)") : candidates);
+    // The candidates fit: then with the search that runs when none of them reaches the target.
+    if (fallback) {
+      doe::CheckStudyFlights(bound + search_bound, limits,
+                             candidates + " and the design search run when none reaches the target (studies.plan.search, "
+                                          "or --no-search)");
+    }
   }
   for (const char* written : {"plan.json", "plan.csv", "report.html"}) {
     RefuseOutputOverInputs("--out", (dir / written).string(), {{"scenario file", scenario.source}});

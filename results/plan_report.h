@@ -3,8 +3,11 @@
 // the named sources, type-I error of the null ones, bias and RMSE of the named fitted terms) and
 // the figure DIR/figures/plan_power_cost.png: the Monte Carlo power of each named source against
 // the candidates' flight minutes (Wilson 95 % bars, candidates labelled, the target dashed), so
-// that the cheapest design that clears the line can be read off. Without gnuplot the page says
-// why the figure is missing.
+// that the cheapest design that clears the line can be read off. When no candidate reaches the
+// target and the design search ran (PlanStudy::search, doe/plan_search_fallback.h), a section "The
+// cheapest design the search found" under the candidates: its verdict, design section, front figure
+// DIR/figures/plan_search_front.png, finalists and front, as on the search's own page (or why the
+// search could not run). Without gnuplot the page says why a figure is missing.
 //
 //   WritePlanReport(plan, "out/plan");   // out/plan/report.html
 #pragma once
@@ -16,7 +19,8 @@
 
 namespace vodoe::results {
 
-// Writes DIR/report.html and DIR/figures/plan_power_cost.png (gnuplot = "" draws nothing);
+// Writes DIR/report.html and DIR/figures/plan_power_cost.png (after a search also
+// plan_search_front.png; gnuplot = "" draws nothing);
 // returns the HTML path; std::runtime_error naming a path that cannot be written.
 std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_dir, const std::string& gnuplot = "gnuplot");
 

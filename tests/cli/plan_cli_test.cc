@@ -183,6 +183,16 @@ TEST(PlanCli, WhenNoCandidateReachesTheTargetThePlanShowsTheSearchsCheapestDesig
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(fs::exists(dir + "/out/figures/plan_search_front.png"));
   }
+  // The search that may follow is bounded before any flight, as the candidates are.
+  WriteFile(dir + "/huge.yaml", vodoe::testing::SyntheticPlanScenario(
+                                    "    campaigns: 3\n    responses: [N_x]\n    search: {max_campaigns: 1000000}\n"
+                                    "    candidates:\n      - {name: r1, design: {replicates: 1}}\n"));
+  const auto huge = RunVodoe("plan '" + dir + "/huge.yaml' --out '" + dir + "/out3'", dir);
+  EXPECT_EQ(huge.status, 1);
+  EXPECT_EQ(testing::CountLines(huge.err), 1) << huge.err;
+  EXPECT_NE(huge.err.find("of every candidate and the design search run when none reaches the target"), std::string::npos)
+      << huge.err;
+  EXPECT_FALSE(fs::exists(dir + "/out3"));
   const auto both = RunVodoe("plan '" + dir + "/plan.yaml' --search --no-search --out '" + dir + "/out2'", dir);
   EXPECT_NE(both.status, 0);
   EXPECT_NE(both.err.find("--search and --no-search exclude each other"), std::string::npos) << both.err;
