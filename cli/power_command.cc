@@ -104,9 +104,6 @@ std::string CsvText(const std::string& text) {
   return q + "\"";
 }
 
-// A number in a gnuplot data file; gnuplot skips "NaN".
-std::string Dat(double x) { return std::isfinite(x) ? Csv(x) : "NaN"; }
-
 std::string Needed(int r) { return r > 0 ? std::to_string(r) : ">"; }
 
 nlohmann::ordered_json AnyNullJson(const doe::PowerStudy& study) {

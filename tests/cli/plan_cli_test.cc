@@ -129,7 +129,9 @@ TEST(PlanCli, SearchWritesTheFrontTheFinalistsAndAVerdict) {
     ASSERT_EQ(f["targets"].size(), 1u);
     EXPECT_LE(f["joint"]["rejected"].get<int>(), f["targets"][0]["rejected"].get<int>());  // joint ⊆ the one target
   }
-  if (!j["chosen"].is_null()) EXPECT_NE(s["design_yaml"].get<std::string>().find("design:"), std::string::npos);
+  if (!j["chosen"].is_null()) {
+    EXPECT_NE(s["design_yaml"].get<std::string>().find("design:"), std::string::npos);
+  }
   const std::string page = ReadWholeFile(dir + "/out/report.html");
   EXPECT_NE(page.find("Pareto front"), std::string::npos);
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {

@@ -48,12 +48,6 @@ Scenario WithTest(AnovaTest test, AnovaWeights weights = AnovaWeights::kNone) {
   return s;
 }
 
-std::vector<std::size_t> CellsOf(const Design& d) {
-  std::vector<std::size_t> cells;
-  for (const DesignRun& run : d.runs) cells.push_back(static_cast<std::size_t>(run.design_point));
-  return cells;
-}
-
 TEST(PermutationDraws, AreAPureFunctionOfTheKeyAndStayWithinStrata) {
   const std::vector<int> strata = {1, 1, 2, 2, 2, 1, 3, 2};
   const Eigen::MatrixXi a = WithinStratumPermutations(strata, 50, {.seed = 4, .response = 2, .campaign = 9, .runs = 8});

@@ -86,9 +86,13 @@ TEST_F(RealVioTrials, SpectralModelFittedOnHalfTheTrialsCoversTheOtherHalf) {
     for (int a = 0; a < 3; ++a) {
       pooled[static_cast<std::size_t>(a)] += check.coverage[static_cast<std::size_t>(a)] / 2.0;
       EXPECT_GT(check.points[static_cast<std::size_t>(a)], 80);
-      if (!Quick()) EXPECT_GE(check.coverage[static_cast<std::size_t>(a)] + 1e-9, 0.85) << "fold " << fold + 1 << " axis " << a;
+      if (!Quick()) {
+        EXPECT_GE(check.coverage[static_cast<std::size_t>(a)] + 1e-9, 0.85) << "fold " << fold + 1 << " axis " << a;
+      }
     }
-    if (!Quick()) EXPECT_TRUE(check.passed) << check.verdict;
+    if (!Quick()) {
+      EXPECT_TRUE(check.passed) << check.verdict;
+    }
     std::cout << "fold " << fold + 1 << ": " << check.verdict << "; ATE inside " << check.ate_coverage << "; terms inside "
               << check.terms_coverage[0] << " " << check.terms_coverage[1] << " " << check.terms_coverage[2] << "\n";
     if (fold == 0) {
@@ -324,7 +328,9 @@ TEST(PredictiveCheckCalibration, FiveFittedTrialsPredictFiveMoreOfAKnownSpectral
   std::cout << "held-out coverage of a known model, fitted on 5 trials: " << with_sampling << " (the t on the level part alone: "
             << without_sampling << "; a right law " << ExpectedCoverage(options.simulations) << ")\n";
   EXPECT_NEAR(with_sampling, ExpectedCoverage(options.simulations), Quick() ? 0.08 : 0.04);
-  if (!Quick()) EXPECT_LT(without_sampling, with_sampling);
+  if (!Quick()) {
+    EXPECT_LT(without_sampling, with_sampling);
+  }
 }
 
 TEST(PredictiveCheckCalibration, RefusesAScenarioWhoseCellsTheLogsDoNotHave) {
