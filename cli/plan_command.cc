@@ -151,10 +151,13 @@ nlohmann::ordered_json CountJson(const doe::RejectionCount& c) {
 }
 
 nlohmann::ordered_json SearchDesignJson(const doe::SearchDesign& d) {
-  return {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
-          {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
-          {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
-          {"analytic_joint_high", Number(d.joint_high)}};
+  nlohmann::ordered_json j = {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
+                              {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
+                              {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
+                              {"analytic_joint_high", Number(d.joint_high)}};
+  // With studies.plan.search.flight_variants only: the flight variant the design flies.
+  if (!d.variant_name.empty()) j["flight_variant"] = d.variant_name;
+  return j;
 }
 
 // The "search" object of plan.json: what the search screened, flew and verified.

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "doe/allocation_power.h"
 #include "doe/campaign_runner.h"
@@ -195,11 +196,15 @@ struct SearchFlight {
   double minutes = 0.0;
   std::vector<double> value, truth;  // per response
 };
-using FlightStore = std::map<std::pair<int, std::int64_t>, SearchFlight>;  // (cell, stream replicate)
+// (the first flight variant flying the cell so, cell, stream replicate): a cell a variant flies as
+// an earlier one does is stored once.
+using FlightKey = std::tuple<int, int, std::int64_t>;
+using FlightStore = std::map<FlightKey, SearchFlight>;
 
 // A verified design's campaign ANOVA: its run sheet mapped to the pool, its model, the terms of
 // the targets and of the null sources.
 struct VerifiedModel {
+  std::size_t variant = 0;                       // the flight variant its campaigns fly
   std::vector<std::pair<int, int>> cell_and_q;  // per run: full cell, replicate within the cell
   std::optional<estimation::AnovaModel> model;
   std::vector<std::pair<std::size_t, std::size_t>> targets;  // (response, term)
@@ -227,7 +232,7 @@ DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {
   const YamlReader r(node, "studies.plan.search", scenario.source);
   if (!node.IsMap()) r.Fail("", "expected a mapping such as {max_replicates: 8, cost: {per_minute: 1}}");
   r.AllowKeys({"max_replicates", "pair_max_replicates", "fractions", "cost", "pilot_flights", "finalists", "batch",
-               "max_campaigns"});
+               "max_campaigns", "flight_variants"});
   const auto positive = [&](const char* key, int& value, int low, int high) {
     value = r.Get<int>(key, value);
     if (value < low || value > high) {
@@ -242,6 +247,7 @@ DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {
   positive("batch", s.batch, 1, 100000);
   positive("max_campaigns", s.max_campaigns, 1, 1000000);
   s.fractions = r.Get<bool>("fractions", s.fractions);
+  if (r.Has("flight_variants")) s.variants = ParseFlightVariants(scenario);
   if (r.Has("cost")) {
     const YamlReader cost = r.Child("cost");
     cost.AllowKeys({"per_flight", "per_minute"});
@@ -410,7 +416,11 @@ std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& d) {
 
 std::size_t SearchPilotFlightCount(const Scenario& scenario, const DesignSearchSpec& spec) {
   const int per_cell = (spec.pilot_flights + spec.max_replicates - 1) / spec.max_replicates * spec.max_replicates;
-  return (std::size_t{1} << scenario.factors.size()) * static_cast<std::size_t>(per_cell);
+  std::size_t cells = std::size_t{1} << scenario.factors.size();
+  for (std::size_t v = 1; v < spec.variants.size(); ++v) {
+    for (std::size_t c = 0; c < spec.variants[v].same_as.size(); ++c) cells += spec.variants[v].same_as[c] == static_cast<int>(v) ? 1 : 0;
+  }
+  return cells * static_cast<std::size_t>(per_cell);
 }
 
 DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, const DesignSearchSpec& spec,
@@ -437,9 +447,21 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
   pool_spec.replicates = R;
   pool_spec.randomize = false;
   const Design pool = BuildDesign(factors, pool_spec, scenario.seed);
+  // The flight variants: the scenario's only, or variant 0 and studies.plan.search.flight_variants.
+  const std::vector<FlightVariant> variants =
+      spec.variants.empty()
+          ? std::vector<FlightVariant>{{.name = "", .yaml = "", .scenario = scenario, .same_as = std::vector<int>(cells, 0)}}
+          : spec.variants;
+  for (const FlightVariant& v : variants) {
+    if (v.same_as.size() != cells) throw std::logic_error("design search: a flight variant's cells do not match the design");
+  }
+  const auto key_of = [&](std::size_t variant, int cell, std::int64_t stream) {
+    return FlightKey{variants[variant].same_as[static_cast<std::size_t>(cell)], cell, stream};
+  };
   FlightStore store;
   CampaignRunOptions run;
   run.threads = spec.threads;
+  std::size_t flying = 0;  // the variant being flown
   const auto keep = [&](const FlightResult& f) {
     SearchFlight s;
     s.minutes = f.duration / 60.0;
@@ -447,16 +469,17 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       s.value.push_back(ResponseValue(f, scenario.analysis.noise_model, j));
       s.truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
     }
-    store[{f.design_point, static_cast<std::int64_t>(f.campaign) * R + f.replicate}] = std::move(s);
+    store[key_of(flying, f.design_point, static_cast<std::int64_t>(f.campaign) * R + f.replicate)] = std::move(s);
     if (on_flight_done) on_flight_done(f);
   };
-  // Flies the pool's units of campaigns [0, campaigns) that `wanted` accepts and are not flown yet.
-  const auto fly = [&](int campaigns, const std::function<bool(int campaign, const DesignRun&)>& wanted) {
+  // Flies, under a variant's settings, the pool's units of campaigns [0, campaigns) that `wanted`
+  // accepts and are not flown yet (under that variant or one flying the cell the same).
+  const auto fly = [&](std::size_t variant, int campaigns, const std::function<bool(int campaign, const DesignRun&)>& wanted) {
     std::set<std::pair<int, int>> skip;
     std::size_t todo = 0;
     for (int c = 0; c < campaigns; ++c) {
       for (const DesignRun& r : pool.runs) {
-        if (!wanted(c, r) || store.count({r.design_point, static_cast<std::int64_t>(c) * R + r.replicate})) {
+        if (!wanted(c, r) || store.count(key_of(variant, r.design_point, static_cast<std::int64_t>(c) * R + r.replicate))) {
           skip.insert({c, r.run});
         } else {
           ++todo;
@@ -465,7 +488,8 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     }
     if (todo == 0) return;
     run.campaigns = campaigns;
-    FlyFlights(scenario, pool, run, skip, keep);
+    flying = variant;
+    FlyFlights(variants[variant].scenario, pool, run, skip, keep);
   };
 
   DesignSearch out;
@@ -473,62 +497,89 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
   out.alpha = scenario.analysis.anova.alpha;
   out.target = plan.target;
   out.pilot_flights = pilot_campaigns * R;
-  fly(pilot_campaigns, [](int, const DesignRun&) { return true; });
+  // Every variant's pilot; a cell a variant flies as an earlier one does reuses its flights.
+  for (std::size_t v = 0; v < variants.size(); ++v) fly(v, pilot_campaigns, [](int, const DesignRun&) { return true; });
 
-  // The pilot's cell summaries.
-  SearchPilot& pilot = out.pilot;
-  for (const Factor& f : factors) {
-    pilot.factors.push_back(f.name);
-    pilot.level_labels.push_back(f.labels);
-  }
-  pilot.levels.assign(cells, std::vector<int>(k, 0));
-  for (std::size_t c = 0; c < cells; ++c) {
-    for (std::size_t f = 0; f < k; ++f) pilot.levels[c][f] = static_cast<int>((c >> f) & 1U);
-  }
-  pilot.responses = plan.responses;
-  pilot.minutes.assign(cells, 0.0);
-  pilot.means.assign(selected.size(), std::vector<double>(cells, 0.0));
-  pilot.variances.assign(selected.size(), std::vector<double>(cells, 0.0));
-  pilot.counts.assign(selected.size(), std::vector<int>(cells, 0));
-  pilot.truth.assign(selected.size(), std::vector<double>(cells, kNaN));
-  std::vector<int> flown(cells, 0);
-  std::vector<std::vector<std::vector<double>>> values(selected.size(), std::vector<std::vector<double>>(cells));
-  for (const auto& [key, f] : store) {
-    const auto c = static_cast<std::size_t>(key.first);
-    pilot.minutes[c] += f.minutes;
-    ++flown[c];
-    for (std::size_t s = 0; s < selected.size(); ++s) {
-      if (std::isfinite(f.value[s])) values[s][c].push_back(f.value[s]);
-      if (std::isnan(pilot.truth[s][c])) pilot.truth[s][c] = f.truth[s];
+  // A variant's pilot cell summaries: its pilot flights per cell, in stream-replicate order.
+  const auto pilot_of = [&](std::size_t variant) {
+    const std::string where = spec.variants.empty() ? "" : " (flight variant '" + variants[variant].name + "')";
+    SearchPilot pilot;
+    for (const Factor& f : factors) {
+      pilot.factors.push_back(f.name);
+      pilot.level_labels.push_back(f.labels);
     }
-  }
-  for (std::size_t c = 0; c < cells; ++c) pilot.minutes[c] /= std::max(1, flown[c]);
-  for (std::size_t s = 0; s < selected.size(); ++s) {
-    bool truth_known = true;
+    pilot.levels.assign(cells, std::vector<int>(k, 0));
     for (std::size_t c = 0; c < cells; ++c) {
-      const std::vector<double>& v = values[s][c];
-      if (v.size() < 2) {
-        throw std::invalid_argument("The search pilot has fewer than two values of " + plan.responses[s] + " in cell " +
-                                    std::to_string(c) + " (its fits failed); raise studies.plan.search.pilot_flights.");
-      }
-      double mean = 0.0, ss = 0.0;
-      for (double x : v) mean += x / static_cast<double>(v.size());
-      for (double x : v) ss += (x - mean) * (x - mean);
-      pilot.means[s][c] = mean;
-      pilot.variances[s][c] = ss / static_cast<double>(v.size() - 1);
-      pilot.counts[s][c] = static_cast<int>(v.size());
-      if (!(pilot.variances[s][c] > 0.0)) {
-        throw std::invalid_argument("The search pilot's values of " + plan.responses[s] + " do not vary in cell " +
-                                    std::to_string(c) + "; the power of a test on it is undefined.");
-      }
-      truth_known = truth_known && std::isfinite(pilot.truth[s][c]);
+      for (std::size_t f = 0; f < k; ++f) pilot.levels[c][f] = static_cast<int>((c >> f) & 1U);
     }
-    if (!truth_known) pilot.truth[s].clear();
-  }
+    pilot.responses = plan.responses;
+    pilot.minutes.assign(cells, 0.0);
+    pilot.means.assign(selected.size(), std::vector<double>(cells, 0.0));
+    pilot.variances.assign(selected.size(), std::vector<double>(cells, 0.0));
+    pilot.counts.assign(selected.size(), std::vector<int>(cells, 0));
+    pilot.truth.assign(selected.size(), std::vector<double>(cells, kNaN));
+    std::vector<int> flown(cells, 0);
+    std::vector<std::vector<std::vector<double>>> values(selected.size(), std::vector<std::vector<double>>(cells));
+    for (std::size_t c = 0; c < cells; ++c) {
+      for (std::int64_t rho = 0; rho < static_cast<std::int64_t>(pilot_campaigns) * R; ++rho) {
+        const auto it = store.find(key_of(variant, static_cast<int>(c), rho));
+        if (it == store.end()) continue;
+        const SearchFlight& f = it->second;
+        pilot.minutes[c] += f.minutes;
+        ++flown[c];
+        for (std::size_t s = 0; s < selected.size(); ++s) {
+          if (std::isfinite(f.value[s])) values[s][c].push_back(f.value[s]);
+          if (std::isnan(pilot.truth[s][c])) pilot.truth[s][c] = f.truth[s];
+        }
+      }
+    }
+    for (std::size_t c = 0; c < cells; ++c) pilot.minutes[c] /= std::max(1, flown[c]);
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      bool truth_known = true;
+      for (std::size_t c = 0; c < cells; ++c) {
+        const std::vector<double>& v = values[s][c];
+        if (v.size() < 2) {
+          throw std::invalid_argument("The search pilot has fewer than two values of " + plan.responses[s] + " in cell " +
+                                      std::to_string(c) + where + " (its fits failed); raise studies.plan.search.pilot_flights.");
+        }
+        double mean = 0.0, ss = 0.0;
+        for (double x : v) mean += x / static_cast<double>(v.size());
+        for (double x : v) ss += (x - mean) * (x - mean);
+        pilot.means[s][c] = mean;
+        pilot.variances[s][c] = ss / static_cast<double>(v.size() - 1);
+        pilot.counts[s][c] = static_cast<int>(v.size());
+        if (!(pilot.variances[s][c] > 0.0)) {
+          throw std::invalid_argument("The search pilot's values of " + plan.responses[s] + " do not vary in cell " +
+                                      std::to_string(c) + where + "; the power of a test on it is undefined.");
+        }
+        truth_known = truth_known && std::isfinite(pilot.truth[s][c]);
+      }
+      if (!truth_known) pilot.truth[s].clear();
+    }
+    return pilot;
+  };
+  std::vector<SearchPilot> pilots;
+  for (std::size_t v = 0; v < variants.size(); ++v) pilots.push_back(pilot_of(v));
+  out.pilot = pilots[0];
+  if (!spec.variants.empty()) out.variant_pilots = pilots;
+  const SearchPilot& pilot = pilots[0];
 
+  // Every variant's space, screened on its own pilot, by cost (ties: fewer flights) over all.
   out.targets = SearchTargets(pilot, plan.sources);
-  const std::vector<SearchDesign> screened =
-      ScreenDesigns(pilot, out.targets, spec, ModelChoiceName(scenario.analysis.anova.model), out.alpha);
+  std::vector<SearchDesign> screened;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    for (SearchDesign& d : ScreenDesigns(pilots[v], out.targets, spec, ModelChoiceName(scenario.analysis.anova.model), out.alpha)) {
+      d.variant = static_cast<int>(v);
+      if (!spec.variants.empty()) {
+        d.variant_name = variants[v].name;
+        d.name += ", flight: " + variants[v].name;
+      }
+      screened.push_back(std::move(d));
+    }
+  }
+  std::stable_sort(screened.begin(), screened.end(), [](const SearchDesign& a, const SearchDesign& b) {
+    return a.cost != b.cost ? a.cost < b.cost : a.flights < b.flights;
+  });
   out.screened = screened.size();
   out.front = ParetoFront(screened);
   // The finalists of each round: an anchor, the next design (by cost) whose lower bound reaches the
@@ -580,6 +631,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     ds.cell_replicates = d.rules;
     const Design design = BuildDesign(factors, ds, scenario.seed);
     VerifiedModel m;
+    m.variant = static_cast<std::size_t>(d.variant);
     for (const DesignRun& r : design.runs) {
       std::vector<int> levels;
       for (const FactorSetting& s : r.levels) levels.push_back(s.level_index);
@@ -593,9 +645,10 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       m.targets.emplace_back(s, TermIndex(terms, pilot.factors, t.source));
     }
     for (std::size_t s = 0; s < selected.size(); ++s) {
-      if (pilot.truth[s].empty()) continue;
+      const SearchPilot& own = pilots[static_cast<std::size_t>(d.variant)];
+      if (own.truth[s].empty()) continue;
       for (std::size_t t = 0; t < terms.Size(); ++t) {
-        if (TrueShare(pilot, pilot.truth[s], terms[t]) > kTrueEffectShare) continue;
+        if (TrueShare(own, own.truth[s], terms[t]) > kTrueEffectShare) continue;
         m.nulls.emplace_back(s, t);
         v.null_sources.push_back({plan.responses[s], terms.Name(t, pilot.factors)});
       }
@@ -613,7 +666,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       bool ok = true;
       for (Eigen::Index i = 0; i < runs && ok; ++i) {
         const auto [cell, q] = m.cell_and_q[static_cast<std::size_t>(i)];
-        const auto it = store.find({cell, static_cast<std::int64_t>(pilot_campaigns + j) * R + q});
+        const auto it = store.find(key_of(m.variant, cell, static_cast<std::int64_t>(pilot_campaigns + j) * R + q));
         if (it == store.end()) throw std::logic_error("design search: a verification flight was not flown");
         for (std::size_t s = 0; s < selected.size(); ++s) {
           y[s](i, static_cast<Eigen::Index>(usable.size())) = it->second.value[s];
@@ -693,13 +746,17 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
         break;
       }
       const int next = std::min(spec.max_campaigns, done + spec.batch);
-      std::vector<int> need(cells, 0);
+      // Each active finalist's flights under its own variant (need[variant][cell]).
+      std::vector<std::vector<int>> need(variants.size(), std::vector<int>(cells, 0));
       for (std::size_t i : active) {
-        for (std::size_t c = 0; c < cells; ++c) need[c] = std::max(need[c], group[i].design.counts[c]);
+        std::vector<int>& n = need[static_cast<std::size_t>(group[i].design.variant)];
+        for (std::size_t c = 0; c < cells; ++c) n[c] = std::max(n[c], group[i].design.counts[c]);
       }
-      fly(pilot_campaigns + next, [&](int c, const DesignRun& r) {
-        return c >= pilot_campaigns + done && r.replicate < need[static_cast<std::size_t>(r.design_point)];
-      });
+      for (std::size_t variant = 0; variant < variants.size(); ++variant) {
+        fly(variant, pilot_campaigns + next, [&](int c, const DesignRun& r) {
+          return c >= pilot_campaigns + done && r.replicate < need[variant][static_cast<std::size_t>(r.design_point)];
+        });
+      }
       for (std::size_t i : active) {
         SearchVerification& v = group[i];
         analyse(models[i], v, done, next);
@@ -744,7 +801,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     return out;
   }
   const SearchVerification& c = out.finalists[static_cast<std::size_t>(out.chosen)];
-  out.design_yaml = SearchDesignYaml(pilot, c.design);
+  out.design_yaml = SearchDesignYaml(pilot, c.design) + variants[static_cast<std::size_t>(c.design.variant)].yaml;
   std::string nulls;
   for (std::size_t i = 0; i < c.null_sources.size(); ++i) {
     const RejectionCount& n = c.nulls[i];

@@ -16,6 +16,8 @@
 //         finalists: 3                 # verified by Monte Carlo side by side
 //         batch: 25                    # campaigns added per step
 //         max_campaigns: 400           # per finalist
+//         flight_variants:             # flight settings searched too (doe/flight_variant.h)
+//           - {name: "6 laps at TAV 0.6", cells: [{levels: {tav: 0.6}, trajectory: {laps: 6}}]}
 //
 //   DesignSearchSpec spec = ParseDesignSearch(scenario, plan);   // throws at the key
 //   DesignSearch s = RunDesignSearch(scenario, plan, spec, nullptr);
@@ -33,11 +35,15 @@
 // replicates: a}]}` (doe/design_spec.h), printed for the chosen one. Its ANOVA model is the
 // scenario's analysis.anova.model, auto resolved as the campaign analysis does (2way when
 // estimable with an error df, else main); a named two-factor interaction that a fraction aliases
-// has power 0 there. Not searched: laps or flight duration per level (each setting needs pilot
-// and verification flights of its own, a store per setting that this search does not keep; list
-// such designs as plan candidates with flight.cells, doe/scenario_sections.h, and the plan ranks
-// them), and levels beyond two (the screening's 2^k contrasts and the ±1 coding of
+// has power 0 there. Not searched: levels beyond two (the screening's 2^k contrasts and the ±1 coding of
 // doe/allocation_power.h are two-level: a third level needs another power model, not a relabelling).
+//
+// Flight variants (flight_variants, doe/flight_variant.h): laps or flight duration per factor
+// level. Variant 0 is the scenario's flight; every variant has its own pilot (a cell it flies as
+// an earlier variant does reuses that variant's flights), its own cell minutes (so the cost
+// prices longer flights), and the whole allocation × fraction space crossed with it (", flight:
+// NAME" in the design's name). The front and the finalists range over all of them; a finalist's
+// campaigns are flown under its variant's settings.
 //
 // The pilot. pilot_flights flights per cell of the full design (stream replicates 0 … P·R − 1, R =
 // max_replicates): the cell means, variances and mean durations of the fitted responses, and the
@@ -68,7 +74,8 @@
 // most). Each verified design also reports every null source's rejection rate (the
 // spurious-effect risk) and P(at least one null source significant).
 //
-// Reproducibility: a flight is a pure function of (seed, cell, stream replicate), the batches and
+// Reproducibility: a flight is a pure function of (seed, cell, the cell's flight settings in its
+// variant, stream replicate) — every variant flies the same stream keys — the batches and
 // decisions depend only on the flights' numbers, so the result is the same on any thread count.
 // With `flight.reuse: cell` (doe/flight_reuse.h) the replicates of a cell share their flown path
 // and draw their own VO error, which is what makes hundreds of campaigns affordable.
@@ -81,6 +88,7 @@
 
 #include "doe/campaign_result.h"
 #include "doe/design_spec.h"
+#include "doe/flight_variant.h"
 #include "doe/null_source_checks.h"
 #include "doe/scenario.h"
 
@@ -98,6 +106,8 @@ struct DesignSearchSpec {
   int batch = 25;               // campaigns per sequential step
   int max_campaigns = 400;      // per finalist
   int threads = 0;              // OpenMP threads over flights; changes no result
+  // With flight_variants: variant 0 (the scenario's flight) and those; empty: the scenario's only.
+  std::vector<FlightVariant> variants;
 };
 
 // studies.plan.search of the scenario (the defaults above when the key is absent or null).
@@ -134,6 +144,8 @@ struct SearchDesign {
   double minutes = 0.0, cost = 0.0;
   std::vector<double> analytic;         // per target
   double joint_low = 0.0, joint_high = 0.0;  // product and minimum of `analytic`
+  int variant = 0;                      // into DesignSearchSpec::variants (0: the scenario's flight)
+  std::string variant_name;             // "" without flight_variants
 };
 
 // The Monte Carlo verification of one design.
@@ -154,14 +166,16 @@ struct DesignSearch {
   std::string scenario;
   double alpha = 0.05, target = 0.8;
   std::vector<SearchTarget> targets;
-  SearchPilot pilot;
+  SearchPilot pilot;                    // variant 0's
+  std::vector<SearchPilot> variant_pilots;  // per flight variant (with flight_variants only)
   int pilot_flights = 0;                // per cell
   std::size_t screened = 0;             // designs screened
   std::size_t flights_flown = 0;
   std::vector<SearchDesign> front;      // Pareto front of (cost, joint_low), by cost
   std::vector<SearchVerification> finalists;  // in the order verified
   int chosen = -1;                      // into finalists; −1: none reached the target
-  std::string design_yaml;              // the chosen design as a scenario design: section
+  std::string design_yaml;              // the chosen design as a scenario design: section (and its
+                                        // flight variant's flight: section)
   std::string verdict;
 };
 
@@ -185,7 +199,8 @@ std::string YamlLabel(const std::string& label);
 // `design:` YAML of a searched design (type, fraction, replicates with its cell rules).
 std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& design);
 
-// The flights needed (for a progress display): the pilot only; the verification adds as it goes.
+// The flights needed (for a progress display): the pilots only (a variant's cells flown as an
+// earlier variant flies them counted once); the verification adds as it goes.
 std::size_t SearchPilotFlightCount(const Scenario& scenario, const DesignSearchSpec& spec);
 
 // Flies the pilot, screens, verifies. `on_flight_done` as in RunFlights. Throws

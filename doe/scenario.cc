@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "doe/cell_levels.h"
 #include "doe/design.h"
 #include "doe/level_word.h"
 #include "doe/resource_limits.h"
@@ -123,8 +124,8 @@ int LevelIndex(const Factor& factor, const std::string& text) {
   return -1;
 }
 
-// The `levels: {factor: level, …}` of a cell entry (design.replicates.cells, flight.cells) as
-// (factor index, level index) pairs; an unknown factor or level fails at its key.
+}  // namespace
+
 std::vector<std::pair<int, int>> ParseCellLevels(const YamlReader& c, const std::vector<Factor>& factors) {
   const YamlReader levels = c.Child("levels");
   if (levels.Node().size() == 0) c.Fail("levels", "expected one or more factor: level pairs, e.g. {tav: 0.6}");
@@ -148,6 +149,8 @@ std::vector<std::pair<int, int>> ParseCellLevels(const YamlReader& c, const std:
   }
   return out;
 }
+
+namespace {
 
 // flight.cells: [{levels: {factor: level, …}, trajectory: {…}, …}, …] (doe/scenario_sections.h).
 void ParseFlightCells(const YamlReader& root, const std::vector<Factor>& factors, SimulationSections& s) {

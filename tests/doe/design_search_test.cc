@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
+#include <tuple>
 
 #include "doe/design.h"
 #include "doe/design_search.h"
@@ -213,6 +215,106 @@ TEST(DesignSearch, SyntheticScenarioSearchReachesTheTargetAtNoMoreThanTwoReplica
   EXPECT_NE(search.verdict.find("spurious-effect risk"), std::string::npos);
   // cam and height*cam are null sources of N_x: their rates are reported.
   EXPECT_EQ(c.null_sources.size(), c.design.model == "main" ? 1u : 2u);
+}
+
+// The synthetic scenario with two flight variants — 6 laps at 2 m (cells 1 and 3; the 1 m cells
+// fly as the scenario does) and 6 laps everywhere — and a cost per flight or per minute.
+std::string VariantSearchYaml(const std::string& cost) {
+  const bool quick = std::getenv("VODOE_TEST_QUICK") != nullptr;
+  return vodoe::testing::SyntheticPlanScenario(
+      "    responses: [N_x]\n"
+      "    sources: [height]\n"
+      "    search:\n"
+      "      max_replicates: 4\n"
+      "      pair_max_replicates: 0\n"
+      "      fractions: false\n"
+      "      pilot_flights: 12\n"
+      "      batch: 25\n"
+      "      max_campaigns: " + std::string(quick ? "50" : "100") + "\n"
+      "      cost: " + cost + "\n"
+      "      flight_variants:\n"
+      "        - {name: \"6 laps at 2 m\", cells: [{levels: {height: 2}, trajectory: {laps: 6}}]}\n"
+      "        - {name: \"6 laps\", trajectory: {laps: 6}}\n");
+}
+
+// The F test's noncentrality is Σ over the contrast of n_c δ²/σ²_c: at equal allocation it grows
+// as r / mean_c σ²_c, and the cost of r per cell is r Σ_c (per_flight + per_minute · m_c). So the
+// flight setting that buys power cheapest is the one of least mean_c σ²_c · mean_c cost_c, and the
+// search must fly that variant. The fitted N's variance falls as 1/duration here (σ²·minutes
+// within 3 % from 1 to 6 laps), so per minute alone the variants tie and integer allocation
+// decides; with a cost per flight the longer flights buy power cheaper, by 1.4 and more.
+std::size_t CheapestPowerVariant(const DesignSearch& s, double per_flight, double per_minute) {
+  std::size_t best = 0;
+  double best_value = 0.0, second = std::numeric_limits<double>::infinity();
+  for (std::size_t v = 0; v < s.variant_pilots.size(); ++v) {
+    const SearchPilot& p = s.variant_pilots[v];
+    double variance = 0.0, cost = 0.0;
+    for (std::size_t c = 0; c < p.minutes.size(); ++c) {
+      variance += p.variances[0][c];
+      cost += per_flight + per_minute * p.minutes[c];
+    }
+    const double value = variance * cost;
+    if (v == 0 || value < best_value) {
+      if (v > 0) second = std::min(second, best_value);
+      best = v;
+      best_value = value;
+    } else {
+      second = std::min(second, value);
+    }
+  }
+  // The scenario must separate the variants clearly for the answer to be known.
+  EXPECT_GT(second / best_value, 1.3) << "variant " << best;
+  return best;
+}
+
+TEST(DesignSearch, FlightVariantThatBuysPowerCheapestIsChosen) {
+  for (const auto& [cost, per_flight, per_minute] :
+       {std::tuple<std::string, double, double>{"{per_flight: 1, per_minute: 0}", 1.0, 0.0},
+        std::tuple<std::string, double, double>{"{per_flight: 2, per_minute: 1}", 2.0, 1.0}}) {
+    const Scenario s = LoadScenarioText(VariantSearchYaml(cost), "variants.yaml");
+    const DesignSearchSpec spec = ParseDesignSearch(s);
+    ASSERT_EQ(spec.variants.size(), 3u);
+    const DesignSearch search = RunDesignSearch(s, ParsePlan(s), spec, nullptr);
+    ASSERT_EQ(search.variant_pilots.size(), 3u);
+    ASSERT_GE(search.chosen, 0) << search.verdict;
+    const SearchVerification& c = search.finalists[static_cast<std::size_t>(search.chosen)];
+    const std::size_t want = CheapestPowerVariant(search, per_flight, per_minute);
+    EXPECT_EQ(static_cast<std::size_t>(c.design.variant), want) << cost << ": " << search.verdict;
+    EXPECT_GE(c.joint_low, 0.8) << search.verdict;
+    EXPECT_EQ(c.design.variant_name, spec.variants[want].name);
+    EXPECT_NE(c.design.name.find(", flight: " + spec.variants[want].name), std::string::npos) << c.design.name;
+    // The chosen design is printed with its variant's flight settings (none to add for variant 0).
+    EXPECT_NE(search.design_yaml.find("design:"), std::string::npos);
+    EXPECT_EQ(search.design_yaml.find("flight:") != std::string::npos, want != 0) << search.design_yaml;
+    // Every variant's designs are screened: three times the space of one flight setting.
+    EXPECT_EQ(search.screened % 3, 0u);
+    // Longer flights cost their minutes.
+    EXPECT_GT(search.variant_pilots[2].minutes[0], 2.0 * search.variant_pilots[0].minutes[0]);
+  }
+}
+
+TEST(DesignSearch, FlightVariantPilotReusesTheFlightsOfCellsItDoesNotChange) {
+  const Scenario s = LoadScenarioText(VariantSearchYaml("{per_flight: 0, per_minute: 1}"), "variants.yaml");
+  const DesignSearchSpec spec = ParseDesignSearch(s);
+  // Cells 0 and 2 (1 m) of "6 laps at 2 m" fly as the scenario does: 12 pilot flights per cell of
+  // 4 + 2 + 4 cells, not 3 × 4.
+  EXPECT_EQ(spec.variants[1].same_as, (std::vector<int>{0, 1, 0, 1}));
+  EXPECT_EQ(SearchPilotFlightCount(s, spec), 12u * (4 + 2 + 4));
+  std::size_t flown = 0;
+  const DesignSearch search = RunDesignSearch(s, ParsePlan(s), spec, [&](const FlightResult&) { ++flown; });
+  // Every flight is flown once: the callback counts the store.
+  EXPECT_EQ(flown, search.flights_flown);
+  const SearchPilot& p0 = search.variant_pilots[0];
+  const SearchPilot& p1 = search.variant_pilots[1];
+  for (std::size_t c : {0u, 2u}) {  // the same flights
+    EXPECT_EQ(p1.means[0][c], p0.means[0][c]) << c;
+    EXPECT_EQ(p1.variances[0][c], p0.variances[0][c]) << c;
+    EXPECT_EQ(p1.minutes[c], p0.minutes[c]) << c;
+  }
+  for (std::size_t c : {1u, 3u}) EXPECT_GT(p1.minutes[c], 2.0 * p0.minutes[c]) << c;  // their own, longer
+  // The variant's own flights at 2 m are those of the all-6-laps variant's there (same settings,
+  // same stream keys) though flown apart: a flight is a function of its cell, settings and stream.
+  for (std::size_t c : {1u, 3u}) EXPECT_EQ(p1.means[0][c], search.variant_pilots[2].means[0][c]) << c;
 }
 
 }  // namespace
