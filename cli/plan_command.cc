@@ -33,7 +33,8 @@
 //  "targets":[COUNT + {"response","source"}],"null_sources":[COUNT + {"response","source"}],
 //  "any_null_significant":COUNT}]},"paths":{…}}; DESIGN = {"name","fraction","anova_model","flights",
 //  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
-//  (per target),"analytic_joint_low","analytic_joint_high"}; COUNT = {"analysed","rejected","rate",
+//  (per target),"analytic_joint_low","analytic_joint_high", "flight_variant" (with
+//  studies.plan.search.flight_variants only)}; COUNT = {"analysed","rejected","rate",
 //  "low","high"}.
 //
 // `vodoe plan SCENARIO --augment PILOT.h5 [--draws B] [--per-draw M] [--max-added N]`: the runs to
