@@ -61,22 +61,28 @@ std::vector<FlightVariant> ParseFlightVariants(const Scenario& scenario) {
   std::set<std::string> names;
   for (const YamlReader& v : search.Sequence("flight_variants")) {
     const std::string name = v.Require<std::string>("name");
-    if (name.empty() || !names.insert(name).second) v.Fail("name", "expected a name no other variant has, e.g. \"6 laps at TAV 0.6\"");
+    if (name.empty() || !names.insert(name).second) {
+      v.Fail("name", "expected a name no other variant has, e.g. \"6 laps at TAV 0.6\"");
+    }
     FlightVariant fv{.name = name, .yaml = "", .scenario = scenario, .same_as = {}};
     const YAML::Node base = Without(v.Node(), {"name", "cells"});
     const YamlReader base_reader(base, v.Path(), v.Source());
     if (base.size() == 0 && !v.Has("cells")) {
-      v.Fail("", "expected flight settings over the scenario's, e.g. {name: \"6 laps at TAV 0.6\", cells: [{levels: {tav: 0.6}, trajectory: {laps: 6}}]}");
+      v.Fail("", "expected flight settings over the scenario's, e.g. "
+                 "{name: \"6 laps at TAV 0.6\", cells: [{levels: {tav: 0.6}, trajectory: {laps: 6}}]}");
     }
     if (base.size() > 0) fv.scenario.simulation.flight = ParseCellFlight(base_reader, scenario.simulation.flight);
     const std::vector<YamlReader> entries = v.Has("cells") ? v.Sequence("cells") : scenario_cells;
-    if (v.Has("cells") && entries.empty()) v.Fail("cells", "expected a list of {levels: {factor: level}, trajectory: {…}, …} entries");
+    if (v.Has("cells") && entries.empty()) {
+      v.Fail("cells", "expected a list of {levels: {factor: level}, trajectory: {…}, …} entries");
+    }
     fv.scenario.simulation.cell_flights.clear();
     for (const YamlReader& c : entries) {
-      fv.scenario.simulation.cell_flights.push_back(
-          {.levels = ParseCellLevels(c, scenario.factors), .flight = ParseCellFlight(c, fv.scenario.simulation.flight)});
+      fv.scenario.simulation.cell_flights.push_back({.levels = ParseCellLevels(c, scenario.factors),
+                                                     .flight = ParseCellFlight(c, fv.scenario.simulation.flight)});
     }
-    std::string yaml = "flight:                      # flight variant \"" + name + "\", over the scenario's flight section\n";
+    std::string yaml =
+        "flight:                      # flight variant \"" + name + "\", over the scenario's flight section\n";
     for (const auto& item : base) yaml += "  " + item.first.Scalar() + ": " + FlowText(item.second) + "\n";
     yaml += entries.empty() ? "" : "  cells:\n";
     for (const YamlReader& c : entries) yaml += "    - " + FlowText(c.Node()) + "\n";
