@@ -33,7 +33,8 @@
 //  "targets":[COUNT + {"response","source"}],"null_sources":[COUNT + {"response","source"}],
 //  "any_null_significant":COUNT}]},"paths":{…}}; DESIGN = {"name","fraction","anova_model","flights",
 //  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
-//  (per target),"analytic_joint_low","analytic_joint_high"}; COUNT = {"analysed","rejected","rate",
+//  (per target),"analytic_joint_low","analytic_joint_high", "flight_variant" (with
+//  studies.plan.search.flight_variants only)}; COUNT = {"analysed","rejected","rate",
 //  "low","high"}.
 //
 // `vodoe plan SCENARIO --augment PILOT.h5 [--draws B] [--per-draw M] [--max-added N]`: the runs to
@@ -151,10 +152,13 @@ nlohmann::ordered_json CountJson(const doe::RejectionCount& c) {
 }
 
 nlohmann::ordered_json SearchDesignJson(const doe::SearchDesign& d) {
-  return {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
-          {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
-          {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
-          {"analytic_joint_high", Number(d.joint_high)}};
+  nlohmann::ordered_json j = {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
+                              {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
+                              {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
+                              {"analytic_joint_high", Number(d.joint_high)}};
+  // With studies.plan.search.flight_variants only: the flight variant the design flies.
+  if (!d.variant_name.empty()) j["flight_variant"] = d.variant_name;
+  return j;
 }
 
 // The "search" object of plan.json: what the search screened, flew and verified.
