@@ -209,7 +209,9 @@ TEST(DesignSearch, SyntheticScenarioSearchReachesTheTargetAtNoMoreThanTwoReplica
   EXPECT_LE(c.design.flights, 8) << c.design.name;
   // Every finalist verified before it that is cheaper failed (or is undecided), none reached.
   for (const SearchVerification& v : search.finalists) {
-    if (v.design.cost < c.design.cost) EXPECT_NE(v.decision, "reaches") << v.design.name;
+    if (v.design.cost < c.design.cost) {
+      EXPECT_NE(v.decision, "reaches") << v.design.name;
+    }
   }
   EXPECT_NE(search.verdict.find("Fly '"), std::string::npos);
   EXPECT_NE(search.verdict.find("spurious-effect risk"), std::string::npos);
