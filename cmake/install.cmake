@@ -42,8 +42,8 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/docs/" DESTINATION "${CMAKE_INSTALL_DOC
 # sources include the headers that include them; an installed consumer may include any header.
 #  - EIGEN_DONT_PARALLELIZE: Eigen's inline code must be the same in a consumer's objects as in
 #    vodoe's (one definition rule), and vodoe promises thread-count-independent numbers.
-#  - doe/yaml_reader.h and doe/yaml_edit.h include <yaml-cpp/yaml.h>; results/hdf5_handle.h and
-#    results/hdf5_file_image.h <hdf5.h> (in /usr/include/hdf5/serial on Debian);
+#  - doe/yaml_reader.h and doe/yaml_edit.h include <yaml-cpp/yaml.h>; results/hdf5_handle.h,
+#    results/hdf5_file_image.h and results/hdf5_group_members.h <hdf5.h> (in /usr/include/hdf5/serial on Debian);
 #    results/flight_truth.h <nlohmann/json.hpp>.
 target_compile_definitions(vodoe_estimation INTERFACE EIGEN_DONT_PARALLELIZE)
 target_compile_definitions(vodoe_sim INTERFACE EIGEN_DONT_PARALLELIZE)

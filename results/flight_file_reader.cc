@@ -6,6 +6,7 @@
 
 #include "doe/flight_analysis.h"
 #include "results/hdf5_checksum.h"
+#include "results/hdf5_group_members.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -75,18 +76,6 @@ Eigen::MatrixXd Matrix(hid_t parent, const std::string& name, const std::string&
   return m;
 }
 
-// The names of the links of a group, in name order (the order the writer's names sort in).
-std::vector<std::string> Members(hid_t group) {
-  std::vector<std::string> names;
-  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-    static_cast<std::vector<std::string>*>(data)->emplace_back(name);
-    return 0;
-  };
-  hsize_t index = 0;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &index, collect, &names);
-  return names;
-}
-
 }  // namespace
 
 FlightFileReader::FlightFileReader(const std::string& path) : path_(path) {
@@ -97,7 +86,7 @@ FlightFileReader::FlightFileReader(const std::string& path) : path_(path) {
       throw ReadError(where + " is not a vodoe flight file (no attribute format = \"vodoe-flight\"; write one with "
                       "vodoe simulate --out F.h5).");
     }
-    for (const std::string& group : Members(file.get())) {
+    for (const std::string& group : Hdf5GroupMembers(file.get())) {
       H5O_info_t info;
       if (H5Oget_info_by_name(file.get(), group.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_GROUP) continue;
       const Handle g(H5Gopen2(file.get(), group.c_str(), H5P_DEFAULT), H5Gclose, where + ": the group '" + group + "' cannot be opened.");

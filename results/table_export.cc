@@ -16,6 +16,7 @@
 #include "doe/scenario.h"
 #include "results/campaign_store.h"
 #include "results/hdf5_checksum.h"
+#include "results/hdf5_group_members.h"
 #include "results/hdf5_handle.h"
 
 namespace vodoe::results {
@@ -57,18 +58,6 @@ std::string StringAttr(hid_t object, const char* name) {
   std::string s(size, '\0');
   if (H5Aread(a.get(), type.get(), s.data()) < 0) return "";
   return s.substr(0, s.find('\0'));
-}
-
-// The names of the links of a group, in name order.
-std::vector<std::string> Members(hid_t group) {
-  std::vector<std::string> names;
-  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-    static_cast<std::vector<std::string>*>(data)->emplace_back(name);
-    return 0;
-  };
-  hsize_t index = 0;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &index, collect, &names);
-  return names;
 }
 
 // The labels of each trailing dimension of a dataset of shape dims (dims[0] = flights): the
@@ -159,7 +148,7 @@ std::vector<ExportCell> ReadCells(hid_t set, std::size_t count, const std::strin
 // count, as columns; ragged groups (they have `start` and `count`) and `models` are skipped.
 void CollectColumns(hid_t group, const std::string& prefix, hsize_t flights, const std::string& path,
                     std::vector<Column>& out) {
-  const std::vector<std::string> names = Members(group);
+  const std::vector<std::string> names = Hdf5GroupMembers(group);
   const std::set<std::string> members(names.begin(), names.end());
   if (!prefix.empty() && members.count("start") && members.count("count")) return;
   for (const std::string& name : names) {
