@@ -317,6 +317,25 @@ TEST(DesignSearch, FlightVariantPilotReusesTheFlightsOfCellsItDoesNotChange) {
   // The variant's own flights at 2 m are those of the all-6-laps variant's there (same settings,
   // same stream keys) though flown apart: a flight is a function of its cell, settings and stream.
   for (std::size_t c : {1u, 3u}) EXPECT_EQ(p1.means[0][c], search.variant_pilots[2].means[0][c]) << c;
+  // On one thread (the search above ran on every core) the whole search is the same, to the bit:
+  // the flights are keyed by (cell, settings, stream), the decisions by their counts.
+  DesignSearchSpec one_thread = spec;
+  one_thread.threads = 1;
+  const DesignSearch again = RunDesignSearch(s, ParsePlan(s), one_thread, nullptr);
+  EXPECT_EQ(again.verdict, search.verdict);
+  EXPECT_EQ(again.chosen, search.chosen);
+  EXPECT_EQ(again.screened, search.screened);
+  EXPECT_EQ(again.flights_flown, search.flights_flown);
+  ASSERT_EQ(again.finalists.size(), search.finalists.size());
+  for (std::size_t i = 0; i < search.finalists.size(); ++i) {
+    EXPECT_EQ(again.finalists[i].design.name, search.finalists[i].design.name) << i;
+    EXPECT_EQ(again.finalists[i].analysed, search.finalists[i].analysed) << i;
+    EXPECT_EQ(again.finalists[i].joint, search.finalists[i].joint) << i;
+  }
+  for (std::size_t v = 0; v < search.variant_pilots.size(); ++v) {
+    EXPECT_EQ(again.variant_pilots[v].means, search.variant_pilots[v].means) << v;
+    EXPECT_EQ(again.variant_pilots[v].variances, search.variant_pilots[v].variances) << v;
+  }
 }
 
 }  // namespace
