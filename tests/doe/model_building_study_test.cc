@@ -19,7 +19,9 @@ namespace vodoe::doe {
 namespace {
 
 // N_x = 2e-3 + 4e-3·height (3e-3 + 4e-3·height with yaw following); every other coefficient
-// constant per level of yf; tav has no effect anywhere.
+// constant per level of yf; tav has no effect anywhere. The replicates of a cell share one flown
+// path (reuse: cell) and draw their own VO error on it: the study is of the fitted noise terms, not
+// of the paths, and under ASan + UBSan the test binary takes 44 CPU s instead of 64.
 std::string ModelsScenario() {
   return "name: model-building\n"
          "seed: 21\n"
@@ -30,6 +32,7 @@ std::string ModelsScenario() {
          "design: {type: full, replicates: 2, randomize: false}\n"
          "flight:\n"
          "  physics_rate: 250\n"
+         "  reuse: cell\n"
          "  factors: {height: height, tav: tav, yaw_following: yf, yaw_following_on: \"yes\"}\n"
          "  trajectory: {laps: 1, hover_time: 0.5, ground_time: 0.5, line_length: 0.5, climb_speed: 1.0,\n"
          "               cruise_speed: 1.0, ramp_time: 1.5}\n"
