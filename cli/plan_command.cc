@@ -35,7 +35,9 @@
 //  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
 //  (per target),"analytic_joint_low","analytic_joint_high", "flight_variant" (with
 //  studies.plan.search.flight_variants only)}; COUNT = {"analysed","rejected","rate",
-//  "low","high"}.
+//  "low","high"}. With flight variants the "search" object also holds "flight_variants": each
+//  variant's changes, pilot per cell and best design against the scenario's flight's
+//  (cli/flight_variant_json.h), and the table a line per variant.
 //
 // `vodoe plan SCENARIO --augment PILOT.h5 [--draws B] [--per-draw M] [--max-added N]`: the runs to
 // add to a campaign already flown (the results file of `vodoe analyze` or `vodoe run`), with the
@@ -55,6 +57,7 @@
 
 #include "cli/command.h"
 #include "cli/commands.h"
+#include "cli/flight_variant_json.h"
 #include "cli/null_check_json.h"
 #include "cli/options.h"
 #include "cli/output_checks.h"
@@ -190,8 +193,12 @@ nlohmann::ordered_json SearchSectionJson(const doe::DesignSearch& s) {
     f["any_null_significant"] = CountJson(v.any_null);
     finalists.push_back(f);
   }
-  return {{"pilot_flights_per_cell", s.pilot_flights}, {"screened", s.screened}, {"flights_flown", s.flights_flown},
-          {"targets", targets}, {"design_yaml", s.design_yaml}, {"front", front}, {"finalists", finalists}};
+  nlohmann::ordered_json j = {{"pilot_flights_per_cell", s.pilot_flights}, {"screened", s.screened},
+                              {"flights_flown", s.flights_flown}, {"targets", targets}, {"design_yaml", s.design_yaml},
+                              {"front", front}, {"finalists", finalists}};
+  // With studies.plan.search.flight_variants only (cli/flight_variant_json.h).
+  if (!s.variant_outcomes.empty()) j["flight_variants"] = FlightVariantsJson(s);
+  return j;
 }
 
 nlohmann::ordered_json SearchChosen(const doe::DesignSearch& s) {
@@ -264,6 +271,7 @@ int RunSearch(const doe::Scenario& scenario, const doe::PlanSpec& spec, const do
         << v.decision << "; analytic " << Fixed(v.design.joint_low, 2) << "-" << Fixed(v.design.joint_high, 2)
         << "); P(any null significant) " << Fixed(v.any_null_rate, 2) << "\n";
   }
+  if (!s.variant_outcomes.empty()) out << "\n" << FlightVariantsText(s);
   out << "\nverdict: " << s.verdict << "\n";
   if (!s.design_yaml.empty()) out << "\n" << s.design_yaml;
   out << "wrote " << json_path << " and " << report << "\n";
@@ -461,6 +469,7 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
     }
   }
   out << "\nverdict: " << plan.verdict << "\n";
+  if (plan.search && !plan.search->variant_outcomes.empty()) out << "\n" << FlightVariantsText(*plan.search);
   if (plan.search && !plan.search->design_yaml.empty()) out << "\nthe design search's choice:\n" << plan.search->design_yaml;
   out << "wrote " << json_path << ", " << csv_path << " and " << report << "\n";
   return 0;

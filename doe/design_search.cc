@@ -582,6 +582,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
   });
   out.screened = screened.size();
   out.front = ParetoFront(screened);
+  if (!spec.variants.empty()) out.variant_outcomes = SummariseFlightVariants(variants, screened, plan.target);
   // The finalists of each round: an anchor, the next design (by cost) whose lower bound reaches the
   // target — likely to pass — and, of the designs cheaper than it whose upper bound reaches the
   // target, those with the highest lower bound (the best cheaper gambles). Without an anchor: the

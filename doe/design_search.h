@@ -89,6 +89,7 @@
 #include "doe/campaign_result.h"
 #include "doe/design_spec.h"
 #include "doe/flight_variant.h"
+#include "doe/flight_variant_outcome.h"
 #include "doe/null_source_checks.h"
 #include "doe/scenario.h"
 
@@ -168,6 +169,7 @@ struct DesignSearch {
   std::vector<SearchTarget> targets;
   SearchPilot pilot;                    // variant 0's
   std::vector<SearchPilot> variant_pilots;  // per flight variant (with flight_variants only)
+  std::vector<FlightVariantOutcome> variant_outcomes;  // per flight variant: what it changes and buys
   int pilot_flights = 0;                // per cell
   std::size_t screened = 0;             // designs screened
   std::size_t flights_flown = 0;

@@ -12,6 +12,7 @@
 #include "results/atomic_file.h"
 #include "results/gnuplot_figure.h"
 #include "results/html_text.h"
+#include "results/plan_variant_pilots.h"
 
 namespace vodoe::results {
 namespace {
@@ -348,6 +349,7 @@ void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::stri
       << Num(d.cost, 4) << "</td><td>" << Num(d.joint_low, 2) << "</td><td>" << Num(d.joint_high, 2) << "</td></tr>\n";
   }
   h << "</table>\n";
+  WriteFlightVariantPilots(h, s);  // with studies.plan.search.flight_variants only
 }
 
 }  // namespace

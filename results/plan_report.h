@@ -29,7 +29,8 @@ std::string WritePlanReport(const doe::PlanStudy& plan, const std::string& out_d
 // its Wilson interval, the spurious-effect risk), the chosen design as a scenario design section,
 // the finalists' Monte Carlo table, the analytic Pareto front, and DIR/figures/plan_search_front.png
 // (joint power against cost: the front's bounds, the finalists' Monte Carlo with Wilson bars,
-// numbered as in the table). Same errors as WritePlanReport.
+// numbered as in the table), and with flight variants each variant's pilot (results/plan_variant_pilots.h).
+// Same errors as WritePlanReport.
 std::string WritePlanSearchReport(const doe::DesignSearch& search, const std::string& out_dir,
                                   const std::string& gnuplot = "gnuplot");
 

@@ -85,3 +85,8 @@ add_test(NAME power_page_in_chromium
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/power_page_in_chromium.sh" "$<TARGET_FILE:vodoe>"
                  "${CMAKE_CURRENT_BINARY_DIR}/browser/power")
 set_tests_properties(power_page_in_chromium PROPERTIES TIMEOUT 600)
+# The design search's page with a flight variant (its pilots per cell, shared flights) in headless Chromium.
+add_test(NAME plan_page_in_chromium
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/plan_page_in_chromium.sh" "$<TARGET_FILE:vodoe>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/browser/plan")
+set_tests_properties(plan_page_in_chromium PROPERTIES TIMEOUT 600)

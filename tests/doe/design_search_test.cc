@@ -317,6 +317,19 @@ TEST(DesignSearch, FlightVariantPilotReusesTheFlightsOfCellsItDoesNotChange) {
   // The variant's own flights at 2 m are those of the all-6-laps variant's there (same settings,
   // same stream keys) though flown apart: a flight is a function of its cell, settings and stream.
   for (std::size_t c : {1u, 3u}) EXPECT_EQ(p1.means[0][c], search.variant_pilots[2].means[0][c]) << c;
+  // The planner's summary of each variant (doe/flight_variant_outcome.h): its sharing as flown, its
+  // best design one of its own, screened on its own pilot.
+  ASSERT_EQ(search.variant_outcomes.size(), 3u);
+  for (std::size_t v = 0; v < 3; ++v) {
+    const FlightVariantOutcome& o = search.variant_outcomes[v];
+    EXPECT_EQ(o.name, spec.variants[v].name);
+    EXPECT_EQ(o.same_as, spec.variants[v].same_as);
+    ASSERT_TRUE(o.best.found) << v;
+    EXPECT_NE(o.best.name.find(", flight: " + spec.variants[v].name), std::string::npos) << o.best.name;
+    EXPECT_EQ(o.base_design.found, v > 0) << v;
+    EXPECT_FALSE(o.summary.empty());
+  }
+  EXPECT_EQ(search.variant_outcomes[1].cell_settings, (std::vector<std::string>{"", "trajectory.laps: 6", "", "trajectory.laps: 6"}));
   // On one thread (the search above ran on every core) the whole search is the same, to the bit:
   // the flights are keyed by (cell, settings, stream), the decisions by their counts.
   DesignSearchSpec one_thread = spec;
@@ -333,6 +346,7 @@ TEST(DesignSearch, FlightVariantPilotReusesTheFlightsOfCellsItDoesNotChange) {
     EXPECT_EQ(again.finalists[i].joint, search.finalists[i].joint) << i;
   }
   for (std::size_t v = 0; v < search.variant_pilots.size(); ++v) {
+    EXPECT_EQ(again.variant_outcomes[v].summary, search.variant_outcomes[v].summary) << v;
     EXPECT_EQ(again.variant_pilots[v].means, search.variant_pilots[v].means) << v;
     EXPECT_EQ(again.variant_pilots[v].variances, search.variant_pilots[v].variances) << v;
   }

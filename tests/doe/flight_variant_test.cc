@@ -65,6 +65,32 @@ TEST(FlightVariant, SettingsOverTheFlightSectionAndTheCellsTheyShare) {
   EXPECT_NE(v[2].yaml.find("  trajectory: {laps: 3}"), std::string::npos) << v[2].yaml;
 }
 
+// What the planner's page says a variant changes: its own keys and entries with the cells they
+// reach, and per cell what it flies over the flight section (the entry's keys over the variant's).
+TEST(FlightVariant, ChangesAndCellSettingsNameTheKeysAndTheCellsTheyReach) {
+  const doe::Scenario s = LoadScenarioText(
+      Scenario("        - {name: \"6 laps at TAV 0.6\", cells: [{levels: {tav: 0.6}, trajectory: {laps: 6}}]}\n"
+               "        - {name: \"4 laps\", trajectory: {laps: 4, hover_time: 2}}\n"),
+      "v.yaml");
+  const std::vector<FlightVariant> v = ParseFlightVariants(s);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_TRUE(v[0].changes.empty());
+  EXPECT_EQ(v[0].key, "flight");
+  // Cells in standard order (height fastest): 1 and 3 are at 2 m, 2 and 3 at TAV 0.6.
+  EXPECT_EQ(v[0].cell_settings, (std::vector<std::string>{"", "trajectory.laps: 3", "", "trajectory.laps: 3"}));
+  EXPECT_EQ(v[1].key, "studies.plan.search.flight_variants[0]");
+  EXPECT_TRUE(v[1].own_cells);
+  EXPECT_EQ(v[1].changes, (std::vector<std::string>{"trajectory.laps: 6 at tav 0.6 (2 of 4 cells)",
+                                                     "the scenario's flight.cells replaced by these"}));
+  EXPECT_EQ(v[1].cell_settings, (std::vector<std::string>{"", "", "trajectory.laps: 6", "trajectory.laps: 6"}));
+  // Variant 2 keeps the scenario's entry (3 laps at 2 m), read over its own keys.
+  EXPECT_FALSE(v[2].own_cells);
+  EXPECT_EQ(v[2].changes,
+            (std::vector<std::string>{"trajectory.laps: 4, trajectory.hover_time: 2 in every cell (over the flight section)"}));
+  EXPECT_EQ(v[2].cell_settings[0], "trajectory.laps: 4, trajectory.hover_time: 2");
+  EXPECT_EQ(v[2].cell_settings[1], "trajectory.laps: 3, trajectory.hover_time: 2");
+}
+
 TEST(FlightVariant, BadEntryNamesTheKeyWithFileLineAndColumn) {
   const auto error_of = [](const std::string& variants) {
     try {
