@@ -65,6 +65,7 @@
 #include "cli/progress_line.h"
 #include "doe/anova_test_caveat.h"
 #include "doe/campaign_checks.h"
+#include "doe/design.h"
 #include "doe/design_search.h"
 #include "doe/plan.h"
 #include "doe/plan_search_fallback.h"
@@ -374,6 +375,13 @@ int RunPlanCommand(const std::vector<std::string>& args, std::ostream& out) {
       } catch (const std::exception& e) {
         throw std::runtime_error("plan candidate " + c.name + ": " + e.what());
       }
+    }
+    // Each flight variant of the search flies its settings over the full design (its pilot),
+    // bounded as the base is, a too-long flight named at the variant's key.
+    for (std::size_t v = 1; v < search_spec.variants.size(); ++v) {
+      const doe::FlightVariant& fv = search_spec.variants[v];
+      doe::CheckFlightWork(fv.scenario, doe::BuildDesign(fv.scenario.factors, doe::DesignSpec{}, fv.scenario.seed), limits,
+                           {.sections = {fv.key, "flight"}, .cells = fv.own_cells ? fv.key + ".cells" : "flight.cells"});
     }
     double bound = 0.0;  // flights shared between candidates counted once each
     for (const doe::PlanCandidateSpec& c : spec.candidates) {

@@ -414,6 +414,15 @@ TEST_F(BadInput, FlightDurationAndRatesAreBoundedBeforeAnythingExists) {
   ExpectOneLine(Vodoe("simulate " + Quoted("laps.yaml") + " --run 2 --out " + Quoted("f.h5")), 1,
                 {"flight.trajectory.laps: the flight of run 2 would last"});
   ExpectOneLine(Vodoe("power " + Quoted("laps.yaml") + " --out " + Quoted("out")), 1, {"flight.trajectory.laps"});
+  // A flight.cells entry's, or a search flight variant's, too-long flight is named where it is written.
+  WriteFile(Path("cells.yaml"), with("ramp_time: 1.5}\n", "ramp_time: 1.5}\n  cells:\n    - {levels: {height: 2}, trajectory: {laps: 1e9}}\n"));
+  ExpectOneLine(Vodoe("run " + Quoted("cells.yaml") + " --out " + Quoted("out")), 1,
+                {Path("cells.yaml") + ":12:42: flight.cells[0].trajectory.laps: the flight of run 2 would last"});
+  WriteFile(Path("variant.yaml"), base + "studies:\n  plan:\n    responses: [N_x]\n    search:\n      flight_variants:\n"
+                                         "        - {name: long, cells: [{levels: {tav: 0.6}, trajectory: {laps: 1e9}}]}\n");
+  ExpectOneLine(Vodoe("plan " + Quoted("variant.yaml") + " --search --out " + Quoted("out")), 1,
+                {Path("variant.yaml") + ":24:66: studies.plan.search.flight_variants[0].cells[0].trajectory.laps: the flight "
+                                        "of run 3 would last"});
   WriteFile(Path("hover.yaml"), with("hover_time: 0.5", "hover_time: 1e9"));
   ExpectOneLine(Vodoe("run " + Quoted("hover.yaml") + " --out " + Quoted("out")), 1,
                 {":9:25: flight.trajectory.hover_time: the flight of run 1 would last"});
