@@ -107,9 +107,11 @@ void WriteTumLogs(const std::string& dir, int run, int campaign, const sim::Flig
 // records' memory (the planned duration's VO and MOCAP rows) against limits.max_memory_mb. One run
 // keeps every record until the output is written, and the file's image beside them (doubled, as
 // in doe/resource_limits.h); --all-runs frees each record once it is in the file's image, so the
-// image is held once, with a batch of records.
-void CheckFlightsFit(const doe::Scenario& scenario, const std::vector<sim::FlightSpec>& specs, int replicates,
-                     bool all_runs, std::size_t batch, const po::variables_map& vm) {
+// image is held once, with a batch of records. Each flight is estimated with its own settings
+// (`options`, one per spec: its flight.cells entry's, whose laps may be three times the others').
+void CheckFlightsFit(const doe::Scenario& scenario, const std::vector<sim::FlightSpec>& specs,
+                     const std::vector<const sim::FlightOptions*>& options, int replicates, bool all_runs,
+                     std::size_t batch, const po::variables_map& vm) {
   doe::ResourceLimits limits = doe::ScenarioLimits(scenario);
   if (vm.count("max-flights")) limits.max_flights = vm["max-flights"].as<std::int64_t>();
   if (vm.count("max-memory")) limits.max_memory_mb = vm["max-memory"].as<double>();
@@ -124,11 +126,11 @@ void CheckFlightsFit(const doe::Scenario& scenario, const std::vector<sim::Fligh
                                   " flights (limits.max_flights in the scenario, or --max-flights); vodoe run flies "
                                   "large numbers of flights into its journal instead of memory.");
   }
-  const sim::FlightOptions& o = scenario.simulation.flight;
   constexpr double kVoDoubles = 16.0, kMocapDoubles = 8.0;  // per row of a FlightRecord (sim/flight_simulator.h)
   double all_bytes = 0.0, largest = 0.0, longest = 0.0;
-  for (const sim::FlightSpec& spec : specs) {
-    const double seconds = sim::BuildFlightTrajectory(spec, o).Duration();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const sim::FlightOptions& o = *options[i];
+    const double seconds = sim::BuildFlightTrajectory(specs[i], o).Duration();
     const double bytes = 8.0 * seconds * (o.vo.rate * kVoDoubles + (o.record_mocap ? o.mocap.rate * kMocapDoubles : 0.0));
     all_bytes += replicates * bytes;
     largest = std::max(largest, bytes);
@@ -162,8 +164,12 @@ int SimulateAllRuns(const doe::Scenario& scenario, int first_campaign, int repli
   const doe::Design design = doe::BuildScenarioDesign(scenario);
   doe::CheckFlightWork(scenario, design, doe::ScenarioLimits(scenario));
   std::vector<sim::FlightSpec> specs;
-  for (const doe::DesignRun& r : design.runs) specs.push_back(doe::MakeFlightSpec(scenario, design, r));
-  CheckFlightsFit(scenario, specs, replicates, true, doe::FlyInOrderBatch(threads), vm);
+  std::vector<const sim::FlightOptions*> options;
+  for (const doe::DesignRun& r : design.runs) {
+    specs.push_back(doe::MakeFlightSpec(scenario, design, r));
+    options.push_back(&doe::FlightOptionsOf(scenario, r));
+  }
+  CheckFlightsFit(scenario, specs, options, replicates, true, doe::FlyInOrderBatch(threads), vm);
   std::vector<doe::FlightUnit> units;
   for (int c = first_campaign; c < first_campaign + replicates; ++c) {
     for (int r = 0; r < static_cast<int>(design.runs.size()); ++r) units.push_back({.campaign = c, .run_index = r});
@@ -297,7 +303,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out) 
     one.runs = {design_run};
     doe::CheckFlightWork(scenario, one, doe::ScenarioLimits(scenario));
   }
-  CheckFlightsFit(scenario, {spec}, replicates, false, 0, vm);
+  CheckFlightsFit(scenario, {spec}, {&doe::FlightOptionsOf(scenario, design_run)}, replicates, false, 0, vm);
   // The stream keys `vodoe run` gives (campaign, run): campaign · stride + the run's replicate.
   std::vector<int> campaigns;
   std::vector<std::uint32_t> keys;

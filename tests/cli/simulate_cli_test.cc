@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_support.h"
+#include "doe/small_campaign.h"
 #include "doe/design.h"
 #include "doe/flight_setup.h"
 #include "doe/scenario.h"
@@ -142,6 +143,47 @@ TEST(SimulateCli, BadInputGivesOneClearLine) {
   r = RunVodoe("simulate '" + dir + "/fast.yaml' --run 1");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("unreachable: a TAV of 3 rad/s on a circle of radius 1 m"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vodoe
+
+namespace vodoe {
+namespace {
+
+// The memory `vodoe simulate` estimates before it flies prices each flight with its own cell's
+// settings: a flight.cells entry of 6 laps at 2 m is estimated as the flight of a 6-lap scenario,
+// the other cells as the 1-lap flights (the base flight section's duration was used for every
+// cell, so a 6-lap cell was priced at a third of its rows). --max-memory 1 refuses every estimate,
+// so the message quotes it without flying.
+TEST(SimulateCli, MemoryEstimateUsesEachCellsOwnFlightSettings) {
+  const std::string dir = ScratchDir("simulate_cell_estimate");
+  const std::string base = testing::kSmallCampaignYaml;
+  const std::string trajectory_end = "ramp_time: 1.5}\n";
+  const std::size_t at = base.find(trajectory_end);
+  ASSERT_NE(at, std::string::npos);
+  std::string cells = base, six = base;
+  cells.insert(at + trajectory_end.size(), "  cells:\n    - {levels: {height: 2}, trajectory: {laps: 6}}\n");
+  six.replace(six.find("laps: 1,"), 8, "laps: 6,");
+  WriteFile(dir + "/cells.yaml", cells);
+  WriteFile(dir + "/six.yaml", six);
+  WriteFile(dir + "/one.yaml", base);
+  const auto estimate = [&](const std::string& file, const std::string& what) {
+    const auto r = RunVodoe("simulate '" + dir + "/" + file + "' " + what + " --replicates 2 --max-memory 1 --out '" + dir +
+                            "/f.h5'", dir);
+    EXPECT_EQ(r.status, 1) << r.out;
+    EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+    const std::size_t from = r.err.find("an estimated ");
+    return from == std::string::npos ? r.err : r.err.substr(from, r.err.find(", beyond") - from);
+  };
+  // Run 2 is at 2 m (height first), run 1 at 1 m.
+  EXPECT_EQ(estimate("cells.yaml", "--run 2"), estimate("six.yaml", "--run 2"));
+  EXPECT_EQ(estimate("cells.yaml", "--run 1"), estimate("one.yaml", "--run 1"));
+  EXPECT_NE(estimate("cells.yaml", "--run 2"), estimate("one.yaml", "--run 2"));
+  // --all-runs: the longest flight is the 6-lap one.
+  const std::string all = estimate("cells.yaml", "--all-runs");
+  const std::string six_lap = estimate("six.yaml", "--run 2");
+  EXPECT_NE(all.find(six_lap.substr(six_lap.find("a flight of"))), std::string::npos) << all << " / " << six_lap;
 }
 
 }  // namespace
