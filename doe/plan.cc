@@ -45,14 +45,24 @@ YAML::Node BaseTree(const Scenario& scenario) {
   return root;
 }
 
+// `blocks_follow_count`: the base scenario blocks by replicate (blocks = its largest cell count),
+// so a candidate whose design does not set its own blocks gets one block per replicate of its own
+// largest count — `design: {replicates: 2}` over per-cell counts of up to 3 in 3 blocks means 2
+// blocks of every cell, not 3 blocks by confounding (refused, or for a power of two silently
+// another blocking than the base's).
 PlanCandidateSpec BuildCandidate(const YAML::Node& base, const std::string& name, const YAML::Node* factors,
-                                 const YAML::Node* design, const YAML::Node* flight) {
+                                 const YAML::Node* design, const YAML::Node* flight, bool blocks_follow_count = false) {
   YAML::Node tree = YAML::Clone(base);
   if (factors) tree["factors"] = YAML::Clone(*factors);
   if (design) {
     if (!tree["design"].IsDefined() || !tree["design"].IsMap()) tree["design"] = YAML::Node(YAML::NodeType::Map);
     YAML::Node d = tree["design"];
     MergeMapping(d, *design);
+    if (blocks_follow_count && !(*design)["blocks"].IsDefined() && !(*design)["block_generators"].IsDefined()) {
+      d["blocks"] = 1;
+      const Scenario unblocked = LoadScenarioText(EmitYaml(tree), kCandidateSource);
+      d["blocks"] = std::max(1, LargestCellCount(unblocked, unblocked.design));
+    }
   }
   if (flight) {
     if (!tree["flight"].IsDefined() || !tree["flight"].IsMap()) tree["flight"] = YAML::Node(YAML::NodeType::Map);
@@ -183,6 +193,7 @@ PlanSpec ParsePlan(const Scenario& scenario) {
   const std::vector<YamlReader> items = r.Sequence("candidates");
   if (items.empty()) r.Fail("candidates", "expected a list of one or more candidates {name:, design:, flight:, factors:}");
   const YAML::Node base = BaseTree(scenario);
+  const bool by_replicate = BlocksByReplicate(scenario);
   std::set<std::string> names;
   for (const YamlReader& c : items) {
     c.AllowKeys({"name", "factors", "design", "flight"});
@@ -196,7 +207,8 @@ PlanSpec ParsePlan(const Scenario& scenario) {
     if (flight.IsDefined() && !flight.IsMap()) c.Fail("flight", "expected flight settings (a mapping)");
     try {
       spec.candidates.push_back(BuildCandidate(base, name, factors.IsDefined() ? &factors : nullptr,
-                                               design.IsDefined() ? &design : nullptr, flight.IsDefined() ? &flight : nullptr));
+                                               design.IsDefined() ? &design : nullptr, flight.IsDefined() ? &flight : nullptr,
+                                               by_replicate));
     } catch (const ScenarioError& e) {
       c.Fail("", "the candidate '" + name + "' is not a valid campaign: " + StripCandidateLocation(e.what()));
     }

@@ -83,6 +83,52 @@ TEST(Plan, DefaultCandidatesOfPerCellCountsBlockedByReplicateBlockByTheirOwnCoun
   }
 }
 
+// The same scenario with listed candidates: a design that sets replicates but not blocks is
+// blocked by its own replicates, as the default candidates are (3 blocks were kept, and every
+// such candidate refused: "split by confounding into 2, 4, 8, … blocks, not 3"); a candidate that
+// sets its blocks keeps them. On plain counts blocked by replicate (2 in 2 blocks), r = 4 used to
+// become 2 blocks by confounding, silently another blocking than the scenario's.
+TEST(Plan, ListedCandidatesOfAScenarioBlockedByReplicateBlockByTheirOwnCount) {
+  std::string text = LoadEmbeddedScenario("thesis").text;
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  const std::string plain = text;
+  replace("  replicates: 1\n", "  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.6}, replicates: 3}\n");
+  replace("  blocks: 1\n", "  blocks: 3\n");
+  const std::string candidates =
+      "studies:\n  plan:\n    candidates:\n"
+      "      - {name: two, design: {replicates: 2}}\n"
+      "      - {name: four, design: {replicates: 4}}\n"
+      "      - {name: default four, design: {replicates: {default: 4}}}\n"
+      "      - {name: one block, design: {replicates: 2, blocks: 1}}\n"
+      "      - {name: longer, flight: {trajectory: {laps: 4}}}\n";
+  const PlanSpec spec = ParsePlan(LoadScenarioText(text + candidates, "cells.yaml"));
+  ASSERT_EQ(spec.candidates.size(), 5u);
+  // Runs: 16 cells × r; "default four" keeps the rule (3 at TAV 0.6) over a default of 4; "longer"
+  // is the scenario's design (2, 3 at TAV 0.6: 8 × 2 + 8 × 3).
+  const std::size_t runs[] = {32, 64, 8 * 4 + 8 * 3, 32, 8 * 2 + 8 * 3};
+  const int blocks[] = {2, 4, 4, 1, 3};
+  for (std::size_t k = 0; k < spec.candidates.size(); ++k) {
+    SCOPED_TRACE(spec.candidates[k].name);
+    const Design& d = spec.candidates[k].design;
+    EXPECT_EQ(d.runs.size(), runs[k]);
+    EXPECT_EQ(spec.candidates[k].scenario.design.blocks, blocks[k]);
+    if (blocks[k] > 1) {
+      for (const DesignRun& run : d.runs) EXPECT_EQ(run.block, run.replicate + 1);
+    }
+  }
+  std::string two = plain;
+  two.replace(two.find("  replicates: 1\n"), 16, "  replicates: 2\n");
+  two.replace(two.find("  blocks: 1\n"), 12, "  blocks: 2\n");
+  const PlanSpec four = ParsePlan(LoadScenarioText(two + "studies:\n  plan:\n    candidates:\n"
+                                                         "      - {name: four, design: {replicates: 4}}\n", "two.yaml"));
+  EXPECT_EQ(four.candidates[0].scenario.design.blocks, 4);
+  for (const DesignRun& run : four.candidates[0].design.runs) EXPECT_EQ(run.block, run.replicate + 1);
+}
+
 TEST(Plan, CandidatesAreMergedIntoTheScenario) {
   const PlanSpec spec = ParsePlan(LoadScenarioText(SyntheticPlanYaml(
       "    target: 0.9\n    sources: [height]\n    candidates:\n"
