@@ -57,19 +57,24 @@ TEST(Plan, ThesisDefaultsAreTheReplicateCountsAndLongerFlights) {
   EXPECT_EQ(spec.candidates[0].name, "1 replicate per cell");
 }
 
+// The thesis scenario's text with its design's "  replicates: 1\n" and "  blocks: 1\n" lines replaced.
+std::string ThesisDesign(const std::string& replicates, const std::string& blocks) {
+  std::string text = LoadEmbeddedScenario("thesis").text;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"  replicates: 1\n", replicates}, {"  blocks: 1\n", blocks}}) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+constexpr const char* kCellCounts = "  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.6}, replicates: 3}\n";
+
 // A scenario of per-cell counts blocked by replicate (blocks = the largest count, 3): the default
 // candidates are r runs in every cell, one block per replicate of r (the scenario's 3 blocks used
 // to be kept, and every candidate was refused: "split by confounding into 2, 4, 8, … blocks").
 TEST(Plan, DefaultCandidatesOfPerCellCountsBlockedByReplicateBlockByTheirOwnCount) {
-  std::string text = LoadEmbeddedScenario("thesis").text;
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  replace("  replicates: 1\n", "  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.6}, replicates: 3}\n");
-  replace("  blocks: 1\n", "  blocks: 3\n");
-  const Scenario s = LoadScenarioText(text, "cells.yaml");
+  const Scenario s = LoadScenarioText(ThesisDesign(kCellCounts, "  blocks: 3\n"), "cells.yaml");
   ASSERT_TRUE(BlocksByReplicate(s));
   EXPECT_EQ(LargestCellCount(s, s.design), 3);
   const PlanSpec spec = ParsePlan(s);
@@ -89,15 +94,6 @@ TEST(Plan, DefaultCandidatesOfPerCellCountsBlockedByReplicateBlockByTheirOwnCoun
 // sets its blocks keeps them. On plain counts blocked by replicate (2 in 2 blocks), r = 4 used to
 // become 2 blocks by confounding, silently another blocking than the scenario's.
 TEST(Plan, ListedCandidatesOfAScenarioBlockedByReplicateBlockByTheirOwnCount) {
-  std::string text = LoadEmbeddedScenario("thesis").text;
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  const std::string plain = text;
-  replace("  replicates: 1\n", "  replicates:\n    default: 2\n    cells:\n      - {levels: {tav: 0.6}, replicates: 3}\n");
-  replace("  blocks: 1\n", "  blocks: 3\n");
   const std::string candidates =
       "studies:\n  plan:\n    candidates:\n"
       "      - {name: two, design: {replicates: 2}}\n"
@@ -105,7 +101,7 @@ TEST(Plan, ListedCandidatesOfAScenarioBlockedByReplicateBlockByTheirOwnCount) {
       "      - {name: default four, design: {replicates: {default: 4}}}\n"
       "      - {name: one block, design: {replicates: 2, blocks: 1}}\n"
       "      - {name: longer, flight: {trajectory: {laps: 4}}}\n";
-  const PlanSpec spec = ParsePlan(LoadScenarioText(text + candidates, "cells.yaml"));
+  const PlanSpec spec = ParsePlan(LoadScenarioText(ThesisDesign(kCellCounts, "  blocks: 3\n") + candidates, "cells.yaml"));
   ASSERT_EQ(spec.candidates.size(), 5u);
   // Runs: 16 cells × r; "default four" keeps the rule (3 at TAV 0.6) over a default of 4; "longer"
   // is the scenario's design (2, 3 at TAV 0.6: 8 × 2 + 8 × 3).
@@ -120,10 +116,7 @@ TEST(Plan, ListedCandidatesOfAScenarioBlockedByReplicateBlockByTheirOwnCount) {
       for (const DesignRun& run : d.runs) EXPECT_EQ(run.block, run.replicate + 1);
     }
   }
-  std::string two = plain;
-  two.replace(two.find("  replicates: 1\n"), 16, "  replicates: 2\n");
-  two.replace(two.find("  blocks: 1\n"), 12, "  blocks: 2\n");
-  const PlanSpec four = ParsePlan(LoadScenarioText(two + "studies:\n  plan:\n    candidates:\n"
+  const PlanSpec four = ParsePlan(LoadScenarioText(ThesisDesign("  replicates: 2\n", "  blocks: 2\n") + "studies:\n  plan:\n    candidates:\n"
                                                          "      - {name: four, design: {replicates: 4}}\n", "two.yaml"));
   EXPECT_EQ(four.candidates[0].scenario.design.blocks, 4);
   for (const DesignRun& run : four.candidates[0].design.runs) EXPECT_EQ(run.block, run.replicate + 1);
