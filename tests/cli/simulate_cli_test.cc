@@ -177,12 +177,12 @@ TEST(SimulateCli, MemoryEstimateUsesEachCellsOwnFlightSettings) {
     return from == std::string::npos ? r.err : r.err.substr(from, r.err.find(", beyond") - from);
   };
   // Run 2 is at 2 m (height first), run 1 at 1 m.
-  EXPECT_EQ(estimate("cells.yaml", "--run 2"), estimate("six.yaml", "--run 2"));
+  const std::string cell = estimate("cells.yaml", "--run 2"), six_lap = estimate("six.yaml", "--run 2");
+  EXPECT_EQ(cell, six_lap);
+  EXPECT_NE(cell, estimate("one.yaml", "--run 2"));
   EXPECT_EQ(estimate("cells.yaml", "--run 1"), estimate("one.yaml", "--run 1"));
-  EXPECT_NE(estimate("cells.yaml", "--run 2"), estimate("one.yaml", "--run 2"));
   // --all-runs: the longest flight is the 6-lap one.
   const std::string all = estimate("cells.yaml", "--all-runs");
-  const std::string six_lap = estimate("six.yaml", "--run 2");
   EXPECT_NE(all.find(six_lap.substr(six_lap.find("a flight of"))), std::string::npos) << all << " / " << six_lap;
 }
 
