@@ -25,7 +25,7 @@ void CheckInput(const std::vector<std::vector<int>>& levels, const std::vector<i
   for (const auto& cell : levels) {
     if (cell.size() != levels.front().size()) throw std::invalid_argument("AllocationPower: the cells have different factor counts.");
     for (int l : cell) {
-      if (l != 0 && l != 1) throw std::invalid_argument("AllocationPower: two-level factors only (levels 0 and 1).");
+      if (l < 0) throw std::invalid_argument("AllocationPower: a cell has a negative level index; levels are 0, 1, ….");
     }
   }
   if (terms.FactorsUsed() > levels.front().size()) {
@@ -43,14 +43,55 @@ double NoncentralTail(double x, double df1, double df2, double lambda) {
 
 }  // namespace
 
+std::vector<int> FactorLevelCounts(const std::vector<std::vector<int>>& levels) {
+  // At least two: a factor seen at one level keeps a column (collinear with the intercept), so the
+  // model is reported inestimable instead of silently losing the term.
+  std::vector<int> count(levels.empty() ? 0 : levels.front().size(), 2);
+  for (const auto& cell : levels) {
+    for (std::size_t f = 0; f < cell.size() && f < count.size(); ++f) count[f] = std::max(count[f], cell[f] + 1);
+  }
+  return count;
+}
+
+std::vector<TermColumns> CodedTermColumns(const std::vector<std::vector<int>>& levels, const estimation::ModelTerms& terms) {
+  const std::vector<int> count = FactorLevelCounts(levels);
+  std::vector<TermColumns> out(terms.Size());
+  Eigen::Index next = 1;  // column 0 is the intercept
+  for (std::size_t t = 0; t < terms.Size(); ++t) {
+    Eigen::Index df = 1;
+    for (std::size_t f : terms[t]) df *= count[f] - 1;
+    out[t] = {next, df};
+    next += df;
+  }
+  return out;
+}
+
 Eigen::MatrixXd CodedCellRows(const std::vector<std::vector<int>>& levels, const estimation::ModelTerms& terms) {
-  Eigen::MatrixXd c(static_cast<Eigen::Index>(levels.size()), static_cast<Eigen::Index>(terms.Size() + 1));
+  const std::vector<int> count = FactorLevelCounts(levels);
+  const std::vector<TermColumns> columns = CodedTermColumns(levels, terms);
+  const Eigen::Index p = columns.empty() ? 1 : columns.back().first + columns.back().df;
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(levels.size()), p);
   for (std::size_t i = 0; i < levels.size(); ++i) {
-    c(static_cast<Eigen::Index>(i), 0) = 1.0;
+    const auto row = static_cast<Eigen::Index>(i);
+    c(row, 0) = 1.0;
     for (std::size_t t = 0; t < terms.Size(); ++t) {
-      double sign = 1.0;
-      for (std::size_t f : terms[t]) sign *= levels[i][f] == 1 ? 1.0 : -1.0;
-      c(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(t + 1)) = sign;
+      // The term's columns are the Kronecker product of its factors' contr.sum columns, the first
+      // factor varying slowest; factor column j (1 … L−1) is +1 at level j, −1 at level 0, 0 else
+      // (two levels: the ±1 sign, level 0 → −1).
+      Eigen::VectorXd product = Eigen::VectorXd::Ones(1);
+      for (std::size_t f : terms[t]) {
+        Eigen::VectorXd factor = Eigen::VectorXd::Zero(count[f] - 1);
+        const int l = levels[i][f];
+        if (l == 0) {
+          factor.setConstant(-1.0);
+        } else {
+          factor(l - 1) = 1.0;
+        }
+        Eigen::VectorXd next(product.size() * factor.size());
+        for (Eigen::Index a = 0; a < product.size(); ++a) next.segment(a * factor.size(), factor.size()) = product(a) * factor;
+        product = next;
+      }
+      c.block(row, columns[t].first, 1, columns[t].df) = product.transpose();
     }
   }
   return c;
@@ -163,8 +204,17 @@ std::vector<TermPowerApprox> AllocationPower(const AllocationInput& in) {
     sse += in.counts[i] * r * r;
   }
   const double lambda2 = std::max(0.0, sse - lack_bias) / g2;
-  const double critical =
-      boost::math::quantile(boost::math::complement(boost::math::fisher_f_distribution<double>(1.0, df_e), in.alpha));
+  const std::vector<TermColumns> columns = CodedTermColumns(in.levels, in.terms);
+  std::vector<double> critical_of_df;  // F_{1−α}(df_t, df_E), by df_t
+  const auto critical = [&](Eigen::Index df) {
+    if (critical_of_df.size() <= static_cast<std::size_t>(df)) critical_of_df.resize(static_cast<std::size_t>(df) + 1, kNaN);
+    double& q = critical_of_df[static_cast<std::size_t>(df)];
+    if (std::isnan(q)) {
+      q = boost::math::quantile(
+          boost::math::complement(boost::math::fisher_f_distribution<double>(static_cast<double>(df), df_e), in.alpha));
+    }
+    return q;
+  };
 
   for (std::size_t t = 0; t < in.terms.Size(); ++t) {
     TermPowerApprox& o = out[t];
@@ -172,17 +222,49 @@ std::vector<TermPowerApprox> AllocationPower(const AllocationInput& in) {
     o.effective_error_df = nu2;
     o.lambda_error = lambda2;
     if (in.terms[t].size() == 0) continue;
-    const Eigen::Index j = static_cast<Eigen::Index>(t + 1);
-    const double gjj = g(j, j);
-    double g1 = 0.0, wmu = 0.0, bias = 0.0;
-    for (std::size_t i : active) {
-      const double a = cg(static_cast<Eigen::Index>(i), j) / std::sqrt(gjj), n = in.counts[i];
-      g1 += n * a * a * var(i);
-      wmu += n * a * in.means[i];
-      bias += mean_var(i) * n * n * a * a;
+    const Eigen::Index j = columns[t].first, d = columns[t].df;
+    o.df = static_cast<double>(d);
+    if (d == 1) {
+      // Exact: Q_t = g₁ χ'²(1, λ₁), w_i = a_c(i) = (CG)_{c,t}/√G_tt.
+      const double gjj = g(j, j);
+      double g1 = 0.0, wmu = 0.0, bias = 0.0;
+      for (std::size_t i : active) {
+        const double a = cg(static_cast<Eigen::Index>(i), j) / std::sqrt(gjj), n = in.counts[i];
+        g1 += n * a * a * var(i);
+        wmu += n * a * in.means[i];
+        bias += mean_var(i) * n * n * a * a;
+      }
+      o.lambda = std::max(0.0, wmu * wmu - bias) / g1;
+      o.effective_df = 1.0;
+      o.power = DoublyNoncentralFUpperTail(critical(1) * tr / (df_e * g1), 1.0, nu2, o.lambda, lambda2);
+      continue;
     }
-    o.lambda = std::max(0.0, wmu * wmu - bias) / g1;
-    o.power = DoublyNoncentralFUpperTail(critical * tr / (df_e * g1), 1.0, nu2, o.lambda, lambda2);
+    // W's rows for cell c: w_c = L⁻¹ (C G)_{c,t}', G_tt = L L' (so W'W = I and Q_t = ||W'y||²).
+    const Eigen::LLT<Eigen::MatrixXd> chol(g.block(j, j, d, d));
+    const Eigen::MatrixXd w = chol.matrixL().solve(cg.block(0, j, static_cast<Eigen::Index>(cells), d).transpose());  // d × cells
+    Eigen::MatrixXd m_cov = Eigen::MatrixXd::Zero(d, d), bias = Eigen::MatrixXd::Zero(d, d);  // M = W'ΣW, Cov(m̂)
+    Eigen::VectorXd m = Eigen::VectorXd::Zero(d);                                            // m = W'μ
+    for (std::size_t i : active) {
+      const auto col = w.col(static_cast<Eigen::Index>(i));
+      const double n = in.counts[i];
+      m_cov += (n * var(i)) * col * col.transpose();
+      m += (n * in.means[i]) * col;
+      bias += (mean_var(i) * n * n) * col * col.transpose();
+    }
+    const double mm = std::max(0.0, m.squaredNorm() - bias.trace());  // debiased μ'A_tμ
+    // Two-moment match of Q_t = ||z||², z ~ N(m, M), to g₁ χ'²(ν₁, λ₁) (Patnaik 1949), the mean split
+    // as g₁ν₁ = tr M, g₁λ₁ = m'm, and g₁ fixed by Var Q = 2 tr(M²) + 4 m'Mm:
+    //   g₁ = (tr M² + 2 m'Mm) / (tr M + 2 m'm).
+    // Equal variances: M = σ²I, so g₁ = σ², ν₁ = df_t, λ₁ = m'm/σ² (the noncentral F exactly).
+    const double tr_m = m_cov.trace(), tr_m2 = (m_cov * m_cov).trace();
+    const double mmm = std::max(0.0, m.dot(m_cov * m) - (m_cov * bias).trace());  // debiased m'Mm
+    const double g1 = (tr_m2 + 2.0 * mmm) / (tr_m + 2.0 * mm);
+    o.effective_df = tr_m / g1;
+    o.lambda = mm / g1;
+    // Reject when (Q_t/df_t)/(SS_E/df_E) > F_{1−α}(df_t, df_E): with g₁ν₁ = tr M and g₂ν₂ = tr(A_EΣ),
+    // P(F''(ν₁, ν₂, λ₁, λ₂) > F_{1−α} df_t tr(A_EΣ) / (df_E tr M)).
+    o.power = DoublyNoncentralFUpperTail(critical(d) * static_cast<double>(d) * tr / (df_e * tr_m), o.effective_df, nu2, o.lambda,
+                                         lambda2);
   }
   return out;
 }
