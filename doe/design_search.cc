@@ -36,23 +36,41 @@ std::string Fixed(double x, int digits) {
   return b;
 }
 
-// The ±1 sign of term `term` (factor indices) in a cell.
-double TermSign(const std::vector<int>& cell, const estimation::Term& term) {
-  double s = 1.0;
-  for (std::size_t f : term) s *= cell[f] == 1 ? 1.0 : -1.0;
-  return s;
-}
-
-// SS_t / SS_total of cell values v on the balanced full 2^k design (orthogonal contrasts).
+// SS_t / SS_total of cell values v on the balanced full factorial (one value per cell): the
+// term's component of v in cell c is Σ_{U ⊆ t} (−1)^{|t|−|U|} m_U(c), m_U(c) the mean of v over the
+// cells at c's levels of the factors of U (the orthogonal decomposition of a complete balanced
+// factorial, Montgomery §5.3; on two levels the ±1 contrast: SS_t = cells · contrast²).
 double TrueShare(const SearchPilot& pilot, const std::vector<double>& v, const estimation::Term& term) {
-  const double cells = static_cast<double>(v.size());
-  double mean = 0.0, contrast = 0.0, total = 0.0;
-  for (double x : v) mean += x / cells;
-  for (std::size_t c = 0; c < v.size(); ++c) {
-    contrast += TermSign(pilot.levels[c], term) * v[c] / cells;
-    total += (v[c] - mean) * (v[c] - mean);
+  const std::size_t cells = v.size(), order = term.size();
+  double mean = 0.0, total = 0.0;
+  for (double x : v) mean += x / static_cast<double>(cells);
+  for (double x : v) total += (x - mean) * (x - mean);
+  std::vector<double> effect(cells, 0.0);
+  for (std::size_t mask = 0; mask < (std::size_t{1} << order); ++mask) {
+    std::map<std::vector<int>, std::pair<double, int>> margin;  // levels of U → (sum, cells)
+    const auto key = [&](std::size_t c) {
+      std::vector<int> k;
+      for (std::size_t i = 0; i < order; ++i) {
+        if ((mask >> i) & 1U) k.push_back(pilot.levels[c][term[i]]);
+      }
+      return k;
+    };
+    for (std::size_t c = 0; c < cells; ++c) {
+      auto& m = margin[key(c)];
+      m.first += v[c];
+      ++m.second;
+    }
+    int in_u = 0;
+    for (std::size_t i = 0; i < order; ++i) in_u += static_cast<int>((mask >> i) & 1U);
+    const double sign = (static_cast<int>(order) - in_u) % 2 ? -1.0 : 1.0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      const auto& m = margin[key(c)];
+      effect[c] += sign * m.first / m.second;
+    }
   }
-  return total > 0.0 ? cells * contrast * contrast / total : 0.0;
+  double ss = 0.0;
+  for (double e : effect) ss += e * e;
+  return total > 0.0 ? ss / total : 0.0;
 }
 
 estimation::ModelTerms ModelNamed(const std::string& model, std::size_t k) {
@@ -79,11 +97,32 @@ std::size_t TermIndex(const estimation::ModelTerms& terms, const std::vector<std
   return terms.Size();
 }
 
-// Index of a full-design cell from its levels (standard order: first factor fastest).
-int CellIndex(const std::vector<int>& levels) {
-  int index = 0;
-  for (std::size_t f = 0; f < levels.size(); ++f) index |= levels[f] << f;
+// Index of a full-factorial cell from its levels (standard order: first factor fastest; mixed
+// radix over the factors' level counts, on 2^k the bit mask).
+int CellIndex(const std::vector<int>& levels, const std::vector<int>& level_counts) {
+  int index = 0, stride = 1;
+  for (std::size_t f = 0; f < levels.size(); ++f) {
+    index += levels[f] * stride;
+    stride *= level_counts[f];
+  }
   return index;
+}
+
+int CellIndex(const std::vector<int>& levels) { return CellIndex(levels, std::vector<int>(levels.size(), 2)); }
+
+// The cells of the full factorial of `factors` (standard order) as level indices.
+std::vector<std::vector<int>> FullFactorialLevels(const std::vector<Factor>& factors) {
+  std::size_t count = 1;
+  for (const Factor& f : factors) count *= static_cast<std::size_t>(f.LevelCount());
+  std::vector<std::vector<int>> cells(count, std::vector<int>(factors.size(), 0));
+  for (std::size_t c = 0; c < count; ++c) {
+    std::size_t rest = c;
+    for (std::size_t f = 0; f < factors.size(); ++f) {
+      cells[c][f] = static_cast<int>(rest % static_cast<std::size_t>(factors[f].LevelCount()));
+      rest /= static_cast<std::size_t>(factors[f].LevelCount());
+    }
+  }
+  return cells;
 }
 
 std::vector<Factor> PilotFactors(const Scenario& scenario) {
@@ -135,20 +174,27 @@ std::vector<Allocation> Allocations(const SearchPilot& pilot, const std::vector<
     for (int c : base) a.counts[static_cast<std::size_t>(c)] = r;
     add(a);
   }
+  const std::vector<int> level_counts = FactorLevelCounts(pilot.levels);
+  bool two_level = true;
+  for (int n : level_counts) two_level = two_level && n == 2;
   for (std::size_t f = 0; f < k; ++f) {
-    for (int high = 1; high <= spec.max_replicates; ++high) {
-      for (int low = 1; low <= spec.max_replicates; ++low) {
-        if (high == low) continue;
-        Allocation a{.default_replicates = low, .rules = {{.levels = {{static_cast<int>(f), 1}}, .replicates = high}},
-                     .counts = std::vector<int>(cells, 0),
-                     .name = base_name + ", " + std::to_string(low) + " per cell, " + std::to_string(high) + " at " +
-                             level_text(f, 1)};
-        for (int c : base) a.counts[static_cast<std::size_t>(c)] = pilot.levels[static_cast<std::size_t>(c)][f] == 1 ? high : low;
-        add(a);
+    // Two levels: the rule on level 1 (a at level 1, b at level 0 covers the rule on level 0 too);
+    // more: a rule per level.
+    for (int level = level_counts[f] == 2 ? 1 : 0; level < level_counts[f]; ++level) {
+      for (int high = 1; high <= spec.max_replicates; ++high) {
+        for (int low = 1; low <= spec.max_replicates; ++low) {
+          if (high == low) continue;
+          Allocation a{.default_replicates = low, .rules = {{.levels = {{static_cast<int>(f), level}}, .replicates = high}},
+                       .counts = std::vector<int>(cells, 0),
+                       .name = base_name + ", " + std::to_string(low) + " per cell, " + std::to_string(high) + " at " +
+                               level_text(f, level)};
+          for (int c : base) a.counts[static_cast<std::size_t>(c)] = pilot.levels[static_cast<std::size_t>(c)][f] == level ? high : low;
+          add(a);
+        }
       }
     }
   }
-  const int rp = spec.pair_max_replicates;
+  const int rp = two_level ? spec.pair_max_replicates : 0;  // the level-pair rules are two-level
   for (std::size_t f = 0; f < k; ++f) {
     for (std::size_t g = f + 1; g < k; ++g) {
       for (int code = 0; code < rp * rp * rp * rp; ++code) {
@@ -204,12 +250,140 @@ using FlightStore = std::map<FlightKey, SearchFlight>;
 // A verified design's campaign ANOVA: its run sheet mapped to the pool, its model, the terms of
 // the targets and of the null sources.
 struct VerifiedModel {
-  std::size_t variant = 0;                       // the flight variant its campaigns fly
+  std::size_t variant = 0;                       // the arm its campaigns fly (flight variant or level set)
   std::vector<std::pair<int, int>> cell_and_q;  // per run: full cell, replicate within the cell
   std::optional<estimation::AnovaModel> model;
   std::vector<std::pair<std::size_t, std::size_t>> targets;  // (response, term)
   std::vector<std::pair<std::size_t, std::size_t>> nulls;    // (response, term)
 };
+
+// A part of the search space with flights of its own: the scenario's flight, a flight variant or
+// a level set. Its pool is the full factorial of its factors with R replicates per cell.
+struct SearchArm {
+  int variant = 0;                           // into the flight variants
+  int level_set = -1;                        // into DesignSearchSpec::level_sets
+  Scenario scenario;                         // what its flights fly
+  std::vector<Factor> factors;
+  Design pool;                               // design_point: the stream key of the cell
+  std::vector<std::vector<int>> levels;      // per cell (standard order)
+  std::vector<int> level_counts;
+  std::vector<std::pair<int, int>> owner;    // per cell: the (arm, cell) whose stored flights it flies
+  std::map<int, int> cell_of_point;          // pool design_point → cell
+};
+
+// The arm of level set `set` (index `index` among the arms): the scenario with the factor's levels
+// replaced and flight.cells entries on that factor moved to the same values (an entry on a value
+// the set lacks matches no cell). A cell whose levels the scenario has keeps the scenario's design
+// point as its stream key — its flights are the base arm's; a new cell takes 2^k + j, a key no
+// base cell has.
+SearchArm LevelSetArm(const Scenario& scenario, const SearchLevelSet& set, const DesignSpec& pool_spec, int index,
+                      int set_index) {
+  const std::vector<Factor>& base = scenario.factors;
+  SearchArm a;
+  a.level_set = set_index;
+  a.factors = base;
+  Factor& f = a.factors[set.factor];
+  f.values = set.values;
+  f.labels = set.labels;
+  a.scenario = scenario;
+  a.scenario.factors = a.factors;
+  const auto to_set = [&](int base_level) {
+    const double v = base[set.factor].values[static_cast<std::size_t>(base_level)];
+    const auto it = std::find(set.values.begin(), set.values.end(), v);
+    return it == set.values.end() ? -2 : static_cast<int>(it - set.values.begin());
+  };
+  for (CellFlightSettings& c : a.scenario.simulation.cell_flights) {
+    for (auto& [factor, level] : c.levels) {
+      if (static_cast<std::size_t>(factor) == set.factor) level = to_set(level);
+    }
+  }
+  a.pool = BuildDesign(a.factors, pool_spec, scenario.seed);
+  a.levels = FullFactorialLevels(a.factors);
+  a.level_counts = FactorLevelCounts(a.levels);
+  std::vector<int> point(a.levels.size());
+  int fresh = 1 << base.size();
+  for (std::size_t c = 0; c < a.levels.size(); ++c) {
+    std::vector<int> at_base = a.levels[c];
+    const double v = set.values[static_cast<std::size_t>(at_base[set.factor])];
+    const auto it = std::find(base[set.factor].values.begin(), base[set.factor].values.end(), v);
+    if (it != base[set.factor].values.end()) {
+      at_base[set.factor] = static_cast<int>(it - base[set.factor].values.begin());
+      point[c] = CellIndex(at_base);
+      a.owner.emplace_back(0, point[c]);
+    } else {
+      point[c] = fresh++;
+      a.owner.emplace_back(index, static_cast<int>(c));
+    }
+    a.cell_of_point[point[c]] = static_cast<int>(c);
+  }
+  for (DesignRun& r : a.pool.runs) r.design_point = point[static_cast<std::size_t>(r.design_point)];
+  return a;
+}
+
+// The `factors:` section of a level set's scenario, to paste over the scenario's.
+std::string FactorsYaml(const std::vector<Factor>& factors, const SearchLevelSet& set) {
+  std::string y = "factors:                     # level set \"" + set.name + "\"\n";
+  for (const Factor& f : factors) {
+    y += "  - {name: " + f.name + (f.unit.empty() ? "" : ", unit: " + f.unit) + ", levels: [";
+    for (std::size_t l = 0; l < f.labels.size(); ++l) y += (l ? ", " : "") + YamlLabel(f.labels[l]);
+    y += "]}\n";
+  }
+  return y;
+}
+
+// studies.plan.search.levels: [{factor: light, levels: [100, 175, 250]}, …].
+std::vector<SearchLevelSet> ParseLevelSets(const Scenario& scenario, const YamlReader& search) {
+  std::vector<SearchLevelSet> out;
+  const std::vector<YamlReader> entries = search.Sequence("levels");
+  if (search.Node()["levels"].IsSequence() && entries.empty()) {
+    search.Fail("levels", "expected a list of {factor: NAME, levels: [v1, v2, v3]} entries");
+  }
+  for (const YamlReader& e : entries) {
+    if (!e.Node().IsMap()) e.Fail("", "expected {factor: NAME, levels: [v1, v2, v3]}");
+    e.AllowKeys({"factor", "levels"});
+    const std::string name = e.Require<std::string>("factor");
+    std::size_t f = 0;
+    while (f < scenario.factors.size() && scenario.factors[f].name != name) ++f;
+    if (f == scenario.factors.size()) e.Fail("factor", "'" + name + "' is not a factor of the scenario");
+    const Factor& factor = scenario.factors[f];
+    if (!factor.IsQuantitative()) {
+      e.Fail("factor", "'" + name + "' is qualitative; other levels are searched for quantitative factors only "
+                       "(the generator needs a value to fly at)");
+    }
+    if (!e.Has("levels")) e.Fail("", "the required key 'levels' is missing");
+    const YAML::Node list = e.Node()["levels"];
+    if (!list.IsSequence() || list.size() < 2) {
+      e.Fail("levels", "expected a list of two or more numbers, e.g. [100, 175, 250]");
+    }
+    SearchLevelSet set{.factor = f, .values = {}, .labels = {}, .name = name};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "levels[" + std::to_string(i) + "]";
+      char* end = nullptr;
+      const std::string text = list[i].IsScalar() ? list[i].Scalar() : "";
+      const double v = text.empty() ? kNaN : std::strtod(text.c_str(), &end);
+      if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
+        e.Fail(key, "expected a finite number, found '" + text + "'");
+      }
+      if (!set.values.empty() && !(v > set.values.back())) {
+        e.Fail(key, "expected levels in ascending order, each once; " + text + " follows " + set.labels.back());
+      }
+      set.values.push_back(v);
+      set.labels.push_back(text);
+      set.name += (i ? ", " : " ") + text;
+    }
+    if (set.values == factor.values) e.Fail("levels", "these are the scenario's own levels of '" + name + "'; give other ones");
+    for (const SearchLevelSet& other : out) {
+      if (other.factor == f && other.values == set.values) e.Fail("levels", "the level set " + set.name + " is listed twice");
+    }
+    out.push_back(std::move(set));
+  }
+  if (!out.empty() && scenario.simulation.error_model.use_noise &&
+      scenario.simulation.error_model.noise_source == ErrorModelSection::NoiseSource::kCells) {
+    search.Fail("levels", "error_model.noise.source is cells, which sets the noise per design point of the scenario's design: "
+                          "a new level has none; use source thesis or models (functions of the factor values)");
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -232,7 +406,7 @@ DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {
   const YamlReader r(node, "studies.plan.search", scenario.source);
   if (!node.IsMap()) r.Fail("", "expected a mapping such as {max_replicates: 8, cost: {per_minute: 1}}");
   r.AllowKeys({"max_replicates", "pair_max_replicates", "fractions", "cost", "pilot_flights", "finalists", "batch",
-               "max_campaigns", "flight_variants"});
+               "max_campaigns", "flight_variants", "levels"});
   const auto positive = [&](const char* key, int& value, int low, int high) {
     value = r.Get<int>(key, value);
     if (value < low || value > high) {
@@ -248,6 +422,7 @@ DesignSearchSpec ParseDesignSearch(const Scenario& scenario) {
   positive("max_campaigns", s.max_campaigns, 1, 1000000);
   s.fractions = r.Get<bool>("fractions", s.fractions);
   if (r.Has("flight_variants")) s.variants = ParseFlightVariants(scenario);
+  if (r.Has("levels")) s.level_sets = ParseLevelSets(scenario, r);
   if (r.Has("cost")) {
     const YamlReader cost = r.Child("cost");
     cost.AllowKeys({"per_flight", "per_minute"});
@@ -290,7 +465,16 @@ std::vector<SearchTarget> SearchTargets(const SearchPilot& pilot, const std::vec
 std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vector<SearchTarget>& targets,
                                         const DesignSearchSpec& spec, const std::string& model_choice, double alpha) {
   const std::size_t k = pilot.factors.size(), cells = pilot.levels.size();
-  if (cells != (std::size_t{1} << k)) throw std::invalid_argument("The search pilot must hold the 2^k cells of the full design.");
+  const std::vector<int> level_counts = FactorLevelCounts(pilot.levels);
+  std::size_t full = 1;
+  bool two_level = true;
+  for (int n : level_counts) {
+    full *= static_cast<std::size_t>(n);
+    two_level = two_level && n == 2;
+  }
+  if (cells != full || pilot.level_labels.size() != k) {
+    throw std::invalid_argument("The search pilot must hold the cells of the full factorial of its factors.");
+  }
   struct Base {
     int fraction;
     std::vector<int> cells;
@@ -299,8 +483,13 @@ std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vec
   std::vector<Base> bases;
   std::vector<int> all(cells);
   for (std::size_t c = 0; c < cells; ++c) all[c] = static_cast<int>(c);
-  bases.push_back({0, all, "2^" + std::to_string(k)});
-  if (spec.fractions) {
+  std::string full_name = "2^" + std::to_string(k);
+  if (!two_level) {
+    full_name.clear();
+    for (int n : level_counts) full_name += (full_name.empty() ? "" : "x") + std::to_string(n);
+  }
+  bases.push_back({0, all, full_name});
+  if (spec.fractions && two_level) {
     std::vector<Factor> factors;
     for (std::size_t f = 0; f < k; ++f) {
       factors.push_back({.name = pilot.factors[f], .unit = "", .kind = FactorKind::kQualitative,
@@ -420,6 +609,17 @@ std::size_t SearchPilotFlightCount(const Scenario& scenario, const DesignSearchS
   for (std::size_t v = 1; v < spec.variants.size(); ++v) {
     for (std::size_t c = 0; c < spec.variants[v].same_as.size(); ++c) cells += spec.variants[v].same_as[c] == static_cast<int>(v) ? 1 : 0;
   }
+  for (const SearchLevelSet& set : spec.level_sets) {
+    std::size_t others = 1, fresh = 0;
+    for (std::size_t f = 0; f < scenario.factors.size(); ++f) {
+      if (f != set.factor) others *= static_cast<std::size_t>(scenario.factors[f].LevelCount());
+    }
+    for (double v : set.values) {
+      const auto& base = scenario.factors[set.factor].values;
+      fresh += std::find(base.begin(), base.end(), v) == base.end() ? 1 : 0;
+    }
+    cells += fresh * others;
+  }
   return cells * static_cast<std::size_t>(per_cell);
 }
 
@@ -452,16 +652,34 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       spec.variants.empty()
           ? std::vector<FlightVariant>{{.name = "", .yaml = "", .scenario = scenario, .same_as = std::vector<int>(cells, 0)}}
           : spec.variants;
-  for (const FlightVariant& v : variants) {
-    if (v.same_as.size() != cells) throw std::logic_error("design search: a flight variant's cells do not match the design");
+  // The arms: one per flight variant (the 2^k pool), then one per level set (its own full factorial).
+  std::vector<SearchArm> arms;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    if (variants[v].same_as.size() != cells) throw std::logic_error("design search: a flight variant's cells do not match the design");
+    SearchArm arm;
+    arm.variant = static_cast<int>(v);
+    arm.scenario = variants[v].scenario;
+    arm.factors = factors;
+    arm.pool = pool;
+    arm.levels = FullFactorialLevels(factors);
+    arm.level_counts = std::vector<int>(k, 2);
+    for (std::size_t c = 0; c < cells; ++c) {
+      arm.owner.emplace_back(variants[v].same_as[c], static_cast<int>(c));
+      arm.cell_of_point[static_cast<int>(c)] = static_cast<int>(c);
+    }
+    arms.push_back(std::move(arm));
   }
-  const auto key_of = [&](std::size_t variant, int cell, std::int64_t stream) {
-    return FlightKey{variants[variant].same_as[static_cast<std::size_t>(cell)], cell, stream};
+  for (std::size_t i = 0; i < spec.level_sets.size(); ++i) {
+    arms.push_back(LevelSetArm(scenario, spec.level_sets[i], pool_spec, static_cast<int>(arms.size()), static_cast<int>(i)));
+  }
+  const auto key_of = [&](std::size_t arm, int cell, std::int64_t stream) {
+    const auto [owner, owner_cell] = arms[arm].owner[static_cast<std::size_t>(cell)];
+    return FlightKey{owner, owner_cell, stream};
   };
   FlightStore store;
   CampaignRunOptions run;
   run.threads = spec.threads;
-  std::size_t flying = 0;  // the variant being flown
+  std::size_t flying = 0;  // the arm being flown
   const auto keep = [&](const FlightResult& f) {
     SearchFlight s;
     s.minutes = f.duration / 60.0;
@@ -469,17 +687,19 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       s.value.push_back(ResponseValue(f, scenario.analysis.noise_model, j));
       s.truth.push_back(j < noise_responses && f.noise[j % kAxes].truth_known ? TrueResponseValue(f, j) : kNaN);
     }
-    store[key_of(flying, f.design_point, static_cast<std::int64_t>(f.campaign) * R + f.replicate)] = std::move(s);
+    const int cell = arms[flying].cell_of_point.at(f.design_point);
+    store[key_of(flying, cell, static_cast<std::int64_t>(f.campaign) * R + f.replicate)] = std::move(s);
     if (on_flight_done) on_flight_done(f);
   };
-  // Flies, under a variant's settings, the pool's units of campaigns [0, campaigns) that `wanted`
-  // accepts and are not flown yet (under that variant or one flying the cell the same).
-  const auto fly = [&](std::size_t variant, int campaigns, const std::function<bool(int campaign, const DesignRun&)>& wanted) {
+  // Flies, under an arm's settings, its pool's units of campaigns [0, campaigns) that `wanted`
+  // accepts (campaign, cell, replicate) and are not flown yet (by that arm or one flying the cell the same).
+  const auto fly = [&](std::size_t arm, int campaigns, const std::function<bool(int campaign, int cell, int replicate)>& wanted) {
     std::set<std::pair<int, int>> skip;
     std::size_t todo = 0;
     for (int c = 0; c < campaigns; ++c) {
-      for (const DesignRun& r : pool.runs) {
-        if (!wanted(c, r) || store.count(key_of(variant, r.design_point, static_cast<std::int64_t>(c) * R + r.replicate))) {
+      for (const DesignRun& r : arms[arm].pool.runs) {
+        const int cell = arms[arm].cell_of_point.at(r.design_point);
+        if (!wanted(c, cell, r.replicate) || store.count(key_of(arm, cell, static_cast<std::int64_t>(c) * R + r.replicate))) {
           skip.insert({c, r.run});
         } else {
           ++todo;
@@ -488,8 +708,8 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     }
     if (todo == 0) return;
     run.campaigns = campaigns;
-    flying = variant;
-    FlyFlights(variants[variant].scenario, pool, run, skip, keep);
+    flying = arm;
+    FlyFlights(arms[arm].scenario, arms[arm].pool, run, skip, keep);
   };
 
   DesignSearch out;
@@ -497,32 +717,34 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
   out.alpha = scenario.analysis.anova.alpha;
   out.target = plan.target;
   out.pilot_flights = pilot_campaigns * R;
-  // Every variant's pilot; a cell a variant flies as an earlier one does reuses its flights.
-  for (std::size_t v = 0; v < variants.size(); ++v) fly(v, pilot_campaigns, [](int, const DesignRun&) { return true; });
+  // Every arm's pilot; a cell an arm flies as an earlier one does reuses its flights.
+  for (std::size_t a = 0; a < arms.size(); ++a) fly(a, pilot_campaigns, [](int, int, int) { return true; });
 
-  // A variant's pilot cell summaries: its pilot flights per cell, in stream-replicate order.
-  const auto pilot_of = [&](std::size_t variant) {
-    const std::string where = spec.variants.empty() ? "" : " (flight variant '" + variants[variant].name + "')";
+  // An arm's pilot cell summaries: its pilot flights per cell, in stream-replicate order.
+  const auto pilot_of = [&](std::size_t arm) {
+    const SearchArm& am = arms[arm];
+    const std::string where =
+        am.level_set >= 0 ? " (level set '" + spec.level_sets[static_cast<std::size_t>(am.level_set)].name + "')"
+        : spec.variants.empty() ? ""
+                                : " (flight variant '" + variants[static_cast<std::size_t>(am.variant)].name + "')";
+    const std::size_t n_cells = am.levels.size();
     SearchPilot pilot;
-    for (const Factor& f : factors) {
+    for (const Factor& f : am.factors) {
       pilot.factors.push_back(f.name);
       pilot.level_labels.push_back(f.labels);
     }
-    pilot.levels.assign(cells, std::vector<int>(k, 0));
-    for (std::size_t c = 0; c < cells; ++c) {
-      for (std::size_t f = 0; f < k; ++f) pilot.levels[c][f] = static_cast<int>((c >> f) & 1U);
-    }
+    pilot.levels = am.levels;
     pilot.responses = plan.responses;
-    pilot.minutes.assign(cells, 0.0);
-    pilot.means.assign(selected.size(), std::vector<double>(cells, 0.0));
-    pilot.variances.assign(selected.size(), std::vector<double>(cells, 0.0));
-    pilot.counts.assign(selected.size(), std::vector<int>(cells, 0));
-    pilot.truth.assign(selected.size(), std::vector<double>(cells, kNaN));
-    std::vector<int> flown(cells, 0);
-    std::vector<std::vector<std::vector<double>>> values(selected.size(), std::vector<std::vector<double>>(cells));
-    for (std::size_t c = 0; c < cells; ++c) {
+    pilot.minutes.assign(n_cells, 0.0);
+    pilot.means.assign(selected.size(), std::vector<double>(n_cells, 0.0));
+    pilot.variances.assign(selected.size(), std::vector<double>(n_cells, 0.0));
+    pilot.counts.assign(selected.size(), std::vector<int>(n_cells, 0));
+    pilot.truth.assign(selected.size(), std::vector<double>(n_cells, kNaN));
+    std::vector<int> flown(n_cells, 0);
+    std::vector<std::vector<std::vector<double>>> values(selected.size(), std::vector<std::vector<double>>(n_cells));
+    for (std::size_t c = 0; c < n_cells; ++c) {
       for (std::int64_t rho = 0; rho < static_cast<std::int64_t>(pilot_campaigns) * R; ++rho) {
-        const auto it = store.find(key_of(variant, static_cast<int>(c), rho));
+        const auto it = store.find(key_of(arm, static_cast<int>(c), rho));
         if (it == store.end()) continue;
         const SearchFlight& f = it->second;
         pilot.minutes[c] += f.minutes;
@@ -533,10 +755,10 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
         }
       }
     }
-    for (std::size_t c = 0; c < cells; ++c) pilot.minutes[c] /= std::max(1, flown[c]);
+    for (std::size_t c = 0; c < n_cells; ++c) pilot.minutes[c] /= std::max(1, flown[c]);
     for (std::size_t s = 0; s < selected.size(); ++s) {
       bool truth_known = true;
-      for (std::size_t c = 0; c < cells; ++c) {
+      for (std::size_t c = 0; c < n_cells; ++c) {
         const std::vector<double>& v = values[s][c];
         if (v.size() < 2) {
           throw std::invalid_argument("The search pilot has fewer than two values of " + plan.responses[s] + " in cell " +
@@ -559,20 +781,26 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     return pilot;
   };
   std::vector<SearchPilot> pilots;
-  for (std::size_t v = 0; v < variants.size(); ++v) pilots.push_back(pilot_of(v));
+  for (std::size_t a = 0; a < arms.size(); ++a) pilots.push_back(pilot_of(a));
   out.pilot = pilots[0];
-  if (!spec.variants.empty()) out.variant_pilots = pilots;
+  if (!spec.variants.empty()) out.variant_pilots.assign(pilots.begin(), pilots.begin() + static_cast<std::ptrdiff_t>(variants.size()));
+  out.level_pilots.assign(pilots.begin() + static_cast<std::ptrdiff_t>(variants.size()), pilots.end());
   const SearchPilot& pilot = pilots[0];
 
-  // Every variant's space, screened on its own pilot, by cost (ties: fewer flights) over all.
+  // Every arm's space, screened on its own pilot, by cost (ties: fewer flights) over all.
   out.targets = SearchTargets(pilot, plan.sources);
   std::vector<SearchDesign> screened;
-  for (std::size_t v = 0; v < variants.size(); ++v) {
-    for (SearchDesign& d : ScreenDesigns(pilots[v], out.targets, spec, ModelChoiceName(scenario.analysis.anova.model), out.alpha)) {
-      d.variant = static_cast<int>(v);
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    for (SearchDesign& d : ScreenDesigns(pilots[a], out.targets, spec, ModelChoiceName(scenario.analysis.anova.model), out.alpha)) {
+      d.variant = arms[a].variant;
+      d.level_set = arms[a].level_set;
       if (!spec.variants.empty()) {
-        d.variant_name = variants[v].name;
-        d.name += ", flight: " + variants[v].name;
+        d.variant_name = variants[static_cast<std::size_t>(d.variant)].name;
+        d.name += ", flight: " + d.variant_name;
+      }
+      if (d.level_set >= 0) {
+        d.levels_name = spec.level_sets[static_cast<std::size_t>(d.level_set)].name;
+        d.name += ", levels: " + d.levels_name;
       }
       screened.push_back(std::move(d));
     }
@@ -621,23 +849,28 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     return group;
   };
   bool any_finalist = false;
+  // The arm a design flies: its flight variant, or (after the variants) its level set.
+  const auto arm_of = [&](const SearchDesign& d) {
+    return d.level_set >= 0 ? variants.size() + static_cast<std::size_t>(d.level_set) : static_cast<std::size_t>(d.variant);
+  };
 
-  // The verification models.
+  // The verification models: the design built on its arm's factors, analysed as `vodoe run` does.
   const auto verified_model = [&](const SearchDesign& d, SearchVerification& v) {
     DesignSpec ds;
     ds.type = d.fraction ? DesignType::kFractional : DesignType::kFull;
     ds.fraction = d.fraction;
     ds.replicates = d.default_replicates;
     ds.cell_replicates = d.rules;
-    const Design design = BuildDesign(factors, ds, scenario.seed);
+    const SearchArm& am = arms[arm_of(d)];
+    const Design design = BuildDesign(am.factors, ds, scenario.seed);
     VerifiedModel m;
-    m.variant = static_cast<std::size_t>(d.variant);
+    m.variant = arm_of(d);
     for (const DesignRun& r : design.runs) {
       std::vector<int> levels;
       for (const FactorSetting& s : r.levels) levels.push_back(s.level_index);
-      m.cell_and_q.emplace_back(CellIndex(levels), r.replicate);
+      m.cell_and_q.emplace_back(CellIndex(levels, am.level_counts), r.replicate);
     }
-    m.model.emplace(CampaignAnovaModel(scenario, design, d.model));
+    m.model.emplace(CampaignAnovaModel(am.scenario, design, d.model));
     const estimation::ModelTerms& terms = m.model->Terms();
     for (const SearchTarget& t : out.targets) {
       const std::size_t s = static_cast<std::size_t>(std::find(plan.responses.begin(), plan.responses.end(), t.response) -
@@ -645,7 +878,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
       m.targets.emplace_back(s, TermIndex(terms, pilot.factors, t.source));
     }
     for (std::size_t s = 0; s < selected.size(); ++s) {
-      const SearchPilot& own = pilots[static_cast<std::size_t>(d.variant)];
+      const SearchPilot& own = pilots[arm_of(d)];
       if (own.truth[s].empty()) continue;
       for (std::size_t t = 0; t < terms.Size(); ++t) {
         if (TrueShare(own, own.truth[s], terms[t]) > kTrueEffectShare) continue;
@@ -746,15 +979,16 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
         break;
       }
       const int next = std::min(spec.max_campaigns, done + spec.batch);
-      // Each active finalist's flights under its own variant (need[variant][cell]).
-      std::vector<std::vector<int>> need(variants.size(), std::vector<int>(cells, 0));
+      // Each active finalist's flights under its own arm (need[arm][cell]).
+      std::vector<std::vector<int>> need(arms.size());
+      for (std::size_t a = 0; a < arms.size(); ++a) need[a].assign(arms[a].levels.size(), 0);
       for (std::size_t i : active) {
-        std::vector<int>& n = need[static_cast<std::size_t>(group[i].design.variant)];
-        for (std::size_t c = 0; c < cells; ++c) n[c] = std::max(n[c], group[i].design.counts[c]);
+        std::vector<int>& n = need[arm_of(group[i].design)];
+        for (std::size_t c = 0; c < n.size(); ++c) n[c] = std::max(n[c], group[i].design.counts[c]);
       }
-      for (std::size_t variant = 0; variant < variants.size(); ++variant) {
-        fly(variant, pilot_campaigns + next, [&](int c, const DesignRun& r) {
-          return c >= pilot_campaigns + done && r.replicate < need[variant][static_cast<std::size_t>(r.design_point)];
+      for (std::size_t a = 0; a < arms.size(); ++a) {
+        fly(a, pilot_campaigns + next, [&](int c, int cell, int replicate) {
+          return c >= pilot_campaigns + done && replicate < need[a][static_cast<std::size_t>(cell)];
         });
       }
       for (std::size_t i : active) {
@@ -801,7 +1035,11 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     return out;
   }
   const SearchVerification& c = out.finalists[static_cast<std::size_t>(out.chosen)];
-  out.design_yaml = SearchDesignYaml(pilot, c.design) + variants[static_cast<std::size_t>(c.design.variant)].yaml;
+  out.design_yaml = SearchDesignYaml(pilots[arm_of(c.design)], c.design) + variants[static_cast<std::size_t>(c.design.variant)].yaml;
+  if (c.design.level_set >= 0) {
+    out.design_yaml = FactorsYaml(arms[arm_of(c.design)].factors, spec.level_sets[static_cast<std::size_t>(c.design.level_set)]) +
+                      out.design_yaml;
+  }
   std::string nulls;
   for (std::size_t i = 0; i < c.null_sources.size(); ++i) {
     const RejectionCount& n = c.nulls[i];

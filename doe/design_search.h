@@ -18,6 +18,8 @@
 //         max_campaigns: 400           # per finalist
 //         flight_variants:             # flight settings searched too (doe/flight_variant.h)
 //           - {name: "6 laps at TAV 0.6", cells: [{levels: {tav: 0.6}, trajectory: {laps: 6}}]}
+//         levels:                      # other level sets of quantitative factors searched too
+//           - {factor: light, levels: [100, 175, 250]}
 //
 //   DesignSearchSpec spec = ParseDesignSearch(scenario, plan);   // throws at the key
 //   DesignSearch s = RunDesignSearch(scenario, plan, spec, nullptr);
@@ -35,8 +37,22 @@
 // replicates: a}]}` (doe/design_spec.h), printed for the chosen one. Its ANOVA model is the
 // scenario's analysis.anova.model, auto resolved as the campaign analysis does (2way when
 // estimable with an error df, else main); a named two-factor interaction that a fraction aliases
-// has power 0 there. Not searched: levels beyond two (the screening's 2^k contrasts and the ±1 coding of
-// doe/allocation_power.h are two-level: a third level needs another power model, not a relabelling).
+// has power 0 there.
+//
+// Level sets (levels): another set of levels of one quantitative factor — three or more adds
+// levels (light 100, 175, 250 lx), two replaces the pair (height 1, 1.5 m) — flown by the
+// generator at those values (its error models are functions of the factor values). Each set is
+// searched like a flight variant: its own pilot over its full factorial (a cell at levels the
+// scenario has is the scenario's cell: the same stream keys, so its pilot flights are the base
+// pilot's, reused exactly; a new cell gets stream keys no base cell has), its own cell minutes,
+// crossed with the equal allocations r = 1 … max_replicates and the one-factor rules (the cells at
+// one level of one factor get a flights, the others b); fractions and the two-factor rules stay
+// two-level, so they are not searched on a set of three or more levels. The screening's power of
+// a term of more than one df is doe/allocation_power.h's general-factorial form, the campaign
+// analysis that of `vodoe run` on the set's design. ", levels: light 100, 175, 250" in the
+// design's name; the chosen design's printout adds the `factors:` section to paste. Level sets
+// use the scenario's flight (not crossed with flight_variants) and need an error model of the
+// factor values (error_model.noise.source thesis or models; `cells` names its design points).
 //
 // Flight variants (flight_variants, doe/flight_variant.h): laps or flight duration per factor
 // level. Variant 0 is the scenario's flight; every variant has its own pilot (a cell it flies as
@@ -96,6 +112,14 @@ namespace vodoe::doe {
 
 struct PlanSpec;
 
+// One entry of studies.plan.search.levels: factor `factor` at `values` instead of its scenario levels.
+struct SearchLevelSet {
+  std::size_t factor = 0;            // into the scenario's factors
+  std::vector<double> values;        // ascending, distinct
+  std::vector<std::string> labels;   // as written ("175")
+  std::string name;                  // "light 100, 175, 250"
+};
+
 struct DesignSearchSpec {
   int max_replicates = 8;       // flights per cell in the one-factor rules and equal allocations
   int pair_max_replicates = 5;  // flights per level pair in the two-factor rules (0: none searched)
@@ -108,6 +132,8 @@ struct DesignSearchSpec {
   int threads = 0;              // OpenMP threads over flights; changes no result
   // With flight_variants: variant 0 (the scenario's flight) and those; empty: the scenario's only.
   std::vector<FlightVariant> variants;
+  // studies.plan.search.levels: the other level sets searched, on the scenario's flight.
+  std::vector<SearchLevelSet> level_sets;
 };
 
 // studies.plan.search of the scenario (the defaults above when the key is absent or null).
@@ -116,11 +142,12 @@ DesignSearchSpec ParseDesignSearch(const Scenario& scenario);
 // Whether the scenario has studies.plan.search.
 bool HasDesignSearch(const Scenario& scenario);
 
-// What the screening needs of the pilot, per cell of the full 2^k design (standard order).
+// What the screening needs of the pilot, per cell of the full factorial (standard order, first
+// factor fastest: 2^k cells, or Π levels with a level set).
 struct SearchPilot {
   std::vector<std::string> factors;
   std::vector<std::vector<std::string>> level_labels;  // per factor
-  std::vector<std::vector<int>> levels;                // per cell: the level (0/1) of every factor
+  std::vector<std::vector<int>> levels;                // per cell: the level index of every factor
   std::vector<double> minutes;                         // per cell: mean flight duration, min
   std::vector<std::string> responses;
   std::vector<std::vector<double>> means, variances;   // [response][cell]
@@ -146,6 +173,8 @@ struct SearchDesign {
   double joint_low = 0.0, joint_high = 0.0;  // product and minimum of `analytic`
   int variant = 0;                      // into DesignSearchSpec::variants (0: the scenario's flight)
   std::string variant_name;             // "" without flight_variants
+  int level_set = -1;                   // into DesignSearchSpec::level_sets; −1: the scenario's levels
+  std::string levels_name;              // "light 100, 175, 250"; "" for the scenario's levels
 };
 
 // The Monte Carlo verification of one design.
@@ -168,6 +197,7 @@ struct DesignSearch {
   std::vector<SearchTarget> targets;
   SearchPilot pilot;                    // variant 0's
   std::vector<SearchPilot> variant_pilots;  // per flight variant (with flight_variants only)
+  std::vector<SearchPilot> level_pilots;    // per level set (with levels only)
   int pilot_flights = 0;                // per cell
   std::size_t screened = 0;             // designs screened
   std::size_t flights_flown = 0;
@@ -175,7 +205,7 @@ struct DesignSearch {
   std::vector<SearchVerification> finalists;  // in the order verified
   int chosen = -1;                      // into finalists; −1: none reached the target
   std::string design_yaml;              // the chosen design as a scenario design: section (and its
-                                        // flight variant's flight: section)
+                                        // flight variant's flight: section, its level set's factors: section)
   std::string verdict;
 };
 
@@ -184,8 +214,9 @@ struct DesignSearch {
 // not a main effect or two-factor interaction of the factors.
 std::vector<SearchTarget> SearchTargets(const SearchPilot& pilot, const std::vector<std::string>& sources);
 
-// Every design of the space, screened, sorted by cost (ties: fewer flights). Throws
-// std::invalid_argument for a factor with other than two levels.
+// Every design of the space, screened, sorted by cost (ties: fewer flights). Fractions and
+// two-factor rules only when every factor of the pilot has two levels. Throws
+// std::invalid_argument when the pilot's cells are not its full factorial.
 std::vector<SearchDesign> ScreenDesigns(const SearchPilot& pilot, const std::vector<SearchTarget>& targets,
                                         const DesignSearchSpec& spec, const std::string& model_choice, double alpha);
 
@@ -204,7 +235,7 @@ std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& desig
 std::size_t SearchPilotFlightCount(const Scenario& scenario, const DesignSearchSpec& spec);
 
 // Flies the pilot, screens, verifies. `on_flight_done` as in RunFlights. Throws
-// std::invalid_argument for factors that are not two-level, an unknown response or source, or
+// std::invalid_argument for scenario factors that are not two-level, an unknown response or source, or
 // analysis.anova.transform other than none (the search analyses the fitted values as they are).
 DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, const DesignSearchSpec& spec,
                              const std::function<void(const FlightResult&)>& on_flight_done);
