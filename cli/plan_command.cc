@@ -24,18 +24,20 @@
 // the page show the cheapest design it found that does.
 //
 // `vodoe plan [SCENARIO] --search` (or a scenario with studies.plan.search): the design search of
-// doe/design_search.h instead of the listed candidates — the cheapest two-level design (unequal
-// allocations, the half fraction) whose joint power reaches the target, verified by sequential
+// doe/design_search.h instead of the listed candidates — the cheapest design (unequal allocations,
+// the fractions, flight variants, other factor levels) whose joint power reaches the target, verified by sequential
 // Monte Carlo. Writes DIR/plan.json and DIR/report.html with DIR/figures/plan_search_front.png.
 // JSON: {"scenario","seed","alpha","target","seconds","verdict","chosen" (null when none),
 //  "search":{"pilot_flights_per_cell","screened","flights_flown","targets":[{"response","source"}],
 //  "design_yaml","front":[DESIGN],"finalists":[DESIGN + {"campaigns","joint":COUNT,"decision",
 //  "targets":[COUNT + {"response","source"}],"null_sources":[COUNT + {"response","source"}],
 //  "any_null_significant":COUNT}]},"paths":{…}}; DESIGN = {"name","fraction","anova_model","flights",
-//  "flight_minutes","cost","counts" (per cell of the full design, standard order),"analytic_power"
+//  "flight_minutes","cost","counts" (per cell of the full design — of the level set's full
+//  factorial for a level-set design — standard order, first factor fastest),"analytic_power"
 //  (per target),"analytic_joint_low","analytic_joint_high", "flight_variant" (with
-//  studies.plan.search.flight_variants only)}; COUNT = {"analysed","rejected","rate",
-//  "low","high"}.
+//  studies.plan.search.flight_variants only), "level_set" (null: the scenario's levels) and
+//  "levels" ({factor: [the labels of the levels it flies]}) (with studies.plan.search.levels
+//  only)}; COUNT = {"analysed","rejected","rate", "low","high"}.
 //
 // `vodoe plan SCENARIO --augment PILOT.h5 [--draws B] [--per-draw M] [--max-added N]`: the runs to
 // add to a campaign already flown (the results file of `vodoe analyze` or `vodoe run`), with the
@@ -151,13 +153,21 @@ nlohmann::ordered_json CountJson(const doe::RejectionCount& c) {
           {"low", Number(w.low)}, {"high", Number(w.high)}};
 }
 
-nlohmann::ordered_json SearchDesignJson(const doe::SearchDesign& d) {
+nlohmann::ordered_json SearchDesignJson(const doe::DesignSearch& s, const doe::SearchDesign& d) {
   nlohmann::ordered_json j = {{"name", d.name}, {"fraction", d.fraction}, {"anova_model", d.model}, {"flights", d.flights},
                               {"flight_minutes", Number(d.minutes)}, {"cost", Number(d.cost)}, {"counts", d.counts},
                               {"analytic_power", d.analytic}, {"analytic_joint_low", Number(d.joint_low)},
                               {"analytic_joint_high", Number(d.joint_high)}};
   // With studies.plan.search.flight_variants only: the flight variant the design flies.
   if (!d.variant_name.empty()) j["flight_variant"] = d.variant_name;
+  // With studies.plan.search.levels only: the level set and the levels of every factor it flies.
+  if (!s.level_pilots.empty()) {
+    const doe::SearchPilot& p = d.level_set >= 0 ? s.level_pilots[static_cast<std::size_t>(d.level_set)] : s.pilot;
+    j["level_set"] = d.level_set >= 0 ? nlohmann::ordered_json(d.levels_name) : nlohmann::ordered_json(nullptr);
+    nlohmann::ordered_json levels = nlohmann::ordered_json::object();
+    for (std::size_t f = 0; f < p.factors.size(); ++f) levels[p.factors[f]] = p.level_labels[f];
+    j["levels"] = levels;
+  }
   return j;
 }
 
@@ -166,7 +176,7 @@ nlohmann::ordered_json SearchSectionJson(const doe::DesignSearch& s) {
   nlohmann::ordered_json targets = nlohmann::ordered_json::array(), front = nlohmann::ordered_json::array(),
                          finalists = nlohmann::ordered_json::array();
   for (const doe::SearchTarget& t : s.targets) targets.push_back({{"response", t.response}, {"source", t.source}});
-  for (const doe::SearchDesign& d : s.front) front.push_back(SearchDesignJson(d));
+  for (const doe::SearchDesign& d : s.front) front.push_back(SearchDesignJson(s, d));
   for (const doe::SearchVerification& v : s.finalists) {
     nlohmann::ordered_json per_target = nlohmann::ordered_json::array(), nulls = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < v.targets.size() && i < s.targets.size(); ++i) {
@@ -181,7 +191,7 @@ nlohmann::ordered_json SearchSectionJson(const doe::DesignSearch& s) {
       c["source"] = v.null_sources[i].source;
       nulls.push_back(c);
     }
-    nlohmann::ordered_json f = SearchDesignJson(v.design);
+    nlohmann::ordered_json f = SearchDesignJson(s, v.design);
     f["campaigns"] = v.analysed;
     f["joint"] = CountJson({.analysed = v.analysed, .rejected = v.joint});
     f["decision"] = v.decision;

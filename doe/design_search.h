@@ -1,6 +1,7 @@
 // The design search of `vodoe plan --search` (or `studies.plan.search`): the cheapest campaign
 // whose JOINT power — every named source of every named response significant in the same
-// campaign — reaches the target, among two-level designs with unequal allocation.
+// campaign — reaches the target, among designs with unequal allocation, fractions, flight
+// variants and other factor levels.
 //
 //   studies:
 //     plan:

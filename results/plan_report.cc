@@ -302,14 +302,33 @@ std::string DrawSearchFront(const doe::DesignSearch& s, const std::string& png, 
 // The search's sections of a page (its own, or the plan's when no candidate reaches the target):
 // the chosen design's section, how the search works, the figure (or why it is missing), the
 // finalists and the Pareto front.
+// The levels a design flies, with studies.plan.search.levels: its level set, or the scenario's.
+std::string LevelsFlown(const doe::SearchDesign& d) { return d.level_set >= 0 ? d.levels_name : "the scenario's"; }
+
 void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::string& missing) {
+  const bool level_sets = !s.level_pilots.empty();
   std::string targets;
   for (const doe::SearchTarget& t : s.targets) targets += (targets.empty() ? "" : ", ") + t.response + ": " + t.source;
-  if (!s.design_yaml.empty()) h << "<p>The chosen design, as a scenario's design section:</p>\n<pre>" << HtmlEscape(s.design_yaml) << "</pre>\n";
+  if (!s.design_yaml.empty()) h << "<p>The chosen design, as scenario sections to paste:</p>\n<pre>" << HtmlEscape(s.design_yaml) << "</pre>\n";
+  if (level_sets) {
+    h << "<p>Levels searched besides the scenario's (each with its own pilot; the cells at the scenario's levels reuse its "
+         "flights):</p>\n<ul>\n";
+    for (const doe::SearchPilot& p : s.level_pilots) {
+      std::string set;
+      for (std::size_t f = 0; f < p.factors.size(); ++f) {
+        std::string labels;
+        for (const std::string& l : p.level_labels[f]) labels += (labels.empty() ? "" : ", ") + l;
+        set += (set.empty() ? "" : "; ") + p.factors[f] + " " + labels;
+      }
+      h << "<li>" << HtmlEscape(set) << " (" << p.levels.size() << " cells)</li>\n";
+    }
+    h << "</ul>\n<p>Fractions and level-pair rules stay two-level; a level set is searched with equal allocations and "
+         "the one-factor rules.</p>\n";
+  }
   h << "<p>Joint power: the share of campaigns in which every one of " << HtmlEscape(targets) << " is significant at alpha "
     << Num(s.alpha) << ". " << s.screened << " designs screened analytically from a pilot of " << s.pilot_flights
-    << " flights per cell (unequal cell variances by Satterthwaite's effective error df, the model's lack of fit as the "
-       "doubly noncentral F); the joint power of a screened design lies between the product of its sources' powers and the "
+    << " flights per cell (unequal cell variances by Satterthwaite's effective error df and, for a term of more than one "
+       "df, a two-moment match of its sum of squares; the model's lack of fit as the doubly noncentral F); the joint power of a screened design lies between the product of its sources' powers and the "
        "weakest one. The cheapest designs whose upper bound reaches the target were flown as Monte Carlo campaigns, "
        "batch after batch, until the Wilson 95 % interval of the joint power cleared the target or fell below it; "
     << s.flights_flown << " distinct flights simulated.</p>\n<h2>Joint power against cost</h2>\n";
@@ -318,7 +337,8 @@ void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::stri
   } else {
     h << "<p class=\"missing\">Not drawn: " << HtmlEscape(missing) << ".</p>\n";
   }
-  h << "<h2>Finalists (Monte Carlo)</h2>\n<table><tr><th>#</th><th class=\"text\">design</th><th class=\"text\">ANOVA model</th>"
+  h << "<h2>Finalists (Monte Carlo)</h2>\n<table><tr><th>#</th><th class=\"text\">design</th>"
+    << (level_sets ? "<th class=\"text\">levels flown</th>" : "") << "<th class=\"text\">ANOVA model</th>"
     << "<th>flights</th><th>flight minutes</th><th>cost</th><th>analytic joint power</th><th>MC joint power</th>"
     << "<th>campaigns</th><th class=\"text\">decision</th><th>P(≥ 1 null source significant)</th>"
     << "<th class=\"text\">null sources off alpha</th></tr>\n";
@@ -334,17 +354,22 @@ void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::stri
              Num(static_cast<double>(c.rejected) / c.analysed, 2);
     }
     h << "<tr" << (static_cast<int>(i) == s.chosen ? " class=\"chosen\"" : "") << "><td>" << (i + 1) << "</td><td class=\"text\">"
-      << HtmlEscape(v.design.name) << "</td><td class=\"text\">" << v.design.model << "</td><td>" << v.design.flights << "</td><td>"
+      << HtmlEscape(v.design.name) << "</td>"
+      << (level_sets ? "<td class=\"text\">" + HtmlEscape(LevelsFlown(v.design)) + "</td>" : std::string())
+      << "<td class=\"text\">" << v.design.model << "</td><td>" << v.design.flights << "</td><td>"
       << Num(v.design.minutes, 4) << "</td><td>" << Num(v.design.cost, 4) << "</td><td>" << Num(v.design.joint_low, 2) << " – "
       << Num(v.design.joint_high, 2) << "</td><td>" << Num(v.joint_rate, 2) << " [" << Num(v.joint_low, 2) << ", "
       << Num(v.joint_high, 2) << "]</td><td>" << v.analysed << "</td><td class=\"text\">" << v.decision << "</td><td>"
       << Num(v.any_null_rate, 2) << " [" << Num(v.any_null_low, 2) << ", " << Num(v.any_null_high, 2) << "]</td><td class=\"text\">"
       << HtmlEscape(off.empty() ? "none" : off) << "</td></tr>\n";
   }
-  h << "</table>\n<h2>Pareto front (analytic)</h2>\n<table><tr><th class=\"text\">design</th><th>flights</th><th>flight minutes</th>"
+  h << "</table>\n<h2>Pareto front (analytic)</h2>\n<table><tr><th class=\"text\">design</th>"
+    << (level_sets ? "<th class=\"text\">levels flown</th>" : "") << "<th>flights</th><th>flight minutes</th>"
     << "<th>cost</th><th>joint power, lower bound</th><th>upper bound</th></tr>\n";
   for (const doe::SearchDesign& d : s.front) {
-    h << "<tr><td class=\"text\">" << HtmlEscape(d.name) << "</td><td>" << d.flights << "</td><td>" << Num(d.minutes, 4) << "</td><td>"
+    h << "<tr><td class=\"text\">" << HtmlEscape(d.name) << "</td>"
+      << (level_sets ? "<td class=\"text\">" + HtmlEscape(LevelsFlown(d)) + "</td>" : std::string()) << "<td>" << d.flights
+      << "</td><td>" << Num(d.minutes, 4) << "</td><td>"
       << Num(d.cost, 4) << "</td><td>" << Num(d.joint_low, 2) << "</td><td>" << Num(d.joint_high, 2) << "</td></tr>\n";
   }
   h << "</table>\n";

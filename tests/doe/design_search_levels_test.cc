@@ -31,6 +31,7 @@ namespace {
 
 // The synthetic plan scenario with N of every axis = a + b·height (policy thesis: |N|).
 std::string ModelsScenario(double a, double b, const std::string& levels) {
+  const bool quick = std::getenv("VODOE_TEST_QUICK") != nullptr;
   std::string text = vodoe::testing::SyntheticPlanScenario(
       "    responses: [N_x]\n"
       "    sources: [height]\n"
@@ -38,10 +39,10 @@ std::string ModelsScenario(double a, double b, const std::string& levels) {
       "      max_replicates: 3\n"
       "      pair_max_replicates: 0\n"
       "      fractions: false\n"
-      "      pilot_flights: 12\n"
+      "      pilot_flights: " + std::string(quick ? "6" : "12") + "\n"
       "      finalists: 2\n"
       "      batch: 25\n"
-      "      max_campaigns: " + std::string(std::getenv("VODOE_TEST_QUICK") ? "50" : "100") + "\n"
+      "      max_campaigns: " + std::string(quick ? "50" : "100") + "\n"
       "      levels: [{factor: height, levels: " + levels + "}]\n");
   const std::string model = "{terms: [height], coef: [" + std::to_string(a) + ", " + std::to_string(b) + "]}";
   const std::string k = "{terms: [], coef: [1.0e-3]}";
@@ -54,7 +55,10 @@ std::string ModelsScenario(double a, double b, const std::string& levels) {
                             "        N: {x: " + model + ", y: " + model + ", z: " + model + "}\n"
                             "        K: {x: " + k + ", y: " + k + ", z: " + k + "}\n";
   const std::size_t from = text.find("error_model:"), to = text.find("analysis:");
-  return text.substr(0, from) + noise + text.substr(to);
+  text = text.substr(0, from) + noise + text.substr(to);
+  // Replicates of a cell share their flown path and draw their own VO error (doe/flight_reuse.h):
+  // what keeps hundreds of campaigns cheap under the sanitizers.
+  return text.replace(text.find("flight:\n"), 8, "flight:\n  reuse: cell\n");
 }
 
 TEST(DesignSearchLevels, AnEffectOnlyAMiddleLevelShowsIsFoundByFlyingTheAddedLevel) {
@@ -169,8 +173,8 @@ TEST(DesignSearchLevels, BadLevelsEntryNamesTheKey) {
   ASSERT_EQ(spec.level_sets.size(), 1u);
   EXPECT_EQ(spec.level_sets[0].name, "height 1, 1.5, 2");
   EXPECT_EQ(spec.level_sets[0].values, (std::vector<double>{1.0, 1.5, 2.0}));
-  // 12 pilot flights in each of the 4 base cells and the 2 new ones (height 1.5).
-  EXPECT_EQ(SearchPilotFlightCount(ok, spec), 12u * 6);
+  // pilot_flights in each of the 4 base cells and the 2 new ones (height 1.5).
+  EXPECT_EQ(SearchPilotFlightCount(ok, spec), static_cast<std::size_t>(spec.pilot_flights) * 6);
 }
 
 }  // namespace
