@@ -68,6 +68,48 @@ estimation::AnovaModel EngineModel(const std::vector<std::vector<int>>& cells, c
   return estimation::AnovaModel(data, terms);
 }
 
+// The engine's F tests over `campaigns` simulated campaigns of normal runs (cell means and
+// variances per cell): per term the rejection rate at α = 0.05, its standard error (floored at
+// that of a rate of 0.1, so that 4 SE stays a useful tolerance near 0 and 1), and for contrast the
+// homoscedastic noncentral F with the mean error variance and no lack of fit.
+struct MonteCarloFTests {
+  std::vector<double> rate, se, naive;
+};
+
+MonteCarloFTests SimulateFTests(const estimation::AnovaModel& engine, const std::vector<std::size_t>& cell_of_run,
+                                const std::vector<double>& means, const std::vector<double>& variances, int campaigns,
+                                std::mt19937_64& rng) {
+  std::normal_distribution<double> z;
+  const auto runs = static_cast<Eigen::Index>(cell_of_run.size());
+  Eigen::MatrixXd y(runs, campaigns);
+  for (int j = 0; j < campaigns; ++j) {
+    for (Eigen::Index i = 0; i < runs; ++i) {
+      const std::size_t c = cell_of_run[static_cast<std::size_t>(i)];
+      y(i, j) = means[c] + std::sqrt(variances[c]) * z(rng);
+    }
+  }
+  estimation::AnovaBatch batch;
+  engine.AnalyzeMany(y, batch, true);
+  Eigen::VectorXd mu(runs);
+  double mean_variance = 0.0;
+  for (Eigen::Index i = 0; i < runs; ++i) {
+    mu[i] = means[cell_of_run[static_cast<std::size_t>(i)]];
+    mean_variance += variances[cell_of_run[static_cast<std::size_t>(i)]] / static_cast<double>(runs);
+  }
+  const estimation::AnovaTable exact = engine.Analyze(mu);
+  MonteCarloFTests out;
+  for (std::size_t t = 0; t < engine.TermNames().size(); ++t) {
+    int rejected = 0;
+    for (int j = 0; j < campaigns; ++j) rejected += batch.p(static_cast<Eigen::Index>(t), j) < 0.05 ? 1 : 0;
+    const double mc = static_cast<double>(rejected) / campaigns;
+    out.rate.push_back(mc);
+    out.se.push_back(std::sqrt(std::max(mc * (1.0 - mc), 0.01) / campaigns));
+    out.naive.push_back(NoncentralFPower(engine.TermDf()[static_cast<Eigen::Index>(t)], engine.ErrorDf(),
+                                         exact.sources[t].ss / mean_variance, 0.05));
+  }
+  return out;
+}
+
 TEST(AllocationPower, EqualVariancesGiveTheNoncentralFOfTheEnginesTypeIIISums) {
   const auto cells = Cells(3);
   const std::vector<int> counts = {1, 3, 2, 5, 2, 1, 4, 2};  // unbalanced
@@ -151,35 +193,14 @@ TEST(AllocationPower, SatterthwaiteApproximationMatchesMonteCarloFTests) {
                                       .variances = variances, .pilot_counts = {}, .alpha = 0.05});
   const int campaigns = std::getenv("VODOE_TEST_QUICK") ? 2000 : 8000;
   std::mt19937_64 rng(7);
-  std::normal_distribution<double> z;
-  Eigen::MatrixXd y(static_cast<Eigen::Index>(cell_of_run.size()), campaigns);
-  for (int j = 0; j < campaigns; ++j) {
-    for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
-      const std::size_t c = cell_of_run[i];
-      y(static_cast<Eigen::Index>(i), j) = means[c] + std::sqrt(variances[c]) * z(rng);
-    }
-  }
-  estimation::AnovaBatch batch;
-  engine.AnalyzeMany(y, batch, true);
-  // The homoscedastic noncentral F with the mean error variance and no lack of fit, for contrast:
-  // it must be off somewhere, or this case would not test the approximation.
-  Eigen::VectorXd mu(static_cast<Eigen::Index>(cell_of_run.size()));
-  double mean_variance = 0.0;
-  for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
-    mu[static_cast<Eigen::Index>(i)] = means[cell_of_run[i]];
-    mean_variance += variances[cell_of_run[i]] / static_cast<double>(cell_of_run.size());
-  }
-  const estimation::AnovaTable exact = engine.Analyze(mu);
+  // The homoscedastic noncentral F must be off somewhere, or this case would not test the approximation.
+  const MonteCarloFTests mc = SimulateFTests(engine, cell_of_run, means, variances, campaigns, rng);
   double naive_worst = 0.0;
   for (std::size_t t = 0; t < terms.Size(); ++t) {
-    int rejected = 0;
-    for (int j = 0; j < campaigns; ++j) rejected += batch.p(static_cast<Eigen::Index>(t), j) < 0.05 ? 1 : 0;
-    const double mc = static_cast<double>(rejected) / campaigns, se = std::sqrt(std::max(mc * (1.0 - mc), 0.01) / campaigns);
-    const double naive = NoncentralFPower(1.0, engine.ErrorDf(), exact.sources[t].ss / mean_variance, 0.05);
-    naive_worst = std::max(naive_worst, std::abs(naive - mc) - 4.0 * se);
-    std::cout << engine.TermNames()[t] << ": Monte Carlo " << mc << " ± " << se << ", approximation " << power[t].power
-              << ", homoscedastic noncentral F " << naive << "\n";
-    EXPECT_NEAR(power[t].power, mc, 4.0 * se + kApproximationSlack) << engine.TermNames()[t] << " MC " << mc;
+    naive_worst = std::max(naive_worst, std::abs(mc.naive[t] - mc.rate[t]) - 4.0 * mc.se[t]);
+    std::cout << engine.TermNames()[t] << ": Monte Carlo " << mc.rate[t] << " ± " << mc.se[t] << ", approximation "
+              << power[t].power << ", homoscedastic noncentral F " << mc.naive[t] << "\n";
+    EXPECT_NEAR(power[t].power, mc.rate[t], 4.0 * mc.se[t] + kApproximationSlack) << engine.TermNames()[t] << " MC " << mc.rate[t];
   }
   EXPECT_GT(naive_worst, kApproximationSlack) << "the homoscedastic form is as good here: the case tests nothing";
 }
@@ -327,7 +348,6 @@ TEST(AllocationPower, PatnaikApproximationMatchesMonteCarloFTestsOnThreeLevelFac
   }
   const int campaigns = std::getenv("VODOE_TEST_QUICK") ? 2000 : 8000;
   std::mt19937_64 rng(20261224);
-  std::normal_distribution<double> z;
   int multi_df_terms = 0;
   double nu_moved = 0.0, naive_worst = 0.0;
   for (const MonteCarloCase& c : cases) {
@@ -336,35 +356,16 @@ TEST(AllocationPower, PatnaikApproximationMatchesMonteCarloFTestsOnThreeLevelFac
     const estimation::AnovaModel engine = EngineModel(cells, c.counts, c.terms, cell_of_run);
     const auto power = AllocationPower({.levels = cells, .counts = c.counts, .terms = c.terms, .means = c.means,
                                         .variances = c.variances, .pilot_counts = {}, .alpha = 0.05});
-    Eigen::MatrixXd y(static_cast<Eigen::Index>(cell_of_run.size()), campaigns);
-    for (int j = 0; j < campaigns; ++j) {
-      for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
-        const std::size_t k = cell_of_run[i];
-        y(static_cast<Eigen::Index>(i), j) = c.means[k] + std::sqrt(c.variances[k]) * z(rng);
-      }
-    }
-    estimation::AnovaBatch batch;
-    engine.AnalyzeMany(y, batch, true);
-    Eigen::VectorXd mu(static_cast<Eigen::Index>(cell_of_run.size()));
-    double mean_variance = 0.0;
-    for (std::size_t i = 0; i < cell_of_run.size(); ++i) {
-      mu[static_cast<Eigen::Index>(i)] = c.means[cell_of_run[i]];
-      mean_variance += c.variances[cell_of_run[i]] / static_cast<double>(cell_of_run.size());
-    }
-    const estimation::AnovaTable exact = engine.Analyze(mu);
+    const MonteCarloFTests mc = SimulateFTests(engine, cell_of_run, c.means, c.variances, campaigns, rng);
     for (std::size_t t = 0; t < c.terms.Size(); ++t) {
-      int rejected = 0;
-      for (int j = 0; j < campaigns; ++j) rejected += batch.p(static_cast<Eigen::Index>(t), j) < 0.05 ? 1 : 0;
-      const double mc = static_cast<double>(rejected) / campaigns, se = std::sqrt(std::max(mc * (1.0 - mc), 0.01) / campaigns);
       std::cout << c.name << " " << engine.TermNames()[t] << " (df " << power[t].df << ", ν₁ " << power[t].effective_df
-                << "): Monte Carlo " << mc << " ± " << se << ", approximation " << power[t].power << "\n";
-      EXPECT_NEAR(power[t].power, mc, 4.0 * se + kApproximationSlack) << c.name << " " << engine.TermNames()[t];
+                << "): Monte Carlo " << mc.rate[t] << " ± " << mc.se[t] << ", approximation " << power[t].power << "\n";
+      EXPECT_NEAR(power[t].power, mc.rate[t], 4.0 * mc.se[t] + kApproximationSlack) << c.name << " " << engine.TermNames()[t];
       if (power[t].df > 1.0) {
         ++multi_df_terms;
         nu_moved = std::max(nu_moved, std::abs(power[t].effective_df - power[t].df));
       }
-      const double naive = NoncentralFPower(power[t].df, engine.ErrorDf(), exact.sources[t].ss / mean_variance, 0.05);
-      naive_worst = std::max(naive_worst, std::abs(naive - mc) - 4.0 * se);
+      naive_worst = std::max(naive_worst, std::abs(mc.naive[t] - mc.rate[t]) - 4.0 * mc.se[t]);
     }
   }
   EXPECT_GE(multi_df_terms, 5);
