@@ -24,46 +24,17 @@
 #include "doe/plan.h"
 #include "doe/scenario.h"
 #include "doe/yaml_reader.h"
+#include "synthetic_levels.h"
 #include "synthetic_plan.h"
 
 namespace vodoe::doe {
 namespace {
 
-// The synthetic plan scenario with N of every axis = a + b·height (policy thesis: |N|).
-std::string ModelsScenario(double a, double b, const std::string& levels) {
-  const bool quick = std::getenv("VODOE_TEST_QUICK") != nullptr;
-  std::string text = vodoe::testing::SyntheticPlanScenario(
-      "    responses: [N_x]\n"
-      "    sources: [height]\n"
-      "    search:\n"
-      "      max_replicates: 3\n"
-      "      pair_max_replicates: 0\n"
-      "      fractions: false\n"
-      "      pilot_flights: " + std::string(quick ? "6" : "12") + "\n"
-      "      finalists: 2\n"
-      "      batch: 25\n"
-      "      max_campaigns: " + std::string(quick ? "50" : "100") + "\n"
-      "      levels: [{factor: height, levels: " + levels + "}]\n");
-  const std::string model = "{terms: [height], coef: [" + std::to_string(a) + ", " + std::to_string(b) + "]}";
-  const std::string k = "{terms: [], coef: [1.0e-3]}";
-  const std::string noise = "error_model:\n"
-                            "  noise:\n"
-                            "    source: models\n"
-                            "    non_positive_policy: thesis\n"
-                            "    models:\n"
-                            "      without_yf:\n"
-                            "        N: {x: " + model + ", y: " + model + ", z: " + model + "}\n"
-                            "        K: {x: " + k + ", y: " + k + ", z: " + k + "}\n";
-  const std::size_t from = text.find("error_model:"), to = text.find("analysis:");
-  text = text.substr(0, from) + noise + text.substr(to);
-  // Replicates of a cell share their flown path and draw their own VO error (doe/flight_reuse.h):
-  // what keeps hundreds of campaigns cheap under the sanitizers.
-  return text.replace(text.find("flight:\n"), 8, "flight:\n  reuse: cell\n");
-}
+using vodoe::testing::LevelsScenario;
 
 TEST(DesignSearchLevels, AnEffectOnlyAMiddleLevelShowsIsFoundByFlyingTheAddedLevel) {
   // One search for every check (under ASan each ctest process would fly it again).
-  const Scenario s = LoadScenarioText(ModelsScenario(-3.0e-4, 2.0e-4, "[1, 1.25, 2]"), "middle.yaml");
+  const Scenario s = LoadScenarioText(LevelsScenario(-3.0e-4, 2.0e-4, "[1, 1.25, 2]"), "middle.yaml");
   const DesignSearch search = RunDesignSearch(s, ParsePlan(s), ParseDesignSearch(s), nullptr);
   std::cout << search.verdict << "\n";
   ASSERT_EQ(search.level_pilots.size(), 1u);
@@ -125,7 +96,7 @@ TEST(DesignSearchLevels, AnEffectOnlyAMiddleLevelShowsIsFoundByFlyingTheAddedLev
 }
 
 TEST(DesignSearchLevels, ALinearEffectKeepsTheCheaperTwoLevelDesign) {
-  const Scenario s = LoadScenarioText(ModelsScenario(0.75e-4, 0.25e-4, "[1, 1.5, 2]"), "linear.yaml");
+  const Scenario s = LoadScenarioText(LevelsScenario(0.75e-4, 0.25e-4, "[1, 1.5, 2]"), "linear.yaml");
   const DesignSearch search = RunDesignSearch(s, ParsePlan(s), ParseDesignSearch(s), nullptr);
   std::cout << search.verdict << "\n";
   ASSERT_GE(search.chosen, 0) << search.verdict;
@@ -148,7 +119,7 @@ TEST(DesignSearchLevels, BadLevelsEntryNamesTheKey) {
   const auto error_of = [&](const std::string& entry, bool cells_source = false) {
     const std::string text =
         cells_source ? vodoe::testing::SyntheticPlanScenario("    search: {levels: [" + entry + "]}\n")
-                     : ModelsScenario(1e-4, 0.0, "[1, 2]").substr(0, ModelsScenario(1e-4, 0.0, "[1, 2]").find("studies:")) +
+                     : LevelsScenario(1e-4, 0.0, "[1, 2]").substr(0, LevelsScenario(1e-4, 0.0, "[1, 2]").find("studies:")) +
                            "studies:\n  plan:\n    search: {levels: [" + entry + "]}\n";
     try {
       ParseDesignSearch(LoadScenarioText(text, "s.yaml"));
@@ -168,7 +139,7 @@ TEST(DesignSearchLevels, BadLevelsEntryNamesTheKey) {
   EXPECT_NE(error_of("{factor: height, levels: [1, 1.5, 2], extra: 1}").find("extra"), std::string::npos);
   EXPECT_NE(error_of("{factor: height, levels: [1, 1.5, 2]}", true).find("source is cells"), std::string::npos)
       << error_of("{factor: height, levels: [1, 1.5, 2]}", true);
-  const Scenario ok = LoadScenarioText(ModelsScenario(1e-4, 0.0, "[1, 1.5, 2]"), "s.yaml");
+  const Scenario ok = LoadScenarioText(LevelsScenario(1e-4, 0.0, "[1, 1.5, 2]"), "s.yaml");
   const DesignSearchSpec spec = ParseDesignSearch(ok);
   ASSERT_EQ(spec.level_sets.size(), 1u);
   EXPECT_EQ(spec.level_sets[0].name, "height 1, 1.5, 2");
