@@ -17,7 +17,8 @@
 //
 // Approximation (state it, the Monte Carlo checks it: tests/doe/allocation_power_test.cc).
 // Numerator: Q_t = ||z||², z = W'y ~ N(m, M), m = W'μ, M = W'ΣW (df_t × df_t), so
-// E Q_t = tr M + m'm = tr(A_tΣ) + μ'A_tμ and Var Q_t = 2 tr M² + 4 m'Mm (the moments of a quadratic form in normal variables; Imhof 1961).
+// E Q_t = tr M + m'm = tr(A_tΣ) + μ'A_tμ and Var Q_t = 2 tr M² + 4 m'Mm (the moments of a
+// quadratic form in normal variables; Imhof 1961).
 // One df: Q_t = g₁ χ'²(1, λ₁) exactly, g₁ = M, λ₁ = m²/g₁. More: Q_t ≈ g₁ χ'²(ν₁, λ₁) with both
 // moments matched (Patnaik 1949) and the mean split into its central and noncentral parts,
 // g₁ν₁ = tr M, g₁λ₁ = m'm, g₁ = (tr M² + 2 m'Mm)/(tr M + 2 m'm); on equal variances M = σ²I and this
@@ -33,8 +34,9 @@
 // noncentral-F power of doe/power_study.h exactly.
 //
 // Pilot means. The means and variances are estimates from `pilot_counts` flights per cell; the
-// bias of a quadratic form of estimated means, tr(B·Cov(m̂)) with Cov(m̂) = Σ_c n_c² (σ²_c / n⁰_c) w_c w_c',
-// is removed from m'm, m'Mm and μ'A_Eμ (each floored at 0), as the power study does.
+// bias of a quadratic form m̂'B m̂ of the estimated means, tr(B Cov(m̂)) with
+// Cov(m̂) = Σ_c n_c² (σ²_c / n⁰_c) w_c w_c', is removed from m'm (B = I), m'Mm (B = M) and μ'A_Eμ
+// (each floored at 0), as the power study does.
 #pragma once
 
 #include <string>

@@ -322,8 +322,8 @@ void SearchSections(std::ostream& h, const doe::DesignSearch& s, const std::stri
       }
       h << "<li>" << HtmlEscape(set) << " (" << p.levels.size() << " cells)</li>\n";
     }
-    h << "</ul>\n<p>Fractions and level-pair rules stay two-level; a level set is searched with equal allocations and "
-         "the one-factor rules.</p>\n";
+    h << "</ul>\n<p>Fractions and level-pair rules stay two-level; a level set of three or more levels is searched with "
+         "equal allocations and the one-factor rules.</p>\n";
   }
   h << "<p>Joint power: the share of campaigns in which every one of " << HtmlEscape(targets) << " is significant at alpha "
     << Num(s.alpha) << ". " << s.screened << " designs screened analytically from a pilot of " << s.pilot_flights
