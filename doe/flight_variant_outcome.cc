@@ -25,17 +25,21 @@ VariantDesignQuote Quote(const SearchDesign& d, double target) {
           .reaches = d.joint_low >= target};
 }
 
+// Whether `d` is a design of `variant` on the scenario's own factor levels: the level sets of
+// studies.plan.search.levels fly the scenario's flight and are compared on their own, not here.
+bool OfVariant(const SearchDesign& d, int variant) { return d.variant == variant && d.level_set < 0; }
+
 // The cheapest design of the variant whose lower bound reaches the target (ties: fewer flights);
 // when none does, the highest lower bound (ties: the cheaper).
 const SearchDesign* Best(const std::vector<SearchDesign>& screened, int variant, double target) {
   const SearchDesign* best = nullptr;
   for (const SearchDesign& d : screened) {
-    if (d.variant != variant || d.joint_low < target) continue;
+    if (!OfVariant(d, variant) || d.joint_low < target) continue;
     if (!best || d.cost < best->cost || (d.cost == best->cost && d.flights < best->flights)) best = &d;
   }
   if (!best) {
     for (const SearchDesign& d : screened) {
-      if (d.variant != variant) continue;
+      if (!OfVariant(d, variant)) continue;
       if (!best || d.joint_low > best->joint_low || (d.joint_low == best->joint_low && d.cost < best->cost)) best = &d;
     }
   }
@@ -46,7 +50,7 @@ const SearchDesign* Best(const std::vector<SearchDesign>& screened, int variant,
 VariantDesignQuote SameAllocation(const std::vector<SearchDesign>& screened, const SearchDesign& of, int variant,
                                   double target) {
   for (const SearchDesign& d : screened) {
-    if (d.variant == variant && d.fraction == of.fraction && d.counts == of.counts) return Quote(d, target);
+    if (OfVariant(d, variant) && d.fraction == of.fraction && d.counts == of.counts) return Quote(d, target);
   }
   return {};
 }

@@ -11,7 +11,9 @@
 // powers) reaches the target, or, when none does, the one with the highest lower bound. The
 // comparison also prices the scenario's flight's best allocation under the variant (same
 // fraction and flights per cell, the variant's minutes and pilot variances), so that a planner
-// sees both what the variant saves and what it does to the power of the same design.
+// sees both what the variant saves and what it does to the power of the same design. The designs
+// of studies.plan.search.levels' level sets (which fly the scenario's flight) are not counted as
+// variant 0's: a variant is compared on the scenario's factor levels.
 #pragma once
 
 #include <string>
