@@ -9,31 +9,15 @@
 #include <Eigen/QR>
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
-#include <boost/math/special_functions/erf.hpp>
+
+#include "estimation/linear_model/heteroscedastic_censored_regression.h"
+#include "estimation/linear_model/normal_log_cdf.h"
 
 namespace vodoe::estimation {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// log Φ(u) and the inverse Mills ratio λ(u) = φ(u)/Φ(u). Below u = −30, Φ(u) ≈ 5e-198 is close to
-// underflow: the first terms of the asymptotic series Φ(u) ≈ φ(u)/(−u) (1 − 1/u² + 3/u⁴)
-// (Abramowitz & Stegun 26.2.12) take over, whose error there is below 1e-8 relative.
-struct LogPhi {
-  double log_cdf = 0.0, mills = 0.0;
-};
-LogPhi NormalLogCdf(double u) {
-  const double log_pdf = -0.5 * u * u - 0.5 * std::log(2.0 * boost::math::constants::pi<double>());
-  if (u > -30.0) {
-    const double cdf = 0.5 * boost::math::erfc(-u / boost::math::constants::root_two<double>());
-    const double log_cdf = std::log(cdf);
-    return {log_cdf, std::exp(log_pdf - log_cdf)};
-  }
-  const double u2 = u * u, series = 1.0 - 1.0 / u2 + 3.0 / (u2 * u2);
-  const double log_cdf = log_pdf - std::log(-u) + std::log(series);
-  return {log_cdf, -u / series};
-}
 
 struct Evaluation {
   double value = 0.0;
@@ -67,7 +51,7 @@ Evaluation Evaluate(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const st
       e.hessian(p, p) -= 1.0 / (theta * theta);
     } else {
       const double u = theta * y[i] - eta[i];
-      const LogPhi lp = NormalLogCdf(u);
+      const NormalLogCdfMills lp = NormalLogCdf(u);
       e.value += lp.log_cdf;
       if (!derivatives) continue;
       const double h = -lp.mills * (u + lp.mills);
@@ -185,36 +169,113 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
   return fit;
 }
 
+namespace {
+
+// The columns of `x` without those of one term.
+Eigen::MatrixXd WithoutColumns(const Eigen::MatrixXd& x, Eigen::Index start, Eigen::Index count) {
+  Eigen::MatrixXd reduced(x.rows(), x.cols() - count);
+  reduced.leftCols(start) = x.leftCols(start);
+  reduced.rightCols(x.cols() - start - count) = x.rightCols(x.cols() - start - count);
+  return reduced;
+}
+
+// The LR on the F scale of the header: exactly the ANOVA F when nothing is censored.
+double FScale(double lr, Eigen::Index n, double df_error, Eigen::Index df) {
+  return std::expm1(lr / static_cast<double>(n)) * df_error / static_cast<double>(df);
+}
+
+}  // namespace
+
 CensoredAnova CensoredTypeIII(const AnovaModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
-                              const CensoredFitOptions& options) {
+                              const CensoredFitOptions& options, const CensoredTestOptions& test) {
   const DesignMatrix& dm = model.Design();
-  const Eigen::Index n = dm.matrix.rows(), p = dm.matrix.cols();
+  const Eigen::Index n = dm.matrix.rows();
   const std::size_t terms = dm.term_start.size();
   CensoredAnova out;
   out.lr.assign(terms, kNaN);
   out.f.assign(terms, kNaN);
   out.p.assign(terms, kNaN);
+  out.failed_draws.assign(terms, 0);
   out.df_error = model.ErrorDf();
-  out.full = FitLeftCensored(dm.matrix, y, limits, options);
-  if (!out.full.converged) {
-    out.error = "the censored (Tobit) model cannot be fitted: " + out.full.error;
-    return out;
+  if (test.bootstrap < 0) throw std::invalid_argument("The censored test was asked for a negative number of bootstrap draws.");
+  if (test.bootstrap > 0 && !test.normals) {
+    throw std::invalid_argument("The censored test's bootstrap needs its standard normals (CensoredTestOptions::normals).");
   }
-  for (std::size_t t = 0; t < terms; ++t) {
-    const Eigen::Index start = dm.term_start[t], df = dm.term_columns[t];
-    Eigen::MatrixXd reduced(n, p - df);
-    reduced.leftCols(start) = dm.matrix.leftCols(start);
-    reduced.rightCols(p - start - df) = dm.matrix.rightCols(p - start - df);
-    const CensoredFit r = FitLeftCensored(reduced, y, limits, options);
-    if (!r.converged) {
-      out.error = "the censored (Tobit) model without " + model.TermNames()[t] + " cannot be fitted: " + r.error;
+  if (test.scale_design.size() == 0 && test.bootstrap == 0) {
+    // One σ and the F-scale reference: the common-σ fits of FitLeftCensored.
+    out.full = FitLeftCensored(dm.matrix, y, limits, options);
+    if (!out.full.converged) {
+      out.error = "the censored (Tobit) model cannot be fitted: " + out.full.error;
       return out;
     }
-    // ℓ_full ≥ ℓ_reduced up to the tolerance of the two maximisations.
-    const double lr = std::max(0.0, 2.0 * (out.full.log_likelihood - r.log_likelihood));
-    out.lr[t] = lr;
-    out.f[t] = std::expm1(lr / static_cast<double>(n)) * out.df_error / static_cast<double>(df);
-    out.p[t] = FUpperTail(out.f[t], static_cast<double>(df), out.df_error);
+    out.full_sigma_i = Eigen::VectorXd::Constant(n, out.full.sigma);
+    for (std::size_t t = 0; t < terms; ++t) {
+      const Eigen::Index df = dm.term_columns[t];
+      const CensoredFit r = FitLeftCensored(WithoutColumns(dm.matrix, dm.term_start[t], df), y, limits, options);
+      if (!r.converged) {
+        out.error = "the censored (Tobit) model without " + model.TermNames()[t] + " cannot be fitted: " + r.error;
+        return out;
+      }
+      // ℓ_full ≥ ℓ_reduced up to the tolerance of the two maximisations.
+      out.lr[t] = std::max(0.0, 2.0 * (out.full.log_likelihood - r.log_likelihood));
+      out.f[t] = FScale(out.lr[t], n, out.df_error, df);
+      out.p[t] = FUpperTail(out.f[t], static_cast<double>(df), out.df_error);
+    }
+    out.ok = true;
+    return out;
+  }
+  const Eigen::MatrixXd z = test.scale_design.size() == 0 ? Eigen::MatrixXd::Ones(n, 1) : test.scale_design;
+  auto fit = [&](const Eigen::MatrixXd& x, const Eigen::VectorXd& values) {
+    return FitLeftCensoredHeteroscedastic(x, z, values, limits, options);
+  };
+  const HeteroscedasticCensoredFit full = fit(dm.matrix, y);
+  if (!full.converged) {
+    out.error = "the censored (Tobit) model with its scale model cannot be fitted: " + full.error;
+    return out;
+  }
+  out.full.converged = true;
+  out.full.beta = full.beta;
+  out.full.sigma = std::exp(full.sigma_i.array().log().mean());
+  out.full.log_likelihood = full.log_likelihood;
+  out.full.iterations = full.iterations;
+  out.full.censored = full.censored;
+  out.full_sigma_i = full.sigma_i;
+  for (std::size_t t = 0; t < terms; ++t) {
+    const Eigen::Index df = dm.term_columns[t];
+    const Eigen::MatrixXd reduced = WithoutColumns(dm.matrix, dm.term_start[t], df);
+    const HeteroscedasticCensoredFit r = fit(reduced, y);
+    if (!r.converged) {
+      out.error = "the censored (Tobit) model with its scale model, without " + model.TermNames()[t] +
+                  ", cannot be fitted: " + r.error;
+      return out;
+    }
+    out.lr[t] = std::max(0.0, 2.0 * (full.log_likelihood - r.log_likelihood));
+    out.f[t] = FScale(out.lr[t], n, out.df_error, df);
+    if (test.bootstrap == 0) {
+      out.p[t] = FUpperTail(out.f[t], static_cast<double>(df), out.df_error);
+      continue;
+    }
+    // The parametric bootstrap under the reduced fit (the header's recipe).
+    const Eigen::MatrixXd eps = test.normals(t);
+    if (eps.rows() != n || eps.cols() != test.bootstrap) {
+      throw std::invalid_argument("The censored test's bootstrap normals for term " + model.TermNames()[t] + " are " +
+                                  std::to_string(eps.rows()) + " × " + std::to_string(eps.cols()) + "; expected " +
+                                  std::to_string(n) + " × " + std::to_string(test.bootstrap) + ".");
+    }
+    const Eigen::VectorXd mean = reduced * r.beta;
+    int exceeding = 0;
+    for (int b = 0; b < test.bootstrap; ++b) {
+      Eigen::VectorXd draw = mean + r.sigma_i.cwiseProduct(eps.col(b));
+      draw = draw.cwiseMax(limits);  // censored at the limit: y = c where y* ≤ c
+      const HeteroscedasticCensoredFit f1 = fit(dm.matrix, draw);
+      const HeteroscedasticCensoredFit f0 = f1.converged ? fit(reduced, draw) : f1;
+      if (!f1.converged || !f0.converged) {
+        ++out.failed_draws[t];
+        continue;
+      }
+      if (2.0 * (f1.log_likelihood - f0.log_likelihood) >= out.lr[t]) ++exceeding;
+    }
+    out.p[t] = static_cast<double>(1 + exceeding + out.failed_draws[t]) / static_cast<double>(1 + test.bootstrap);
   }
   out.ok = true;
   return out;

@@ -25,10 +25,24 @@
 // F test (and its small-sample exactness) there; with censoring it is the LR test with the same
 // small-sample scale, instead of the χ²(df_t) limit that is liberal with 5 error df.
 //
+// With a scale model (log σ_i = z_i'γ, heteroscedastic_censored_regression.h) every fit, full and
+// reduced, has the same Z. Where the F scale is not small-sample exact (censoring, unequal spreads,
+// 5 error df) the reference distribution can be a parametric bootstrap instead (Efron & Tibshirani,
+// An Introduction to the Bootstrap, 1993, §16.4; for the LR test Davison & Hinkley 1997, §4.2.3):
+// for term t, B data sets drawn under its reduced fit (β̂₀, σ̂₀ᵢ) — latent y*_i = x_i'β̂₀ + σ̂₀ᵢ ε_i,
+// censored at c_i —, both models refitted to each, and p = (1 + #{LR* ≥ LR} + failed)/(1 + B): a
+// draw whose full or reduced refit has no maximum counts as exceeding LR, so p stays a valid
+// (conservative) p-value whatever made the draw fail, and `failed_draws` says how many there were.
+// The standard normals ε come from the caller (keyed streams, so p is the same on any thread count).
+//
 //   CensoredFit fit = FitLeftCensored(X, y, limits);     // y_i ≤ limits_i: censored at limits_i
 //   CensoredAnova test = CensoredTypeIII(model, y, limits);   // test.p[t], test.f[t], test.lr[t]
+//   CensoredAnova boot = CensoredTypeIII(model, y, limits, {}, {.scale_design = Z, .bootstrap = 199,
+//                                        .normals = [&](std::size_t t) { return draws_of(t); }});
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,13 +87,27 @@ struct CensoredAnova {
   bool ok = false;
   std::string error;                // why there is no test (a fit did not converge)
   std::vector<double> lr, f, p;     // per term of the model, in model order
+  std::vector<int> failed_draws;    // per term, bootstrap draws whose refit had no maximum (0 without bootstrap)
   double df_error = 0.0;
-  CensoredFit full;
+  CensoredFit full;                 // with a scale model: sigma is the geometric mean of full_sigma_i
+  Eigen::VectorXd full_sigma_i;     // the full fit's σ per run
+};
+
+// The scale model and the reference distribution of the Type III LR test.
+struct CensoredTestOptions {
+  // n × q scale design, log σ_i = z_i'γ, used by the full and every reduced fit; it must contain
+  // the intercept. Empty: one σ (the common-σ fit of FitLeftCensored).
+  Eigen::MatrixXd scale_design;
+  // Parametric bootstrap draws per term; 0: F(df_t, df_E) on the F scale.
+  int bootstrap = 0;
+  // With bootstrap > 0: for term t, n × bootstrap independent standard normals.
+  std::function<Eigen::MatrixXd(std::size_t term)> normals;
 };
 
 // The Type III LR test of every term of `model` (its design matrix and terms; the sums of
 // squares type is not used: the reduced model is always "every other term").
+// Throws std::invalid_argument for a bootstrap without normals or normals of the wrong size.
 CensoredAnova CensoredTypeIII(const AnovaModel& model, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
-                              const CensoredFitOptions& options = {});
+                              const CensoredFitOptions& options = {}, const CensoredTestOptions& test = {});
 
 }  // namespace vodoe::estimation
