@@ -118,6 +118,11 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
         "anova.test", "tobit models the responses censored at 0 on their own scale; set transform: none, found transform " +
                           estimation::ResponseTransformName(s.anova.transform));
   }
+  if (s.anova.bootstrap != 0 && (s.anova.bootstrap < 19 || s.anova.bootstrap > 100000)) {
+    return std::pair<std::string, std::string>(
+        "anova.bootstrap", "expected 0 (the F-scale reference) or 19 to 100000 bootstrap draws (fewer cannot give "
+                           "p < 0.05), found " + std::to_string(s.anova.bootstrap));
+  }
   if (s.anova.weights == AnovaWeights::kFitSe && s.anova.test != AnovaTest::kF) {
     return std::pair<std::string, std::string>(
         "anova.weights", "fit_se weights the least-squares F test; use test: f with it, found test " +
@@ -365,7 +370,7 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   }
   if (r.Has("anova")) {
     anova = r.Child("anova");
-    anova->AllowKeys({"model", "sstype", "alpha", "transform", "test", "permutations", "weights"});
+    anova->AllowKeys({"model", "sstype", "alpha", "transform", "test", "permutations", "weights", "scale", "bootstrap"});
     if (anova->Has("test")) {
       const std::string test = anova->Require<std::string>("test");
       try {
@@ -383,6 +388,32 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
       }
     }
     s.anova.permutations = anova->Get<int>("permutations", s.anova.permutations);
+    if (anova->Has("scale")) {
+      if (anova->Node()["scale"].IsSequence()) {
+        s.anova.scale = TobitScale::kFactors;
+        s.anova.scale_factors = anova->List<std::string>("scale");
+        if (s.anova.scale_factors.empty()) {
+          anova->Fail("scale", "expected common, main or a list of one or more factors, found an empty list");
+        }
+      } else {
+        const std::string scale = anova->Require<std::string>("scale");
+        if (scale == "common") {
+          s.anova.scale = TobitScale::kCommon;
+        } else if (scale == "main") {
+          s.anova.scale = TobitScale::kMain;
+        } else {
+          anova->Fail("scale", "expected common, main or a list of factors such as [tav], found '" + scale + "'");
+        }
+      }
+      if (s.anova.test != AnovaTest::kTobit) {
+        anova->Fail("scale", "the scale model is that of test tobit; found test " + AnovaTestName(s.anova.test));
+      }
+    }
+    s.anova.bootstrap = anova->Get<int>("bootstrap", s.anova.bootstrap);
+    if (anova->Has("bootstrap") && s.anova.test != AnovaTest::kTobit) {
+      anova->Fail("bootstrap", "the bootstrap is the reference distribution of test tobit; found test " +
+                                   AnovaTestName(s.anova.test));
+    }
     if (anova->Has("transform")) {
       const std::string transform = anova->Require<std::string>("transform");
       try {
@@ -415,6 +446,17 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   return s;
 }
 
+std::string TobitScaleName(const AnalysisSpec::Anova& anova) {
+  switch (anova.scale) {
+    case TobitScale::kCommon: return "common";
+    case TobitScale::kMain: return "main";
+    case TobitScale::kFactors: break;
+  }
+  std::string names;
+  for (std::size_t i = 0; i < anova.scale_factors.size(); ++i) names += (i ? "," : "") + anova.scale_factors[i];
+  return names;
+}
+
 std::string DescribeAnalysis(const AnalysisSpec& s) {
   // The lists are named only when they go beyond the one-method, VO-input default, so that the
   // description (and the journals that store it) of every earlier analysis stays the same.
@@ -439,6 +481,9 @@ std::string DescribeAnalysis(const AnalysisSpec& s) {
          (s.anova.test == AnovaTest::kF ? std::string() : " anova.test=" + AnovaTestName(s.anova.test)) +
          (s.anova.test == AnovaTest::kPermutation ? " anova.permutations=" + std::to_string(s.anova.permutations)
                                                    : std::string()) +
+         (s.anova.test == AnovaTest::kTobit
+              ? " anova.scale=" + TobitScaleName(s.anova) + " anova.bootstrap=" + std::to_string(s.anova.bootstrap)
+              : std::string()) +
          (s.anova.weights == AnovaWeights::kNone ? std::string() : " anova.weights=" + AnovaWeightsName(s.anova.weights));
 }
 

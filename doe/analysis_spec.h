@@ -19,6 +19,8 @@
 //     anova: {model: auto, sstype: 3, alpha: 0.05, transform: none}   # none | log | boxcox
 //     # the test of each source (doe/campaign_test.h): f | permutation | tobit; weights none | fit_se
 //     # anova: {test: permutation, permutations: 999}   anova: {test: tobit}   anova: {weights: fit_se}
+//     # tobit's scale model and reference distribution: scale: main | common | [factor, …], bootstrap: 199 | 0
+//     # anova: {test: tobit, scale: [tav], bootstrap: 199}
 //
 //   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
 //   DescribeAnalysis(a);   // "noise_model=nkgm taus=octave … anova.alpha=0.05"
@@ -56,6 +58,13 @@ enum class AnovaTest {
   kTobit,        // "tobit": left-censored normal model at the bound 0, Type III likelihood ratios
 };
 std::string AnovaTestName(AnovaTest test);        // "f" | "permutation" | "tobit"
+
+// The scale model of test tobit: log σ_i = z_i'γ (estimation/linear_model/heteroscedastic_censored_regression.h).
+enum class TobitScale {
+  kCommon,   // "common": one σ (z = 1), the Tobit model of Tobin 1958
+  kMain,     // "main": the intercept and every factor's main-effect columns of the ANOVA model
+  kFactors,  // a list of factors: the intercept and those factors' main-effect columns
+};
 AnovaTest ParseAnovaTest(const std::string& name);  // throws std::invalid_argument naming the word
 
 // The weights of the least-squares ANOVA: none (ordinary) or 1/SE² of each flight's fitted term.
@@ -153,6 +162,18 @@ struct AnalysisSpec {
     // at its bound has no SE: it gets the campaign's largest SE of that response, the least
     // weight); the model characteristics have no SE and stay unweighted. Test f, transform none.
     AnovaWeights weights = AnovaWeights::kNone;
+    // test tobit: the scale model (scale_factors with kFactors), the same in the full and every
+    // reduced fit. Fitted N and K spread up to 20× more in some cells than in others (the spread
+    // follows the flight duration, so TAV above all): one σ then rejects true nulls (README "Tests
+    // for responses at their bound"). Each factor in the scale adds its levels − 1 coefficients
+    // that the runs above the bound must determine.
+    TobitScale scale = TobitScale::kMain;
+    std::vector<std::string> scale_factors;
+    // test tobit: parametric bootstrap draws per source under its reduced fit (0: the LR on the
+    // F scale against F(df_t, df_E), exact only without censoring and with one σ). The p-value's
+    // resolution is 1/(bootstrap + 1); the cost is bootstrap × 2 censored fits per source,
+    // campaign and response.
+    int bootstrap = 199;
   } anova;
 
   // Throws std::invalid_argument naming the key, the value and the rule it broke.
@@ -175,6 +196,8 @@ std::string TauGridName(estimation::TauGrid grid);
 // "auto" / "main" / "2way" / "full" and back; the parser throws std::invalid_argument naming
 // the word and the choices.
 std::string AnovaModelChoiceName(AnovaModelChoice model);
+// "common" / "main" / the factors joined by "," (the words of `scale:`).
+std::string TobitScaleName(const AnalysisSpec::Anova& anova);
 AnovaModelChoice ParseAnovaModelChoice(const std::string& name);
 
 }  // namespace vodoe::doe

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "doe/bootstrap_draws.h"
 #include "estimation/linear_model/censored_regression.h"
 #include "estimation/linear_model/weighted_anova.h"
 
@@ -23,6 +24,38 @@ CampaignTest::CampaignTest(const AnalysisSpec::Anova& spec, const estimation::An
                                 " runs; the model has " + std::to_string(model.Runs()) + ".");
   }
   if (spec_.test == AnovaTest::kPermutation) permutation_.emplace(model_);
+  if (spec_.test == AnovaTest::kTobit) scale_design_ = TobitScaleDesign(spec_, model_);
+}
+
+Eigen::MatrixXd TobitScaleDesign(const AnalysisSpec::Anova& spec, const estimation::AnovaModel& model) {
+  if (spec.scale == TobitScale::kCommon) return {};
+  const estimation::DesignMatrix& dm = model.Design();
+  const std::vector<std::string>& names = model.TermNames();
+  std::vector<std::size_t> chosen;
+  std::string mains;
+  for (std::size_t t = 0; t < names.size(); ++t) {
+    if (model.Terms().Terms()[t].size() != 1) continue;
+    mains += (mains.empty() ? "" : ", ") + names[t];
+    if (spec.scale == TobitScale::kMain) chosen.push_back(t);
+  }
+  for (const std::string& factor : spec.scale == TobitScale::kFactors ? spec.scale_factors : std::vector<std::string>{}) {
+    const auto it = std::find(names.begin(), names.end(), factor);
+    if (it == names.end() || model.Terms().Terms()[static_cast<std::size_t>(it - names.begin())].size() != 1) {
+      throw std::invalid_argument("analysis.anova.scale names '" + factor + "', which is not a main effect of the "
+                                  "ANOVA model; its main effects are " + mains + ".");
+    }
+    chosen.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  Eigen::Index columns = 1;
+  for (std::size_t t : chosen) columns += dm.term_columns[t];
+  Eigen::MatrixXd z(dm.matrix.rows(), columns);
+  z.col(0).setOnes();
+  Eigen::Index at = 1;
+  for (std::size_t t : chosen) {
+    z.middleCols(at, dm.term_columns[t]) = dm.matrix.middleCols(dm.term_start[t], dm.term_columns[t]);
+    at += dm.term_columns[t];
+  }
+  return z;
 }
 
 CampaignTestResult CampaignTest::Analyze(const Eigen::VectorXd& y, const Eigen::VectorXd& se,
@@ -61,11 +94,18 @@ CampaignTestResult CampaignTest::Analyze(const Eigen::VectorXd& y, const Eigen::
     }
     case AnovaTest::kTobit: {
       const Eigen::VectorXd bound = limits.size() == 0 ? Eigen::VectorXd::Zero(y.size()) : limits;
-      const estimation::CensoredAnova c = estimation::CensoredTypeIII(model_, y, bound);
+      key.seed = seed_;
+      key.runs = static_cast<std::uint32_t>(model_.Runs());
+      estimation::CensoredTestOptions options;
+      options.scale_design = scale_design_;
+      options.bootstrap = spec_.bootstrap;
+      options.normals = [&](std::size_t t) { return BootstrapNormals(t, spec_.bootstrap, key); };
+      const estimation::CensoredAnova c = estimation::CensoredTypeIII(model_, y, bound, {}, options);
       if (!c.ok) {
         out.error = c.error;
         return out;
       }
+      for (int failed : c.failed_draws) out.failed_draws += failed;
       for (std::size_t t = 0; t < out.table.sources.size(); ++t) {
         out.table.sources[t].f = c.f[t];
         out.table.sources[t].p = c.p[t];

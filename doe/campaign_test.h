@@ -14,8 +14,11 @@
 //                (estimation/linear_model/weighted_anova.h; the SE rule in FitSeWeights);
 //   permutation  Freedman–Lane, within the design's blocks (estimation/linear_model/permutation_anova.h,
 //                doe/permutation_draws.h);
-//   tobit        the left-censored normal model at 0, Type III LR on the F scale
-//                (estimation/linear_model/censored_regression.h).
+//   tobit        the left-censored normal model at 0 with the scale model of analysis.anova.scale
+//                (log σ_i on the main effects of the chosen factors), Type III LR referred to a
+//                parametric bootstrap under each reduced fit (analysis.anova.bootstrap draws from
+//                doe/bootstrap_draws.h) or, with bootstrap 0, to F on the F scale
+//                (estimation/linear_model/censored_regression.h, heteroscedastic_censored_regression.h).
 // The table's ss and ms are the least-squares ones (weighted with fit_se) for every test; f and p
 // are the test's. residuals and fitted are those of the unweighted least-squares fit.
 #pragma once
@@ -40,12 +43,14 @@ struct CampaignTestResult {
   bool ok = false;
   std::string error;                 // why not (a Tobit fit without a maximum, …)
   estimation::AnovaTable table;
+  int failed_draws = 0;              // tobit bootstrap draws without a maximum, over the sources (each counted as ≥ LR)
 };
 
 class CampaignTest {
  public:
   // strata: per run of the model's design, its stratum for the permutations (StrataOf).
-  // Throws std::invalid_argument as PermutationAnova (a test other than f on Type I/II sums).
+  // Throws std::invalid_argument as PermutationAnova (a test other than f on Type I/II sums), and
+  // for a tobit scale factor that is not a main effect of the model.
   CampaignTest(const AnalysisSpec::Anova& spec, const estimation::AnovaModel& model, std::vector<int> strata,
                std::uint64_t seed);
 
@@ -66,7 +71,13 @@ class CampaignTest {
   std::vector<int> strata_;
   std::uint64_t seed_ = 0;
   std::optional<estimation::PermutationAnova> permutation_;
+  Eigen::MatrixXd scale_design_;  // tobit: z of log σ_i = z_i'γ (empty: one σ)
 };
+
+// The scale design of test tobit for `model`: the intercept and the effect-coded columns of the
+// main effects that spec.scale chooses (empty for common). Throws std::invalid_argument naming a
+// factor of spec.scale_factors that is not a main effect of the model.
+Eigen::MatrixXd TobitScaleDesign(const AnalysisSpec::Anova& spec, const estimation::AnovaModel& model);
 
 // The blocks of the design's runs, in run-sheet order: the permutation strata.
 std::vector<int> StrataOf(const Design& design);

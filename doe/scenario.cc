@@ -323,7 +323,18 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source) {
   ParseSimulationSections(root, s.simulation);
   ParseFlightCells(root, s.factors, s.simulation);
   CheckNamedFlightFactors(root, s);
-  if (root.Has("analysis")) s.analysis = ParseAnalysisSpec(root.Child("analysis"));
+  if (root.Has("analysis")) {
+    s.analysis = ParseAnalysisSpec(root.Child("analysis"));
+    // The factors of tobit's scale model must be the scenario's (the model's main effects).
+    for (const std::string& name : s.analysis.anova.scale_factors) {
+      const bool known = std::any_of(s.factors.begin(), s.factors.end(), [&](const Factor& f) { return f.name == name; });
+      if (!known) {
+        std::string names;
+        for (const Factor& f : s.factors) names += (names.empty() ? "" : ", ") + f.name;
+        root.Child("analysis").Child("anova").Fail("scale", "'" + name + "' is not a factor of the scenario; its factors are " + names);
+      }
+    }
+  }
   if (root.Has("studies")) s.studies = ParseStudySpec(root.Child("studies"));
   // Read here for its checks (file and line); doe/campaign_checks.h ScenarioLimits gives it.
   if (root.Has("limits")) ParseResourceLimits(root.Child("limits"));

@@ -137,6 +137,16 @@ TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
       {"analysis:\n  anova: {test: permutation, weights: fit_se}\n", "analysis.anova.weights",
        "use test: f with it, found test permutation"},
       {"analysis:\n  anova: {weights: fit_se, transform: boxcox}\n", "analysis.anova.weights", "set transform: none"},
+      {"analysis:\n  anova:\n    test: tobit\n    scale: cells\n", "user.yaml:7:12: analysis.anova.scale",
+       "expected common, main or a list of factors such as [tav], found 'cells'"},
+      {"analysis:\n  anova: {test: tobit, scale: []}\n", "analysis.anova.scale", "found an empty list"},
+      {"analysis:\n  anova: {test: tobit, scale: [wind]}\n", "analysis.anova.scale",
+       "'wind' is not a factor of the scenario; its factors are"},
+      {"analysis:\n  anova: {scale: main}\n", "analysis.anova.scale", "the scale model is that of test tobit; found test f"},
+      {"analysis:\n  anova:\n    test: tobit\n    bootstrap: 5\n", "user.yaml:7:16: analysis.anova.bootstrap",
+       "expected 0 (the F-scale reference) or 19 to 100000 bootstrap draws"},
+      {"analysis:\n  anova: {test: permutation, bootstrap: 99}\n", "analysis.anova.bootstrap",
+       "the reference distribution of test tobit; found test permutation"},
   };
   for (const Case& c : cases) {
     const std::string e = ErrorOf(c.text);
@@ -170,6 +180,18 @@ TEST(AnalysisSpec, TestPermutationsAndWeightsAreReadAndDescribed) {
   EXPECT_EQ(t.anova.test, AnovaTest::kTobit);
   EXPECT_NE(DescribeAnalysis(t).find(" anova.test=tobit"), std::string::npos);
   EXPECT_EQ(DescribeAnalysis(t).find("permutations"), std::string::npos);
+  // The defaults of tobit: the main-effect scale model and 199 bootstrap draws; the other forms.
+  EXPECT_EQ(t.anova.scale, TobitScale::kMain);
+  EXPECT_EQ(t.anova.bootstrap, 199);
+  EXPECT_NE(DescribeAnalysis(t).find(" anova.test=tobit anova.scale=main anova.bootstrap=199"), std::string::npos);
+  const AnalysisSpec c = Load("analysis: {anova: {test: tobit, scale: common, bootstrap: 0}}\n");
+  EXPECT_EQ(c.anova.scale, TobitScale::kCommon);
+  EXPECT_EQ(c.anova.bootstrap, 0);
+  const AnalysisSpec l = Load("analysis: {anova: {test: tobit, scale: [tav, height], bootstrap: 99}}\n");
+  EXPECT_EQ(l.anova.scale, TobitScale::kFactors);
+  EXPECT_EQ(l.anova.scale_factors, (std::vector<std::string>{"tav", "height"}));
+  EXPECT_NE(DescribeAnalysis(l).find(" anova.scale=tav,height anova.bootstrap=99"), std::string::npos);
+  EXPECT_EQ(DescribeAnalysis(p).find("scale"), std::string::npos);  // only tobit names them
   const AnalysisSpec w = Load("analysis: {anova: {weights: fit_se}}\n");
   EXPECT_EQ(w.anova.weights, AnovaWeights::kFitSe);
   EXPECT_NE(DescribeAnalysis(w).find(" anova.weights=fit_se"), std::string::npos);

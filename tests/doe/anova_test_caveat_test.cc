@@ -1,5 +1,6 @@
 // The warning of a campaign test with a measured limit (doe/anova_test_caveat.h): none for the
-// default F test and the permutation test, one line naming the key for tobit and fit_se.
+// default F test, the permutation test and tobit with its defaults; one line naming the key for the
+// tobit configurations measured above alpha and for fit_se.
 #include <string>
 
 #include <gtest/gtest.h>
@@ -14,11 +15,25 @@ TEST(AnovaTestCaveat, OnlyTheTestsMeasuredAboveAlphaWarn) {
   EXPECT_EQ(AnovaTestCaveat(spec), "");
   spec.test = AnovaTest::kPermutation;
   EXPECT_EQ(AnovaTestCaveat(spec), "");
+  // tobit with its defaults (the scale model on every main effect, the parametric bootstrap)
+  // holds alpha on the thesis: no warning; today's common-σ F-scale test and the F-scale reference
+  // of a scale model warn, naming what to use instead.
   spec.test = AnovaTest::kTobit;
+  EXPECT_EQ(AnovaTestCaveat(spec), "");
+  spec.scale = TobitScale::kCommon;
+  spec.bootstrap = 0;
   const std::string tobit = AnovaTestCaveat(spec);
-  EXPECT_EQ(tobit.rfind("analysis.anova.test: tobit ", 0), 0u) << tobit;
+  EXPECT_EQ(tobit.rfind("analysis.anova.test: tobit with scale: common and bootstrap: 0 ", 0), 0u) << tobit;
   EXPECT_NE(tobit.find("above alpha"), std::string::npos) << tobit;
+  EXPECT_NE(tobit.find("use the defaults scale: main, bootstrap: 199"), std::string::npos) << tobit;
   EXPECT_EQ(tobit.find('\n'), std::string::npos);  // one line
+  spec.scale = TobitScale::kMain;
+  const std::string reference = AnovaTestCaveat(spec);
+  EXPECT_EQ(reference.rfind("analysis.anova.bootstrap: 0 ", 0), 0u) << reference;
+  EXPECT_NE(reference.find("use bootstrap: 199"), std::string::npos) << reference;
+  spec.scale = TobitScale::kCommon;
+  spec.bootstrap = 199;  // the common-σ bootstrap: measured below on the thesis, not warned about
+  EXPECT_EQ(AnovaTestCaveat(spec), "");
   spec.test = AnovaTest::kF;
   spec.weights = AnovaWeights::kFitSe;
   const std::string weights = AnovaTestCaveat(spec);

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "doe/campaign_runner.h"
+#include "doe/bootstrap_draws.h"
 #include "doe/campaign_test.h"
 #include "doe/permutation_draws.h"
 #include "doe/power_study.h"
@@ -45,6 +46,10 @@ Scenario WithTest(AnovaTest test, AnovaWeights weights = AnovaWeights::kNone) {
   s.analysis.anova.test = test;
   s.analysis.anova.weights = weights;
   s.analysis.anova.permutations = 199;
+  // tobit as it was before the scale model and the bootstrap (scale: common, bootstrap: 0): the
+  // test validated against survreg, whose calibration the TypeOneError cases below measure.
+  s.analysis.anova.scale = TobitScale::kCommon;
+  s.analysis.anova.bootstrap = 0;
   return s;
 }
 
@@ -130,6 +135,42 @@ TEST_F(OneCampaign, EachTestIsItsEngine) {
   for (std::size_t t = 0; t < f.sources.size(); ++t) EXPECT_EQ(again.table.sources[t].p, perm.table.sources[t].p);
 }
 
+// The default tobit (scale model on every main effect, parametric bootstrap) is CensoredTypeIII
+// with TobitScaleDesign and the keyed BootstrapNormals, and a pure function of its key.
+TEST_F(OneCampaign, TheBootstrapTobitIsItsEngineAndAPureFunctionOfTheKey) {
+  Scenario s = WithTest(AnovaTest::kTobit);
+  s.analysis.anova.scale = TobitScale::kFactors;
+  s.analysis.anova.scale_factors = {"tav"};
+  s.analysis.anova.bootstrap = 19;
+  const CampaignTest t(s.analysis.anova, model_, StrataOf(design_), s.seed);
+  const CampaignTestResult a = t.Analyze(y_, se_, {}, {.response = 0, .campaign = 3});
+  ASSERT_TRUE(a.ok) << a.error;
+  const Eigen::MatrixXd z = TobitScaleDesign(s.analysis.anova, model_);
+  ASSERT_EQ(z.cols(), 2);
+  estimation::CensoredTestOptions o{.scale_design = z, .bootstrap = 19};
+  const PermutationKey key{.seed = s.seed, .response = 0, .campaign = 3,
+                           .runs = static_cast<std::uint32_t>(model_.Runs())};
+  o.normals = [&](std::size_t term) { return BootstrapNormals(term, 19, key); };
+  const estimation::CensoredAnova c =
+      estimation::CensoredTypeIII(model_, y_, Eigen::VectorXd::Zero(y_.size()), {}, o);
+  ASSERT_TRUE(c.ok) << c.error;
+  const CampaignTestResult again = t.Analyze(y_, se_, {}, {.response = 0, .campaign = 3});
+  const CampaignTestResult other = t.Analyze(y_, se_, {}, {.response = 0, .campaign = 4});
+  int differ = 0;
+  for (std::size_t k = 0; k < c.p.size(); ++k) {
+    EXPECT_EQ(a.table.sources[k].p, c.p[k]);
+    EXPECT_EQ(again.table.sources[k].p, a.table.sources[k].p);
+    EXPECT_GE(a.table.sources[k].p, 1.0 / 20.0);
+    differ += other.table.sources[k].p != a.table.sources[k].p ? 1 : 0;
+  }
+  EXPECT_GT(differ, 0);  // another campaign draws other normals
+  // The scale names a main effect of the model or is refused.
+  s.analysis.anova.scale_factors = {"tav*yf"};
+  EXPECT_THROW(CampaignTest(s.analysis.anova, model_, StrataOf(design_), s.seed), std::invalid_argument);
+  s.analysis.anova.scale = TobitScale::kMain;
+  EXPECT_EQ(TobitScaleDesign(s.analysis.anova, model_).cols(), 5);
+}
+
 // Campaigns of N_x shaped like the thesis' fitted N: latent μ_c + σ_c ε censored at 0, with μ_c
 // along TAV and σ_c along height (so 18–46 % of a cell's values sit at 0), an SE that grows
 // with the value and is missing at the bound. The truth is the same in every cell: every source
@@ -204,6 +245,40 @@ std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int
     }
   }
   return out;
+}
+
+// The bootstrap tobit's draws are keyed per campaign: the power study's counts, observed and cell-
+// centred, are the same on one thread and on two (a main-effects model and 19 draws keep it cheap).
+TEST(PowerStudyTobit, TheBootstrapTestIsTheSameOnOneAndTwoThreads) {
+  Scenario s = WithTest(AnovaTest::kTobit);
+  s.analysis.anova.model = AnovaModelChoice::kMain;
+  s.analysis.anova.scale = TobitScale::kFactors;
+  s.analysis.anova.scale_factors = {"tav"};
+  s.analysis.anova.bootstrap = 19;
+  const int campaigns = 6;
+  PowerStudyOptions o;
+  o.replicates = {3};
+  o.campaigns = campaigns;
+  o.responses = {"N_x"};
+  o.analytic_max_replicates = 3;
+  const std::vector<Design> designs = {ReplicatedDesign(s, 3)};
+  const std::vector<std::vector<FlightResult>> flights = {
+      BoundedFlights(designs[0], campaigns, 29, {.low = 0.1, .high = 1.0, .factor = 1})};
+  o.threads = 1;
+  const PowerStudy one = AnalyzePowerStudy(s, o, designs, flights);
+  o.threads = 2;
+  const PowerStudy two = AnalyzePowerStudy(s, o, designs, flights);
+  int analysed = 0;
+  for (std::size_t k = 0; k < one.responses[0].sources.size(); ++k) {
+    const PowerPoint& a = one.responses[0].sources[k].points[0];
+    const PowerPoint& b = two.responses[0].sources[k].points[0];
+    EXPECT_EQ(a.analysed, b.analysed);
+    EXPECT_EQ(a.rejected, b.rejected);
+    EXPECT_EQ(a.null_check.centred.analysed, b.null_check.centred.analysed);
+    EXPECT_EQ(a.null_check.centred.rejected, b.null_check.centred.rejected);
+    analysed += a.analysed;
+  }
+  EXPECT_GT(analysed, 0);
 }
 
 // Three binomial SEs of one source's rate over M campaigns: the pooled rate of the correlated
