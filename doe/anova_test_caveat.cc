@@ -3,12 +3,12 @@
 namespace vodoe::doe {
 
 std::string AnovaTestCaveat(const AnalysisSpec::Anova& spec) {
-  if (spec.test == AnovaTest::kTobit && spec.bootstrap == 0 && spec.scale == TobitScale::kCommon) {
-    return "analysis.anova.test: tobit with scale: common and bootstrap: 0 assumes one latent normal spread in every "
-           "cell; on fitted noise terms whose cell spreads differ (up to 20x on the thesis' N_x) it rejects true nulls "
-           "above alpha (0.24 on N_x, 0.17 on N_y of cell-centred thesis data at r = 3; K holds alpha), and with 5 "
-           "error df it is liberal even where its model holds (0.11 at r = 1; README 'Tests for responses at their "
-           "bound'): use the defaults scale: main, bootstrap: 199, or test: f.";
+  if (spec.test == AnovaTest::kTobit && spec.scale == TobitScale::kCommon) {
+    return "analysis.anova.test: tobit with scale: common assumes one latent normal spread in every cell; on fitted "
+           "noise terms whose cell spreads differ (up to 20x on the thesis' N_x) it rejects true nulls above alpha "
+           "(N_x 0.24 with bootstrap: 0 and 0.22 with bootstrap: 199, N_y 0.17 and 0.15, of cell-centred thesis data "
+           "at r = 3; K holds alpha; README 'Tests for responses at their bound'): use the defaults scale: main, "
+           "bootstrap: 199, or test: f.";
   }
   if (spec.test == AnovaTest::kTobit && spec.bootstrap == 0) {
     return "analysis.anova.bootstrap: 0 refers the Tobit likelihood ratio with a scale model to F on the F scale, which "

@@ -11,10 +11,11 @@
 // F test and the Freedman–Lane test hold α on the same data (0.02–0.09), and so does tobit with its
 // scale model and parametric bootstrap (bench/RESULTS.md "Session 11"); the others each assume a
 // variance structure or a reference distribution that the fitted N and K do not have —
-//   tobit, scale: common, bootstrap: 0   one latent normal spread σ in every cell, while the cells
+//   tobit, scale: common (any bootstrap)   one latent normal spread σ in every cell, while the cells
 //           of the thesis' N_x differ in spread by up to 20× (the cells near the bound spread most):
 //           the common-σ maximum likelihood misplaces the latent means of the censored cells, and
-//           the likelihood ratio finds differences that are not there (0.24 on N_x at r = 3);
+//           the likelihood ratio finds differences that are not there (0.24 on N_x at r = 3; a
+//           bootstrap of that same wrong model does not repair it: 0.22);
 //   tobit, a scale model, bootstrap: 0   the F scale counts the mean model's error df only, not the
 //           scale model's coefficients: liberal (0.07–0.08 with scale: main at r = 3);
 //   fit_se  weights 1/SE² of the Allan fit, whose SE of N near its bound (the delta method of

@@ -23,7 +23,7 @@ TEST(AnovaTestCaveat, OnlyTheTestsMeasuredAboveAlphaWarn) {
   spec.scale = TobitScale::kCommon;
   spec.bootstrap = 0;
   const std::string tobit = AnovaTestCaveat(spec);
-  EXPECT_EQ(tobit.rfind("analysis.anova.test: tobit with scale: common and bootstrap: 0 ", 0), 0u) << tobit;
+  EXPECT_EQ(tobit.rfind("analysis.anova.test: tobit with scale: common ", 0), 0u) << tobit;
   EXPECT_NE(tobit.find("above alpha"), std::string::npos) << tobit;
   EXPECT_NE(tobit.find("use the defaults scale: main, bootstrap: 199"), std::string::npos) << tobit;
   EXPECT_EQ(tobit.find('\n'), std::string::npos);  // one line
@@ -32,8 +32,8 @@ TEST(AnovaTestCaveat, OnlyTheTestsMeasuredAboveAlphaWarn) {
   EXPECT_EQ(reference.rfind("analysis.anova.bootstrap: 0 ", 0), 0u) << reference;
   EXPECT_NE(reference.find("use bootstrap: 199"), std::string::npos) << reference;
   spec.scale = TobitScale::kCommon;
-  spec.bootstrap = 199;  // the common-σ bootstrap: measured below on the thesis, not warned about
-  EXPECT_EQ(AnovaTestCaveat(spec), "");
+  spec.bootstrap = 199;  // the bootstrap of the wrong (common-σ) model does not repair it
+  EXPECT_EQ(AnovaTestCaveat(spec), tobit);
   spec.test = AnovaTest::kF;
   spec.weights = AnovaWeights::kFitSe;
   const std::string weights = AnovaTestCaveat(spec);

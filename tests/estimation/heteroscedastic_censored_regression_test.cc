@@ -225,18 +225,21 @@ Size SizeOf(int campaigns, bool scale_model, int bootstrap, std::size_t only_ter
 }
 
 TEST(CensoredBootstrapTest, HoldsAlphaWhereTheCommonScaleTestDoesNot) {
-  const int campaigns = Quick() ? 150 : 400;
+  // The common-σ test is cheap: always 400 campaigns. The bootstrap costs campaigns × draws × 2
+  // fits per source: fewer under VODOE_TEST_QUICK (the sanitizer build), a looser check there.
+  // With B draws, p < 0.05 needs #{LR* ≥ LR} < 0.05 (B + 1) − 1: the test's exact size is 0.025
+  // at B = 39 and 0.04 at B = 99, within the tolerance of 0.05.
+  const int campaigns = 400, boot_campaigns = Quick() ? 60 : 400;
   const int bootstrap = Quick() ? 39 : 99;
-  const double tolerance = 3.0 * std::sqrt(0.05 * 0.95 / campaigns);
   const Size common = SizeOf(campaigns, false, 0, 0);
-  const Size boot = SizeOf(campaigns, true, bootstrap, 0);
+  const Size boot = SizeOf(boot_campaigns, true, bootstrap, 0);
   std::printf("[ size ] A (the spreads' factor): common-σ F scale %d of %d = %.3f; scale on A + bootstrap %d: "
               "%d of %d = %.3f (%d failed draws)\n",
               common.rejected, common.tests, common.Rate(), bootstrap, boot.rejected, boot.tests, boot.Rate(),
               boot.failed_draws);
-  EXPECT_GT(common.Rate(), 0.05 + tolerance);
-  EXPECT_NEAR(boot.Rate(), 0.05, tolerance);
-  EXPECT_GT(boot.tests, campaigns * 9 / 10);
+  EXPECT_GT(common.Rate(), 0.05 + 3.0 * std::sqrt(0.05 * 0.95 / campaigns));
+  EXPECT_NEAR(boot.Rate(), 0.05, 3.0 * std::sqrt(0.05 * 0.95 / boot_campaigns));
+  EXPECT_GT(boot.tests, boot_campaigns * 9 / 10);
 }
 
 }  // namespace
