@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "doe/blocking.h"
+#include "doe/full_factorial_cells.h"
 #include "doe/generator_parser.h"
 #include "sim/random_stream.h"
 
@@ -35,20 +36,7 @@ std::vector<std::vector<int>> BaseCells(const std::vector<Factor>& factors,
                                         const std::optional<FractionStructure>& fraction) {
   const int k = static_cast<int>(factors.size());
   std::vector<std::vector<int>> cells;
-  if (!fraction) {
-    std::size_t count = 1;
-    for (const auto& f : factors) count *= static_cast<std::size_t>(f.LevelCount());
-    for (std::size_t i = 0; i < count; ++i) {
-      std::vector<int> cell(factors.size());
-      std::size_t rest = i;
-      for (std::size_t j = 0; j < factors.size(); ++j) {
-        cell[j] = static_cast<int>(rest % static_cast<std::size_t>(factors[j].LevelCount()));
-        rest /= static_cast<std::size_t>(factors[j].LevelCount());
-      }
-      cells.push_back(cell);
-    }
-    return cells;
-  }
+  if (!fraction) return FullFactorialCells(factors);
   Word generated = 0;
   for (const auto& g : fraction->generators) generated |= Word{1} << g.factor;
   std::vector<int> base;

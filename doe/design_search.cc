@@ -13,6 +13,7 @@
 #include "doe/campaign_runner.h"
 #include "doe/design.h"
 #include "doe/fractional_factorial.h"
+#include "doe/full_factorial_cells.h"
 #include "doe/plan.h"
 #include "doe/power_study.h"
 #include "doe/yaml_reader.h"
@@ -109,21 +110,6 @@ int CellIndex(const std::vector<int>& levels, const std::vector<int>& level_coun
 }
 
 int CellIndex(const std::vector<int>& levels) { return CellIndex(levels, std::vector<int>(levels.size(), 2)); }
-
-// The cells of the full factorial of `factors` (standard order) as level indices.
-std::vector<std::vector<int>> FullFactorialLevels(const std::vector<Factor>& factors) {
-  std::size_t count = 1;
-  for (const Factor& f : factors) count *= static_cast<std::size_t>(f.LevelCount());
-  std::vector<std::vector<int>> cells(count, std::vector<int>(factors.size(), 0));
-  for (std::size_t c = 0; c < count; ++c) {
-    std::size_t rest = c;
-    for (std::size_t f = 0; f < factors.size(); ++f) {
-      cells[c][f] = static_cast<int>(rest % static_cast<std::size_t>(factors[f].LevelCount()));
-      rest /= static_cast<std::size_t>(factors[f].LevelCount());
-    }
-  }
-  return cells;
-}
 
 std::vector<Factor> PilotFactors(const Scenario& scenario) {
   for (const Factor& f : scenario.factors) {
@@ -298,7 +284,7 @@ SearchArm LevelSetArm(const Scenario& scenario, const SearchLevelSet& set, const
     }
   }
   a.pool = BuildDesign(a.factors, pool_spec, scenario.seed);
-  a.levels = FullFactorialLevels(a.factors);
+  a.levels = FullFactorialCells(a.factors);
   a.level_counts = FactorLevelCounts(a.levels);
   std::vector<int> point(a.levels.size());
   int fresh = 1 << base.size();
@@ -661,7 +647,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
     arm.scenario = variants[v].scenario;
     arm.factors = factors;
     arm.pool = pool;
-    arm.levels = FullFactorialLevels(factors);
+    arm.levels = FullFactorialCells(factors);
     arm.level_counts = std::vector<int>(k, 2);
     for (std::size_t c = 0; c < cells; ++c) {
       arm.owner.emplace_back(variants[v].same_as[c], static_cast<int>(c));
