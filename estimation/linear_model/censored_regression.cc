@@ -68,6 +68,19 @@ Evaluation Evaluate(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const st
 
 }  // namespace
 
+double CensoredStandardisingScale(const Eigen::VectorXd& y, const Eigen::VectorXd& limits) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, extent = 0.0;
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    const bool censored = y[i] <= limits[i];
+    if (!censored) {
+      lo = std::min(lo, y[i]);
+      hi = std::max(hi, y[i]);
+    }
+    extent = std::max(extent, std::abs(censored ? limits[i] : y[i]));
+  }
+  return hi > lo ? hi - lo : (extent > 0.0 ? extent : 1.0);
+}
+
 CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
                             const CensoredFitOptions& options) {
   const Eigen::Index n = x.rows(), p = x.cols();
@@ -86,15 +99,11 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
   fit.sigma = fit.log_likelihood = kNaN;
   std::vector<bool> censored(static_cast<std::size_t>(n));
   Eigen::VectorXd v = y;  // censored values taken at their limit
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (Eigen::Index i = 0; i < n; ++i) {
     censored[static_cast<std::size_t>(i)] = y[i] <= limits[i];
     if (censored[static_cast<std::size_t>(i)]) {
       v[i] = limits[i];
       ++fit.censored;
-    } else {
-      lo = std::min(lo, y[i]);
-      hi = std::max(hi, y[i]);
     }
   }
   if (n - fit.censored <= p) {
@@ -107,8 +116,7 @@ CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, 
   // it a response of scale 1e-4 (a fitted N) puts θ = 1/σ near 1e4 beside δ = β/σ near 1, and the
   // Hessian's θ row is ~1e-8 of the others: Newton stalled in step halving and did not converge
   // in 200 iterations on 300 thesis values of N_y that it fits in a few at scale 1.
-  const double extent = v.cwiseAbs().maxCoeff();
-  const double s = hi > lo ? hi - lo : (extent > 0.0 ? extent : 1.0);
+  const double s = CensoredStandardisingScale(y, limits);
   v /= s;  // the censored entries are their limits, so these are scaled too
   // Start: least squares on every run with the censored ones at their limit.
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);

@@ -83,6 +83,11 @@ struct CensoredFit {
 CensoredFit FitLeftCensored(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& limits,
                             const CensoredFitOptions& options = {});
 
+// The scale both censored fits divide the values by before Newton (β, σ and ℓ are mapped back):
+// the spread of the runs above their limits, or — when they are one value — the largest magnitude
+// of the values with each censored one taken at its limit, or 1 when all are 0.
+double CensoredStandardisingScale(const Eigen::VectorXd& y, const Eigen::VectorXd& limits);
+
 struct CensoredAnova {
   bool ok = false;
   std::string error;                // why there is no test (a fit did not converge)

@@ -135,19 +135,11 @@ HeteroscedasticCensoredFit FitLeftCensoredHeteroscedastic(const Eigen::MatrixXd&
   }
   // Standardise as FitLeftCensored does: v = y / s, c = limits / s with s the uncensored spread;
   // β̃ = β/s, σ̃_i = σ_i/s, γ̃ = γ − log s · constant_in_z, ℓ = ℓ̃ − n_uncensored log s.
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (y[i] > limits[i]) {
-      lo = std::min(lo, y[i]);
-      hi = std::max(hi, y[i]);
-    }
-  }
   Eigen::VectorXd v = y, c = limits;
   for (Eigen::Index i = 0; i < n; ++i) {
     if (y[i] <= limits[i]) v[i] = limits[i];
   }
-  const double extent = v.cwiseAbs().maxCoeff();
-  const double s = hi > lo ? hi - lo : (extent > 0.0 ? extent : 1.0);
+  const double s = CensoredStandardisingScale(y, limits);
   v /= s;
   c /= s;
   Eigen::VectorXd theta(p + q);
