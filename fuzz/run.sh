@@ -20,7 +20,10 @@ seeds() {  # the seed files of a harness
   case "$1" in
     scenario_fuzzer) ls "$root"/scenarios/*.yaml "$root"/fuzz/seeds/yaml/* ;;
     manifest_fuzzer) ls "$root"/docs/example_manifest.yaml "$root"/fuzz/seeds/yaml/* ;;
-    table_fuzzer) find "$root/tests/fixtures" \( -name '*.csv' -o -name '*.txt' \) -size -256k | head -60; ls "$root"/fuzz/seeds/table/* ;;
+    # sort and awk read all of find's output: `head` would close the pipe early, find would die of
+    # SIGPIPE and pipefail would end the run without a word once there are more than 60 fixtures.
+    table_fuzzer) find "$root/tests/fixtures" \( -name '*.csv' -o -name '*.txt' \) -size -256k | sort | awk 'NR <= 60'
+      ls "$root"/fuzz/seeds/table/* ;;
     journal_fuzzer) ls "$root"/tests/fixtures/journal/* ;;
     level_word_fuzzer) ls "$root"/fuzz/seeds/level_word/* ;;
   esac
@@ -35,7 +38,8 @@ dict() {
 run_one() {
   local name="$1" corpus="$out/corpus/$1" log="$out/logs/$1.log"
   mkdir -p "$corpus"
-  seeds "$name" | while read -r f; do cp -n "$f" "$corpus/" 2>/dev/null || true; done
+  seeds "$name" | while read -r f; do cp -n "$f" "$corpus/" 2>/dev/null || true; done ||
+    { echo "fuzz $name: could not list its seed files" >&2; return 1; }
   local status=0
   # shellcheck disable=SC2046
   nice -n 15 "$out/$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=65536 \
