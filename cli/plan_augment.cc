@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "doe/augment_levels.h"
 #include "doe/augment_pilot.h"
 #include "doe/design_search.h"
 #include "doe/pilot_augmentation.h"
@@ -51,16 +52,27 @@ nlohmann::ordered_json AugmentJson(const doe::Augmentation& a, const doe::PilotR
   }
   for (const doe::AugmentCandidate& c : a.candidates) {
     candidates.push_back({{"name", c.name}, {"kind", c.kind}, {"added", c.added}, {"flights", c.flights},
+                          {"level_set", c.level_set < 0 ? nlohmann::ordered_json(nullptr)
+                                                        : nlohmann::ordered_json(a.level_sets[static_cast<std::size_t>(c.level_set)].name)},
                           {"flight_minutes", Number(c.minutes)}, {"cost", Number(c.cost)}, {"anova_model", c.model},
                           {"assurance", Number(c.assurance)}, {"assurance_se", Number(c.assurance_se)},
                           {"power_p10", Number(c.power_p10)}, {"target_assurance", Numbers(c.target_assurance)},
                           {"target_size", Numbers(c.target_size)}, {"valid", c.valid}, {"note", c.note}});
   }
+  nlohmann::ordered_json level_sets = nlohmann::ordered_json::array(), curvature = nlohmann::ordered_json::object();
+  for (std::size_t l = 0; l < a.level_sets.size(); ++l) {
+    const doe::AugmentCells& cells = a.level_cells[l];
+    level_sets.push_back({{"name", a.level_sets[l].name}, {"factor", cells.factors[a.level_sets[l].factor]},
+                          {"levels", cells.level_labels[a.level_sets[l].factor]}, {"cells", cells.levels},
+                          {"cell_minutes", Numbers(a.level_cell_minutes[l])}});
+  }
+  for (std::size_t s = 0; s < a.fits.size(); ++s) curvature[a.fits[s].response] = a.curvature_sd[s];
   return {{"pilot", o.pilot}, {"pilot_flights", a.pilot_flights}, {"left_out", pilot.left_out},
           {"pilot_counts", a.pilot_counts}, {"cell_minutes", Numbers(a.cell_minutes)}, {"draws", a.draws},
           {"campaigns_per_draw", a.campaigns_per_draw}, {"max_added", o.max_added}, {"targets", targets},
           {"pilot_joint", a.pilot_joint}, {"fits", fits}, {"added_runs_yaml", a.added_runs_yaml},
-          {"design_yaml", a.design_yaml}, {"candidates", candidates}};
+          {"design_yaml", a.design_yaml}, {"level_sets", level_sets}, {"curvature_sd", curvature},
+          {"assumption", a.assumption}, {"candidates", candidates}};
 }
 
 }  // namespace
@@ -79,6 +91,7 @@ int RunPlanAugment(const doe::Scenario& scenario, const doe::PlanSpec& plan, con
                                 "the augmented campaign, e.g. sources: [height, light] (a flown pilot has no known truth to "
                                 "choose them from).");
   }
+  const doe::AugmentLevels levels = doe::ParseAugmentLevels(scenario, plan.responses);
   const doe::CampaignResults results = results::ReadCampaignHdf5(options.pilot);
   const doe::PilotReading pilot = doe::PilotFromResults(results, scenario, plan.responses, options.pilot);
   std::vector<doe::AugmentTarget> targets;
@@ -98,6 +111,8 @@ int RunPlanAugment(const doe::Scenario& scenario, const doe::PlanSpec& plan, con
   spec.sstype = static_cast<estimation::SumOfSquares>(anova.sstype);
   spec.seed = scenario.seed;
   spec.threads = options.threads;
+  spec.level_sets = levels.sets;
+  spec.curvature_sd = levels.curvature_sd;
   const doe::Augmentation a = doe::PlanAugmentation(pilot.data, targets, spec);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -144,6 +159,7 @@ int RunPlanAugment(const doe::Scenario& scenario, const doe::PlanSpec& plan, con
         << std::setw(7) << c.flights << std::setw(9) << Fixed(c.minutes, 1) << "  " << Fixed(c.assurance, 2) << " ["
         << Fixed(c.power_p10, 2) << "]\n";
   }
+  if (!a.assumption.empty()) out << "\nnew levels: " << a.assumption << "\n";
   out << "\nverdict: " << a.verdict << "\n";
   if (!a.added_runs_yaml.empty()) out << "\n" << a.added_runs_yaml;
   if (!a.design_yaml.empty()) out << "\nthe combined campaign, as a scenario's design section:\n" << a.design_yaml;

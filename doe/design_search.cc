@@ -14,6 +14,7 @@
 #include "doe/design.h"
 #include "doe/fractional_factorial.h"
 #include "doe/full_factorial_cells.h"
+#include "doe/numeric_levels.h"
 #include "doe/plan.h"
 #include "doe/power_study.h"
 #include "doe/yaml_reader.h"
@@ -306,17 +307,6 @@ SearchArm LevelSetArm(const Scenario& scenario, const SearchLevelSet& set, const
   return a;
 }
 
-// The `factors:` section of a level set's scenario, to paste over the scenario's.
-std::string FactorsYaml(const std::vector<Factor>& factors, const SearchLevelSet& set) {
-  std::string y = "factors:                     # level set \"" + set.name + "\"\n";
-  for (const Factor& f : factors) {
-    y += "  - {name: " + f.name + (f.unit.empty() ? "" : ", unit: " + f.unit) + ", levels: [";
-    for (std::size_t l = 0; l < f.labels.size(); ++l) y += (l ? ", " : "") + YamlLabel(f.labels[l]);
-    y += "]}\n";
-  }
-  return y;
-}
-
 // studies.plan.search.levels: [{factor: light, levels: [100, 175, 250]}, …].
 std::vector<SearchLevelSet> ParseLevelSets(const Scenario& scenario, const YamlReader& search) {
   std::vector<SearchLevelSet> out;
@@ -337,26 +327,9 @@ std::vector<SearchLevelSet> ParseLevelSets(const Scenario& scenario, const YamlR
                        "(the generator needs a value to fly at)");
     }
     if (!e.Has("levels")) e.Fail("", "the required key 'levels' is missing");
-    const YAML::Node list = e.Node()["levels"];
-    if (!list.IsSequence() || list.size() < 2) {
-      e.Fail("levels", "expected a list of two or more numbers, e.g. [100, 175, 250]");
-    }
-    SearchLevelSet set{.factor = f, .values = {}, .labels = {}, .name = name};
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string key = "levels[" + std::to_string(i) + "]";
-      char* end = nullptr;
-      const std::string text = list[i].IsScalar() ? list[i].Scalar() : "";
-      const double v = text.empty() ? kNaN : std::strtod(text.c_str(), &end);
-      if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
-        e.Fail(key, "expected a finite number, found '" + text + "'");
-      }
-      if (!set.values.empty() && !(v > set.values.back())) {
-        e.Fail(key, "expected levels in ascending order, each once; " + text + " follows " + set.labels.back());
-      }
-      set.values.push_back(v);
-      set.labels.push_back(text);
-      set.name += (i ? ", " : " ") + text;
-    }
+    const NumericLevels levels = ParseNumericLevels(e, 2, "expected a list of two or more numbers, e.g. [100, 175, 250]");
+    SearchLevelSet set{.factor = f, .values = levels.values, .labels = levels.labels, .name = name};
+    for (std::size_t i = 0; i < levels.labels.size(); ++i) set.name += (i ? ", " : " ") + levels.labels[i];
     if (set.values == factor.values) e.Fail("levels", "these are the scenario's own levels of '" + name + "'; give other ones");
     for (const SearchLevelSet& other : out) {
       if (other.factor == f && other.values == set.values) e.Fail("levels", "the level set " + set.name + " is listed twice");
@@ -566,6 +539,16 @@ std::string YamlLabel(const std::string& label) {
   std::string q = "\"";
   for (char c : label) q += c == '"' ? std::string("\\\"") : std::string(1, c);
   return q + "\"";
+}
+
+std::string FactorsSectionYaml(const std::vector<Factor>& factors, const std::string& level_set) {
+  std::string y = "factors:                     # level set \"" + level_set + "\"\n";
+  for (const Factor& f : factors) {
+    y += "  - {name: " + f.name + (f.unit.empty() ? "" : ", unit: " + f.unit) + ", levels: [";
+    for (std::size_t l = 0; l < f.labels.size(); ++l) y += (l ? ", " : "") + YamlLabel(f.labels[l]);
+    y += "]}\n";
+  }
+  return y;
 }
 
 std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& d) {
@@ -1024,7 +1007,7 @@ DesignSearch RunDesignSearch(const Scenario& scenario, const PlanSpec& plan, con
   const SearchVerification& c = out.finalists[static_cast<std::size_t>(out.chosen)];
   out.design_yaml = SearchDesignYaml(pilots[arm_of(c.design)], c.design) + variants[static_cast<std::size_t>(c.design.variant)].yaml;
   if (c.design.level_set >= 0) {
-    out.design_yaml = FactorsYaml(arms[arm_of(c.design)].factors, spec.level_sets[static_cast<std::size_t>(c.design.level_set)]) +
+    out.design_yaml = FactorsSectionYaml(arms[arm_of(c.design)].factors, spec.level_sets[static_cast<std::size_t>(c.design.level_set)].name) +
                       out.design_yaml;
   }
   std::string nulls;

@@ -230,6 +230,10 @@ std::vector<SearchDesign> ParetoFront(const std::vector<SearchDesign>& sorted);
 // (so that "no" stays a name, not a boolean).
 std::string YamlLabel(const std::string& label);
 
+// The `factors:` section of a scenario whose factors are `factors` (a level set named `level_set`
+// applied), to paste over the scenario's.
+std::string FactorsSectionYaml(const std::vector<Factor>& factors, const std::string& level_set);
+
 // `design:` YAML of a searched design (type, fraction, replicates with its cell rules).
 std::string SearchDesignYaml(const SearchPilot& pilot, const SearchDesign& design);
 

@@ -42,6 +42,14 @@ std::vector<int> PilotCounts(const PilotData& pilot) {
   return counts;
 }
 
+// Pilot flights plus `added` per cell of `cells`.
+std::vector<int> CombinedCounts(const PilotData& pilot, const AugmentCells& cells, const std::vector<int>& added) {
+  if (added.size() != cells.levels.size()) throw std::invalid_argument("AugmentedCampaign: one added count per cell of the design.");
+  std::vector<int> combined = added;
+  for (int c : pilot.cells) ++combined[static_cast<std::size_t>(cells.pilot_cell[static_cast<std::size_t>(c)])];
+  return combined;
+}
+
 // The combined campaign's model: the scenario's choice, auto resolved on the combined cells as the
 // campaign analysis resolves it (2way when estimable with an error df, else main).
 std::string CombinedModel(const std::string& choice, const std::vector<std::vector<int>>& levels, const std::vector<int>& counts) {
@@ -77,17 +85,17 @@ std::string LevelText(const PilotData& pilot, std::size_t f, int level) {
   return pilot.factors[f] + " " + pilot.level_labels[f][static_cast<std::size_t>(level)];
 }
 
-std::string CellLevelsYaml(const PilotData& pilot, std::size_t cell) {
+std::string CellLevelsYaml(const AugmentCells& cells, std::size_t cell) {
   std::string s = "{";
-  for (std::size_t f = 0; f < pilot.factors.size(); ++f) {
-    s += (f ? ", " : "") + pilot.factors[f] + ": " + YamlLabel(pilot.level_labels[f][(cell >> f) & 1U]);
+  for (std::size_t f = 0; f < cells.factors.size(); ++f) {
+    s += (f ? ", " : "") + cells.factors[f] + ": " + YamlLabel(cells.level_labels[f][static_cast<std::size_t>(cells.levels[cell][f])]);
   }
   return s + "}";
 }
 
 // The combined campaign (pilot + added) as a design section, when it flies every cell: the most
 // common count as the default, the other cells as rules (doe/design_spec.h).
-std::string CombinedDesignYaml(const PilotData& pilot, const std::vector<int>& combined) {
+std::string CombinedDesignYaml(const AugmentCells& cells, const std::vector<int>& combined) {
   if (std::any_of(combined.begin(), combined.end(), [](int n) { return n == 0; })) return "";
   std::map<int, int> frequency;
   for (int n : combined) ++frequency[n];
@@ -96,18 +104,42 @@ std::string CombinedDesignYaml(const PilotData& pilot, const std::vector<int>& c
     if (times > frequency[common]) common = n;
   }
   SearchPilot names;
-  names.factors = pilot.factors;
-  names.level_labels = pilot.level_labels;
+  names.factors = cells.factors;
+  names.level_labels = cells.level_labels;
   SearchDesign d;
   d.default_replicates = common;
   for (std::size_t c = 0; c < combined.size(); ++c) {
     if (combined[c] == common) continue;
     CellReplicates rule;
-    for (std::size_t f = 0; f < pilot.factors.size(); ++f) rule.levels.emplace_back(static_cast<int>(f), static_cast<int>((c >> f) & 1U));
+    for (std::size_t f = 0; f < cells.factors.size(); ++f) rule.levels.emplace_back(static_cast<int>(f), cells.levels[c][f]);
     rule.replicates = combined[c];
     d.rules.push_back(rule);
   }
   return SearchDesignYaml(names, d);
+}
+
+// What a level set's candidates assume, one sentence: where the new levels lie against the flown
+// ones and the curvature prior.
+std::string NewLevelAssumption(const PilotData& pilot, const AugmentLevelSet& set, const std::vector<double>& curvature_sd) {
+  const std::string& factor = pilot.factors[set.factor];
+  const std::string& lo = pilot.level_labels[set.factor][0];
+  const std::string& hi = pilot.level_labels[set.factor][1];
+  const double low = std::min(set.low, set.high), high = std::max(set.low, set.high);
+  std::string where;
+  for (std::size_t i = 0; i < set.values.size(); ++i) {
+    const bool inside = set.values[i] > low && set.values[i] < high;
+    where += (i ? "; " : "") + set.labels[i] + (inside ? " between them (a middle level: curvature)" : " beyond them (a wider spacing)");
+  }
+  std::string prior;
+  for (std::size_t s = 0; s < pilot.responses.size(); ++s) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%g", curvature_sd[s]);
+    prior += (s ? ", " : "") + pilot.responses[s] + " " + b;
+  }
+  return "'" + set.name + "' assumes the pilot's model linear in " + factor + " from its flown levels " + lo + " and " + hi +
+         " to " + where + ", with a departure from that line drawn with sd " + prior +
+         " (studies.plan.augment.curvature_sd; 0: the line holds); each new cell's variance log-linear between the flown "
+         "levels' inside their range, the nearest level's outside.";
 }
 
 }  // namespace
@@ -175,14 +207,37 @@ std::vector<AugmentCandidate> AugmentationCandidates(const PilotData& pilot, int
   return out;
 }
 
+std::vector<AugmentCandidate> NewLevelCandidates(const PilotData& pilot, const AugmentCells& cells, int set_index, int max_added) {
+  std::vector<int> flown(cells.levels.size(), 0);
+  for (int c : pilot.cells) flown[static_cast<std::size_t>(cells.pilot_cell[static_cast<std::size_t>(c)])] = 1;
+  int fresh = 0;
+  for (int level : cells.new_level) fresh += level >= 0 ? 1 : 0;
+  std::vector<AugmentCandidate> out;
+  for (int a = 1; a <= max_added; ++a) {
+    for (int r = 0; r <= max_added; ++r) {
+      AugmentCandidate c;
+      c.name = cells.name + ": add " + std::to_string(a) + " in each of its " + std::to_string(fresh) + " new cells" +
+               (r > 0 ? ", " + std::to_string(r) + " more in every pilot cell" : "");
+      c.kind = "new level";
+      c.level_set = set_index;
+      c.added.assign(cells.levels.size(), 0);
+      for (std::size_t cell = 0; cell < cells.levels.size(); ++cell) c.added[cell] = cells.new_level[cell] >= 0 ? a : r * flown[cell];
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
 AugmentedCampaign::AugmentedCampaign(const PilotData& pilot, const std::vector<int>& added,
                                      const std::vector<AugmentTarget>& targets, const AugmentSpec& spec)
-    : pilot_(&pilot), added_(added) {
+    : AugmentedCampaign(pilot, PilotCells(pilot), added, targets, spec) {}
+
+AugmentedCampaign::AugmentedCampaign(const PilotData& pilot, const AugmentCells& cells, const std::vector<int>& added,
+                                     const std::vector<AugmentTarget>& targets, const AugmentSpec& spec)
+    : pilot_(&pilot), added_(added), stream_keys_(cells.stream_keys) {
   const std::size_t k = pilot.factors.size();
-  const std::vector<std::vector<int>> levels = FullDesignLevels(k);
-  std::vector<int> combined = PilotCounts(pilot);
-  if (added.size() != combined.size()) throw std::invalid_argument("AugmentedCampaign: one added count per cell of the full design.");
-  for (std::size_t c = 0; c < combined.size(); ++c) combined[c] += added[c];
+  const std::vector<std::vector<int>>& levels = cells.levels;
+  const std::vector<int> combined = CombinedCounts(pilot, cells, added);
   model_name_ = CombinedModel(spec.model_choice, levels, combined);
   if (!AllocationEstimable(levels, combined, estimation::ModelTerms::Parse(model_name_, pilot.factors))) {
     throw std::invalid_argument("the combined campaign's " + model_name_ + " ANOVA model is not estimable with an error df");
@@ -190,9 +245,9 @@ AugmentedCampaign::AugmentedCampaign(const PilotData& pilot, const std::vector<i
   // Rows: the pilot's flights, then the added flights cell by cell.
   std::vector<std::vector<std::string>> labels(k);
   const auto add_row = [&](std::size_t cell) {
-    for (std::size_t f = 0; f < k; ++f) labels[f].push_back(pilot.level_labels[f][(cell >> f) & 1U]);
+    for (std::size_t f = 0; f < k; ++f) labels[f].push_back(cells.level_labels[f][static_cast<std::size_t>(levels[cell][f])]);
   };
-  for (int c : pilot.cells) add_row(static_cast<std::size_t>(c));
+  for (int c : pilot.cells) add_row(static_cast<std::size_t>(cells.pilot_cell[static_cast<std::size_t>(c)]));
   for (std::size_t c = 0; c < added.size(); ++c) {
     for (int q = 0; q < added[c]; ++q) add_row(c);
   }
@@ -238,7 +293,7 @@ AugmentedCampaign::Outcome AugmentedCampaign::Simulate(const std::vector<TruthDr
       Eigen::Index row = pilot_rows;
       for (std::size_t c = 0; c < added_.size(); ++c) {
         if (added_[c] == 0) continue;
-        sim::RandomStream rng({.seed = seed, .design_point = static_cast<std::uint32_t>(c), .replicate = draw,
+        sim::RandomStream rng({.seed = seed, .design_point = stream_keys_[c], .replicate = draw,
                                .stream = kAddedFlightStream,
                                .substream = static_cast<std::uint32_t>(m) * kMaxResponses + static_cast<std::uint32_t>(s)});
         const double mean = truth[s].means[c], sd = std::sqrt(truth[s].variances[c]);
@@ -293,6 +348,19 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
   a.pilot_counts = PilotCounts(pilot);
   a.cell_minutes = CellMinutes(pilot, a.pilot_counts);
   for (std::size_t s = 0; s < pilot.responses.size(); ++s) a.fits.push_back(FitPilot(pilot, s, spec.model_choice));
+  a.level_sets = spec.level_sets;
+  a.curvature_sd = spec.curvature_sd.empty() ? std::vector<double>(pilot.responses.size(), 0.0) : spec.curvature_sd;
+  if (a.curvature_sd.size() != pilot.responses.size()) {
+    throw std::invalid_argument("PlanAugmentation: one curvature_sd per pilot response, not " + std::to_string(a.curvature_sd.size()) + ".");
+  }
+  const AugmentCells base_cells = PilotCells(pilot);
+  for (const AugmentLevelSet& set : spec.level_sets) {
+    a.level_cells.push_back(NewLevelCells(pilot, set));
+    std::vector<double> minutes = ExtendLinearly(a.level_cells.back(), a.cell_minutes);
+    for (double& m : minutes) m = std::max(0.0, m);
+    a.level_cell_minutes.push_back(std::move(minutes));
+    a.assumption += (a.assumption.empty() ? "" : " ") + NewLevelAssumption(pilot, set, a.curvature_sd);
+  }
 
   // The pilot alone, analysed now (its values are fixed: no draw is needed).
   {
@@ -316,46 +384,66 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
           DrawPilotTruth(a.fits[s], spec.seed, static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(b)));
     }
   }
+  // The same draws extended to each level set's cells ([set][draw][response]).
+  std::vector<std::vector<std::vector<TruthDraw>>> level_truth(spec.level_sets.size(), truth);
+  for (std::size_t l = 0; l < spec.level_sets.size(); ++l) {
+    for (int b = 0; b < spec.draws; ++b) {
+      for (std::size_t s = 0; s < pilot.responses.size(); ++s) {
+        TruthDraw& t = level_truth[l][static_cast<std::size_t>(b)][s];
+        t = ExtendTruthDraw(a.level_cells[l], t, a.curvature_sd[s], spec.seed, static_cast<std::uint32_t>(s),
+                            static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(l));
+      }
+    }
+  }
+  const auto cells_of = [&](const AugmentCandidate& c) -> const AugmentCells& {
+    return c.level_set < 0 ? base_cells : a.level_cells[static_cast<std::size_t>(c.level_set)];
+  };
 
   a.candidates = AugmentationCandidates(pilot, spec.max_added);
+  for (std::size_t l = 0; l < a.level_cells.size(); ++l) {
+    for (AugmentCandidate& c : NewLevelCandidates(pilot, a.level_cells[l], static_cast<int>(l), spec.max_added)) {
+      a.candidates.push_back(std::move(c));
+    }
+  }
   for (AugmentCandidate& c : a.candidates) {
+    const std::vector<double>& minutes = c.level_set < 0 ? a.cell_minutes : a.level_cell_minutes[static_cast<std::size_t>(c.level_set)];
     for (std::size_t cell = 0; cell < c.added.size(); ++cell) {
       c.flights += c.added[cell];
-      c.minutes += c.added[cell] * a.cell_minutes[cell];
+      c.minutes += c.added[cell] * minutes[cell];
     }
     c.cost = spec.cost_per_flight * c.flights + spec.cost_per_minute * c.minutes;
   }
   std::stable_sort(a.candidates.begin(), a.candidates.end(), [](const AugmentCandidate& x, const AugmentCandidate& y) {
     return x.cost != y.cost ? x.cost < y.cost : x.flights < y.flights;
   });
-  const std::vector<std::vector<int>> levels = FullDesignLevels(k);
   const int threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
   const auto n = static_cast<std::ptrdiff_t>(a.candidates.size());
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     AugmentCandidate& c = a.candidates[static_cast<std::size_t>(i)];
+    const AugmentCells& cells = cells_of(c);
+    const std::vector<std::vector<TruthDraw>>& draws = c.level_set < 0 ? truth : level_truth[static_cast<std::size_t>(c.level_set)];
     try {
-      const AugmentedCampaign campaign(pilot, c.added, targets, spec);
+      const AugmentedCampaign campaign(pilot, cells, c.added, targets, spec);
       c.model = campaign.Model();
       if (!campaign.TargetsInModel()) c.note = "a named interaction is not a term of the combined " + c.model + " model";
       std::vector<double> power(static_cast<std::size_t>(spec.draws));
       c.target_assurance.assign(targets.size(), 0.0);
       for (int b = 0; b < spec.draws; ++b) {
         const AugmentedCampaign::Outcome o =
-            campaign.Simulate(truth[static_cast<std::size_t>(b)], spec.seed, static_cast<std::uint32_t>(b), spec.campaigns_per_draw);
+            campaign.Simulate(draws[static_cast<std::size_t>(b)], spec.seed, static_cast<std::uint32_t>(b), spec.campaigns_per_draw);
         power[static_cast<std::size_t>(b)] = static_cast<double>(o.joint) / o.campaigns;
         for (std::size_t t = 0; t < targets.size(); ++t) c.target_assurance[t] += static_cast<double>(o.per_target[t]) / o.campaigns;
       }
       // The size of each target's test at the pilot's cell variances.
-      std::vector<int> combined = a.pilot_counts;
-      for (std::size_t cell = 0; cell < combined.size(); ++cell) combined[cell] += c.added[cell];
+      const std::vector<int> combined = CombinedCounts(pilot, cells, c.added);
       const estimation::ModelTerms terms = estimation::ModelTerms::Parse(c.model, pilot.factors);
       for (const AugmentTarget& t : targets) {
         const std::size_t s = static_cast<std::size_t>(std::find(pilot.responses.begin(), pilot.responses.end(), t.response) -
                                                        pilot.responses.begin());
         const std::vector<TermPowerApprox> size =
-            AllocationPower({.levels = levels, .counts = combined, .terms = terms,
-                             .means = std::vector<double>(combined.size(), 0.0), .variances = a.fits[s].variances,
+            AllocationPower({.levels = cells.levels, .counts = combined, .terms = terms,
+                             .means = std::vector<double>(combined.size(), 0.0), .variances = ExtendVariances(cells, a.fits[s].variances),
                              .pilot_counts = {}, .alpha = spec.alpha});
         double p = kNaN;
         for (std::size_t term = 0; term < terms.Size(); ++term) {
@@ -427,13 +515,16 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
   const AugmentCandidate& c = a.candidates[static_cast<std::size_t>(pick)];
   std::ostringstream runs;
   runs << "added_runs:   # fly these, then analyse them together with the pilot's flights\n";
-  std::vector<int> combined = a.pilot_counts;
+  const AugmentCells& cells = cells_of(c);
   for (std::size_t cell = 0; cell < c.added.size(); ++cell) {
-    combined[cell] += c.added[cell];
-    if (c.added[cell] > 0) runs << "  - {levels: " << CellLevelsYaml(pilot, cell) << ", flights: " << c.added[cell] << "}\n";
+    if (c.added[cell] > 0) runs << "  - {levels: " << CellLevelsYaml(cells, cell) << ", flights: " << c.added[cell] << "}\n";
   }
   a.added_runs_yaml = runs.str();
-  a.design_yaml = CombinedDesignYaml(pilot, combined);
+  a.design_yaml = CombinedDesignYaml(cells, CombinedCounts(pilot, cells, c.added));
+  if (c.level_set >= 0 && !a.design_yaml.empty()) {
+    const AugmentLevelSet& set = a.level_sets[static_cast<std::size_t>(c.level_set)];
+    a.design_yaml = FactorsSectionYaml(set.factors, set.name) + a.design_yaml;
+  }
   const std::string assurance = Fixed(c.assurance, 2) + " (MC s.e. " + Fixed(c.assurance_se, 3) + "; 10th percentile of the "
                                 "draws' power " + Fixed(c.power_p10, 2) + ")";
   if (a.chosen >= 0) {
@@ -447,6 +538,7 @@ Augmentation PlanAugmentation(const PilotData& pilot, const std::vector<AugmentT
                 std::to_string(c.flights) + " flights), reaches " + assurance + ", short by " +
                 Fixed(spec.target - c.assurance, 2) + " (allow more flights per cell: --max-added).";
   }
+  if (c.level_set >= 0) a.verdict += " " + NewLevelAssumption(pilot, a.level_sets[static_cast<std::size_t>(c.level_set)], a.curvature_sd);
   a.verdict += unseen_line;
   return a;
 }

@@ -63,6 +63,8 @@
 
 #include <Eigen/Core>
 
+#include "doe/augment_cells.h"
+#include "doe/augment_levels.h"
 #include "doe/pilot_bootstrap.h"
 #include "estimation/linear_model/anova.h"
 
@@ -82,12 +84,18 @@ struct AugmentSpec {
   estimation::SumOfSquares sstype = estimation::SumOfSquares::kTypeIII;
   std::uint64_t seed = 1;
   int threads = 0;               // OpenMP threads over candidates; changes no result
+  // studies.plan.augment.levels (doe/augment_levels.h): candidates at new levels of a factor too.
+  std::vector<AugmentLevelSet> level_sets;
+  // Per pilot response: the sd of the departure from the pilot's line at a new level (empty: 0).
+  std::vector<double> curvature_sd;
 };
 
 struct AugmentCandidate {
   std::string name;                 // "2^4: 1 at tav 0.6, 0 at tav 0.2"
-  std::string kind;                 // "replicates", "rule", "fold-over"
-  std::vector<int> added;           // flights added per full-design cell (standard order)
+  std::string kind;                 // "replicates", "rule", "fold-over", "new level"
+  int level_set = -1;               // into AugmentSpec::level_sets; −1: the pilot's 2^k cells
+  std::vector<int> added;           // flights added per cell: of the full 2^k design (standard order), or of
+                                    // NewLevelCells of its level set
   int flights = 0;
   double minutes = 0.0, cost = 0.0;
   std::string model;                // the combined campaign's ANOVA model; "" when not estimable
@@ -107,6 +115,11 @@ struct Augmentation {
   std::vector<PilotFit> fits;            // per pilot response
   std::vector<int> pilot_counts;         // pilot flights per cell
   std::vector<double> cell_minutes;      // per cell: the pilot's mean duration (predicted where not flown)
+  std::vector<AugmentLevelSet> level_sets;           // the new levels asked for
+  std::vector<AugmentCells> level_cells;             // per level set: its cells
+  std::vector<std::vector<double>> level_cell_minutes;  // per level set, per cell (linear along the factor)
+  std::vector<double> curvature_sd;      // per pilot response
+  std::string assumption;                // what the new-level candidates assume ("" without level sets)
   double alpha = 0.05, target = 0.8;
   int draws = 0, campaigns_per_draw = 0;
   int pilot_flights = 0;
@@ -123,6 +136,11 @@ struct Augmentation {
 // The candidates of the space (see the header), unevaluated, deduplicated by their added counts.
 std::vector<AugmentCandidate> AugmentationCandidates(const PilotData& pilot, int max_added);
 
+// The candidates at the new levels of `cells` (NewLevelCells of level set `set_index`): a = 1 …
+// max_added flights in every new cell, alone and with r = 1 … max_added more in every cell the
+// pilot flew; unevaluated.
+std::vector<AugmentCandidate> NewLevelCandidates(const PilotData& pilot, const AugmentCells& cells, int set_index, int max_added);
+
 // The combined campaign of the pilot and `added` flights per cell: its ANOVA model built once,
 // then campaigns of the added flights simulated from a truth and analysed with the pilot's values.
 class AugmentedCampaign {
@@ -131,6 +149,10 @@ class AugmentedCampaign {
   // a target's response is not a pilot response.
   AugmentedCampaign(const PilotData& pilot, const std::vector<int>& added, const std::vector<AugmentTarget>& targets,
                     const AugmentSpec& spec);
+  // The same on `cells` (PilotCells or NewLevelCells of the pilot): `added` per cell of them; the
+  // truths of Simulate per cell of them too.
+  AugmentedCampaign(const PilotData& pilot, const AugmentCells& cells, const std::vector<int>& added,
+                    const std::vector<AugmentTarget>& targets, const AugmentSpec& spec);
   const std::string& Model() const { return model_name_; }
   // Whether every target's source is a term of the combined model (a two-factor interaction is not
   // in a main-effects model: it is then never significant).
@@ -147,6 +169,7 @@ class AugmentedCampaign {
  private:
   const PilotData* pilot_;
   std::vector<int> added_;
+  std::vector<std::uint32_t> stream_keys_;             // per cell
   std::vector<std::size_t> responses_;                 // the pilot responses the targets use
   std::vector<std::pair<std::size_t, int>> targets_;   // (index into responses_, term or −1)
   std::vector<double> critical_;                       // per term: F_{1−α}(df_t, df_E)

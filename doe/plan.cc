@@ -164,8 +164,9 @@ PlanSpec ParsePlan(const Scenario& scenario) {
   }
   const YamlReader r(studies["plan"], "studies.plan", source);
   if (!studies["plan"].IsMap()) r.Fail("", "expected a mapping with candidates:, responses:, sources:, target:, campaigns:");
-  // search: the design search's settings (doe/design_search.h, ParseDesignSearch reads them).
-  r.AllowKeys({"campaigns", "target", "responses", "sources", "candidates", "search"});
+  // search: the design search's settings (doe/design_search.h, ParseDesignSearch reads them);
+  // augment: the new levels of `vodoe plan --augment` (doe/augment_levels.h, ParseAugmentLevels).
+  r.AllowKeys({"campaigns", "target", "responses", "sources", "candidates", "search", "augment"});
   spec.campaigns = r.Get<int>("campaigns", spec.campaigns);
   if (spec.campaigns < 1) r.Fail("campaigns", "expected at least 1 campaign, found " + std::to_string(spec.campaigns));
   spec.target = r.Get<double>("target", spec.target);

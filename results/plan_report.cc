@@ -120,14 +120,15 @@ img { max-width: 100%; border: 1px solid #ddd; }
 // The augmentation's figure; returns why it was not drawn ("" when drawn).
 std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& png, const std::string& gnuplot) {
   if (gnuplot.empty()) return "no gnuplot was given";
-  std::ostringstream valid, liberal, chosen;
+  std::ostringstream valid, liberal, chosen, fresh;
   double max_cost = 0.0;
   std::size_t points = 0;
   for (std::size_t i = 0; i < a.candidates.size(); ++i) {
     const doe::AugmentCandidate& c = a.candidates[i];
     if (!std::isfinite(c.assurance)) continue;
     ++points;
-    std::ostringstream& file = c.valid ? valid : liberal;
+    // Valid candidates at a new level are drawn apart: their assurance rests on the linearity assumption.
+    std::ostringstream& file = !c.valid ? liberal : c.level_set >= 0 ? fresh : valid;
     file << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << " " << GnuplotNumber(c.power_p10) << "\n";
     if (static_cast<int>(i) == (a.chosen >= 0 ? a.chosen : a.best)) {
       chosen << GnuplotNumber(c.cost) << " " << GnuplotNumber(c.assurance) << "\n";
@@ -141,6 +142,7 @@ std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& 
   const std::string valid_file = ws.WriteFile("valid.dat", body(valid));
   const std::string liberal_file = ws.WriteFile("liberal.dat", body(liberal));
   const std::string chosen_file = ws.WriteFile("chosen.dat", chosen.str().empty() ? std::string("-1 -1\n") : chosen.str());
+  const std::string fresh_file = ws.WriteFile("new_level.dat", body(fresh));
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1100,620 font \"DejaVu Sans,10\"\nset output " << GnuplotString(PartialPath(png))
      << "\nset encoding utf8\nset grid\nset xlabel \"cost of the added flights (flight minutes unless the scenario sets a cost)\"\n"
@@ -151,8 +153,12 @@ std::string DrawAugmentAssurance(const doe::Augmentation& a, const std::string& 
      << "\nplot " << GnuplotString(valid_file) << " using 1:2 with points pt 7 ps 0.8 lc rgb " << Colour(0)
      << " title \"valid tests: assurance\", " << GnuplotString(valid_file) << " using 1:3 with points pt 1 ps 0.6 lc rgb "
      << Colour(0) << " title \"valid tests: 10th percentile of the draws' power\", " << GnuplotString(liberal_file)
-     << " using 1:2 with points pt 6 ps 0.7 lc rgb \"gray60\" title \"liberal test (size > 1.5 alpha): not recommended\", "
-     << GnuplotString(chosen_file) << " using 1:2 with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title " << (a.chosen >= 0 ? "\"recommended\"" : "\"best, short of the target\"") << "\n";
+     << " using 1:2 with points pt 6 ps 0.7 lc rgb \"gray60\" title \"liberal test (size > 1.5 alpha): not recommended\", ";
+  if (!a.level_sets.empty()) {
+    gp << GnuplotString(fresh_file) << " using 1:2 with points pt 9 ps 1.0 lc rgb " << Colour(1)
+       << " title \"at a new level: assurance (assumes the pilot's line, see the note)\", ";
+  }
+  gp << GnuplotString(chosen_file) << " using 1:2 with points pt 4 ps 2.4 lw 2 lc rgb " << Colour(2) << " title " << (a.chosen >= 0 ? "\"recommended\"" : "\"best, short of the target\"") << "\n";
   const GnuplotRun run = RunGnuplot(gnuplot, ws, "plan_augment_assurance", gp.str(), png);
   return run.ok ? "" : run.error;
 }
@@ -419,7 +425,13 @@ std::string WritePlanAugmentReport(const doe::Augmentation& a, const std::string
        "normal around the estimates), " << a.campaigns_per_draw << " campaigns of the added flights each, analysed together "
        "with the pilot's observed flights; the share in which every one of " << HtmlEscape(targets) << " is significant at alpha "
     << Num(a.alpha) << ". Candidates whose F test would reject a null effect in more than 1.5 alpha of campaigns (pooled "
-       "error with unequal cell variances) are shown but not recommended.</p>\n<h2>Assurance against cost</h2>\n";
+       "error with unequal cell variances) are shown but not recommended.</p>\n";
+  if (!a.assumption.empty()) {
+    h << "<p class=\"note\">New levels (kind \"new level\", triangles in the figure): " << HtmlEscape(a.assumption)
+      << " The assurance of these candidates is the pilot's straight line (and the curvature prior) carried to the new "
+         "level, not a prediction the pilot's two levels can make.</p>\n";
+  }
+  h << "<h2>Assurance against cost</h2>\n";
   if (missing.empty()) {
     h << "<img src=\"figures/plan_augment_assurance.png\" alt=\"assurance against cost\">\n";
   } else {
