@@ -3,16 +3,21 @@
 //
 // PILOT.h5 is the results file of `vodoe analyze` (real logs) or `vodoe run` (a simulated
 // campaign; its campaign 0). studies.plan names the target, the responses and the sources that
-// must become significant; studies.plan.search.cost (if any) the cost of a flight.
+// must become significant; studies.plan.search.cost (if any) the cost of a flight;
+// studies.plan.augment (if any, doe/augment_levels.h) new levels of a quantitative factor to
+// propose flights at, and the curvature prior there.
 //
 // JSON: {"scenario","seed","alpha","target","seconds","verdict","chosen" (null when none),
 //  "augment":{"pilot","pilot_flights","left_out","pilot_counts" (per cell of the full design,
 //  standard order),"cell_minutes","draws","campaigns_per_draw","max_added","targets":[{"response",
 //  "source","significant_in_pilot"}],"pilot_joint","fits":[{"response","model","pooled_variance",
 //  "pooled_df","cell_variances","cell_df","own_variance"}],"added_runs_yaml","design_yaml",
-//  "candidates":[{"name","kind","added","flights","flight_minutes","cost","anova_model","assurance",
-//  "assurance_se","power_p10","target_assurance","target_size","valid","note"}]},"paths":{…}};
-// unknown numbers are null; candidates by cost.
+//  "level_sets":[{"name","factor","levels" (by level index: the pilot's two, then the new ones),
+//  "cells" (per cell: the level index of every factor),"cell_minutes"}],"curvature_sd":{response: sd},
+//  "assumption","candidates":[{"name","kind","added" (per cell of the 2^k, or of its level set),
+//  "level_set" (its name, null on the 2^k),"flights","flight_minutes","cost","anova_model",
+//  "assurance","assurance_se","power_p10","target_assurance","target_size","valid","note"}]},
+//  "paths":{…}}; unknown numbers are null; candidates by cost.
 #pragma once
 
 #include <filesystem>
