@@ -13,9 +13,24 @@
 // did not fly: the combined design then de-aliases what the fraction confounded — r = 1 …
 // max_added more flights in every cell of the base, and the one-factor rules "a at the high
 // level of F, b at its low level" (a ≠ b in 0 … max_added: more flights where the variance is).
-// Centre points and new levels are not proposed: the pilot's two levels say nothing of the
-// curvature or of a level it never flew (the fitted model would only extrapolate a straight
-// line), so their power would be the model's assumption, not a prediction.
+//
+// New levels (AugmentSpec::level_sets, studies.plan.augment, doe/augment_levels.h), as JMP's
+// Augment Design adds axial points with the model term they estimate: a quantitative factor flown
+// at new values too — inside the flown range a middle level (curvature), outside a wider spacing —
+// with a = 1 … max_added flights in each new cell (every combination of the other factors'
+// levels), alone and with r = 1 … max_added more in every cell the pilot flew (NewLevelCandidates).
+// The pilot's two levels say nothing of a level it never flew, so what these candidates' power
+// rests on is stated, not predicted: each truth draw is the pilot's fitted model evaluated at the
+// new level's coded value (its terms in the factor are linear in it: the straight line through the
+// flown levels, doe/augment_cells.h) plus a departure δ ~ N(0, curvature_sd²) per draw and new
+// level, shared by that level's cells. curvature_sd 0 (the default) is the assumption that the line
+// holds; a prior says how far it may not, and the factor's k − 1 df test — the named source, now
+// of a k-level factor — sees δ where its linear part does not. New cells' variances: log-linear
+// between the flown neighbours' inside the range, the nearest level's outside; their minutes linear
+// in the factor. The combined campaign is analysed as `vodoe run` analyses a k-level factor
+// (contr.sum, Type III as the scenario says) and the size check runs on the general factorial
+// (doe/allocation_power.h); the candidates on the 2^k cells are unchanged by a level set. The
+// verdict of a new-level candidate ends with its assumption (Augmentation::assumption).
 //
 // The assurance of a candidate. For every draw b = 1 … B of the truth from the pilot
 // (doe/pilot_bootstrap.h: per response the cell means and variances), M campaigns of the added
@@ -50,8 +65,9 @@
 // model is penalised as the real analysis will penalise it.
 //
 // Responses are drawn independently (their correlation across the same flight is not modelled).
-// Reproducibility: the truth draws are keyed by (seed, response, draw), the added flights by
-// (seed, cell, draw, campaign, response), the first q flights of a cell the same in every
+// Reproducibility: the truth draws are keyed by (seed, response, draw), the curvature draws by
+// (seed, response, draw, level set), the added flights by (seed, cell, draw, campaign, response) —
+// a 2^k cell keeps its key in every level set —, the first q flights of a cell the same in every
 // candidate (common random numbers): the result is the same on any thread count.
 #pragma once
 

@@ -87,12 +87,14 @@ TEST(PlanAugmentLevelsCli, NewLevelCandidatesWithTheirAssumptionOnOneAndTwoThrea
   EXPECT_EQ(k["verdict"], j["verdict"]);
 }
 
+// studies.plan.augment is checked before the pilot is read: the pilot named here does not exist.
 TEST(PlanAugmentLevelsCli, BadAugmentKeysAreOneLineAndWriteNothing) {
   const std::string dir = testing::ScratchDir("plan_augment_levels_bad");
+  const std::string never_read = dir + "/no-such-pilot.h5";
   const auto expect_refused = [&](const std::string& name, const std::string& augment, const std::string& text) {
     WriteFile(dir + "/" + name + ".yaml", Scenario(augment));
     const std::string out = dir + "/" + name;
-    const auto r = RunVodoe("plan '" + dir + "/" + name + ".yaml' --augment '" + Pilot() + "' --out '" + out + "'", dir);
+    const auto r = RunVodoe("plan '" + dir + "/" + name + ".yaml' --augment '" + never_read + "' --out '" + out + "'", dir);
     EXPECT_EQ(r.status, 1) << name << ": " << r.err;
     EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(text), std::string::npos) << name << ": " << r.err;
@@ -105,25 +107,25 @@ TEST(PlanAugmentLevelsCli, BadAugmentKeysAreOneLineAndWriteNothing) {
                  "studies.plan.augment.levels[0].levels[0]: 2 is already a level of 'height' the pilot flies; give a new one");
   expect_refused("word", "    augment: {levels: [{factor: tav, levels: [fast]}]}\n",
                  "studies.plan.augment.levels[0].levels[0]: expected a finite number, found 'fast'");
-  expect_refused("empty", "    augment: {levels: [{factor: tav, levels: []}]}\n",
-                 "studies.plan.augment.levels[0].levels: expected a list of one or more new levels, e.g. [1.5]");
   expect_refused("twice", "    augment: {levels: [{factor: tav, levels: [1]}, {factor: tav, levels: [1]}]}\n",
                  "the new levels tav 1 are listed twice");
   expect_refused("response", "    augment: {levels: [{factor: tav, levels: [1]}], curvature_sd: {N_y: 1}}\n",
                  "studies.plan.augment.curvature_sd.N_y: 'N_y' is not one of studies.plan.responses (N_x)");
+  expect_refused("empty", "    augment: {levels: [{factor: tav, levels: []}], curvature_sd: {N_x: -1}}\n",
+                 "studies.plan.augment.levels[0].levels: expected a list of one or more new levels, e.g. [1.5]");
   expect_refused("negative", "    augment: {levels: [{factor: tav, levels: [1]}], curvature_sd: {N_x: -1}}\n",
                  "studies.plan.augment.curvature_sd.N_x: expected a finite standard deviation");
   // A qualitative factor (the thesis' yaw following) has no value to place on the line.
   std::string qualitative = Scenario("    augment: {levels: [{factor: yf, levels: [1]}]}\n");
   qualitative.replace(qualitative.find("factors:\n"), 9, "factors:\n  - {name: yf, levels: [\"no\", \"yes\"]}\n");
   WriteFile(dir + "/yf.yaml", qualitative);
-  const auto yf = RunVodoe("plan '" + dir + "/yf.yaml' --augment '" + Pilot() + "' --out '" + dir + "/yf'", dir);
+  const auto yf = RunVodoe("plan '" + dir + "/yf.yaml' --augment '" + never_read + "' --out '" + dir + "/yf'", dir);
   EXPECT_EQ(yf.status, 1) << yf.err;
   EXPECT_EQ(testing::CountLines(yf.err), 1) << yf.err;
   EXPECT_NE(yf.err.find("studies.plan.augment.levels[0].factor: 'yf' is qualitative; a new level needs a number"), std::string::npos)
       << yf.err;
   EXPECT_FALSE(fs::exists(dir + "/yf/plan.json"));
-  expect_refused("key", "    augment: {level: [{factor: tav, levels: [1]}]}\n", "studies.plan.augment");
+  expect_refused("key", "    augment: {level: [{factor: tav, levels: [1]}]}\n", "studies.plan.augment: unknown key 'level'");
 }
 
 }  // namespace
