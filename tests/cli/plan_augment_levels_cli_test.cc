@@ -2,7 +2,8 @@
 // (studies.plan.augment, doe/augment_levels.h): a pilot flown with `vodoe run` on the small
 // campaign (tests/doe/small_campaign.h, flight reuse) augmented at a new height; the new-level
 // candidates in plan.json, the text and the page with what they assume; the same numbers on one
-// and two threads; and the bad keys — one line naming the key, exit 1, nothing written.
+// and two threads; and a bad key — one line naming it, exit 1, nothing written, checked before
+// the pilot is read (the parser's every message: tests/doe/augment_levels_test.cc).
 #include <filesystem>
 #include <string>
 
@@ -101,30 +102,9 @@ TEST(PlanAugmentLevelsCli, BadAugmentKeysAreOneLineAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out + "/plan.json")) << name;
     EXPECT_FALSE(fs::exists(out + "/report.html")) << name;
   };
-  expect_refused("speed", "    augment: {levels: [{factor: speed, levels: [3]}]}\n",
-                 "studies.plan.augment.levels[0].factor: 'speed' is not a factor of the scenario");
+  // Every bad value of studies.plan.augment: tests/doe/augment_levels_test.cc; here what the CLI makes of one.
   expect_refused("flown", "    augment: {levels: [{factor: height, levels: [2]}]}\n",
                  "studies.plan.augment.levels[0].levels[0]: 2 is already a level of 'height' the pilot flies; give a new one");
-  expect_refused("word", "    augment: {levels: [{factor: tav, levels: [fast]}]}\n",
-                 "studies.plan.augment.levels[0].levels[0]: expected a finite number, found 'fast'");
-  expect_refused("twice", "    augment: {levels: [{factor: tav, levels: [1]}, {factor: tav, levels: [1]}]}\n",
-                 "the new levels tav 1 are listed twice");
-  expect_refused("response", "    augment: {levels: [{factor: tav, levels: [1]}], curvature_sd: {N_y: 1}}\n",
-                 "studies.plan.augment.curvature_sd.N_y: 'N_y' is not one of studies.plan.responses (N_x)");
-  expect_refused("empty", "    augment: {levels: [{factor: tav, levels: []}], curvature_sd: {N_x: -1}}\n",
-                 "studies.plan.augment.levels[0].levels: expected a list of one or more new levels, e.g. [1.5]");
-  expect_refused("negative", "    augment: {levels: [{factor: tav, levels: [1]}], curvature_sd: {N_x: -1}}\n",
-                 "studies.plan.augment.curvature_sd.N_x: expected a finite standard deviation");
-  // A qualitative factor (the thesis' yaw following) has no value to place on the line.
-  std::string qualitative = Scenario("    augment: {levels: [{factor: yf, levels: [1]}]}\n");
-  qualitative.replace(qualitative.find("factors:\n"), 9, "factors:\n  - {name: yf, levels: [\"no\", \"yes\"]}\n");
-  WriteFile(dir + "/yf.yaml", qualitative);
-  const auto yf = RunVodoe("plan '" + dir + "/yf.yaml' --augment '" + never_read + "' --out '" + dir + "/yf'", dir);
-  EXPECT_EQ(yf.status, 1) << yf.err;
-  EXPECT_EQ(testing::CountLines(yf.err), 1) << yf.err;
-  EXPECT_NE(yf.err.find("studies.plan.augment.levels[0].factor: 'yf' is qualitative; a new level needs a number"), std::string::npos)
-      << yf.err;
-  EXPECT_FALSE(fs::exists(dir + "/yf/plan.json"));
   expect_refused("key", "    augment: {level: [{factor: tav, levels: [1]}]}\n", "studies.plan.augment: unknown key 'level'");
 }
 
