@@ -102,10 +102,10 @@ TEST(PlanAugmentLevelsCli, BadAugmentKeysAreOneLineAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out + "/plan.json")) << name;
     EXPECT_FALSE(fs::exists(out + "/report.html")) << name;
   };
-  // Every bad value of studies.plan.augment: tests/doe/augment_levels_test.cc; here what the CLI makes of one.
+  // Every bad value of studies.plan.augment: tests/doe/augment_levels_test.cc; here what the CLI
+  // makes of one (each vodoe run costs seconds under the sanitizers).
   expect_refused("flown", "    augment: {levels: [{factor: height, levels: [2]}]}\n",
                  "studies.plan.augment.levels[0].levels[0]: 2 is already a level of 'height' the pilot flies; give a new one");
-  expect_refused("key", "    augment: {level: [{factor: tav, levels: [1]}]}\n", "studies.plan.augment: unknown key 'level'");
 }
 
 }  // namespace
