@@ -204,6 +204,9 @@ std::string TestDescription(const doe::Scenario& scenario) {
       return "Freedman-Lane permutation tests (" + std::to_string(a.permutations) + " permutations)" + ss;
     case doe::AnovaTest::kTobit:
       return "Tobit (left-censored at 0) likelihood-ratio tests on the F scale" + ss;
+    case doe::AnovaTest::kWild:
+      return "heteroscedasticity-consistent (" + estimation::HcTypeName(a.hc) + ") Wald tests, wild restricted bootstrap (" +
+             std::to_string(a.bootstrap) + " " + doe::WildAuxiliaryName(a.auxiliary) + " draws)" + ss;
     case doe::AnovaTest::kF: break;
   }
   return std::string(a.weights == doe::AnovaWeights::kFitSe ? "weighted (w = 1/SE^2 of the fits) F tests" : "F tests") + ss;
@@ -301,6 +304,11 @@ int RunPowerCommand(const std::vector<std::string>& args, std::ostream& out) {
   nlohmann::ordered_json j = StudyJson(study, scenario.seed, seconds);
   j["test"] = doe::AnovaTestName(scenario.analysis.anova.test);
   j["weights"] = doe::AnovaWeightsName(scenario.analysis.anova.weights);
+  if (scenario.analysis.anova.test == doe::AnovaTest::kWild) {
+    j["hc"] = estimation::HcTypeName(scenario.analysis.anova.hc);
+    j["auxiliary"] = doe::WildAuxiliaryName(scenario.analysis.anova.auxiliary);
+    j["bootstrap"] = scenario.analysis.anova.bootstrap;
+  }
   const std::string figure_error = DrawCurves(study, png_path);
   const std::string page = results::WritePowerReport(study, TestDescription(scenario), dir.string());
   j["paths"] = {{"csv", csv_path},

@@ -118,6 +118,11 @@ std::optional<std::pair<std::string, std::string>> FirstViolation(const Analysis
         "anova.test", "tobit models the responses censored at 0 on their own scale; set transform: none, found transform " +
                           estimation::ResponseTransformName(s.anova.transform));
   }
+  if (s.anova.test == AnovaTest::kWild && (s.anova.bootstrap < 19 || s.anova.bootstrap > 100000)) {
+    return std::pair<std::string, std::string>(
+        "anova.bootstrap", "the wild bootstrap needs 19 to 100000 draws (fewer cannot give p < 0.05; it has no "
+                           "draw-free reference), found " + std::to_string(s.anova.bootstrap));
+  }
   if (s.anova.bootstrap != 0 && (s.anova.bootstrap < 19 || s.anova.bootstrap > 100000)) {
     return std::pair<std::string, std::string>(
         "anova.bootstrap", "expected 0 (the F-scale reference) or 19 to 100000 bootstrap draws (fewer cannot give "
@@ -259,16 +264,22 @@ std::string AnovaTestName(AnovaTest test) {
   switch (test) {
     case AnovaTest::kF: return "f";
     case AnovaTest::kPermutation: return "permutation";
-    case AnovaTest::kTobit: break;
+    case AnovaTest::kTobit: return "tobit";
+    case AnovaTest::kWild: break;
   }
-  return "tobit";
+  return "wild";
+}
+
+std::string WildAuxiliaryName(WildAuxiliary auxiliary) {
+  return auxiliary == WildAuxiliary::kRademacher ? "rademacher" : "webb";
 }
 
 AnovaTest ParseAnovaTest(const std::string& name) {
   if (name == "f") return AnovaTest::kF;
   if (name == "permutation") return AnovaTest::kPermutation;
   if (name == "tobit") return AnovaTest::kTobit;
-  throw std::invalid_argument("Unknown ANOVA test '" + name + "'; expected f, permutation or tobit.");
+  if (name == "wild") return AnovaTest::kWild;
+  throw std::invalid_argument("Unknown ANOVA test '" + name + "'; expected f, permutation, tobit or wild.");
 }
 
 std::string AnovaWeightsName(AnovaWeights weights) { return weights == AnovaWeights::kNone ? "none" : "fit_se"; }
@@ -370,13 +381,14 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
   }
   if (r.Has("anova")) {
     anova = r.Child("anova");
-    anova->AllowKeys({"model", "sstype", "alpha", "transform", "test", "permutations", "weights", "scale", "bootstrap"});
+    anova->AllowKeys({"model", "sstype", "alpha", "transform", "test", "permutations", "weights", "scale", "bootstrap",
+                      "hc", "auxiliary"});
     if (anova->Has("test")) {
       const std::string test = anova->Require<std::string>("test");
       try {
         s.anova.test = ParseAnovaTest(test);
       } catch (const std::invalid_argument&) {
-        anova->Fail("test", "expected f, permutation or tobit, found '" + test + "'");
+        anova->Fail("test", "expected f, permutation, tobit or wild, found '" + test + "'");
       }
     }
     if (anova->Has("weights")) {
@@ -409,10 +421,38 @@ AnalysisSpec ParseAnalysisSpec(const YamlReader& r) {
         anova->Fail("scale", "the scale model is that of test tobit; found test " + AnovaTestName(s.anova.test));
       }
     }
+    if (s.anova.test == AnovaTest::kWild) s.anova.bootstrap = 999;  // the wild draws are cheap (no refit)
     s.anova.bootstrap = anova->Get<int>("bootstrap", s.anova.bootstrap);
-    if (anova->Has("bootstrap") && s.anova.test != AnovaTest::kTobit) {
-      anova->Fail("bootstrap", "the bootstrap is the reference distribution of test tobit; found test " +
+    if (anova->Has("bootstrap") && s.anova.test != AnovaTest::kTobit && s.anova.test != AnovaTest::kWild) {
+      anova->Fail("bootstrap", "the bootstrap is the reference distribution of test tobit or wild; found test " +
                                    AnovaTestName(s.anova.test));
+    }
+    if (anova->Has("hc")) {
+      const std::string hc = anova->Require<std::string>("hc");
+      if (hc == "hc2") {
+        s.anova.hc = estimation::HcType::kHC2;
+      } else if (hc == "hc3") {
+        s.anova.hc = estimation::HcType::kHC3;
+      } else {
+        anova->Fail("hc", "expected hc2 or hc3, found '" + hc + "'");
+      }
+      if (s.anova.test != AnovaTest::kWild) {
+        anova->Fail("hc", "the sandwich covariance is that of test wild; found test " + AnovaTestName(s.anova.test));
+      }
+    }
+    if (anova->Has("auxiliary")) {
+      const std::string auxiliary = anova->Require<std::string>("auxiliary");
+      if (auxiliary == "rademacher") {
+        s.anova.auxiliary = WildAuxiliary::kRademacher;
+      } else if (auxiliary == "webb") {
+        s.anova.auxiliary = WildAuxiliary::kWebb;
+      } else {
+        anova->Fail("auxiliary", "expected rademacher or webb, found '" + auxiliary + "'");
+      }
+      if (s.anova.test != AnovaTest::kWild) {
+        anova->Fail("auxiliary", "the multipliers' distribution is that of test wild; found test " +
+                                     AnovaTestName(s.anova.test));
+      }
     }
     if (anova->Has("transform")) {
       const std::string transform = anova->Require<std::string>("transform");
@@ -483,6 +523,10 @@ std::string DescribeAnalysis(const AnalysisSpec& s) {
                                                    : std::string()) +
          (s.anova.test == AnovaTest::kTobit
               ? " anova.scale=" + TobitScaleName(s.anova) + " anova.bootstrap=" + std::to_string(s.anova.bootstrap)
+              : std::string()) +
+         (s.anova.test == AnovaTest::kWild
+              ? " anova.hc=" + estimation::HcTypeName(s.anova.hc) + " anova.auxiliary=" +
+                    WildAuxiliaryName(s.anova.auxiliary) + " anova.bootstrap=" + std::to_string(s.anova.bootstrap)
               : std::string()) +
          (s.anova.weights == AnovaWeights::kNone ? std::string() : " anova.weights=" + AnovaWeightsName(s.anova.weights));
 }

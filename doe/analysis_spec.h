@@ -21,6 +21,8 @@
 //     # anova: {test: permutation, permutations: 999}   anova: {test: tobit}   anova: {weights: fit_se}
 //     # tobit's scale model and reference distribution: scale: main | common | [factor, …], bootstrap: 199 | 0
 //     # anova: {test: tobit, scale: [tav], bootstrap: 199}
+//     # the heteroscedasticity-consistent Wald test, wild restricted bootstrap:
+//     # anova: {test: wild, hc: hc3, auxiliary: rademacher, bootstrap: 999}
 //
 //   AnalysisSpec a = ParseAnalysisSpec(root.Child("analysis"));   // or {} for the defaults
 //   DescribeAnalysis(a);   // "noise_model=nkgm taus=octave … anova.alpha=0.05"
@@ -36,6 +38,7 @@
 #include "estimation/allan/allan_variance.h"
 #include "estimation/allan/noise_fit.h"
 #include "estimation/linear_model/anova.h"
+#include "estimation/linear_model/hc_wald.h"
 #include "estimation/linear_model/response_transform.h"
 #include "estimation/subspace/subspace_identification.h"
 
@@ -56,8 +59,16 @@ enum class AnovaTest {
   kF,            // "f": the F test of the (weighted) least-squares Type I/II/III ANOVA
   kPermutation,  // "permutation": Freedman–Lane permutation of the reduced model's residuals (Type III)
   kTobit,        // "tobit": left-censored normal model at the bound 0, Type III likelihood ratios
+  kWild,         // "wild": HC2/HC3 Wald statistic of each Type III term, wild restricted bootstrap
 };
-std::string AnovaTestName(AnovaTest test);        // "f" | "permutation" | "tobit"
+std::string AnovaTestName(AnovaTest test);        // "f" | "permutation" | "tobit" | "wild"
+
+// The distribution of the multipliers v* of test wild (doe/wild_bootstrap_draws.h).
+enum class WildAuxiliary {
+  kRademacher,  // "rademacher": ±1 with probability 1/2 (Davidson & Flachaire 2008)
+  kWebb,        // "webb": ±√(1/2), ±1, ±√(3/2) with probability 1/6 each (Webb 2013)
+};
+std::string WildAuxiliaryName(WildAuxiliary auxiliary);   // "rademacher" | "webb"
 
 // The scale model of test tobit: log σ_i = z_i'γ (estimation/linear_model/heteroscedastic_censored_regression.h).
 enum class TobitScale {
@@ -172,8 +183,14 @@ struct AnalysisSpec {
     // test tobit: parametric bootstrap draws per source under its reduced fit (0: the LR on the
     // F scale against F(df_t, df_E), exact only without censoring and with one σ). The p-value's
     // resolution is 1/(bootstrap + 1); the cost is bootstrap × 2 censored fits per source,
-    // campaign and response.
+    // campaign and response. Test wild: its draws per source (19 or more; 999 when the key is
+    // not given — ParseAnalysisSpec sets it — each draw costs one residual projection, no fit).
     int bootstrap = 199;
+    // test wild: the sandwich form of the Wald statistic (estimation/linear_model/hc_wald.h) and the
+    // distribution of the wild bootstrap's multipliers. What each pair does on the thesis: README
+    // "Tests for responses at their bound".
+    estimation::HcType hc = estimation::HcType::kHC3;
+    WildAuxiliary auxiliary = WildAuxiliary::kRademacher;
   } anova;
 
   // Throws std::invalid_argument naming the key, the value and the rule it broke.

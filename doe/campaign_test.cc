@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "doe/bootstrap_draws.h"
+#include "doe/wild_bootstrap_draws.h"
 #include "estimation/linear_model/censored_regression.h"
 #include "estimation/linear_model/weighted_anova.h"
 
@@ -25,6 +26,7 @@ CampaignTest::CampaignTest(const AnalysisSpec::Anova& spec, const estimation::An
   }
   if (spec_.test == AnovaTest::kPermutation) permutation_.emplace(model_);
   if (spec_.test == AnovaTest::kTobit) scale_design_ = TobitScaleDesign(spec_, model_);
+  if (spec_.test == AnovaTest::kWild) wild_.emplace(model_.Design(), spec_.hc);
 }
 
 Eigen::MatrixXd TobitScaleDesign(const AnalysisSpec::Anova& spec, const estimation::AnovaModel& model) {
@@ -109,6 +111,18 @@ CampaignTestResult CampaignTest::Analyze(const Eigen::VectorXd& y, const Eigen::
       for (std::size_t t = 0; t < out.table.sources.size(); ++t) {
         out.table.sources[t].f = c.f[t];
         out.table.sources[t].p = c.p[t];
+      }
+      break;
+    }
+    case AnovaTest::kWild: {
+      key.seed = seed_;
+      key.runs = static_cast<std::uint32_t>(model_.Runs());
+      const estimation::WildBootstrapResult w = wild_->Test(
+          y, [&](std::size_t t) { return WildMultipliers(t, spec_.bootstrap, spec_.auxiliary, key); });
+      for (int undefined : w.undefined_draws) out.failed_draws += undefined;
+      for (std::size_t t = 0; t < out.table.sources.size(); ++t) {
+        out.table.sources[t].f = w.w[t] / out.table.sources[t].df;
+        out.table.sources[t].p = w.p[t];
       }
       break;
     }

@@ -1,4 +1,4 @@
-// The test that analysis.anova asks for (test: f | permutation | tobit, weights: none | fit_se),
+// The test that analysis.anova asks for (test: f | permutation | tobit | wild, weights: none | fit_se),
 // applied to one campaign's response: the table of every ANOVA source with its F (or the test's
 // statistic on the F scale) and p. The campaign ANOVA of `vodoe run` (AnalyzeCampaigns), the Monte
 // Carlo of `vodoe power` and `vodoe plan`, and the null-source calibration all go through it, so
@@ -18,7 +18,13 @@
 //                (log σ_i on the main effects of the chosen factors), Type III LR referred to a
 //                parametric bootstrap under each reduced fit (analysis.anova.bootstrap draws from
 //                doe/bootstrap_draws.h) or, with bootstrap 0, to F on the F scale
-//                (estimation/linear_model/censored_regression.h, heteroscedastic_censored_regression.h).
+//                (estimation/linear_model/censored_regression.h, heteroscedastic_censored_regression.h);
+//   wild         the HC2/HC3 Wald statistic of each Type III term referred to its wild restricted
+//                bootstrap (analysis.anova.hc, auxiliary, bootstrap; estimation/linear_model/
+//                wild_bootstrap_anova.h, the multipliers from doe/wild_bootstrap_draws.h); the table's
+//                f is W/df_t (the Wald statistic on the F scale). Blocks are not terms of the model
+//                (as for f), and the multipliers are drawn per run: the errors are taken to be
+//                independent, of any variance.
 // The table's ss and ms are the least-squares ones (weighted with fit_se) for every test; f and p
 // are the test's. residuals and fitted are those of the unweighted least-squares fit.
 #pragma once
@@ -36,6 +42,7 @@
 #include "doe/permutation_draws.h"
 #include "estimation/linear_model/anova.h"
 #include "estimation/linear_model/permutation_anova.h"
+#include "estimation/linear_model/wild_bootstrap_anova.h"
 
 namespace vodoe::doe {
 
@@ -43,7 +50,8 @@ struct CampaignTestResult {
   bool ok = false;
   std::string error;                 // why not (a Tobit fit without a maximum, …)
   estimation::AnovaTable table;
-  int failed_draws = 0;              // tobit bootstrap draws without a maximum, over the sources (each counted as ≥ LR)
+  int failed_draws = 0;              // tobit bootstrap draws without a maximum, wild draws without a defined W*,
+                                     // over the sources (each counted as ≥ the observed statistic)
 };
 
 class CampaignTest {
@@ -71,6 +79,7 @@ class CampaignTest {
   std::vector<int> strata_;
   std::uint64_t seed_ = 0;
   std::optional<estimation::PermutationAnova> permutation_;
+  std::optional<estimation::WildBootstrapAnova> wild_;
   Eigen::MatrixXd scale_design_;  // tobit: z of log σ_i = z_i'γ (empty: one σ)
 };
 

@@ -45,6 +45,10 @@ std::string AnalysisYaml(const AnalysisSpec& a) {
     << ", alpha: " << YamlNumber(a.anova.alpha);
   if (a.anova.test != AnovaTest::kF) y << ", test: " << AnovaTestName(a.anova.test);
   if (a.anova.test == AnovaTest::kPermutation) y << ", permutations: " << a.anova.permutations;
+  if (a.anova.test == AnovaTest::kWild) {
+    y << ", hc: " << estimation::HcTypeName(a.anova.hc) << ", auxiliary: " << WildAuxiliaryName(a.anova.auxiliary)
+      << ", bootstrap: " << a.anova.bootstrap;
+  }
   if (a.anova.weights != AnovaWeights::kNone) y << ", weights: " << AnovaWeightsName(a.anova.weights);
   y << "}\n";
   return y.str();

@@ -128,7 +128,7 @@ TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
       {"analysis:\n  anova:\n    alpha: .nan\n", "analysis.anova.alpha", "strictly between 0 and 1"},
       {"analysis: [nkgm]\n", "user.yaml:4:11: analysis", "expected a mapping"},
       {"analysis:\n  anova:\n    test: wilcoxon\n", "user.yaml:6:11: analysis.anova.test",
-       "expected f, permutation or tobit, found 'wilcoxon'"},
+       "expected f, permutation, tobit or wild, found 'wilcoxon'"},
       {"analysis:\n  anova:\n    weights: se\n", "user.yaml:6:14: analysis.anova.weights", "expected none or fit_se"},
       {"analysis:\n  anova:\n    permutations: 9\n", "user.yaml:6:19: analysis.anova.permutations",
        "expected 19 to 1000000 permutations"},
@@ -146,7 +146,19 @@ TEST(AnalysisSpecErrors, BadValuesNameTheKeyTheValueAndTheChoices) {
       {"analysis:\n  anova:\n    test: tobit\n    bootstrap: 5\n", "user.yaml:7:16: analysis.anova.bootstrap",
        "expected 0 (the F-scale reference) or 19 to 100000 bootstrap draws"},
       {"analysis:\n  anova: {test: permutation, bootstrap: 99}\n", "analysis.anova.bootstrap",
-       "the reference distribution of test tobit; found test permutation"},
+       "the reference distribution of test tobit or wild; found test permutation"},
+      {"analysis:\n  anova:\n    test: wild\n    hc: hc1\n", "user.yaml:7:9: analysis.anova.hc", "expected hc2 or hc3, found 'hc1'"},
+      {"analysis:\n  anova: {test: wild, auxiliary: mammen}\n", "analysis.anova.auxiliary",
+       "expected rademacher or webb, found 'mammen'"},
+      {"analysis:\n  anova: {test: permutation, hc: hc3}\n", "analysis.anova.hc",
+       "the sandwich covariance is that of test wild; found test permutation"},
+      {"analysis:\n  anova: {auxiliary: webb}\n", "analysis.anova.auxiliary",
+       "the multipliers' distribution is that of test wild; found test f"},
+      {"analysis:\n  anova: {test: wild, bootstrap: 0}\n", "analysis.anova.bootstrap",
+       "the wild bootstrap needs 19 to 100000 draws"},
+      {"analysis:\n  anova: {test: wild, weights: fit_se}\n", "analysis.anova.weights",
+       "use test: f with it, found test wild"},
+      {"analysis:\n  anova: {test: wild, sstype: 2}\n", "analysis.anova.test", "set sstype: 3, found sstype 2"},
   };
   for (const Case& c : cases) {
     const std::string e = ErrorOf(c.text);
@@ -196,6 +208,23 @@ TEST(AnalysisSpec, TestPermutationsAndWeightsAreReadAndDescribed) {
   EXPECT_EQ(w.anova.weights, AnovaWeights::kFitSe);
   EXPECT_NE(DescribeAnalysis(w).find(" anova.weights=fit_se"), std::string::npos);
   EXPECT_EQ(Load("analysis: {anova: {test: f, weights: none}}\n").anova.test, AnovaTest::kF);
+}
+
+TEST(AnalysisSpec, TheWildTestsKeysAreReadAndDescribed) {
+  const AnalysisSpec d = Load("analysis: {anova: {test: wild}}\n");
+  EXPECT_EQ(d.anova.test, AnovaTest::kWild);
+  EXPECT_EQ(d.anova.hc, estimation::HcType::kHC3);
+  EXPECT_EQ(d.anova.auxiliary, WildAuxiliary::kRademacher);
+  EXPECT_EQ(d.anova.bootstrap, 999);  // the wild default, not tobit's 199
+  EXPECT_NE(DescribeAnalysis(d).find(" anova.test=wild anova.hc=hc3 anova.auxiliary=rademacher anova.bootstrap=999"),
+            std::string::npos)
+      << DescribeAnalysis(d);
+  const AnalysisSpec w = Load("analysis: {anova: {test: wild, hc: hc2, auxiliary: webb, bootstrap: 199}}\n");
+  EXPECT_EQ(w.anova.hc, estimation::HcType::kHC2);
+  EXPECT_EQ(w.anova.auxiliary, WildAuxiliary::kWebb);
+  EXPECT_EQ(w.anova.bootstrap, 199);
+  EXPECT_NE(DescribeAnalysis(w).find(" anova.hc=hc2 anova.auxiliary=webb anova.bootstrap=199"), std::string::npos);
+  EXPECT_EQ(DescribeAnalysis(Load("analysis: {anova: {test: tobit}}\n")).find("anova.hc"), std::string::npos);
 }
 
 }  // namespace
