@@ -16,6 +16,12 @@ std::string AnovaTestCaveat(const AnalysisSpec::Anova& spec) {
            "N_x, N_y, K_x, K_y of cell-centred thesis data at r = 3; README 'Tests for responses at their bound'): use "
            "bootstrap: 199 (the default).";
   }
+  if (spec.test == AnovaTest::kWild) {
+    return "analysis.anova.test: wild refers each Wald statistic to a bootstrap whose errors carry only the residual "
+           "degrees of freedom of the model without the term; with few of them it rejects true nulls above alpha "
+           "(0.10-0.12 on cell-centred thesis data at r = 1 with the 2-way model, 5 error df; 0.06-0.08 with model: "
+           "main, 11 df; it holds alpha at r = 3; README 'Tests for responses at their bound'): at r = 1 use test: f.";
+  }
   if (spec.weights == AnovaWeights::kFitSe) {
     return "analysis.anova.weights: fit_se weighs by the Allan fits' standard errors, which are not the "
            "flight-to-flight spread near the bound 0 (up to 5x it on the thesis' N_x, unevenly across cells); the "

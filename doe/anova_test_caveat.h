@@ -18,6 +18,11 @@
 //           bootstrap of that same wrong model does not repair it: 0.22);
 //   tobit, a scale model, bootstrap: 0   the F scale counts the mean model's error df only, not the
 //           scale model's coefficients: liberal (0.07–0.08 with scale: main at r = 3);
+//   wild    the wild restricted bootstrap of the HC Wald statistic: its bootstrap errors f(ũ_i)v*_i carry
+//           only the residual df of the model without the term, and with few (5 for the 2-way model at
+//           r = 1) its W* lacks the tail of W: liberal even on normal errors (0.09 where F is exact,
+//           tests/estimation/wild_bootstrap_anova_test.cc), 0.10–0.12 on the thesis at r = 1; the
+//           warning names that limit whatever r is (the caveat sees the analysis, not the design);
 //   fit_se  weights 1/SE² of the Allan fit, whose SE of N near its bound (the delta method of
 //           N = √N², se(N²)/2N) overstates the flight-to-flight spread up to 5×, unevenly across
 //           cells; random-effects weights 1/(τ² + SE²) do not help, τ̂² is 0 (metafor DL and REML).

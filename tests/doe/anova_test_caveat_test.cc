@@ -1,6 +1,6 @@
 // The warning of a campaign test with a measured limit (doe/anova_test_caveat.h): none for the
 // default F test, the permutation test and tobit with its defaults; one line naming the key for the
-// tobit configurations measured above alpha and for fit_se.
+// tobit configurations measured above alpha, for wild (liberal with few error df) and for fit_se.
 #include <string>
 
 #include <gtest/gtest.h>
@@ -34,6 +34,11 @@ TEST(AnovaTestCaveat, OnlyTheTestsMeasuredAboveAlphaWarn) {
   spec.scale = TobitScale::kCommon;
   spec.bootstrap = 199;  // the bootstrap of the wrong (common-σ) model does not repair it
   EXPECT_EQ(AnovaTestCaveat(spec), tobit);
+  spec.test = AnovaTest::kWild;  // liberal with few error df (r = 1 on the thesis)
+  const std::string wild = AnovaTestCaveat(spec);
+  EXPECT_EQ(wild.rfind("analysis.anova.test: wild ", 0), 0u) << wild;
+  EXPECT_NE(wild.find("at r = 1 use test: f"), std::string::npos) << wild;
+  EXPECT_EQ(wild.find('\n'), std::string::npos);
   spec.test = AnovaTest::kF;
   spec.weights = AnovaWeights::kFitSe;
   const std::string weights = AnovaTestCaveat(spec);
