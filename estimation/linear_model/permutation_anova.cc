@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/QR>
+#include "estimation/linear_model/reduced_model_basis.h"
 
 namespace vodoe::estimation {
 
@@ -24,16 +24,7 @@ PermutationAnova::PermutationAnova(const AnovaModel& model) : model_(model) {
         "The permutation test is the Type III one (each term against every other term); the model has Type " +
         std::to_string(static_cast<int>(model.Type())) + " sums of squares.");
   }
-  const DesignMatrix& dm = model.Design();
-  const Eigen::Index n = dm.matrix.rows(), p = dm.matrix.cols();
-  for (std::size_t t = 0; t < dm.term_start.size(); ++t) {
-    const Eigen::Index start = dm.term_start[t], df = dm.term_columns[t];
-    Eigen::MatrixXd a(n, p - df);
-    a.leftCols(start) = dm.matrix.leftCols(start);
-    a.rightCols(p - start - df) = dm.matrix.rightCols(p - start - df);
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-    reduced_basis_.push_back(qr.householderQ() * Eigen::MatrixXd::Identity(n, a.cols()));
-  }
+  reduced_basis_ = TypeIIIReducedBases(model.Design());
 }
 
 PermutationResult PermutationAnova::Test(const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -69,10 +60,9 @@ PermutationResult PermutationAnova::Test(const Eigen::Ref<const Eigen::VectorXd>
   for (std::size_t t = 0; t < terms; ++t) {
     const auto row = static_cast<Eigen::Index>(t);
     result.f[t] = batch.f(row, 0);
-    // Step 1: the reduced model's residuals e_t = (I − P_A) y (twice, for accuracy).
+    // Step 1: the reduced model's residuals e_t = (I − P_A) y.
     const Eigen::MatrixXd& q = reduced_basis_[t];
-    Eigen::VectorXd e = y - q * (q.transpose() * y);
-    e -= q * (q.transpose() * e);
+    const Eigen::VectorXd e = ResidualOn(q, y);
     // Step 2: column 0 is e_t itself (the observed F along the permuted path), then π_b e_t.
     permuted.col(0) = e;
     for (Eigen::Index b = 0; b < b_count; ++b) {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/QR>
+#include "estimation/linear_model/reduced_model_basis.h"
 
 namespace vodoe::estimation {
 
@@ -13,27 +13,13 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-WildBootstrapAnova::WildBootstrapAnova(const DesignMatrix& design, HcType type) : wald_(design, type) {
-  const Eigen::MatrixXd& x = design.matrix;
-  const Eigen::Index n = x.rows(), p = x.cols();
-  for (std::size_t t = 0; t < design.term_start.size(); ++t) {
-    const Eigen::Index start = design.term_start[t], df = design.term_columns[t];
-    Eigen::MatrixXd a(n, p - df);
-    a.leftCols(start) = x.leftCols(start);
-    a.rightCols(p - start - df) = x.rightCols(p - start - df);
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-    restricted_basis_.push_back(qr.householderQ() * Eigen::MatrixXd::Identity(n, a.cols()));
-    restricted_leverage_.push_back(restricted_basis_.back().rowwise().squaredNorm());
-  }
+WildBootstrapAnova::WildBootstrapAnova(const DesignMatrix& design, HcType type)
+    : wald_(design, type), restricted_basis_(TypeIIIReducedBases(design)) {
+  for (const Eigen::MatrixXd& q : restricted_basis_) restricted_leverage_.push_back(q.rowwise().squaredNorm());
 }
 
 Eigen::VectorXd WildBootstrapAnova::RestrictedResiduals(std::size_t term, const Eigen::Ref<const Eigen::VectorXd>& y) const {
-  const Eigen::MatrixXd& q = restricted_basis_.at(term);
-  // Projected out twice: the second pass removes the round-off of the first (values of 1e-4
-  // with a large intercept would otherwise keep a part in the span of X̃_t).
-  Eigen::VectorXd u = y - q * (q.transpose() * y);
-  u -= q * (q.transpose() * u);
-  return u;
+  return ResidualOn(restricted_basis_.at(term), y);
 }
 
 WildBootstrapResult WildBootstrapAnova::Test(const Eigen::Ref<const Eigen::VectorXd>& y,
