@@ -31,6 +31,12 @@ add_compile_definitions(EIGEN_DONT_PARALLELIZE VODOE_VERSION="${PROJECT_VERSION}
 if(VODOE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # The libraries' numerical code at -O2 under the sanitizers (the preset's -O1 stays for the tests
+  # and the command-line layer): at -O1 GCC leaves Eigen's small fixed-size products as
+  # out-of-line coeff() calls — a tenth of a design-search test's samples in one 3×3·3×12 product —
+  # and the sanitizer suite, most of CI, ran ~10× the release one. Every check stays on; ASan and
+  # UBSan are specified and used at -O2 (bench/RESULTS.md, "CI time").
+  set(VODOE_SANITIZE_LIBRARY_OPTIONS -O2)
 endif()
 
 # --- Dependencies (all Debian 12 packages; scripts/install-deps.sh installs them) ---
@@ -57,6 +63,7 @@ endif()
 function(vodoe_add_module name dir)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc")
   add_library(${name} STATIC ${sources})
+  target_compile_options(${name} PRIVATE ${VODOE_SANITIZE_LIBRARY_OPTIONS})
   # Installed, the same paths are relative to include/vodoe (cmake/install.cmake).
   target_include_directories(${name} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>"
                              "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>")

@@ -17,7 +17,7 @@
 //     # ident: {methods: [po-moesp, {name: mine, command: [python3, my_ident.py, "{in}", "{out}"],
 //     #                              order: 3, timeout: 30}]}
 //     anova: {model: auto, sstype: 3, alpha: 0.05, transform: none}   # none | log | boxcox
-//     # the test of each source (doe/campaign_test.h): f | permutation | tobit; weights none | fit_se
+//     # the test of each source (doe/campaign_test.h): f | permutation | tobit | wild; weights none | fit_se
 //     # anova: {test: permutation, permutations: 999}   anova: {test: tobit}   anova: {weights: fit_se}
 //     # tobit's scale model and reference distribution: scale: main | common | [factor, …], bootstrap: 199 | 0
 //     # anova: {test: tobit, scale: [tav], bootstrap: 199}

@@ -11,7 +11,7 @@
 //     max_flights: 1000000   # flights one run or shard may fly (default 1000000)
 //     max_memory_mb: 0       # MB of memory the estimate may reach; 0: 80 % of physical memory
 //     max_disk_mb: 0         # MB the run may write into --out; 0: the free space there
-//     max_flight_seconds: 86400  # the longest one simulated flight may last (flight.trajectory)
+//     max_flight_seconds: 86400  # the longest one simulated flight may last (flight.trajectory, flight.cells[i], search flight variants)
 //
 // The estimate is linear in the flights (what the runner holds and writes per flight) plus a
 // base and a per-thread working set, with the per-flight figures measured on the thesis
