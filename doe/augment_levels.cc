@@ -32,14 +32,9 @@ AugmentLevels ParseAugmentLevels(const Scenario& scenario, const std::vector<std
   for (const YamlReader& e : entries) {
     if (!e.Node().IsMap()) e.Fail("", "expected {factor: NAME, levels: [v1, …]}");
     e.AllowKeys({"factor", "levels"});
-    const std::string name = e.Require<std::string>("factor");
-    std::size_t f = 0;
-    while (f < scenario.factors.size() && scenario.factors[f].name != name) ++f;
-    if (f == scenario.factors.size()) e.Fail("factor", "'" + name + "' is not a factor of the scenario");
+    const std::size_t f = ParseQuantitativeFactor(e, scenario.factors, "a new level needs a number to place it on the pilot's straight line");
     const Factor& factor = scenario.factors[f];
-    if (!factor.IsQuantitative()) {
-      e.Fail("factor", "'" + name + "' is qualitative; a new level needs a number to place it on the pilot's straight line");
-    }
+    const std::string& name = factor.name;
     if (factor.LevelCount() != 2) {
       e.Fail("factor", "'" + name + "' has " + std::to_string(factor.LevelCount()) + " levels; the pilot's factors are two-level");
     }

@@ -317,15 +317,10 @@ std::vector<SearchLevelSet> ParseLevelSets(const Scenario& scenario, const YamlR
   for (const YamlReader& e : entries) {
     if (!e.Node().IsMap()) e.Fail("", "expected {factor: NAME, levels: [v1, v2, v3]}");
     e.AllowKeys({"factor", "levels"});
-    const std::string name = e.Require<std::string>("factor");
-    std::size_t f = 0;
-    while (f < scenario.factors.size() && scenario.factors[f].name != name) ++f;
-    if (f == scenario.factors.size()) e.Fail("factor", "'" + name + "' is not a factor of the scenario");
+    const std::size_t f = ParseQuantitativeFactor(e, scenario.factors, "other levels are searched for quantitative factors only "
+                                                                       "(the generator needs a value to fly at)");
     const Factor& factor = scenario.factors[f];
-    if (!factor.IsQuantitative()) {
-      e.Fail("factor", "'" + name + "' is qualitative; other levels are searched for quantitative factors only "
-                       "(the generator needs a value to fly at)");
-    }
+    const std::string& name = factor.name;
     if (!e.Has("levels")) e.Fail("", "the required key 'levels' is missing");
     const NumericLevels levels = ParseNumericLevels(e, 2, "expected a list of two or more numbers, e.g. [100, 175, 250]");
     SearchLevelSet set{.factor = f, .values = levels.values, .labels = levels.labels, .name = name};

@@ -29,4 +29,13 @@ NumericLevels ParseNumericLevels(const YamlReader& entry, std::size_t at_least, 
   return out;
 }
 
+std::size_t ParseQuantitativeFactor(const YamlReader& entry, const std::vector<Factor>& factors, const std::string& why_numbers) {
+  const std::string name = entry.Require<std::string>("factor");
+  std::size_t f = 0;
+  while (f < factors.size() && factors[f].name != name) ++f;
+  if (f == factors.size()) entry.Fail("factor", "'" + name + "' is not a factor of the scenario");
+  if (!factors[f].IsQuantitative()) entry.Fail("factor", "'" + name + "' is qualitative; " + why_numbers);
+  return f;
+}
+
 }  // namespace vodoe::doe

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "doe/factor.h"
+
 namespace vodoe::doe {
 
 class YamlReader;
@@ -23,5 +25,10 @@ struct NumericLevels {
 // expected)`), each finite (else "levels[i]: expected a finite number, found …"), ascending, each
 // once (else "levels[i]: expected levels in ascending order, each once; …").
 NumericLevels ParseNumericLevels(const YamlReader& entry, std::size_t at_least, const std::string& expected);
+
+// The `factor` key of `entry`: the index in `factors` of the factor of that name (else
+// entry.Fail("factor", "'NAME' is not a factor of the scenario")), which must be quantitative (else
+// entry.Fail("factor", "'NAME' is qualitative; " + why_numbers)).
+std::size_t ParseQuantitativeFactor(const YamlReader& entry, const std::vector<Factor>& factors, const std::string& why_numbers);
 
 }  // namespace vodoe::doe
