@@ -298,6 +298,39 @@ std::vector<Calibration> CalibrationOf(AnovaTest test, AnovaWeights weights, int
   return out;
 }
 
+// The power study of `s` on r replicates of the bounded flights (seed), on one thread and on two:
+// the counts, observed and cell-centred, must be equal. Returns the campaigns analysed, observed
+// and cell-centred, summed over the sources.
+struct AnalysedCounts {
+  int observed = 0, centred = 0;
+};
+AnalysedCounts ExpectSamePowerStudyOnOneAndTwoThreads(const Scenario& s, int r, int campaigns, std::uint64_t seed) {
+  PowerStudyOptions o;
+  o.replicates = {r};
+  o.campaigns = campaigns;
+  o.responses = {"N_x"};
+  o.analytic_max_replicates = r;
+  const std::vector<Design> designs = {ReplicatedDesign(s, r)};
+  const std::vector<std::vector<FlightResult>> flights = {
+      BoundedFlights(designs[0], campaigns, seed, {.low = 0.1, .high = 1.0, .factor = 1})};
+  o.threads = 1;
+  const PowerStudy one = AnalyzePowerStudy(s, o, designs, flights);
+  o.threads = 2;
+  const PowerStudy two = AnalyzePowerStudy(s, o, designs, flights);
+  AnalysedCounts analysed;
+  for (std::size_t k = 0; k < one.responses[0].sources.size(); ++k) {
+    const PowerPoint& a = one.responses[0].sources[k].points[0];
+    const PowerPoint& b = two.responses[0].sources[k].points[0];
+    EXPECT_EQ(a.analysed, b.analysed);
+    EXPECT_EQ(a.rejected, b.rejected);
+    EXPECT_EQ(a.null_check.centred.analysed, b.null_check.centred.analysed);
+    EXPECT_EQ(a.null_check.centred.rejected, b.null_check.centred.rejected);
+    analysed.observed += a.analysed;
+    analysed.centred += a.null_check.centred.analysed;
+  }
+  return analysed;
+}
+
 // The bootstrap tobit's draws are keyed per campaign: the power study's counts, observed and cell-
 // centred, are the same on one thread and on two (a main-effects model and 19 draws keep it cheap).
 TEST(PowerStudyTobit, TheBootstrapTestIsTheSameOnOneAndTwoThreads) {
@@ -306,30 +339,7 @@ TEST(PowerStudyTobit, TheBootstrapTestIsTheSameOnOneAndTwoThreads) {
   s.analysis.anova.scale = TobitScale::kFactors;
   s.analysis.anova.scale_factors = {"tav"};
   s.analysis.anova.bootstrap = 19;
-  const int campaigns = 6;
-  PowerStudyOptions o;
-  o.replicates = {3};
-  o.campaigns = campaigns;
-  o.responses = {"N_x"};
-  o.analytic_max_replicates = 3;
-  const std::vector<Design> designs = {ReplicatedDesign(s, 3)};
-  const std::vector<std::vector<FlightResult>> flights = {
-      BoundedFlights(designs[0], campaigns, 29, {.low = 0.1, .high = 1.0, .factor = 1})};
-  o.threads = 1;
-  const PowerStudy one = AnalyzePowerStudy(s, o, designs, flights);
-  o.threads = 2;
-  const PowerStudy two = AnalyzePowerStudy(s, o, designs, flights);
-  int analysed = 0;
-  for (std::size_t k = 0; k < one.responses[0].sources.size(); ++k) {
-    const PowerPoint& a = one.responses[0].sources[k].points[0];
-    const PowerPoint& b = two.responses[0].sources[k].points[0];
-    EXPECT_EQ(a.analysed, b.analysed);
-    EXPECT_EQ(a.rejected, b.rejected);
-    EXPECT_EQ(a.null_check.centred.analysed, b.null_check.centred.analysed);
-    EXPECT_EQ(a.null_check.centred.rejected, b.null_check.centred.rejected);
-    analysed += a.analysed;
-  }
-  EXPECT_GT(analysed, 0);
+  EXPECT_GT(ExpectSamePowerStudyOnOneAndTwoThreads(s, 3, 6, 29).observed, 0);
 }
 
 // The wild draws are keyed per campaign and term: the power study's counts, observed and cell-
@@ -337,30 +347,8 @@ TEST(PowerStudyTobit, TheBootstrapTestIsTheSameOnOneAndTwoThreads) {
 TEST(PowerStudyWild, TheWildTestIsTheSameOnOneAndTwoThreads) {
   Scenario s = WithTest(AnovaTest::kWild);
   s.analysis.anova.bootstrap = 99;
-  const int campaigns = 8;
-  PowerStudyOptions o;
-  o.replicates = {1};
-  o.campaigns = campaigns;
-  o.responses = {"N_x"};
-  o.analytic_max_replicates = 1;
-  const std::vector<Design> designs = {ReplicatedDesign(s, 1)};
-  const std::vector<std::vector<FlightResult>> flights = {
-      BoundedFlights(designs[0], campaigns, 31, {.low = 0.1, .high = 1.0, .factor = 1})};
-  o.threads = 1;
-  const PowerStudy one = AnalyzePowerStudy(s, o, designs, flights);
-  o.threads = 2;
-  const PowerStudy two = AnalyzePowerStudy(s, o, designs, flights);
-  int analysed = 0;
-  for (std::size_t k = 0; k < one.responses[0].sources.size(); ++k) {
-    const PowerPoint& a = one.responses[0].sources[k].points[0];
-    const PowerPoint& b = two.responses[0].sources[k].points[0];
-    EXPECT_EQ(a.analysed, b.analysed);
-    EXPECT_EQ(a.rejected, b.rejected);
-    EXPECT_EQ(a.null_check.centred.analysed, b.null_check.centred.analysed);
-    EXPECT_EQ(a.null_check.centred.rejected, b.null_check.centred.rejected);
-    analysed += a.analysed + a.null_check.centred.analysed;
-  }
-  EXPECT_GT(analysed, 0);
+  const AnalysedCounts analysed = ExpectSamePowerStudyOnOneAndTwoThreads(s, 1, 8, 31);
+  EXPECT_GT(analysed.observed + analysed.centred, 0);
 }
 
 // Three binomial SEs of one source's rate over M campaigns: the pooled rate of the correlated
