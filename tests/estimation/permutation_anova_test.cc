@@ -14,6 +14,7 @@
 #include "estimation/linear_model/anova.h"
 #include "estimation/linear_model/permutation_anova.h"
 #include "peer_csv.h"
+#include "factorial_2k.h"
 
 namespace vodoe::estimation {
 namespace {
@@ -46,18 +47,7 @@ Eigen::MatrixXi RandomPermutations(int n, int count, std::mt19937_64& rng) {
   return m;
 }
 
-FactorialData Factorial2k(int k, int reps) {
-  FactorialData data;
-  const int cells = 1 << k;
-  for (int f = 0; f < k; ++f) {
-    std::vector<std::string> labels;
-    for (int c = 0; c < cells; ++c) {
-      for (int r = 0; r < reps; ++r) labels.push_back((c >> f) & 1 ? "hi" : "lo");
-    }
-    data.AddQualitative(std::string(1, static_cast<char>('A' + f)), labels);
-  }
-  return data;
-}
+using testing::Factorial2k;
 
 TEST(PermutationAnova, OneWayWithEveryPermutationIsScipysExactTest) {
   const peer::CsvTable rows = peer::ReadFixtureCsv("permutation/oneway.csv");

@@ -14,24 +14,14 @@
 
 #include "estimation/linear_model/anova.h"
 #include "estimation/linear_model/wild_bootstrap_anova.h"
+#include "factorial_2k.h"
 
 namespace vodoe::estimation {
 namespace {
 
 bool Quick() { return std::getenv("VODOE_TEST_QUICK") != nullptr; }
 
-FactorialData Factorial2k(int k, int reps) {
-  FactorialData data;
-  const int cells = 1 << k;
-  for (int f = 0; f < k; ++f) {
-    std::vector<std::string> labels;
-    for (int c = 0; c < cells; ++c) {
-      for (int r = 0; r < reps; ++r) labels.push_back((c >> f) & 1 ? "hi" : "lo");
-    }
-    data.AddQualitative(std::string(1, static_cast<char>('A' + f)), labels);
-  }
-  return data;
-}
+using testing::Factorial2k;
 
 Eigen::MatrixXd Rademacher(Eigen::Index runs, int draws, std::mt19937_64& rng) {
   Eigen::MatrixXd v(runs, draws);
